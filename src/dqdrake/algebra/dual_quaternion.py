@@ -1,0 +1,417 @@
+"""Dual quaternion algebra of seed §2.2.
+
+A dual quaternion q = q_r + eps q_d is an 8-array ``[q_r, q_d]``; a dual vector quaternion is
+also carried as its six-vector ``[vec(q_r), vec(q_d)]`` (the bar map of Eq. 39). Array-level
+functions (``dq_*``) are for hot loops; :class:`DualQuaternion` is the immutable value type.
+
+Pose (Eq. 44): q_BI = q_BI + eps 1/2 r^I_{B/I} q_BI = q_BI + eps 1/2 q_BI r^B_{B/I}.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dqdrake.algebra.quaternion import (
+    ArrayLike,
+    Quaternion,
+    quat_conj,
+    quat_cross,
+    quat_exp,
+    quat_left_matrix,
+    quat_mul,
+    quat_to_rotation,
+    rotation_to_quat,
+    skew,
+)
+
+_SMALL_ANGLE = 1e-8
+
+
+def dq_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Product ab = a_r b_r + eps (a_r b_d + a_d b_r), Eq. (28)."""
+    out = np.empty(8)
+    out[:4] = quat_mul(a[:4], b[:4])
+    out[4:] = quat_mul(a[:4], b[4:]) + quat_mul(a[4:], b[:4])
+    return out
+
+
+def dq_conj(a: np.ndarray) -> np.ndarray:
+    """Conjugate a* = a_r* + eps a_d*, Eq. (29)."""
+    return np.array([a[0], -a[1], -a[2], -a[3], a[4], -a[5], -a[6], -a[7]])
+
+
+def dq_swap(a: np.ndarray) -> np.ndarray:
+    """Swap a^s = a_d + eps a_r, Eq. (30)."""
+    return np.concatenate((a[4:], a[:4]))
+
+
+def dq_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Dot product a . b = a_r . b_r + eps (a_d . b_r + a_r . b_d), Eq. (31), a dual scalar."""
+    out = np.zeros(8)
+    out[0] = a[:4] @ b[:4]
+    out[4] = a[4:] @ b[:4] + a[:4] @ b[4:]
+    return out
+
+
+def dq_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product a x b = a_r x b_r + eps (a_d x b_r + a_r x b_d), Eq. (32)."""
+    out = np.empty(8)
+    out[:4] = quat_cross(a[:4], b[:4])
+    out[4:] = quat_cross(a[4:], b[:4]) + quat_cross(a[:4], b[4:])
+    return out
+
+
+def dq_circle(a: np.ndarray, b: np.ndarray) -> float:
+    """Circle product a o b = a_r . b_r + a_d . b_d, Eq. (37) (the inner product on R^8)."""
+    return float(a @ b)
+
+
+def dq_norm(a: np.ndarray) -> float:
+    """Norm ||a|| with ||a||^2 = a o a, Eq. (36)."""
+    return float(math.sqrt(a @ a))
+
+
+def dq_dual_norm_squared(a: np.ndarray) -> np.ndarray:
+    """||a||_d^2 = a a* = (a_r . a_r) + eps (2 a_r . a_d), Eq. (33), a dual scalar."""
+    return dq_dot(a, a)
+
+
+def dq_sc(a: np.ndarray) -> np.ndarray:
+    """Scalar part sc(a) = sc(a_r) + eps sc(a_d), Eq. (34)."""
+    out = np.zeros(8)
+    out[0], out[4] = a[0], a[4]
+    return out
+
+
+def dq_vec(a: np.ndarray) -> np.ndarray:
+    """Vector part vec(a) = vec(a_r) + eps vec(a_d), Eq. (35)."""
+    out = np.array(a, dtype=float)
+    out[0] = out[4] = 0.0
+    return out
+
+
+def dq_left_matrix(a: np.ndarray) -> np.ndarray:
+    """[a]^L (8x8) with [ab] = [a]^L [b], Eq. (38)."""
+    out = np.zeros((8, 8))
+    Lr = quat_left_matrix(a[:4])
+    out[:4, :4] = Lr
+    out[4:, 4:] = Lr
+    out[4:, :4] = quat_left_matrix(a[4:])
+    return out
+
+
+def dq_left_matrix_8x6(a: np.ndarray) -> np.ndarray:
+    """[a]^L_{8x6} with [ab] = [a]^L_{8x6} b_bar for a dual vector quaternion b, Eq. (40)."""
+    return dq_left_matrix(a)[:, [1, 2, 3, 5, 6, 7]]
+
+
+def dq_cross_matrix(a: np.ndarray) -> np.ndarray:
+    """[a]^x (6x6) of Eq. (39): (a x b)_bar = [a]^x b_bar for dual vector quaternions."""
+    out = np.zeros((6, 6))
+    Sr = skew(a[1:4])
+    out[:3, :3] = Sr
+    out[3:, 3:] = Sr
+    out[3:, :3] = skew(a[5:8])
+    return out
+
+
+def six_to_dq(v: ArrayLike) -> np.ndarray:
+    """The dual vector quaternion (0, v_r) + eps (0, v_d) of the six-vector [v_r, v_d]."""
+    out = np.zeros(8)
+    out[1:4] = v[0:3]
+    out[5:8] = v[3:6]
+    return out
+
+
+def dq_to_six(a: np.ndarray) -> np.ndarray:
+    """The six-vector [vec(a_r), vec(a_d)] (the bar map of Eq. 39)."""
+    return np.array([a[1], a[2], a[3], a[5], a[6], a[7]])
+
+
+def dq_from_vector_parts(v: ArrayLike) -> np.ndarray:
+    """Unit dual quaternion from its six vector parts, scalar parts by Eq. (47)."""
+    v = np.asarray(v, dtype=float)
+    s = float(v[:3] @ v[:3])
+    if s > 1.0:
+        raise ValueError(
+            f"vector part of the real quaternion has norm {math.sqrt(s):.6g} > 1; "
+            "no unit dual quaternion has it (Eq. 47)"
+        )
+    qr0 = math.sqrt(1.0 - s)
+    if qr0 == 0.0:
+        raise ValueError("scalar part of the real quaternion is 0: Eq. (47) is singular at 180 deg")
+    qd0 = -float(v[:3] @ v[3:]) / qr0
+    return np.array([qr0, v[0], v[1], v[2], qd0, v[3], v[4], v[5]])
+
+
+def dq_from_pose(q: ArrayLike, r_I: ArrayLike | None = None, r_B: ArrayLike | None = None):
+    """q_BI of Eq. (44) from q_BI and either r^I_{B/I} or r^B_{B/I}."""
+    if (r_I is None) == (r_B is None):
+        raise ValueError("give exactly one of r_I (parent-frame) or r_B (body-frame) position")
+    q = np.asarray(q, dtype=float)
+    out = np.empty(8)
+    out[:4] = q
+    if r_I is not None:
+        out[4:] = 0.5 * quat_mul(np.concatenate(([0.0], np.asarray(r_I, dtype=float))), q)
+    else:
+        out[4:] = 0.5 * quat_mul(q, np.concatenate(([0.0], np.asarray(r_B, dtype=float))))
+    return out
+
+
+def dq_translation_in_parent(a: np.ndarray) -> np.ndarray:
+    """r^I_{B/I} = 2 q_d q_r*, Eq. (45)."""
+    return 2.0 * quat_mul(a[4:], quat_conj(a[:4]))[1:]
+
+
+def dq_translation_in_body(a: np.ndarray) -> np.ndarray:
+    """r^B_{B/I} = 2 q_r* q_d, Eq. (45)."""
+    return 2.0 * quat_mul(quat_conj(a[:4]), a[4:])[1:]
+
+
+def dq_unit_residual(a: np.ndarray) -> tuple[float, float]:
+    """(q_r . q_r - 1, q_r . q_d): both zero for a unit dual quaternion, Eq. (46)."""
+    return float(a[:4] @ a[:4] - 1.0), float(a[:4] @ a[4:])
+
+
+def dq_normalize(a: np.ndarray) -> np.ndarray:
+    """Enforce the unit constraints (46) by Eq. (125)."""
+    qr = a[:4]
+    n2 = float(qr @ qr)
+    out = np.empty(8)
+    out[:4] = qr / math.sqrt(n2)
+    out[4:] = a[4:] - qr * (float(qr @ a[4:]) / n2)
+    return out
+
+
+def dual_vector_in_child(q_XY: np.ndarray, v_Y: np.ndarray) -> np.ndarray:
+    """v^X = q_XY* v^Y q_XY = v_r^X + eps (v_d^X + v_r^X x r^X_{X/Y}), Eq. (48) (Lemma 59)."""
+    return dq_mul(dq_conj(q_XY), dq_mul(v_Y, q_XY))
+
+
+def dual_vector_in_parent(q_XY: np.ndarray, v_X: np.ndarray) -> np.ndarray:
+    """v^Y = q_XY v^X q_XY* = v_r^Y + eps (v_d^Y - v_r^Y x r^Y_{X/Y}), Eq. (49) (Lemma 59)."""
+    return dq_mul(q_XY, dq_mul(v_X, dq_conj(q_XY)))
+
+
+def dq_exp(v: ArrayLike) -> np.ndarray:
+    """exp of the dual vector quaternion with six-vector v = [a, b] (a screw motion).
+
+    With a = phi n (|n| = 1), d = n . b and m = (b - d n) / phi, exp is
+    cos(phi_hat) + sin(phi_hat) n_hat for the dual angle phi_hat = phi + eps d and the dual unit
+    vector n_hat = n + eps m; exp(1/2 log-pose) of a pose q gives q back (see :func:`dq_log`).
+    """
+    v = np.asarray(v, dtype=float)
+    a, b = v[:3], v[3:]
+    phi = float(np.linalg.norm(a))
+    out = np.empty(8)
+    if phi < _SMALL_ANGLE:
+        out[:4] = quat_exp(a)
+        out[4:] = quat_mul(np.concatenate(([0.0], b)), out[:4])
+        out[4:] = 0.5 * (out[4:] + quat_mul(out[:4], np.concatenate(([0.0], b))))
+        return out
+    n = a / phi
+    d = float(n @ b)
+    m = (b - d * n) / phi
+    c, s = math.cos(phi), math.sin(phi)
+    out[0] = c
+    out[1:4] = s * n
+    out[4] = -d * s
+    out[5:8] = d * c * n + s * m
+    return out
+
+
+def dq_log(q: np.ndarray) -> np.ndarray:
+    """Six-vector of log q for a unit dual quaternion (inverse of :func:`dq_exp`).
+
+    For a pose rotating by angle theta about n and translating by t, log q = 1/2 (theta n +
+    eps (d n + theta m)) with d = t . n the translation along the screw axis.
+    """
+    qr, qd = q[:4], q[4:]
+    s = float(np.linalg.norm(qr[1:]))
+    phi = math.atan2(s, qr[0])
+    if s < _SMALL_ANGLE:
+        return np.concatenate((qr[1:] / qr[0], quat_mul(qd, quat_conj(qr))[1:]))
+    n = qr[1:] / s
+    c, sn = math.cos(phi), math.sin(phi)
+    d = -qd[0] * sn + float(n @ qd[1:]) * c
+    m = (qd[1:] - d * c * n) / sn
+    return np.concatenate((phi * n, d * n + phi * m))
+
+
+def dq_sclerp(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
+    """Screw linear interpolation a (a* b)^t along the shorter screw, t in [0, 1]."""
+    delta = dq_mul(dq_conj(a), b)
+    if delta[0] < 0.0:
+        delta = -delta
+    return dq_mul(a, dq_exp(t * dq_log(delta)))
+
+
+class DualQuaternion:
+    """An immutable dual quaternion q = q_r + eps q_d stored as ``[q_r, q_d]``."""
+
+    __slots__ = ("_a",)
+
+    def __init__(self, q: ArrayLike) -> None:
+        a = np.array(q, dtype=float).reshape(-1)
+        if a.shape != (8,):
+            raise ValueError(f"a dual quaternion has 8 elements [q_r, q_d], got {len(a)}")
+        a.flags.writeable = False
+        self._a = a
+
+    @classmethod
+    def from_parts(cls, real: Quaternion | ArrayLike, dual: Quaternion | ArrayLike):
+        return cls(np.concatenate((np.asarray(real, dtype=float), np.asarray(dual, dtype=float))))
+
+    @classmethod
+    def identity(cls) -> DualQuaternion:
+        return cls([1.0, 0, 0, 0, 0, 0, 0, 0])
+
+    @classmethod
+    def from_pose(
+        cls,
+        q: Quaternion | ArrayLike,
+        r_I: ArrayLike | None = None,
+        r_B: ArrayLike | None = None,
+    ) -> DualQuaternion:
+        """Eq. (44) from the attitude and one of r^I_{B/I} (``r_I``) or r^B_{B/I} (``r_B``)."""
+        return cls(dq_from_pose(np.asarray(q, dtype=float), r_I=r_I, r_B=r_B))
+
+    @classmethod
+    def from_six(cls, v: ArrayLike) -> DualQuaternion:
+        """The dual vector quaternion of the six-vector [v_r, v_d] (e.g. a dual velocity)."""
+        return cls(six_to_dq(np.asarray(v, dtype=float)))
+
+    @classmethod
+    def from_vector_parts(cls, v: ArrayLike) -> DualQuaternion:
+        """The unit dual quaternion with these six vector parts, Eq. (47)."""
+        return cls(dq_from_vector_parts(v))
+
+    @classmethod
+    def exp(cls, v: ArrayLike) -> DualQuaternion:
+        return cls(dq_exp(v))
+
+    @classmethod
+    def from_rigid_transform(cls, X_IB) -> DualQuaternion:
+        """q_BI from Drake's ``RigidTransform`` X_IB (R_IB and p_IB expressed in I)."""
+        q = rotation_to_quat(X_IB.rotation().matrix())
+        return cls(dq_from_pose(q, r_I=X_IB.translation()))
+
+    def to_rigid_transform(self):
+        """Drake's ``RigidTransform`` X_IB of the unit dual quaternion q_BI."""
+        from pydrake.math import RigidTransform, RotationMatrix
+
+        R = quat_to_rotation(self._a[:4] / np.linalg.norm(self._a[:4]))
+        return RigidTransform(RotationMatrix(R), dq_translation_in_parent(self._a))
+
+    def as_array(self) -> np.ndarray:
+        return self._a.copy()
+
+    def __array__(self, dtype=None, copy=None) -> np.ndarray:
+        return self._a.astype(dtype) if dtype is not None else self._a.copy()
+
+    @property
+    def real(self) -> Quaternion:
+        return Quaternion(self._a[:4])
+
+    @property
+    def dual(self) -> Quaternion:
+        return Quaternion(self._a[4:])
+
+    def __mul__(self, other: DualQuaternion | float) -> DualQuaternion:
+        if isinstance(other, DualQuaternion):
+            return DualQuaternion(dq_mul(self._a, other._a))
+        return DualQuaternion(self._a * float(other))
+
+    def __rmul__(self, other: float) -> DualQuaternion:
+        return DualQuaternion(self._a * float(other))
+
+    def __rmatmul__(self, M: np.ndarray) -> DualQuaternion:
+        """M * q (the star product of §2.2): the 8x8 matrix acting on [q]."""
+        return DualQuaternion(np.asarray(M) @ self._a)
+
+    def __add__(self, other: DualQuaternion) -> DualQuaternion:
+        return DualQuaternion(self._a + other._a)
+
+    def __sub__(self, other: DualQuaternion) -> DualQuaternion:
+        return DualQuaternion(self._a - other._a)
+
+    def __neg__(self) -> DualQuaternion:
+        return DualQuaternion(-self._a)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, DualQuaternion) and bool(np.array_equal(self._a, other._a))
+
+    def __hash__(self) -> int:
+        return hash(self._a.tobytes())
+
+    def __repr__(self) -> str:
+        return f"DualQuaternion({np.array2string(self._a, precision=6, separator=', ')})"
+
+    def isclose(self, other: DualQuaternion, atol: float = 1e-12) -> bool:
+        return bool(np.allclose(self._a, other._a, rtol=0.0, atol=atol))
+
+    def conj(self) -> DualQuaternion:
+        return DualQuaternion(dq_conj(self._a))
+
+    def swap(self) -> DualQuaternion:
+        return DualQuaternion(dq_swap(self._a))
+
+    def dot(self, other: DualQuaternion) -> DualQuaternion:
+        return DualQuaternion(dq_dot(self._a, other._a))
+
+    def cross(self, other: DualQuaternion) -> DualQuaternion:
+        return DualQuaternion(dq_cross(self._a, other._a))
+
+    def circle(self, other: DualQuaternion) -> float:
+        return dq_circle(self._a, other._a)
+
+    def norm(self) -> float:
+        return dq_norm(self._a)
+
+    def dual_norm(self) -> tuple[float, float]:
+        """||a||_d as the dual number (real, dual): the square root of Eq. (33)."""
+        d = dq_dual_norm_squared(self._a)
+        r = math.sqrt(d[0])
+        return r, d[4] / (2.0 * r)
+
+    def sc(self) -> DualQuaternion:
+        return DualQuaternion(dq_sc(self._a))
+
+    def vec(self) -> DualQuaternion:
+        return DualQuaternion(dq_vec(self._a))
+
+    def six(self) -> np.ndarray:
+        """The six-vector [vec(q_r), vec(q_d)]."""
+        return dq_to_six(self._a)
+
+    def left_matrix(self) -> np.ndarray:
+        return dq_left_matrix(self._a)
+
+    def left_matrix_8x6(self) -> np.ndarray:
+        return dq_left_matrix_8x6(self._a)
+
+    def cross_matrix(self) -> np.ndarray:
+        return dq_cross_matrix(self._a)
+
+    def translation_in_parent(self) -> np.ndarray:
+        return dq_translation_in_parent(self._a)
+
+    def translation_in_body(self) -> np.ndarray:
+        return dq_translation_in_body(self._a)
+
+    def unit_residual(self) -> tuple[float, float]:
+        return dq_unit_residual(self._a)
+
+    def is_unit(self, tol: float = 1e-9) -> bool:
+        return all(abs(r) <= tol for r in dq_unit_residual(self._a))
+
+    def normalized(self) -> DualQuaternion:
+        return DualQuaternion(dq_normalize(self._a))
+
+    def log(self) -> np.ndarray:
+        return dq_log(self._a)
+
+    def sclerp(self, other: DualQuaternion, t: float) -> DualQuaternion:
+        return DualQuaternion(dq_sclerp(self._a, other._a, t))

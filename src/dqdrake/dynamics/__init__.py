@@ -1,0 +1,33 @@
+"""Dual-quaternion kinematics and rigid-body dynamics (seed §2.2.2-§2.2.3). No Drake imports."""
+
+from dqdrake.dynamics.kinematics import (
+    body_to_parent_dual_velocity,
+    desired_velocity_in_body,
+    error_dual_quaternion,
+    parent_to_body_dual_velocity,
+    pose_derivative,
+    relative_dual_velocity,
+)
+from dqdrake.dynamics.rigid_body import (
+    cross6,
+    dual_momentum,
+    dual_velocity_derivative,
+    relative_dual_velocity_derivative,
+    star6,
+    swap6,
+)
+
+__all__ = [
+    "body_to_parent_dual_velocity",
+    "cross6",
+    "desired_velocity_in_body",
+    "dual_momentum",
+    "dual_velocity_derivative",
+    "error_dual_quaternion",
+    "parent_to_body_dual_velocity",
+    "pose_derivative",
+    "relative_dual_velocity",
+    "relative_dual_velocity_derivative",
+    "star6",
+    "swap6",
+]
