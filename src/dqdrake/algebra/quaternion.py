@@ -51,10 +51,16 @@ def quat_dot(a: np.ndarray, b: np.ndarray) -> float:
 
 def quat_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Cross product a x b = (0, b0 a + a0 b + a x b), Eq. (8)."""
-    out = np.empty(4)
-    out[0] = 0.0
-    out[1:] = b[0] * a[1:] + a[0] * b[1:] + np.cross(a[1:], b[1:])
-    return out
+    a0, a1, a2, a3 = a
+    b0, b1, b2, b3 = b
+    return np.array(
+        [
+            0.0,
+            b0 * a1 + a0 * b1 + a2 * b3 - a3 * b2,
+            b0 * a2 + a0 * b2 + a3 * b1 - a1 * b3,
+            b0 * a3 + a0 * b3 + a1 * b2 - a2 * b1,
+        ]
+    )
 
 
 def quat_norm(a: np.ndarray) -> float:

@@ -12,7 +12,7 @@ import numpy as np
 
 from dqdrake.dynamics.kinematics import desired_velocity_in_body
 
-_VECTOR_ROWS = [1, 2, 3, 5, 6, 7]
+_VECTOR_BLOCK = np.ix_([1, 2, 3, 5, 6, 7], [1, 2, 3, 5, 6, 7])
 
 
 def swap6(a: np.ndarray) -> np.ndarray:
@@ -22,13 +22,23 @@ def swap6(a: np.ndarray) -> np.ndarray:
 
 def star6(M: np.ndarray, a: np.ndarray) -> np.ndarray:
     """Six-vector of M * a for dual vector a when M has the block form of Eq. (42)."""
-    return M[np.ix_(_VECTOR_ROWS, _VECTOR_ROWS)] @ a
+    return M[_VECTOR_BLOCK] @ a
 
 
 def cross6(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Six-vector of a x b for dual vector quaternions a, b (Eq. 32 via Eq. 39)."""
-    ar, ad, br, bd = a[:3], a[3:], b[:3], b[3:]
-    return np.concatenate((np.cross(ar, br), np.cross(ad, br) + np.cross(ar, bd)))
+    a0, a1, a2, a3, a4, a5 = a
+    b0, b1, b2, b3, b4, b5 = b
+    return np.array(
+        [
+            a1 * b2 - a2 * b1,
+            a2 * b0 - a0 * b2,
+            a0 * b1 - a1 * b0,
+            a4 * b2 - a5 * b1 + a1 * b5 - a2 * b4,
+            a5 * b0 - a3 * b2 + a2 * b3 - a0 * b5,
+            a3 * b1 - a4 * b0 + a0 * b4 - a1 * b3,
+        ]
+    )
 
 
 def dual_momentum(M: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
@@ -39,7 +49,7 @@ def dual_momentum(M: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
 def dual_velocity_derivative(M: np.ndarray, f_B: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
     """dw^B_{B/I}/dt from Eq. (66): (w_dot)^s = M^-1 * (f^B - w x (M * w^s))."""
     rhs = f_B - cross6(w_BI_B, dual_momentum(M, w_BI_B))
-    return swap6(np.linalg.solve(M[np.ix_(_VECTOR_ROWS, _VECTOR_ROWS)], rhs))
+    return swap6(np.linalg.solve(M[_VECTOR_BLOCK], rhs))
 
 
 def relative_dual_velocity_derivative(
@@ -60,4 +70,4 @@ def relative_dual_velocity_derivative(
         - star6(M, swap6(wdot_DI_in_B))
         - star6(M, swap6(cross6(w_DI_B, w_BD_B)))
     )
-    return swap6(np.linalg.solve(M[np.ix_(_VECTOR_ROWS, _VECTOR_ROWS)], rhs))
+    return swap6(np.linalg.solve(M[_VECTOR_BLOCK], rhs))

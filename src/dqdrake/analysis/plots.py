@@ -1,0 +1,67 @@
+"""Plots of a pose-tracking run, laid out like the seed's Figures 7-9."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def _panel(ax, t, data, labels, ylabel) -> None:
+    for k, label in enumerate(labels):
+        ax.plot(t, data[:, k], label=label, linewidth=1.0)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8, ncol=len(labels))
+
+
+def _figure(title: str, t, panels, path: Path) -> Path:
+    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(8, 2.6 * len(panels)))
+    for ax, (data, labels, ylabel) in zip(np.atleast_1d(axes), panels, strict=True):
+        _panel(ax, t, data, labels, ylabel)
+    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_pose_tracking(result, out_dir: Path) -> list[Path]:
+    """relative_pose.png (Fig. 7), relative_velocity.png (Fig. 8), control.png (Fig. 9)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t, logs, name = result.times, result.logs, result.scenario
+    xyz = ["x", "y", "z"]
+    return [
+        _figure(
+            f"{name}: pose of B relative to D",
+            t,
+            [
+                (logs["error_q_BD"][:, :4], [f"q{k}" for k in range(4)], "q_B/D"),
+                (logs["error_r_BD_B"], xyz, "r^B_B/D [m]"),
+            ],
+            out_dir / "relative_pose.png",
+        ),
+        _figure(
+            f"{name}: velocity of B relative to D",
+            t,
+            [
+                (np.degrees(logs["error_omega_BD_B"]), xyz, "omega^B_B/D [deg/s]"),
+                (logs["error_v_BD_B"], xyz, "v^B_B/D [m/s]"),
+            ],
+            out_dir / "relative_velocity.png",
+        ),
+        _figure(
+            f"{name}: control dual force",
+            t,
+            [
+                (logs["dual_force"][:, :3], xyz, "f^B [N]"),
+                (logs["dual_force"][:, 3:], xyz, "tau^B [N m]"),
+            ],
+            out_dir / "control.png",
+        ),
+    ]

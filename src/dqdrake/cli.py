@@ -1,0 +1,149 @@
+"""The ``dqdrake`` command: list, run and draw the shipped scenarios."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, simulate
+
+REPO_SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+
+
+def scenarios_dir() -> Path:
+    """The shipped scenarios: ``scenarios/`` of the source tree, else of the working directory."""
+    return REPO_SCENARIOS if REPO_SCENARIOS.is_dir() else Path.cwd() / "scenarios"
+
+
+def shipped_scenarios() -> list[Path]:
+    return sorted(scenarios_dir().glob("*.yaml"))
+
+
+class ProgressBar:
+    """One status line on stderr: sim time, fraction done, real-time factor, time left."""
+
+    def __init__(self, stream=sys.stderr, width: int = 30) -> None:
+        self._stream, self._width = stream, width
+        self._start = time.perf_counter()
+        self._interactive = stream.isatty()
+        self._last_decile = -1
+
+    def __call__(self, t: float, t_final: float) -> None:
+        fraction = min(1.0, t / t_final)
+        if not self._interactive:
+            decile = int(10 * fraction)
+            if decile == self._last_decile:
+                return
+            self._last_decile = decile
+        elapsed = time.perf_counter() - self._start
+        rtf = t / elapsed if elapsed > 0 else float("inf")
+        left = elapsed * (1.0 - fraction) / fraction if fraction > 0 else float("nan")
+        bar = "#" * int(self._width * fraction)
+        self._stream.write(
+            ("\r" if self._interactive else "")
+            + f"[{bar:<{self._width}}] {100 * fraction:5.1f}%  t = {t:8.2f} / {t_final:.2f} s"
+            f"  {rtf:6.1f}x real time  {left:5.0f} s left"
+        )
+        if fraction >= 1.0 or not self._interactive:
+            self._stream.write("\n")
+        self._stream.flush()
+
+
+def _metrics_table(summary: dict) -> str:
+    rows = [
+        ("status", summary["status"] + (f" ({summary['reason']})" if summary["reason"] else ""))
+    ]
+    rows += [
+        ("sim time [s]", f"{summary['sim_time_s']:.2f}"),
+        ("wall time [s]", f"{summary['wall_time_s']:.2f}"),
+    ]
+    rows += [(k, "n/a" if v is None else f"{v:.6g}") for k, v in summary["metrics"].items()]
+    width = max(len(k) for k, _ in rows)
+    return "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
+
+
+def cmd_list(args) -> int:
+    for path in shipped_scenarios():
+        scenario = load_scenario(path)
+        print(f"{path.name}\n    {scenario.description}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from dqdrake.analysis.diagram_graph import write_diagram_graph
+    from dqdrake.analysis.plots import plot_pose_tracking
+
+    scenario = load_scenario(args.scenario)
+    if args.seed is not None:
+        scenario.seed = args.seed
+    out = Path(args.out) if args.out else Path("results") / scenario.name
+    out.mkdir(parents=True, exist_ok=True)
+    write_diagram_graph(build_diagram(scenario), out, "diagram")
+
+    progress = None if args.quiet else ProgressBar()
+    result = simulate(scenario, duration=args.duration, progress=progress)
+    summary = result.summary()
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
+    if not args.no_plots:
+        plot_pose_tracking(result, out)
+    print(f"{scenario.name}: outputs in {out}/")
+    print(_metrics_table(summary))
+    return 0 if result.status == "completed" else 2
+
+
+def cmd_diagram(args) -> int:
+    from dqdrake.analysis.diagram_graph import write_diagram_graph
+
+    if args.all == bool(args.scenario):
+        raise ScenarioError("give a scenario file or --all, not both")
+    paths = shipped_scenarios() if args.all else [Path(args.scenario)]
+    out = Path(args.out)
+    for path in paths:
+        scenario = load_scenario(path)
+        for written in write_diagram_graph(build_diagram(scenario), out, scenario.name):
+            print(written)
+    return 0
+
+
+def make_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="dqdrake", description="Dual-quaternion spacecraft pose control, as Drake systems."
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    sub.add_parser("list", help="scenarios shipped in scenarios/").set_defaults(func=cmd_list)
+
+    run = sub.add_parser("run", help="simulate a scenario and write its outputs")
+    run.add_argument("scenario", help="scenario YAML file")
+    run.add_argument("--out", help="output directory (default results/<scenario name>/)")
+    run.add_argument("--seed", type=int, help="override the scenario's seed")
+    run.add_argument("--duration", type=float, help="override the simulated duration [s]")
+    run.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    run.add_argument("--quiet", action="store_true", help="no progress line")
+    run.set_defaults(func=cmd_run)
+
+    diagram = sub.add_parser("diagram", help="write the Graphviz graph of scenario diagrams")
+    diagram.add_argument("scenario", nargs="?", help="scenario YAML file")
+    diagram.add_argument("--all", action="store_true", help="every shipped scenario")
+    diagram.add_argument("--out", default="diagrams", help="output directory (default diagrams/)")
+    diagram.set_defaults(func=cmd_diagram)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = make_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ScenarioError as error:
+        print(f"dqdrake: error: {error}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,27 @@
+"""Reference generators and pose-tracking controllers (seed Chapters 3 and 5)."""
+
+from dqdrake.control.laws import (
+    pose_error_feedback,
+    tracking_feedforward,
+    velocity_feedback_dual_force,
+    velocity_free_dual_force,
+    velocity_free_filter_matrices,
+)
+from dqdrake.control.pose_error import PoseError
+from dqdrake.control.reference import DualVelocityReference, SinusoidalDualVelocity
+from dqdrake.control.velocity_feedback import VelocityFeedbackPoseTracker
+from dqdrake.control.velocity_free import VelocityFreePoseTracker, VelocityFreePoseTrackingLaw
+
+__all__ = [
+    "DualVelocityReference",
+    "PoseError",
+    "SinusoidalDualVelocity",
+    "VelocityFeedbackPoseTracker",
+    "VelocityFreePoseTracker",
+    "VelocityFreePoseTrackingLaw",
+    "pose_error_feedback",
+    "tracking_feedforward",
+    "velocity_feedback_dual_force",
+    "velocity_free_dual_force",
+    "velocity_free_filter_matrices",
+]

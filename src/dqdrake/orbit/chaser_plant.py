@@ -1,0 +1,169 @@
+"""A free rigid body (the chaser) as a continuous MultibodyPlant, with dual-quaternion ports.
+
+The plant integrates the Newton-Euler equations of a free body in Drake's world frame, which is
+the inertial frame I; the body frame B has its origin at the centre of mass. Uniform gravity is
+off: orbital gravity, J2 and gravity gradient enter as applied dual forces.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RotationMatrix
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
+from pydrake.multibody.tree import RotationalInertia, SpatialInertia
+from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+
+from dqdrake.algebra import (
+    check_mass_properties,
+    dq_from_pose,
+    dq_translation_in_parent,
+    quat_to_rotation,
+)
+
+
+def free_body_state_to_dq(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(q_BI, w^B_{B/I}) from a free body's MultibodyPlant state [q_WB, p_WB, w_WB_W, v_WB_W]."""
+    q_BI = x[0:4]
+    R_IB = quat_to_rotation(q_BI / np.linalg.norm(q_BI))
+    w_BI_B = np.concatenate((R_IB.T @ x[7:10], R_IB.T @ x[10:13]))
+    return dq_from_pose(q_BI, r_I=x[4:7]), w_BI_B
+
+
+def dq_to_free_body_state(q_BI: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
+    """The inverse of :func:`free_body_state_to_dq` (MultibodyPlant's [q; v] of a free body)."""
+    q = np.asarray(q_BI, dtype=float)
+    R_IB = quat_to_rotation(q[:4])
+    return np.concatenate(
+        (q[:4], dq_translation_in_parent(q), R_IB @ w_BI_B[:3], R_IB @ w_BI_B[3:])
+    )
+
+
+class FreeBodyDualQuaternionState(LeafSystem):
+    """Pose and dual velocity of a free body from its MultibodyPlant state.
+
+    @system
+    name: FreeBodyDualQuaternionState
+    input_ports:
+    - state
+    output_ports:
+    - pose
+    - dual_velocity
+    @endsystem
+
+    ``state`` is [q_WB (4), p_WB (3), w_WB_W (3), v_WB_W (3)]; ``pose`` is q_BI (8, Eq. 44) and
+    ``dual_velocity`` is w^B_{B/I} = [omega^B_{B/I}, v^B_{B/I}] (Eq. 52).
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._state = self.DeclareVectorInputPort("state", 13)
+        prerequisites = {self.input_port_ticket(self._state.get_index())}
+
+        def pose(context, output: BasicVector) -> None:
+            output.SetFromVector(free_body_state_to_dq(self._state.Eval(context))[0])
+
+        def dual_velocity(context, output: BasicVector) -> None:
+            output.SetFromVector(free_body_state_to_dq(self._state.Eval(context))[1])
+
+        self.DeclareVectorOutputPort("pose", 8, pose, prerequisites_of_calc=prerequisites)
+        self.DeclareVectorOutputPort(
+            "dual_velocity", 6, dual_velocity, prerequisites_of_calc=prerequisites
+        )
+
+
+class BodyDualForceToSpatialForce(LeafSystem):
+    """Turns a body-frame dual force into an ExternallyAppliedSpatialForce at the centre of mass.
+
+    @system
+    name: BodyDualForceToSpatialForce
+    input_ports:
+    - dual_force
+    - pose
+    output_ports:
+    - spatial_forces
+    @endsystem
+
+    ``dual_force`` is f^B = f^B + eps tau^B as the six-vector [f, tau] (Eq. 58), body
+    coordinates; ``pose`` is q_BI, used for R_IB.
+    """
+
+    def __init__(self, body_index) -> None:
+        super().__init__()
+        self._body_index = body_index
+        self._f = self.DeclareVectorInputPort("dual_force", 6)
+        self._pose = self.DeclareVectorInputPort("pose", 8)
+        self.DeclareAbstractOutputPort(
+            "spatial_forces",
+            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            self._calc,
+        )
+
+    def _calc(self, context, output) -> None:
+        f_B = self._f.Eval(context)
+        q_BI = self._pose.Eval(context)[:4]
+        R_IB = RotationMatrix(quat_to_rotation(q_BI / np.linalg.norm(q_BI)))
+        force = ExternallyAppliedSpatialForce()
+        force.body_index = self._body_index
+        force.p_BoBq_B = np.zeros(3)
+        force.F_Bq_W = SpatialForce(R_IB @ f_B[3:], R_IB @ f_B[:3])
+        output.set_value([force])
+
+
+class ChaserPlant(Diagram):
+    """A free rigid body driven by a body-frame dual force.
+
+    @system
+    name: ChaserPlant
+    input_ports:
+    - dual_force
+    output_ports:
+    - pose
+    - dual_velocity
+    - state
+    @endsystem
+
+    ``pose`` and ``dual_velocity`` depend on state only, so a controller may close the loop
+    around this plant directly.
+    """
+
+    def __init__(self, mass: float, inertia: np.ndarray, name: str = "chaser") -> None:
+        super().__init__()
+        I = check_mass_properties(mass, inertia)
+        builder = DiagramBuilder()
+        plant = builder.AddNamedSystem("plant", MultibodyPlant(time_step=0.0))
+        plant.mutable_gravity_field().set_gravity_vector(np.zeros(3))
+        body = plant.AddRigidBody(
+            name,
+            SpatialInertia.MakeFromCentralInertia(
+                mass,
+                np.zeros(3),
+                RotationalInertia(I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]),
+            ),
+        )
+        plant.Finalize()
+        to_dq = builder.AddNamedSystem("dual_quaternion_state", FreeBodyDualQuaternionState())
+        forces = builder.AddNamedSystem(
+            "dual_force_to_spatial_force", BodyDualForceToSpatialForce(body.index())
+        )
+        builder.Connect(plant.get_state_output_port(), to_dq.get_input_port())
+        builder.Connect(to_dq.GetOutputPort("pose"), forces.GetInputPort("pose"))
+        builder.Connect(forces.get_output_port(), plant.get_applied_spatial_force_input_port())
+        builder.ExportInput(forces.GetInputPort("dual_force"), "dual_force")
+        builder.ExportOutput(to_dq.GetOutputPort("pose"), "pose")
+        builder.ExportOutput(to_dq.GetOutputPort("dual_velocity"), "dual_velocity")
+        builder.ExportOutput(plant.get_state_output_port(), "state")
+        builder.BuildInto(self)
+        self.set_name(name)
+        self.plant = plant
+        self.body = body
+        self.mass = float(mass)
+        self.inertia = I
+
+    def set_pose_and_dual_velocity(
+        self, root_context, q_BI: np.ndarray, w_BI_B: np.ndarray
+    ) -> None:
+        """Set the state from q_BI (8, unit) and w^B_{B/I} (6) in a context of the root diagram."""
+        plant_context = self.plant.GetMyMutableContextFromRoot(root_context)
+        self.plant.SetPositionsAndVelocities(plant_context, dq_to_free_body_state(q_BI, w_BI_B))

@@ -1,0 +1,94 @@
+"""Loading scenario files: key checks with full field paths, then ``yaml_load_typed``."""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import typing
+from pathlib import Path
+
+import yaml
+from pydrake.common.yaml import yaml_load_typed
+
+from dqdrake.scenario.schema import Scenario, ScenarioError, validate
+
+REQUIRED_KEYS = ("name", "body", "initial_state", "reference", "controller", "simulation")
+
+
+class _Tagged(dict):
+    """A mapping that carried a YAML tag such as ``!VelocityFree``."""
+
+    def __init__(self, tag: str, value) -> None:
+        super().__init__(value or {})
+        self.tag = tag
+
+
+class _TagLoader(yaml.SafeLoader):
+    pass
+
+
+_TagLoader.add_multi_constructor(
+    "!", lambda loader, suffix, node: _Tagged(suffix, loader.construct_mapping(node, deep=True))
+)
+
+
+def _union_options(annotation) -> tuple[type, ...]:
+    if typing.get_origin(annotation) is typing.Union:
+        return tuple(a for a in typing.get_args(annotation) if dc.is_dataclass(a))
+    return ()
+
+
+def _check_keys(data, schema: type, path: str) -> None:
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{path or 'scenario'} must be a mapping of {schema.__name__} fields")
+    hints = typing.get_type_hints(schema)
+    fields = {f.name for f in dc.fields(schema)}
+    unknown = sorted(set(data) - fields)
+    if unknown:
+        where = path or "the scenario"
+        raise ScenarioError(
+            f"unknown key {', '.join(repr(f'{path}.{k}' if path else k) for k in unknown)} in "
+            f"{where} ({schema.__name__}); expected keys: {', '.join(sorted(fields))}"
+        )
+    for key, value in data.items():
+        sub = f"{path}.{key}" if path else key
+        annotation = hints[key]
+        options = _union_options(annotation)
+        if options:
+            names = [o.__name__ for o in options]
+            if not isinstance(value, _Tagged) or value.tag not in names:
+                got = f"!{value.tag}" if isinstance(value, _Tagged) else "an untagged value"
+                raise ScenarioError(
+                    f"{sub} must be tagged with one of {', '.join('!' + n for n in names)}, "
+                    f"got {got}"
+                )
+            _check_keys(value, options[names.index(value.tag)], sub)
+        elif dc.is_dataclass(annotation):
+            _check_keys(value, annotation, sub)
+
+
+def parse_scenario(text: str, source: str = "<string>") -> Scenario:
+    """A validated :class:`Scenario` from YAML text; errors name ``source`` and the field."""
+    try:
+        raw = yaml.load(text, Loader=_TagLoader)
+    except yaml.YAMLError as error:
+        raise ScenarioError(f"{source}: not valid YAML: {error}") from None
+    try:
+        _check_keys(raw, Scenario, "")
+        missing = [k for k in REQUIRED_KEYS if k not in raw]
+        if missing:
+            raise ScenarioError(f"missing required key(s) {', '.join(missing)}")
+        try:
+            scenario = yaml_load_typed(schema=Scenario, data=text)
+        except RuntimeError as error:
+            raise ScenarioError(str(error)) from None
+        return validate(scenario)
+    except ScenarioError as error:
+        raise ScenarioError(f"{source}: {error}") from None
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Load and validate a scenario file (see ``scenarios/`` for examples)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError(f"no scenario file at {path}")
+    return parse_scenario(path.read_text(), source=str(path))

@@ -1,0 +1,190 @@
+"""Scenario schema: dataclasses loaded from YAML with ``pydrake.common.yaml.yaml_load_typed``.
+
+A scenario file is one :class:`Scenario`. Choices between models are tagged unions, e.g.
+``controller: !VelocityFree {kp: 0.2, kd: 0.4, kf: 10.0}``. Angles given in degrees end in
+``_deg``; everything else is SI. Quaternions are scalar first; one printed to four decimals (as
+the seed prints them) is normalised, one further than ``UNIT_TOLERANCE`` from unit norm is an
+error.
+"""
+
+import dataclasses as dc
+from typing import Union
+
+import numpy as np
+
+UNIT_TOLERANCE = 1e-3
+
+
+class ScenarioError(ValueError):
+    """A scenario field is missing, malformed or non-physical; the message names the field."""
+
+
+@dc.dataclass
+class RigidBody:
+    """Mass properties of the controlled body about its centre of mass, body axes."""
+
+    mass: float = 1.0
+    inertia: np.ndarray = dc.field(default_factory=lambda: np.eye(3))
+
+
+@dc.dataclass
+class RelativeInitialState:
+    """Initial pose and dual velocity of the body B relative to the desired frame D (§3.3.1)."""
+
+    q_BD: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    r_BD_B: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    omega_BD_B: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    v_BD_B: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+
+@dc.dataclass
+class SinusoidalReference:
+    """Desired frame D: q_DI(0), r^I_{D/I}(0) and w^D_{D/I}(t) = A cos(2 pi f t + phase)."""
+
+    q_DI_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    r_DI_I_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    omega_amplitude: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    omega_frequency_hz: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    omega_phase_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    v_amplitude: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    v_frequency_hz: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    v_phase_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+
+@dc.dataclass
+class VelocityFeedback:
+    """Theorem 1, Eq. (79)."""
+
+    kp: float = 0.2
+    kd: float = 0.4
+
+
+@dc.dataclass
+class VelocityFree:
+    """Theorem 2, Eq. (82), with the filter of Remark 3 (A = -kf I, B = kf I, C = kd I)."""
+
+    kp: float = 0.2
+    kd: float = 0.4
+    kf: float = 1.0
+
+
+@dc.dataclass
+class Simulation:
+    """How to integrate: Drake integrator name, target accuracy (error-controlled integrators),
+    step bound (the fixed step of explicit_euler and runge_kutta2) and log period, all SI."""
+
+    duration: float = 10.0
+    integrator: str = "runge_kutta3"
+    accuracy: float = 1e-8
+    max_step: float = 0.1
+    log_period: float = 0.02
+
+
+@dc.dataclass
+class Scenario:
+    name: str = ""
+    description: str = ""
+    seed: int = 1
+    body: RigidBody = dc.field(default_factory=RigidBody)
+    initial_state: RelativeInitialState = dc.field(default_factory=RelativeInitialState)
+    reference: SinusoidalReference = dc.field(default_factory=SinusoidalReference)
+    controller: Union[VelocityFeedback, VelocityFree] = dc.field(  # noqa: UP007
+        default_factory=VelocityFeedback
+    )
+    simulation: Simulation = dc.field(default_factory=Simulation)
+
+
+FIXED_STEP_INTEGRATORS = ("explicit_euler", "runge_kutta2")
+INTEGRATORS = (
+    *FIXED_STEP_INTEGRATORS,
+    "runge_kutta3",
+    "runge_kutta5",
+    "bogacki_shampine3",
+    "radau3",
+    "implicit_euler",
+)
+
+
+def _vector(value, size: int, field: str) -> np.ndarray:
+    a = np.asarray(value, dtype=float)
+    if a.shape != (size,):
+        raise ScenarioError(f"{field} must be a list of {size} numbers, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ScenarioError(f"{field} must be finite, got {a.tolist()}")
+    return a
+
+
+def _unit_quaternion(value, field: str) -> np.ndarray:
+    q = _vector(value, 4, field)
+    n = float(np.linalg.norm(q))
+    if abs(n - 1.0) > UNIT_TOLERANCE:
+        raise ScenarioError(
+            f"{field} must be a unit quaternion [q0, q1, q2, q3] (norm within {UNIT_TOLERANCE} "
+            f"of 1), got norm {n:.6g}"
+        )
+    return q / n
+
+
+def _positive(value: float, field: str, allow_zero: bool = False) -> float:
+    v = float(value)
+    if not np.isfinite(v) or v < 0.0 or (v == 0.0 and not allow_zero):
+        raise ScenarioError(
+            f"{field} must be {'non-negative' if allow_zero else 'positive'}, got {value}"
+        )
+    return v
+
+
+def validate(scenario: Scenario) -> Scenario:
+    """Check every field and return the scenario with arrays as numpy and quaternions unit."""
+    from dqdrake.algebra import check_mass_properties
+
+    if not scenario.name:
+        raise ScenarioError("name must be a non-empty string")
+    body = scenario.body
+    _positive(body.mass, "body.mass")
+    inertia = np.asarray(body.inertia, dtype=float)
+    if inertia.shape == (3,):
+        inertia = np.diag(inertia)
+    try:
+        body.inertia = check_mass_properties(body.mass, inertia, name="body.inertia")
+    except ValueError as error:
+        raise ScenarioError(str(error)) from None
+
+    s = scenario.initial_state
+    s.q_BD = _unit_quaternion(s.q_BD, "initial_state.q_BD")
+    s.r_BD_B = _vector(s.r_BD_B, 3, "initial_state.r_BD_B")
+    s.omega_BD_B = _vector(s.omega_BD_B, 3, "initial_state.omega_BD_B")
+    s.v_BD_B = _vector(s.v_BD_B, 3, "initial_state.v_BD_B")
+
+    r = scenario.reference
+    r.q_DI_0 = _unit_quaternion(r.q_DI_0, "reference.q_DI_0")
+    for field in (
+        "r_DI_I_0",
+        "omega_amplitude",
+        "omega_frequency_hz",
+        "omega_phase_deg",
+        "v_amplitude",
+        "v_frequency_hz",
+        "v_phase_deg",
+    ):
+        setattr(r, field, _vector(getattr(r, field), 3, f"reference.{field}"))
+    for field in ("omega_frequency_hz", "v_frequency_hz"):
+        if np.any(getattr(r, field) < 0.0):
+            raise ScenarioError(f"reference.{field} must be non-negative")
+
+    c = scenario.controller
+    for gain in [f.name for f in dc.fields(c)]:
+        _positive(getattr(c, gain), f"controller.{gain}")
+
+    sim = scenario.simulation
+    _positive(sim.duration, "simulation.duration")
+    _positive(sim.accuracy, "simulation.accuracy")
+    _positive(sim.max_step, "simulation.max_step")
+    _positive(sim.log_period, "simulation.log_period")
+    if sim.integrator not in INTEGRATORS:
+        raise ScenarioError(
+            f"simulation.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
+        )
+    if scenario.seed < 0:
+        raise ScenarioError(f"seed must be a non-negative integer, got {scenario.seed}")
+    return scenario

@@ -1,0 +1,129 @@
+"""Running a scenario: simulator set-up, progress, clean stops, logs and metrics."""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+from pydrake.systems.framework import EventStatus
+
+from dqdrake.analysis import pose_tracking_metrics, tracking_errors
+from dqdrake.scenario.builders import LOGGED_SIGNALS, build_diagram, create_initial_context
+from dqdrake.scenario.schema import FIXED_STEP_INTEGRATORS, Scenario, validate
+
+ProgressCallback = Callable[[float, float], None]
+
+
+@dc.dataclass
+class SimulationResult:
+    """What a run produced: status, timing, metrics, and logs as {name: (times, data (N, n))}."""
+
+    scenario: str
+    seed: int
+    status: str
+    reason: str | None
+    sim_time_s: float
+    wall_time_s: float
+    metrics: dict[str, float]
+    logs: dict[str, np.ndarray]
+    times: np.ndarray
+
+    def summary(self) -> dict:
+        """The summary.json of DESIGN.md."""
+        return {
+            "scenario": self.scenario,
+            "seed": self.seed,
+            "status": self.status,
+            "reason": self.reason,
+            "sim_time_s": self.sim_time_s,
+            "wall_time_s": self.wall_time_s,
+            "metrics": self.metrics,
+        }
+
+
+def _state_monitor(diagram) -> tuple[Callable, list[str]]:
+    """A Simulator monitor that stops the run on a non-finite state, recording why."""
+    reasons: list[str] = []
+
+    def monitor(context) -> EventStatus:
+        x = context.get_continuous_state_vector().CopyToVector()
+        if not np.all(np.isfinite(x)):
+            reasons.append(f"non-finite state at t={context.get_time():.2f} s")
+            return EventStatus.ReachedTermination(diagram, reasons[-1])
+        return EventStatus.Succeeded()
+
+    return monitor, reasons
+
+
+def simulate(
+    scenario: Scenario,
+    duration: float | None = None,
+    progress: ProgressCallback | None = None,
+) -> SimulationResult:
+    """Build, initialise and run ``scenario``; never writes files.
+
+    ``duration`` overrides ``scenario.simulation.duration``; ``progress(t, t_final)`` is called
+    about a hundred times along the run.
+    """
+    validate(scenario)
+    t_final = float(duration if duration is not None else scenario.simulation.duration)
+    if not t_final > 0.0:
+        raise ValueError(f"duration must be positive, got {t_final}")
+    diagram = build_diagram(scenario)
+    context = create_initial_context(scenario, diagram)
+    simulator = Simulator(diagram, context)
+    sim = scenario.simulation
+    ResetIntegratorFromFlags(simulator, sim.integrator, sim.max_step)
+    integrator = simulator.get_mutable_integrator()
+    if sim.integrator in FIXED_STEP_INTEGRATORS:
+        integrator.set_fixed_step_mode(True)
+    else:
+        integrator.set_target_accuracy(sim.accuracy)
+    monitor, reasons = _state_monitor(diagram)
+    simulator.set_monitor(monitor)
+    simulator.Initialize()
+
+    wall_start = time.perf_counter()
+    chunks = 100
+    for k in range(1, chunks + 1):
+        status = simulator.AdvanceTo(t_final * k / chunks)
+        if progress is not None:
+            progress(context.get_time(), t_final)
+        if status.reason() != status.ReturnReason.kReachedBoundaryTime:
+            break
+    wall_time = time.perf_counter() - wall_start
+    diagram.ForcedPublish(context)
+
+    logs: dict[str, np.ndarray] = {}
+    times = np.zeros(0)
+    for signal in LOGGED_SIGNALS:
+        log = diagram.GetSubsystemByName(f"log_{signal}").FindLog(context)
+        times = log.sample_times().copy()
+        logs[signal] = log.data().T.copy()
+
+    stopped = bool(reasons)
+    metrics: dict[str, float] = {}
+    if len(times) > 0 and np.all(np.isfinite(logs["pose"])):
+        errors = tracking_errors(
+            logs["pose"],
+            logs["dual_velocity"],
+            logs["reference_pose"],
+            logs["reference_dual_velocity"],
+        )
+        metrics = pose_tracking_metrics(errors, logs["dual_force"])
+        logs.update({f"error_{k}": v for k, v in errors.items()})
+    return SimulationResult(
+        scenario=scenario.name,
+        seed=scenario.seed,
+        status="stopped" if stopped else "completed",
+        reason=reasons[-1] if stopped else None,
+        sim_time_s=float(context.get_time()),
+        wall_time_s=round(wall_time, 3),
+        metrics={k: (v if math.isfinite(v) else None) for k, v in metrics.items()},
+        logs=logs,
+        times=times,
+    )
