@@ -225,14 +225,21 @@ def dq_exp(v: ArrayLike) -> np.ndarray:
 def dq_log(q: np.ndarray) -> np.ndarray:
     """Six-vector of log q for a unit dual quaternion (inverse of :func:`dq_exp`).
 
-    For a pose rotating by angle theta about n and translating by t, log q = 1/2 (theta n +
-    eps (d n + theta m)) with d = t . n the translation along the screw axis.
+    For the screw q = cos(phi_hat) + sin(phi_hat) n_hat (phi_hat = phi + eps d, half the rotation
+    angle and half the slide along the axis; n_hat = n + eps m the axis line), log q is the
+    six-vector of phi_hat n_hat = [phi n, d n + phi m].
     """
     qr, qd = q[:4], q[4:]
     s = float(np.linalg.norm(qr[1:]))
-    phi = math.atan2(s, qr[0])
-    if s < _SMALL_ANGLE:
+    if s < _SMALL_ANGLE and qr[0] > 0.0:
         return np.concatenate((qr[1:] / qr[0], quat_mul(qd, quat_conj(qr))[1:]))
+    if s == 0.0:
+        t_half = quat_mul(qd, quat_conj(qr))[1:]
+        # q_r = -1: a full turn about the translation direction, exp([pi n, d n]) = -(1 - eps d n).
+        length = float(np.linalg.norm(t_half))
+        n = t_half / length if length > 0.0 else np.array([1.0, 0.0, 0.0])
+        return np.concatenate((math.pi * n, length * n))
+    phi = math.atan2(s, qr[0])
     n = qr[1:] / s
     c, sn = math.cos(phi), math.sin(phi)
     d = -qd[0] * sn + float(n @ qd[1:]) * c
@@ -252,6 +259,7 @@ class DualQuaternion:
     """An immutable dual quaternion q = q_r + eps q_d stored as ``[q_r, q_d]``."""
 
     __slots__ = ("_a",)
+    __array_ufunc__ = None
 
     def __init__(self, q: ArrayLike) -> None:
         a = np.array(q, dtype=float).reshape(-1)
@@ -344,7 +352,7 @@ class DualQuaternion:
         return isinstance(other, DualQuaternion) and bool(np.array_equal(self._a, other._a))
 
     def __hash__(self) -> int:
-        return hash(self._a.tobytes())
+        return hash((self._a + 0.0).tobytes())
 
     def __repr__(self) -> str:
         return f"DualQuaternion({np.array2string(self._a, precision=6, separator=', ')})"

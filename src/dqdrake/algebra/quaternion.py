@@ -175,16 +175,18 @@ def quat_exp(v: ArrayLike) -> np.ndarray:
 def quat_log(q: np.ndarray) -> np.ndarray:
     """Vector part of log q for a unit quaternion: phi/2 n, with phi in [0, 2 pi]."""
     s = float(np.linalg.norm(q[1:]))
-    half_angle = math.atan2(s, q[0])
-    if s < _SMALL_ANGLE:
+    if s < _SMALL_ANGLE and q[0] > 0.0:
         return q[1:] / q[0]
-    return half_angle / s * q[1:]
+    if s == 0.0:
+        return np.array([math.pi, 0.0, 0.0])
+    return math.atan2(s, q[0]) / s * q[1:]
 
 
 class Quaternion:
     """An immutable quaternion q = (q0, q_bar), stored as ``[q0, q1, q2, q3]``."""
 
     __slots__ = ("_a",)
+    __array_ufunc__ = None
 
     def __init__(self, q: ArrayLike) -> None:
         a = np.array(q, dtype=float).reshape(-1)
@@ -206,7 +208,10 @@ class Quaternion:
     def from_axis_angle(cls, axis: ArrayLike, angle: float) -> Quaternion:
         """(cos(phi/2), sin(phi/2) n), §2.1.1."""
         n = np.asarray(axis, dtype=float)
-        n = n / np.linalg.norm(n)
+        length = float(np.linalg.norm(n)) if n.shape == (3,) else 0.0
+        if not length > 0.0:
+            raise ValueError(f"axis must be a non-zero 3-vector, got {np.asarray(axis).tolist()}")
+        n = n / length
         return cls(np.concatenate(([math.cos(angle / 2)], math.sin(angle / 2) * n)))
 
     @classmethod
@@ -234,7 +239,7 @@ class Quaternion:
         """pydrake ``Quaternion`` with the same [w, x, y, z]."""
         from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
 
-        return DrakeQuaternion(wxyz=self._a / np.linalg.norm(self._a))
+        return DrakeQuaternion(wxyz=self._a)
 
     def to_rotation_matrix(self):
         """pydrake ``RotationMatrix`` R_IB of q_BI."""
@@ -281,7 +286,7 @@ class Quaternion:
         return isinstance(other, Quaternion) and bool(np.array_equal(self._a, other._a))
 
     def __hash__(self) -> int:
-        return hash(self._a.tobytes())
+        return hash((self._a + 0.0).tobytes())
 
     def __repr__(self) -> str:
         return f"Quaternion({np.array2string(self._a, precision=6, separator=', ')})"

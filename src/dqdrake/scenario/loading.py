@@ -64,6 +64,23 @@ def _check_keys(data, schema: type, path: str) -> None:
             _check_keys(value, options[names.index(value.tag)], sub)
         elif dc.is_dataclass(annotation):
             _check_keys(value, annotation, sub)
+        else:
+            _check_scalar(value, annotation, sub)
+
+
+_SCALARS = {
+    float: ((int, float), "a number"),
+    int: ((int,), "an integer"),
+    str: ((str,), "a string"),
+}
+
+
+def _check_scalar(value, annotation, path: str) -> None:
+    if annotation not in _SCALARS:
+        return
+    types, expected = _SCALARS[annotation]
+    if isinstance(value, bool) or not isinstance(value, types):
+        raise ScenarioError(f"{path} must be {expected}, got {value!r}")
 
 
 def parse_scenario(text: str, source: str = "<string>") -> Scenario:
@@ -79,7 +96,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
             raise ScenarioError(f"missing required key(s) {', '.join(missing)}")
         try:
             scenario = yaml_load_typed(schema=Scenario, data=text)
-        except RuntimeError as error:
+        except (RuntimeError, ValueError, TypeError) as error:
             raise ScenarioError(str(error)) from None
         return validate(scenario)
     except ScenarioError as error:

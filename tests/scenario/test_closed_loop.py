@@ -1,0 +1,83 @@
+"""The Drake closed loop against an independent integration of the relative dynamics.
+
+The Drake diagram integrates the inertial motion of B (MultibodyPlant) and D (reference) and
+forms q_BD, w^B_{B/D} from them; the reference integrates q_BD, w^B_{B/D} directly with
+Eqs. (55) + (71) and the same control law. Agreement checks every frame conversion on the way.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from dqdrake.algebra import dq_from_pose, dual_inertia_matrix
+from dqdrake.control import (
+    velocity_feedback_dual_force,
+    velocity_free_dual_force,
+    velocity_free_filter_matrices,
+)
+from dqdrake.dynamics import pose_derivative, relative_dual_velocity_derivative
+from dqdrake.scenario import load_scenario, simulate
+from dqdrake.scenario.builders import make_reference_profile
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+T = 20.0
+
+
+def _relative_reference(scenario):
+    M = dual_inertia_matrix(scenario.body.mass, scenario.body.inertia)
+    profile = make_reference_profile(scenario.reference)
+    c = scenario.controller
+    s = scenario.initial_state
+    x0 = [dq_from_pose(s.q_BD, r_B=s.r_BD_B), s.omega_BD_B, s.v_BD_B]
+    velocity_free = hasattr(c, "kf")
+    if velocity_free:
+        A, B, C, D = velocity_free_filter_matrices(c.kf, c.kd)
+        x0.append(np.zeros(8))
+
+    def rhs(t, x):
+        q, w = x[:8], x[8:14]
+        w_DI, wdot_DI = profile.dual_velocity(t), profile.dual_acceleration(t)
+        if velocity_free:
+            f = velocity_free_dual_force(M, c.kp, q, C @ x[14:] + D @ q, w_DI, wdot_DI)
+        else:
+            f = velocity_feedback_dual_force(M, c.kp, c.kd, q, w, w_DI, wdot_DI)
+        parts = [
+            pose_derivative(q, w),
+            relative_dual_velocity_derivative(M, f, q, w, w_DI, wdot_DI),
+        ]
+        if velocity_free:
+            parts.append(A @ x[14:] + B @ q)
+        return np.concatenate(parts)
+
+    sol = solve_ivp(
+        rhs,
+        (0.0, T),
+        np.concatenate(x0),
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-11,
+        dense_output=True,
+    )
+    return sol
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["rigid_body_sinusoidal_tracking", "rigid_body_sinusoidal_tracking_velocity_free_kf10"],
+)
+def test_drake_closed_loop_matches_relative_dynamics(name):
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    scenario.simulation.accuracy = 1e-10
+    result = simulate(scenario, duration=T)
+    sol = _relative_reference(scenario)
+    for k in range(0, len(result.times), 100):
+        x = sol.sol(result.times[k])
+        q_BD = result.logs["error_q_BD"][k]
+        sign = np.sign(q_BD @ x[:8])
+        # Drake runs at accuracy 1e-10 on states of size ~20: 1e-6 absolute is ~10x the
+        # differences measured (a wrong frame or sign gives errors of order 1).
+        np.testing.assert_allclose(sign * q_BD, x[:8], atol=1e-6)
+        np.testing.assert_allclose(result.logs["error_omega_BD_B"][k], x[8:11], atol=1e-6)
+        np.testing.assert_allclose(result.logs["error_v_BD_B"][k], x[11:14], atol=1e-6)

@@ -1,0 +1,69 @@
+"""The shipped §3.3.1 scenarios: each of the three cases converges (seed Figures 7-9)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dqdrake.scenario import load_scenario, simulate
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+CASES = [
+    "rigid_body_sinusoidal_tracking",
+    "rigid_body_sinusoidal_tracking_velocity_free_kf1",
+    "rigid_body_sinusoidal_tracking_velocity_free_kf10",
+]
+METRICS = {
+    "final_position_error_m",
+    "final_attitude_error_deg",
+    "final_linear_velocity_error_m_s",
+    "final_angular_velocity_error_deg_s",
+    "max_control_force_n",
+    "max_control_torque_n_m",
+}
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("name", CASES)
+def test_case_converges_by_300_s(name):
+    result = simulate(load_scenario(SCENARIOS / f"{name}.yaml"))
+    assert result.status == "completed"
+    assert result.times[-1] == pytest.approx(300.0)
+    m = result.metrics
+    # Issue bars: position < 1e-3 m and attitude < 0.05 deg at t = 300 s (measured ~5e-6 m,
+    # ~1e-4 deg).
+    assert m["final_position_error_m"] < 1e-3
+    assert m["final_attitude_error_deg"] < 0.05
+    assert m["final_linear_velocity_error_m_s"] < 1e-4
+    assert m["final_angular_velocity_error_deg_s"] < 1e-2
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_case_short_run(name):
+    # The shortened form of the long run: same wiring, 15 s, the error must be shrinking.
+    result = simulate(load_scenario(SCENARIOS / f"{name}.yaml"), duration=15.0)
+    assert result.status == "completed" and result.reason is None
+    assert set(result.metrics) == METRICS
+    r = np.linalg.norm(result.logs["error_r_BD_B"], axis=1)
+    assert r[-1] < 0.5 * r[0]
+    assert result.metrics["max_control_force_n"] > 0.0
+
+
+def test_same_scenario_same_result():
+    scenario = load_scenario(SCENARIOS / f"{CASES[1]}.yaml")
+    a = simulate(scenario, duration=3.0)
+    b = simulate(scenario, duration=3.0)
+    for key in a.logs:
+        np.testing.assert_array_equal(a.logs[key], b.logs[key])
+
+
+def test_velocity_free_peak_force_grows_with_filter_bandwidth():
+    # Seed Figure 9: at t = 0 the filter output is z = kd kf q_BD(0), so the kf = 10 controller
+    # starts with a much larger dual force than kf = 1.
+    peaks = [
+        simulate(load_scenario(SCENARIOS / f"{name}.yaml"), duration=2.0).metrics[
+            "max_control_force_n"
+        ]
+        for name in CASES[1:]
+    ]
+    assert peaks[1] > 3.0 * peaks[0]
