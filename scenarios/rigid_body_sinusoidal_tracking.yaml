@@ -27,7 +27,7 @@ controller: !VelocityFeedback
   kd: 0.4
 simulation:
   duration: 300.0
-  integrator: runge_kutta3
-  accuracy: 1.0e-6
+  integrator: runge_kutta5
+  accuracy: 1.0e-8
   max_step: 0.1
-  log_period: 0.02
+  log_period: 0.05

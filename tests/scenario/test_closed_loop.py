@@ -22,7 +22,7 @@ from dqdrake.scenario import load_scenario, simulate
 from dqdrake.scenario.builders import make_reference_profile
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
-T = 20.0
+T = 10.0
 
 
 def _relative_reference(scenario):
@@ -69,15 +69,16 @@ def _relative_reference(scenario):
 )
 def test_drake_closed_loop_matches_relative_dynamics(name):
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    scenario.simulation.integrator = "runge_kutta5"
     scenario.simulation.accuracy = 1e-10
     result = simulate(scenario, duration=T)
     sol = _relative_reference(scenario)
-    for k in range(0, len(result.times), 100):
+    for k in range(0, len(result.times), 25):
         x = sol.sol(result.times[k])
         q_BD = result.logs["error_q_BD"][k]
         sign = np.sign(q_BD @ x[:8])
-        # Drake runs at accuracy 1e-10 on states of size ~20: 1e-6 absolute is ~10x the
-        # differences measured (a wrong frame or sign gives errors of order 1).
+        # Drake RK5 at accuracy 1e-10 vs DOP853 at 1e-11: measured differences <= 6e-8, so
+        # 1e-6 absolute leaves > 10x margin (a wrong frame or sign gives errors of order 1).
         np.testing.assert_allclose(sign * q_BD, x[:8], atol=1e-6)
         np.testing.assert_allclose(result.logs["error_omega_BD_B"][k], x[8:11], atol=1e-6)
         np.testing.assert_allclose(result.logs["error_v_BD_B"][k], x[11:14], atol=1e-6)

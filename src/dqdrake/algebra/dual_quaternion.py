@@ -16,6 +16,7 @@ import numpy as np
 from dqdrake.algebra.quaternion import (
     ArrayLike,
     Quaternion,
+    _hamilton,
     quat_conj,
     quat_cross,
     quat_exp,
@@ -31,15 +32,18 @@ _SMALL_ANGLE = 1e-8
 
 def dq_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Product ab = a_r b_r + eps (a_r b_d + a_d b_r), Eq. (28)."""
-    out = np.empty(8)
-    out[:4] = quat_mul(a[:4], b[:4])
-    out[4:] = quat_mul(a[:4], b[4:]) + quat_mul(a[4:], b[:4])
-    return out
+    a0, a1, a2, a3, a4, a5, a6, a7 = np.asarray(a).tolist()
+    b0, b1, b2, b3, b4, b5, b6, b7 = np.asarray(b).tolist()
+    r = _hamilton(a0, a1, a2, a3, b0, b1, b2, b3)
+    d1 = _hamilton(a0, a1, a2, a3, b4, b5, b6, b7)
+    d2 = _hamilton(a4, a5, a6, a7, b0, b1, b2, b3)
+    return np.array((*r, d1[0] + d2[0], d1[1] + d2[1], d1[2] + d2[2], d1[3] + d2[3]))
 
 
 def dq_conj(a: np.ndarray) -> np.ndarray:
     """Conjugate a* = a_r* + eps a_d*, Eq. (29)."""
-    return np.array([a[0], -a[1], -a[2], -a[3], a[4], -a[5], -a[6], -a[7]])
+    a0, a1, a2, a3, a4, a5, a6, a7 = np.asarray(a).tolist()
+    return np.array((a0, -a1, -a2, -a3, a4, -a5, -a6, -a7))
 
 
 def dq_swap(a: np.ndarray) -> np.ndarray:

@@ -25,23 +25,25 @@ def skew(v: ArrayLike) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
+def _hamilton(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, float]:
+    """Eq. (5) on Python floats (the hot loops unpack arrays with ``tolist``: ~3x faster)."""
+    return (
+        a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
+        a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+        a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
+        a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0,
+    )
+
+
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Product ab, Eq. (5)."""
-    a0, a1, a2, a3 = a
-    b0, b1, b2, b3 = b
-    return np.array(
-        [
-            a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
-            a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
-            a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
-            a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0,
-        ]
-    )
+    return np.array(_hamilton(*np.asarray(a).tolist(), *np.asarray(b).tolist()))
 
 
 def quat_conj(a: np.ndarray) -> np.ndarray:
     """Conjugate a*, Eq. (6)."""
-    return np.array([a[0], -a[1], -a[2], -a[3]])
+    a0, a1, a2, a3 = np.asarray(a).tolist()
+    return np.array((a0, -a1, -a2, -a3))
 
 
 def quat_dot(a: np.ndarray, b: np.ndarray) -> float:
@@ -51,8 +53,8 @@ def quat_dot(a: np.ndarray, b: np.ndarray) -> float:
 
 def quat_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Cross product a x b = (0, b0 a + a0 b + a x b), Eq. (8)."""
-    a0, a1, a2, a3 = a
-    b0, b1, b2, b3 = b
+    a0, a1, a2, a3 = np.asarray(a).tolist()
+    b0, b1, b2, b3 = np.asarray(b).tolist()
     return np.array(
         [
             0.0,

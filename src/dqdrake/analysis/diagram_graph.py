@@ -11,8 +11,9 @@ _SYSTEM_ID = re.compile(r"(?<![\w])(clusters|cluster|s|_)(\d+)")
 
 
 def canonical_graphviz(diagram, max_depth: int = 2) -> str:
-    """``diagram.GetGraphvizString`` with Drake's process-global system ids renumbered in order
-    of appearance, so the text depends on the diagram only."""
+    """``diagram.GetGraphvizString`` made reproducible: Drake's process-global system ids are
+    renumbered in order of appearance and each run of edge lines is sorted (Drake emits edges
+    in an order that varies between runs)."""
     text = diagram.GetGraphvizString(max_depth=max_depth)
     ids: dict[str, str] = {}
 
@@ -20,7 +21,18 @@ def canonical_graphviz(diagram, max_depth: int = 2) -> str:
         new = ids.setdefault(match.group(2), str(len(ids) + 1))
         return match.group(1) + new
 
-    return _SYSTEM_ID.sub(renumber, text)
+    lines = _SYSTEM_ID.sub(renumber, text).split("\n")
+    out: list[str] = []
+    edges: list[str] = []
+    for line in lines:
+        if " -> " in line:
+            edges.append(line)
+            continue
+        out.extend(sorted(edges))
+        edges = []
+        out.append(line)
+    out.extend(sorted(edges))
+    return "\n".join(out)
 
 
 def write_diagram_graph(diagram, out_dir: Path, stem: str, max_depth: int = 2) -> list[Path]:

@@ -27,8 +27,8 @@ def star6(M: np.ndarray, a: np.ndarray) -> np.ndarray:
 
 def cross6(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Six-vector of a x b for dual vector quaternions a, b (Eq. 32 via Eq. 39)."""
-    a0, a1, a2, a3, a4, a5 = a
-    b0, b1, b2, b3, b4, b5 = b
+    a0, a1, a2, a3, a4, a5 = np.asarray(a).tolist()
+    b0, b1, b2, b3, b4, b5 = np.asarray(b).tolist()
     return np.array(
         [
             a1 * b2 - a2 * b1,

@@ -1,0 +1,83 @@
+"""The dqdrake command: list, run (outputs of DESIGN.md's shape), diagram, bad input."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from dqdrake.cli import main
+
+ROOT = Path(__file__).parents[1]
+SCENARIO = ROOT / "scenarios" / "rigid_body_sinusoidal_tracking_velocity_free_kf1.yaml"
+
+
+def test_list_shows_every_shipped_scenario(capsys):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    for path in (ROOT / "scenarios").glob("*.yaml"):
+        assert path.name in out
+
+
+def test_run_writes_summary_log_plots_and_diagram(tmp_path, capsys):
+    assert (
+        main(["run", str(SCENARIO), "--out", str(tmp_path), "--duration", "2", "--seed", "7"]) == 0
+    )
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert set(summary) == {
+        "scenario",
+        "seed",
+        "status",
+        "reason",
+        "sim_time_s",
+        "wall_time_s",
+        "metrics",
+    }
+    assert summary["scenario"] == SCENARIO.stem and summary["seed"] == 7
+    assert summary["status"] == "completed" and summary["reason"] is None
+    assert summary["sim_time_s"] == 2.0
+    assert all(
+        k.endswith(("_m", "_deg", "_m_s", "_deg_s", "_n", "_n_m")) for k in summary["metrics"]
+    )
+    log = np.load(tmp_path / "log.npz")
+    assert log["t"][0] == 0.0 and log["t"][-1] == 2.0
+    assert log["pose"].shape == (len(log["t"]), 8)
+    for name in ("relative_pose.png", "relative_velocity.png", "control.png", "diagram.dot"):
+        assert (tmp_path / name).stat().st_size > 0
+    out = capsys.readouterr().out
+    assert "final_position_error_m" in out
+
+
+def test_run_without_plots(tmp_path):
+    assert (
+        main(
+            [
+                "run",
+                str(SCENARIO),
+                "--out",
+                str(tmp_path),
+                "--duration",
+                "0.5",
+                "--no-plots",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
+    assert not (tmp_path / "control.png").exists()
+    assert (tmp_path / "summary.json").exists()
+
+
+def test_diagram_all_writes_one_graph_per_scenario(tmp_path):
+    assert main(["diagram", "--all", "--out", str(tmp_path)]) == 0
+    for path in (ROOT / "scenarios").glob("*.yaml"):
+        assert (tmp_path / f"{path.stem}.dot").exists()
+
+
+def test_bad_scenario_is_one_clear_error(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(SCENARIO.read_text().replace("kf: 1.0", "kf: -1.0"))
+    assert main(["run", str(bad), "--out", str(tmp_path / "out")]) == 1
+    err = capsys.readouterr().err
+    assert err.strip().splitlines() == [
+        f"dqdrake: error: {bad}: controller.kf must be positive, got -1.0"
+    ]
