@@ -43,6 +43,7 @@ def test_run_writes_summary_log_plots_and_diagram(tmp_path, capsys):
     assert log["pose"].shape == (len(log["t"]), 8)
     for name in ("relative_pose.png", "relative_velocity.png", "control.png", "diagram.dot"):
         assert (tmp_path / name).stat().st_size > 0
+    assert (tmp_path / "replay.html").read_text().startswith("<!DOCTYPE html>")
     out = capsys.readouterr().out
     assert "final_position_error_m" in out
 

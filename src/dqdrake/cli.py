@@ -77,6 +77,7 @@ def cmd_list(args) -> int:
 def cmd_run(args) -> int:
     from dqdrake.analysis.diagram_graph import write_diagram_graph
     from dqdrake.analysis.plots import plot_pose_tracking
+    from dqdrake.analysis.replay import write_replay
 
     scenario = load_scenario(args.scenario)
     if args.seed is not None:
@@ -92,6 +93,8 @@ def cmd_run(args) -> int:
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
     if not args.no_plots:
         plot_pose_tracking(result, out)
+    if not args.no_replay:
+        write_replay(result, scenario, out / "replay.html")
     print(f"{scenario.name}: outputs in {out}/")
     print(_metrics_table(summary))
     return 0 if result.status == "completed" else 2
@@ -125,6 +128,7 @@ def make_parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=int, help="override the scenario's seed")
     run.add_argument("--duration", type=float, help="override the simulated duration [s]")
     run.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    run.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay.html")
     run.add_argument("--quiet", action="store_true", help="no progress line")
     run.set_defaults(func=cmd_run)
 

@@ -1,0 +1,82 @@
+"""A self-contained Meshcat replay (HTML) of a pose-tracking run.
+
+The chaser is drawn as the uniform box with its mass and inertia, with its body axes; the
+desired frame D as a triad. Frames of the animation are the logged samples, decimated to
+``frames_per_second`` of simulated time.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+
+from dqdrake.algebra import DualQuaternion
+
+_AXIS_COLOURS = ((1.0, 0.1, 0.1), (0.1, 0.8, 0.1), (0.1, 0.3, 1.0))
+
+
+def equivalent_box(mass: float, inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(edge lengths, R_B_box) of the uniform box with this mass and inertia about its centre.
+
+    A box of edges a, b, c has principal moments m (b^2 + c^2) / 12, ... along its edges, so
+    a^2 = 6 (I_2 + I_3 - I_1) / m; R_B_box holds the principal axes in body coordinates.
+    """
+    moments, axes = np.linalg.eigh(np.asarray(inertia, dtype=float))
+    if np.linalg.det(axes) < 0.0:
+        axes[:, 0] = -axes[:, 0]
+    edges = np.sqrt(np.maximum(6.0 * (moments.sum() - 2.0 * moments) / mass, 0.0))
+    return edges, axes
+
+
+def _set_triad(meshcat, path: str, length: float, radius: float) -> None:
+    from pydrake.geometry import Cylinder, Rgba
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    placements = (
+        RotationMatrix.MakeYRotation(np.pi / 2),
+        RotationMatrix.MakeXRotation(-np.pi / 2),
+        RotationMatrix(),
+    )
+    for axis, (R, colour) in enumerate(zip(placements, _AXIS_COLOURS, strict=True)):
+        offset = np.zeros(3)
+        offset[axis] = length / 2
+        meshcat.SetObject(f"{path}/{'xyz'[axis]}", Cylinder(radius, length), Rgba(*colour, 1.0))
+        meshcat.SetTransform(f"{path}/{'xyz'[axis]}", RigidTransform(R, offset))
+
+
+def make_replay(result, scenario, frames_per_second: float = 10.0):
+    """A Meshcat holding the scene and the animation of the chaser pose q_BI and of q_DI."""
+    from pydrake.geometry import Box, Meshcat, MeshcatAnimation, MeshcatParams, Rgba
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    drake_log = logging.getLogger("drake")
+    level = drake_log.level
+    drake_log.setLevel(logging.WARNING)
+    try:
+        meshcat = Meshcat(MeshcatParams(host="localhost"))
+    finally:
+        drake_log.setLevel(level)
+    size, R_B_box = equivalent_box(scenario.body.mass, scenario.body.inertia)
+    meshcat.SetObject("/chaser/body", Box(*size), Rgba(0.85, 0.6, 0.25, 0.8))
+    meshcat.SetTransform("/chaser/body", RigidTransform(RotationMatrix(R_B_box), np.zeros(3)))
+    _set_triad(meshcat, "/chaser/axes", 1.2 * size.max(), 0.02 * size.max())
+    _set_triad(meshcat, "/desired", 1.2 * size.max(), 0.03 * size.max())
+
+    animation = MeshcatAnimation(frames_per_second)
+    times = result.times
+    frame_times = np.arange(0.0, times[-1] + 1e-9, 1.0 / frames_per_second)
+    indices = np.minimum(np.searchsorted(times, frame_times), len(times) - 1)
+    for frame, k in enumerate(indices):
+        for name, signal in (("/chaser", "pose"), ("/desired", "reference_pose")):
+            X = DualQuaternion(result.logs[signal][k]).normalized().to_rigid_transform()
+            animation.SetTransform(frame, name, X)
+    meshcat.SetAnimation(animation)
+    return meshcat
+
+
+def write_replay(result, scenario, path: Path, frames_per_second: float = 10.0) -> Path:
+    """Write ``path``: a self-contained HTML page replaying the run (see :func:`make_replay`)."""
+    path.write_text(make_replay(result, scenario, frames_per_second).StaticHtml())
+    return path
