@@ -1,5 +1,6 @@
 """Scenario files: the shipped ones load; bad input gives one clear error naming the field."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -79,9 +80,9 @@ def test_wrong_controller_tag():
 
 
 def test_negative_duration_and_unknown_integrator():
-    assert "simulation.duration" in _error(BASE.replace("duration: 300.0", "duration: -1"))
+    assert "simulation.duration" in _error(re.sub(r"duration: [\d.]+", "duration: -1", BASE))
     assert "simulation.integrator" in _error(
-        BASE.replace("integrator: runge_kutta3", "integrator: magic")
+        re.sub(r"integrator: \w+", "integrator: magic", BASE, count=1)
     )
 
 
