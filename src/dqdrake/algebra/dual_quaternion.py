@@ -235,14 +235,16 @@ def dq_log(q: np.ndarray) -> np.ndarray:
     """
     qr, qd = q[:4], q[4:]
     s = float(np.linalg.norm(qr[1:]))
-    if s < _SMALL_ANGLE and qr[0] > 0.0:
-        return np.concatenate((qr[1:] / qr[0], quat_mul(qd, quat_conj(qr))[1:]))
     if s == 0.0:
         t_half = quat_mul(qd, quat_conj(qr))[1:]
+        if qr[0] > 0.0:
+            return np.concatenate((np.zeros(3), t_half))
         # q_r = -1: a full turn about the translation direction, exp([pi n, d n]) = -(1 - eps d n).
         length = float(np.linalg.norm(t_half))
         n = t_half / length if length > 0.0 else np.array([1.0, 0.0, 0.0])
         return np.concatenate((math.pi * n, length * n))
+    # No small-angle series: phi m = (phi / sin phi) (vec q_d - d cos phi n) stays accurate as
+    # s -> 0, where a series truncated at first order would lose phi |b| (found by hypothesis).
     phi = math.atan2(s, qr[0])
     n = qr[1:] / s
     c, sn = math.cos(phi), math.sin(phi)

@@ -177,10 +177,8 @@ def quat_exp(v: ArrayLike) -> np.ndarray:
 def quat_log(q: np.ndarray) -> np.ndarray:
     """Vector part of log q for a unit quaternion: phi/2 n, with phi in [0, 2 pi]."""
     s = float(np.linalg.norm(q[1:]))
-    if s < _SMALL_ANGLE and q[0] > 0.0:
-        return q[1:] / q[0]
     if s == 0.0:
-        return np.array([math.pi, 0.0, 0.0])
+        return np.zeros(3) if q[0] > 0.0 else np.array([math.pi, 0.0, 0.0])
     return math.atan2(s, q[0]) / s * q[1:]
 
 
