@@ -25,10 +25,10 @@ reference:
 controller: !VelocityFree
   kp: 0.2
   kd: 0.4
-  kf: 10.0
+  kf: 10.0  # Remark 3: A = -kf I8, B = kf I8, C = kd I8; kd = 0.4 in Eq. (82) too (§4.7)
 simulation:
   duration: 300.0
   integrator: runge_kutta5
   accuracy: 1.0e-8
-  max_step: 0.1
+  max_step: 0.02
   log_period: 0.05

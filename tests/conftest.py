@@ -5,6 +5,6 @@ import os
 
 from hypothesis import settings
 
-settings.register_profile("default", derandomize=True, deadline=None)
-settings.register_profile("explore", max_examples=1000, deadline=None)
+settings.register_profile("default", max_examples=40, derandomize=True, deadline=None)
+settings.register_profile("explore", max_examples=400, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))

@@ -4,6 +4,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from dqdrake.cli import main
 
@@ -82,3 +83,51 @@ def test_bad_scenario_is_one_clear_error(tmp_path, capsys):
     assert err.strip().splitlines() == [
         f"dqdrake: error: {bad}: controller.kf must be positive, got -1.0"
     ]
+
+
+def test_compare_overlays_runs(tmp_path):
+    runs = []
+    for name in (
+        "rigid_body_sinusoidal_tracking",
+        "rigid_body_sinusoidal_tracking_velocity_free_kf1",
+    ):
+        out = tmp_path / name
+        scenario = ROOT / "scenarios" / f"{name}.yaml"
+        assert (
+            main(
+                [
+                    "run",
+                    str(scenario),
+                    "--out",
+                    str(out),
+                    "--duration",
+                    "1",
+                    "--no-plots",
+                    "--no-replay",
+                    "--quiet",
+                ]
+            )
+            == 0
+        )
+        runs.append(str(out))
+    assert main(["compare", *runs, "--out", str(tmp_path / "cmp")]) == 0
+    for name in (
+        "compare_relative_pose.png",
+        "compare_relative_velocity.png",
+        "compare_control.png",
+    ):
+        assert (tmp_path / "cmp" / name).stat().st_size > 10_000
+    assert main(["compare", str(tmp_path), "--out", str(tmp_path / "cmp")]) == 1
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the blow-up is the point
+def test_stopped_run_still_writes_its_summary(tmp_path):
+    bad = tmp_path / "divergent.yaml"
+    text = SCENARIO.read_text().replace("kf: 1.0", "kf: 1000.0")
+    bad.write_text(text.replace("integrator: runge_kutta5", "integrator: explicit_euler"))
+    assert (
+        main(["run", str(bad), "--out", str(tmp_path / "out"), "--duration", "20", "--quiet"]) == 2
+    )
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["status"] == "stopped" and "t=" in summary["reason"]
+    assert summary["sim_time_s"] < 20.0 and summary["metrics"]

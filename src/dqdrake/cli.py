@@ -67,27 +67,31 @@ def _metrics_table(summary: dict) -> str:
     return "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
 
 
-def cmd_list(args) -> int:
+def cmd_list(args: argparse.Namespace) -> int:
     for path in shipped_scenarios():
         scenario = load_scenario(path)
         print(f"{path.name}\n    {scenario.description}")
     return 0
 
 
-def cmd_run(args) -> int:
+def cmd_run(args: argparse.Namespace) -> int:
     from dqdrake.analysis.diagram_graph import write_diagram_graph
     from dqdrake.analysis.plots import plot_pose_tracking
     from dqdrake.analysis.replay import write_replay
 
+    if args.duration is not None and not args.duration > 0.0:
+        raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
+    if args.seed is not None and args.seed < 0:
+        raise ScenarioError(f"--seed must be a non-negative integer, got {args.seed}")
     scenario = load_scenario(args.scenario)
     if args.seed is not None:
         scenario.seed = args.seed
     out = Path(args.out) if args.out else Path("results") / scenario.name
     out.mkdir(parents=True, exist_ok=True)
-    write_diagram_graph(build_diagram(scenario), out, "diagram")
 
     progress = None if args.quiet else ProgressBar()
     result = simulate(scenario, duration=args.duration, progress=progress)
+    write_diagram_graph(result.diagram, out, "diagram")
     summary = result.summary()
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
@@ -100,7 +104,7 @@ def cmd_run(args) -> int:
     return 0 if result.status == "completed" else 2
 
 
-def cmd_diagram(args) -> int:
+def cmd_diagram(args: argparse.Namespace) -> int:
     from dqdrake.analysis.diagram_graph import write_diagram_graph
 
     if args.all == bool(args.scenario):
@@ -111,6 +115,23 @@ def cmd_diagram(args) -> int:
         scenario = load_scenario(path)
         for written in write_diagram_graph(build_diagram(scenario), out, scenario.name):
             print(written)
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from dqdrake.analysis.plots import plot_comparison
+
+    runs = []
+    for run in map(Path, args.runs):
+        if not (run / "log.npz").is_file():
+            raise ScenarioError(
+                f"{run} holds no log.npz: give directories written by `dqdrake run`"
+            )
+        name = json.loads((run / "summary.json").read_text())["scenario"]
+        with np.load(run / "log.npz") as log:
+            runs.append((name, dict(log)))
+    for path in plot_comparison(runs, Path(args.out)):
+        print(path)
     return 0
 
 
@@ -137,6 +158,11 @@ def make_parser() -> argparse.ArgumentParser:
     diagram.add_argument("--all", action="store_true", help="every shipped scenario")
     diagram.add_argument("--out", default="diagrams", help="output directory (default diagrams/)")
     diagram.set_defaults(func=cmd_diagram)
+
+    compare = sub.add_parser("compare", help="overlay the logs of several runs (Figures 7-9)")
+    compare.add_argument("runs", nargs="+", help="output directories of `dqdrake run`")
+    compare.add_argument("--out", default="results/compare", help="where to write the PNGs")
+    compare.set_defaults(func=cmd_compare)
     return parser
 
 
@@ -144,7 +170,7 @@ def main(argv: list[str] | None = None) -> int:
     args = make_parser().parse_args(argv)
     try:
         return args.func(args)
-    except ScenarioError as error:
+    except (ScenarioError, ValueError) as error:
         print(f"dqdrake: error: {error}", file=sys.stderr)
         return 1
 

@@ -29,7 +29,7 @@ from dqdrake.algebra import (
 
 TOL = 1e-9  # see module docstring
 
-SETTINGS = settings(max_examples=40, deadline=None)
+SETTINGS = settings(deadline=None)  # example counts come from the profile (tests/conftest.py)
 
 # ---------------------------------------------------------------------------- strategies
 
@@ -56,8 +56,8 @@ def physical_inertias(draw):
 
 
 def star(M, q):
-    """M * q of §2.2 (Eq. 64) through DualQuaternion.__rmatmul__."""
-    return DualQuaternion(q).__rmatmul__(M).as_array()
+    """M * q of §2.2 (Eq. 64) as ``M @ DualQuaternion(q)`` (numpy defers to __rmatmul__)."""
+    return (M @ DualQuaternion(q)).as_array()
 
 
 # ---------------------------------------------------------------------------- Eq. (63)

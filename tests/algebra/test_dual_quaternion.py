@@ -60,7 +60,7 @@ TOL2 = 1e-11  # two bounded factors (see module docstring)
 TOL3 = 1e-9  # three bounded factors
 TOL_POSE = 1e-12  # O(10) quantities computed from unit dual quaternions
 
-SETTINGS = settings(max_examples=40, deadline=None)
+SETTINGS = settings(deadline=None)  # example counts come from the profile (tests/conftest.py)
 
 # ---------------------------------------------------------------------------- strategies
 
@@ -138,8 +138,8 @@ def ref_pose_body(q, r_B):
 
 
 def star(M, q):
-    """M * q of §2.2 through DualQuaternion.__rmatmul__ (ndarray @ never reaches it)."""
-    return DualQuaternion(q).__rmatmul__(M)
+    """M * q of §2.2 as ``M @ DualQuaternion(q)`` (numpy defers to __rmatmul__)."""
+    return M @ DualQuaternion(q)
 
 
 def same_up_to_sign(actual, desired, atol):
@@ -617,8 +617,8 @@ def test_exp_of_screw_motion(n, theta, p, d):
 
 @pytest.mark.parametrize("theta", [0.0, 1e-12, 1.8e-8, 2.2e-8, 1e-6, 1.0, 3.0])
 def test_exp_log_of_screw_across_small_angle_branch(theta):
-    # exp/log switch to series below a half angle of 1e-8 (theta = 2e-8); the series errors are
-    # O(theta^2 |p|) < 1e-15 here, so both sides of the switch agree with the screw to 1e-12.
+    # exp switches to a series below a half angle of 1e-8 (theta = 2e-8), with errors
+    # O(theta^2 |b|) < 1e-15 here; log has no series. Both sides agree with the screw to 1e-12.
     n = np.array([2.0, -1.0, 2.0]) / 3.0
     p, d = np.array([0.5, 1.0, -1.5]), 0.7
     expected = DualQuaternion.from_rigid_transform(screw_transform(n, theta, p, d)).as_array()
@@ -706,7 +706,7 @@ def test_sclerp_midpoint_of_pure_translation(t):
     assert_allclose(mid.translation_in_parent(), t / 2, rtol=0.0, atol=1e-14)
 
 
-@settings(max_examples=20, deadline=None)
+@SETTINGS
 @given(unit_dqs, unit_dqs)
 def test_sclerp_constant_screw_speed(a, b):
     steps = 4

@@ -47,7 +47,7 @@ TOL2 = 1e-11  # expressions with two bounded factors (see module docstring)
 TOL3 = 1e-9  # expressions with three bounded factors
 TOL_UNIT = 1e-12  # O(1) computations on unit quaternions
 
-SETTINGS = settings(max_examples=40, deadline=None)
+SETTINGS = settings(deadline=None)  # example counts come from the profile (tests/conftest.py)
 
 # ---------------------------------------------------------------------------- strategies
 
@@ -454,7 +454,7 @@ def test_drake_rotation_matrix_round_trip(q):
     R = RotationMatrix(DrakeQuaternion(wxyz=q))
     back = Quaternion.from_drake(R).as_array()
     same_up_to_sign(back, q, atol=TOL_UNIT)
-    assert_allclose(Quaternion(back).to_rotation_matrix().matrix(), R.matrix(), atol=TOL_UNIT)
+    assert_allclose(Quaternion(back).to_drake_rotation_matrix().matrix(), R.matrix(), atol=TOL_UNIT)
 
 
 @SETTINGS
@@ -464,7 +464,7 @@ def test_drake_rotation_matrix_maps_body_to_inertial(q_BI, v_B):
     R_IB = RotationMatrix(Quaternion(q_BI).to_drake())
     assert_allclose(R_IB.multiply(v_B), ref_rotate(q_BI, v_B), rtol=0.0, atol=TOL2)
     assert_allclose(R_IB.matrix(), quat_to_rotation(q_BI), rtol=0.0, atol=TOL_UNIT)
-    assert_allclose(Quaternion(q_BI).to_rotation_matrix().matrix(), R_IB.matrix(), atol=1e-15)
+    assert_allclose(Quaternion(q_BI).to_drake_rotation_matrix().matrix(), R_IB.matrix(), atol=1e-15)
 
 
 # ---------------------------------------------------------------------------- exp / log

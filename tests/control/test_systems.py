@@ -38,7 +38,7 @@ def _fix_reference(system, context, t=2.0):
     )
 
 
-def test_velocity_feedback_tracker_evaluates_eq_79():
+def test_velocity_feedback_tracker_wires_its_ports_to_eq_79():
     tracker = VelocityFeedbackPoseTracker(MASS, INERTIA, kp=0.2, kd=0.4)
     context = tracker.CreateDefaultContext()
     tracker.GetInputPort("pose").FixValue(context, Q_BI)
@@ -58,7 +58,7 @@ def test_velocity_feedback_tracker_evaluates_eq_79():
     np.testing.assert_allclose(tracker.GetOutputPort("dual_force").Eval(context), expected)
 
 
-def test_velocity_free_tracker_filter_starts_at_zero_and_evaluates_eq_82():
+def test_velocity_free_tracker_filter_starts_at_zero_and_wires_eq_82():
     kp, kd, kf = 0.2, 0.4, 10.0
     tracker = VelocityFreePoseTracker(MASS, INERTIA, kp, kd, kf)
     context = tracker.CreateDefaultContext()

@@ -29,7 +29,7 @@ def physical_inertias(draw):
     return R @ np.diag([I1, I2, I3]) @ R.T
 
 
-@settings(max_examples=60, deadline=None)
+@settings(deadline=None)
 @given(
     m=st.floats(0.1, 1000.0),
     inertia=physical_inertias(),

@@ -65,7 +65,11 @@ def _relative_reference(scenario):
 
 @pytest.mark.parametrize(
     "name",
-    ["rigid_body_sinusoidal_tracking", "rigid_body_sinusoidal_tracking_velocity_free_kf10"],
+    [
+        "rigid_body_sinusoidal_tracking",
+        "rigid_body_sinusoidal_tracking_velocity_free_kf1",
+        "rigid_body_sinusoidal_tracking_velocity_free_kf10",
+    ],
 )
 def test_drake_closed_loop_matches_relative_dynamics(name):
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")

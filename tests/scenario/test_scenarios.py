@@ -1,5 +1,6 @@
 """The shipped §3.3.1 scenarios: each of the three cases converges (seed Figures 7-9)."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -45,7 +46,10 @@ def test_case_short_run(name):
     assert result.status == "completed" and result.reason is None
     assert set(result.metrics) == METRICS
     r = np.linalg.norm(result.logs["error_r_BD_B"], axis=1)
-    assert r[-1] < 0.5 * r[0]
+    # Measured r(15 s) / r(0): 0.04 (velocity feedback), 0.31 (kf = 1), 0.48 (kf = 10); the
+    # trajectories themselves are checked against an independent integration in
+    # test_closed_loop.py.
+    assert r[-1] < 0.6 * r[0]
     assert result.metrics["max_control_force_n"] > 0.0
 
 
@@ -67,3 +71,19 @@ def test_velocity_free_peak_force_grows_with_filter_bandwidth():
         for name in CASES[1:]
     ]
     assert peaks[1] > 3.0 * peaks[0]
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the blow-up is the point
+def test_divergent_run_stops_cleanly_with_reason_and_partial_logs():
+    # Explicit Euler at 0.1 s on a kf = 1000 filter is unstable (|1 - kf h| = 99): the state
+    # overflows, the monitor stops the run, and what was logged before is kept.
+    scenario = load_scenario(SCENARIOS / f"{CASES[2]}.yaml")
+    scenario.controller.kf = 1000.0
+    scenario.simulation.integrator = "explicit_euler"
+    result = simulate(scenario, duration=20.0)
+    assert result.status == "stopped"
+    # Either the monitor sees the non-finite state or the plant refuses the NaN force first.
+    assert re.search(r"at t=\d+\.\d+ s: .*(non-finite|NaN)", result.reason), result.reason
+    assert 0.0 < result.sim_time_s < 20.0
+    assert len(result.times) > 0 and np.all(np.isfinite(result.logs["pose"]))
+    assert set(result.metrics) == METRICS

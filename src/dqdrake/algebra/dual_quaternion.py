@@ -10,6 +10,7 @@ Pose (Eq. 44): q_BI = q_BI + eps 1/2 r^I_{B/I} q_BI = q_BI + eps 1/2 q_BI r^B_{B
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -26,6 +27,9 @@ from dqdrake.algebra.quaternion import (
     rotation_to_quat,
     skew,
 )
+
+if TYPE_CHECKING:
+    from pydrake.math import RigidTransform
 
 _SMALL_ANGLE = 1e-8
 
@@ -150,7 +154,9 @@ def dq_from_vector_parts(v: ArrayLike) -> np.ndarray:
     return np.array([qr0, v[0], v[1], v[2], qd0, v[3], v[4], v[5]])
 
 
-def dq_from_pose(q: ArrayLike, r_I: ArrayLike | None = None, r_B: ArrayLike | None = None):
+def dq_from_pose(
+    q: ArrayLike, r_I: ArrayLike | None = None, r_B: ArrayLike | None = None
+) -> np.ndarray:
     """q_BI of Eq. (44) from q_BI and either r^I_{B/I} or r^B_{B/I}."""
     if (r_I is None) == (r_B is None):
         raise ValueError("give exactly one of r_I (parent-frame) or r_B (body-frame) position")
@@ -204,7 +210,7 @@ def dq_exp(v: ArrayLike) -> np.ndarray:
 
     With a = phi n (|n| = 1), d = n . b and m = (b - d n) / phi, exp is
     cos(phi_hat) + sin(phi_hat) n_hat for the dual angle phi_hat = phi + eps d and the dual unit
-    vector n_hat = n + eps m; exp(1/2 log-pose) of a pose q gives q back (see :func:`dq_log`).
+    vector n_hat = n + eps m; :func:`dq_log` is its inverse.
     """
     v = np.asarray(v, dtype=float)
     a, b = v[:3], v[3:]
@@ -307,12 +313,12 @@ class DualQuaternion:
         return cls(dq_exp(v))
 
     @classmethod
-    def from_rigid_transform(cls, X_IB) -> DualQuaternion:
+    def from_rigid_transform(cls, X_IB: RigidTransform) -> DualQuaternion:
         """q_BI from Drake's ``RigidTransform`` X_IB (R_IB and p_IB expressed in I)."""
         q = rotation_to_quat(X_IB.rotation().matrix())
         return cls(dq_from_pose(q, r_I=X_IB.translation()))
 
-    def to_rigid_transform(self):
+    def to_rigid_transform(self) -> RigidTransform:
         """Drake's ``RigidTransform`` X_IB of the unit dual quaternion q_BI."""
         from pydrake.math import RigidTransform, RotationMatrix
 

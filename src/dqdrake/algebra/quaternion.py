@@ -11,8 +11,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
+    from pydrake.math import RotationMatrix
 
 ArrayLike = Sequence[float] | np.ndarray
 
@@ -227,7 +232,7 @@ class Quaternion:
         return cls(quat_exp(v))
 
     @classmethod
-    def from_drake(cls, q) -> Quaternion:
+    def from_drake(cls, q: DrakeQuaternion | RotationMatrix) -> Quaternion:
         """From a pydrake ``Quaternion`` or ``RotationMatrix`` (R_IB gives q_BI)."""
         from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
 
@@ -235,13 +240,13 @@ class Quaternion:
             return cls(q.wxyz())
         return cls(rotation_to_quat(q.matrix()))
 
-    def to_drake(self):
+    def to_drake(self) -> DrakeQuaternion:
         """pydrake ``Quaternion`` with the same [w, x, y, z]."""
         from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
 
         return DrakeQuaternion(wxyz=self._a)
 
-    def to_rotation_matrix(self):
+    def to_drake_rotation_matrix(self) -> RotationMatrix:
         """pydrake ``RotationMatrix`` R_IB of q_BI."""
         from pydrake.math import RotationMatrix
 

@@ -65,3 +65,68 @@ def plot_pose_tracking(result, out_dir: Path) -> list[Path]:
             out_dir / "control.png",
         ),
     ]
+
+
+def _overlay(axes, runs, key: str, labels: list[str], scale: float = 1.0) -> None:
+    for k, ax in enumerate(axes):
+        for name, log in runs:
+            ax.plot(log["t"], scale * log[key][:, k], label=name, linewidth=1.0)
+        ax.set_ylabel(labels[k])
+        ax.grid(True, alpha=0.3)
+
+
+def plot_comparison(runs: list[tuple[str, dict]], out_dir: Path) -> list[Path]:
+    """Overlay several runs, one line per run, like the seed's Figures 7-9 overlay its cases.
+
+    ``runs`` is a list of (label, log) with log the contents of a run's ``log.npz``. Writes
+    compare_relative_pose.png, compare_relative_velocity.png and compare_control.png.
+    """
+    out_dir.mkdir(parents=True, exist_ok=True)
+    layouts = [
+        (
+            "compare_relative_pose.png",
+            "pose of B relative to D",
+            [
+                ("error_q_BD", [f"q{k} B/D" for k in range(4)], 1.0),
+                ("error_r_BD_B", [f"r{c} [m]" for c in "xyz"], 1.0),
+            ],
+        ),
+        (
+            "compare_relative_velocity.png",
+            "velocity of B relative to D",
+            [
+                ("error_omega_BD_B", [f"omega_{c} [deg/s]" for c in "xyz"], np.degrees(1.0)),
+                ("error_v_BD_B", [f"v_{c} [m/s]" for c in "xyz"], 1.0),
+            ],
+        ),
+        (
+            "compare_control.png",
+            "control dual force (body frame)",
+            [
+                ("force", [f"f_{c} [N]" for c in "xyz"], 1.0),
+                ("torque", [f"tau_{c} [N m]" for c in "xyz"], 1.0),
+            ],
+        ),
+    ]
+    runs = [
+        (name, {**log, "force": log["dual_force"][:, :3], "torque": log["dual_force"][:, 3:]})
+        for name, log in runs
+    ]
+    written = []
+    for filename, title, columns in layouts:
+        rows = max(len(labels) for _, labels, _ in columns)
+        fig, axes = plt.subplots(
+            rows, len(columns), sharex=True, figsize=(11, 1.9 * rows), squeeze=False
+        )
+        for j, (key, labels, scale) in enumerate(columns):
+            _overlay(axes[: len(labels), j], runs, key, labels, scale)
+            for ax in axes[len(labels) :, j]:
+                ax.set_visible(False)
+            axes[len(labels) - 1, j].set_xlabel("t [s]")
+        axes[0, 0].legend(loc="upper right", fontsize=7)
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(out_dir / filename, dpi=110)
+        plt.close(fig)
+        written.append(out_dir / filename)
+    return written

@@ -1,22 +1,22 @@
-"""Reference motions: a desired frame D whose pose q_DI is integrated from a dual velocity profile.
-
-@system
-name: DualVelocityReference
-output_ports:
-- pose
-- dual_velocity
-- dual_acceleration
-@endsystem
-"""
+"""Reference motions: a desired frame D whose pose q_DI integrates a dual velocity profile."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
 from dqdrake.dynamics import pose_derivative
+
+
+class DualVelocityProfile(Protocol):
+    """w^D_{D/I}(t) and its time derivative, six-vectors [omega, v] in D coordinates."""
+
+    def dual_velocity(self, t: float) -> np.ndarray: ...
+
+    def dual_acceleration(self, t: float) -> np.ndarray: ...
 
 
 @dataclass(frozen=True)
@@ -53,12 +53,20 @@ class SinusoidalDualVelocity:
 class DualVelocityReference(LeafSystem):
     """Integrates dq_DI/dt = 1/2 q_DI w^D_{D/I}(t) (Eq. 51) for a given dual velocity profile.
 
+    @system
+    name: DualVelocityReference
+    output_ports:
+    - pose
+    - dual_velocity
+    - dual_acceleration
+    @endsystem
+
     ``pose`` is q_DI (8, continuous state), ``dual_velocity`` is w^D_{D/I} (6) and
     ``dual_acceleration`` its time derivative (6); the last two depend on time only. ``profile``
-    is any object with ``dual_velocity(t)`` and ``dual_acceleration(t)`` methods.
+    is any :class:`DualVelocityProfile`.
     """
 
-    def __init__(self, profile, q_DI_0: np.ndarray) -> None:
+    def __init__(self, profile: DualVelocityProfile, q_DI_0: np.ndarray) -> None:
         super().__init__()
         self._profile = profile
         self.DeclareContinuousState(BasicVector(np.asarray(q_DI_0, dtype=float)))

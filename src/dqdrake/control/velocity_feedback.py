@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from dqdrake.algebra import check_mass_properties, dual_inertia_matrix
+from dqdrake.algebra import dual_inertia_matrix
 from dqdrake.control.laws import velocity_feedback_dual_force
 from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
 
@@ -34,7 +34,6 @@ class VelocityFeedbackPoseTracker(LeafSystem):
         super().__init__()
         if kp <= 0.0 or kd <= 0.0:
             raise ValueError(f"kp and kd must be positive, got kp={kp}, kd={kd}")
-        check_mass_properties(mass, inertia)
         self._M = dual_inertia_matrix(mass, inertia)
         self._kp, self._kd = float(kp), float(kd)
         self._pose = self.DeclareVectorInputPort("pose", 8)

@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LinearSystem
 
-from dqdrake.algebra import check_mass_properties, dual_inertia_matrix
+from dqdrake.algebra import dual_inertia_matrix
 from dqdrake.control.laws import velocity_free_dual_force, velocity_free_filter_matrices
 from dqdrake.control.pose_error import PoseError
 
@@ -33,7 +33,6 @@ class VelocityFreePoseTrackingLaw(LeafSystem):
         super().__init__()
         if kp <= 0.0:
             raise ValueError(f"kp must be positive, got {kp}")
-        check_mass_properties(mass, inertia)
         self._M = dual_inertia_matrix(mass, inertia)
         self._kp = float(kp)
         self._q_BD = self.DeclareVectorInputPort("pose_error", 8)

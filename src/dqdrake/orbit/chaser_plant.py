@@ -12,8 +12,8 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RotationMatrix
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
-from pydrake.multibody.tree import RotationalInertia, SpatialInertia
-from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+from pydrake.multibody.tree import BodyIndex, RotationalInertia, SpatialInertia
+from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
 
 from dqdrake.algebra import (
     check_mass_properties,
@@ -23,12 +23,20 @@ from dqdrake.algebra import (
 )
 
 
+def free_body_pose(x: np.ndarray) -> np.ndarray:
+    """q_BI (Eq. 44) from a free body's MultibodyPlant state [q_WB, p_WB, w_WB_W, v_WB_W]."""
+    return dq_from_pose(x[0:4] / np.linalg.norm(x[0:4]), r_I=x[4:7])
+
+
+def free_body_dual_velocity(x: np.ndarray) -> np.ndarray:
+    """w^B_{B/I} = [R_IB^T w_WB_W, R_IB^T v_WB_W] (Eq. 52) from a free body's state."""
+    R_BI = quat_to_rotation(x[0:4] / np.linalg.norm(x[0:4])).T
+    return np.concatenate((R_BI @ x[7:10], R_BI @ x[10:13]))
+
+
 def free_body_state_to_dq(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(q_BI, w^B_{B/I}) from a free body's MultibodyPlant state [q_WB, p_WB, w_WB_W, v_WB_W]."""
-    q_BI = x[0:4]
-    R_IB = quat_to_rotation(q_BI / np.linalg.norm(q_BI))
-    w_BI_B = np.concatenate((R_IB.T @ x[7:10], R_IB.T @ x[10:13]))
-    return dq_from_pose(q_BI, r_I=x[4:7]), w_BI_B
+    """(q_BI, w^B_{B/I}) from a free body's MultibodyPlant state."""
+    return free_body_pose(x), free_body_dual_velocity(x)
 
 
 def dq_to_free_body_state(q_BI: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
@@ -62,10 +70,10 @@ class FreeBodyDualQuaternionState(LeafSystem):
         prerequisites = {self.input_port_ticket(self._state.get_index())}
 
         def pose(context, output: BasicVector) -> None:
-            output.SetFromVector(free_body_state_to_dq(self._state.Eval(context))[0])
+            output.SetFromVector(free_body_pose(self._state.Eval(context)))
 
         def dual_velocity(context, output: BasicVector) -> None:
-            output.SetFromVector(free_body_state_to_dq(self._state.Eval(context))[1])
+            output.SetFromVector(free_body_dual_velocity(self._state.Eval(context)))
 
         self.DeclareVectorOutputPort("pose", 8, pose, prerequisites_of_calc=prerequisites)
         self.DeclareVectorOutputPort(
@@ -89,7 +97,7 @@ class BodyDualForceToSpatialForce(LeafSystem):
     coordinates; ``pose`` is q_BI, used for R_IB.
     """
 
-    def __init__(self, body_index) -> None:
+    def __init__(self, body_index: BodyIndex) -> None:
         super().__init__()
         self._body_index = body_index
         self._f = self.DeclareVectorInputPort("dual_force", 6)
@@ -162,7 +170,7 @@ class ChaserPlant(Diagram):
         self.inertia = I
 
     def set_pose_and_dual_velocity(
-        self, root_context, q_BI: np.ndarray, w_BI_B: np.ndarray
+        self, root_context: Context, q_BI: np.ndarray, w_BI_B: np.ndarray
     ) -> None:
         """Set the state from q_BI (8, unit) and w^B_{B/I} (6) in a context of the root diagram."""
         plant_context = self.plant.GetMyMutableContextFromRoot(root_context)

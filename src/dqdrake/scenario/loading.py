@@ -6,6 +6,7 @@ import dataclasses as dc
 import typing
 from pathlib import Path
 
+import numpy as np
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
@@ -64,8 +65,32 @@ def _check_keys(data, schema: type, path: str) -> None:
             _check_keys(value, options[names.index(value.tag)], sub)
         elif dc.is_dataclass(annotation):
             _check_keys(value, annotation, sub)
+        elif annotation is np.ndarray:
+            _check_array(value, sub)
         else:
             _check_scalar(value, annotation, sub)
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _check_array(value, path: str) -> None:
+    """A number, a list of numbers, or a rectangular list of such lists."""
+    if _is_number(value):
+        return
+    if not isinstance(value, list) or not value:
+        raise ScenarioError(f"{path} must be a non-empty list of numbers, got {value!r}")
+    if all(_is_number(v) for v in value):
+        return
+    if all(isinstance(v, list) and v and all(_is_number(x) for x in v) for v in value):
+        if len({len(v) for v in value}) == 1:
+            return
+        raise ScenarioError(
+            f"{path} must be a rectangular matrix (rows of equal length), "
+            f"got row lengths {[len(v) for v in value]}"
+        )
+    raise ScenarioError(f"{path} must hold numbers only, got {value!r}")
 
 
 _SCALARS = {

@@ -3,8 +3,8 @@
 A scenario file is one :class:`Scenario`. Choices between models are tagged unions, e.g.
 ``controller: !VelocityFree {kp: 0.2, kd: 0.4, kf: 10.0}``. Angles given in degrees end in
 ``_deg``; everything else is SI. Quaternions are scalar first; one printed to four decimals (as
-the seed prints them) is normalised, one further than ``UNIT_TOLERANCE`` from unit norm is an
-error.
+the seed prints them: its norm is then within 1e-4 of 1) is normalised; one further than
+``UNIT_TOLERANCE`` from unit norm is an error.
 """
 
 import dataclasses as dc
@@ -12,7 +12,7 @@ from typing import Union
 
 import numpy as np
 
-UNIT_TOLERANCE = 1e-3
+UNIT_TOLERANCE = 1e-4
 
 
 class ScenarioError(ValueError):
@@ -21,7 +21,8 @@ class ScenarioError(ValueError):
 
 @dc.dataclass
 class RigidBody:
-    """Mass properties of the controlled body about its centre of mass, body axes."""
+    """Mass [kg] and inertia [kg m^2] about the centre of mass in body axes: a 3x3 matrix, or
+    the three principal moments when the body axes are principal."""
 
     mass: float = 1.0
     inertia: np.ndarray = dc.field(default_factory=lambda: np.eye(3))
@@ -94,6 +95,7 @@ class Scenario:
     simulation: Simulation = dc.field(default_factory=Simulation)
 
 
+CONTROLLER_GAINS = {VelocityFeedback: ("kp", "kd"), VelocityFree: ("kp", "kd", "kf")}
 FIXED_STEP_INTEGRATORS = ("explicit_euler", "runge_kutta2")
 INTEGRATORS = (
     *FIXED_STEP_INTEGRATORS,
@@ -173,7 +175,7 @@ def validate(scenario: Scenario) -> Scenario:
             raise ScenarioError(f"reference.{field} must be non-negative")
 
     c = scenario.controller
-    for gain in [f.name for f in dc.fields(c)]:
+    for gain in CONTROLLER_GAINS[type(c)]:
         _positive(getattr(c, gain), f"controller.{gain}")
 
     sim = scenario.simulation

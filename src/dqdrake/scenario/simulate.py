@@ -9,7 +9,7 @@ from collections.abc import Callable
 
 import numpy as np
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
-from pydrake.systems.framework import EventStatus
+from pydrake.systems.framework import Diagram, EventStatus
 
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.scenario.builders import LOGGED_SIGNALS, build_diagram, create_initial_context
@@ -31,6 +31,7 @@ class SimulationResult:
     metrics: dict[str, float]
     logs: dict[str, np.ndarray]
     times: np.ndarray
+    diagram: Diagram = dc.field(repr=False)
 
     def summary(self) -> dict:
         """The summary.json of DESIGN.md."""
@@ -45,14 +46,14 @@ class SimulationResult:
         }
 
 
-def _state_monitor(diagram) -> tuple[Callable, list[str]]:
+def _state_monitor(diagram: Diagram) -> tuple[Callable, list[str]]:
     """A Simulator monitor that stops the run on a non-finite state, recording why."""
     reasons: list[str] = []
 
     def monitor(context) -> EventStatus:
         x = context.get_continuous_state_vector().CopyToVector()
         if not np.all(np.isfinite(x)):
-            reasons.append(f"non-finite state at t={context.get_time():.2f} s")
+            reasons.append(f"stopped at t={context.get_time():.2f} s: non-finite state")
             return EventStatus.ReachedTermination(diagram, reasons[-1])
         return EventStatus.Succeeded()
 
@@ -65,6 +66,9 @@ def simulate(
     progress: ProgressCallback | None = None,
 ) -> SimulationResult:
     """Build, initialise and run ``scenario``; never writes files.
+
+    A run that fails (non-finite state, integrator failure) returns with status "stopped", the
+    reason, and the logs and metrics up to the last finite sample.
 
     ``duration`` overrides ``scenario.simulation.duration``; ``progress(t, t_final)`` is called
     about a hundred times along the run.
@@ -90,7 +94,11 @@ def simulate(
     wall_start = time.perf_counter()
     chunks = 100
     for k in range(1, chunks + 1):
-        status = simulator.AdvanceTo(t_final * k / chunks)
+        try:
+            status = simulator.AdvanceTo(t_final * k / chunks)
+        except RuntimeError as error:
+            reasons.append(f"simulation failed at t={context.get_time():.2f} s: {error}")
+            break
         if progress is not None:
             progress(context.get_time(), t_final)
         if status.reason() != status.ReturnReason.kReachedBoundaryTime:
@@ -105,25 +113,30 @@ def simulate(
         times = log.sample_times().copy()
         logs[signal] = log.data().T.copy()
 
-    stopped = bool(reasons)
     metrics: dict[str, float] = {}
-    if len(times) > 0 and np.all(np.isfinite(logs["pose"])):
-        errors = tracking_errors(
-            logs["pose"],
-            logs["dual_velocity"],
-            logs["reference_pose"],
-            logs["reference_dual_velocity"],
-        )
-        metrics = pose_tracking_metrics(errors, logs["dual_force"])
+    finite = np.all(np.isfinite(np.hstack(list(logs.values()))), axis=1)
+    n = len(times) if finite.all() else int(np.argmin(finite))
+    if n > 0:
+        with np.errstate(over="ignore", invalid="ignore"):
+            errors = tracking_errors(
+                logs["pose"][:n],
+                logs["dual_velocity"][:n],
+                logs["reference_pose"][:n],
+                logs["reference_dual_velocity"][:n],
+            )
+            metrics = pose_tracking_metrics(errors, logs["dual_force"][:n])
         logs.update({f"error_{k}": v for k, v in errors.items()})
+        logs = {k: v[:n] for k, v in logs.items()}
+        times = times[:n]
     return SimulationResult(
         scenario=scenario.name,
         seed=scenario.seed,
-        status="stopped" if stopped else "completed",
-        reason=reasons[-1] if stopped else None,
+        status="stopped" if reasons else "completed",
+        reason=reasons[-1] if reasons else None,
         sim_time_s=float(context.get_time()),
         wall_time_s=round(wall_time, 3),
         metrics={k: (v if math.isfinite(v) else None) for k, v in metrics.items()},
         logs=logs,
         times=times,
+        diagram=diagram,
     )
