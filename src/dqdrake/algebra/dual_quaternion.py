@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dqdrake.algebra._value import ArrayValue
 from dqdrake.algebra.quaternion import (
     ArrayLike,
     Quaternion,
@@ -267,18 +268,13 @@ def dq_sclerp(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
     return dq_mul(a, dq_exp(t * dq_log(delta)))
 
 
-class DualQuaternion:
+class DualQuaternion(ArrayValue):
     """An immutable dual quaternion q = q_r + eps q_d stored as ``[q_r, q_d]``."""
 
-    __slots__ = ("_a",)
-    __array_ufunc__ = None
-
-    def __init__(self, q: ArrayLike) -> None:
-        a = np.array(q, dtype=float).reshape(-1)
-        if a.shape != (8,):
-            raise ValueError(f"a dual quaternion has 8 elements [q_r, q_d], got {len(a)}")
-        a.flags.writeable = False
-        self._a = a
+    __slots__ = ()
+    SIZE = 8
+    LAYOUT = "[q_r, q_d]"
+    PRODUCT = staticmethod(dq_mul)
 
     @classmethod
     def from_parts(cls, real: Quaternion | ArrayLike, dual: Quaternion | ArrayLike):
@@ -325,12 +321,6 @@ class DualQuaternion:
         R = quat_to_rotation(self._a[:4] / np.linalg.norm(self._a[:4]))
         return RigidTransform(RotationMatrix(R), dq_translation_in_parent(self._a))
 
-    def as_array(self) -> np.ndarray:
-        return self._a.copy()
-
-    def __array__(self, dtype=None, copy=None) -> np.ndarray:
-        return self._a.astype(dtype) if dtype is not None else self._a.copy()
-
     @property
     def real(self) -> Quaternion:
         return Quaternion(self._a[:4])
@@ -338,39 +328,6 @@ class DualQuaternion:
     @property
     def dual(self) -> Quaternion:
         return Quaternion(self._a[4:])
-
-    def __mul__(self, other: DualQuaternion | float) -> DualQuaternion:
-        if isinstance(other, DualQuaternion):
-            return DualQuaternion(dq_mul(self._a, other._a))
-        return DualQuaternion(self._a * float(other))
-
-    def __rmul__(self, other: float) -> DualQuaternion:
-        return DualQuaternion(self._a * float(other))
-
-    def __rmatmul__(self, M: np.ndarray) -> DualQuaternion:
-        """M * q (the star product of §2.2): the 8x8 matrix acting on [q]."""
-        return DualQuaternion(np.asarray(M) @ self._a)
-
-    def __add__(self, other: DualQuaternion) -> DualQuaternion:
-        return DualQuaternion(self._a + other._a)
-
-    def __sub__(self, other: DualQuaternion) -> DualQuaternion:
-        return DualQuaternion(self._a - other._a)
-
-    def __neg__(self) -> DualQuaternion:
-        return DualQuaternion(-self._a)
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, DualQuaternion) and bool(np.array_equal(self._a, other._a))
-
-    def __hash__(self) -> int:
-        return hash((self._a + 0.0).tobytes())
-
-    def __repr__(self) -> str:
-        return f"DualQuaternion({np.array2string(self._a, precision=6, separator=', ')})"
-
-    def isclose(self, other: DualQuaternion, atol: float = 1e-12) -> bool:
-        return bool(np.allclose(self._a, other._a, rtol=0.0, atol=atol))
 
     def conj(self) -> DualQuaternion:
         return DualQuaternion(dq_conj(self._a))

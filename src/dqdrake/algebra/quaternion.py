@@ -15,6 +15,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dqdrake.algebra._value import ArrayValue
+
 if TYPE_CHECKING:
     from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
     from pydrake.math import RotationMatrix
@@ -187,18 +189,13 @@ def quat_log(q: np.ndarray) -> np.ndarray:
     return math.atan2(s, q[0]) / s * q[1:]
 
 
-class Quaternion:
+class Quaternion(ArrayValue):
     """An immutable quaternion q = (q0, q_bar), stored as ``[q0, q1, q2, q3]``."""
 
-    __slots__ = ("_a",)
-    __array_ufunc__ = None
-
-    def __init__(self, q: ArrayLike) -> None:
-        a = np.array(q, dtype=float).reshape(-1)
-        if a.shape != (4,):
-            raise ValueError(f"a quaternion has 4 elements [q0, q1, q2, q3], got {len(a)}")
-        a.flags.writeable = False
-        self._a = a
+    __slots__ = ()
+    SIZE = 4
+    LAYOUT = "[q0, q1, q2, q3]"
+    PRODUCT = staticmethod(quat_mul)
 
     @classmethod
     def identity(cls) -> Quaternion:
@@ -252,9 +249,6 @@ class Quaternion:
 
         return RotationMatrix(self.to_drake())
 
-    def as_array(self) -> np.ndarray:
-        return self._a.copy()
-
     @property
     def scalar(self) -> float:
         return float(self._a[0])
@@ -262,42 +256,6 @@ class Quaternion:
     @property
     def vector(self) -> np.ndarray:
         return self._a[1:].copy()
-
-    def __array__(self, dtype=None, copy=None) -> np.ndarray:
-        return self._a.astype(dtype) if dtype is not None else self._a.copy()
-
-    def __mul__(self, other: Quaternion | float) -> Quaternion:
-        if isinstance(other, Quaternion):
-            return Quaternion(quat_mul(self._a, other._a))
-        return Quaternion(self._a * float(other))
-
-    def __rmul__(self, other: float) -> Quaternion:
-        return Quaternion(self._a * float(other))
-
-    def __rmatmul__(self, M: np.ndarray) -> Quaternion:
-        """M * q of §2.1: the 4x4 matrix acting on [q]."""
-        return Quaternion(np.asarray(M) @ self._a)
-
-    def __add__(self, other: Quaternion) -> Quaternion:
-        return Quaternion(self._a + other._a)
-
-    def __sub__(self, other: Quaternion) -> Quaternion:
-        return Quaternion(self._a - other._a)
-
-    def __neg__(self) -> Quaternion:
-        return Quaternion(-self._a)
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, Quaternion) and bool(np.array_equal(self._a, other._a))
-
-    def __hash__(self) -> int:
-        return hash((self._a + 0.0).tobytes())
-
-    def __repr__(self) -> str:
-        return f"Quaternion({np.array2string(self._a, precision=6, separator=', ')})"
-
-    def isclose(self, other: Quaternion, atol: float = 1e-12) -> bool:
-        return bool(np.allclose(self._a, other._a, rtol=0.0, atol=atol))
 
     def conj(self) -> Quaternion:
         return Quaternion(quat_conj(self._a))
