@@ -19,6 +19,8 @@ from dqdrake.dynamics.kinematics import (
     parent_to_body_dual_velocity,
     pose_derivative,
     relative_dual_velocity,
+    six_in_child,
+    six_in_parent,
 )
 from dqdrake.dynamics.rigid_body import (
     cross6,
@@ -50,6 +52,8 @@ __all__ = [
     "pose_derivative",
     "relative_dual_velocity",
     "relative_dual_velocity_derivative",
+    "six_in_child",
+    "six_in_parent",
     "star6",
     "swap6",
 ]

@@ -23,14 +23,24 @@ def pose_derivative(q_XY: np.ndarray, w_XY_X: np.ndarray) -> np.ndarray:
     return 0.5 * dq_mul(q_XY, six_to_dq(w_XY_X))
 
 
+def six_in_child(q_XY: np.ndarray, v_Y: np.ndarray) -> np.ndarray:
+    """The six-vector of q_XY* v^Y q_XY: a dual vector of Y coordinates in X (Eq. 48)."""
+    return dq_to_six(dual_vector_in_child(q_XY, six_to_dq(v_Y)))
+
+
+def six_in_parent(q_XY: np.ndarray, v_X: np.ndarray) -> np.ndarray:
+    """The six-vector of q_XY v^X q_XY*: a dual vector of X coordinates in Y (Eq. 49)."""
+    return dq_to_six(dual_vector_in_parent(q_XY, six_to_dq(v_X)))
+
+
 def body_to_parent_dual_velocity(q_BI: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
     """w^I_{B/I} = q_BI w^B_{B/I} q_BI* = omega^I + eps (v^I - omega^I x r^I), Eq. (53)."""
-    return dq_to_six(dual_vector_in_parent(q_BI, six_to_dq(w_BI_B)))
+    return six_in_parent(q_BI, w_BI_B)
 
 
 def parent_to_body_dual_velocity(q_BI: np.ndarray, w_BI_I: np.ndarray) -> np.ndarray:
     """w^B_{B/I} = q_BI* w^I_{B/I} q_BI, the inverse of Eq. (53)."""
-    return dq_to_six(dual_vector_in_child(q_BI, six_to_dq(w_BI_I)))
+    return six_in_child(q_BI, w_BI_I)
 
 
 def error_dual_quaternion(q_BI: np.ndarray, q_DI: np.ndarray) -> np.ndarray:
@@ -40,7 +50,7 @@ def error_dual_quaternion(q_BI: np.ndarray, q_DI: np.ndarray) -> np.ndarray:
 
 def desired_velocity_in_body(q_BD: np.ndarray, w_DI_D: np.ndarray) -> np.ndarray:
     """w^B_{D/I} = q_BD* w^D_{D/I} q_BD (§2.2.2, after Eq. 55)."""
-    return dq_to_six(dual_vector_in_child(q_BD, six_to_dq(w_DI_D)))
+    return six_in_child(q_BD, w_DI_D)
 
 
 def relative_dual_velocity(q_BD: np.ndarray, w_BI_B: np.ndarray, w_DI_D: np.ndarray) -> np.ndarray:
