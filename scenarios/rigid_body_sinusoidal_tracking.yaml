@@ -13,7 +13,7 @@ initial_state:
   r_BD_B: [20.0, 20.0, 10.0]
   omega_BD_B: [-0.1, 0.2, -0.3]
   v_BD_B: [0.1, -0.2, 0.3]
-reference:
+reference: !SinusoidalReference
   q_DI_0: [1.0, 0.0, 0.0, 0.0]
   r_DI_I_0: [0.0, 0.0, 0.0]
   omega_amplitude: [0.1, 0.2, 0.3]

@@ -9,7 +9,8 @@ import pytest
 from dqdrake.scenario import ScenarioError, load_scenario, parse_scenario
 
 SCENARIOS = sorted((Path(__file__).parents[2] / "scenarios").glob("*.yaml"))
-BASE = (Path(__file__).parents[2] / "scenarios" / "rigid_body_sinusoidal_tracking.yaml").read_text()
+BASE_PATH = Path(__file__).parents[2] / "scenarios" / "rigid_body_sinusoidal_tracking.yaml"
+BASE = BASE_PATH.read_text()
 
 
 def test_scenarios_are_shipped():
@@ -23,7 +24,7 @@ def test_shipped_scenario_loads_and_is_named_after_its_file(path):
 
 
 def test_seed_data_of_section_3_3_1():
-    s = load_scenario(SCENARIOS[0])
+    s = load_scenario(BASE_PATH)
     np.testing.assert_allclose(s.body.inertia, np.diag([1.0, 0.63, 0.85]))
     np.testing.assert_allclose(s.initial_state.r_BD_B, [20, 20, 10])
     # The seed prints q_BD(0) to 4 decimals (norm 1.0000365); it is normalised on load.

@@ -21,6 +21,7 @@ METRICS = {
     "final_angular_velocity_error_deg_s",
     "max_control_force_n",
     "max_control_torque_n_m",
+    "delta_v_m_s",
 }
 
 
@@ -87,3 +88,13 @@ def test_divergent_run_stops_cleanly_with_reason_and_partial_logs():
     assert 0.0 < result.sim_time_s < 20.0
     assert len(result.times) > 0 and np.all(np.isfinite(result.logs["pose"]))
     assert set(result.metrics) == METRICS
+
+
+def test_delta_v_is_the_integral_of_the_control_force_over_mass():
+    scenario = load_scenario(SCENARIOS / f"{CASES[0]}.yaml")
+    scenario.simulation.log_period = 0.01
+    result = simulate(scenario, duration=20.0)
+    f = np.linalg.norm(result.logs["dual_force"][:, :3], axis=1) / scenario.body.mass
+    trapezoid = float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(result.times)))
+    # The integrator-held state vs the trapezoid rule on 10 ms samples of a smooth force.
+    assert result.metrics["delta_v_m_s"] == pytest.approx(trapezoid, rel=1e-3)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LinearSystem
 
 from dqdrake.algebra import dual_inertia_matrix
@@ -90,3 +90,8 @@ class VelocityFreePoseTracker(Diagram):
         builder.ExportOutput(law.get_output_port(), "dual_force")
         builder.ExportOutput(lti.get_output_port(), "filter_output")
         builder.BuildInto(self)
+        self._filter = lti
+
+    def set_filter_state(self, root_context: Context, x_p: np.ndarray) -> None:
+        """Set the filter state x_p (8) in a context of the root diagram (e.g. x_p(0) = q_BD(0))."""
+        self._filter.GetMyMutableContextFromRoot(root_context).SetContinuousState(x_p)

@@ -33,9 +33,20 @@ _TagLoader.add_multi_constructor(
 
 
 def _union_options(annotation) -> tuple[type, ...]:
+    """The dataclasses of a tagged union (an Optional[X] is X, untagged, not a union)."""
     if typing.get_origin(annotation) is typing.Union:
-        return tuple(a for a in typing.get_args(annotation) if dc.is_dataclass(a))
+        args = typing.get_args(annotation)
+        if type(None) not in args:
+            return tuple(a for a in args if dc.is_dataclass(a))
     return ()
+
+
+def _optional_of(annotation):
+    if typing.get_origin(annotation) is typing.Union:
+        args = [a for a in typing.get_args(annotation) if a is not type(None)]
+        if len(args) == 1:
+            return args[0]
+    return annotation
 
 
 def _check_keys(data, schema: type, path: str) -> None:
@@ -52,7 +63,9 @@ def _check_keys(data, schema: type, path: str) -> None:
         )
     for key, value in data.items():
         sub = f"{path}.{key}" if path else key
-        annotation = hints[key]
+        if value is None:
+            continue
+        annotation = _optional_of(hints[key])
         options = _union_options(annotation)
         if options:
             names = [o.__name__ for o in options]

@@ -8,7 +8,7 @@ the seed prints them: its norm is then within 1e-4 of 1) is normalised; one furt
 """
 
 import dataclasses as dc
-from typing import Union
+from typing import Optional, Union
 
 import numpy as np
 
@@ -53,6 +53,42 @@ class SinusoidalReference:
 
 
 @dc.dataclass
+class Ellipse:
+    """§3.3.2 relative motion: semi-axes a_e along I_T and b_e along J_T [m], at the target's
+    mean motion n."""
+
+    a_e: float = 10.0
+    b_e: float = 20.0
+
+
+@dc.dataclass
+class OrbitalReference:
+    """Target in a Table 2 orbit (``molniya`` or ``geo``), propagated under gravity (+ J2);
+    D starts at q_DT_0, r^T_D/T(0) = r_DT_T_0 and moves relative to T."""
+
+    orbit: str = "molniya"
+    j2: bool = True
+    q_DT_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    r_DT_T_0: np.ndarray = dc.field(default_factory=lambda: np.array([10.0, 0.0, 0.0]))
+    relative_motion: Ellipse = dc.field(default_factory=Ellipse)
+
+
+@dc.dataclass
+class OrbitalEnvironmentConfig:
+    """Eq. (72) on the chaser: each term switchable, f_d = [f_d, tau_d] in body axes [N, N m].
+
+    ``known``: the Chapter 3 controllers cancel these forces (their assumption iii); their
+    output is the total dual force and the control is f_c = f^B - (known environment).
+    """
+
+    gravity: bool = True
+    j2: bool = True
+    gravity_gradient: bool = True
+    f_d: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
+    known: bool = True
+
+
+@dc.dataclass
 class VelocityFeedback:
     """Theorem 1, Eq. (79)."""
 
@@ -67,6 +103,7 @@ class VelocityFree:
     kp: float = 0.2
     kd: float = 0.4
     kf: float = 1.0
+    filter_initial_state: str = "zero"  # or "pose_error": x_p(0) = q_BD(0) (§3.3.2)
 
 
 @dc.dataclass
@@ -88,13 +125,18 @@ class Scenario:
     seed: int = 1
     body: RigidBody = dc.field(default_factory=RigidBody)
     initial_state: RelativeInitialState = dc.field(default_factory=RelativeInitialState)
-    reference: SinusoidalReference = dc.field(default_factory=SinusoidalReference)
+    reference: Union[SinusoidalReference, OrbitalReference] = dc.field(  # noqa: UP007
+        default_factory=SinusoidalReference
+    )
+    environment: Optional[OrbitalEnvironmentConfig] = None  # noqa: UP045
     controller: Union[VelocityFeedback, VelocityFree] = dc.field(  # noqa: UP007
         default_factory=VelocityFeedback
     )
     simulation: Simulation = dc.field(default_factory=Simulation)
 
 
+ORBITS = ("molniya", "geo")
+FILTER_INITIAL_STATES = ("zero", "pose_error")
 CONTROLLER_GAINS = {VelocityFeedback: ("kp", "kd"), VelocityFree: ("kp", "kd", "kf")}
 FIXED_STEP_INTEGRATORS = ("explicit_euler", "runge_kutta2")
 INTEGRATORS = (
@@ -159,6 +201,39 @@ def validate(scenario: Scenario) -> Scenario:
     s.v_BD_B = _vector(s.v_BD_B, 3, "initial_state.v_BD_B")
 
     r = scenario.reference
+    if isinstance(r, OrbitalReference):
+        _validate_orbital_reference(r)
+    else:
+        _validate_sinusoidal_reference(r)
+    if scenario.environment is not None:
+        scenario.environment.f_d = _vector(scenario.environment.f_d, 6, "environment.f_d")
+        if not isinstance(r, OrbitalReference):
+            raise ScenarioError("environment needs an orbital reference (!OrbitalReference)")
+
+    c = scenario.controller
+    for gain in CONTROLLER_GAINS[type(c)]:
+        _positive(getattr(c, gain), f"controller.{gain}")
+    if isinstance(c, VelocityFree) and c.filter_initial_state not in FILTER_INITIAL_STATES:
+        raise ScenarioError(
+            f"controller.filter_initial_state must be one of {', '.join(FILTER_INITIAL_STATES)}, "
+            f"got {c.filter_initial_state!r}"
+        )
+
+    sim = scenario.simulation
+    _positive(sim.duration, "simulation.duration")
+    _positive(sim.accuracy, "simulation.accuracy")
+    _positive(sim.max_step, "simulation.max_step")
+    _positive(sim.log_period, "simulation.log_period")
+    if sim.integrator not in INTEGRATORS:
+        raise ScenarioError(
+            f"simulation.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
+        )
+    if scenario.seed < 0:
+        raise ScenarioError(f"seed must be a non-negative integer, got {scenario.seed}")
+    return scenario
+
+
+def _validate_sinusoidal_reference(r: SinusoidalReference) -> None:
     r.q_DI_0 = _unit_quaternion(r.q_DI_0, "reference.q_DI_0")
     for field in (
         "r_DI_I_0",
@@ -174,19 +249,11 @@ def validate(scenario: Scenario) -> Scenario:
         if np.any(getattr(r, field) < 0.0):
             raise ScenarioError(f"reference.{field} must be non-negative")
 
-    c = scenario.controller
-    for gain in CONTROLLER_GAINS[type(c)]:
-        _positive(getattr(c, gain), f"controller.{gain}")
 
-    sim = scenario.simulation
-    _positive(sim.duration, "simulation.duration")
-    _positive(sim.accuracy, "simulation.accuracy")
-    _positive(sim.max_step, "simulation.max_step")
-    _positive(sim.log_period, "simulation.log_period")
-    if sim.integrator not in INTEGRATORS:
-        raise ScenarioError(
-            f"simulation.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
-        )
-    if scenario.seed < 0:
-        raise ScenarioError(f"seed must be a non-negative integer, got {scenario.seed}")
-    return scenario
+def _validate_orbital_reference(r: OrbitalReference) -> None:
+    if r.orbit not in ORBITS:
+        raise ScenarioError(f"reference.orbit must be one of {', '.join(ORBITS)}, got {r.orbit!r}")
+    r.q_DT_0 = _unit_quaternion(r.q_DT_0, "reference.q_DT_0")
+    r.r_DT_T_0 = _vector(r.r_DT_T_0, 3, "reference.r_DT_T_0")
+    _positive(r.relative_motion.a_e, "reference.relative_motion.a_e")
+    _positive(r.relative_motion.b_e, "reference.relative_motion.b_e")

@@ -125,6 +125,7 @@ def simulate(
                 logs["reference_dual_velocity"][:n],
             )
             metrics = pose_tracking_metrics(errors, logs["dual_force"][:n])
+            metrics["delta_v_m_s"] = float(logs["delta_v"][n - 1, 0])
         logs.update({f"error_{k}": v for k, v in errors.items()})
         logs = {k: v[:n] for k, v in logs.items()}
         times = times[:n]

@@ -1,0 +1,53 @@
+"""The orbital environment of Eq. (72) as a system feeding the chaser plant."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+from dqdrake.algebra import dq_translation_in_parent, dual_inertia_matrix
+from dqdrake.dynamics.environment import environment_dual_force
+
+
+class OrbitalEnvironment(LeafSystem):
+    """f^B_g + f^B_grad_g + f^B_J2 + f^B_d (Eqs. 72-78) on a body at pose q_BI in ECI.
+
+    @system
+    name: OrbitalEnvironment
+    input_ports:
+    - pose
+    output_ports:
+    - dual_force
+    @endsystem
+
+    ``pose`` is q_BI (8) with I the ECI frame; ``dual_force`` is [force, torque] (6) in body
+    coordinates. Each term is switchable; ``f_d`` is the constant disturbance [f_d, tau_d].
+    """
+
+    def __init__(
+        self,
+        mass: float,
+        inertia: np.ndarray,
+        gravity: bool = True,
+        j2: bool = True,
+        gravity_gradient: bool = True,
+        f_d: np.ndarray | None = None,
+    ) -> None:
+        super().__init__()
+        self._M = dual_inertia_matrix(mass, inertia)
+        self._switches = {"gravity": gravity, "j2": j2, "gravity_gradient": gravity_gradient}
+        self._f_d = None if f_d is None else np.asarray(f_d, dtype=float)
+        self._pose = self.DeclareVectorInputPort("pose", 8)
+        self.DeclareVectorOutputPort("dual_force", 6, self._calc)
+
+    def _calc(self, context: Context, output: BasicVector) -> None:
+        q_BI = self._pose.Eval(context)
+        output.SetFromVector(
+            environment_dual_force(
+                self._M,
+                q_BI[:4],
+                dq_translation_in_parent(q_BI),
+                f_d=self._f_d,
+                **self._switches,
+            )
+        )

@@ -1,0 +1,153 @@
+"""The target in orbit and a desired frame moving relative to it (seed §3.3.2)."""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+from typing import Protocol
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+from dqdrake.algebra import dq_mul, dq_normalize, dq_translation_in_parent, six_to_dq
+from dqdrake.dynamics.environment import gravity_acceleration, j2_acceleration
+from dqdrake.orbit.target_frame import (
+    desired_dual_acceleration,
+    desired_dual_velocity,
+    relative_dual_acceleration_in_parent,
+    relative_dual_velocity_in_parent,
+    target_dual_acceleration,
+    target_dual_velocity,
+)
+
+
+class RelativeMotion(Protocol):
+    """Motion of D relative to T in T coordinates: (omega, alpha, v, a) of D at time t."""
+
+    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
+
+
+@dc.dataclass(frozen=True)
+class EllipseMotion:
+    """§3.3.2: omega^T_D/T = [0, 0, n], v^T_D/T = [-a_e n sin nt, b_e n cos nt, 0].
+
+    Started at r^T_D/T(0) = [a_e, 0, 0], D's origin traces the ellipse with semi-axes a_e
+    along I_T and b_e along J_T.
+    """
+
+    a_e: float
+    b_e: float
+    n: float
+
+    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        c, s = math.cos(self.n * t), math.sin(self.n * t)
+        n = self.n
+        omega = np.array([0.0, 0.0, n])
+        v = np.array([-self.a_e * n * s, self.b_e * n * c, 0.0])
+        a = np.array([-self.a_e * n * n * c, -self.b_e * n * n * s, 0.0])
+        return omega, np.zeros(3), v, a
+
+
+class TargetReference(LeafSystem):
+    """Target translation under gravity (+ J2), the target frame T and the desired frame D.
+
+    @system
+    name: TargetReference
+    output_ports:
+    - pose
+    - dual_velocity
+    - dual_acceleration
+    - target_pose
+    @endsystem
+
+    Continuous state [r^I_T/I, v^I_T/I, q_TI, q_DT] (22). q_TI integrates Eq. (50) with
+    w^I_T/I = omega + eps (v - omega x r), omega = r x v / |r|^2; q_DT integrates Eq. (50)
+    with the relative motion. ``pose`` is q_DI = q_TI q_DT, ``dual_velocity`` w^D_D/I
+    (Eq. 86), ``dual_acceleration`` its derivative (Eq. 87), ``target_pose`` q_TI.
+    """
+
+    def __init__(
+        self,
+        r_TI_I: np.ndarray,
+        v_TI_I: np.ndarray,
+        q_TI: np.ndarray,
+        q_DT: np.ndarray,
+        relative_motion: RelativeMotion,
+        j2: bool = True,
+    ) -> None:
+        super().__init__()
+        self._motion = relative_motion
+        self._j2 = j2
+        x0 = np.concatenate((r_TI_I, v_TI_I, q_TI, q_DT))
+        self.DeclareContinuousState(BasicVector(x0))
+        prerequisites = {self.xc_ticket(), self.time_ticket()}
+        self.DeclareVectorOutputPort(
+            "pose", 8, self._calc_pose, prerequisites_of_calc={self.xc_ticket()}
+        )
+        self.DeclareVectorOutputPort(
+            "dual_velocity", 6, self._calc_velocity, prerequisites_of_calc=prerequisites
+        )
+        self.DeclareVectorOutputPort(
+            "dual_acceleration", 6, self._calc_acceleration, prerequisites_of_calc=prerequisites
+        )
+        self.DeclareVectorOutputPort(
+            "target_pose",
+            8,
+            lambda context, out: out.SetFromVector(self._split(context)[2]),
+            prerequisites_of_calc={self.xc_ticket()},
+        )
+
+    def _acceleration(self, r: np.ndarray) -> np.ndarray:
+        return gravity_acceleration(r) + (j2_acceleration(r) if self._j2 else 0.0)
+
+    @staticmethod
+    def _split(context: Context):
+        x = context.get_continuous_state_vector().CopyToVector()
+        return x[0:3], x[3:6], dq_normalize(x[6:14]), dq_normalize(x[14:22])
+
+    def _relative(self, t: float, q_DT: np.ndarray):
+        omega, alpha, v, a = self._motion.motion(t)
+        r = dq_translation_in_parent(q_DT)
+        return (
+            relative_dual_velocity_in_parent(r, omega, v),
+            relative_dual_acceleration_in_parent(r, omega, v, alpha, a),
+        )
+
+    def _calc_pose(self, context: Context, output: BasicVector) -> None:
+        _, _, q_TI, q_DT = self._split(context)
+        output.SetFromVector(dq_mul(q_TI, q_DT))
+
+    def _calc_velocity(self, context: Context, output: BasicVector) -> None:
+        r, v, q_TI, q_DT = self._split(context)
+        w_DT_T, _ = self._relative(context.get_time(), q_DT)
+        q_DI = dq_mul(q_TI, q_DT)
+        output.SetFromVector(desired_dual_velocity(q_DI, q_DT, target_dual_velocity(r, v), w_DT_T))
+
+    def _calc_acceleration(self, context: Context, output: BasicVector) -> None:
+        r, v, q_TI, q_DT = self._split(context)
+        w_DT_T, wdot_DT_T = self._relative(context.get_time(), q_DT)
+        q_DI = dq_mul(q_TI, q_DT)
+        output.SetFromVector(
+            desired_dual_acceleration(
+                q_DI,
+                q_DT,
+                target_dual_velocity(r, v),
+                w_DT_T,
+                target_dual_acceleration(r, v, self._acceleration(r)),
+                wdot_DT_T,
+            )
+        )
+
+    def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
+        x = context.get_continuous_state_vector().CopyToVector()
+        r, v, q_TI, q_DT = x[0:3], x[3:6], x[6:14], x[14:22]
+        w_DT_T, _ = self._relative(context.get_time(), q_DT)
+        xdot = np.concatenate(
+            (
+                v,
+                self._acceleration(r),
+                0.5 * dq_mul(six_to_dq(target_dual_velocity(r, v)), q_TI),  # Eq. (50)
+                0.5 * dq_mul(six_to_dq(w_DT_T), q_DT),  # Eq. (50)
+            )
+        )
+        derivatives.get_mutable_vector().SetFromVector(xdot)

@@ -1,0 +1,44 @@
+"""The §3.3.2 orbital scenarios, shortened forms (the full orbit is ~36,900 s)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dqdrake.scenario import build_diagram, create_initial_context, load_scenario, simulate
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+
+
+@pytest.mark.parametrize(
+    ("name", "duration"),
+    [
+        ("orbit_molniya_ellipse_tracking", 200.0),
+        ("orbit_molniya_ellipse_tracking_velocity_free", 100.0),
+    ],
+)
+def test_orbit_tracking_transient_converges(name, duration):
+    result = simulate(load_scenario(SCENARIOS / f"{name}.yaml"), duration=duration)
+    assert result.status == "completed"
+    r = np.linalg.norm(result.logs["error_r_BD_B"], axis=1)
+    # r(0) = |[5, 5, 5]| = 8.66 m; measured r(100 s) = 0.32 m (feedback), 0.72 m (free).
+    # The relative pose is a difference of ECI poses at ~4e7 m: float64 resolves ~1e-8 m.
+    assert r[0] == pytest.approx(np.sqrt(75.0), abs=5e-8)
+    assert r[-1] < 0.5 * r[0]
+    assert 0.0 < result.metrics["delta_v_m_s"] < 1.0
+
+
+def test_known_environment_is_compensated_in_the_control_force():
+    diagram = build_diagram(load_scenario(SCENARIOS / "orbit_molniya_ellipse_tracking.yaml"))
+    for name in ("environment", "known_environment", "control_force", "total_force", "delta_v"):
+        assert diagram.HasSubsystemNamed(name)
+
+
+def test_velocity_free_filter_starts_at_the_initial_pose_error():
+    scenario = load_scenario(SCENARIOS / "orbit_molniya_ellipse_tracking_velocity_free.yaml")
+    diagram = build_diagram(scenario)
+    context = create_initial_context(scenario, diagram)
+    controller = diagram.GetSubsystemByName("controller")
+    z = controller.GetOutputPort("filter_output").Eval(controller.GetMyContextFromRoot(context))
+    # x_p(0) = q_BD(0): z = kd kf (q_BD - x_p) = 0 at t = 0 (§3.3.2).
+    np.testing.assert_allclose(z, 0.0, atol=1e-12)
