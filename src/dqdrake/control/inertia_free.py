@@ -1,0 +1,183 @@
+"""The inertia-free adaptive pose-tracking controller of Theorem 3 (seed §5.1, Eqs. 158-162)
+and its nonadaptive form (Eq. 166), as plain functions on six-vectors.
+
+Gain matrices act on six-vectors as block diagonals: Kp = (K_r, K_q) on
+vec(q*(q^s - 1^s)) = [1/2 r^B_B/D, vec(q_BD)], Kd = (K_v, K_omega) and Kj = (K_f, K_tau) on
+swapped six-vectors [linear, angular]. v(M) = [I11, I12, I13, I22, I23, I33, m] (Eq. 160).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six, h, six_to_dq
+from dqdrake.control.laws import pose_error_feedback
+from dqdrake.dynamics import cross6, desired_velocity_in_body, star6, swap6
+from dqdrake.dynamics.environment import (
+    MU_EARTH,
+    gravity_acceleration,
+    gravity_gradient_dual_force,
+    j2_acceleration,
+)
+
+
+def _block(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    out = np.zeros((6, 6))
+    out[:3, :3], out[3:, 3:] = a, b
+    return out
+
+
+@dc.dataclass(frozen=True)
+class InertiaFreeGains:
+    """K_r, K_q, K_v, K_omega, K_f, K_tau (3x3, symmetric positive definite) and K_i (7x7)."""
+
+    K_r: np.ndarray
+    K_q: np.ndarray
+    K_v: np.ndarray
+    K_omega: np.ndarray
+    K_i: np.ndarray
+    K_f: np.ndarray
+    K_tau: np.ndarray
+
+    def __post_init__(self) -> None:
+        for field in dc.fields(self):
+            K = np.asarray(getattr(self, field.name), dtype=float)
+            size = 7 if field.name == "K_i" else 3
+            if K.shape != (size, size):
+                raise ValueError(f"{field.name} must be {size}x{size}, got shape {K.shape}")
+            if not np.allclose(K, K.T) or np.linalg.eigvalsh(K)[0] <= 0.0:
+                raise ValueError(f"{field.name} must be symmetric positive definite")
+            object.__setattr__(self, field.name, K)
+
+    @property
+    def Kp(self) -> np.ndarray:
+        return _block(self.K_r, self.K_q)
+
+    @property
+    def Kd(self) -> np.ndarray:
+        return _block(self.K_v, self.K_omega)
+
+    @property
+    def Kj(self) -> np.ndarray:
+        return _block(self.K_f, self.K_tau)
+
+
+_ONE_SWAP = np.array([0.0, 0, 0, 0, 1, 0, 0, 0])
+
+
+def pose_error_feedback_rate(q_BD: np.ndarray, w_BD_B: np.ndarray) -> np.ndarray:
+    """vec(d/dt q_BD*(q_BD^s - 1^s)) from Eq. (55): q' = 1/2 q w, (q*)' = -1/2 w q*."""
+    w = six_to_dq(w_BD_B)
+    q_dot = 0.5 * dq_mul(q_BD, w)
+    q_conj_dot = -0.5 * dq_mul(w, dq_conj(q_BD))
+    return dq_to_six(
+        dq_mul(q_conj_dot, dq_swap(q_BD) - _ONE_SWAP) + dq_mul(dq_conj(q_BD), dq_swap(q_dot))
+    )
+
+
+def sliding_variable(Kp: np.ndarray, q_BD: np.ndarray, w_BD_B: np.ndarray) -> np.ndarray:
+    """s = w^B_B/D + (Kp * (q*(q^s - 1^s)))^s, Eq. (159)."""
+    return w_BD_B + swap6(Kp @ pose_error_feedback(q_BD))
+
+
+@dc.dataclass(frozen=True)
+class EnvironmentModel:
+    """Which gravitational terms the controller models (Eq. 158's first three terms)."""
+
+    gravity: bool = True
+    j2: bool = True
+    gravity_gradient: bool = True
+
+
+def _gravity_terms(
+    M_hat: np.ndarray, model: EnvironmentModel, q_BI: np.ndarray, r_I: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(M_hat * (a_g + a_J2) + gravity-gradient dual force, a_g + a_J2 as a dual vector, r^B)."""
+    R_BI = _rotation_BI(q_BI)
+    r_B = R_BI @ r_I
+    a = np.zeros(6)
+    if model.gravity:
+        a[:3] += gravity_acceleration(r_B)
+    if model.j2:
+        a[:3] += R_BI @ j2_acceleration(r_I)
+    force = star6(M_hat, a)
+    if model.gravity_gradient:
+        force = force + gravity_gradient_dual_force(M_hat, r_B)
+    return force, a, r_B
+
+
+def _rotation_BI(q_BI: np.ndarray) -> np.ndarray:
+    from dqdrake.algebra import quat_to_rotation
+
+    return quat_to_rotation(q_BI / np.linalg.norm(q_BI)).T
+
+
+def inertia_free_dual_force(
+    M_hat: np.ndarray,
+    f_d_hat: np.ndarray,
+    gains: InertiaFreeGains,
+    model: EnvironmentModel,
+    q_BD: np.ndarray,
+    w_BI_B: np.ndarray,
+    w_DI_D: np.ndarray,
+    wdot_DI_D: np.ndarray,
+    q_BI: np.ndarray,
+    r_I: np.ndarray,
+) -> np.ndarray:
+    """The control dual force f^B_c of Eq. (158) (Eq. 166 with the true M and f_d).
+
+    ``q_BI`` is the 4-element attitude and ``r_I`` the position of B in ECI (for the
+    gravitational terms); the other arguments as in :func:`dqdrake.control.laws`.
+    """
+    w_DI_B = desired_velocity_in_body(q_BD, w_DI_D)
+    w_BD_B = w_BI_B - w_DI_B
+    s = sliding_variable(gains.Kp, q_BD, w_BD_B)
+    gravity_force, _, _ = _gravity_terms(M_hat, model, q_BI, r_I)
+    return (
+        -gravity_force
+        - f_d_hat
+        - pose_error_feedback(q_BD)
+        - gains.Kd @ swap6(s)
+        + cross6(w_BI_B, star6(M_hat, swap6(w_BI_B)))
+        + star6(M_hat, swap6(desired_velocity_in_body(q_BD, wdot_DI_D)))
+        + star6(M_hat, swap6(cross6(w_DI_B, w_BD_B)))
+        - star6(M_hat, gains.Kp @ pose_error_feedback_rate(q_BD, w_BD_B))
+    )
+
+
+def adaptation_rates(
+    gains: InertiaFreeGains,
+    model: EnvironmentModel,
+    q_BD: np.ndarray,
+    w_BI_B: np.ndarray,
+    w_DI_D: np.ndarray,
+    wdot_DI_D: np.ndarray,
+    q_BI: np.ndarray,
+    r_I: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(d v(M_hat)/dt, d f_d_hat/dt) of Eqs. (160) and (161).
+
+    The gravity-gradient term is h((s x 3 mu r / |r|^5)^s, (r)^s), re-derived from Eq. (158)
+    with Lemmas 37, 39 and 55 (the extracted text of Eq. 160 lost the factor and the power).
+    """
+    w_DI_B = desired_velocity_in_body(q_BD, w_DI_D)
+    w_BD_B = w_BI_B - w_DI_B
+    s = sliding_variable(gains.Kp, q_BD, w_BD_B)
+    s_dq, w_dq = six_to_dq(s), six_to_dq(w_BI_B)
+    _, a, r_B = _gravity_terms(np.eye(8), model, q_BI, r_I)
+    driving = (
+        -swap6(desired_velocity_in_body(q_BD, wdot_DI_D))
+        - swap6(cross6(w_DI_B, w_BD_B))
+        + gains.Kp @ pose_error_feedback_rate(q_BD, w_BD_B)
+        + a
+    )
+    rate = -h(dq_swap(six_to_dq(cross6(s, w_BI_B))), dq_swap(w_dq)) + h(
+        dq_swap(s_dq), six_to_dq(driving)
+    )
+    if model.gravity_gradient:
+        r = np.linalg.norm(r_B)
+        c = np.concatenate((3.0 * MU_EARTH * r_B / r**5, np.zeros(3)))
+        rate = rate + h(dq_swap(six_to_dq(cross6(s, c))), dq_swap(six_to_dq(np.r_[r_B, 0, 0, 0])))
+    return gains.K_i @ rate, gains.Kj @ swap6(s)
