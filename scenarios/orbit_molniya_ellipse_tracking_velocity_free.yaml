@@ -21,7 +21,7 @@ reference: !OrbitalReference
   j2: true
   q_DT_0: [1.0, 0.0, 0.0, 0.0]
   r_DT_T_0: [10.0, 0.0, 0.0]
-  relative_motion: {a_e: 10.0, b_e: 20.0}
+  relative_motion: !Ellipse {a_e: 10.0, b_e: 20.0}
 environment:
   gravity: true
   j2: true

@@ -42,3 +42,24 @@ def test_velocity_free_filter_starts_at_the_initial_pose_error():
     z = controller.GetOutputPort("filter_output").Eval(controller.GetMyContextFromRoot(context))
     # x_p(0) = q_BD(0): z = kd kf (q_BD - x_p) = 0 at t = 0 (§3.3.2).
     np.testing.assert_allclose(z, 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "orbit_molniya_approach_circumnavigate_dock",
+        "orbit_molniya_approach_circumnavigate_dock_nonadaptive",
+    ],
+)
+def test_approach_phase_transient(name):
+    # Shortened form of §5.3.1: the first 100 s of the approach. Measured r(100 s): 4e-4 m
+    # (nonadaptive, true M) and 0.12 m (adaptive, from zero estimates).
+    result = simulate(load_scenario(SCENARIOS / f"{name}.yaml"), duration=100.0)
+    assert result.status == "completed"
+    r = np.linalg.norm(result.logs["error_r_BD_B"], axis=1)
+    assert r[-1] < 0.1 * r[0]
+    estimates = result.logs["mass_inertia_estimate"]
+    if name.endswith("nonadaptive"):
+        np.testing.assert_array_equal(estimates[-1], [22.0, 0.2, 0.5, 20.0, 0.4, 23.0, 100.0])
+    else:
+        assert np.all(estimates[0] == 0.0) and estimates[-1, 6] > 0.0

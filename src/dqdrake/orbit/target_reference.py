@@ -48,6 +48,46 @@ class EllipseMotion:
         return omega, np.zeros(3), v, a
 
 
+@dc.dataclass(frozen=True)
+class ApproachCircumnavigateDock:
+    """§5.3.1's three phases of D relative to T (T coordinates), starting at [0, -start, 0]:
+
+    1. approach along J_T from -start to -radius at ``speed``;
+    2. one full circle of ``radius`` in the J_T-K_T plane, omega^T_D/T = [-n, 0, 0], D
+       turning with the circle (v = omega x r, so it keeps pointing at the target);
+    3. docking along J_T from -radius to -dock_end at ``speed``.
+
+    The seed writes phase 2's velocity as [0, -a_e n sin(nt), b_e n cos(nt)]; started where
+    phase 1 ends, that sign of v_y would circle a point 40 m from the target, so v_y here has
+    the sign that omega = [-n, 0, 0] implies.
+    """
+
+    n: float
+    start: float = 30.0
+    radius: float = 20.0
+    speed: float = 0.025
+    dock_end: float = 0.0
+
+    @property
+    def phase_ends(self) -> tuple[float, float, float]:
+        t1 = (self.start - self.radius) / self.speed
+        t2 = t1 + 2.0 * math.pi / self.n
+        return t1, t2, t2 + (self.radius - self.dock_end) / self.speed
+
+    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        t1, t2, t3 = self.phase_ends
+        zero = np.zeros(3)
+        if t < t1 or (t2 <= t < t3):
+            return zero, zero, np.array([0.0, self.speed, 0.0]), zero
+        if t1 <= t < t2:
+            n, R = self.n, self.radius
+            c, s = math.cos(n * (t - t1)), math.sin(n * (t - t1))
+            v = np.array([0.0, R * n * s, R * n * c])
+            a = np.array([0.0, R * n * n * c, -R * n * n * s])
+            return np.array([-n, 0.0, 0.0]), zero, v, a
+        return zero, zero, zero, zero
+
+
 class TargetReference(LeafSystem):
     """Target translation under gravity (+ J2), the target frame T and the desired frame D.
 

@@ -13,7 +13,12 @@ import numpy as np
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Adder, Gain, LogVectorOutput
 
-from dqdrake.algebra import dq_from_pose, dq_mul
+from dqdrake.algebra import (
+    dq_from_pose,
+    dq_mul,
+    dual_inertia_matrix,
+    vectorize_dual_inertia,
+)
 from dqdrake.analysis.delta_v import DeltaV
 from dqdrake.control import (
     DualVelocityReference,
@@ -21,13 +26,20 @@ from dqdrake.control import (
     VelocityFeedbackPoseTracker,
     VelocityFreePoseTracker,
 )
+from dqdrake.control.inertia_free import EnvironmentModel, InertiaFreeGains
+from dqdrake.control.inertia_free_tracker import InertiaFreePoseTracker
 from dqdrake.dynamics import desired_velocity_in_body, error_dual_quaternion
 from dqdrake.orbit import ChaserPlant
 from dqdrake.orbit.elements import GEO, MOLNIYA
 from dqdrake.orbit.environment_system import OrbitalEnvironment
 from dqdrake.orbit.target_frame import target_frame_pose
+from dqdrake.orbit.target_reference import (
+    ApproachCircumnavigateDock as ApproachCircumnavigateDockMotion,
+)
 from dqdrake.orbit.target_reference import EllipseMotion, TargetReference
 from dqdrake.scenario.schema import (
+    Ellipse,
+    InertiaFree,
     OrbitalReference,
     Scenario,
     SinusoidalReference,
@@ -66,19 +78,38 @@ def make_reference(reference: SinusoidalReference | OrbitalReference) -> LeafSys
     elements = ORBITS[reference.orbit]
     r, v = elements.to_state()
     motion = reference.relative_motion
+    n = elements.mean_motion()
+    if isinstance(motion, Ellipse):
+        relative = EllipseMotion(motion.a_e, motion.b_e, n)
+    else:
+        relative = ApproachCircumnavigateDockMotion(
+            n, motion.start, motion.radius, motion.speed, motion.dock_end
+        )
     return TargetReference(
         r,
         v,
         target_frame_pose(r, v),
         dq_from_pose(reference.q_DT_0, r_I=reference.r_DT_T_0),
-        EllipseMotion(motion.a_e, motion.b_e, elements.mean_motion()),
+        relative,
         j2=reference.j2,
     )
 
 
 def add_controller(builder: DiagramBuilder, scenario: Scenario) -> LeafSystem | Diagram:
     body, c = scenario.body, scenario.controller
-    if isinstance(c, VelocityFeedback):
+    if isinstance(c, InertiaFree):
+        gains = InertiaFreeGains(c.K_r, c.K_q, c.K_v, c.K_omega, c.K_i, c.K_f, c.K_tau)
+        model = EnvironmentModel(c.model_gravity, c.model_j2, c.model_gravity_gradient)
+        if c.adaptive:
+            v_M_0, f_d_0 = c.v_M_0, c.f_d_0
+        else:
+            v_M_0 = vectorize_dual_inertia(dual_inertia_matrix(body.mass, body.inertia))
+            e = scenario.environment
+            f_d_0 = e.f_d if e is not None else np.zeros(6)
+        system = InertiaFreePoseTracker(
+            gains, model, v_M_0, f_d_0, c.adaptive, c.freeze_adaptation_until
+        )
+    elif isinstance(c, VelocityFeedback):
         system = VelocityFeedbackPoseTracker(body.mass, body.inertia, c.kp, c.kd)
     elif isinstance(c, VelocityFree):
         system = VelocityFreePoseTracker(body.mass, body.inertia, c.kp, c.kd, c.kf)
@@ -118,7 +149,7 @@ def build_diagram(scenario: Scenario) -> Diagram:
     if scenario.environment is not None:
         environment = builder.AddNamedSystem("environment", _environment(scenario))
         builder.Connect(chaser.GetOutputPort("pose"), environment.get_input_port())
-        if scenario.environment.known:
+        if scenario.environment.known and not isinstance(scenario.controller, InertiaFree):
             # Assumption iii of Chapter 3: f_c = f^B - (known external dual force).
             known = builder.AddNamedSystem("known_environment", _environment(scenario))
             builder.Connect(chaser.GetOutputPort("pose"), known.get_input_port())
@@ -137,6 +168,12 @@ def build_diagram(scenario: Scenario) -> Diagram:
     delta_v = builder.AddNamedSystem("delta_v", DeltaV(scenario.body.mass))
     builder.Connect(control, delta_v.get_input_port())
 
+    if controller.HasOutputPort("mass_inertia_estimate"):
+        for port in ("mass_inertia_estimate", "disturbance_estimate"):
+            logger = LogVectorOutput(
+                controller.GetOutputPort(port), builder, scenario.simulation.log_period
+            )
+            logger.set_name(f"log_{port}")
     sources = {
         "pose": chaser.GetOutputPort("pose"),
         "dual_velocity": chaser.GetOutputPort("dual_velocity"),

@@ -62,6 +62,17 @@ class Ellipse:
 
 
 @dc.dataclass
+class ApproachCircumnavigateDock:
+    """§5.3.1: approach along J_T from -start to -radius at speed, one circle of radius in the
+    J_T-K_T plane at the mean motion, dock to -dock_end [m, m/s]."""
+
+    start: float = 30.0
+    radius: float = 20.0
+    speed: float = 0.025
+    dock_end: float = 0.0
+
+
+@dc.dataclass
 class OrbitalReference:
     """Target in a Table 2 orbit (``molniya`` or ``geo``), propagated under gravity (+ J2);
     D starts at q_DT_0, r^T_D/T(0) = r_DT_T_0 and moves relative to T."""
@@ -70,7 +81,9 @@ class OrbitalReference:
     j2: bool = True
     q_DT_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
     r_DT_T_0: np.ndarray = dc.field(default_factory=lambda: np.array([10.0, 0.0, 0.0]))
-    relative_motion: Ellipse = dc.field(default_factory=Ellipse)
+    relative_motion: Union[Ellipse, ApproachCircumnavigateDock] = dc.field(  # noqa: UP007
+        default_factory=Ellipse
+    )
 
 
 @dc.dataclass
@@ -107,6 +120,31 @@ class VelocityFree:
 
 
 @dc.dataclass
+class InertiaFree:
+    """Theorem 3, Eq. (158) (``adaptive: true``) or Eq. (166) with the true M and f_d.
+
+    Gains are 3x3 matrices or their diagonals (K_i: 7x7 or 7 entries); v_M_0 = initial
+    [I11, I12, I13, I22, I23, I33, m] estimate, f_d_0 = initial [f_d, tau_d] estimate.
+    ``model_*``: which gravitational terms the law compensates with M_hat.
+    """
+
+    adaptive: bool = True
+    K_r: np.ndarray = dc.field(default_factory=lambda: np.full(3, 0.1))
+    K_q: np.ndarray = dc.field(default_factory=lambda: np.full(3, 0.25))
+    K_v: np.ndarray = dc.field(default_factory=lambda: np.full(3, 15.0))
+    K_omega: np.ndarray = dc.field(default_factory=lambda: np.full(3, 15.0))
+    K_i: np.ndarray = dc.field(default_factory=lambda: np.full(7, 100.0))
+    K_f: np.ndarray = dc.field(default_factory=lambda: np.full(3, 0.8))
+    K_tau: np.ndarray = dc.field(default_factory=lambda: np.full(3, 0.8))
+    v_M_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(7))
+    f_d_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
+    freeze_adaptation_until: float = 0.0
+    model_gravity: bool = True
+    model_j2: bool = True
+    model_gravity_gradient: bool = True
+
+
+@dc.dataclass
 class Simulation:
     """How to integrate: Drake integrator name, target accuracy (error-controlled integrators),
     step bound (the fixed step of explicit_euler and runge_kutta2) and log period, all SI."""
@@ -129,7 +167,7 @@ class Scenario:
         default_factory=SinusoidalReference
     )
     environment: Optional[OrbitalEnvironmentConfig] = None  # noqa: UP045
-    controller: Union[VelocityFeedback, VelocityFree] = dc.field(  # noqa: UP007
+    controller: Union[VelocityFeedback, VelocityFree, InertiaFree] = dc.field(  # noqa: UP007
         default_factory=VelocityFeedback
     )
     simulation: Simulation = dc.field(default_factory=Simulation)
@@ -137,7 +175,20 @@ class Scenario:
 
 ORBITS = ("molniya", "geo")
 FILTER_INITIAL_STATES = ("zero", "pose_error")
-CONTROLLER_GAINS = {VelocityFeedback: ("kp", "kd"), VelocityFree: ("kp", "kd", "kf")}
+CONTROLLER_GAINS = {
+    VelocityFeedback: ("kp", "kd"),
+    VelocityFree: ("kp", "kd", "kf"),
+    InertiaFree: (),
+}
+INERTIA_FREE_GAINS = (
+    ("K_r", 3),
+    ("K_q", 3),
+    ("K_v", 3),
+    ("K_omega", 3),
+    ("K_i", 7),
+    ("K_f", 3),
+    ("K_tau", 3),
+)
 FIXED_STEP_INTEGRATORS = ("explicit_euler", "runge_kutta2")
 INTEGRATORS = (
     *FIXED_STEP_INTEGRATORS,
@@ -213,6 +264,8 @@ def validate(scenario: Scenario) -> Scenario:
     c = scenario.controller
     for gain in CONTROLLER_GAINS[type(c)]:
         _positive(getattr(c, gain), f"controller.{gain}")
+    if isinstance(c, InertiaFree):
+        _validate_inertia_free(c)
     if isinstance(c, VelocityFree) and c.filter_initial_state not in FILTER_INITIAL_STATES:
         raise ScenarioError(
             f"controller.filter_initial_state must be one of {', '.join(FILTER_INITIAL_STATES)}, "
@@ -255,5 +308,31 @@ def _validate_orbital_reference(r: OrbitalReference) -> None:
         raise ScenarioError(f"reference.orbit must be one of {', '.join(ORBITS)}, got {r.orbit!r}")
     r.q_DT_0 = _unit_quaternion(r.q_DT_0, "reference.q_DT_0")
     r.r_DT_T_0 = _vector(r.r_DT_T_0, 3, "reference.r_DT_T_0")
-    _positive(r.relative_motion.a_e, "reference.relative_motion.a_e")
-    _positive(r.relative_motion.b_e, "reference.relative_motion.b_e")
+    for field in dc.fields(r.relative_motion):
+        _positive(
+            getattr(r.relative_motion, field.name),
+            f"reference.relative_motion.{field.name}",
+            allow_zero=field.name == "dock_end",
+        )
+
+
+def _gain_matrix(value, size: int, field: str) -> np.ndarray:
+    K = np.asarray(value, dtype=float)
+    if K.shape == (size,):
+        K = np.diag(K)
+    if K.shape != (size, size):
+        raise ScenarioError(
+            f"{field} must be {size} diagonal entries or a {size}x{size} matrix, "
+            f"got shape {K.shape}"
+        )
+    if not np.allclose(K, K.T) or np.linalg.eigvalsh(K)[0] <= 0.0:
+        raise ScenarioError(f"{field} must be symmetric positive definite")
+    return K
+
+
+def _validate_inertia_free(c: InertiaFree) -> None:
+    for name, size in INERTIA_FREE_GAINS:
+        setattr(c, name, _gain_matrix(getattr(c, name), size, f"controller.{name}"))
+    c.v_M_0 = _vector(c.v_M_0, 7, "controller.v_M_0")
+    c.f_d_0 = _vector(c.f_d_0, 6, "controller.f_d_0")
+    _positive(c.freeze_adaptation_until, "controller.freeze_adaptation_until", allow_zero=True)

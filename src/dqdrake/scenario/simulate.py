@@ -12,7 +12,7 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import Diagram, EventStatus
 
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
-from dqdrake.scenario.builders import LOGGED_SIGNALS, build_diagram, create_initial_context
+from dqdrake.scenario.builders import build_diagram, create_initial_context
 from dqdrake.scenario.schema import FIXED_STEP_INTEGRATORS, Scenario, validate
 
 ProgressCallback = Callable[[float, float], None]
@@ -108,10 +108,11 @@ def simulate(
 
     logs: dict[str, np.ndarray] = {}
     times = np.zeros(0)
-    for signal in LOGGED_SIGNALS:
-        log = diagram.GetSubsystemByName(f"log_{signal}").FindLog(context)
-        times = log.sample_times().copy()
-        logs[signal] = log.data().T.copy()
+    for system in diagram.GetSystems():
+        if system.get_name().startswith("log_"):
+            log = system.FindLog(context)
+            times = log.sample_times().copy()
+            logs[system.get_name()[4:]] = log.data().T.copy()
 
     metrics: dict[str, float] = {}
     finite = np.all(np.isfinite(np.hstack(list(logs.values()))), axis=1)

@@ -1,0 +1,111 @@
+"""The inertia-free pose tracker of Theorem 3 (Eq. 158) and its nonadaptive form (Eq. 166)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+from dqdrake.algebra import dq_translation_in_parent, dual_inertia_from_vector
+from dqdrake.control.inertia_free import (
+    EnvironmentModel,
+    InertiaFreeGains,
+    adaptation_rates,
+    inertia_free_dual_force,
+)
+from dqdrake.dynamics import error_dual_quaternion
+
+
+class InertiaFreePoseTracker(LeafSystem):
+    """The control dual force f^B_c of Eq. (158), adapting v(M_hat) and f_d_hat (Eqs. 160-161).
+
+    @system
+    name: InertiaFreePoseTracker
+    input_ports:
+    - pose
+    - dual_velocity
+    - reference_pose
+    - reference_dual_velocity
+    - reference_dual_acceleration
+    output_ports:
+    - dual_force
+    - mass_inertia_estimate
+    - disturbance_estimate
+    @endsystem
+
+    ``pose`` q_BI (8, I = ECI), ``dual_velocity`` w^B_B/I (6), reference as for the Chapter 3
+    trackers. ``dual_force`` is the control f^B_c = [f, tau] (6), not the total force: the
+    modelled gravity, J2 and gravity gradient (``model``) are compensated with M_hat inside.
+    ``mass_inertia_estimate`` is v(M_hat) = [I11, I12, I13, I22, I23, I33, m] and
+    ``disturbance_estimate`` f_d_hat (continuous state; constant when not adaptive).
+
+    Nonadaptive (Eq. 166): ``adaptive=False`` and the estimates are held at ``v_M_0`` and
+    ``f_d_0`` (pass the true values). Adaptation is frozen before ``freeze_until`` seconds.
+    """
+
+    def __init__(
+        self,
+        gains: InertiaFreeGains,
+        model: EnvironmentModel,
+        v_M_0: np.ndarray,
+        f_d_0: np.ndarray,
+        adaptive: bool = True,
+        freeze_until: float = 0.0,
+    ) -> None:
+        super().__init__()
+        self._gains, self._model = gains, model
+        self._adaptive, self._freeze_until = adaptive, float(freeze_until)
+        self._pose = self.DeclareVectorInputPort("pose", 8)
+        self._w = self.DeclareVectorInputPort("dual_velocity", 6)
+        self._q_DI = self.DeclareVectorInputPort("reference_pose", 8)
+        self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
+        self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
+        self.DeclareContinuousState(BasicVector(np.concatenate((v_M_0, f_d_0))))
+        self.DeclareVectorOutputPort("dual_force", 6, self._calc_force)
+        self.DeclareVectorOutputPort(
+            "mass_inertia_estimate",
+            7,
+            lambda context, out: out.SetFromVector(self._estimates(context)[0]),
+            prerequisites_of_calc={self.xc_ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "disturbance_estimate",
+            6,
+            lambda context, out: out.SetFromVector(self._estimates(context)[1]),
+            prerequisites_of_calc={self.xc_ticket()},
+        )
+
+    @staticmethod
+    def _estimates(context: Context) -> tuple[np.ndarray, np.ndarray]:
+        x = context.get_continuous_state_vector().CopyToVector()
+        return x[:7], x[7:]
+
+    def _arguments(self, context: Context):
+        q_BI = self._pose.Eval(context)
+        q_BD = error_dual_quaternion(q_BI, self._q_DI.Eval(context))
+        return (
+            q_BD,
+            self._w.Eval(context),
+            self._w_DI.Eval(context),
+            self._wdot_DI.Eval(context),
+            q_BI[:4],
+            dq_translation_in_parent(q_BI),
+        )
+
+    def _calc_force(self, context: Context, output: BasicVector) -> None:
+        v_M, f_d = self._estimates(context)
+        output.SetFromVector(
+            inertia_free_dual_force(
+                dual_inertia_from_vector(v_M),
+                f_d,
+                self._gains,
+                self._model,
+                *self._arguments(context),
+            )
+        )
+
+    def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
+        if not self._adaptive or context.get_time() < self._freeze_until:
+            derivatives.get_mutable_vector().SetFromVector(np.zeros(13))
+            return
+        dv, df = adaptation_rates(self._gains, self._model, *self._arguments(context))
+        derivatives.get_mutable_vector().SetFromVector(np.concatenate((dv, df)))

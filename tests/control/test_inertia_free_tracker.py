@@ -1,0 +1,68 @@
+"""The InertiaFreePoseTracker system against its functional core (Eqs. 158-161)."""
+
+import numpy as np
+
+from dqdrake.algebra import DualQuaternion, Quaternion, dual_inertia_from_vector
+from dqdrake.control.inertia_free import (
+    EnvironmentModel,
+    InertiaFreeGains,
+    adaptation_rates,
+    inertia_free_dual_force,
+)
+from dqdrake.control.inertia_free_tracker import InertiaFreePoseTracker
+from dqdrake.dynamics import error_dual_quaternion
+from dqdrake.orbit.elements import MOLNIYA
+
+I3 = np.eye(3)
+GAINS = InertiaFreeGains(0.1 * I3, 0.25 * I3, 15 * I3, 15 * I3, 100 * np.eye(7), 0.8 * I3, 0.8 * I3)
+r_I, _ = MOLNIYA.to_state()
+Q_BI = DualQuaternion.from_pose(Quaternion.from_euler321(0.2, 0.3, -0.4), r_I=r_I).as_array()
+Q_DI = DualQuaternion.from_pose(
+    Quaternion.from_euler321(-0.1, 0.2, 0.1), r_I=r_I + np.array([3.0, -2.0, 1.0])
+).as_array()
+W_BI = np.array([0.01, -0.02, 0.005, 100.0, 1500.0, -300.0])
+W_DI = np.array([0.0, 0.0, 1e-4, 100.1, 1499.0, -300.2])
+WDOT_DI = np.array([0.0, 1e-7, 0.0, 0.3, -0.2, 0.1])
+V_M_0 = np.array([10.0, 0.1, 0.2, 12.0, 0.3, 11.0, 50.0])
+F_D_0 = np.full(6, 0.001)
+
+
+def _tracker(**kwargs):
+    tracker = InertiaFreePoseTracker(GAINS, EnvironmentModel(), V_M_0, F_D_0, **kwargs)
+    context = tracker.CreateDefaultContext()
+    for name, value in [
+        ("pose", Q_BI),
+        ("dual_velocity", W_BI),
+        ("reference_pose", Q_DI),
+        ("reference_dual_velocity", W_DI),
+        ("reference_dual_acceleration", WDOT_DI),
+    ]:
+        tracker.GetInputPort(name).FixValue(context, value)
+    return tracker, context
+
+
+def test_tracker_wires_eq_158_and_the_adaptation_laws():
+    tracker, context = _tracker()
+    args = (error_dual_quaternion(Q_BI, Q_DI), W_BI, W_DI, WDOT_DI, Q_BI[:4], r_I)
+    expected_force = inertia_free_dual_force(
+        dual_inertia_from_vector(V_M_0), F_D_0, GAINS, EnvironmentModel(), *args
+    )
+    np.testing.assert_allclose(
+        tracker.GetOutputPort("dual_force").Eval(context), expected_force, rtol=1e-12
+    )
+    dv, df = adaptation_rates(GAINS, EnvironmentModel(), *args)
+    np.testing.assert_allclose(
+        tracker.EvalTimeDerivatives(context).CopyToVector(), np.concatenate((dv, df)), rtol=1e-12
+    )
+    np.testing.assert_array_equal(
+        tracker.GetOutputPort("mass_inertia_estimate").Eval(context), V_M_0
+    )
+
+
+def test_nonadaptive_and_frozen_trackers_hold_their_estimates():
+    for kwargs in ({"adaptive": False}, {"freeze_until": 10.0}):
+        tracker, context = _tracker(**kwargs)
+        np.testing.assert_array_equal(tracker.EvalTimeDerivatives(context).CopyToVector(), 0.0)
+    tracker, context = _tracker(freeze_until=10.0)
+    context.SetTime(10.0)
+    assert np.any(tracker.EvalTimeDerivatives(context).CopyToVector() != 0.0)

@@ -1,0 +1,58 @@
+"""Relative motions of D in T: the ellipse of §3.3.2 and the three phases of §5.3.1."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from dqdrake.orbit.elements import MOLNIYA
+from dqdrake.orbit.target_reference import ApproachCircumnavigateDock, EllipseMotion
+
+N = MOLNIYA.mean_motion()
+
+
+def _integrate_position(motion, r0, t_end):
+    """r^T(t) = r0 + integral of v^T, with steps stopping at the phase boundaries."""
+    sol = solve_ivp(
+        lambda t, r: motion.motion(t)[2],
+        (0.0, t_end),
+        r0,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-10,
+        dense_output=True,
+        max_step=50.0,
+    )
+    return sol
+
+
+def test_three_phases_end_at_contact_and_keep_the_circle_radius():
+    motion = ApproachCircumnavigateDock(N)
+    t1, t2, t3 = motion.phase_ends
+    assert t1 == pytest.approx(400.0)
+    assert t2 - t1 == pytest.approx(MOLNIYA.period())
+    assert t3 - t2 == pytest.approx(800.0)
+    sol = _integrate_position(motion, np.array([0.0, -30.0, 0.0]), t3)
+    np.testing.assert_allclose(sol.sol(t1), [0.0, -20.0, 0.0], atol=1e-6)
+    for t in np.linspace(t1, t2, 9):
+        r = sol.sol(t)
+        assert np.linalg.norm(r) == pytest.approx(20.0, abs=1e-5)
+        assert r[0] == 0.0
+        omega, _, v, _ = motion.motion(min(t, t2 - 1e-9))
+        np.testing.assert_allclose(v, np.cross(omega, r), atol=1e-6)  # D turns with the circle
+    np.testing.assert_allclose(sol.sol(t3), [0.0, 0.0, 0.0], atol=1e-5)
+    assert motion.motion(t3 + 1.0)[2].tolist() == [0.0, 0.0, 0.0]
+
+
+def test_circle_goes_over_the_k_t_side_first():
+    # omega = [-n, 0, 0] turns -J_T toward +K_T: the chaser never crosses the nadir (-I_T).
+    motion = ApproachCircumnavigateDock(N)
+    t1, _, _ = motion.phase_ends
+    assert motion.motion(t1)[2][2] > 0.0
+
+
+@pytest.mark.parametrize("motion", [EllipseMotion(10.0, 20.0, N), ApproachCircumnavigateDock(N)])
+def test_accelerations_are_derivatives_of_velocities(motion):
+    h = 1e-3
+    for t in (100.0, 600.0, 20000.0, 37000.0):
+        fd = (motion.motion(t + h)[2] - motion.motion(t - h)[2]) / (2 * h)
+        np.testing.assert_allclose(motion.motion(t)[3], fd, atol=1e-12)
