@@ -75,8 +75,9 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
     from dqdrake.analysis.diagram_graph import write_diagram_graph
-    from dqdrake.analysis.plots import plot_pose_tracking
+    from dqdrake.analysis.plots import plot_estimates, plot_pose_tracking
     from dqdrake.analysis.replay import write_replay
 
     if args.duration is not None and not args.duration > 0.0:
@@ -97,6 +98,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
     if not args.no_plots:
         plot_pose_tracking(result, out)
+        if "mass_inertia_estimate" in result.logs:
+            v_M = vectorize_dual_inertia(
+                dual_inertia_matrix(scenario.body.mass, scenario.body.inertia)
+            )
+            e = scenario.environment
+            plot_estimates(result, v_M, e.f_d if e is not None else np.zeros(6), out)
     if not args.no_replay:
         write_replay(result, scenario, out / "replay.html")
     print(f"{scenario.name}: outputs in {out}/")

@@ -31,6 +31,43 @@ def _figure(title: str, t, panels, path: Path) -> Path:
     return path
 
 
+def plot_estimates(result, v_M_true: np.ndarray, f_d_true: np.ndarray, out_dir: Path) -> Path:
+    """estimates.png: v(M_hat) and f_d_hat against the truth (the seed's Figures 38-39)."""
+    t, logs = result.times, result.logs
+    labels = ["I11", "I12", "I13", "I22", "I23", "I33", "m"]
+    fig, axes = plt.subplots(5, 3, sharex=True, figsize=(11, 10))
+    for k, ax in enumerate(axes.flat[:7]):
+        ax.plot(t, logs["mass_inertia_estimate"][:, k], linewidth=1.0, label="estimate")
+        ax.axhline(v_M_true[k], color="k", linestyle="--", linewidth=0.8, label="truth")
+        ax.set_ylabel(labels[k] + (" [kg]" if k == 6 else " [kg m2]"))
+        ax.grid(True, alpha=0.3)
+    names = [
+        "f_d,x [N]",
+        "f_d,y [N]",
+        "f_d,z [N]",
+        "tau_d,x [N m]",
+        "tau_d,y [N m]",
+        "tau_d,z [N m]",
+    ]
+    for ax in axes.flat[13:]:
+        ax.set_visible(False)
+    for k, ax in enumerate(axes.flat[7:13]):
+        ax.plot(t, logs["disturbance_estimate"][:, k], linewidth=1.0)
+        ax.axhline(f_d_true[k], color="k", linestyle="--", linewidth=0.8)
+        ax.set_ylabel(names[k])
+        ax.grid(True, alpha=0.3)
+    axes.flat[0].legend(fontsize=7)
+    for ax in (axes[-1, 0], axes[-2, 1], axes[-2, 2]):
+        ax.set_xlabel("t [s]")
+        ax.xaxis.set_tick_params(labelbottom=True)
+    fig.suptitle(f"{result.scenario}: mass, inertia and disturbance estimates")
+    fig.tight_layout()
+    path = out_dir / "estimates.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_pose_tracking(result, out_dir: Path) -> list[Path]:
     """relative_pose.png (Fig. 7), relative_velocity.png (Fig. 8), control.png (Fig. 9)."""
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -53,6 +53,7 @@ LOGGED_SIGNALS = (
     "dual_velocity",
     "reference_pose",
     "reference_dual_velocity",
+    "reference_dual_acceleration",
     "dual_force",
     "delta_v",
 )
@@ -179,6 +180,7 @@ def build_diagram(scenario: Scenario) -> Diagram:
         "dual_velocity": chaser.GetOutputPort("dual_velocity"),
         "reference_pose": reference.GetOutputPort("pose"),
         "reference_dual_velocity": reference.GetOutputPort("dual_velocity"),
+        "reference_dual_acceleration": reference.GetOutputPort("dual_acceleration"),
         "dual_force": control,
         "delta_v": delta_v.get_output_port(),
     }

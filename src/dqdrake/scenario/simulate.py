@@ -12,6 +12,7 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import Diagram, EventStatus
 
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
+from dqdrake.analysis.identification import min_singular_value
 from dqdrake.scenario.builders import build_diagram, create_initial_context
 from dqdrake.scenario.schema import FIXED_STEP_INTEGRATORS, Scenario, validate
 
@@ -28,7 +29,7 @@ class SimulationResult:
     reason: str | None
     sim_time_s: float
     wall_time_s: float
-    metrics: dict[str, float]
+    metrics: dict[str, float | None]
     logs: dict[str, np.ndarray]
     times: np.ndarray
     diagram: Diagram = dc.field(repr=False)
@@ -58,6 +59,44 @@ def _state_monitor(diagram: Diagram) -> tuple[Callable, list[str]]:
         return EventStatus.Succeeded()
 
     return monitor, reasons
+
+
+IDENTIFIED_THRESHOLD = 1e-3
+
+
+def _finite_or_none(value: float | None) -> float | None:
+    return value if value is not None and math.isfinite(value) else None
+
+
+INERTIA_NAMES = ("I11", "I12", "I13", "I22", "I23", "I33")
+
+
+def identification_metrics(scenario: Scenario, logs: dict, n: int) -> dict[str, float | None]:
+    """Proposition 4's diagnostic and the final mass/inertia estimates (Eqs. 160, 168).
+
+    The estimates are reported as identified only when the reference excites all seven
+    entries of v(M) (minimum singular value of Eq. 168 above ``IDENTIFIED_THRESHOLD``);
+    otherwise they are null: Theorem 3 then only guarantees that they stay bounded.
+    """
+    e = scenario.environment
+    model = {
+        "gravity": e is not None and e.gravity,
+        "j2": e is not None and e.j2,
+        "gravity_gradient": e is not None and e.gravity_gradient,
+    }
+    sigma = min_singular_value(
+        logs["reference_pose"][:n],
+        logs["reference_dual_velocity"][:n],
+        logs["reference_dual_acceleration"][:n],
+        **model,
+    )
+    v_M = logs["mass_inertia_estimate"][n - 1]
+    identified = sigma > IDENTIFIED_THRESHOLD
+    metrics: dict[str, float | None] = {"identification_min_singular_value": sigma}
+    metrics["identified_mass_kg"] = float(v_M[6]) if identified else None
+    for name, value in zip(INERTIA_NAMES, v_M[:6], strict=True):
+        metrics[f"identified_{name}_kg_m2"] = float(value) if identified else None
+    return metrics
 
 
 def simulate(
@@ -114,7 +153,7 @@ def simulate(
             times = log.sample_times().copy()
             logs[system.get_name()[4:]] = log.data().T.copy()
 
-    metrics: dict[str, float] = {}
+    metrics: dict[str, float | None] = {}
     finite = np.all(np.isfinite(np.hstack(list(logs.values()))), axis=1)
     n = len(times) if finite.all() else int(np.argmin(finite))
     if n > 0:
@@ -127,6 +166,8 @@ def simulate(
             )
             metrics = pose_tracking_metrics(errors, logs["dual_force"][:n])
             metrics["delta_v_m_s"] = float(logs["delta_v"][n - 1, 0])
+            if "mass_inertia_estimate" in logs:
+                metrics.update(identification_metrics(scenario, logs, n))
         logs.update({f"error_{k}": v for k, v in errors.items()})
         logs = {k: v[:n] for k, v in logs.items()}
         times = times[:n]
@@ -137,7 +178,9 @@ def simulate(
         reason=reasons[-1] if reasons else None,
         sim_time_s=float(context.get_time()),
         wall_time_s=round(wall_time, 3),
-        metrics={k: (v if math.isfinite(v) else None) for k, v in metrics.items()},
+        metrics={
+            k: (v if v is not None and math.isfinite(v) else None) for k, v in metrics.items()
+        },
         logs=logs,
         times=times,
         diagram=diagram,
