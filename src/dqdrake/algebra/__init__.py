@@ -38,6 +38,7 @@ from dqdrake.algebra.dual_quaternion import (
 )
 from dqdrake.algebra.quaternion import (
     Quaternion,
+    cross3,
     euler321_to_quat,
     quat_conj,
     quat_cross,
@@ -61,6 +62,7 @@ __all__ = [
     "DualQuaternion",
     "Quaternion",
     "check_mass_properties",
+    "cross3",
     "dq_circle",
     "dq_conj",
     "dq_cross",

@@ -32,6 +32,13 @@ def skew(v: ArrayLike) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
+def cross3(a: ArrayLike, b: ArrayLike) -> np.ndarray:
+    """The 3-vector cross product a x b (numpy's np.cross costs ~10x more for one pair)."""
+    a0, a1, a2 = np.asarray(a, dtype=float).tolist()
+    b0, b1, b2 = np.asarray(b, dtype=float).tolist()
+    return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
+
+
 def _hamilton(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, float]:
     """Eq. (5) on Python floats (the hot loops unpack arrays with ``tolist``: ~3x faster)."""
     return (

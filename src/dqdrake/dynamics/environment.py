@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dqdrake.algebra import quat_conj, quat_mul
+from dqdrake.algebra import cross3, quat_conj, quat_mul
 from dqdrake.algebra.quaternion import ArrayLike
 from dqdrake.dynamics.rigid_body import cross6, star6, swap6
 
@@ -76,7 +76,7 @@ def gravity_gradient_torque(r_B: ArrayLike, inertia: ArrayLike) -> np.ndarray:
     I = np.asarray(inertia, dtype=float)
     if I.shape != (3, 3):
         raise ValueError(f"inertia must be a 3x3 matrix in kg m^2, got shape {I.shape}")
-    return 3.0 * MU_EARTH * np.cross(r_B, I @ r_B) / norm**5
+    return 3.0 * MU_EARTH * cross3(r_B, I @ r_B) / norm**5
 
 
 def j2_acceleration(r_I: ArrayLike) -> np.ndarray:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dqdrake.algebra import dq_from_pose, rotation_to_quat
+from dqdrake.algebra import cross3, dq_from_pose, rotation_to_quat
 from dqdrake.dynamics.kinematics import six_in_child
 from dqdrake.dynamics.rigid_body import cross6
 
@@ -17,49 +17,49 @@ from dqdrake.dynamics.rigid_body import cross6
 def target_frame_pose(r_I: np.ndarray, v_I: np.ndarray) -> np.ndarray:
     """q_TI (8) of the frame (r_hat, K_T x r_hat, h_hat) at the target's position r^I."""
     i_T = r_I / np.linalg.norm(r_I)
-    h = np.cross(r_I, v_I)
+    h = cross3(r_I, v_I)
     k_T = h / np.linalg.norm(h)
-    j_T = np.cross(k_T, i_T)
+    j_T = cross3(k_T, i_T)
     R_IT = np.column_stack((i_T, j_T, k_T))
     return dq_from_pose(rotation_to_quat(R_IT), r_I=r_I)
 
 
 def target_angular_velocity(r_I: np.ndarray, v_I: np.ndarray) -> np.ndarray:
     """omega^I_T/I = r x v / |r|^2 (§3.3.2)."""
-    return np.cross(r_I, v_I) / (r_I @ r_I)
+    return cross3(r_I, v_I) / (r_I @ r_I)
 
 
 def target_angular_acceleration(r_I: np.ndarray, v_I: np.ndarray, a_I: np.ndarray) -> np.ndarray:
     """alpha^I_T/I = ((r x a) |r|^2 - (r x v) 2 (r . v)) / |r|^4, Eq. (85)."""
     r2 = r_I @ r_I
-    return (np.cross(r_I, a_I) * r2 - np.cross(r_I, v_I) * 2.0 * (r_I @ v_I)) / (r2 * r2)
+    return (cross3(r_I, a_I) * r2 - cross3(r_I, v_I) * 2.0 * (r_I @ v_I)) / (r2 * r2)
 
 
 def target_dual_velocity(r_I: np.ndarray, v_I: np.ndarray) -> np.ndarray:
     """w^I_T/I = omega^I + eps (v^I - omega^I x r^I), Eq. (53)."""
     omega = target_angular_velocity(r_I, v_I)
-    return np.concatenate((omega, v_I - np.cross(omega, r_I)))
+    return np.concatenate((omega, v_I - cross3(omega, r_I)))
 
 
 def target_dual_acceleration(r_I: np.ndarray, v_I: np.ndarray, a_I: np.ndarray) -> np.ndarray:
     """d/dt w^I_T/I = alpha + eps (a - alpha x r - omega x v) (after Eq. 87)."""
     omega = target_angular_velocity(r_I, v_I)
     alpha = target_angular_acceleration(r_I, v_I, a_I)
-    return np.concatenate((alpha, a_I - np.cross(alpha, r_I) - np.cross(omega, v_I)))
+    return np.concatenate((alpha, a_I - cross3(alpha, r_I) - cross3(omega, v_I)))
 
 
 def relative_dual_velocity_in_parent(
     r_T: np.ndarray, omega_T: np.ndarray, v_T: np.ndarray
 ) -> np.ndarray:
     """w^T_D/T = omega^T + eps (v^T - omega^T x r^T) of D moving relative to T (Eq. 53)."""
-    return np.concatenate((omega_T, v_T - np.cross(omega_T, r_T)))
+    return np.concatenate((omega_T, v_T - cross3(omega_T, r_T)))
 
 
 def relative_dual_acceleration_in_parent(
     r_T: np.ndarray, omega_T: np.ndarray, v_T: np.ndarray, alpha_T: np.ndarray, a_T: np.ndarray
 ) -> np.ndarray:
     """d/dt w^T_D/T = alpha + eps (a - alpha x r - omega x v) (after Eq. 87)."""
-    return np.concatenate((alpha_T, a_T - np.cross(alpha_T, r_T) - np.cross(omega_T, v_T)))
+    return np.concatenate((alpha_T, a_T - cross3(alpha_T, r_T) - cross3(omega_T, v_T)))
 
 
 def desired_dual_velocity(
