@@ -56,3 +56,25 @@ def test_accelerations_are_derivatives_of_velocities(motion):
     for t in (100.0, 600.0, 20000.0, 37000.0):
         fd = (motion.motion(t + h)[2] - motion.motion(t - h)[2]) / (2 * h)
         np.testing.assert_allclose(motion.motion(t)[3], fd, atol=1e-12)
+
+
+def test_identification_waves_have_zero_mean_and_return_d_to_t():
+    from dqdrake.orbit.target_reference import TriangleWaveIdentification, triangle_wave
+
+    motion = TriangleWaveIdentification(segment=200.0, v_amplitude=2.0, omega_amplitude=0.1)
+    assert motion.duration == 800.0
+    t = np.linspace(0.0, 800.0, 160001)[:-1]
+    samples = np.array([np.concatenate(motion.motion(tk)[::2]) for tk in t])  # omega, v
+    dt = t[1] - t[0]
+    # Each segment integrates to zero: no net rotation or displacement of D relative to T.
+    for k in range(4):
+        segment = samples[(t >= 200.0 * k) & (t < 200.0 * (k + 1))]
+        np.testing.assert_allclose(segment.sum(axis=0) * dt, 0.0, atol=1e-6)
+    # One channel per segment, in the order v_y, omega_y, omega_x, omega_z.
+    active = [
+        np.flatnonzero(np.abs(samples[(t >= 200.0 * k) & (t < 200.0 * (k + 1))]).max(0))
+        for k in range(4)
+    ]
+    assert [a.tolist() for a in active] == [[4], [1], [0], [2]]
+    assert triangle_wave(25.0, 200.0, 2.0) == (1.0, 0.04)
+    assert triangle_wave(100.0, 200.0, 2.0) == (0.0, -0.04)

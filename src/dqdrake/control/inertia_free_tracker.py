@@ -39,7 +39,8 @@ class InertiaFreePoseTracker(LeafSystem):
     ``disturbance_estimate`` f_d_hat (continuous state; constant when not adaptive).
 
     Nonadaptive (Eq. 166): ``adaptive=False`` and the estimates are held at ``v_M_0`` and
-    ``f_d_0`` (pass the true values). Adaptation is frozen before ``freeze_until`` seconds.
+    ``f_d_0`` (pass the true values). Adaptation is frozen before ``freeze_until`` seconds;
+    ``adapt_disturbance=False`` holds f_d_hat at ``f_d_0`` (a known disturbance, Proposition 4).
     """
 
     def __init__(
@@ -50,8 +51,10 @@ class InertiaFreePoseTracker(LeafSystem):
         f_d_0: np.ndarray,
         adaptive: bool = True,
         freeze_until: float = 0.0,
+        adapt_disturbance: bool = True,
     ) -> None:
         super().__init__()
+        self._adapt_disturbance = adapt_disturbance
         self._gains, self._model = gains, model
         self._adaptive, self._freeze_until = adaptive, float(freeze_until)
         self._pose = self.DeclareVectorInputPort("pose", 8)
@@ -108,4 +111,6 @@ class InertiaFreePoseTracker(LeafSystem):
             derivatives.get_mutable_vector().SetFromVector(np.zeros(13))
             return
         dv, df = adaptation_rates(self._gains, self._model, *self._arguments(context))
+        if not self._adapt_disturbance:
+            df = np.zeros(6)
         derivatives.get_mutable_vector().SetFromVector(np.concatenate((dv, df)))

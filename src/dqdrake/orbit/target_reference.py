@@ -88,6 +88,55 @@ class ApproachCircumnavigateDock:
         return zero, zero, zero, zero
 
 
+def triangle_wave(t: float, period: float, amplitude: float) -> tuple[float, float]:
+    """One period of a zero-mean triangle wave 0 -> A -> -A -> 0 and its slope, at t in
+    [0, period); zero outside. Its integral over the period is zero."""
+    if not 0.0 <= t < period:
+        return 0.0, 0.0
+    slope = 4.0 * amplitude / period
+    if t < period / 4:
+        return slope * t, slope
+    if t < 3 * period / 4:
+        return amplitude - slope * (t - period / 4), -slope
+    return -amplitude + slope * (t - 3 * period / 4), slope
+
+
+@dc.dataclass(frozen=True)
+class TriangleWaveIdentification:
+    """A §5.3.2 identification manoeuvre of D about T's origin, in four equal segments.
+
+    1. a triangle wave on v_y (m from f = m a);
+    2. on omega_y (I12, I22, I23 from I omega_dot + omega x I omega);
+    3. on omega_x (I11, I12, I13);
+    4. on omega_z (I13, I23, I33).
+
+    Each wave is one full period with zero mean, so D returns to T's pose between segments
+    and every rotation is about an axis that D and T share. The seed's Figure 41 is not in
+    its text; this reproduces the structure it describes (Eq. 167's W(t) gains rank in the
+    same order), with amplitudes as scenario parameters.
+    """
+
+    segment: float = 225.0
+    v_amplitude: float = 1.0
+    omega_amplitude: float = 0.1
+
+    @property
+    def duration(self) -> float:
+        return 4.0 * self.segment
+
+    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        k = int(t // self.segment) if t >= 0.0 else -1
+        omega, alpha, v, a = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
+        if k == 0:
+            v[1], a[1] = triangle_wave(t, self.segment, self.v_amplitude)
+        elif k in (1, 2, 3):
+            axis = (1, 0, 2)[k - 1]
+            omega[axis], alpha[axis] = triangle_wave(
+                t - k * self.segment, self.segment, self.omega_amplitude
+            )
+        return omega, alpha, v, a
+
+
 class TargetReference(LeafSystem):
     """Target translation under gravity (+ J2), the target frame T and the desired frame D.
 

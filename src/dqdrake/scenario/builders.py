@@ -36,7 +36,11 @@ from dqdrake.orbit.target_frame import target_frame_pose
 from dqdrake.orbit.target_reference import (
     ApproachCircumnavigateDock as ApproachCircumnavigateDockMotion,
 )
-from dqdrake.orbit.target_reference import EllipseMotion, TargetReference
+from dqdrake.orbit.target_reference import (
+    EllipseMotion,
+    TargetReference,
+    TriangleWaveIdentification,
+)
 from dqdrake.scenario.schema import (
     Ellipse,
     InertiaFree,
@@ -47,6 +51,7 @@ from dqdrake.scenario.schema import (
     VelocityFree,
     validate,
 )
+from dqdrake.scenario.schema import TriangleWaveIdentification as TriangleWaveIdentificationConfig
 
 LOGGED_SIGNALS = (
     "pose",
@@ -82,6 +87,10 @@ def make_reference(reference: SinusoidalReference | OrbitalReference) -> LeafSys
     n = elements.mean_motion()
     if isinstance(motion, Ellipse):
         relative = EllipseMotion(motion.a_e, motion.b_e, n)
+    elif isinstance(motion, TriangleWaveIdentificationConfig):
+        relative = TriangleWaveIdentification(
+            motion.segment, motion.v_amplitude, motion.omega_amplitude
+        )
     else:
         relative = ApproachCircumnavigateDockMotion(
             n, motion.start, motion.radius, motion.speed, motion.dock_end
@@ -108,7 +117,13 @@ def add_controller(builder: DiagramBuilder, scenario: Scenario) -> LeafSystem | 
             e = scenario.environment
             f_d_0 = e.f_d if e is not None else np.zeros(6)
         system = InertiaFreePoseTracker(
-            gains, model, v_M_0, f_d_0, c.adaptive, c.freeze_adaptation_until
+            gains,
+            model,
+            v_M_0,
+            f_d_0,
+            c.adaptive,
+            c.freeze_adaptation_until,
+            adapt_disturbance=c.adapt_disturbance,
         )
     elif isinstance(c, VelocityFeedback):
         system = VelocityFeedbackPoseTracker(body.mass, body.inertia, c.kp, c.kd)

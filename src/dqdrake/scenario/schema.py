@@ -73,6 +73,16 @@ class ApproachCircumnavigateDock:
 
 
 @dc.dataclass
+class TriangleWaveIdentification:
+    """§5.3.2: four zero-mean triangle waves of ``segment`` s each, on v_y [m/s], then omega_y,
+    omega_x, omega_z [rad/s], about the target frame's origin."""
+
+    segment: float = 225.0
+    v_amplitude: float = 1.0
+    omega_amplitude: float = 0.1
+
+
+@dc.dataclass
 class OrbitalReference:
     """Target in a Table 2 orbit (``molniya`` or ``geo``), propagated under gravity (+ J2);
     D starts at q_DT_0, r^T_D/T(0) = r_DT_T_0 and moves relative to T."""
@@ -81,9 +91,9 @@ class OrbitalReference:
     j2: bool = True
     q_DT_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
     r_DT_T_0: np.ndarray = dc.field(default_factory=lambda: np.array([10.0, 0.0, 0.0]))
-    relative_motion: Union[Ellipse, ApproachCircumnavigateDock] = dc.field(  # noqa: UP007
-        default_factory=Ellipse
-    )
+    relative_motion: Union[  # noqa: UP007
+        Ellipse, ApproachCircumnavigateDock, TriangleWaveIdentification
+    ] = dc.field(default_factory=Ellipse)
 
 
 @dc.dataclass
@@ -139,6 +149,7 @@ class InertiaFree:
     v_M_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(7))
     f_d_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
     freeze_adaptation_until: float = 0.0
+    adapt_disturbance: bool = True  # false: f_d_hat stays f_d_0 (Proposition 4: f_d known)
     model_gravity: bool = True
     model_j2: bool = True
     model_gravity_gradient: bool = True
