@@ -63,3 +63,14 @@ def test_approach_phase_transient(name):
         np.testing.assert_array_equal(estimates[-1], [22.0, 0.2, 0.5, 20.0, 0.4, 23.0, 100.0])
     else:
         assert np.all(estimates[0] == 0.0) and estimates[-1, 6] > 0.0
+
+
+def test_eci_accuracy_choice_shortened():
+    # Issue 3, item 1: the relative pose must change by < 1e-4 m between the chosen accuracy
+    # (1e-8) and a 100x tighter one. benchmarks/eci_accuracy.py runs the full orbit (measured:
+    # 2.3e-5 m, 2.4e-4 deg over 36,930 s, both reached in the initial transient); this is
+    # its 300 s form, which sees the same maximum.
+    from dqdrake.analysis.accuracy import compare
+
+    result = compare(SCENARIOS / "orbit_molniya_ellipse_tracking.yaml", duration=300.0)
+    assert result["max_position_change_m"] < 1e-4
