@@ -24,6 +24,18 @@ INERTIA = np.array([[22.0, 0.2, 0.5], [0.2, 20.0, 0.4], [0.5, 0.4, 23.0]])
 F_D = np.full(6, 0.005)
 
 
+def _propagate(r0, v0, t_final):
+    """The independent reference: r'' = a_g + a_J2 with scipy at tight tolerances."""
+    return solve_ivp(
+        lambda t, x: np.concatenate((x[3:], gravity_acceleration(x[:3]) + j2_acceleration(x[:3]))),
+        (0.0, t_final),
+        np.concatenate((r0, v0)),
+        method="DOP853",
+        rtol=1e-13,
+        atol=1e-9,
+    )
+
+
 def test_environment_system_outputs_eq_72():
     env = OrbitalEnvironment(MASS, INERTIA, f_d=F_D)
     context = env.CreateDefaultContext()
@@ -54,14 +66,7 @@ def test_chaser_in_gravity_and_j2_follows_an_independent_orbit_propagation():
         chaser.GetOutputPort("pose").Eval(chaser.GetMyContextFromRoot(context))
     ).translation_in_parent()
 
-    sol = solve_ivp(
-        lambda t, x: np.concatenate((x[3:], gravity_acceleration(x[:3]) + j2_acceleration(x[:3]))),
-        (0.0, 2000.0),
-        np.concatenate((r0, v0)),
-        method="DOP853",
-        rtol=1e-13,
-        atol=1e-9,
-    )
+    sol = _propagate(r0, v0, 2000.0)
     # |r| ~ 4e7 m at apogee; both at ~1e-13 relative accuracy: agreement to 1e-3 m is ~1e-11
     # relative (a missing J2 term gives kilometres).
     np.testing.assert_allclose(r_drake, sol.y[:3, -1], atol=1e-3)
@@ -96,14 +101,7 @@ def test_target_reference_pose_and_velocity_are_consistent():
         fd = (q[k + 1] - q[k - 1]) / (t[k + 1] - t[k - 1])
         np.testing.assert_allclose(pose_derivative(q[k], w[k]), fd, atol=1e-5 * np.abs(fd).max())
     # The target frame's origin follows the target's orbit (gravity + J2).
-    sol = solve_ivp(
-        lambda t, x: np.concatenate((x[3:], gravity_acceleration(x[:3]) + j2_acceleration(x[:3]))),
-        (0.0, 600.0),
-        np.concatenate((r0, v0)),
-        method="DOP853",
-        rtol=1e-13,
-        atol=1e-9,
-    )
+    sol = _propagate(r0, v0, 600.0)
     r_T = DualQuaternion(target_log.FindLog(context).data()[:, -1]).translation_in_parent()
     np.testing.assert_allclose(r_T, sol.y[:3, -1], atol=1e-3)
     # D stays on the ellipse around T: |r_D - r_T| between the semi-axes.
