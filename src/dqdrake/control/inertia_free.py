@@ -114,6 +114,26 @@ def _rotation_BI(q_BI: np.ndarray) -> np.ndarray:
     return quat_to_rotation(q_BI / np.linalg.norm(q_BI)).T
 
 
+def _tracking_terms(
+    gains: InertiaFreeGains,
+    q_BD: np.ndarray,
+    w_BI_B: np.ndarray,
+    w_DI_D: np.ndarray,
+    wdot_DI_D: np.ndarray,
+) -> tuple[np.ndarray, ...]:
+    """(w^B_D/I, w^B_B/D, s, q_BD* w_dot^D_D/I q_BD, vec(d/dt q*(q^s - 1^s))), shared by
+    Eqs. (158) and (160)."""
+    w_DI_B = desired_velocity_in_body(q_BD, w_DI_D)
+    w_BD_B = w_BI_B - w_DI_B
+    return (
+        w_DI_B,
+        w_BD_B,
+        sliding_variable(gains.Kp, q_BD, w_BD_B),
+        desired_velocity_in_body(q_BD, wdot_DI_D),
+        pose_error_feedback_rate(q_BD, w_BD_B),
+    )
+
+
 def inertia_free_dual_force(
     M_hat: np.ndarray,
     f_d_hat: np.ndarray,
@@ -131,9 +151,7 @@ def inertia_free_dual_force(
     ``q_BI`` is the 4-element attitude and ``r_I`` the position of B in ECI (for the
     gravitational terms); the other arguments as in :func:`dqdrake.control.laws`.
     """
-    w_DI_B = desired_velocity_in_body(q_BD, w_DI_D)
-    w_BD_B = w_BI_B - w_DI_B
-    s = sliding_variable(gains.Kp, q_BD, w_BD_B)
+    w_DI_B, w_BD_B, s, wdot_DI_in_B, rate = _tracking_terms(gains, q_BD, w_BI_B, w_DI_D, wdot_DI_D)
     gravity_force, _, _ = _gravity_terms(M_hat, model, q_BI, r_I)
     return (
         -gravity_force
@@ -141,9 +159,9 @@ def inertia_free_dual_force(
         - pose_error_feedback(q_BD)
         - gains.Kd @ swap6(s)
         + cross6(w_BI_B, star6(M_hat, swap6(w_BI_B)))
-        + star6(M_hat, swap6(desired_velocity_in_body(q_BD, wdot_DI_D)))
+        + star6(M_hat, swap6(wdot_DI_in_B))
         + star6(M_hat, swap6(cross6(w_DI_B, w_BD_B)))
-        - star6(M_hat, gains.Kp @ pose_error_feedback_rate(q_BD, w_BD_B))
+        - star6(M_hat, gains.Kp @ rate)
     )
 
 
@@ -162,17 +180,10 @@ def adaptation_rates(
     The gravity-gradient term is h((s x 3 mu r / |r|^5)^s, (r)^s), re-derived from Eq. (158)
     with Lemmas 37, 39 and 55 (the extracted text of Eq. 160 lost the factor and the power).
     """
-    w_DI_B = desired_velocity_in_body(q_BD, w_DI_D)
-    w_BD_B = w_BI_B - w_DI_B
-    s = sliding_variable(gains.Kp, q_BD, w_BD_B)
+    w_DI_B, w_BD_B, s, wdot_DI_in_B, rate = _tracking_terms(gains, q_BD, w_BI_B, w_DI_D, wdot_DI_D)
     s_dq, w_dq = six_to_dq(s), six_to_dq(w_BI_B)
     _, a, r_B = _gravity_terms(np.eye(8), model, q_BI, r_I)
-    driving = (
-        -swap6(desired_velocity_in_body(q_BD, wdot_DI_D))
-        - swap6(cross6(w_DI_B, w_BD_B))
-        + gains.Kp @ pose_error_feedback_rate(q_BD, w_BD_B)
-        + a
-    )
+    driving = -swap6(wdot_DI_in_B) - swap6(cross6(w_DI_B, w_BD_B)) + gains.Kp @ rate + a
     rate = -h(dq_swap(six_to_dq(cross6(s, w_BI_B))), dq_swap(w_dq)) + h(
         dq_swap(s_dq), six_to_dq(driving)
     )
