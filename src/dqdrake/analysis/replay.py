@@ -46,8 +46,39 @@ def _set_triad(meshcat, path: str, length: float, radius: float) -> None:
         meshcat.SetTransform(f"{path}/{'xyz'[axis]}", RigidTransform(R, offset))
 
 
+MAX_FRAMES = 3000
+
+
+def replay_frames(result, frames_per_second: float = 10.0) -> tuple[float, list[tuple]]:
+    """(frames per simulated second, [(X_chaser, X_desired)] per frame) for the replay.
+
+    Poses are in I, or in the target frame T when the run logged ``target_pose``.
+    """
+    times = result.times
+    frames_per_second = min(frames_per_second, MAX_FRAMES / max(times[-1], 1e-9))
+    frame_times = np.arange(0.0, times[-1] + 1e-9, 1.0 / frames_per_second)
+    indices = np.minimum(np.searchsorted(times, frame_times), len(times) - 1)
+    view = result.logs.get("target_pose")
+    frames = []
+    for k in indices:
+        X = [
+            DualQuaternion(result.logs[signal][k]).normalized().to_rigid_transform()
+            for signal in ("pose", "reference_pose")
+        ]
+        if view is not None:
+            X_TI = DualQuaternion(view[k]).normalized().to_rigid_transform().inverse()
+            X = [X_TI @ pose for pose in X]
+        frames.append(tuple(X))
+    return frames_per_second, frames
+
+
 def make_replay(result, scenario, frames_per_second: float = 10.0):
-    """A Meshcat holding the scene and the animation of the chaser pose q_BI and of q_DI."""
+    """A Meshcat holding the scene and the animation of the chaser pose q_BI and of q_DI.
+
+    Orbital runs are drawn in the target frame T (``target_pose`` log), where the relative
+    motion is visible; long runs are sampled at fewer frames per simulated second so that at
+    most ``MAX_FRAMES`` frames are stored (playback speed is set in Meshcat's controls).
+    """
     from pydrake.geometry import Box, Meshcat, MeshcatAnimation, MeshcatParams, Rgba
     from pydrake.math import RigidTransform, RotationMatrix
 
@@ -64,13 +95,10 @@ def make_replay(result, scenario, frames_per_second: float = 10.0):
     _set_triad(meshcat, "/chaser/axes", 1.2 * size.max(), 0.02 * size.max())
     _set_triad(meshcat, "/desired", 1.2 * size.max(), 0.03 * size.max())
 
+    frames_per_second, frames = replay_frames(result, frames_per_second)
     animation = MeshcatAnimation(frames_per_second)
-    times = result.times
-    frame_times = np.arange(0.0, times[-1] + 1e-9, 1.0 / frames_per_second)
-    indices = np.minimum(np.searchsorted(times, frame_times), len(times) - 1)
-    for frame, k in enumerate(indices):
-        for name, signal in (("/chaser", "pose"), ("/desired", "reference_pose")):
-            X = DualQuaternion(result.logs[signal][k]).normalized().to_rigid_transform()
+    for frame, poses in enumerate(frames):
+        for name, X in zip(("/chaser", "/desired"), poses, strict=True):
             animation.SetTransform(frame, name, X)
     meshcat.SetAnimation(animation)
     return meshcat

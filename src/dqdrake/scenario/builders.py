@@ -184,6 +184,11 @@ def build_diagram(scenario: Scenario) -> Diagram:
     delta_v = builder.AddNamedSystem("delta_v", DeltaV(scenario.body.mass))
     builder.Connect(control, delta_v.get_input_port())
 
+    if reference.HasOutputPort("target_pose"):
+        logger = LogVectorOutput(
+            reference.GetOutputPort("target_pose"), builder, scenario.simulation.log_period
+        )
+        logger.set_name("log_target_pose")
     if controller.HasOutputPort("mass_inertia_estimate"):
         for port in ("mass_inertia_estimate", "disturbance_estimate"):
             logger = LogVectorOutput(
