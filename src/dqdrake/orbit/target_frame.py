@@ -35,23 +35,10 @@ def target_angular_acceleration(r_I: np.ndarray, v_I: np.ndarray, a_I: np.ndarra
     return (cross3(r_I, a_I) * r2 - cross3(r_I, v_I) * 2.0 * (r_I @ v_I)) / (r2 * r2)
 
 
-def target_dual_velocity(r_I: np.ndarray, v_I: np.ndarray) -> np.ndarray:
-    """w^I_T/I = omega^I + eps (v^I - omega^I x r^I), Eq. (53)."""
-    omega = target_angular_velocity(r_I, v_I)
-    return np.concatenate((omega, v_I - cross3(omega, r_I)))
-
-
-def target_dual_acceleration(r_I: np.ndarray, v_I: np.ndarray, a_I: np.ndarray) -> np.ndarray:
-    """d/dt w^I_T/I = alpha + eps (a - alpha x r - omega x v) (after Eq. 87)."""
-    omega = target_angular_velocity(r_I, v_I)
-    alpha = target_angular_acceleration(r_I, v_I, a_I)
-    return np.concatenate((alpha, a_I - cross3(alpha, r_I) - cross3(omega, v_I)))
-
-
 def relative_dual_velocity_in_parent(
     r_T: np.ndarray, omega_T: np.ndarray, v_T: np.ndarray
 ) -> np.ndarray:
-    """w^T_D/T = omega^T + eps (v^T - omega^T x r^T) of D moving relative to T (Eq. 53)."""
+    """w^T_D/T = omega^T + eps (v^T - omega^T x r^T) of a frame D moving in T (Eq. 53)."""
     return np.concatenate((omega_T, v_T - cross3(omega_T, r_T)))
 
 
@@ -60,6 +47,22 @@ def relative_dual_acceleration_in_parent(
 ) -> np.ndarray:
     """d/dt w^T_D/T = alpha + eps (a - alpha x r - omega x v) (after Eq. 87)."""
     return np.concatenate((alpha_T, a_T - cross3(alpha_T, r_T) - cross3(omega_T, v_T)))
+
+
+def target_dual_velocity(r_I: np.ndarray, v_I: np.ndarray) -> np.ndarray:
+    """w^I_T/I = omega^I + eps (v^I - omega^I x r^I), Eq. (53)."""
+    return relative_dual_velocity_in_parent(r_I, target_angular_velocity(r_I, v_I), v_I)
+
+
+def target_dual_acceleration(r_I: np.ndarray, v_I: np.ndarray, a_I: np.ndarray) -> np.ndarray:
+    """d/dt w^I_T/I = alpha + eps (a - alpha x r - omega x v) (after Eq. 87)."""
+    return relative_dual_acceleration_in_parent(
+        r_I,
+        target_angular_velocity(r_I, v_I),
+        v_I,
+        target_angular_acceleration(r_I, v_I, a_I),
+        a_I,
+    )
 
 
 def desired_dual_velocity(
