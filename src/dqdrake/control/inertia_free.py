@@ -12,7 +12,7 @@ import dataclasses as dc
 
 import numpy as np
 
-from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six, h, six_to_dq
+from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six, h, quat_to_rotation, six_to_dq
 from dqdrake.control.laws import pose_error_feedback
 from dqdrake.dynamics import cross6, desired_velocity_in_body, star6, swap6
 from dqdrake.dynamics.environment import (
@@ -91,27 +91,18 @@ class EnvironmentModel:
     gravity_gradient: bool = True
 
 
-def _gravity_terms(
-    M_hat: np.ndarray, model: EnvironmentModel, q_BI: np.ndarray, r_I: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(M_hat * (a_g + a_J2) + gravity-gradient dual force, a_g + a_J2 as a dual vector, r^B)."""
-    R_BI = _rotation_BI(q_BI)
+def _gravity_acceleration(
+    model: EnvironmentModel, q_BI: np.ndarray, r_I: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(a_g + a_J2 as the dual vector [a, 0] in body axes, r^B_B/I) for the modelled terms."""
+    R_BI = quat_to_rotation(q_BI / np.linalg.norm(q_BI)).T
     r_B = R_BI @ r_I
     a = np.zeros(6)
     if model.gravity:
         a[:3] += gravity_acceleration(r_B)
     if model.j2:
         a[:3] += R_BI @ j2_acceleration(r_I)
-    force = star6(M_hat, a)
-    if model.gravity_gradient:
-        force = force + gravity_gradient_dual_force(M_hat, r_B)
-    return force, a, r_B
-
-
-def _rotation_BI(q_BI: np.ndarray) -> np.ndarray:
-    from dqdrake.algebra import quat_to_rotation
-
-    return quat_to_rotation(q_BI / np.linalg.norm(q_BI)).T
+    return a, r_B
 
 
 def _tracking_terms(
@@ -152,7 +143,10 @@ def inertia_free_dual_force(
     gravitational terms); the other arguments as in :func:`dqdrake.control.laws`.
     """
     w_DI_B, w_BD_B, s, wdot_DI_in_B, rate = _tracking_terms(gains, q_BD, w_BI_B, w_DI_D, wdot_DI_D)
-    gravity_force, _, _ = _gravity_terms(M_hat, model, q_BI, r_I)
+    a, r_B = _gravity_acceleration(model, q_BI, r_I)
+    gravity_force = star6(M_hat, a)
+    if model.gravity_gradient:
+        gravity_force = gravity_force + gravity_gradient_dual_force(M_hat, r_B)
     return (
         -gravity_force
         - f_d_hat
@@ -182,7 +176,7 @@ def adaptation_rates(
     """
     w_DI_B, w_BD_B, s, wdot_DI_in_B, rate = _tracking_terms(gains, q_BD, w_BI_B, w_DI_D, wdot_DI_D)
     s_dq, w_dq = six_to_dq(s), six_to_dq(w_BI_B)
-    _, a, r_B = _gravity_terms(np.eye(8), model, q_BI, r_I)
+    a, r_B = _gravity_acceleration(model, q_BI, r_I)
     driving = -swap6(wdot_DI_in_B) - swap6(cross6(w_DI_B, w_BD_B)) + gains.Kp @ rate + a
     rate = -h(dq_swap(six_to_dq(cross6(s, w_BI_B))), dq_swap(w_dq)) + h(
         dq_swap(s_dq), six_to_dq(driving)
