@@ -29,9 +29,20 @@ def test_orbit_tracking_transient_converges(name, duration):
 
 
 def test_known_environment_is_compensated_in_the_control_force():
-    diagram = build_diagram(load_scenario(SCENARIOS / "orbit_molniya_ellipse_tracking.yaml"))
-    for name in ("environment", "known_environment", "control_force", "total_force", "delta_v"):
+    # f_c = f^B - f_env (logged, integrated into delta-v) and the plant gets f_c + f_env.
+    scenario = load_scenario(SCENARIOS / "orbit_molniya_ellipse_tracking.yaml")
+    diagram = build_diagram(scenario)
+    for name in ("environment", "negate_known", "control_force", "total_force", "delta_v"):
         assert diagram.HasSubsystemNamed(name)
+    context = create_initial_context(scenario, diagram)
+    sub = {n: diagram.GetSubsystemByName(n) for n in ("controller", "environment", "control_force")}
+    value = {
+        n: system.get_output_port(0).Eval(system.GetMyContextFromRoot(context))
+        for n, system in sub.items()
+    }
+    np.testing.assert_allclose(
+        value["control_force"], value["controller"] - value["environment"], rtol=0, atol=1e-9
+    )
 
 
 def test_velocity_free_filter_starts_at_the_initial_pose_error():

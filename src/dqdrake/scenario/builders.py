@@ -166,11 +166,10 @@ def build_diagram(scenario: Scenario) -> Diagram:
         environment = builder.AddNamedSystem("environment", _environment(scenario))
         builder.Connect(chaser.GetOutputPort("pose"), environment.get_input_port())
         if scenario.environment.known and not isinstance(scenario.controller, InertiaFree):
-            # Assumption iii of Chapter 3: f_c = f^B - (known external dual force).
-            known = builder.AddNamedSystem("known_environment", _environment(scenario))
-            builder.Connect(chaser.GetOutputPort("pose"), known.get_input_port())
+            # Assumption iii of Chapter 3: f_c = f^B - (known external dual force); the known
+            # model is the environment itself, so its one output serves both sums.
             negate = builder.AddNamedSystem("negate_known", Gain(-1.0, 6))
-            builder.Connect(known.get_output_port(), negate.get_input_port())
+            builder.Connect(environment.get_output_port(), negate.get_input_port())
             compensated = builder.AddNamedSystem("control_force", Adder(2, 6))
             builder.Connect(control, compensated.get_input_port(0))
             builder.Connect(negate.get_output_port(), compensated.get_input_port(1))
