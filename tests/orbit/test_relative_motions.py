@@ -1,5 +1,7 @@
 """Relative motions of D in T: the ellipse of §3.3.2 and the three phases of §5.3.1."""
 
+import itertools
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -61,20 +63,24 @@ def test_accelerations_are_derivatives_of_velocities(motion):
 def test_identification_waves_have_zero_mean_and_return_d_to_t():
     from dqdrake.orbit.target_reference import TriangleWaveIdentification, triangle_wave
 
-    motion = TriangleWaveIdentification(segment=200.0, v_amplitude=2.0, omega_amplitude=0.1)
+    motion = TriangleWaveIdentification(
+        v_segment=200.0, v_amplitude=2.0, v_periods=2, omega_segment=100.0, omega_periods=3
+    )
     assert motion.duration == 800.0
     t = np.linspace(0.0, 800.0, 160001)[:-1]
     samples = np.array([np.concatenate(motion.motion(tk)[::2]) for tk in t])  # omega, v
     dt = t[1] - t[0]
+    edges = [0.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0, 800.0]
+    segments = [samples[(t >= a) & (t < b)] for a, b in itertools.pairwise(edges)]
     # Each segment integrates to zero: no net rotation or displacement of D relative to T.
-    for k in range(4):
-        segment = samples[(t >= 200.0 * k) & (t < 200.0 * (k + 1))]
+    for segment in segments:
         np.testing.assert_allclose(segment.sum(axis=0) * dt, 0.0, atol=1e-6)
-    # One channel per segment, in the order v_y, omega_y, omega_x, omega_z.
-    active = [
-        np.flatnonzero(np.abs(samples[(t >= 200.0 * k) & (t < 200.0 * (k + 1))]).max(0))
-        for k in range(4)
-    ]
-    assert [a.tolist() for a in active] == [[4], [1], [0], [2]]
+    # One channel per segment: v_y, then two rounds of omega_y, omega_x, omega_z.
+    active = [np.flatnonzero(np.abs(segment).max(0)).tolist() for segment in segments]
+    assert active == [[4], [1], [0], [2], [1], [0], [2]]
+    # The slope is 4 A periods / segment: 0.08 m/s^2 on v_y, 0.06 rad/s^2 on omega.
+    np.testing.assert_allclose(motion.motion(20.0)[2:], [[0, 1.6, 0], [0, 0.08, 0]], atol=1e-12)
+    np.testing.assert_allclose(motion.motion(205.0)[:2], [[0, 0.3, 0], [0, 0.06, 0]], atol=1e-12)
+    assert np.all(np.concatenate(motion.motion(800.0)) == 0.0)
     assert triangle_wave(25.0, 200.0, 2.0) == (1.0, 0.04)
     assert triangle_wave(100.0, 200.0, 2.0) == (0.0, -0.04)

@@ -98,3 +98,24 @@ def test_delta_v_is_the_integral_of_the_control_force_over_mass():
     trapezoid = float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(result.times)))
     # The integrator-held state vs the trapezoid rule on 10 ms samples of a smooth force.
     assert result.metrics["delta_v_m_s"] == pytest.approx(trapezoid, rel=1e-3)
+
+
+def test_an_arithmetic_error_inside_a_system_stops_the_run_cleanly(monkeypatch):
+    # A Python system that overflows (e.g. |r|**5 on a runaway trial step) raises
+    # OverflowError, not RuntimeError: the run must still end "stopped" with its logs.
+    import dqdrake.control.velocity_feedback as module
+
+    law = module.velocity_feedback_dual_force
+    calls = []
+
+    def overflowing(*args):
+        calls.append(None)
+        if len(calls) > 200:
+            raise OverflowError("(34, 'Numerical result out of range')")
+        return law(*args)
+
+    monkeypatch.setattr(module, "velocity_feedback_dual_force", overflowing)
+    result = simulate(load_scenario(SCENARIOS / f"{CASES[0]}.yaml"), duration=5.0)
+    assert result.status == "stopped"
+    assert "Numerical result out of range" in result.reason
+    assert len(result.times) > 0

@@ -9,6 +9,7 @@ swapped six-vectors [linear, angular]. v(M) = [I11, I12, I13, I22, I23, I33, m] 
 from __future__ import annotations
 
 import dataclasses as dc
+from typing import NamedTuple
 
 import numpy as np
 
@@ -77,11 +78,6 @@ def pose_error_feedback_rate(q_BD: np.ndarray, w_BD_B: np.ndarray) -> np.ndarray
     )
 
 
-def sliding_variable(Kp: np.ndarray, q_BD: np.ndarray, w_BD_B: np.ndarray) -> np.ndarray:
-    """s = w^B_B/D + (Kp * (q*(q^s - 1^s)))^s, Eq. (159)."""
-    return w_BD_B + swap6(Kp @ pose_error_feedback(q_BD))
-
-
 @dc.dataclass(frozen=True)
 class EnvironmentModel:
     """Which gravitational terms the controller models (Eq. 158's first three terms)."""
@@ -105,24 +101,91 @@ def _gravity_acceleration(
     return a, r_B
 
 
-def _tracking_terms(
+class TrackingTerms(NamedTuple):
+    """The state- and reference-dependent terms that Eqs. (158) and (160) share."""
+
+    w_BI_B: np.ndarray
+    w_DI_B: np.ndarray  # w^B_D/I
+    w_BD_B: np.ndarray
+    s: np.ndarray  # Eq. (159)
+    wdot_DI_B: np.ndarray  # q_BD* w_dot^D_D/I q_BD
+    rate: np.ndarray  # vec(d/dt q*(q^s - 1^s)), Eq. (55)
+    pose_feedback: np.ndarray  # vec(q*(q^s - 1^s))
+    a_B: np.ndarray  # modelled gravity + J2 acceleration [a, 0], body axes
+    r_B: np.ndarray  # r^B_B/I
+
+
+def tracking_terms(
     gains: InertiaFreeGains,
+    model: EnvironmentModel,
     q_BD: np.ndarray,
     w_BI_B: np.ndarray,
     w_DI_D: np.ndarray,
     wdot_DI_D: np.ndarray,
-) -> tuple[np.ndarray, ...]:
-    """(w^B_D/I, w^B_B/D, s, q_BD* w_dot^D_D/I q_BD, vec(d/dt q*(q^s - 1^s))), shared by
-    Eqs. (158) and (160)."""
+    q_BI: np.ndarray,
+    r_I: np.ndarray,
+) -> TrackingTerms:
+    """The terms of Eqs. (158)-(160) at one instant. ``q_BI`` is the 4-element attitude and
+    ``r_I`` the position of B in ECI (for the gravitational terms)."""
     w_DI_B = desired_velocity_in_body(q_BD, w_DI_D)
     w_BD_B = w_BI_B - w_DI_B
-    return (
-        w_DI_B,
-        w_BD_B,
-        sliding_variable(gains.Kp, q_BD, w_BD_B),
-        desired_velocity_in_body(q_BD, wdot_DI_D),
-        pose_error_feedback_rate(q_BD, w_BD_B),
+    feedback = pose_error_feedback(q_BD)
+    a_B, r_B = _gravity_acceleration(model, q_BI, r_I)
+    return TrackingTerms(
+        w_BI_B=w_BI_B,
+        w_DI_B=w_DI_B,
+        w_BD_B=w_BD_B,
+        s=w_BD_B + swap6(gains.Kp @ feedback),
+        wdot_DI_B=desired_velocity_in_body(q_BD, wdot_DI_D),
+        rate=pose_error_feedback_rate(q_BD, w_BD_B),
+        pose_feedback=feedback,
+        a_B=a_B,
+        r_B=r_B,
     )
+
+
+def dual_force_from_terms(
+    M_hat: np.ndarray,
+    f_d_hat: np.ndarray,
+    gains: InertiaFreeGains,
+    model: EnvironmentModel,
+    t: TrackingTerms,
+) -> np.ndarray:
+    """f^B_c of Eq. (158) from precomputed :class:`TrackingTerms`."""
+    gravity_force = star6(M_hat, t.a_B)
+    if model.gravity_gradient:
+        gravity_force = gravity_force + gravity_gradient_dual_force(M_hat, t.r_B)
+    return (
+        -gravity_force
+        - f_d_hat
+        - t.pose_feedback
+        - gains.Kd @ swap6(t.s)
+        + cross6(t.w_BI_B, star6(M_hat, swap6(t.w_BI_B)))
+        + star6(M_hat, swap6(t.wdot_DI_B))
+        + star6(M_hat, swap6(cross6(t.w_DI_B, t.w_BD_B)))
+        - star6(M_hat, gains.Kp @ t.rate)
+    )
+
+
+def adaptation_rates_from_terms(
+    gains: InertiaFreeGains, model: EnvironmentModel, t: TrackingTerms
+) -> tuple[np.ndarray, np.ndarray]:
+    """(d v(M_hat)/dt, d f_d_hat/dt) of Eqs. (160) and (161) from :class:`TrackingTerms`.
+
+    The gravity-gradient term is h((s x 3 mu r / |r|^5)^s, (r)^s), re-derived from Eq. (158)
+    with Lemmas 37, 39 and 55 (the extracted text of Eq. 160 lost the factor and the power).
+    """
+    s_dq, w_dq = six_to_dq(t.s), six_to_dq(t.w_BI_B)
+    driving = -swap6(t.wdot_DI_B) - swap6(cross6(t.w_DI_B, t.w_BD_B)) + gains.Kp @ t.rate + t.a_B
+    rate = -h(dq_swap(six_to_dq(cross6(t.s, t.w_BI_B))), dq_swap(w_dq)) + h(
+        dq_swap(s_dq), six_to_dq(driving)
+    )
+    if model.gravity_gradient:
+        r_B = t.r_B
+        r = np.linalg.norm(r_B)
+        c = np.concatenate((3.0 * MU_EARTH * r_B / r**5, np.zeros(3)))
+        rate = rate + h(dq_swap(six_to_dq(cross6(t.s, c))), dq_swap(six_to_dq(np.r_[r_B, 0, 0, 0])))
+    return gains.K_i @ rate, gains.Kj @ swap6(t.s)
 
 
 def inertia_free_dual_force(
@@ -139,24 +202,10 @@ def inertia_free_dual_force(
 ) -> np.ndarray:
     """The control dual force f^B_c of Eq. (158) (Eq. 166 with the true M and f_d).
 
-    ``q_BI`` is the 4-element attitude and ``r_I`` the position of B in ECI (for the
-    gravitational terms); the other arguments as in :func:`dqdrake.control.laws`.
+    Arguments as in :func:`tracking_terms` and :mod:`dqdrake.control.laws`.
     """
-    w_DI_B, w_BD_B, s, wdot_DI_in_B, rate = _tracking_terms(gains, q_BD, w_BI_B, w_DI_D, wdot_DI_D)
-    a, r_B = _gravity_acceleration(model, q_BI, r_I)
-    gravity_force = star6(M_hat, a)
-    if model.gravity_gradient:
-        gravity_force = gravity_force + gravity_gradient_dual_force(M_hat, r_B)
-    return (
-        -gravity_force
-        - f_d_hat
-        - pose_error_feedback(q_BD)
-        - gains.Kd @ swap6(s)
-        + cross6(w_BI_B, star6(M_hat, swap6(w_BI_B)))
-        + star6(M_hat, swap6(wdot_DI_in_B))
-        + star6(M_hat, swap6(cross6(w_DI_B, w_BD_B)))
-        - star6(M_hat, gains.Kp @ rate)
-    )
+    terms = tracking_terms(gains, model, q_BD, w_BI_B, w_DI_D, wdot_DI_D, q_BI, r_I)
+    return dual_force_from_terms(M_hat, f_d_hat, gains, model, terms)
 
 
 def adaptation_rates(
@@ -169,20 +218,7 @@ def adaptation_rates(
     q_BI: np.ndarray,
     r_I: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(d v(M_hat)/dt, d f_d_hat/dt) of Eqs. (160) and (161).
-
-    The gravity-gradient term is h((s x 3 mu r / |r|^5)^s, (r)^s), re-derived from Eq. (158)
-    with Lemmas 37, 39 and 55 (the extracted text of Eq. 160 lost the factor and the power).
-    """
-    w_DI_B, w_BD_B, s, wdot_DI_in_B, rate = _tracking_terms(gains, q_BD, w_BI_B, w_DI_D, wdot_DI_D)
-    s_dq, w_dq = six_to_dq(s), six_to_dq(w_BI_B)
-    a, r_B = _gravity_acceleration(model, q_BI, r_I)
-    driving = -swap6(wdot_DI_in_B) - swap6(cross6(w_DI_B, w_BD_B)) + gains.Kp @ rate + a
-    rate = -h(dq_swap(six_to_dq(cross6(s, w_BI_B))), dq_swap(w_dq)) + h(
-        dq_swap(s_dq), six_to_dq(driving)
-    )
-    if model.gravity_gradient:
-        r = np.linalg.norm(r_B)
-        c = np.concatenate((3.0 * MU_EARTH * r_B / r**5, np.zeros(3)))
-        rate = rate + h(dq_swap(six_to_dq(cross6(s, c))), dq_swap(six_to_dq(np.r_[r_B, 0, 0, 0])))
-    return gains.K_i @ rate, gains.Kj @ swap6(s)
+    """(d v(M_hat)/dt, d f_d_hat/dt) of Eqs. (160) and (161); see
+    :func:`adaptation_rates_from_terms`."""
+    terms = tracking_terms(gains, model, q_BD, w_BI_B, w_DI_D, wdot_DI_D, q_BI, r_I)
+    return adaptation_rates_from_terms(gains, model, terms)

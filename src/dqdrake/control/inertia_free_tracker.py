@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
 from dqdrake.algebra import dq_translation_in_parent, dual_inertia_from_vector
 from dqdrake.control.inertia_free import (
     EnvironmentModel,
     InertiaFreeGains,
-    adaptation_rates,
-    inertia_free_dual_force,
+    TrackingTerms,
+    adaptation_rates_from_terms,
+    dual_force_from_terms,
+    tracking_terms,
 )
 from dqdrake.dynamics import error_dual_quaternion
 
@@ -63,6 +66,15 @@ class InertiaFreePoseTracker(LeafSystem):
         self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
         self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
         self.DeclareContinuousState(BasicVector(np.concatenate((v_M_0, f_d_0))))
+        # The output and the adaptation share the tracking terms: computed once per context.
+        self._terms = self.DeclareCacheEntry(
+            "tracking_terms",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(None),
+                calc=lambda context, value: value.set_value(self._calc_terms(context)),
+            ),
+            prerequisites_of_calc={self.all_input_ports_ticket()},
+        )
         self.DeclareVectorOutputPort("dual_force", 6, self._calc_force)
         self.DeclareVectorOutputPort(
             "mass_inertia_estimate",
@@ -82,11 +94,12 @@ class InertiaFreePoseTracker(LeafSystem):
         x = context.get_continuous_state_vector().CopyToVector()
         return x[:7], x[7:]
 
-    def _arguments(self, context: Context):
+    def _calc_terms(self, context: Context) -> TrackingTerms:
         q_BI = self._pose.Eval(context)
-        q_BD = error_dual_quaternion(q_BI, self._q_DI.Eval(context))
-        return (
-            q_BD,
+        return tracking_terms(
+            self._gains,
+            self._model,
+            error_dual_quaternion(q_BI, self._q_DI.Eval(context)),
             self._w.Eval(context),
             self._w_DI.Eval(context),
             self._wdot_DI.Eval(context),
@@ -96,13 +109,10 @@ class InertiaFreePoseTracker(LeafSystem):
 
     def _calc_force(self, context: Context, output: BasicVector) -> None:
         v_M, f_d = self._estimates(context)
+        terms = self._terms.Eval(context)
         output.SetFromVector(
-            inertia_free_dual_force(
-                dual_inertia_from_vector(v_M),
-                f_d,
-                self._gains,
-                self._model,
-                *self._arguments(context),
+            dual_force_from_terms(
+                dual_inertia_from_vector(v_M), f_d, self._gains, self._model, terms
             )
         )
 
@@ -110,7 +120,7 @@ class InertiaFreePoseTracker(LeafSystem):
         if not self._adaptive or context.get_time() < self._freeze_until:
             derivatives.get_mutable_vector().SetFromVector(np.zeros(13))
             return
-        dv, df = adaptation_rates(self._gains, self._model, *self._arguments(context))
+        dv, df = adaptation_rates_from_terms(self._gains, self._model, self._terms.Eval(context))
         if not self._adapt_disturbance:
             df = np.zeros(6)
         derivatives.get_mutable_vector().SetFromVector(np.concatenate((dv, df)))

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import dataclasses as dc
 import math
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
 from dqdrake.algebra import dq_mul, dq_normalize, dq_translation_in_parent, six_to_dq
 from dqdrake.dynamics.environment import gravity_acceleration, j2_acceleration
@@ -103,38 +104,62 @@ def triangle_wave(t: float, period: float, amplitude: float) -> tuple[float, flo
 
 @dc.dataclass(frozen=True)
 class TriangleWaveIdentification:
-    """A §5.3.2 identification manoeuvre of D about T's origin, in four equal segments.
+    """A §5.3.2 identification manoeuvre of D about T's origin: trains of triangle waves.
 
-    1. a triangle wave on v_y (m from f = m a);
-    2. on omega_y (I12, I22, I23 from I omega_dot + omega x I omega);
-    3. on omega_x (I11, I12, I13);
-    4. on omega_z (I13, I23, I33).
+    1. ``v_periods`` waves on v_y over ``v_segment`` s (m, from f = m a);
+    2. ``rounds`` times, ``omega_periods`` waves over ``omega_segment`` s on omega_y (I22 from
+       I omega_dot; I12, I23 from I omega_dot and omega x I omega), then omega_x (I11; I12,
+       I13), then omega_z (I33; I13, I23).
 
-    Each wave is one full period with zero mean, so D returns to T's pose between segments
-    and every rotation is about an axis that D and T share. The seed's Figure 41 is not in
-    its text; this reproduces the structure it describes (Eq. 167's W(t) gains rank in the
-    same order), with amplitudes as scenario parameters.
+    Every wave has zero mean, so D returns to T's pose between segments and every rotation is
+    about an axis that D and T share. The seed's Figure 41 is not in its text; this follows
+    the structure it describes (Eq. 167's W(t) gains rank in the same order). On a triangle
+    wave the regressor entry |v_dot| or |omega_dot| is the constant slope 4 A periods /
+    segment; the adaptive law's error decays at about K_i slope^2 / K_d, so a segment
+    identifies its entries when K_i slope^2 segment / K_d >> 1. The second round removes the
+    bias that the first leaves on the off-diagonal entries: while one axis turns, the orbital
+    rate n couples it gyroscopically (omega x I omega ~ n omega) to a diagonal entry not yet
+    identified.
     """
 
-    segment: float = 225.0
-    v_amplitude: float = 1.0
-    omega_amplitude: float = 0.1
+    v_segment: float = 112.5
+    v_amplitude: float = 4.0
+    v_periods: int = 1
+    omega_segment: float = 112.5
+    omega_amplitude: float = 0.5
+    omega_periods: int = 5
+    rounds: int = 2
 
     @property
     def duration(self) -> float:
-        return 4.0 * self.segment
+        return self.v_segment + 3 * self.rounds * self.omega_segment
 
     def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        k = int(t // self.segment) if t >= 0.0 else -1
         omega, alpha, v, a = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
-        if k == 0:
-            v[1], a[1] = triangle_wave(t, self.segment, self.v_amplitude)
-        elif k in (1, 2, 3):
-            axis = (1, 0, 2)[k - 1]
+        if 0.0 <= t < self.v_segment:
+            period = self.v_segment / self.v_periods
+            v[1], a[1] = triangle_wave(t % period, period, self.v_amplitude)
+        elif self.v_segment <= t < self.duration:
+            k = int((t - self.v_segment) // self.omega_segment)
+            period = self.omega_segment / self.omega_periods
+            axis = (1, 0, 2)[k % 3]
             omega[axis], alpha[axis] = triangle_wave(
-                t - k * self.segment, self.segment, self.omega_amplitude
+                (t - self.v_segment - k * self.omega_segment) % period,
+                period,
+                self.omega_amplitude,
             )
         return omega, alpha, v, a
+
+
+class _Frames(NamedTuple):
+    r_TI_I: np.ndarray
+    v_TI_I: np.ndarray
+    q_DT: np.ndarray  # normalised
+    q_DI: np.ndarray
+    w_TI_I: np.ndarray  # w^I_T/I, Eq. (53)
+    w_DT_T: np.ndarray  # w^T_D/T
+    wdot_DT_T: np.ndarray
+    w_DI_D: np.ndarray  # Eq. (86)
 
 
 class TargetReference(LeafSystem):
@@ -170,11 +195,23 @@ class TargetReference(LeafSystem):
         x0 = np.concatenate((r_TI_I, v_TI_I, q_TI, q_DT))
         self.DeclareContinuousState(BasicVector(x0))
         prerequisites = {self.xc_ticket(), self.time_ticket()}
+        # Every output and the derivatives share one evaluation of the frames per context.
+        self._frames = self.DeclareCacheEntry(
+            "frames",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(None),
+                calc=lambda context, value: value.set_value(self._calc_frames(context)),
+            ),
+            prerequisites_of_calc=prerequisites,
+        )
         self.DeclareVectorOutputPort(
             "pose", 8, self._calc_pose, prerequisites_of_calc={self.xc_ticket()}
         )
         self.DeclareVectorOutputPort(
-            "dual_velocity", 6, self._calc_velocity, prerequisites_of_calc=prerequisites
+            "dual_velocity",
+            6,
+            lambda context, out: out.SetFromVector(self._frames.Eval(context).w_DI_D),
+            prerequisites_of_calc=prerequisites,
         )
         self.DeclareVectorOutputPort(
             "dual_acceleration", 6, self._calc_acceleration, prerequisites_of_calc=prerequisites
@@ -194,49 +231,51 @@ class TargetReference(LeafSystem):
         x = context.get_continuous_state_vector().CopyToVector()
         return x[0:3], x[3:6], dq_normalize(x[6:14]), dq_normalize(x[14:22])
 
-    def _relative(self, t: float, q_DT: np.ndarray):
-        omega, alpha, v, a = self._motion.motion(t)
-        r = dq_translation_in_parent(q_DT)
-        return (
-            relative_dual_velocity_in_parent(r, omega, v),
-            relative_dual_acceleration_in_parent(r, omega, v, alpha, a),
+    def _calc_frames(self, context: Context) -> _Frames:
+        r, v, q_TI, q_DT = self._split(context)
+        omega, alpha, v_rel, a_rel = self._motion.motion(context.get_time())
+        r_DT_T = dq_translation_in_parent(q_DT)
+        w_TI_I = target_dual_velocity(r, v)
+        w_DT_T = relative_dual_velocity_in_parent(r_DT_T, omega, v_rel)
+        q_DI = dq_mul(q_TI, q_DT)
+        return _Frames(
+            r_TI_I=r,
+            v_TI_I=v,
+            q_DT=q_DT,
+            q_DI=q_DI,
+            w_TI_I=w_TI_I,
+            w_DT_T=w_DT_T,
+            wdot_DT_T=relative_dual_acceleration_in_parent(r_DT_T, omega, v_rel, alpha, a_rel),
+            w_DI_D=desired_dual_velocity(q_DI, q_DT, w_TI_I, w_DT_T),
         )
 
     def _calc_pose(self, context: Context, output: BasicVector) -> None:
         _, _, q_TI, q_DT = self._split(context)
         output.SetFromVector(dq_mul(q_TI, q_DT))
 
-    def _calc_velocity(self, context: Context, output: BasicVector) -> None:
-        r, v, q_TI, q_DT = self._split(context)
-        w_DT_T, _ = self._relative(context.get_time(), q_DT)
-        q_DI = dq_mul(q_TI, q_DT)
-        output.SetFromVector(desired_dual_velocity(q_DI, q_DT, target_dual_velocity(r, v), w_DT_T))
-
     def _calc_acceleration(self, context: Context, output: BasicVector) -> None:
-        r, v, q_TI, q_DT = self._split(context)
-        w_DT_T, wdot_DT_T = self._relative(context.get_time(), q_DT)
-        q_DI = dq_mul(q_TI, q_DT)
+        f = self._frames.Eval(context)
+        r, v = f.r_TI_I, f.v_TI_I
         output.SetFromVector(
             desired_dual_acceleration(
-                q_DI,
-                q_DT,
-                target_dual_velocity(r, v),
-                w_DT_T,
+                f.q_DI,
+                f.q_DT,
+                f.w_TI_I,
+                f.w_DT_T,
                 target_dual_acceleration(r, v, self._acceleration(r)),
-                wdot_DT_T,
+                f.wdot_DT_T,
             )
         )
 
     def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
         x = context.get_continuous_state_vector().CopyToVector()
-        r, v, q_TI, q_DT = x[0:3], x[3:6], x[6:14], x[14:22]
-        w_DT_T, _ = self._relative(context.get_time(), q_DT)
+        f = self._frames.Eval(context)
         xdot = np.concatenate(
             (
-                v,
-                self._acceleration(r),
-                0.5 * dq_mul(six_to_dq(target_dual_velocity(r, v)), q_TI),  # Eq. (50)
-                0.5 * dq_mul(six_to_dq(w_DT_T), q_DT),  # Eq. (50)
+                x[3:6],
+                self._acceleration(x[0:3]),
+                0.5 * dq_mul(six_to_dq(f.w_TI_I), x[6:14]),  # Eq. (50)
+                0.5 * dq_mul(six_to_dq(f.w_DT_T), x[14:22]),  # Eq. (50)
             )
         )
         derivatives.get_mutable_vector().SetFromVector(xdot)

@@ -9,6 +9,8 @@ Without an environment (§3.3.1) the controller's dual force drives the plant di
 
 from __future__ import annotations
 
+import dataclasses as dc
+
 import numpy as np
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Adder, Gain, LogVectorOutput
@@ -88,9 +90,7 @@ def make_reference(reference: SinusoidalReference | OrbitalReference) -> LeafSys
     if isinstance(motion, Ellipse):
         relative = EllipseMotion(motion.a_e, motion.b_e, n)
     elif isinstance(motion, TriangleWaveIdentificationConfig):
-        relative = TriangleWaveIdentification(
-            motion.segment, motion.v_amplitude, motion.omega_amplitude
-        )
+        relative = TriangleWaveIdentification(**dc.asdict(motion))
     else:
         relative = ApproachCircumnavigateDockMotion(
             n, motion.start, motion.radius, motion.speed, motion.dock_end

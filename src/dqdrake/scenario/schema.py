@@ -74,12 +74,17 @@ class ApproachCircumnavigateDock:
 
 @dc.dataclass
 class TriangleWaveIdentification:
-    """§5.3.2: four zero-mean triangle waves of ``segment`` s each, on v_y [m/s], then omega_y,
-    omega_x, omega_z [rad/s], about the target frame's origin."""
+    """§5.3.2: ``v_periods`` zero-mean triangle waves on v_y [m/s] over ``v_segment`` s, then
+    ``rounds`` times ``omega_periods`` waves [rad/s] over ``omega_segment`` s on omega_y,
+    omega_x and omega_z in turn, about the target frame's origin."""
 
-    segment: float = 225.0
-    v_amplitude: float = 1.0
-    omega_amplitude: float = 0.1
+    v_segment: float = 112.5
+    v_amplitude: float = 4.0
+    v_periods: int = 1
+    omega_segment: float = 112.5
+    omega_amplitude: float = 0.5
+    omega_periods: int = 5
+    rounds: int = 2
 
 
 @dc.dataclass

@@ -14,7 +14,7 @@ from pydrake.systems.framework import Diagram, EventStatus
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.analysis.identification import min_singular_value
 from dqdrake.scenario.builders import build_diagram, create_initial_context
-from dqdrake.scenario.schema import FIXED_STEP_INTEGRATORS, Scenario, validate
+from dqdrake.scenario.schema import FIXED_STEP_INTEGRATORS, InertiaFree, Scenario, validate
 
 ProgressCallback = Callable[[float, float], None]
 
@@ -74,9 +74,10 @@ INERTIA_NAMES = ("I11", "I12", "I13", "I22", "I23", "I33")
 def identification_metrics(scenario: Scenario, logs: dict, n: int) -> dict[str, float | None]:
     """Proposition 4's diagnostic and the final mass/inertia estimates (Eqs. 160, 168).
 
-    The estimates are reported as identified only when the reference excites all seven
-    entries of v(M) (minimum singular value of Eq. 168 above ``IDENTIFIED_THRESHOLD``);
-    otherwise they are null: Theorem 3 then only guarantees that they stay bounded.
+    The estimates are reported as identified only when the law adapts and the reference
+    excites all seven entries of v(M) (minimum singular value of Eq. 168 above
+    ``IDENTIFIED_THRESHOLD``); otherwise they are null: Theorem 3 then only guarantees that
+    they stay bounded (and the nonadaptive law of Eq. 166 is given the truth).
     """
     e = scenario.environment
     model = {
@@ -91,7 +92,8 @@ def identification_metrics(scenario: Scenario, logs: dict, n: int) -> dict[str, 
         **model,
     )
     v_M = logs["mass_inertia_estimate"][n - 1]
-    identified = sigma > IDENTIFIED_THRESHOLD
+    adaptive = isinstance(scenario.controller, InertiaFree) and scenario.controller.adaptive
+    identified = adaptive and sigma > IDENTIFIED_THRESHOLD
     metrics: dict[str, float | None] = {"identification_min_singular_value": sigma}
     metrics["identified_mass_kg"] = float(v_M[6]) if identified else None
     for name, value in zip(INERTIA_NAMES, v_M[:6], strict=True):
@@ -106,8 +108,8 @@ def simulate(
 ) -> SimulationResult:
     """Build, initialise and run ``scenario``; never writes files.
 
-    A run that fails (non-finite state, integrator failure) returns with status "stopped", the
-    reason, and the logs and metrics up to the last finite sample.
+    A run that fails (non-finite state, overflow, integrator failure) returns with status
+    "stopped", the reason, and the logs and metrics up to the last finite sample.
 
     ``duration`` overrides ``scenario.simulation.duration``; ``progress(t, t_final)`` is called
     about a hundred times along the run.
@@ -135,7 +137,7 @@ def simulate(
     for k in range(1, chunks + 1):
         try:
             status = simulator.AdvanceTo(t_final * k / chunks)
-        except RuntimeError as error:
+        except (RuntimeError, ArithmeticError) as error:
             reasons.append(f"simulation failed at t={context.get_time():.2f} s: {error}")
             break
         if progress is not None:
@@ -143,7 +145,9 @@ def simulate(
         if status.reason() != status.ReturnReason.kReachedBoundaryTime:
             break
     wall_time = time.perf_counter() - wall_start
-    diagram.ForcedPublish(context)
+    if not reasons:
+        # A failed step leaves the context at a trial state: log nothing from it.
+        diagram.ForcedPublish(context)
 
     logs: dict[str, np.ndarray] = {}
     times = np.zeros(0)

@@ -1,0 +1,55 @@
+# Seed §5.3.2: identify the mass and inertia of a satellite in GEO with the inertia-free
+# adaptive controller (Eq. 158) from zero estimates. T is the unperturbed Hill frame (two-body
+# target orbit); D starts on T and moves along a train of triangle waves designed from the
+# structure of W(t) (Eq. 167): one on v_y (m), then two rounds of waves on omega_y, omega_x,
+# omega_z (the inertia entries); the disturbance is known (zero), as Proposition 4 assumes.
+name: orbit_geo_mass_inertia_identification
+description: >-
+  Mass and inertia identification in GEO with the inertia-free adaptive controller (Eq. 158)
+  from zero estimates, along triangle waves of the desired frame on v_y, then twice on omega_y,
+  omega_x and omega_z.
+seed: 1
+body:
+  mass: 100.0
+  inertia: [[22.0, 0.2, 0.5], [0.2, 20.0, 0.4], [0.5, 0.4, 23.0]]
+initial_state:
+  q_BD: [1.0, 0.0, 0.0, 0.0]
+  r_BD_B: [0.0, 0.0, 0.0]
+  omega_BD_B: [0.0, 0.0, 0.0]
+  v_BD_B: [0.0, 0.0, 0.0]
+reference: !OrbitalReference
+  orbit: geo
+  j2: false
+  q_DT_0: [1.0, 0.0, 0.0, 0.0]
+  r_DT_T_0: [0.0, 0.0, 0.0]
+  # 4 m/s on v_y over 225 s (0.071 m/s^2, the seed's 16 m/s of delta-v), then 0.5 rad/s
+  # waves, 5 per 112.5 s segment (0.089 rad/s^2, about 2 N m).
+  relative_motion: !TriangleWaveIdentification {v_segment: 225.0, v_amplitude: 4.0,
+    v_periods: 1, omega_segment: 112.5, omega_amplitude: 0.5, omega_periods: 5, rounds: 2}
+environment:
+  gravity: true
+  j2: true
+  gravity_gradient: true
+  f_d: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+controller: !InertiaFree
+  adaptive: true
+  K_r: [0.1, 0.1, 0.1]
+  K_q: [0.25, 0.25, 0.25]
+  K_v: [15.0, 15.0, 15.0]
+  K_omega: [15.0, 15.0, 15.0]
+  K_i: [100.0, 100.0, 100.0, 100.0, 100.0, 100.0, 100.0]
+  K_f: [0.8, 0.8, 0.8]
+  K_tau: [0.8, 0.8, 0.8]
+  v_M_0: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  f_d_0: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  adapt_disturbance: false
+simulation:
+  duration: 900.0
+  integrator: runge_kutta5
+  accuracy: 1.0e-8
+  # Turning at 0.5 rad/s with v_B/I = 3.07 km/s, the stages of a long trial step disagree on
+  # the body-frame velocity by metres per second, and the adaptation rate, quadratic in that
+  # disagreement with a K_i |omega| coefficient, runs away before the error estimate can
+  # reject the step: measured, 0.25 s and 0.15 s fail, 0.1 s passes; 0.05 s keeps a 3x margin.
+  max_step: 0.05
+  log_period: 0.5
