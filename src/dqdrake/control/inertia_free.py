@@ -18,9 +18,10 @@ from dqdrake.control.laws import pose_error_feedback
 from dqdrake.dynamics import cross6, desired_velocity_in_body, star6, swap6
 from dqdrake.dynamics.environment import (
     MU_EARTH,
-    gravity_acceleration,
-    gravity_gradient_dual_force,
-    j2_acceleration,
+    _gravity,
+    _gravity_gradient_dual,
+    _j2,
+    _norm,
 )
 
 
@@ -93,11 +94,12 @@ def _gravity_acceleration(
     """(a_g + a_J2 as the dual vector [a, 0] in body axes, r^B_B/I) for the modelled terms."""
     R_BI = quat_to_rotation(q_BI / np.linalg.norm(q_BI)).T
     r_B = R_BI @ r_I
+    norm = float(np.linalg.norm(r_I))
     a = np.zeros(6)
     if model.gravity:
-        a[:3] += gravity_acceleration(r_B)
+        a[:3] += _gravity(r_B, norm)
     if model.j2:
-        a[:3] += R_BI @ j2_acceleration(r_I)
+        a[:3] += R_BI @ _j2(r_I, norm)
     return a, r_B
 
 
@@ -154,7 +156,7 @@ def dual_force_from_terms(
     """f^B_c of Eq. (158) from precomputed :class:`TrackingTerms`."""
     gravity_force = star6(M_hat, t.a_B)
     if model.gravity_gradient:
-        gravity_force = gravity_force + gravity_gradient_dual_force(M_hat, t.r_B)
+        gravity_force = gravity_force + _gravity_gradient_dual(M_hat, t.r_B, _norm(t.r_B))
     return (
         -gravity_force
         - f_d_hat
@@ -182,7 +184,7 @@ def adaptation_rates_from_terms(
     )
     if model.gravity_gradient:
         r_B = t.r_B
-        r = np.linalg.norm(r_B)
+        r = _norm(r_B)
         c = np.concatenate((3.0 * MU_EARTH * r_B / r**5, np.zeros(3)))
         rate = rate + h(dq_swap(six_to_dq(cross6(t.s, c))), dq_swap(six_to_dq(np.r_[r_B, 0, 0, 0])))
     return gains.K_i @ rate, gains.Kj @ swap6(t.s)

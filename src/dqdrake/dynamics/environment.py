@@ -9,9 +9,11 @@ q_BI, Eq. 20).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from dqdrake.algebra import cross3, quat_conj, quat_mul
+from dqdrake.algebra import cross3, quat_to_rotation
 from dqdrake.algebra.quaternion import ArrayLike
 from dqdrake.dynamics.rigid_body import cross6, star6, swap6
 
@@ -48,21 +50,38 @@ def _attitude(q_BI: ArrayLike) -> np.ndarray:
             "q_BI must be the unit attitude quaternion [q0, q1, q2, q3], got shape "
             f"{q.shape} (for a pose dual quaternion pass its real part)"
         )
-    if not np.all(np.isfinite(q)) or abs(float(np.linalg.norm(q)) - 1.0) > _UNIT_TOL:
+    n = float(np.linalg.norm(q))
+    if not np.all(np.isfinite(q)) or abs(n - 1.0) > _UNIT_TOL:
         raise ValueError(f"q_BI must be a unit quaternion, got {q.tolist()}")
-    return q
+    return q / n
 
 
 def _inertial_to_body(q_BI: np.ndarray, v_I: np.ndarray) -> np.ndarray:
-    return quat_mul(quat_conj(q_BI), quat_mul(np.concatenate(([0.0], v_I)), q_BI))[1:]  # Eq. (20)
+    return quat_to_rotation(q_BI).T @ v_I  # Eq. (20)
 
 
 def _dual_vector(real: np.ndarray) -> np.ndarray:
     return np.concatenate((real, np.zeros(3)))  # a + eps 0
 
 
+def _norm(r: np.ndarray) -> float:
+    return math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+
+
 def _gravity(r: np.ndarray, norm: float) -> np.ndarray:
     return -MU_EARTH * r / norm**3  # Eq. (73)
+
+
+def _j2(r_I: np.ndarray, norm: float) -> np.ndarray:
+    x, y, z = r_I / norm  # Eq. (75)
+    zz = 5.0 * z * z
+    factor = -1.5 * MU_EARTH * J2_EARTH * R_EARTH**2 / norm**4
+    return factor * np.array([(1.0 - zz) * x, (1.0 - zz) * y, (3.0 - zz) * z])
+
+
+def _gravity_gradient_dual(M: np.ndarray, r_B: np.ndarray, norm: float) -> np.ndarray:
+    r_dual = _dual_vector(r_B)  # Eq. (77)
+    return cross6(3.0 * MU_EARTH / norm**5 * r_dual, star6(M, swap6(r_dual)))
 
 
 def gravity_acceleration(r: ArrayLike) -> np.ndarray:
@@ -81,33 +100,23 @@ def gravity_gradient_torque(r_B: ArrayLike, inertia: ArrayLike) -> np.ndarray:
 
 def j2_acceleration(r_I: ArrayLike) -> np.ndarray:
     """J2 perturbing acceleration a^I_{J2}, Eq. (75), in ECI coordinates."""
-    r_I, norm = _position(r_I, "r_I")
-    x, y, z = r_I / norm
-    zz = 5.0 * z * z
-    factor = -1.5 * MU_EARTH * J2_EARTH * R_EARTH**2 / norm**4
-    return factor * np.array([(1.0 - zz) * x, (1.0 - zz) * y, (3.0 - zz) * z])
+    return _j2(*_position(r_I, "r_I"))
 
 
 def gravity_dual_force(M: ArrayLike, r_B: ArrayLike) -> np.ndarray:
     """f^B_g = M^B * a^B_g, Eq. (76), with a^B_g = a^B_g + eps 0 (73)."""
-    M = _dual_inertia(M)
-    return star6(M, _dual_vector(_gravity(*_position(r_B, "r_B"))))
+    return star6(_dual_inertia(M), _dual_vector(_gravity(*_position(r_B, "r_B"))))
 
 
 def gravity_gradient_dual_force(M: ArrayLike, r_B: ArrayLike) -> np.ndarray:
     """f^B_{grad g} = 3 mu r^B/|r^B|^5 x (M^B * (r^B)^s), Eq. (77), r^B = r^B_{B/I} + eps 0."""
-    M = _dual_inertia(M)
-    r_B, norm = _position(r_B, "r_B")
-    r_dual = _dual_vector(r_B)
-    return cross6(3.0 * MU_EARTH / norm**5 * r_dual, star6(M, swap6(r_dual)))
+    return _gravity_gradient_dual(_dual_inertia(M), *_position(r_B, "r_B"))
 
 
 def j2_dual_force(M: ArrayLike, q_BI: ArrayLike, r_I: ArrayLike) -> np.ndarray:
     """f^B_{J2} = M^B * a^B_{J2}, Eq. (78), a^B_{J2} = q_BI* a^I_{J2} q_BI + eps 0."""
-    M = _dual_inertia(M)
-    q_BI = _attitude(q_BI)
-    a_J2_B = _inertial_to_body(q_BI, j2_acceleration(r_I))
-    return star6(M, _dual_vector(a_J2_B))
+    a_J2_B = _inertial_to_body(_attitude(q_BI), j2_acceleration(r_I))
+    return star6(_dual_inertia(M), _dual_vector(a_J2_B))
 
 
 def environment_dual_force(
@@ -126,20 +135,36 @@ def environment_dual_force(
     """
     M = _dual_inertia(M)
     q_BI = _attitude(q_BI)
-    r_I, _ = _position(r_I, "r_I")
-    r_B = _inertial_to_body(q_BI, r_I)
-    f_B = np.zeros(6)
-    if gravity:
-        f_B += gravity_dual_force(M, r_B)
-    if gravity_gradient:
-        f_B += gravity_gradient_dual_force(M, r_B)
-    if j2:
-        f_B += j2_dual_force(M, q_BI, r_I)
+    r_I, norm = _position(r_I, "r_I")
     if f_d is not None:
         f_d = np.asarray(f_d, dtype=float)
         if f_d.shape != (6,):
             raise ValueError(
                 f"f_d must be a dual force six-vector [force, torque], got shape {f_d.shape}"
             )
+    return _environment_dual_force(M, q_BI, r_I, norm, gravity, j2, gravity_gradient, f_d)
+
+
+def _environment_dual_force(
+    M: np.ndarray,
+    q_BI: np.ndarray,
+    r_I: np.ndarray,
+    norm: float,
+    gravity: bool,
+    j2: bool,
+    gravity_gradient: bool,
+    f_d: np.ndarray | None,
+) -> np.ndarray:
+    R_BI = quat_to_rotation(q_BI).T
+    r_B = R_BI @ r_I
+    a = np.zeros(3)
+    if gravity:
+        a += _gravity(r_B, norm)
+    if j2:
+        a += R_BI @ _j2(r_I, norm)
+    f_B = star6(M, _dual_vector(a))
+    if gravity_gradient:
+        f_B += _gravity_gradient_dual(M, r_B, norm)
+    if f_d is not None:
         f_B += f_d
     return f_B

@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from dqdrake.algebra import dq_translation_in_parent, dual_inertia_matrix
-from dqdrake.dynamics.environment import environment_dual_force
+from dqdrake.dynamics.environment import _environment_dual_force, environment_dual_force
 
 
 class OrbitalEnvironment(LeafSystem):
@@ -37,17 +37,19 @@ class OrbitalEnvironment(LeafSystem):
         self._M = dual_inertia_matrix(mass, inertia)
         self._switches = {"gravity": gravity, "j2": j2, "gravity_gradient": gravity_gradient}
         self._f_d = None if f_d is None else np.asarray(f_d, dtype=float)
+        # Checks M and f_d once; the per-step calculation skips the argument checks.
+        environment_dual_force(self._M, [1.0, 0, 0, 0], [1.0e7, 0, 0], f_d=self._f_d)
         self._pose = self.DeclareVectorInputPort("pose", 8)
         self.DeclareVectorOutputPort("dual_force", 6, self._calc)
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         q_BI = self._pose.Eval(context)
+        q = q_BI[:4] / np.linalg.norm(q_BI[:4])
+        r_I = dq_translation_in_parent(q_BI)
+        norm = float(np.linalg.norm(r_I))
+        s = self._switches
         output.SetFromVector(
-            environment_dual_force(
-                self._M,
-                q_BI[:4],
-                dq_translation_in_parent(q_BI),
-                f_d=self._f_d,
-                **self._switches,
+            _environment_dual_force(
+                self._M, q, r_I, norm, s["gravity"], s["j2"], s["gravity_gradient"], self._f_d
             )
         )
