@@ -103,3 +103,25 @@ def test_error_dual_quaternion_is_relative_pose_lemma_62():
     r_BD_I = dq_translation_in_parent(q_BI) - dq_translation_in_parent(q_DI)
     np.testing.assert_allclose(quat_to_rotation(q_BD[:4]), R_ID.T @ R_IB, atol=1e-12)
     np.testing.assert_allclose(dq_translation_in_body(q_BD), R_IB.T @ r_BD_I, atol=1e-12)
+
+
+def test_float_lemma_59_matches_the_dual_quaternion_products():
+    # six_in_child/six_in_parent evaluate Lemma 59 on floats; the reference is Eqs. (48)-(49)
+    # as products. Poses 1e7 m from the origin (ECI scale): agreement to 1e-15 relative.
+    from dqdrake.algebra import dq_to_six, dual_vector_in_child, dual_vector_in_parent, six_to_dq
+    from dqdrake.dynamics import six_in_child, six_in_parent
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        q = random_pose(rng)
+        q = dq_from_pose(q[:4], r_I=1e7 * rng.normal(size=3))
+        v = rng.normal(size=6) * [1, 1, 1, 1e3, 1e3, 1e3]
+        scale = 1e7 * np.abs(v).max()
+        np.testing.assert_allclose(
+            six_in_child(q, v), dq_to_six(dual_vector_in_child(q, six_to_dq(v))), atol=1e-15 * scale
+        )
+        np.testing.assert_allclose(
+            six_in_parent(q, v),
+            dq_to_six(dual_vector_in_parent(q, six_to_dq(v))),
+            atol=1e-15 * scale,
+        )

@@ -15,7 +15,7 @@ import numpy as np
 
 from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six, h, quat_to_rotation, six_to_dq
 from dqdrake.control.laws import pose_error_feedback
-from dqdrake.dynamics import cross6, desired_velocity_in_body, star6, swap6
+from dqdrake.dynamics import cross6, desired_velocity_in_body, swap6
 from dqdrake.dynamics.environment import (
     MU_EARTH,
     _gravity,
@@ -23,6 +23,7 @@ from dqdrake.dynamics.environment import (
     _j2,
     _norm,
 )
+from dqdrake.dynamics.rigid_body import _VECTOR_BLOCK
 
 
 def _block(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -154,18 +155,18 @@ def dual_force_from_terms(
     t: TrackingTerms,
 ) -> np.ndarray:
     """f^B_c of Eq. (158) from precomputed :class:`TrackingTerms`."""
-    gravity_force = star6(M_hat, t.a_B)
+    M6 = M_hat[_VECTOR_BLOCK]  # star6(M_hat, .) as one 6x6 product
+    gravity_force = M6 @ t.a_B
     if model.gravity_gradient:
         gravity_force = gravity_force + _gravity_gradient_dual(M_hat, t.r_B, _norm(t.r_B))
+    feedforward = M6 @ (swap6(t.wdot_DI_B) + swap6(cross6(t.w_DI_B, t.w_BD_B)) - gains.Kp @ t.rate)
     return (
         -gravity_force
         - f_d_hat
         - t.pose_feedback
         - gains.Kd @ swap6(t.s)
-        + cross6(t.w_BI_B, star6(M_hat, swap6(t.w_BI_B)))
-        + star6(M_hat, swap6(t.wdot_DI_B))
-        + star6(M_hat, swap6(cross6(t.w_DI_B, t.w_BD_B)))
-        - star6(M_hat, gains.Kp @ t.rate)
+        + cross6(t.w_BI_B, M6 @ swap6(t.w_BI_B))
+        + feedforward
     )
 
 
