@@ -77,7 +77,7 @@ def cmd_list(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
     from dqdrake.analysis.diagram_graph import write_diagram_graph
-    from dqdrake.analysis.plots import plot_estimates, plot_pose_tracking
+    from dqdrake.analysis.plots import plot_estimates, plot_pose_tracking, plot_reference_motion
     from dqdrake.analysis.replay import write_replay
 
     if args.duration is not None and not args.duration > 0.0:
@@ -98,6 +98,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
     if not args.no_plots:
         plot_pose_tracking(result, out)
+        if "relative_pose" in result.logs:
+            plot_reference_motion(result, out)
         if "mass_inertia_estimate" in result.logs:
             v_M = vectorize_dual_inertia(
                 dual_inertia_matrix(scenario.body.mass, scenario.body.inertia)

@@ -104,6 +104,30 @@ def plot_pose_tracking(result, out_dir: Path) -> list[Path]:
     ]
 
 
+def plot_reference_motion(result, out_dir: Path) -> Path:
+    """reference_motion.png: D relative to T, position, attitude, angular and linear velocity
+    (the seed's Figures 11, 35 and 41)."""
+    from dqdrake.algebra import dq_translation_in_parent
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t, logs = result.times, result.logs
+    q_DT = logs["relative_pose"]
+    r = np.array([dq_translation_in_parent(q) for q in q_DT])
+    w = logs["relative_velocity"]
+    xyz = ["x", "y", "z"]
+    return _figure(
+        f"{result.scenario}: desired frame D relative to the target frame T",
+        t,
+        [
+            (r, xyz, "r^T_D/T [m]"),
+            (q_DT[:, :4], [f"q{k}" for k in range(4)], "q_D/T"),
+            (np.degrees(w[:, :3]), xyz, "omega^T_D/T [deg/s]"),
+            (w[:, 3:], xyz, "v^T_D/T [m/s]"),
+        ],
+        out_dir / "reference_motion.png",
+    )
+
+
 def _overlay(axes, runs, key: str, labels: list[str], scale: float = 1.0) -> None:
     for k, ax in enumerate(axes):
         for name, log in runs:

@@ -160,6 +160,7 @@ class _Frames(NamedTuple):
     w_DT_T: np.ndarray  # w^T_D/T
     wdot_DT_T: np.ndarray
     w_DI_D: np.ndarray  # Eq. (86)
+    omega_v_DT_T: np.ndarray  # [omega^T_D/T, v^T_D/T] of the relative motion
 
 
 class TargetReference(LeafSystem):
@@ -172,12 +173,16 @@ class TargetReference(LeafSystem):
     - dual_velocity
     - dual_acceleration
     - target_pose
+    - relative_pose
+    - relative_velocity
     @endsystem
 
     Continuous state [r^I_T/I, v^I_T/I, q_TI, q_DT] (22). q_TI integrates Eq. (50) with
     w^I_T/I = omega + eps (v - omega x r), omega = r x v / |r|^2; q_DT integrates Eq. (50)
     with the relative motion. ``pose`` is q_DI = q_TI q_DT, ``dual_velocity`` w^D_D/I
-    (Eq. 86), ``dual_acceleration`` its derivative (Eq. 87), ``target_pose`` q_TI.
+    (Eq. 86), ``dual_acceleration`` its derivative (Eq. 87), ``target_pose`` q_TI,
+    ``relative_pose`` q_DT and ``relative_velocity`` the commanded [omega^T_D/T, v^T_D/T] (6)
+    of the relative motion (the seed's Figures 11, 35 and 41).
     """
 
     def __init__(
@@ -222,6 +227,18 @@ class TargetReference(LeafSystem):
             lambda context, out: out.SetFromVector(self._split(context)[2]),
             prerequisites_of_calc={self.xc_ticket()},
         )
+        self.DeclareVectorOutputPort(
+            "relative_pose",
+            8,
+            lambda context, out: out.SetFromVector(self._split(context)[3]),
+            prerequisites_of_calc={self.xc_ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "relative_velocity",
+            6,
+            lambda context, out: out.SetFromVector(self._frames.Eval(context).omega_v_DT_T),
+            prerequisites_of_calc=prerequisites,
+        )
 
     def _acceleration(self, r: np.ndarray) -> np.ndarray:
         return gravity_acceleration(r) + (j2_acceleration(r) if self._j2 else 0.0)
@@ -247,6 +264,7 @@ class TargetReference(LeafSystem):
             w_DT_T=w_DT_T,
             wdot_DT_T=relative_dual_acceleration_in_parent(r_DT_T, omega, v_rel, alpha, a_rel),
             w_DI_D=desired_dual_velocity(q_DI, q_DT, w_TI_I, w_DT_T),
+            omega_v_DT_T=np.concatenate((omega, v_rel)),
         )
 
     def _calc_pose(self, context: Context, output: BasicVector) -> None:

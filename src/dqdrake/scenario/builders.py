@@ -184,10 +184,11 @@ def build_diagram(scenario: Scenario) -> Diagram:
     builder.Connect(control, delta_v.get_input_port())
 
     if reference.HasOutputPort("target_pose"):
-        logger = LogVectorOutput(
-            reference.GetOutputPort("target_pose"), builder, scenario.simulation.log_period
-        )
-        logger.set_name("log_target_pose")
+        for port in ("target_pose", "relative_pose", "relative_velocity"):
+            logger = LogVectorOutput(
+                reference.GetOutputPort(port), builder, scenario.simulation.log_period
+            )
+            logger.set_name(f"log_{port}")
     if controller.HasOutputPort("mass_inertia_estimate"):
         for port in ("mass_inertia_estimate", "disturbance_estimate"):
             logger = LogVectorOutput(
