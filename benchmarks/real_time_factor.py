@@ -1,6 +1,6 @@
 """Real-time factor (simulated seconds per wall-clock second) of every shipped scenario.
 
-Run: python benchmarks/real_time_factor.py [--duration S] [--repeat N]
+Run: python benchmarks/real_time_factor.py [--duration S] [--repeat N] [--only SUBSTRING]
 """
 
 from __future__ import annotations
@@ -19,9 +19,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, help="simulate this long instead of the full run")
     parser.add_argument("--repeat", type=int, default=1, help="runs per scenario (median kept)")
+    parser.add_argument("--only", default="", help="only scenarios whose name contains this")
     args = parser.parse_args()
     print(f"{'scenario':<55} {'sim [s]':>8} {'wall [s]':>9} {'RTF':>7}")
-    for path in sorted(SCENARIOS.glob("*.yaml")):
+    for path in sorted(SCENARIOS.glob(f"*{args.only}*.yaml")):
         scenario = load_scenario(path)
         walls = []
         for _ in range(args.repeat):

@@ -10,7 +10,13 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from dqdrake.algebra import dq_mul, dq_normalize, dq_translation_in_parent, six_to_dq
+from dqdrake.algebra import (
+    dq_from_pose,
+    dq_mul,
+    dq_normalize,
+    dq_translation_in_parent,
+    six_to_dq,
+)
 from dqdrake.dynamics.environment import gravity_acceleration, j2_acceleration
 from dqdrake.orbit.target_frame import (
     desired_dual_acceleration,
@@ -178,8 +184,12 @@ class TargetReference(LeafSystem):
     @endsystem
 
     Continuous state [r^I_T/I, v^I_T/I, q_TI, q_DT] (22). q_TI integrates Eq. (50) with
-    w^I_T/I = omega + eps (v - omega x r), omega = r x v / |r|^2; q_DT integrates Eq. (50)
-    with the relative motion. ``pose`` is q_DI = q_TI q_DT, ``dual_velocity`` w^D_D/I
+    w^I_T/I = omega + eps (v - omega x r), omega = r x v / |r|^2; its attitude is used, and
+    its translation is taken from the r state (equal in exact arithmetic). Within a
+    Runge-Kutta step the integrated dual part and r disagree by ~h^2 |omega|^2 |r| (tens of
+    metres for a 2 s step at a Molniya perigee), which the controller turns into trial-stage
+    forces that stall the step-size control. q_DT integrates Eq. (50) with the relative
+    motion. ``pose`` is q_DI = q_TI q_DT, ``dual_velocity`` w^D_D/I
     (Eq. 86), ``dual_acceleration`` its derivative (Eq. 87), ``target_pose`` q_TI,
     ``relative_pose`` q_DT and ``relative_velocity`` the commanded [omega^T_D/T, v^T_D/T] (6)
     of the relative motion (the seed's Figures 11, 35 and 41).
@@ -200,7 +210,15 @@ class TargetReference(LeafSystem):
         x0 = np.concatenate((r_TI_I, v_TI_I, q_TI, q_DT))
         self.DeclareContinuousState(BasicVector(x0))
         prerequisites = {self.xc_ticket(), self.time_ticket()}
-        # Every output and the derivatives share one evaluation of the frames per context.
+        # Every output and the derivatives share one evaluation of the poses and frames.
+        self._poses = self.DeclareCacheEntry(
+            "poses",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(None),
+                calc=lambda context, value: value.set_value(self._calc_poses(context)),
+            ),
+            prerequisites_of_calc={self.xc_ticket()},
+        )
         self._frames = self.DeclareCacheEntry(
             "frames",
             ValueProducer(
@@ -224,13 +242,13 @@ class TargetReference(LeafSystem):
         self.DeclareVectorOutputPort(
             "target_pose",
             8,
-            lambda context, out: out.SetFromVector(self._split(context)[2]),
+            lambda context, out: out.SetFromVector(self._poses.Eval(context)[2]),
             prerequisites_of_calc={self.xc_ticket()},
         )
         self.DeclareVectorOutputPort(
             "relative_pose",
             8,
-            lambda context, out: out.SetFromVector(self._split(context)[3]),
+            lambda context, out: out.SetFromVector(self._poses.Eval(context)[3]),
             prerequisites_of_calc={self.xc_ticket()},
         )
         self.DeclareVectorOutputPort(
@@ -244,17 +262,22 @@ class TargetReference(LeafSystem):
         return gravity_acceleration(r) + (j2_acceleration(r) if self._j2 else 0.0)
 
     @staticmethod
-    def _split(context: Context):
+    def _calc_poses(context: Context):
+        """(r_TI_I, v_TI_I, q_TI, q_DT, q_DI): q_TI's attitude from Eq. (50), its translation
+        from the r state (Eq. 44)."""
         x = context.get_continuous_state_vector().CopyToVector()
-        return x[0:3], x[3:6], dq_normalize(x[6:14]), dq_normalize(x[14:22])
+        r, v = x[0:3], x[3:6]
+        q_r = x[6:10]
+        q_TI = dq_from_pose(q_r / math.sqrt(q_r @ q_r), r_I=r)
+        q_DT = dq_normalize(x[14:22])
+        return r, v, q_TI, q_DT, dq_mul(q_TI, q_DT)
 
     def _calc_frames(self, context: Context) -> _Frames:
-        r, v, q_TI, q_DT = self._split(context)
+        r, v, _, q_DT, q_DI = self._poses.Eval(context)
         omega, alpha, v_rel, a_rel = self._motion.motion(context.get_time())
         r_DT_T = dq_translation_in_parent(q_DT)
         w_TI_I = target_dual_velocity(r, v)
         w_DT_T = relative_dual_velocity_in_parent(r_DT_T, omega, v_rel)
-        q_DI = dq_mul(q_TI, q_DT)
         return _Frames(
             r_TI_I=r,
             v_TI_I=v,
@@ -268,8 +291,7 @@ class TargetReference(LeafSystem):
         )
 
     def _calc_pose(self, context: Context, output: BasicVector) -> None:
-        _, _, q_TI, q_DT = self._split(context)
-        output.SetFromVector(dq_mul(q_TI, q_DT))
+        output.SetFromVector(self._poses.Eval(context)[4])
 
     def _calc_acceleration(self, context: Context, output: BasicVector) -> None:
         f = self._frames.Eval(context)
