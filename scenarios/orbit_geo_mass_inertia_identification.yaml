@@ -47,9 +47,7 @@ simulation:
   duration: 900.0
   integrator: runge_kutta5
   accuracy: 1.0e-8
-  # Turning at 0.5 rad/s with v_B/I = 3.07 km/s, the stages of a long trial step disagree on
-  # the body-frame velocity by metres per second, and the adaptation rate, quadratic in that
-  # disagreement with a K_i |omega| coefficient, runs away before the error estimate can
-  # reject the step: measured, 0.25 s and 0.15 s fail, 0.1 s passes; 0.05 s keeps a 3x margin.
-  max_step: 0.05
+  # Steps end at the 0.5 s log samples; measured, max_step 1, 2 and 5 s give the same
+  # estimates to 1e-6 kg m^2 and delta-v to 1e-9 m/s.
+  max_step: 1.0
   log_period: 0.5

@@ -85,3 +85,41 @@ def test_eci_accuracy_choice_shortened():
 
     result = compare(SCENARIOS / "orbit_molniya_ellipse_tracking.yaml", duration=300.0)
     assert result["max_position_change_m"] < 1e-4
+
+
+SEED_DELTA_V_531 = 3.9211  # m/s, §5.3.1 nonadaptive; the adaptive law needs 0.1722 more
+
+
+@pytest.mark.long
+@pytest.mark.parametrize(
+    ("name", "seed_delta_v", "rel"),
+    [
+        ("orbit_molniya_approach_circumnavigate_dock_nonadaptive", SEED_DELTA_V_531, 0.05),
+        ("orbit_molniya_approach_circumnavigate_dock", SEED_DELTA_V_531 + 0.1722, 0.10),
+    ],
+)
+def test_approach_circumnavigate_dock_full_run(name, seed_delta_v, rel):
+    from dqdrake.orbit.elements import MOLNIYA
+    from dqdrake.orbit.target_reference import ApproachCircumnavigateDock
+
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    result = simulate(scenario)
+    assert result.status == "completed"
+    m = result.metrics
+    # Issue bars: 5% (nonadaptive) and 10% (adaptive) of the seed. Measured 3.9250 and 4.0960
+    # m/s (1e-10 accuracy changes them by 3e-7 relative).
+    assert m["delta_v_m_s"] == pytest.approx(seed_delta_v, rel=rel)
+    # At the end of each phase: position < 1 cm and attitude < 0.1 deg.
+    motion = scenario.reference.relative_motion
+    ends = ApproachCircumnavigateDock(
+        MOLNIYA.mean_motion(), motion.start, motion.radius, motion.speed, motion.dock_end
+    ).phase_ends
+    r = np.linalg.norm(result.logs["error_r_BD_B"], axis=1)
+    angle = result.logs["error_attitude_error_deg"].ravel()
+    for t_end in ends:
+        k = min(np.searchsorted(result.times, t_end) - 1, len(result.times) - 1)
+        assert r[k] < 0.01 and angle[k] < 0.1, (t_end, r[k], angle[k])
+    # Proposition 4: this reference does not excite v(M) (seed: sigma_min = 1.5e-6; measured
+    # 7e-7), so nothing is reported as identified.
+    assert m["identification_min_singular_value"] < 1e-4
+    assert m["identified_mass_kg"] is None
