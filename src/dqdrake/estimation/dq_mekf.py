@@ -1,0 +1,188 @@
+"""The dual quaternion multiplicative extended Kalman filter (DQ-MEKF) of seed §4.3, and its
+velocity-free form of §4.4, as plain functions on numpy arrays.
+
+Continuous-discrete (§4.1): the estimate and covariance are propagated between measurements
+(Eqs. 89, 92) and updated whenever a pose measurement arrives (Eqs. 95-101, Joseph form).
+
+State: the pose estimate q_hat = q_BI (8, unit), the dual bias estimate b_hat = [b_omega, b_v]
+(6) and the covariance P (12x12) of the error state x12 = [vec(dq), b] (Eq. 123), with
+dq = q_hat* q (Eq. 114). The measured dual velocity is w_m = w^B_B/I + b + eta (Eq. 103).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+
+import numpy as np
+
+from dqdrake.algebra import (
+    dq_conj,
+    dq_cross_matrix,
+    dq_left_matrix,
+    dq_left_matrix_8x6,
+    dq_mul,
+    dq_normalize,
+    dq_translation_in_parent,
+    quat_left_matrix,
+    quat_to_rotation,
+    six_to_dq,
+)
+
+_VECTOR = [1, 2, 3, 5, 6, 7]
+_SCALAR = [0, 4, 8, 12]
+
+
+@dc.dataclass(frozen=True)
+class DqMekfEstimate:
+    """q_hat (8), b_hat (6) and P (12x12) at one instant."""
+
+    q_hat: np.ndarray
+    b_hat: np.ndarray
+    P: np.ndarray
+
+
+def process_jacobians(w_hat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """F_12x12 and G_12x12 of Eq. (124) at the estimated dual velocity w_hat (6)."""
+    F = np.zeros((12, 12))
+    F[:6, :6] = -dq_cross_matrix(six_to_dq(w_hat))
+    F[:6, 6:] = -0.5 * np.eye(6)
+    G = np.zeros((12, 12))
+    G[:6, :6] = -0.5 * np.eye(6)
+    G[6:, 6:] = np.eye(6)
+    return F, G
+
+
+def pose_measurement_jacobian(q_hat: np.ndarray) -> np.ndarray:
+    """H_8x12 = [[q_hat]^L_8x6, 0] of Eq. (131)."""
+    return np.hstack((dq_left_matrix_8x6(q_hat), np.zeros((8, 6))))
+
+
+def reset_dual_quaternion(dx: np.ndarray) -> np.ndarray:
+    """The unit dual quaternion with vector parts dx (6): Eq. (135), or Eq. (136) when
+    |dx_r| > 1 (the scalar part of Eq. 135 would be complex)."""
+    r, d = dx[:3], dx[3:]
+    s2 = float(r @ r)
+    if s2 <= 1.0:
+        q_r = np.array([math.sqrt(1.0 - s2), *r])
+    else:
+        q_r = np.array([1.0, *r]) / math.sqrt(1.0 + s2)
+    # The dual scalar part enforces q_r . q_d = 0 (Eq. 46) for the dual vector part d.
+    return np.array([*q_r, -float(q_r[1:] @ d) / q_r[0], *d])
+
+
+def initial_covariance(q_hat: np.ndarray, P16_tilde: np.ndarray) -> np.ndarray:
+    """P_12x12(t0) from the covariance of [q, b] (16x16): P16 = S P16~ S^T with
+    S = blkdiag([q_hat*]^L, I8) (Eqs. 128-129), without the four scalar rows and columns."""
+    S = np.zeros((16, 16))
+    S[:8, :8] = dq_left_matrix(dq_conj(q_hat))
+    S[8:, 8:] = np.eye(8)
+    P16 = S @ P16_tilde @ S.T
+    keep = [k for k in range(16) if k not in _SCALAR]
+    return P16[np.ix_(keep, keep)]
+
+
+def _pose_rate(q: np.ndarray, w: np.ndarray) -> np.ndarray:
+    return 0.5 * dq_mul(q, six_to_dq(w))  # Eq. (115)
+
+
+def propagate(
+    estimate: DqMekfEstimate,
+    w_m: np.ndarray,
+    dt: float,
+    Q: np.ndarray,
+    substeps: int = 1,
+) -> DqMekfEstimate:
+    """Time update over dt (Eqs. 115-117, 92) with RK4 sub-steps, w_m held.
+
+    w_hat = w_m - b_hat (Eq. 116) and b_hat is constant (Eq. 117); the pose is renormalised by
+    Eq. (125) after every sub-step. For §4.4 (no velocity measurement) pass w_m = 0 and
+    Q with a zero Q_omega block: the estimated dual velocity is then -b_hat.
+    """
+    q, b, P = estimate.q_hat, estimate.b_hat, estimate.P
+    w_hat = w_m - b
+    F, G = process_jacobians(w_hat)
+    GQG = G @ Q @ G.T
+    h = dt / substeps
+
+    def P_rate(P_: np.ndarray) -> np.ndarray:
+        FP = F @ P_
+        return FP + FP.T + GQG  # Eq. (92)
+
+    for _ in range(substeps):
+        k1 = _pose_rate(q, w_hat)
+        k2 = _pose_rate(q + 0.5 * h * k1, w_hat)
+        k3 = _pose_rate(q + 0.5 * h * k2, w_hat)
+        k4 = _pose_rate(q + h * k3, w_hat)
+        q = dq_normalize(q + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4))
+        m1 = P_rate(P)
+        m2 = P_rate(P + 0.5 * h * m1)
+        m3 = P_rate(P + 0.5 * h * m2)
+        m4 = P_rate(P + h * m3)
+        P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
+        P = 0.5 * (P + P.T)
+    return DqMekfEstimate(q, b, P)
+
+
+@dc.dataclass(frozen=True)
+class Innovation:
+    """nu = z - z_hat (8) and its covariance S = H P H^T + R (Eq. 102)."""
+
+    nu: np.ndarray
+    S: np.ndarray
+
+
+def update_pose(
+    estimate: DqMekfEstimate, q_m: np.ndarray, R: np.ndarray
+) -> tuple[DqMekfEstimate, Innovation]:
+    """Measurement update with a measured pose q_m (8) of covariance R (8x8), Eqs. (130)-(136)
+    and the Joseph form (101).
+
+    q_m and -q_m are the same pose: the measurement is taken in the sign closest to q_hat.
+    """
+    q, b, P = estimate.q_hat, estimate.b_hat, estimate.P
+    z = np.asarray(q_m, dtype=float)
+    if z[:4] @ q[:4] < 0.0:
+        z = -z
+    # z_hat = q_hat dq with dq = 1.
+    return _update(q, b, P, z - q, pose_measurement_jacobian(q), R)
+
+
+def pose_position_measurement_jacobian(q_hat: np.ndarray) -> np.ndarray:
+    """H_7x12 of Eq. (138) for z7 = [q_r (4), r^I_B/I (3)] (Eq. 137)."""
+    H = np.zeros((7, 12))
+    H[:4, :3] = quat_left_matrix(q_hat[:4])[:, 1:]
+    H[4:, 3:6] = 2.0 * quat_to_rotation(q_hat[:4])
+    return H
+
+
+def update_pose_position(
+    estimate: DqMekfEstimate, q_m: np.ndarray, r_m_I: np.ndarray, R: np.ndarray
+) -> tuple[DqMekfEstimate, Innovation]:
+    """Measurement update with a measured attitude q_m (4) and position r^I_B/I (3) of
+    covariance R (7x7), Eqs. (137)-(138); q_m is taken in the sign closest to q_hat."""
+    q, b, P = estimate.q_hat, estimate.b_hat, estimate.P
+    z_q = np.asarray(q_m, dtype=float)
+    if z_q @ q[:4] < 0.0:
+        z_q = -z_q
+    z = np.concatenate((z_q, r_m_I))
+    z_hat = np.concatenate((q[:4], dq_translation_in_parent(q)))
+    return _update(q, b, P, z - z_hat, pose_position_measurement_jacobian(q), R)
+
+
+def _update(q, b, P, nu, H, R) -> tuple[DqMekfEstimate, Innovation]:
+    S = H @ P @ H.T + R
+    K = np.linalg.solve(S, H @ P).T  # P H^T S^-1 (Eq. 98), S and P symmetric
+    dx = K @ nu  # Eq. (132)
+    q_plus = dq_normalize(dq_mul(q, reset_dual_quaternion(dx[:6])))  # Eq. (133)
+    I_KH = np.eye(12) - K @ H
+    P_plus = I_KH @ P @ I_KH.T + K @ R @ K.T  # Eq. (101)
+    return DqMekfEstimate(q_plus, b + dx[6:], 0.5 * (P_plus + P_plus.T)), Innovation(nu, S)
+
+
+def error_state(q_hat: np.ndarray, b_hat: np.ndarray, q: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x12 - x12_hat = [vec(q_hat* q), b - b_hat] (Eq. 126), q in the hemisphere of q_hat."""
+    dq = dq_mul(dq_conj(q_hat), q)
+    if dq[0] < 0.0:
+        dq = -dq
+    return np.concatenate((dq[_VECTOR], b - b_hat))
