@@ -13,8 +13,11 @@ from dqdrake.estimation.dq_mekf import (
     update_pose,
     update_pose_position,
 )
+from dqdrake.estimation.dq_mekf_system import POSE_MEASUREMENT_SIZE, DqMekf
 
 __all__ = [
+    "POSE_MEASUREMENT_SIZE",
+    "DqMekf",
     "DqMekfEstimate",
     "Innovation",
     "error_state",
