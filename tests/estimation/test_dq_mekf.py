@@ -171,3 +171,30 @@ def test_filter_is_consistent_on_simulated_data():
     inside_innovation = (nis < 3.0).mean(axis=0)
     assert np.all(inside_state >= 0.95), inside_state
     assert np.all(inside_innovation >= 0.95), inside_innovation
+
+
+def test_velocity_free_filter_estimates_the_dual_velocity_from_poses():
+    # §4.4: no velocity measurement (w_m = 0, Q_omega = 0); the dual bias absorbs -w, so
+    # w_hat = -b_hat, with Q_b the assumed rate of change of w (Table 5: 1e-4). Pose + position
+    # at 10 Hz (Eq. 137). Measured after 20 s: RMS 0.17-0.46 deg/s and 2.7-2.9 mm/s.
+    rng = np.random.default_rng(11)
+    dt = 0.01
+    truth = Truth(rng, dt)
+    Q = np.diag([0.0] * 6 + [1e-4] * 6)
+    R = np.diag([1e-6] * 4 + [2.5e-6] * 3)
+    P16 = np.diag([0.0069] * 4 + [0.69] * 4 + [0, 1e-2, 1e-2, 1e-2, 0, 1e-2, 1e-2, 1e-2])
+    est = DqMekfEstimate(truth.q, np.zeros(6), initial_covariance(truth.q, P16))
+    errors = []
+    for k in range(6000):
+        w = truth.step(rng, 0.0)
+        est = propagate(est, np.zeros(6), dt, Q)
+        if k % 10 == 9:
+            q_m = truth.q[:4] + rng.normal(scale=1e-3, size=4)
+            r_m = dq_translation_in_parent(truth.q) + rng.normal(scale=np.sqrt(2.5e-6), size=3)
+            est, _ = update_pose_position(est, q_m, r_m, R)
+        if truth.t > 20.0:
+            errors.append(-est.b_hat - w)
+    rms = np.sqrt(np.mean(np.square(errors), axis=0))
+    # The truth's dual velocity is 0.05-0.13 in each component; the estimate tracks it to a
+    # few percent of that.
+    assert np.all(rms[:3] < np.radians(1.0)) and np.all(rms[3:] < 0.01), rms
