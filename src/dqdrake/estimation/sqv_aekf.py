@@ -1,0 +1,102 @@
+"""The split quaternion-vector additive EKF (SQV-AEKF) of seed Appendix B: the QV-AEKF split
+into an attitude filter (the Q-MEKF, §B.1) and a position filter (§B.2) that takes the attitude
+estimate as known and ignores its uncertainty.
+
+Position filter state: r_hat = r^B_B/I (3, body axes), b_v_hat (3) and P (6x6) (Eq. 274).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from dqdrake.algebra import cross3, quat_to_rotation, skew
+from dqdrake.estimation import q_mekf
+from dqdrake.estimation.q_mekf import QMekfEstimate
+
+
+@dc.dataclass(frozen=True)
+class PositionEstimate:
+    """r_hat (3, body axes), b_v_hat (3) and P (6x6)."""
+
+    r_hat: np.ndarray
+    b_hat: np.ndarray
+    P: np.ndarray
+
+
+@dc.dataclass(frozen=True)
+class SqvAekfEstimate:
+    attitude: QMekfEstimate
+    position: PositionEstimate
+
+
+def position_jacobians(omega_hat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """F_6x6 (Eq. 272) and G_6x6 (Eq. 273)."""
+    F = np.zeros((6, 6))
+    F[:3, :3] = -skew(omega_hat)
+    F[:3, 3:] = -np.eye(3)
+    G = np.diag([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])
+    return F, G
+
+
+def position_measurement_jacobian(q_hat: np.ndarray) -> np.ndarray:
+    """H_3x6 = [R_I<-B, 0] of Eq. (277)."""
+    return np.hstack((quat_to_rotation(q_hat), np.zeros((3, 3))))
+
+
+def propagate(
+    estimate: SqvAekfEstimate, w_m: np.ndarray, dt: float, Q: np.ndarray, substeps: int = 1
+) -> SqvAekfEstimate:
+    """Both parts over dt. Q is the 12x12 of the QV-AEKF (Eq. 251) split into the attitude
+    [Q_omega, Q_b_omega] and position [Q_v, Q_b_v] blocks; omega_hat comes from the attitude
+    part (§B.2.1)."""
+    a, p = estimate.attitude, estimate.position
+    omega_hat = w_m[:3] - a.b_hat
+    v_hat = w_m[3:] - p.b_hat
+    Q_att = Q[np.ix_([0, 1, 2, 6, 7, 8], [0, 1, 2, 6, 7, 8])]
+    Q_pos = Q[np.ix_([3, 4, 5, 9, 10, 11], [3, 4, 5, 9, 10, 11])]
+    attitude = q_mekf.propagate(a, w_m[:3], dt, Q_att, substeps)
+    F, G = position_jacobians(omega_hat)
+    GQG = G @ Q_pos @ G.T
+    r, P = p.r_hat, p.P
+    h = dt / substeps
+
+    def r_rate(r_: np.ndarray) -> np.ndarray:
+        return v_hat - cross3(omega_hat, r_)
+
+    def P_rate(P_: np.ndarray) -> np.ndarray:
+        FP = F @ P_
+        return FP + FP.T + GQG
+
+    for _ in range(substeps):
+        k1 = r_rate(r)
+        k2 = r_rate(r + 0.5 * h * k1)
+        k3 = r_rate(r + 0.5 * h * k2)
+        k4 = r_rate(r + h * k3)
+        r = r + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        m1 = P_rate(P)
+        m2 = P_rate(P + 0.5 * h * m1)
+        m3 = P_rate(P + 0.5 * h * m2)
+        m4 = P_rate(P + h * m3)
+        P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
+        P = 0.5 * (P + P.T)
+    return SqvAekfEstimate(attitude, PositionEstimate(r, p.b_hat, P))
+
+
+def update(
+    estimate: SqvAekfEstimate, q_m: np.ndarray, r_m_I: np.ndarray, R: np.ndarray
+) -> SqvAekfEstimate:
+    """The attitude part with q_m (R[:4, :4]), then the position part with r^I_m (R[4:, 4:])
+    and the updated attitude (Eqs. 267, 276-278)."""
+    attitude, _, _ = q_mekf.update_attitude(estimate.attitude, q_m, R[:4, :4])
+    p = estimate.position
+    H = position_measurement_jacobian(attitude.q_hat)
+    R3 = R[4:, 4:]
+    S = H @ p.P @ H.T + R3
+    K = np.linalg.solve(S, H @ p.P).T
+    dx = K @ (r_m_I - quat_to_rotation(attitude.q_hat) @ p.r_hat)
+    I_KH = np.eye(6) - K @ H
+    P_plus = I_KH @ p.P @ I_KH.T + K @ R3 @ K.T
+    position = PositionEstimate(p.r_hat + dx[:3], p.b_hat + dx[3:], 0.5 * (P_plus + P_plus.T))
+    return SqvAekfEstimate(attitude, position)
