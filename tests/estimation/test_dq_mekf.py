@@ -3,6 +3,7 @@ unit estimates after every update, and consistency (NEES/NIS) on simulated data.
 
 import numpy as np
 import pytest
+from finite_differences import jacobian
 
 from dqdrake.algebra import (
     dq_conj,
@@ -42,10 +43,6 @@ def error_rate(x12, w_hat, b_hat, eta):
     w = w_hat + b_hat - b - eta
     rate = -0.5 * dq_mul(six_to_dq(w_hat), dq) + 0.5 * dq_mul(dq, six_to_dq(w))
     return np.concatenate((rate[VECTOR], np.zeros(6)))
-
-
-def jacobian(f, x, h=1e-6):
-    return np.column_stack([(f(x + h * e) - f(x - h * e)) / (2 * h) for e in np.eye(len(x))])
 
 
 @pytest.mark.parametrize("seed", range(5))

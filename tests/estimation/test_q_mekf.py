@@ -3,6 +3,7 @@ and consistency on a simulated tumbling body."""
 
 import numpy as np
 import pytest
+from finite_differences import jacobian
 
 from dqdrake.algebra import quat_exp, quat_mul
 from dqdrake.estimation.q_mekf import (
@@ -28,10 +29,6 @@ def error_rate(x, omega_hat, b_hat, eta):
         dq, np.array([0.0, *omega])
     )
     return np.concatenate((rate[1:], np.zeros(3)))
-
-
-def jacobian(f, x, h=1e-6):
-    return np.column_stack([(f(x + h * e) - f(x - h * e)) / (2 * h) for e in np.eye(len(x))])
 
 
 @pytest.mark.parametrize("seed", range(5))

@@ -3,6 +3,7 @@ dynamics and measurement model, and a consistent run on simulated data."""
 
 import numpy as np
 import pytest
+from finite_differences import jacobian
 
 from dqdrake.algebra import (
     dq_exp,
@@ -24,10 +25,6 @@ from dqdrake.estimation.qv_aekf import (
 
 def quat_from_vector(v):
     return np.array([np.sqrt(1.0 - v @ v), *v])
-
-
-def jacobian(f, x, h=1e-6):
-    return np.column_stack([(f(x + h * e) - f(x - h * e)) / (2 * h) for e in np.eye(len(x))])
 
 
 def error_rate(x, w_hat, r_hat, b_hat, eta):

@@ -28,6 +28,7 @@ from dqdrake.algebra import (
     quat_to_rotation,
     six_to_dq,
 )
+from dqdrake.estimation.kalman import covariance_step, kalman_update
 
 _VECTOR = [1, 2, 3, 5, 6, 7]
 _SCALAR = [0, 4, 8, 12]
@@ -104,23 +105,13 @@ def propagate(
     F, G = process_jacobians(w_hat)
     GQG = G @ Q @ G.T
     h = dt / substeps
-
-    def P_rate(P_: np.ndarray) -> np.ndarray:
-        FP = F @ P_
-        return FP + FP.T + GQG  # Eq. (92)
-
     for _ in range(substeps):
         k1 = _pose_rate(q, w_hat)
         k2 = _pose_rate(q + 0.5 * h * k1, w_hat)
         k3 = _pose_rate(q + 0.5 * h * k2, w_hat)
         k4 = _pose_rate(q + h * k3, w_hat)
         q = dq_normalize(q + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4))
-        m1 = P_rate(P)
-        m2 = P_rate(P + 0.5 * h * m1)
-        m3 = P_rate(P + 0.5 * h * m2)
-        m4 = P_rate(P + h * m3)
-        P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
-        P = 0.5 * (P + P.T)
+        P = covariance_step(P, F, GQG, h)
     return DqMekfEstimate(q, b, P)
 
 
@@ -171,13 +162,9 @@ def update_pose_position(
 
 
 def _update(q, b, P, nu, H, R) -> tuple[DqMekfEstimate, Innovation]:
-    S = H @ P @ H.T + R
-    K = np.linalg.solve(S, H @ P).T  # P H^T S^-1 (Eq. 98), S and P symmetric
-    dx = K @ nu  # Eq. (132)
+    dx, P_plus, S = kalman_update(P, H, R, nu)  # dx of Eq. (132)
     q_plus = dq_normalize(dq_mul(q, reset_dual_quaternion(dx[:6])))  # Eq. (133)
-    I_KH = np.eye(12) - K @ H
-    P_plus = I_KH @ P @ I_KH.T + K @ R @ K.T  # Eq. (101)
-    return DqMekfEstimate(q_plus, b + dx[6:], 0.5 * (P_plus + P_plus.T)), Innovation(nu, S)
+    return DqMekfEstimate(q_plus, b + dx[6:], P_plus), Innovation(nu, S)
 
 
 def error_state(q_hat: np.ndarray, b_hat: np.ndarray, q: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from dqdrake.algebra import quat_conj, quat_left_matrix_4x3, quat_mul, skew
+from dqdrake.estimation.kalman import covariance_step, kalman_update
 
 
 @dc.dataclass(frozen=True)
@@ -63,11 +64,6 @@ def propagate(
     F, G = process_jacobians(omega)
     GQG = G @ Q @ G.T
     h = dt / substeps
-
-    def P_rate(P_: np.ndarray) -> np.ndarray:
-        FP = F @ P_
-        return FP + FP.T + GQG
-
     for _ in range(substeps):
         k1 = _rate(q, omega)
         k2 = _rate(q + 0.5 * h * k1, omega)
@@ -75,12 +71,7 @@ def propagate(
         k4 = _rate(q + h * k3, omega)
         q = q + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
         q = q / np.linalg.norm(q)
-        m1 = P_rate(P)
-        m2 = P_rate(P + 0.5 * h * m1)
-        m3 = P_rate(P + 0.5 * h * m2)
-        m4 = P_rate(P + h * m3)
-        P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
-        P = 0.5 * (P + P.T)
+        P = covariance_step(P, F, GQG, h)
     return QMekfEstimate(q, b, P)
 
 
@@ -93,19 +84,10 @@ def update_attitude(
     z = np.asarray(q_m, dtype=float)
     if z @ q < 0.0:
         z = -z
-    H = attitude_measurement_jacobian(q)
-    S = H @ P @ H.T + R
-    K = np.linalg.solve(S, H @ P).T
     nu = z - q
-    dx = K @ nu
+    dx, P_plus, S = kalman_update(P, attitude_measurement_jacobian(q), R, nu)
     q_plus = quat_mul(q, reset_quaternion(dx[:3]))
-    I_KH = np.eye(6) - K @ H
-    P_plus = I_KH @ P @ I_KH.T + K @ R @ K.T
-    return (
-        QMekfEstimate(q_plus / np.linalg.norm(q_plus), b + dx[3:], 0.5 * (P_plus + P_plus.T)),
-        nu,
-        S,
-    )
+    return QMekfEstimate(q_plus / np.linalg.norm(q_plus), b + dx[3:], P_plus), nu, S
 
 
 def error_state(q_hat: np.ndarray, b_hat: np.ndarray, q: np.ndarray, b: np.ndarray) -> np.ndarray:

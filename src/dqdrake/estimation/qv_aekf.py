@@ -14,6 +14,7 @@ import dataclasses as dc
 import numpy as np
 
 from dqdrake.algebra import cross3, quat_left_matrix_4x3, quat_mul, quat_to_rotation, skew
+from dqdrake.estimation.kalman import covariance_step, kalman_update
 from dqdrake.estimation.q_mekf import reset_quaternion
 
 
@@ -69,12 +70,6 @@ def propagate(
     h = dt / substeps
     for _ in range(substeps):
         F, G = process_jacobians(w, r)
-        GQG = G @ Q @ G.T
-
-        def P_rate(P_: np.ndarray, F=F, GQG=GQG) -> np.ndarray:
-            FP = F @ P_
-            return FP + FP.T + GQG
-
         k1 = _rates(q, r, w)
         k2 = _rates(q + 0.5 * h * k1[0], r + 0.5 * h * k1[1], w)
         k3 = _rates(q + 0.5 * h * k2[0], r + 0.5 * h * k2[1], w)
@@ -82,12 +77,7 @@ def propagate(
         q = q + h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
         q = q / np.linalg.norm(q)
         r = r + h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        m1 = P_rate(P)
-        m2 = P_rate(P + 0.5 * h * m1)
-        m3 = P_rate(P + 0.5 * h * m2)
-        m4 = P_rate(P + h * m3)
-        P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
-        P = 0.5 * (P + P.T)
+        P = covariance_step(P, F, G @ Q @ G.T, h)
     return QvAekfEstimate(q, r, b, P)
 
 
@@ -101,17 +91,7 @@ def update(
     if z_q @ q < 0.0:
         z_q = -z_q
     nu = np.concatenate((z_q - q, r_m_I - quat_to_rotation(q) @ r))
-    H = measurement_jacobian(q, r)
-    S = H @ P @ H.T + R
-    K = np.linalg.solve(S, H @ P).T
-    dx = K @ nu  # Eq. (256)
+    dx, P_plus, S = kalman_update(P, measurement_jacobian(q, r), R, nu)  # dx of Eq. (256)
     q_plus = quat_mul(q, reset_quaternion(dx[0:3]))
-    I_KH = np.eye(12) - K @ H
-    P_plus = I_KH @ P @ I_KH.T + K @ R @ K.T
-    return (
-        QvAekfEstimate(
-            q_plus / np.linalg.norm(q_plus), r + dx[3:6], b + dx[6:12], 0.5 * (P_plus + P_plus.T)
-        ),
-        nu,
-        S,
-    )
+    estimate = QvAekfEstimate(q_plus / np.linalg.norm(q_plus), r + dx[3:6], b + dx[6:12], P_plus)
+    return estimate, nu, S

@@ -13,6 +13,7 @@ import numpy as np
 
 from dqdrake.algebra import cross3, quat_to_rotation, skew
 from dqdrake.estimation import q_mekf
+from dqdrake.estimation.kalman import covariance_step, kalman_update
 from dqdrake.estimation.q_mekf import QMekfEstimate
 
 
@@ -65,22 +66,13 @@ def propagate(
     def r_rate(r_: np.ndarray) -> np.ndarray:
         return v_hat - cross3(omega_hat, r_)
 
-    def P_rate(P_: np.ndarray) -> np.ndarray:
-        FP = F @ P_
-        return FP + FP.T + GQG
-
     for _ in range(substeps):
         k1 = r_rate(r)
         k2 = r_rate(r + 0.5 * h * k1)
         k3 = r_rate(r + 0.5 * h * k2)
         k4 = r_rate(r + h * k3)
         r = r + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        m1 = P_rate(P)
-        m2 = P_rate(P + 0.5 * h * m1)
-        m3 = P_rate(P + 0.5 * h * m2)
-        m4 = P_rate(P + h * m3)
-        P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
-        P = 0.5 * (P + P.T)
+        P = covariance_step(P, F, GQG, h)
     return SqvAekfEstimate(attitude, PositionEstimate(r, p.b_hat, P))
 
 
@@ -91,12 +83,8 @@ def update(
     and the updated attitude (Eqs. 267, 276-278)."""
     attitude, _, _ = q_mekf.update_attitude(estimate.attitude, q_m, R[:4, :4])
     p = estimate.position
+    nu = r_m_I - quat_to_rotation(attitude.q_hat) @ p.r_hat
     H = position_measurement_jacobian(attitude.q_hat)
-    R3 = R[4:, 4:]
-    S = H @ p.P @ H.T + R3
-    K = np.linalg.solve(S, H @ p.P).T
-    dx = K @ (r_m_I - quat_to_rotation(attitude.q_hat) @ p.r_hat)
-    I_KH = np.eye(6) - K @ H
-    P_plus = I_KH @ p.P @ I_KH.T + K @ R3 @ K.T
-    position = PositionEstimate(p.r_hat + dx[:3], p.b_hat + dx[3:], 0.5 * (P_plus + P_plus.T))
+    dx, P_plus, _ = kalman_update(p.P, H, R[4:, 4:], nu)  # Eq. (278)
+    position = PositionEstimate(p.r_hat + dx[:3], p.b_hat + dx[3:], P_plus)
     return SqvAekfEstimate(attitude, position)

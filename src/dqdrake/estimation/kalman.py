@@ -1,0 +1,32 @@
+"""The Kalman-filter steps every filter of Chapter 4 shares (§4.1)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def covariance_step(P: np.ndarray, F: np.ndarray, GQG: np.ndarray, h: float) -> np.ndarray:
+    """One RK4 step of P' = F P + P F^T + G Q G^T (Eq. 92), symmetrised."""
+
+    def rate(P_: np.ndarray) -> np.ndarray:
+        FP = F @ P_
+        return FP + FP.T + GQG
+
+    m1 = rate(P)
+    m2 = rate(P + 0.5 * h * m1)
+    m3 = rate(P + 0.5 * h * m2)
+    m4 = rate(P + h * m3)
+    P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
+    return 0.5 * (P + P.T)
+
+
+def kalman_update(
+    P: np.ndarray, H: np.ndarray, R: np.ndarray, nu: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(dx, P+, S) for innovation nu: S = H P H^T + R (Eq. 102), K = P H^T S^-1 (Eq. 98),
+    dx = K nu (Eq. 96), and the Joseph form (Eq. 101)."""
+    S = H @ P @ H.T + R
+    K = np.linalg.solve(S, H @ P).T  # S and P symmetric
+    I_KH = np.eye(P.shape[0]) - K @ H
+    P_plus = I_KH @ P @ I_KH.T + K @ R @ K.T
+    return K @ nu, 0.5 * (P_plus + P_plus.T), S
