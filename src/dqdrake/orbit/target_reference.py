@@ -15,6 +15,7 @@ from dqdrake.algebra import (
     dq_mul,
     dq_normalize,
     dq_translation_in_parent,
+    quat_mul,
     six_to_dq,
 )
 from dqdrake.dynamics.environment import gravity_acceleration, j2_acceleration
@@ -160,6 +161,7 @@ class TriangleWaveIdentification:
 class _Frames(NamedTuple):
     r_TI_I: np.ndarray
     v_TI_I: np.ndarray
+    a_TI_I: np.ndarray  # gravity (+ J2)
     q_DT: np.ndarray  # normalised
     q_DI: np.ndarray
     w_TI_I: np.ndarray  # w^I_T/I, Eq. (53)
@@ -183,13 +185,15 @@ class TargetReference(LeafSystem):
     - relative_velocity
     @endsystem
 
-    Continuous state [r^I_T/I, v^I_T/I, q_TI, q_DT] (22). q_TI integrates Eq. (50) with
-    w^I_T/I = omega + eps (v - omega x r), omega = r x v / |r|^2; its attitude is used, and
-    its translation is taken from the r state (equal in exact arithmetic). Within a
-    Runge-Kutta step the integrated dual part and r disagree by ~h^2 |omega|^2 |r| (tens of
-    metres for a 2 s step at a Molniya perigee), which the controller turns into trial-stage
-    forces that stall the step-size control. q_DT integrates Eq. (50) with the relative
-    motion. ``pose`` is q_DI = q_TI q_DT, ``dual_velocity`` w^D_D/I
+    Continuous state [r^I_T/I, v^I_T/I, q_TI's attitude (4), q_DT] (18). The attitude
+    integrates the real part of Eq. (50) with omega^I_T/I = r x v / |r|^2; q_TI's translation
+    is the r state (Eq. 44). Integrating q_TI's dual part as well would carry the translation
+    twice, and within a Runge-Kutta step the two copies disagree by ~h^2 |omega|^2 |r| (tens
+    of metres for a 2 s step at a Molniya perigee), which the controller turns into
+    trial-stage forces that stall the step-size control. q_DT integrates Eq. (50) with the
+    relative motion. The constructor takes the initial poses q_TI and q_DT (8 each).
+
+    ``pose`` is q_DI = q_TI q_DT, ``dual_velocity`` w^D_D/I
     (Eq. 86), ``dual_acceleration`` its derivative (Eq. 87), ``target_pose`` q_TI,
     ``relative_pose`` q_DT and ``relative_velocity`` the commanded [omega^T_D/T, v^T_D/T] (6)
     of the relative motion (the seed's Figures 11, 35 and 41).
@@ -207,7 +211,7 @@ class TargetReference(LeafSystem):
         super().__init__()
         self._motion = relative_motion
         self._j2 = j2
-        x0 = np.concatenate((r_TI_I, v_TI_I, q_TI, q_DT))
+        x0 = np.concatenate((r_TI_I, v_TI_I, q_TI[:4], q_DT))
         self.DeclareContinuousState(BasicVector(x0))
         prerequisites = {self.xc_ticket(), self.time_ticket()}
         # Every output and the derivatives share one evaluation of the poses and frames.
@@ -258,9 +262,6 @@ class TargetReference(LeafSystem):
             prerequisites_of_calc=prerequisites,
         )
 
-    def _acceleration(self, r: np.ndarray) -> np.ndarray:
-        return gravity_acceleration(r) + (j2_acceleration(r) if self._j2 else 0.0)
-
     @staticmethod
     def _calc_poses(context: Context):
         """(r_TI_I, v_TI_I, q_TI, q_DT, q_DI): q_TI's attitude from Eq. (50), its translation
@@ -269,7 +270,7 @@ class TargetReference(LeafSystem):
         r, v = x[0:3], x[3:6]
         q_r = x[6:10]
         q_TI = dq_from_pose(q_r / math.sqrt(q_r @ q_r), r_I=r)
-        q_DT = dq_normalize(x[14:22])
+        q_DT = dq_normalize(x[10:18])
         return r, v, q_TI, q_DT, dq_mul(q_TI, q_DT)
 
     def _calc_frames(self, context: Context) -> _Frames:
@@ -281,6 +282,7 @@ class TargetReference(LeafSystem):
         return _Frames(
             r_TI_I=r,
             v_TI_I=v,
+            a_TI_I=gravity_acceleration(r) + (j2_acceleration(r) if self._j2 else 0.0),
             q_DT=q_DT,
             q_DI=q_DI,
             w_TI_I=w_TI_I,
@@ -295,14 +297,13 @@ class TargetReference(LeafSystem):
 
     def _calc_acceleration(self, context: Context, output: BasicVector) -> None:
         f = self._frames.Eval(context)
-        r, v = f.r_TI_I, f.v_TI_I
         output.SetFromVector(
             desired_dual_acceleration(
                 f.q_DI,
                 f.q_DT,
                 f.w_TI_I,
                 f.w_DT_T,
-                target_dual_acceleration(r, v, self._acceleration(r)),
+                target_dual_acceleration(f.r_TI_I, f.v_TI_I, f.a_TI_I),
                 f.wdot_DT_T,
             )
         )
@@ -313,9 +314,9 @@ class TargetReference(LeafSystem):
         xdot = np.concatenate(
             (
                 x[3:6],
-                self._acceleration(x[0:3]),
-                0.5 * dq_mul(six_to_dq(f.w_TI_I), x[6:14]),  # Eq. (50)
-                0.5 * dq_mul(six_to_dq(f.w_DT_T), x[14:22]),  # Eq. (50)
+                f.a_TI_I,
+                0.5 * quat_mul(np.array([0.0, *f.w_TI_I[:3]]), x[6:10]),  # Eq. (50), real part
+                0.5 * dq_mul(six_to_dq(f.w_DT_T), x[10:18]),  # Eq. (50)
             )
         )
         derivatives.get_mutable_vector().SetFromVector(xdot)
