@@ -107,3 +107,12 @@ def test_target_reference_pose_and_velocity_are_consistent():
     # D stays on the ellipse around T: |r_D - r_T| between the semi-axes.
     r_D = DualQuaternion(q[-1]).translation_in_parent()
     assert 10.0 - 1e-6 <= np.linalg.norm(r_D - r_T) <= 20.0 + 1e-6
+
+
+def test_environment_system_rejects_a_malformed_disturbance():
+    import pytest
+
+    from dqdrake.orbit.environment_system import OrbitalEnvironment
+
+    with pytest.raises(ValueError, match="f_d must be a dual force six-vector"):
+        OrbitalEnvironment(100.0, INERTIA, f_d=[0.005, 0.005, 0.005])

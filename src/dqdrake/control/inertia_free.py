@@ -91,17 +91,18 @@ class EnvironmentModel:
 
 def _gravity_acceleration(
     model: EnvironmentModel, q_BI: np.ndarray, r_I: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """(a_g + a_J2 as the dual vector [a, 0] in body axes, r^B_B/I) for the modelled terms."""
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """(a_g + a_J2 as the dual vector [a, 0] in body axes, r^B_B/I, |r|) for the modelled
+    terms."""
     R_BI = quat_to_rotation(q_BI / np.linalg.norm(q_BI)).T
     r_B = R_BI @ r_I
-    norm = float(np.linalg.norm(r_I))
+    norm = _norm(r_I)
     a = np.zeros(6)
     if model.gravity:
         a[:3] += _gravity(r_B, norm)
     if model.j2:
         a[:3] += R_BI @ _j2(r_I, norm)
-    return a, r_B
+    return a, r_B, norm
 
 
 class TrackingTerms(NamedTuple):
@@ -116,6 +117,7 @@ class TrackingTerms(NamedTuple):
     pose_feedback: np.ndarray  # vec(q*(q^s - 1^s))
     a_B: np.ndarray  # modelled gravity + J2 acceleration [a, 0], body axes
     r_B: np.ndarray  # r^B_B/I
+    r: float  # |r^B_B/I|
 
 
 def tracking_terms(
@@ -133,7 +135,7 @@ def tracking_terms(
     w_DI_B = desired_velocity_in_body(q_BD, w_DI_D)
     w_BD_B = w_BI_B - w_DI_B
     feedback = pose_error_feedback(q_BD)
-    a_B, r_B = _gravity_acceleration(model, q_BI, r_I)
+    a_B, r_B, r = _gravity_acceleration(model, q_BI, r_I)
     return TrackingTerms(
         w_BI_B=w_BI_B,
         w_DI_B=w_DI_B,
@@ -144,6 +146,7 @@ def tracking_terms(
         pose_feedback=feedback,
         a_B=a_B,
         r_B=r_B,
+        r=r,
     )
 
 
@@ -158,7 +161,7 @@ def dual_force_from_terms(
     M6 = M_hat[_VECTOR_BLOCK]  # star6(M_hat, .) as one 6x6 product
     gravity_force = M6 @ t.a_B
     if model.gravity_gradient:
-        gravity_force = gravity_force + _gravity_gradient_dual(M_hat, t.r_B, _norm(t.r_B))
+        gravity_force = gravity_force + _gravity_gradient_dual(M_hat, t.r_B, t.r)
     feedforward = M6 @ (swap6(t.wdot_DI_B) + swap6(cross6(t.w_DI_B, t.w_BD_B)) - gains.Kp @ t.rate)
     return (
         -gravity_force
@@ -184,10 +187,9 @@ def adaptation_rates_from_terms(
         dq_swap(s_dq), six_to_dq(driving)
     )
     if model.gravity_gradient:
-        r_B = t.r_B
-        r = _norm(r_B)
-        c = np.concatenate((3.0 * MU_EARTH * r_B / r**5, np.zeros(3)))
-        rate = rate + h(dq_swap(six_to_dq(cross6(t.s, c))), dq_swap(six_to_dq(np.r_[r_B, 0, 0, 0])))
+        c = np.concatenate((3.0 * MU_EARTH * t.r_B / t.r**5, np.zeros(3)))
+        r_dual = np.concatenate((t.r_B, np.zeros(3)))
+        rate = rate + h(dq_swap(six_to_dq(cross6(t.s, c))), dq_swap(six_to_dq(r_dual)))
     return gains.K_i @ rate, gains.Kj @ swap6(t.s)
 
 

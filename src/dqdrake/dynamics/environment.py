@@ -36,6 +36,16 @@ def _position(r: ArrayLike, name: str) -> tuple[np.ndarray, float]:
     return r, norm
 
 
+def disturbance(f_d: ArrayLike) -> np.ndarray:
+    """f_d as a checked dual force six-vector [force, torque]."""
+    f_d = np.asarray(f_d, dtype=float)
+    if f_d.shape != (6,):
+        raise ValueError(
+            f"f_d must be a dual force six-vector [force, torque], got shape {f_d.shape}"
+        )
+    return f_d
+
+
 def _dual_inertia(M: ArrayLike) -> np.ndarray:
     M = np.asarray(M, dtype=float)
     if M.shape != (8, 8):
@@ -137,11 +147,7 @@ def environment_dual_force(
     q_BI = _attitude(q_BI)
     r_I, norm = _position(r_I, "r_I")
     if f_d is not None:
-        f_d = np.asarray(f_d, dtype=float)
-        if f_d.shape != (6,):
-            raise ValueError(
-                f"f_d must be a dual force six-vector [force, torque], got shape {f_d.shape}"
-            )
+        f_d = disturbance(f_d)
     return _environment_dual_force(M, q_BI, r_I, norm, gravity, j2, gravity_gradient, f_d)
 
 

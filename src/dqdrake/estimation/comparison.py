@@ -61,9 +61,8 @@ def run(case: ComparisonCase) -> dict[str, dict[str, float]]:
     every = round(case.filter_rate_hz / case.pose_rate_hz)
     Q = np.diag([0.0] * 6 + [case.q_bias] * 6)
     R = np.diag([case.sigma_q**2] * 4 + [case.sigma_r**2] * 3)
-    truth = dq_from_pose(
-        [0.7071, 0.0, 0.0, 0.7071] / np.linalg.norm([0.7071, 0, 0, 0.7071]), r_I=[-0.5, 2.0, -1.0]
-    )
+    q_start = np.array([0.7071, 0.0, 0.0, 0.7071])
+    truth = dq_from_pose(q_start / np.linalg.norm(q_start), r_I=[-0.5, 2.0, -1.0])
     # A common initial estimate (off by 0.05 m and about 2 deg) and covariances.
     q0 = truth[:4] + np.array([0.0, 0.01, -0.01, 0.01])
     q0 = q0 / np.linalg.norm(q0)

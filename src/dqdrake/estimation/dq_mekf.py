@@ -12,7 +12,6 @@ dq = q_hat* q (Eq. 114). The measured dual velocity is w_m = w^B_B/I + b + eta (
 from __future__ import annotations
 
 import dataclasses as dc
-import math
 
 import numpy as np
 
@@ -23,14 +22,15 @@ from dqdrake.algebra import (
     dq_left_matrix_8x6,
     dq_mul,
     dq_normalize,
+    dq_to_six,
     dq_translation_in_parent,
     quat_left_matrix,
     quat_to_rotation,
     six_to_dq,
 )
 from dqdrake.estimation.kalman import covariance_step, kalman_update
+from dqdrake.estimation.q_mekf import reset_quaternion
 
-_VECTOR = [1, 2, 3, 5, 6, 7]
 _SCALAR = [0, 4, 8, 12]
 
 
@@ -62,12 +62,7 @@ def pose_measurement_jacobian(q_hat: np.ndarray) -> np.ndarray:
 def reset_dual_quaternion(dx: np.ndarray) -> np.ndarray:
     """The unit dual quaternion with vector parts dx (6): Eq. (135), or Eq. (136) when
     |dx_r| > 1 (the scalar part of Eq. 135 would be complex)."""
-    r, d = dx[:3], dx[3:]
-    s2 = float(r @ r)
-    if s2 <= 1.0:
-        q_r = np.array([math.sqrt(1.0 - s2), *r])
-    else:
-        q_r = np.array([1.0, *r]) / math.sqrt(1.0 + s2)
+    q_r, d = reset_quaternion(dx[:3]), dx[3:]
     # The dual scalar part enforces q_r . q_d = 0 (Eq. 46) for the dual vector part d.
     return np.array([*q_r, -float(q_r[1:] @ d) / q_r[0], *d])
 
@@ -172,4 +167,4 @@ def error_state(q_hat: np.ndarray, b_hat: np.ndarray, q: np.ndarray, b: np.ndarr
     dq = dq_mul(dq_conj(q_hat), q)
     if dq[0] < 0.0:
         dq = -dq
-    return np.concatenate((dq[_VECTOR], b - b_hat))
+    return np.concatenate((dq_to_six(dq), b - b_hat))

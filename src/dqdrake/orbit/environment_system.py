@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from dqdrake.algebra import dq_translation_in_parent, dual_inertia_matrix
-from dqdrake.dynamics.environment import _environment_dual_force, environment_dual_force
+from dqdrake.dynamics.environment import _environment_dual_force, disturbance
 
 
 class OrbitalEnvironment(LeafSystem):
@@ -36,9 +36,8 @@ class OrbitalEnvironment(LeafSystem):
         super().__init__()
         self._M = dual_inertia_matrix(mass, inertia)
         self._switches = {"gravity": gravity, "j2": j2, "gravity_gradient": gravity_gradient}
-        self._f_d = None if f_d is None else np.asarray(f_d, dtype=float)
-        # Checks M and f_d once; the per-step calculation skips the argument checks.
-        environment_dual_force(self._M, [1.0, 0, 0, 0], [1.0e7, 0, 0], f_d=self._f_d)
+        # Checked once here: the per-step calculation skips the argument checks.
+        self._f_d = None if f_d is None else disturbance(f_d)
         self._pose = self.DeclareVectorInputPort("pose", 8)
         self.DeclareVectorOutputPort("dual_force", 6, self._calc)
 
