@@ -13,12 +13,16 @@ from dqdrake.estimation.dq_mekf import (
     update_pose,
     update_pose_position,
 )
-from dqdrake.estimation.dq_mekf_system import POSE_MEASUREMENT_SIZE, DqMekf
+from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
+from dqdrake.estimation.dq_mekf_system import POSE_MEASUREMENT_SIZE, DqMekf, DqMekfImu
 
 __all__ = [
     "POSE_MEASUREMENT_SIZE",
     "DqMekf",
     "DqMekfEstimate",
+    "DqMekfImu",
+    "DqMekfImuEstimate",
+    "ImuModel",
     "Innovation",
     "error_state",
     "initial_covariance",

@@ -1,17 +1,87 @@
-"""The DQ-MEKF (seed §4.3-§4.4) as a discrete Drake system at the filter rate."""
+"""The DQ-MEKF (seed §4.3-§4.5) as discrete Drake systems at the filter rate."""
 
 from __future__ import annotations
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from dqdrake.estimation.dq_mekf import DqMekfEstimate, propagate, update_pose
+from dqdrake.estimation import dq_mekf, dq_mekf_imu
+from dqdrake.estimation.dq_mekf import DqMekfEstimate
+from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
 
 POSE_MEASUREMENT_SIZE = 9
 
 
-class DqMekf(LeafSystem):
-    """Continuous-discrete DQ-MEKF: a periodic update every ``period`` seconds.
+class _PoseFilter(LeafSystem):
+    """A continuous-discrete filter on [q_hat (8), b_hat (n_b)] with an n x n covariance and
+    [k, q_m] pose measurements; the discrete state is
+    [q_hat (8), b_hat (n_b), P (n*n), last k (1), nu (8), S (64)]."""
+
+    def __init__(self, q_hat_0, b_hat_0, P_0, R, period: float) -> None:
+        super().__init__()
+        if not period > 0.0:
+            raise ValueError(f"period must be positive, got {period}")
+        self._R, self._period = np.asarray(R, float), period
+        n_b, n = len(b_hat_0), np.shape(P_0)[0]
+        self._b = slice(8, 8 + n_b)
+        self._P = slice(8 + n_b, 8 + n_b + n * n)
+        self._k = self._P.stop
+        self._nu = slice(self._k + 1, self._k + 9)
+        self._S = slice(self._k + 9, self._k + 73)
+        self._n = n
+        x0 = np.concatenate(
+            (q_hat_0, b_hat_0, np.asarray(P_0, float).ravel(), [0.0], np.zeros(8 + 64))
+        )
+        self._x = self.DeclareDiscreteState(BasicVector(x0))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._step)
+        self._state_ticket = {self.discrete_state_ticket(self._x)}
+
+    def _declare_outputs(self) -> None:
+        def output(name: str, size: int, pick) -> None:
+            self.DeclareVectorOutputPort(
+                name,
+                size,
+                lambda context, out: out.SetFromVector(pick(self._state(context))),
+                prerequisites_of_calc=self._state_ticket,
+            )
+
+        n = self._n
+        output("pose_estimate", 8, lambda x: x[0:8])
+        output("bias_estimate", self._b.stop - 8, lambda x: x[self._b])
+        output("covariance_diagonal", n, lambda x: np.diag(x[self._P].reshape(n, n)))
+        output("innovation", 8, lambda x: x[self._nu])
+        output("innovation_covariance", 64, lambda x: x[self._S])
+
+    def _state(self, context: Context) -> np.ndarray:
+        return context.get_discrete_state(self._x).get_value()
+
+    def _estimate(self, x: np.ndarray):
+        raise NotImplementedError
+
+    def _propagate(self, context: Context, estimate):
+        raise NotImplementedError
+
+    def _update(self, estimate, q_m: np.ndarray):
+        raise NotImplementedError
+
+    def _step(self, context: Context, discrete_state) -> None:
+        x = self._state(context)
+        n = self._n
+        estimate = self._propagate(context, self._estimate(x))
+        out = x.copy()
+        pose = self._pose.Eval(context) if self._pose.HasValue(context) else None
+        if pose is not None and pose[0] != x[self._k] and pose[0] > 0:
+            estimate, innovation = self._update(estimate, pose[1:])
+            out[self._k] = pose[0]
+            out[self._nu] = innovation.nu
+            out[self._S] = innovation.S.ravel()
+        out[0:8], out[self._b] = estimate.q_hat, estimate.b_hat
+        out[self._P] = estimate.P.reshape(n * n)
+        discrete_state.get_mutable_vector(self._x).SetFromVector(out)
+
+
+class DqMekf(_PoseFilter):
+    """Continuous-discrete DQ-MEKF (§4.3-§4.4): a periodic update every ``period`` seconds.
 
     @system
     name: DqMekf
@@ -42,51 +112,18 @@ class DqMekf(LeafSystem):
     with its covariance S (8x8, row-major 64) of the last update (Eq. 102; zero before one).
     """
 
-    def __init__(
-        self,
-        q_hat_0: np.ndarray,
-        b_hat_0: np.ndarray,
-        P_0: np.ndarray,
-        Q: np.ndarray,
-        R: np.ndarray,
-        period: float = 0.01,
-    ) -> None:
-        super().__init__()
-        if not period > 0.0:
-            raise ValueError(f"period must be positive, got {period}")
-        self._Q, self._R, self._period = np.asarray(Q, float), np.asarray(R, float), period
+    def __init__(self, q_hat_0, b_hat_0, P_0, Q, R, period: float = 0.01) -> None:
+        super().__init__(q_hat_0, b_hat_0, P_0, R, period)
+        self._Q = np.asarray(Q, float)
         self._w_m = self.DeclareVectorInputPort("dual_velocity_measurement", 6)
         self._pose = self.DeclareVectorInputPort("pose_measurement", POSE_MEASUREMENT_SIZE)
-        # [q_hat (8), b_hat (6), P (144), last k (1), nu (8), S (64)]
-        x0 = np.concatenate(
-            (q_hat_0, b_hat_0, np.asarray(P_0, float).ravel(), [0.0], np.zeros(8 + 64))
-        )
-        self._x = self.DeclareDiscreteState(BasicVector(x0))
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._step)
-        state = {self.discrete_state_ticket(self._x)}
-
-        def output(name: str, size: int, pick) -> None:
-            self.DeclareVectorOutputPort(
-                name,
-                size,
-                lambda context, out: out.SetFromVector(pick(self._state(context))),
-                prerequisites_of_calc=state,
-            )
-
-        output("pose_estimate", 8, lambda x: x[0:8])
-        output("bias_estimate", 6, lambda x: x[8:14])
-        output("covariance_diagonal", 12, lambda x: np.diag(x[14:158].reshape(12, 12)))
-        output("innovation", 8, lambda x: x[159:167])
-        output("innovation_covariance", 64, lambda x: x[167:231])
+        self._declare_outputs()
         self.DeclareVectorOutputPort(
             "dual_velocity_estimate",
             6,
             self._calc_velocity,
-            prerequisites_of_calc=state | {self._w_m.ticket()},
+            prerequisites_of_calc=self._state_ticket | {self._w_m.ticket()},
         )
-
-    def _state(self, context: Context) -> np.ndarray:
-        return context.get_discrete_state(self._x).get_value()
 
     def _measured_velocity(self, context: Context) -> np.ndarray:
         return self._w_m.Eval(context) if self._w_m.HasValue(context) else np.zeros(6)
@@ -94,16 +131,72 @@ class DqMekf(LeafSystem):
     def _calc_velocity(self, context: Context, output: BasicVector) -> None:
         output.SetFromVector(self._measured_velocity(context) - self._state(context)[8:14])
 
-    def _step(self, context: Context, discrete_state) -> None:
+    def _estimate(self, x: np.ndarray) -> DqMekfEstimate:
+        return DqMekfEstimate(x[0:8], x[8:14], x[self._P].reshape(12, 12))
+
+    def _propagate(self, context: Context, estimate: DqMekfEstimate) -> DqMekfEstimate:
+        return dq_mekf.propagate(estimate, self._measured_velocity(context), self._period, self._Q)
+
+    def _update(self, estimate: DqMekfEstimate, q_m: np.ndarray):
+        return dq_mekf.update_pose(estimate, q_m, self._R)
+
+
+class DqMekfImu(_PoseFilter):
+    """Continuous-discrete DQ-MEKF with rate-gyro and accelerometer measurements (§4.5).
+
+    @system
+    name: DqMekfImu
+    input_ports:
+    - gyro_measurement
+    - specific_force_measurement
+    - pose_measurement
+    output_ports:
+    - pose_estimate
+    - dual_velocity_estimate
+    - bias_estimate
+    - covariance_diagonal
+    - innovation
+    - innovation_covariance
+    @endsystem
+
+    ``gyro_measurement`` is omega_m (3, body axes) and ``specific_force_measurement`` is n_m
+    (3, the accelerometer's non-dimensional specific force, Eq. 140), both read at each filter
+    step and held over it. ``pose_measurement`` is [k, q_m] as for :class:`DqMekf`.
+
+    Outputs: q_hat (8), [omega_m - b_omega, -b_v] (6), b_hat = [b_omega, b_v, b_n] (9),
+    diag(P15) (15), and the innovation nu (8) with its covariance S (64) of the last update.
+    """
+
+    def __init__(self, q_hat_0, b_hat_0, P_0, Q, R, imu: ImuModel, period: float = 0.01) -> None:
+        super().__init__(q_hat_0, b_hat_0, P_0, R, period)
+        self._Q, self._imu = np.asarray(Q, float), imu
+        self._omega_m = self.DeclareVectorInputPort("gyro_measurement", 3)
+        self._n_m = self.DeclareVectorInputPort("specific_force_measurement", 3)
+        self._pose = self.DeclareVectorInputPort("pose_measurement", POSE_MEASUREMENT_SIZE)
+        self._declare_outputs()
+        self.DeclareVectorOutputPort(
+            "dual_velocity_estimate",
+            6,
+            self._calc_velocity,
+            prerequisites_of_calc=self._state_ticket | {self._omega_m.ticket()},
+        )
+
+    def _calc_velocity(self, context: Context, output: BasicVector) -> None:
         x = self._state(context)
-        estimate = DqMekfEstimate(x[0:8], x[8:14], x[14:158].reshape(12, 12))
-        estimate = propagate(estimate, self._measured_velocity(context), self._period, self._Q)
-        out = x.copy()
-        pose = self._pose.Eval(context) if self._pose.HasValue(context) else None
-        if pose is not None and pose[0] != x[158] and pose[0] > 0:
-            estimate, innovation = update_pose(estimate, pose[1:], self._R)
-            out[158] = pose[0]
-            out[159:167] = innovation.nu
-            out[167:231] = innovation.S.ravel()
-        out[0:8], out[8:14], out[14:158] = estimate.q_hat, estimate.b_hat, estimate.P.ravel()
-        discrete_state.get_mutable_vector(self._x).SetFromVector(out)
+        output.SetFromVector(np.concatenate((self._omega_m.Eval(context) - x[8:11], -x[11:14])))
+
+    def _estimate(self, x: np.ndarray) -> DqMekfImuEstimate:
+        return DqMekfImuEstimate(x[0:8], x[8:17], x[self._P].reshape(15, 15))
+
+    def _propagate(self, context: Context, estimate: DqMekfImuEstimate) -> DqMekfImuEstimate:
+        return dq_mekf_imu.propagate(
+            estimate,
+            self._omega_m.Eval(context),
+            self._n_m.Eval(context),
+            self._period,
+            self._Q,
+            self._imu,
+        )
+
+    def _update(self, estimate: DqMekfImuEstimate, q_m: np.ndarray):
+        return dq_mekf_imu.update_pose(estimate, q_m, self._R)
