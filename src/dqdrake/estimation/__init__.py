@@ -14,7 +14,13 @@ from dqdrake.estimation.dq_mekf import (
     update_pose_position,
 )
 from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
-from dqdrake.estimation.dq_mekf_system import POSE_MEASUREMENT_SIZE, DqMekf, DqMekfImu
+from dqdrake.estimation.filter_systems import (
+    POSE_MEASUREMENT_SIZE,
+    DqMekf,
+    DqMekfImu,
+    QvAekf,
+    SqvAekf,
+)
 
 __all__ = [
     "POSE_MEASUREMENT_SIZE",
@@ -24,6 +30,8 @@ __all__ = [
     "DqMekfImuEstimate",
     "ImuModel",
     "Innovation",
+    "QvAekf",
+    "SqvAekf",
     "error_state",
     "initial_covariance",
     "pose_measurement_jacobian",

@@ -97,7 +97,7 @@ def run(case: ComparisonCase) -> dict[str, dict[str, float]]:
             r_m = dq_translation_in_parent(truth) + rng.normal(scale=case.sigma_r, size=3)
             est["dq_mekf"], _ = dq_mekf.update_pose_position(est["dq_mekf"], q_m, r_m, R)
             est["qv_aekf"], _, _ = qv_aekf.update(est["qv_aekf"], q_m, r_m, R)
-            est["sqv_aekf"] = sqv_aekf.update(est["sqv_aekf"], q_m, r_m, R)
+            est["sqv_aekf"], _, _ = sqv_aekf.update(est["sqv_aekf"], q_m, r_m, R)
         if t + dt > case.settle:
             w_now = _truth_velocity(t + dt)
             r_true = dq_translation_in_parent(truth)

@@ -78,13 +78,16 @@ def propagate(
 
 def update(
     estimate: SqvAekfEstimate, q_m: np.ndarray, r_m_I: np.ndarray, R: np.ndarray
-) -> SqvAekfEstimate:
+) -> tuple[SqvAekfEstimate, np.ndarray, np.ndarray]:
     """The attitude part with q_m (R[:4, :4]), then the position part with r^I_m (R[4:, 4:])
-    and the updated attitude (Eqs. 267, 276-278)."""
-    attitude, _, _ = q_mekf.update_attitude(estimate.attitude, q_m, R[:4, :4])
+    and the updated attitude (Eqs. 267, 276-278): (estimate, innovation (7), S (7x7), the
+    two parts' blocks, uncorrelated by construction)."""
+    attitude, nu_q, S_q = q_mekf.update_attitude(estimate.attitude, q_m, R[:4, :4])
     p = estimate.position
     nu = r_m_I - quat_to_rotation(attitude.q_hat) @ p.r_hat
     H = position_measurement_jacobian(attitude.q_hat)
-    dx, P_plus, _ = kalman_update(p.P, H, R[4:, 4:], nu)  # Eq. (278)
+    dx, P_plus, S_r = kalman_update(p.P, H, R[4:, 4:], nu)  # Eq. (278)
     position = PositionEstimate(p.r_hat + dx[:3], p.b_hat + dx[3:], P_plus)
-    return SqvAekfEstimate(attitude, position)
+    S = np.zeros((7, 7))
+    S[:4, :4], S[4:, 4:] = S_q, S_r
+    return SqvAekfEstimate(attitude, position), np.concatenate((nu_q, nu)), S

@@ -45,6 +45,7 @@ from dqdrake.orbit.target_reference import (
 )
 from dqdrake.scenario.schema import (
     Ellipse,
+    FilterBench,
     InertiaFree,
     OrbitalReference,
     Scenario,
@@ -146,8 +147,13 @@ def _environment(scenario: Scenario) -> OrbitalEnvironment:
     )
 
 
-def build_diagram(scenario: Scenario) -> Diagram:
-    """The closed-loop Diagram of ``scenario``, with named subsystems and ``log_*`` loggers."""
+def build_diagram(scenario: Scenario | FilterBench) -> Diagram:
+    """The Diagram of ``scenario`` (a closed loop, or a filter bench), with named subsystems
+    and ``log_*`` loggers."""
+    if isinstance(scenario, FilterBench):
+        from dqdrake.scenario.bench import build_bench_diagram
+
+        return build_bench_diagram(scenario)
     validate(scenario)
     builder = DiagramBuilder()
     chaser = builder.AddNamedSystem(

@@ -10,9 +10,10 @@ import numpy as np
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-from dqdrake.scenario.schema import Scenario, ScenarioError, validate
+from dqdrake.scenario.schema import FilterBench, Scenario, ScenarioError, validate, validate_bench
 
 REQUIRED_KEYS = ("name", "body", "initial_state", "reference", "controller", "simulation")
+BENCH_REQUIRED_KEYS = ("kind", "name", "truth", "pose_sensor", "filters", "simulation")
 
 
 class _Tagged(dict):
@@ -78,6 +79,12 @@ def _check_keys(data, schema: type, path: str) -> None:
             _check_keys(value, options[names.index(value.tag)], sub)
         elif dc.is_dataclass(annotation):
             _check_keys(value, annotation, sub)
+        elif typing.get_origin(annotation) is list:
+            (item,) = typing.get_args(annotation)
+            if not isinstance(value, list):
+                raise ScenarioError(f"{sub} must be a list of {item.__name__} mappings")
+            for i, element in enumerate(value):
+                _check_keys(element, item, f"{sub}[{i}]")
         elif annotation is np.ndarray:
             _check_array(value, sub)
         else:
@@ -121,22 +128,32 @@ def _check_scalar(value, annotation, path: str) -> None:
         raise ScenarioError(f"{path} must be {expected}, got {value!r}")
 
 
-def parse_scenario(text: str, source: str = "<string>") -> Scenario:
-    """A validated :class:`Scenario` from YAML text; errors name ``source`` and the field."""
+def parse_scenario(text: str, source: str = "<string>") -> Scenario | FilterBench:
+    """A validated :class:`Scenario` (a closed loop) or, for ``kind: filter_bench``, a
+    :class:`FilterBench` from YAML text; errors name ``source`` and the field."""
     try:
         raw = yaml.load(text, Loader=_TagLoader)
     except yaml.YAMLError as error:
         raise ScenarioError(f"{source}: not valid YAML: {error}") from None
     try:
-        _check_keys(raw, Scenario, "")
-        missing = [k for k in REQUIRED_KEYS if k not in raw]
+        kind = raw.get("kind") if isinstance(raw, dict) else None
+        if kind not in (None, "filter_bench"):
+            raise ScenarioError(
+                f"kind must be filter_bench, or absent for a closed loop, got {kind!r}"
+            )
+        bench = kind == "filter_bench"
+        schema, required = (
+            (FilterBench, BENCH_REQUIRED_KEYS) if bench else (Scenario, REQUIRED_KEYS)
+        )
+        _check_keys(raw, schema, "")
+        missing = [k for k in required if k not in raw]
         if missing:
             raise ScenarioError(f"missing required key(s) {', '.join(missing)}")
         try:
-            scenario = yaml_load_typed(schema=Scenario, data=text)
+            scenario = yaml_load_typed(schema=schema, data=text)
         except (RuntimeError, ValueError, TypeError) as error:
             raise ScenarioError(str(error)) from None
-        return validate(scenario)
+        return validate_bench(scenario) if bench else validate(scenario)
     except ScenarioError as error:
         raise ScenarioError(f"{source}: {error}") from None
 

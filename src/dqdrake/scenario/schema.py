@@ -302,8 +302,8 @@ def validate(scenario: Scenario) -> Scenario:
     return scenario
 
 
-def _validate_sinusoidal_reference(r: SinusoidalReference) -> None:
-    r.q_DI_0 = _unit_quaternion(r.q_DI_0, "reference.q_DI_0")
+def _validate_sinusoidal_reference(r: SinusoidalReference, where: str = "reference") -> None:
+    r.q_DI_0 = _unit_quaternion(r.q_DI_0, f"{where}.q_DI_0")
     for field in (
         "r_DI_I_0",
         "omega_amplitude",
@@ -313,10 +313,10 @@ def _validate_sinusoidal_reference(r: SinusoidalReference) -> None:
         "v_frequency_hz",
         "v_phase_deg",
     ):
-        setattr(r, field, _vector(getattr(r, field), 3, f"reference.{field}"))
+        setattr(r, field, _vector(getattr(r, field), 3, f"{where}.{field}"))
     for field in ("omega_frequency_hz", "v_frequency_hz"):
         if np.any(getattr(r, field) < 0.0):
-            raise ScenarioError(f"reference.{field} must be non-negative")
+            raise ScenarioError(f"{where}.{field} must be non-negative")
 
 
 def _validate_orbital_reference(r: OrbitalReference) -> None:
@@ -352,3 +352,167 @@ def _validate_inertia_free(c: InertiaFree) -> None:
     c.v_M_0 = _vector(c.v_M_0, 7, "controller.v_M_0")
     c.f_d_0 = _vector(c.f_d_0, 6, "controller.f_d_0")
     _positive(c.freeze_adaptation_until, "controller.freeze_adaptation_until", allow_zero=True)
+
+
+# --- The measurement-only filter test bench (§4.6) ------------------------------------------
+
+
+@dc.dataclass
+class PoseSensorConfig:
+    """Attitude and position samples at ``rate_hz`` with AWGN: ``sigma_q`` per quaternion
+    component (renormalised), ``sigma_r`` [m] per position component in I."""
+
+    rate_hz: float = 10.0
+    sigma_q: float = 1e-3
+    sigma_r: float = 1.58e-3
+
+
+@dc.dataclass
+class ImuConfig:
+    """Rate gyro and accelerometer (§4.6 Table 3): constant biases, white noise per sample.
+    c [m/s^2], r_AB_B [m], g_I [m/s^2] (gravitational acceleration in I), the accelerometer's
+    bias and noise in units of c."""
+
+    rate_hz: float = 100.0
+    c: float = 9.8
+    r_AB_B: np.ndarray = dc.field(default_factory=lambda: np.array([0.113, -0.016, -0.089]))
+    g_I: np.ndarray = dc.field(default_factory=lambda: np.array([0.0, 0.0, 9.81]))
+    gyro_sigma_deg_s: float = 0.027
+    gyro_bias_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    accel_sigma: float = 1.5e-3
+    accel_bias: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+
+@dc.dataclass
+class InitialEstimate:
+    """The filters' common initial estimate (Tables 4 and 8): q_BI, r^I_B/I [m], the gyro bias
+    [deg/s], b_v [m/s] and the accelerometer bias (used by ``dq_mekf_imu`` only)."""
+
+    q_BI: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    r_BI_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_omega_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_v: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_n: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+
+@dc.dataclass
+class FilterConfig:
+    """One filter of the bench. ``kind``: dq_mekf (§4.3-4.4, velocity-free), dq_mekf_imu
+    (§4.5), qv_aekf (Appendix A) or sqv_aekf (Appendix B, both velocity-free). ``measurement``:
+    attitude_position (Eq. 137, R 7x7) or pose (Eq. 130, R 8x8; the dq_mekf kinds only).
+
+    Covariances are given by their diagonals: ``P_tilde_0`` of [q, b] (16, Eq. 128; 20 for
+    dq_mekf_imu, Eq. 154) for the DQ-MEKF kinds, ``P_0`` of the error state (12) for the
+    others; ``Q`` (12, Eq. 127; 15, Eq. 153) and ``R``. ``name`` prefixes its metrics.
+    """
+
+    name: str = ""
+    kind: str = "dq_mekf"
+    measurement: str = "attitude_position"
+    P_tilde_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    P_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    Q: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    R: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    rate_hz: float = 100.0
+
+
+@dc.dataclass
+class FilterBench:
+    """A measurement-only scenario (``kind: filter_bench``): a truth trajectory (a body whose
+    dual velocity w^B_B/I(t) is the sinusoidal profile, from q_DI_0, r_DI_I_0), its simulated
+    sensors, and several filters fed identical measurements; errors are reported side by side
+    after ``settle_time`` [s] (§4.6)."""
+
+    kind: str = "filter_bench"
+    name: str = ""
+    description: str = ""
+    seed: int = 1
+    truth: SinusoidalReference = dc.field(default_factory=SinusoidalReference)
+    pose_sensor: PoseSensorConfig = dc.field(default_factory=PoseSensorConfig)
+    imu: Optional[ImuConfig] = None  # noqa: UP045
+    initial_estimate: InitialEstimate = dc.field(default_factory=InitialEstimate)
+    filters: list[FilterConfig] = dc.field(default_factory=list)
+    settle_time: float = 20.0
+    simulation: Simulation = dc.field(default_factory=Simulation)
+
+
+FILTER_KINDS = {  # kind: (P_tilde_0 or P_0 size, Q size, measurements)
+    "dq_mekf": ("P_tilde_0", 16, 12, ("attitude_position", "pose")),
+    "dq_mekf_imu": ("P_tilde_0", 20, 15, ("pose",)),
+    "qv_aekf": ("P_0", 12, 12, ("attitude_position",)),
+    "sqv_aekf": ("P_0", 12, 12, ("attitude_position",)),
+}
+MEASUREMENT_SIZES = {"attitude_position": 7, "pose": 8}
+
+
+def _covariance_diagonal(value, size: int, field: str) -> np.ndarray:
+    d = _vector(value, size, field)
+    if np.any(d < 0.0):
+        raise ScenarioError(f"{field} must be non-negative (a covariance diagonal)")
+    return d
+
+
+def validate_bench(bench: FilterBench) -> FilterBench:
+    """Check every field of a filter bench; arrays become numpy, quaternions unit."""
+    if bench.kind != "filter_bench":
+        raise ScenarioError(f"kind must be filter_bench, got {bench.kind!r}")
+    if not bench.name:
+        raise ScenarioError("name must be a non-empty string")
+    if bench.seed < 0:
+        raise ScenarioError(f"seed must be a non-negative integer, got {bench.seed}")
+    _validate_sinusoidal_reference(bench.truth, "truth")
+    p = bench.pose_sensor
+    _positive(p.rate_hz, "pose_sensor.rate_hz")
+    _positive(p.sigma_q, "pose_sensor.sigma_q", allow_zero=True)
+    _positive(p.sigma_r, "pose_sensor.sigma_r", allow_zero=True)
+    if bench.imu is not None:
+        imu = bench.imu
+        _positive(imu.rate_hz, "imu.rate_hz")
+        _positive(imu.c, "imu.c")
+        _positive(imu.gyro_sigma_deg_s, "imu.gyro_sigma_deg_s", allow_zero=True)
+        _positive(imu.accel_sigma, "imu.accel_sigma", allow_zero=True)
+        for field in ("r_AB_B", "g_I", "gyro_bias_deg_s", "accel_bias"):
+            setattr(imu, field, _vector(getattr(imu, field), 3, f"imu.{field}"))
+    e = bench.initial_estimate
+    e.q_BI = _unit_quaternion(e.q_BI, "initial_estimate.q_BI")
+    for field in ("r_BI_I", "b_omega_deg_s", "b_v", "b_n"):
+        setattr(e, field, _vector(getattr(e, field), 3, f"initial_estimate.{field}"))
+    if not bench.filters:
+        raise ScenarioError("filters must list at least one filter")
+    names = [f.name for f in bench.filters]
+    for i, f in enumerate(bench.filters):
+        where = f"filters[{i}]"
+        if not f.name.isidentifier():
+            raise ScenarioError(f"{where}.name must be a non-empty identifier, got {f.name!r}")
+        if names.count(f.name) > 1:
+            raise ScenarioError(f"{where}.name {f.name!r} is used by more than one filter")
+        if f.kind not in FILTER_KINDS:
+            raise ScenarioError(
+                f"{where}.kind must be one of {', '.join(FILTER_KINDS)}, got {f.kind!r}"
+            )
+        p_field, p_size, q_size, measurements = FILTER_KINDS[f.kind]
+        if f.measurement not in measurements:
+            raise ScenarioError(
+                f"{where}.measurement must be one of {', '.join(measurements)} for a {f.kind}, "
+                f"got {f.measurement!r}"
+            )
+        other = "P_0" if p_field == "P_tilde_0" else "P_tilde_0"
+        if np.size(getattr(f, other)):
+            raise ScenarioError(f"{where}: a {f.kind} takes {p_field}, not {other}")
+        setattr(f, p_field, _covariance_diagonal(getattr(f, p_field), p_size, f"{where}.{p_field}"))
+        f.Q = _covariance_diagonal(f.Q, q_size, f"{where}.Q")
+        f.R = _covariance_diagonal(f.R, MEASUREMENT_SIZES[f.measurement], f"{where}.R")
+        _positive(f.rate_hz, f"{where}.rate_hz")
+        if f.kind == "dq_mekf_imu" and bench.imu is None:
+            raise ScenarioError(f"{where}: a dq_mekf_imu needs the bench's imu")
+    _positive(bench.settle_time, "settle_time", allow_zero=True)
+    sim = bench.simulation
+    _positive(sim.duration, "simulation.duration")
+    _positive(sim.accuracy, "simulation.accuracy")
+    _positive(sim.max_step, "simulation.max_step")
+    _positive(sim.log_period, "simulation.log_period")
+    if sim.integrator not in INTEGRATORS:
+        raise ScenarioError(
+            f"simulation.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
+        )
+    return bench

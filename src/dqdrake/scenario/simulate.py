@@ -13,8 +13,16 @@ from pydrake.systems.framework import Diagram, EventStatus
 
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.analysis.identification import min_singular_value
+from dqdrake.scenario.bench import bench_metrics
 from dqdrake.scenario.builders import build_diagram, create_initial_context
-from dqdrake.scenario.schema import FIXED_STEP_INTEGRATORS, InertiaFree, Scenario, validate
+from dqdrake.scenario.schema import (
+    FIXED_STEP_INTEGRATORS,
+    FilterBench,
+    InertiaFree,
+    Scenario,
+    validate,
+    validate_bench,
+)
 
 ProgressCallback = Callable[[float, float], None]
 
@@ -48,12 +56,18 @@ class SimulationResult:
 
 
 def _state_monitor(diagram: Diagram) -> tuple[Callable, list[str]]:
-    """A Simulator monitor that stops the run on a non-finite state, recording why."""
+    """A Simulator monitor that stops the run on a non-finite continuous or discrete state
+    (a diverged filter), recording why."""
     reasons: list[str] = []
 
     def monitor(context) -> EventStatus:
         x = context.get_continuous_state_vector().CopyToVector()
-        if not np.all(np.isfinite(x)):
+        discrete = context.get_discrete_state()
+        finite = np.all(np.isfinite(x)) and all(
+            np.all(np.isfinite(discrete.get_vector(i).get_value()))
+            for i in range(discrete.num_groups())
+        )
+        if not finite:
             reasons.append(f"stopped at t={context.get_time():.2f} s: non-finite state")
             return EventStatus.ReachedTermination(diagram, reasons[-1])
         return EventStatus.Succeeded()
@@ -102,7 +116,7 @@ def identification_metrics(scenario: Scenario, logs: dict, n: int) -> dict[str, 
 
 
 def simulate(
-    scenario: Scenario,
+    scenario: Scenario | FilterBench,
     duration: float | None = None,
     progress: ProgressCallback | None = None,
 ) -> SimulationResult:
@@ -114,12 +128,13 @@ def simulate(
     ``duration`` overrides ``scenario.simulation.duration``; ``progress(t, t_final)`` is called
     about a hundred times along the run.
     """
-    validate(scenario)
+    bench = isinstance(scenario, FilterBench)
+    validate_bench(scenario) if bench else validate(scenario)
     t_final = float(duration if duration is not None else scenario.simulation.duration)
     if not t_final > 0.0:
         raise ValueError(f"duration must be positive, got {t_final}")
     diagram = build_diagram(scenario)
-    context = create_initial_context(scenario, diagram)
+    context = diagram.CreateDefaultContext() if bench else create_initial_context(scenario, diagram)
     simulator = Simulator(diagram, context)
     sim = scenario.simulation
     ResetIntegratorFromFlags(simulator, sim.integrator, sim.max_step)
@@ -160,7 +175,11 @@ def simulate(
     metrics: dict[str, float | None] = {}
     finite = np.all(np.isfinite(np.hstack(list(logs.values()))), axis=1)
     n = len(times) if finite.all() else int(np.argmin(finite))
-    if n > 0:
+    if n > 0 and bench:
+        logs = {k: v[:n] for k, v in logs.items()}
+        times = times[:n]
+        metrics = bench_metrics(scenario, logs, times)
+    elif n > 0:
         with np.errstate(over="ignore", invalid="ignore"):
             errors = tracking_errors(
                 logs["pose"][:n],

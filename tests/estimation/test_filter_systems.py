@@ -1,17 +1,23 @@
-"""The DqMekf system: the core functions behind a 100 Hz discrete update, and each pose
-measurement used exactly once."""
+"""The filter systems: the core functions behind a 100 Hz discrete update (a new measurement
+first, then the propagation), and each pose measurement used exactly once."""
 
 import numpy as np
 import pytest
 
-from dqdrake.algebra import dq_exp, dq_from_pose, dq_mul
+from dqdrake.algebra import dq_exp, dq_from_pose, dq_mul, dq_translation_in_body
 from dqdrake.estimation import (
     DqMekf,
     DqMekfEstimate,
     DqMekfImu,
+    QvAekf,
+    SqvAekf,
     dq_mekf_imu,
     propagate,
+    q_mekf,
+    qv_aekf,
+    sqv_aekf,
     update_pose,
+    update_pose_position,
 )
 from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
 
@@ -44,9 +50,10 @@ def test_steps_equal_the_core_functions_and_each_measurement_is_used_once():
         if k == 2:
             port.FixValue(context, np.concatenate(([1.0], q_m)))  # sample 1 arrives
         step(system, context)
-        expected = propagate(expected, W_M, 0.01, Q)
+        # A measurement first, then the propagation to the next step time.
         if k == 2:
             expected, innovation = update_pose(expected, q_m, R)
+        expected = propagate(expected, W_M, 0.01, Q)
         # Steps 3 and 4 still see sample 1 on the port: it must not be applied again.
     out = {p: system.GetOutputPort(p).Eval(context) for p in ("pose_estimate", "bias_estimate")}
     np.testing.assert_allclose(out["pose_estimate"], expected.q_hat, atol=1e-15)
@@ -100,9 +107,9 @@ def test_imu_filter_steps_equal_the_core_functions():
     expected = DqMekfImuEstimate(Q_HAT_0, b0, P15)
     for k in range(3):
         step(system, context)
-        expected = dq_mekf_imu.propagate(expected, omega_m, n_m, 0.01, Q15, imu)
         if k == 0:
             expected, _ = dq_mekf_imu.update_pose(expected, q_m, R)
+        expected = dq_mekf_imu.propagate(expected, omega_m, n_m, 0.01, Q15, imu)
     np.testing.assert_allclose(
         system.GetOutputPort("pose_estimate").Eval(context), expected.q_hat, atol=1e-15
     )
@@ -116,3 +123,49 @@ def test_imu_filter_steps_equal_the_core_functions():
         system.GetOutputPort("dual_velocity_estimate").Eval(context),
         dq_mekf_imu.dual_velocity(expected, omega_m),
     )
+
+
+@pytest.mark.parametrize("name", ["dq_mekf", "qv_aekf", "sqv_aekf"])
+def test_attitude_position_filters_step_as_their_cores(name):
+    R7 = np.diag([1e-6] * 4 + [2.5e-6] * 3)
+    q0 = np.array([0.7071, 0.0, 0.0, 0.7071]) / np.linalg.norm([0.7071, 0.0, 0.0, 0.7071])
+    r0_I = np.array([0.1, 0.2, -1.4])
+    r0_B = dq_translation_in_body(dq_from_pose(q0, r_I=r0_I))
+    P12 = 1e-3 * np.eye(12)
+    b0 = np.full(6, 0.01)
+    if name == "dq_mekf":
+        system = DqMekf(dq_from_pose(q0, r_I=r0_I), b0, P12, Q, R7, measurement="attitude_position")
+        expected = DqMekfEstimate(dq_from_pose(q0, r_I=r0_I), b0, P12)
+        core = (propagate, lambda e, q, r: update_pose_position(e, q, r, R7)[0])
+    elif name == "qv_aekf":
+        system = QvAekf(q0, r0_B, b0, P12, Q, R7)
+        expected = qv_aekf.QvAekfEstimate(q0, r0_B, b0, P12)
+        core = (qv_aekf.propagate, lambda e, q, r: qv_aekf.update(e, q, r, R7)[0])
+    else:
+        system = SqvAekf(q0, r0_B, b0, P12, Q, R7)
+        a, p = [0, 1, 2, 6, 7, 8], [3, 4, 5, 9, 10, 11]
+        expected = sqv_aekf.SqvAekfEstimate(
+            q_mekf.QMekfEstimate(q0, b0[:3], P12[np.ix_(a, a)]),
+            sqv_aekf.PositionEstimate(r0_B, b0[3:], P12[np.ix_(p, p)]),
+        )
+        core = (sqv_aekf.propagate, lambda e, q, r: sqv_aekf.update(e, q, r, R7)[0])
+    context = system.CreateDefaultContext()
+    system.GetInputPort("dual_velocity_measurement").FixValue(context, W_M)
+    q_m, r_m = np.array([0.70, 0.01, 0.0, 0.714]), r0_I + 0.01
+    system.GetInputPort("pose_measurement").FixValue(context, np.concatenate(([1.0], q_m, r_m)))
+    for k in range(3):
+        step(system, context)
+        if k == 0:
+            expected = core[1](expected, q_m, r_m)
+        expected = core[0](expected, W_M, 0.01, Q)
+    assert system.last_measurement_count(context) == 1
+    pose = system.GetOutputPort("pose_estimate").Eval(context)
+    q_hat = expected.q_hat if name != "sqv_aekf" else expected.attitude.q_hat
+    np.testing.assert_allclose(pose[:4], q_hat[:4], atol=1e-15)
+    assert system.GetOutputPort("innovation").size() == 7
+    assert system.GetOutputPort("innovation_covariance").size() == 49
+
+
+def test_measurement_kind_must_be_known():
+    with pytest.raises(ValueError, match="measurement must be one of"):
+        DqMekf(Q_HAT_0, np.zeros(6), P_0, Q, R, measurement="position")

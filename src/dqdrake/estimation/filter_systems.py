@@ -1,0 +1,364 @@
+"""The Chapter 4 filters as discrete Drake systems at the filter rate (default 100 Hz).
+
+Every filter is the same shell around a core (``dq_mekf``, ``dq_mekf_imu``, ``qv_aekf``,
+``sqv_aekf``): at each step t_j it first applies a pose measurement if one arrived since the last
+step (sample counter k changed), then propagates over the period with the velocity or IMU inputs
+read at t_j. The discrete state after the step is the a priori estimate for t_j + period, so the
+outputs at any time t are the estimate for the last step time at or before t, never one from the
+future or a stale one: the seed's real-time arrangement of §4.1.
+
+Measurement ports carry ``[k, z]`` (DESIGN.md, measurement ports); ``z`` is either a pose dual
+quaternion (8; Eq. 130) or an attitude quaternion and a position in I (4 + 3; Eq. 137).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+from dqdrake.algebra import dq_from_pose
+from dqdrake.estimation import dq_mekf, dq_mekf_imu, qv_aekf, sqv_aekf
+from dqdrake.estimation.dq_mekf import DqMekfEstimate
+from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
+from dqdrake.estimation.q_mekf import QMekfEstimate
+from dqdrake.estimation.qv_aekf import QvAekfEstimate
+from dqdrake.estimation.sqv_aekf import PositionEstimate, SqvAekfEstimate
+
+MEASUREMENTS = {"pose": 8, "attitude_position": 7}
+POSE_MEASUREMENT_SIZE = 1 + MEASUREMENTS["pose"]
+
+
+class _PoseFilter(LeafSystem):
+    """The shell: discrete state [core estimate (n_x), last k (1), nu (m), S (m*m)].
+
+    Subclasses give the core through ``_pack``/``_unpack``, ``_propagate``, ``_update``, and the
+    output maps ``_pose``, ``_bias``, ``_covariance_diagonal``, ``_velocity``.
+    """
+
+    def __init__(self, estimate_0, measurement: str, period: float, velocity_inputs) -> None:
+        super().__init__()
+        if not period > 0.0:
+            raise ValueError(f"period must be positive, got {period}")
+        if measurement not in MEASUREMENTS:
+            raise ValueError(
+                f"measurement must be one of {', '.join(MEASUREMENTS)}, got {measurement!r}"
+            )
+        self._period, self._measurement = period, measurement
+        m = MEASUREMENTS[measurement]
+        core = self._pack(estimate_0)
+        self._n_x, self._m = len(core), m
+        self._inputs = {
+            name: self.DeclareVectorInputPort(name, size) for name, size in velocity_inputs
+        }
+        self._z = self.DeclareVectorInputPort("pose_measurement", 1 + m)
+        x0 = np.concatenate((core, [0.0], np.zeros(m + m * m)))
+        self._x = self.DeclareDiscreteState(BasicVector(x0))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._step)
+        state = {self.discrete_state_ticket(self._x)}
+
+        def output(name: str, size: int, pick) -> None:
+            self.DeclareVectorOutputPort(
+                name,
+                size,
+                lambda context, out: out.SetFromVector(pick(self._state(context))),
+                prerequisites_of_calc=state,
+            )
+
+        n_x = self._n_x
+        output("pose_estimate", 8, lambda x: self._pose(self._unpack(x[:n_x])))
+        output(
+            "bias_estimate",
+            len(self._bias(estimate_0)),
+            lambda x: self._bias(self._unpack(x[:n_x])),
+        )
+        output(
+            "covariance_diagonal",
+            len(self._covariance_diagonal(estimate_0)),
+            lambda x: self._covariance_diagonal(self._unpack(x[:n_x])),
+        )
+        output("innovation", m, lambda x: x[n_x + 1 : n_x + 1 + m])
+        output("innovation_covariance", m * m, lambda x: x[n_x + 1 + m :])
+        self.DeclareVectorOutputPort(
+            "dual_velocity_estimate",
+            6,
+            lambda context, out: out.SetFromVector(
+                self._velocity(self._unpack(self._state(context)[:n_x]), self._read(context))
+            ),
+            prerequisites_of_calc=state | {p.ticket() for p in self._inputs.values()},
+        )
+
+    def _state(self, context: Context) -> np.ndarray:
+        return context.get_discrete_state(self._x).get_value()
+
+    def _read(self, context: Context) -> dict[str, np.ndarray]:
+        """The velocity/IMU inputs; an unconnected one reads as zero (§4.4)."""
+        return {
+            name: port.Eval(context) if port.HasValue(context) else np.zeros(port.size())
+            for name, port in self._inputs.items()
+        }
+
+    def _step(self, context: Context, discrete_state) -> None:
+        x = self._state(context)
+        n_x, m = self._n_x, self._m
+        estimate = self._unpack(x[:n_x])
+        out = x.copy()
+        z = self._z.Eval(context) if self._z.HasValue(context) else None
+        if z is not None and z[0] > 0 and z[0] != x[n_x]:
+            if self._measurement == "pose":
+                estimate, nu, S = self._update(estimate, z[1:], None)
+            else:
+                estimate, nu, S = self._update(estimate, z[1:5], z[5:8])
+            out[n_x] = z[0]
+            out[n_x + 1 : n_x + 1 + m] = nu
+            out[n_x + 1 + m :] = S.ravel()
+        out[:n_x] = self._pack(self._propagate(estimate, self._read(context), self._period))
+        discrete_state.get_mutable_vector(self._x).SetFromVector(out)
+
+    def last_measurement_count(self, context: Context) -> int:
+        """k of the last pose measurement applied (0: none yet)."""
+        return int(self._state(context)[self._n_x])
+
+
+class DqMekf(_PoseFilter):
+    """The DQ-MEKF of §4.3-§4.4.
+
+    @system
+    name: DqMekf
+    input_ports:
+    - dual_velocity_measurement
+    - pose_measurement
+    output_ports:
+    - pose_estimate
+    - bias_estimate
+    - covariance_diagonal
+    - innovation
+    - innovation_covariance
+    - dual_velocity_estimate
+    @endsystem
+
+    ``dual_velocity_measurement``: w_m = [omega_m, v_m] in body axes (6; Eq. 103). Velocity-free
+    (§4.4): leave it unconnected and give Q a zero Q_omega block; ``dual_velocity_estimate``
+    is then -b_hat. ``pose_measurement``: [k, q_m (8)] (Eq. 130, R 8x8) or, with
+    ``measurement="attitude_position"``, [k, q_m (4), r^I_m (3)] (Eq. 137, R 7x7).
+
+    Outputs: q_hat (8), b_hat (6), diag(P12) (12), the innovation nu and S (Eq. 102) of the last
+    update (zero before one), and w_m - b_hat (6).
+    """
+
+    def __init__(
+        self, q_hat_0, b_hat_0, P_0, Q, R, period: float = 0.01, measurement: str = "pose"
+    ) -> None:
+        self._Q, self._R = np.asarray(Q, float), np.asarray(R, float)
+        estimate = DqMekfEstimate(np.asarray(q_hat_0, float), np.asarray(b_hat_0, float), P_0)
+        super().__init__(estimate, measurement, period, [("dual_velocity_measurement", 6)])
+
+    def _pack(self, e: DqMekfEstimate) -> np.ndarray:
+        return np.concatenate((e.q_hat, e.b_hat, np.ravel(e.P)))
+
+    def _unpack(self, x: np.ndarray) -> DqMekfEstimate:
+        return DqMekfEstimate(x[0:8], x[8:14], x[14:158].reshape(12, 12))
+
+    def _propagate(self, e, inputs, dt):
+        return dq_mekf.propagate(e, inputs["dual_velocity_measurement"], dt, self._Q)
+
+    def _update(self, e, q_m, r_m):
+        if r_m is None:
+            e, innovation = dq_mekf.update_pose(e, q_m, self._R)
+        else:
+            e, innovation = dq_mekf.update_pose_position(e, q_m, r_m, self._R)
+        return e, innovation.nu, innovation.S
+
+    def _pose(self, e):
+        return e.q_hat
+
+    def _bias(self, e):
+        return e.b_hat
+
+    def _covariance_diagonal(self, e):
+        return np.diag(e.P)
+
+    def _velocity(self, e, inputs):
+        return inputs["dual_velocity_measurement"] - e.b_hat
+
+
+class DqMekfImu(_PoseFilter):
+    """The DQ-MEKF with rate-gyro and accelerometer measurements (§4.5).
+
+    @system
+    name: DqMekfImu
+    input_ports:
+    - gyro_measurement
+    - specific_force_measurement
+    - pose_measurement
+    output_ports:
+    - pose_estimate
+    - bias_estimate
+    - covariance_diagonal
+    - innovation
+    - innovation_covariance
+    - dual_velocity_estimate
+    @endsystem
+
+    ``gyro_measurement``: omega_m (3, body axes); ``specific_force_measurement``: n_m (3, the
+    accelerometer's non-dimensional specific force, Eq. 140); both read at each step and held
+    over it. ``pose_measurement``: [k, q_m (8)] (Eq. 130).
+
+    Outputs: q_hat (8), b_hat = [b_omega, b_v, b_n] (9), diag(P15) (15), nu (8) and S (64) of
+    the last update, and [omega_m - b_omega, -b_v] (6).
+    """
+
+    def __init__(self, q_hat_0, b_hat_0, P_0, Q, R, imu: ImuModel, period: float = 0.01) -> None:
+        self._Q, self._R, self._imu = np.asarray(Q, float), np.asarray(R, float), imu
+        estimate = DqMekfImuEstimate(np.asarray(q_hat_0, float), np.asarray(b_hat_0, float), P_0)
+        inputs = [("gyro_measurement", 3), ("specific_force_measurement", 3)]
+        super().__init__(estimate, "pose", period, inputs)
+
+    def _pack(self, e: DqMekfImuEstimate) -> np.ndarray:
+        return np.concatenate((e.q_hat, e.b_hat, np.ravel(e.P)))
+
+    def _unpack(self, x: np.ndarray) -> DqMekfImuEstimate:
+        return DqMekfImuEstimate(x[0:8], x[8:17], x[17:242].reshape(15, 15))
+
+    def _propagate(self, e, inputs, dt):
+        return dq_mekf_imu.propagate(
+            e,
+            inputs["gyro_measurement"],
+            inputs["specific_force_measurement"],
+            dt,
+            self._Q,
+            self._imu,
+        )
+
+    def _update(self, e, q_m, r_m):
+        e, innovation = dq_mekf_imu.update_pose(e, q_m, self._R)
+        return e, innovation.nu, innovation.S
+
+    def _pose(self, e):
+        return e.q_hat
+
+    def _bias(self, e):
+        return e.b_hat
+
+    def _covariance_diagonal(self, e):
+        return np.diag(e.P)
+
+    def _velocity(self, e, inputs):
+        return dq_mekf_imu.dual_velocity(e, inputs["gyro_measurement"])
+
+
+class QvAekf(_PoseFilter):
+    """The QV-AEKF of Appendix A, for comparison.
+
+    @system
+    name: QvAekf
+    input_ports:
+    - dual_velocity_measurement
+    - pose_measurement
+    output_ports:
+    - pose_estimate
+    - bias_estimate
+    - covariance_diagonal
+    - innovation
+    - innovation_covariance
+    - dual_velocity_estimate
+    @endsystem
+
+    As :class:`DqMekf` with ``measurement="attitude_position"`` ([k, q_m (4), r^I_m (3)],
+    Eq. 254); the state is [q_hat (4), r^B_hat (3), b_hat (6)] with P12 of Eq. (250), and
+    ``pose_estimate`` the dual quaternion of (q_hat, r^B_hat).
+    """
+
+    def __init__(self, q_hat_0, r_hat_0_B, b_hat_0, P_0, Q, R, period: float = 0.01) -> None:
+        self._Q, self._R = np.asarray(Q, float), np.asarray(R, float)
+        estimate = QvAekfEstimate(
+            np.asarray(q_hat_0, float),
+            np.asarray(r_hat_0_B, float),
+            np.asarray(b_hat_0, float),
+            P_0,
+        )
+        super().__init__(estimate, "attitude_position", period, [("dual_velocity_measurement", 6)])
+
+    def _pack(self, e: QvAekfEstimate) -> np.ndarray:
+        return np.concatenate((e.q_hat, e.r_hat, e.b_hat, np.ravel(e.P)))
+
+    def _unpack(self, x: np.ndarray) -> QvAekfEstimate:
+        return QvAekfEstimate(x[0:4], x[4:7], x[7:13], x[13:157].reshape(12, 12))
+
+    def _propagate(self, e, inputs, dt):
+        return qv_aekf.propagate(e, inputs["dual_velocity_measurement"], dt, self._Q)
+
+    def _update(self, e, q_m, r_m):
+        return qv_aekf.update(e, q_m, r_m, self._R)
+
+    def _pose(self, e):
+        return dq_from_pose(e.q_hat, r_B=e.r_hat)
+
+    def _bias(self, e):
+        return e.b_hat
+
+    def _covariance_diagonal(self, e):
+        return np.diag(e.P)
+
+    def _velocity(self, e, inputs):
+        return inputs["dual_velocity_measurement"] - e.b_hat
+
+
+class SqvAekf(_PoseFilter):
+    """The SQV-AEKF of Appendix B, for comparison: an attitude Q-MEKF and a position filter.
+
+    @system
+    name: SqvAekf
+    input_ports:
+    - dual_velocity_measurement
+    - pose_measurement
+    output_ports:
+    - pose_estimate
+    - bias_estimate
+    - covariance_diagonal
+    - innovation
+    - innovation_covariance
+    - dual_velocity_estimate
+    @endsystem
+
+    As :class:`QvAekf`; ``covariance_diagonal`` is [diag(P_attitude) (6), diag(P_position) (6)]
+    ([vec(dq), b_omega, r^B, b_v]).
+    """
+
+    def __init__(self, q_hat_0, r_hat_0_B, b_hat_0, P_0, Q, R, period: float = 0.01) -> None:
+        self._Q, self._R = np.asarray(Q, float), np.asarray(R, float)
+        P_0 = np.asarray(P_0, float)
+        attitude, position = [0, 1, 2, 6, 7, 8], [3, 4, 5, 9, 10, 11]
+        b = np.asarray(b_hat_0, float)
+        estimate = SqvAekfEstimate(
+            QMekfEstimate(np.asarray(q_hat_0, float), b[:3], P_0[np.ix_(attitude, attitude)]),
+            PositionEstimate(np.asarray(r_hat_0_B, float), b[3:], P_0[np.ix_(position, position)]),
+        )
+        super().__init__(estimate, "attitude_position", period, [("dual_velocity_measurement", 6)])
+
+    def _pack(self, e: SqvAekfEstimate) -> np.ndarray:
+        a, p = e.attitude, e.position
+        return np.concatenate((a.q_hat, a.b_hat, np.ravel(a.P), p.r_hat, p.b_hat, np.ravel(p.P)))
+
+    def _unpack(self, x: np.ndarray) -> SqvAekfEstimate:
+        return SqvAekfEstimate(
+            QMekfEstimate(x[0:4], x[4:7], x[7:43].reshape(6, 6)),
+            PositionEstimate(x[43:46], x[46:49], x[49:85].reshape(6, 6)),
+        )
+
+    def _propagate(self, e, inputs, dt):
+        return sqv_aekf.propagate(e, inputs["dual_velocity_measurement"], dt, self._Q)
+
+    def _update(self, e, q_m, r_m):
+        return sqv_aekf.update(e, q_m, r_m, self._R)
+
+    def _pose(self, e):
+        return dq_from_pose(e.attitude.q_hat, r_B=e.position.r_hat)
+
+    def _bias(self, e):
+        return np.concatenate((e.attitude.b_hat, e.position.b_hat))
+
+    def _covariance_diagonal(self, e):
+        return np.concatenate((np.diag(e.attitude.P), np.diag(e.position.P)))
+
+    def _velocity(self, e, inputs):
+        return inputs["dual_velocity_measurement"] - self._bias(e)
