@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, simulate
+from dqdrake.scenario.schema import FilterBench
 
 REPO_SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -67,6 +68,29 @@ def _metrics_table(summary: dict) -> str:
     return "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
 
 
+BENCH_ROWS = (
+    ("attitude [deg]", "rms_attitude_error_deg"),
+    ("position [mm]", "rms_position_error_mm"),
+    ("angular velocity [deg/s]", "rms_angular_velocity_error_deg_s"),
+    ("linear velocity [mm/s]", "rms_linear_velocity_error_mm_s"),
+)
+
+
+def bench_table(bench: FilterBench, metrics: dict) -> str:
+    """The RMS errors after the settle time, a column per filter (the seed's Tables 6-7)."""
+    names = [f.name for f in bench.filters]
+    head = f"RMS estimation error after {bench.settle_time:g} s"
+    width = max(len(head), *(len(r) for r, _ in BENCH_ROWS))
+    lines = [f"  {head:<{width}}" + "".join(f"  {n:>12}" for n in names)]
+    for label, key in BENCH_ROWS:
+        cells = (metrics.get(f"{n}_{key}") for n in names)
+        lines.append(
+            f"  {label:<{width}}"
+            + "".join(f"  {'n/a' if v is None else f'{v:.4g}':>12}" for v in cells)
+        )
+    return "\n".join(lines)
+
+
 def cmd_list(args: argparse.Namespace) -> int:
     for path in shipped_scenarios():
         scenario = load_scenario(path)
@@ -76,6 +100,7 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
+    from dqdrake.analysis.bench_plots import plot_filter_bench
     from dqdrake.analysis.diagram_graph import write_diagram_graph
     from dqdrake.analysis.plots import plot_estimates, plot_pose_tracking, plot_reference_motion
     from dqdrake.analysis.replay import write_replay
@@ -96,6 +121,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     summary = result.summary()
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
+    if isinstance(scenario, FilterBench):
+        if not args.no_plots and result.times.size:
+            plot_filter_bench(result, scenario, out)
+        print(f"{scenario.name}: outputs in {out}/")
+        print(_metrics_table(summary))
+        print(bench_table(scenario, summary["metrics"]))
+        return 0 if result.status == "completed" else 2
     if not args.no_plots:
         plot_pose_tracking(result, out)
         if "relative_pose" in result.logs:

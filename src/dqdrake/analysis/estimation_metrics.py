@@ -65,6 +65,8 @@ def rms_table(errors: dict[str, np.ndarray], keep: np.ndarray) -> dict[str, floa
 
     def rms(x):
         x = x[keep]
+        if len(x) == 0:
+            return float("nan")
         return float(np.sqrt(np.mean(x**2 if x.ndim == 1 else np.sum(x**2, axis=1))))
 
     return {

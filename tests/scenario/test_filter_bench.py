@@ -1,0 +1,130 @@
+"""The filter test bench (§4.6): loading and validation, and the seed's comparisons on
+simulated Case 1 and Case 2 data."""
+
+import copy
+
+import numpy as np
+import pytest
+
+from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
+from dqdrake.scenario.schema import FilterBench
+
+CASE_1 = {
+    rate: load_scenario(f"scenarios/filter_bench_case1_{rate}.yaml") for rate in ("10hz", "0p5hz")
+}
+QUANTITIES = (
+    "rms_attitude_error_deg",
+    "rms_position_error_mm",
+    "rms_angular_velocity_error_deg_s",
+    "rms_linear_velocity_error_mm_s",
+)
+
+
+@pytest.fixture(scope="module")
+def case_1():
+    return {rate: simulate(copy.deepcopy(bench)).metrics for rate, bench in CASE_1.items()}
+
+
+def table(metrics, quantity):
+    return np.array([metrics[f"{f}_{quantity}"] for f in ("dq_mekf", "qv_aekf", "sqv_aekf")])
+
+
+def test_bench_files_load_as_filter_benches():
+    bench = load_scenario("scenarios/filter_bench_case2_imu.yaml")
+    assert isinstance(bench, FilterBench)
+    assert [f.kind for f in CASE_1["10hz"].filters] == ["dq_mekf", "qv_aekf", "sqv_aekf"]
+    diagram = build_diagram(bench)
+    assert {s.get_name() for s in diagram.GetSystems()} >= {"truth", "pose_sensor", "imu"}
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        ("kind: bench", "kind must be filter_bench"),
+        ("filters: [{name: a, kind: ukf}]", "filters\\[0\\].kind must be one of"),
+        ("filters: [{name: a, kind: dq_mekf, P_tilde_0: [1, 2], Q: [0], R: [0]}]", "P_tilde_0"),
+        ("filters: [{name: a, kind: qv_aekf, P_tilde_0: [1]}]", "takes P_0, not P_tilde_0"),
+        ("filters: [{name: a, kind: qv_aekf, measurement: pose}]", "measurement must be"),
+        ("filters: [{name: a, kind: dq_mekf_imu, measurement: pose}]", "P_tilde_0"),
+        ("filters: [{name: a, kind: dq_mekf, wrong: 1}]", "unknown key 'filters\\[0\\].wrong'"),
+        ("pose_sensor: {rate_hz: -1}", "pose_sensor.rate_hz must be positive"),
+    ],
+)
+def test_bad_bench_fields_are_named(edit, message):
+    text = open("scenarios/filter_bench_case1_10hz.yaml").read()
+    key = edit.split(":")[0]
+    lines, skipping = [], False
+    for line in text.splitlines():
+        if line.startswith(f"{key}:"):
+            skipping = True
+            lines.append(edit)
+            continue
+        if skipping and (line.startswith(" ") or line.startswith("#") or not line):
+            continue
+        skipping = False
+        lines.append(line)
+    with pytest.raises(ScenarioError, match=message):
+        parse_scenario("\n".join(lines))
+
+
+def test_imu_filter_needs_the_imu():
+    bench = copy.deepcopy(load_scenario("scenarios/filter_bench_case2_imu.yaml"))
+    bench.imu = None
+    with pytest.raises(ScenarioError, match="needs the bench's imu"):
+        build_diagram(bench)
+
+
+def test_case_1_at_10_hz_is_consistent(case_1):
+    # Issue 4 / seed §4.6.1: >= 95% of each dq component inside 3 sigma after 20 s (seed 96.7%)
+    # and of each innovation component (seed 98.8%). Measured over seeds 1-6: >= 99.5%, >= 99.4%.
+    m = case_1["10hz"]
+    assert m["dq_mekf_nees_3sigma_min_fraction"] >= 0.95
+    assert m["dq_mekf_nis_3sigma_min_fraction"] >= 0.95
+
+
+def test_case_1_attitude_is_the_same_in_the_three_filters(case_1):
+    # They represent and update the attitude identically (§4.6.1, Tables 6-7).
+    for metrics in case_1.values():
+        for quantity in ("rms_attitude_error_deg", "rms_angular_velocity_error_deg_s"):
+            values = table(metrics, quantity)
+            assert np.ptp(values) < 0.01 * values.mean(), (quantity, values)
+
+
+def test_case_1_split_filter_is_worst_and_dq_mekf_gains_at_low_rate(case_1):
+    # Table 6 (10 Hz): DQ-MEKF = QV-AEKF < SQV-AEKF. Table 7 (0.5 Hz): DQ-MEKF < QV-AEKF (seed
+    # 68.8 vs 70.2 mm, 21.8 vs 22.2 mm/s) < SQV-AEKF. Measured over seeds 1-6 at 0.5 Hz: the
+    # DQ-MEKF 1.7-2.0% lower in both; at 10 Hz within 0.05%.
+    for rate, metrics in case_1.items():
+        for quantity in ("rms_position_error_mm", "rms_linear_velocity_error_mm_s"):
+            dq, qv, sqv = table(metrics, quantity)
+            assert sqv > 1.5 * qv, (rate, quantity, dq, qv, sqv)
+            if rate == "10hz":
+                assert abs(dq - qv) < 0.005 * qv, (quantity, dq, qv)
+            else:
+                assert dq < 0.99 * qv, (quantity, dq, qv)
+
+
+def test_case_2_gyro_and_accelerometer_filter_converges_and_estimates_the_biases():
+    # Measured (seed 1): after 80 s 0.020 deg, 4.9 mm, 0.049 deg/s, 7.3 mm/s; final bias
+    # errors 0.012 deg/s (from 0.33) and 0.56 mg (from 30). The seed's experiment: 0.20 deg,
+    # 1.6 cm, 0.70 deg/s, 3.3 cm/s with real model errors.
+    result = simulate(load_scenario("scenarios/filter_bench_case2_imu.yaml"))
+    m = result.metrics
+    assert result.status == "completed"
+    assert m["dq_mekf_imu_rms_attitude_error_deg"] < 0.1
+    assert m["dq_mekf_imu_rms_position_error_mm"] < 16.0
+    assert m["dq_mekf_imu_rms_angular_velocity_error_deg_s"] < 0.7
+    assert m["dq_mekf_imu_rms_linear_velocity_error_mm_s"] < 33.0
+    assert m["dq_mekf_imu_final_gyro_bias_error_deg_s"] < 0.05
+    assert m["dq_mekf_imu_final_accelerometer_bias_error_mg"] < 3.0
+    assert m["dq_mekf_imu_nees_3sigma_min_fraction"] >= 0.95
+
+
+def test_same_seed_same_numbers_other_seed_other_numbers():
+    bench = copy.deepcopy(CASE_1["0p5hz"])
+    a = simulate(bench, duration=10.0).logs["dq_mekf_pose_estimate"]
+    b = simulate(copy.deepcopy(bench), duration=10.0).logs["dq_mekf_pose_estimate"]
+    bench.seed = 2
+    c = simulate(bench, duration=10.0).logs["dq_mekf_pose_estimate"]
+    assert np.array_equal(a, b)
+    assert not np.allclose(a, c)
