@@ -48,3 +48,24 @@ def pose_tracking_metrics(errors: dict[str, np.ndarray], f_B: np.ndarray) -> dic
         "max_control_force_n": float(np.linalg.norm(f_B[:, :3], axis=1).max()),
         "max_control_torque_n_m": float(np.linalg.norm(f_B[:, 3:], axis=1).max()),
     }
+
+
+def steady_state_metrics(
+    errors: dict[str, np.ndarray], f_c: np.ndarray, keep: np.ndarray
+) -> dict[str, float]:
+    """§4.7 after the transient (samples ``keep``): RMS position and attitude errors, and the
+    standard deviation of the control force and torque, sqrt(mean |f - mean f|^2)."""
+
+    def rms(x):
+        return float(np.sqrt(np.mean(x**2 if x.ndim == 1 else np.sum(x**2, axis=1))))
+
+    def std(x):
+        return rms(x - x.mean(axis=0))
+
+    f, r = f_c[keep], errors["r_BD_B"][keep]
+    return {
+        "steady_state_rms_position_error_m": rms(r),
+        "steady_state_rms_attitude_error_deg": rms(errors["attitude_error_deg"][keep]),
+        "steady_state_control_force_std_n": std(f[:, :3]),
+        "steady_state_control_torque_std_n_m": std(f[:, 3:]),
+    }

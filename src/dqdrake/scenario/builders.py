@@ -13,7 +13,14 @@ import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Adder, Gain, LogVectorOutput
+from pydrake.systems.primitives import (
+    Adder,
+    Demultiplexer,
+    Gain,
+    LogVectorOutput,
+    Saturation,
+    ZeroOrderHold,
+)
 
 from dqdrake.algebra import (
     dq_from_pose,
@@ -24,6 +31,8 @@ from dqdrake.algebra import (
 from dqdrake.analysis.delta_v import DeltaV
 from dqdrake.control import (
     DualVelocityReference,
+    InertialFromRelative,
+    PoseError,
     SinusoidalDualVelocity,
     VelocityFeedbackPoseTracker,
     VelocityFreePoseTracker,
@@ -31,6 +40,7 @@ from dqdrake.control import (
 from dqdrake.control.inertia_free import EnvironmentModel, InertiaFreeGains
 from dqdrake.control.inertia_free_tracker import InertiaFreePoseTracker
 from dqdrake.dynamics import desired_velocity_in_body, error_dual_quaternion
+from dqdrake.estimation import DqMekf, initial_covariance
 from dqdrake.orbit import ChaserPlant
 from dqdrake.orbit.elements import GEO, MOLNIYA
 from dqdrake.orbit.environment_system import OrbitalEnvironment
@@ -44,6 +54,8 @@ from dqdrake.orbit.target_reference import (
     TriangleWaveIdentification,
 )
 from dqdrake.scenario.schema import (
+    Branch,
+    DqMekfEstimator,
     Ellipse,
     FilterBench,
     InertiaFree,
@@ -55,16 +67,8 @@ from dqdrake.scenario.schema import (
     validate,
 )
 from dqdrake.scenario.schema import TriangleWaveIdentification as TriangleWaveIdentificationConfig
+from dqdrake.sensors import PoseSensor
 
-LOGGED_SIGNALS = (
-    "pose",
-    "dual_velocity",
-    "reference_pose",
-    "reference_dual_velocity",
-    "reference_dual_acceleration",
-    "dual_force",
-    "delta_v",
-)
 ORBITS = {"molniya": MOLNIYA, "geo": GEO}
 
 
@@ -106,8 +110,12 @@ def make_reference(reference: SinusoidalReference | OrbitalReference) -> LeafSys
     )
 
 
-def add_controller(builder: DiagramBuilder, scenario: Scenario) -> LeafSystem | Diagram:
-    body, c = scenario.body, scenario.controller
+def add_controller(
+    builder: DiagramBuilder, scenario: Scenario, c=None, name: str = "controller"
+) -> LeafSystem | Diagram:
+    """The controller ``c`` (default: the scenario's) added as ``name``."""
+    body = scenario.body
+    c = scenario.controller if c is None else c
     if isinstance(c, InertiaFree):
         gains = InertiaFreeGains(c.K_r, c.K_q, c.K_v, c.K_omega, c.K_i, c.K_f, c.K_tau)
         model = EnvironmentModel(c.model_gravity, c.model_j2, c.model_gravity_gradient)
@@ -132,7 +140,7 @@ def add_controller(builder: DiagramBuilder, scenario: Scenario) -> LeafSystem | 
         system = VelocityFreePoseTracker(body.mass, body.inertia, c.kp, c.kd, c.kf)
     else:
         raise TypeError(f"no builder for controller {type(c).__name__}")
-    return builder.AddNamedSystem("controller", system)
+    return builder.AddNamedSystem(name, system)
 
 
 def _environment(scenario: Scenario) -> OrbitalEnvironment:
@@ -147,72 +155,144 @@ def _environment(scenario: Scenario) -> OrbitalEnvironment:
     )
 
 
+def make_estimator(estimator: DqMekfEstimator) -> DqMekf:
+    """The velocity-free DQ-MEKF of q_BD (§4.4, §4.7) from its Table 10/11 configuration."""
+    q_hat_0 = dq_from_pose(estimator.q_BD_0, r_B=estimator.r_BD_B_0)
+    return DqMekf(
+        q_hat_0,
+        np.concatenate((estimator.b_omega_0, estimator.b_v_0)),
+        initial_covariance(q_hat_0, np.diag(estimator.P_tilde_0)),
+        np.diag(estimator.Q),
+        np.diag(estimator.R),
+        period=1.0 / estimator.rate_hz,
+        measurement="pose",
+    )
+
+
+def _add_loop(builder: DiagramBuilder, scenario: Scenario, loop: Branch, reference) -> dict:
+    """One closed loop (chaser, sensing, controller, actuation) named with the loop's prefix;
+    returns the output ports to log, by signal name."""
+    prefix = f"{loop.name}_" if loop.name else ""
+    log_period = scenario.simulation.log_period
+
+    def add(name: str, system):
+        return builder.AddNamedSystem(prefix + name, system)
+
+    chaser = add("chaser", ChaserPlant(scenario.body.mass, scenario.body.inertia, name="chaser"))
+    controller = add_controller(builder, scenario, loop.controller, prefix + "controller")
+    pose, velocity = chaser.GetOutputPort("pose"), chaser.GetOutputPort("dual_velocity")
+    sources = {}
+    if scenario.pose_sensor is not None:
+        # §4.7: q_BD is measured; the controller sees it held (velocity-free) or estimated.
+        p = scenario.pose_sensor
+        error = add("pose_error", PoseError())
+        builder.Connect(pose, error.GetInputPort("pose"))
+        builder.Connect(reference.GetOutputPort("pose"), error.GetInputPort("reference_pose"))
+        sensor = add(
+            "pose_sensor",
+            PoseSensor(p.rate_hz, p.sigma_q, p.sigma_r, scenario.seed, 0, p.position_frame),
+        )
+        builder.Connect(error.get_output_port(), sensor.get_input_port())
+        inertial = add("inertial_from_relative", InertialFromRelative())
+        if loop.estimator is None:
+            hold = add("pose_hold", ZeroOrderHold(1.0 / p.rate_hz, 9))
+            builder.Connect(sensor.GetOutputPort("pose_measurement"), hold.get_input_port())
+            measured = add("measured_pose", Demultiplexer([1, 8]))
+            builder.Connect(hold.get_output_port(), measured.get_input_port())
+            builder.Connect(measured.get_output_port(1), inertial.GetInputPort("relative_pose"))
+            sources["measured_relative_pose"] = measured.get_output_port(1)
+        else:
+            estimator = add("estimator", make_estimator(loop.estimator))
+            builder.Connect(
+                sensor.GetOutputPort("pose_measurement"), estimator.GetInputPort("pose_measurement")
+            )
+            for port, target in (
+                ("pose_estimate", "relative_pose"),
+                ("dual_velocity_estimate", "relative_dual_velocity"),
+            ):
+                builder.Connect(estimator.GetOutputPort(port), inertial.GetInputPort(target))
+            sources["estimated_relative_pose"] = estimator.GetOutputPort("pose_estimate")
+            sources["estimated_relative_velocity"] = estimator.GetOutputPort(
+                "dual_velocity_estimate"
+            )
+        for port in ("pose", "dual_velocity"):
+            builder.Connect(
+                reference.GetOutputPort(port), inertial.GetInputPort(f"reference_{port}")
+            )
+        pose, velocity = inertial.GetOutputPort("pose"), inertial.GetOutputPort("dual_velocity")
+    if controller.HasInputPort("pose"):
+        builder.Connect(pose, controller.GetInputPort("pose"))
+    if controller.HasInputPort("dual_velocity"):
+        builder.Connect(velocity, controller.GetInputPort("dual_velocity"))
+    for port in ("pose", "dual_velocity", "dual_acceleration"):
+        builder.Connect(reference.GetOutputPort(port), controller.GetInputPort(f"reference_{port}"))
+
+    control = controller.GetOutputPort("dual_force")
+    environment = None
+    if scenario.environment is not None:
+        environment = add("environment", _environment(scenario))
+        builder.Connect(chaser.GetOutputPort("pose"), environment.get_input_port())
+        if scenario.environment.known and not isinstance(loop.controller, InertiaFree):
+            # Assumption iii of Chapter 3: f_c = f^B - (known external dual force); the known
+            # model is the environment itself, so its one output serves both sums.
+            negate = add("negate_known", Gain(-1.0, 6))
+            builder.Connect(environment.get_output_port(), negate.get_input_port())
+            compensated = add("control_force", Adder(2, 6))
+            builder.Connect(control, compensated.get_input_port(0))
+            builder.Connect(negate.get_output_port(), compensated.get_input_port(1))
+            control = compensated.get_output_port()
+    if scenario.control_rate_hz > 0.0:
+        hold = add("control_hold", ZeroOrderHold(1.0 / scenario.control_rate_hz, 6))
+        builder.Connect(control, hold.get_input_port())
+        control = hold.get_output_port()
+    if scenario.control_limit is not None:
+        limit = add("control_limit", Saturation(-scenario.control_limit, scenario.control_limit))
+        builder.Connect(control, limit.get_input_port())
+        control = limit.get_output_port()
+    if environment is not None:
+        total = add("total_force", Adder(2, 6))
+        builder.Connect(control, total.get_input_port(0))
+        builder.Connect(environment.get_output_port(), total.get_input_port(1))
+        builder.Connect(total.get_output_port(), chaser.GetInputPort("dual_force"))
+    else:
+        builder.Connect(control, chaser.GetInputPort("dual_force"))
+    delta_v = add("delta_v", DeltaV(scenario.body.mass))
+    builder.Connect(control, delta_v.get_input_port())
+    if controller.HasOutputPort("mass_inertia_estimate"):
+        for port in ("mass_inertia_estimate", "disturbance_estimate"):
+            sources[port] = controller.GetOutputPort(port)
+    sources.update(
+        {
+            "pose": chaser.GetOutputPort("pose"),
+            "dual_velocity": chaser.GetOutputPort("dual_velocity"),
+            "dual_force": control,
+            "delta_v": delta_v.get_output_port(),
+        }
+    )
+    for signal, port in sources.items():
+        LogVectorOutput(port, builder, log_period).set_name(f"log_{prefix}{signal}")
+    return sources
+
+
 def build_diagram(scenario: Scenario | FilterBench) -> Diagram:
-    """The Diagram of ``scenario`` (a closed loop, or a filter bench), with named subsystems
-    and ``log_*`` loggers."""
+    """The Diagram of ``scenario`` (one closed loop, one per branch, or a filter bench), with
+    named subsystems and ``log_*`` loggers."""
     if isinstance(scenario, FilterBench):
         from dqdrake.scenario.bench import build_bench_diagram
 
         return build_bench_diagram(scenario)
     validate(scenario)
     builder = DiagramBuilder()
-    chaser = builder.AddNamedSystem(
-        "chaser", ChaserPlant(scenario.body.mass, scenario.body.inertia, name="chaser")
-    )
     reference = builder.AddNamedSystem("reference", make_reference(scenario.reference))
-    controller = add_controller(builder, scenario)
-    for port in ("pose", "dual_velocity"):
-        if controller.HasInputPort(port):
-            builder.Connect(chaser.GetOutputPort(port), controller.GetInputPort(port))
-    for port in ("pose", "dual_velocity", "dual_acceleration"):
-        builder.Connect(reference.GetOutputPort(port), controller.GetInputPort(f"reference_{port}"))
-
-    control = controller.GetOutputPort("dual_force")
-    if scenario.environment is not None:
-        environment = builder.AddNamedSystem("environment", _environment(scenario))
-        builder.Connect(chaser.GetOutputPort("pose"), environment.get_input_port())
-        if scenario.environment.known and not isinstance(scenario.controller, InertiaFree):
-            # Assumption iii of Chapter 3: f_c = f^B - (known external dual force); the known
-            # model is the environment itself, so its one output serves both sums.
-            negate = builder.AddNamedSystem("negate_known", Gain(-1.0, 6))
-            builder.Connect(environment.get_output_port(), negate.get_input_port())
-            compensated = builder.AddNamedSystem("control_force", Adder(2, 6))
-            builder.Connect(control, compensated.get_input_port(0))
-            builder.Connect(negate.get_output_port(), compensated.get_input_port(1))
-            control = compensated.get_output_port()
-        total = builder.AddNamedSystem("total_force", Adder(2, 6))
-        builder.Connect(control, total.get_input_port(0))
-        builder.Connect(environment.get_output_port(), total.get_input_port(1))
-        builder.Connect(total.get_output_port(), chaser.GetInputPort("dual_force"))
-    else:
-        builder.Connect(control, chaser.GetInputPort("dual_force"))
-    delta_v = builder.AddNamedSystem("delta_v", DeltaV(scenario.body.mass))
-    builder.Connect(control, delta_v.get_input_port())
-
+    log_period = scenario.simulation.log_period
+    shared = ["pose", "dual_velocity", "dual_acceleration"]
     if reference.HasOutputPort("target_pose"):
-        for port in ("target_pose", "relative_pose", "relative_velocity"):
-            logger = LogVectorOutput(
-                reference.GetOutputPort(port), builder, scenario.simulation.log_period
-            )
-            logger.set_name(f"log_{port}")
-    if controller.HasOutputPort("mass_inertia_estimate"):
-        for port in ("mass_inertia_estimate", "disturbance_estimate"):
-            logger = LogVectorOutput(
-                controller.GetOutputPort(port), builder, scenario.simulation.log_period
-            )
-            logger.set_name(f"log_{port}")
-    sources = {
-        "pose": chaser.GetOutputPort("pose"),
-        "dual_velocity": chaser.GetOutputPort("dual_velocity"),
-        "reference_pose": reference.GetOutputPort("pose"),
-        "reference_dual_velocity": reference.GetOutputPort("dual_velocity"),
-        "reference_dual_acceleration": reference.GetOutputPort("dual_acceleration"),
-        "dual_force": control,
-        "delta_v": delta_v.get_output_port(),
-    }
-    for signal in LOGGED_SIGNALS:
-        logger = LogVectorOutput(sources[signal], builder, scenario.simulation.log_period)
-        logger.set_name(f"log_{signal}")
+        shared += ["target_pose", "relative_pose", "relative_velocity"]
+    for port in shared:
+        name = port if port.startswith(("target", "relative")) else f"reference_{port}"
+        LogVectorOutput(reference.GetOutputPort(port), builder, log_period).set_name(f"log_{name}")
+    for loop in scenario.loops():
+        _add_loop(builder, scenario, loop, reference)
     diagram = builder.Build()
     diagram.set_name(scenario.name)
     return diagram
@@ -234,18 +314,22 @@ def initial_body_state(scenario: Scenario, diagram: Diagram) -> tuple[np.ndarray
 
 
 def create_initial_context(scenario: Scenario, diagram: Diagram) -> Context:
-    """A context of ``diagram`` holding the scenario's initial conditions."""
+    """A context of ``diagram`` holding the scenario's initial conditions (every loop's chaser
+    starts from the same relative state)."""
     context = diagram.CreateDefaultContext()
-    chaser = diagram.GetSubsystemByName("chaser")
-    chaser.set_pose_and_dual_velocity(context, *initial_body_state(scenario, diagram))
-    c = scenario.controller
-    if isinstance(c, VelocityFree) and c.filter_initial_state == "pose_error":
-        # From the plant's own pose output, so z(0) = 0 to the last bit even in ECI, where
-        # re-forming q_BI from the plant state changes it by ~1e-8 m.
-        q_BI = chaser.GetOutputPort("pose").Eval(chaser.GetMyContextFromRoot(context))
-        reference = diagram.GetSubsystemByName("reference")
-        q_DI = reference.GetOutputPort("pose").Eval(reference.GetMyContextFromRoot(context))
-        diagram.GetSubsystemByName("controller").set_filter_state(
-            context, error_dual_quaternion(q_BI, q_DI)
-        )
+    state = initial_body_state(scenario, diagram)
+    reference = diagram.GetSubsystemByName("reference")
+    for loop in scenario.loops():
+        prefix = f"{loop.name}_" if loop.name else ""
+        chaser = diagram.GetSubsystemByName(prefix + "chaser")
+        chaser.set_pose_and_dual_velocity(context, *state)
+        c = loop.controller
+        if isinstance(c, VelocityFree) and c.filter_initial_state == "pose_error":
+            # From the plant's own pose output, so z(0) = 0 to the last bit even in ECI, where
+            # re-forming q_BI from the plant state changes it by ~1e-8 m.
+            q_BI = chaser.GetOutputPort("pose").Eval(chaser.GetMyContextFromRoot(context))
+            q_DI = reference.GetOutputPort("pose").Eval(reference.GetMyContextFromRoot(context))
+            diagram.GetSubsystemByName(prefix + "controller").set_filter_state(
+                context, error_dual_quaternion(q_BI, q_DI)
+            )
     return context

@@ -146,6 +146,8 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario | FilterBenc
             (FilterBench, BENCH_REQUIRED_KEYS) if bench else (Scenario, REQUIRED_KEYS)
         )
         _check_keys(raw, schema, "")
+        if not bench and "branches" in raw:
+            required = tuple(k for k in required if k != "controller")
         missing = [k for k in required if k not in raw]
         if missing:
             raise ScenarioError(f"missing required key(s) {', '.join(missing)}")

@@ -161,6 +161,49 @@ class InertiaFree:
 
 
 @dc.dataclass
+class PoseSensorConfig:
+    """Attitude and position samples at ``rate_hz`` with AWGN: ``sigma_q`` per quaternion
+    component (renormalised), ``sigma_r`` [m] per position component, in ``position_frame``
+    coordinates: "parent" (r^I_B/I; the bench, VICON) or "body" (r^B_B/D; §4.7). In a closed
+    loop the sensor measures q_BD."""
+
+    rate_hz: float = 10.0
+    sigma_q: float = 1e-3
+    sigma_r: float = 1.58e-3
+    position_frame: str = "parent"
+
+
+@dc.dataclass
+class DqMekfEstimator:
+    """A velocity-free DQ-MEKF (§4.4) estimating q_BD and w^B_B/D = -b from the pose sensor's
+    q_BD measurements (Eq. 130), for a velocity-feedback controller (§4.7). Covariance
+    diagonals: P_tilde_0 (16, Eq. 128), Q (12, Eq. 127), R (8); the initial guess q_BD_0,
+    r_BD_B_0 [m], b_omega_0 [rad/s], b_v_0 [m/s] (Table 11)."""
+
+    rate_hz: float = 100.0
+    P_tilde_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    Q: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    R: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    q_BD_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    r_BD_B_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_omega_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_v_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+
+@dc.dataclass
+class Branch:
+    """One closed loop of a comparison scenario: its own chaser, sensors, estimator and
+    controller, sharing the reference (and the sensor noise) with the other branches.
+    ``name`` prefixes its logs and metrics."""
+
+    name: str = ""
+    controller: Union[VelocityFeedback, VelocityFree, InertiaFree] = dc.field(  # noqa: UP007
+        default_factory=VelocityFeedback
+    )
+    estimator: Optional[DqMekfEstimator] = None  # noqa: UP045
+
+
+@dc.dataclass
 class Simulation:
     """How to integrate: Drake integrator name, target accuracy (error-controlled integrators),
     step bound (the fixed step of explicit_euler and runge_kutta2) and log period, all SI."""
@@ -186,7 +229,17 @@ class Scenario:
     controller: Union[VelocityFeedback, VelocityFree, InertiaFree] = dc.field(  # noqa: UP007
         default_factory=VelocityFeedback
     )
+    pose_sensor: Optional[PoseSensorConfig] = None  # noqa: UP045
+    estimator: Optional[DqMekfEstimator] = None  # noqa: UP045
+    control_rate_hz: float = 0.0  # > 0: f_c computed at this rate and held (a ZOH)
+    control_limit: Optional[np.ndarray] = None  # noqa: UP045
+    branches: list[Branch] = dc.field(default_factory=list)
+    steady_state_after: float = 0.0
     simulation: Simulation = dc.field(default_factory=Simulation)
+
+    def loops(self) -> list[Branch]:
+        """The closed loops: the branches, or one unnamed loop of controller and estimator."""
+        return self.branches or [Branch("", self.controller, self.estimator)]
 
 
 ORBITS = ("molniya", "geo")
@@ -277,16 +330,38 @@ def validate(scenario: Scenario) -> Scenario:
         if not isinstance(r, OrbitalReference):
             raise ScenarioError("environment needs an orbital reference (!OrbitalReference)")
 
-    c = scenario.controller
-    for gain in CONTROLLER_GAINS[type(c)]:
-        _positive(getattr(c, gain), f"controller.{gain}")
-    if isinstance(c, InertiaFree):
-        _validate_inertia_free(c)
-    if isinstance(c, VelocityFree) and c.filter_initial_state not in FILTER_INITIAL_STATES:
-        raise ScenarioError(
-            f"controller.filter_initial_state must be one of {', '.join(FILTER_INITIAL_STATES)}, "
-            f"got {c.filter_initial_state!r}"
-        )
+    names = [b.name for b in scenario.branches]
+    for i, branch in enumerate(scenario.branches):
+        if not branch.name.isidentifier():
+            raise ScenarioError(f"branches[{i}].name must be an identifier, got {branch.name!r}")
+        if names.count(branch.name) > 1:
+            raise ScenarioError(f"branches[{i}].name {branch.name!r} is used twice")
+    if scenario.pose_sensor is not None:
+        _validate_pose_sensor(scenario.pose_sensor, "pose_sensor")
+    for i, loop in enumerate(scenario.loops()):
+        where = f"branches[{i}]." if scenario.branches else ""
+        _validate_controller(loop.controller, f"{where}controller")
+        if loop.estimator is not None:
+            _validate_estimator(loop.estimator, f"{where}estimator")
+            if scenario.pose_sensor is None:
+                raise ScenarioError(f"{where}estimator needs a pose_sensor to feed it")
+            if not isinstance(loop.controller, VelocityFeedback):
+                raise ScenarioError(
+                    f"{where}estimator feeds a !VelocityFeedback controller, got "
+                    f"!{type(loop.controller).__name__}"
+                )
+        elif scenario.pose_sensor is not None and not isinstance(loop.controller, VelocityFree):
+            raise ScenarioError(
+                f"{where}controller !{type(loop.controller).__name__} needs the dual velocity: "
+                "with a pose_sensor, give it an estimator (or use !VelocityFree)"
+            )
+    _positive(scenario.control_rate_hz, "control_rate_hz", allow_zero=True)
+    if scenario.control_limit is not None:
+        limit = _vector(scenario.control_limit, 6, "control_limit")
+        if np.any(limit <= 0.0):
+            raise ScenarioError("control_limit must be six positive bounds [f (3) N, tau (3) N m]")
+        scenario.control_limit = limit
+    _positive(scenario.steady_state_after, "steady_state_after", allow_zero=True)
 
     sim = scenario.simulation
     _positive(sim.duration, "simulation.duration")
@@ -300,6 +375,42 @@ def validate(scenario: Scenario) -> Scenario:
     if scenario.seed < 0:
         raise ScenarioError(f"seed must be a non-negative integer, got {scenario.seed}")
     return scenario
+
+
+def _validate_controller(c, where: str) -> None:
+    for gain in CONTROLLER_GAINS[type(c)]:
+        _positive(getattr(c, gain), f"{where}.{gain}")
+    if isinstance(c, InertiaFree):
+        _validate_inertia_free(c, where)
+    if isinstance(c, VelocityFree) and c.filter_initial_state not in FILTER_INITIAL_STATES:
+        raise ScenarioError(
+            f"{where}.filter_initial_state must be one of {', '.join(FILTER_INITIAL_STATES)}, "
+            f"got {c.filter_initial_state!r}"
+        )
+
+
+POSITION_FRAMES = ("parent", "body")
+
+
+def _validate_pose_sensor(p: PoseSensorConfig, where: str) -> None:
+    _positive(p.rate_hz, f"{where}.rate_hz")
+    _positive(p.sigma_q, f"{where}.sigma_q", allow_zero=True)
+    _positive(p.sigma_r, f"{where}.sigma_r", allow_zero=True)
+    if p.position_frame not in POSITION_FRAMES:
+        raise ScenarioError(
+            f"{where}.position_frame must be one of {', '.join(POSITION_FRAMES)}, "
+            f"got {p.position_frame!r}"
+        )
+
+
+def _validate_estimator(e: DqMekfEstimator, where: str) -> None:
+    _positive(e.rate_hz, f"{where}.rate_hz")
+    e.P_tilde_0 = _covariance_diagonal(e.P_tilde_0, 16, f"{where}.P_tilde_0")
+    e.Q = _covariance_diagonal(e.Q, 12, f"{where}.Q")
+    e.R = _covariance_diagonal(e.R, 8, f"{where}.R")
+    e.q_BD_0 = _unit_quaternion(e.q_BD_0, f"{where}.q_BD_0")
+    for field in ("r_BD_B_0", "b_omega_0", "b_v_0"):
+        setattr(e, field, _vector(getattr(e, field), 3, f"{where}.{field}"))
 
 
 def _validate_sinusoidal_reference(r: SinusoidalReference, where: str = "reference") -> None:
@@ -346,25 +457,15 @@ def _gain_matrix(value, size: int, field: str) -> np.ndarray:
     return K
 
 
-def _validate_inertia_free(c: InertiaFree) -> None:
+def _validate_inertia_free(c: InertiaFree, where: str = "controller") -> None:
     for name, size in INERTIA_FREE_GAINS:
-        setattr(c, name, _gain_matrix(getattr(c, name), size, f"controller.{name}"))
-    c.v_M_0 = _vector(c.v_M_0, 7, "controller.v_M_0")
-    c.f_d_0 = _vector(c.f_d_0, 6, "controller.f_d_0")
-    _positive(c.freeze_adaptation_until, "controller.freeze_adaptation_until", allow_zero=True)
+        setattr(c, name, _gain_matrix(getattr(c, name), size, f"{where}.{name}"))
+    c.v_M_0 = _vector(c.v_M_0, 7, f"{where}.v_M_0")
+    c.f_d_0 = _vector(c.f_d_0, 6, f"{where}.f_d_0")
+    _positive(c.freeze_adaptation_until, f"{where}.freeze_adaptation_until", allow_zero=True)
 
 
 # --- The measurement-only filter test bench (§4.6) ------------------------------------------
-
-
-@dc.dataclass
-class PoseSensorConfig:
-    """Attitude and position samples at ``rate_hz`` with AWGN: ``sigma_q`` per quaternion
-    component (renormalised), ``sigma_r`` [m] per position component in I."""
-
-    rate_hz: float = 10.0
-    sigma_q: float = 1e-3
-    sigma_r: float = 1.58e-3
 
 
 @dc.dataclass
@@ -461,10 +562,9 @@ def validate_bench(bench: FilterBench) -> FilterBench:
     if bench.seed < 0:
         raise ScenarioError(f"seed must be a non-negative integer, got {bench.seed}")
     _validate_sinusoidal_reference(bench.truth, "truth")
-    p = bench.pose_sensor
-    _positive(p.rate_hz, "pose_sensor.rate_hz")
-    _positive(p.sigma_q, "pose_sensor.sigma_q", allow_zero=True)
-    _positive(p.sigma_r, "pose_sensor.sigma_r", allow_zero=True)
+    _validate_pose_sensor(bench.pose_sensor, "pose_sensor")
+    if bench.pose_sensor.position_frame != "parent":
+        raise ScenarioError("pose_sensor.position_frame must be parent in a filter bench")
     if bench.imu is not None:
         imu = bench.imu
         _positive(imu.rate_hz, "imu.rate_hz")

@@ -13,6 +13,7 @@ from pydrake.systems.framework import Diagram, EventStatus
 
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.analysis.identification import min_singular_value
+from dqdrake.analysis.metrics import steady_state_metrics
 from dqdrake.scenario.bench import bench_metrics
 from dqdrake.scenario.builders import build_diagram, create_initial_context
 from dqdrake.scenario.schema import (
@@ -85,7 +86,34 @@ def _finite_or_none(value: float | None) -> float | None:
 INERTIA_NAMES = ("I11", "I12", "I13", "I22", "I23", "I33")
 
 
-def identification_metrics(scenario: Scenario, logs: dict, n: int) -> dict[str, float | None]:
+def loop_metrics(
+    scenario: Scenario, loop, logs: dict, times: np.ndarray
+) -> dict[str, float | None]:
+    """One loop's tracking metrics (prefixed with its branch name), adding its ``error_*``
+    logs."""
+    p = f"{loop.name}_" if loop.name else ""
+    with np.errstate(over="ignore", invalid="ignore"):
+        errors = tracking_errors(
+            logs[f"{p}pose"],
+            logs[f"{p}dual_velocity"],
+            logs["reference_pose"],
+            logs["reference_dual_velocity"],
+        )
+        metrics = pose_tracking_metrics(errors, logs[f"{p}dual_force"])
+        metrics["delta_v_m_s"] = float(logs[f"{p}delta_v"][-1, 0])
+        if scenario.steady_state_after > 0.0:
+            keep = times >= scenario.steady_state_after
+            if keep.any():
+                metrics.update(steady_state_metrics(errors, logs[f"{p}dual_force"], keep))
+        if f"{p}mass_inertia_estimate" in logs:
+            metrics.update(identification_metrics(scenario, loop, logs, p))
+    logs.update({f"{p}error_{k}": v for k, v in errors.items()})
+    return {p + k: v for k, v in metrics.items()}
+
+
+def identification_metrics(
+    scenario: Scenario, loop, logs: dict, prefix: str = ""
+) -> dict[str, float | None]:
     """Proposition 4's diagnostic and the final mass/inertia estimates (Eqs. 160, 168).
 
     The estimates are reported as identified only when the law adapts and the reference
@@ -100,13 +128,13 @@ def identification_metrics(scenario: Scenario, logs: dict, n: int) -> dict[str, 
         "gravity_gradient": e is not None and e.gravity_gradient,
     }
     sigma = min_singular_value(
-        logs["reference_pose"][:n],
-        logs["reference_dual_velocity"][:n],
-        logs["reference_dual_acceleration"][:n],
+        logs["reference_pose"],
+        logs["reference_dual_velocity"],
+        logs["reference_dual_acceleration"],
         **model,
     )
-    v_M = logs["mass_inertia_estimate"][n - 1]
-    adaptive = isinstance(scenario.controller, InertiaFree) and scenario.controller.adaptive
+    v_M = logs[f"{prefix}mass_inertia_estimate"][-1]
+    adaptive = isinstance(loop.controller, InertiaFree) and loop.controller.adaptive
     identified = adaptive and sigma > IDENTIFIED_THRESHOLD
     metrics: dict[str, float | None] = {"identification_min_singular_value": sigma}
     metrics["identified_mass_kg"] = float(v_M[6]) if identified else None
@@ -180,20 +208,10 @@ def simulate(
         times = times[:n]
         metrics = bench_metrics(scenario, logs, times)
     elif n > 0:
-        with np.errstate(over="ignore", invalid="ignore"):
-            errors = tracking_errors(
-                logs["pose"][:n],
-                logs["dual_velocity"][:n],
-                logs["reference_pose"][:n],
-                logs["reference_dual_velocity"][:n],
-            )
-            metrics = pose_tracking_metrics(errors, logs["dual_force"][:n])
-            metrics["delta_v_m_s"] = float(logs["delta_v"][n - 1, 0])
-            if "mass_inertia_estimate" in logs:
-                metrics.update(identification_metrics(scenario, logs, n))
-        logs.update({f"error_{k}": v for k, v in errors.items()})
         logs = {k: v[:n] for k, v in logs.items()}
         times = times[:n]
+        for loop in scenario.loops():
+            metrics.update(loop_metrics(scenario, loop, logs, times))
     return SimulationResult(
         scenario=scenario.name,
         seed=scenario.seed,
