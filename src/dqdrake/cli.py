@@ -91,6 +91,16 @@ def bench_table(bench: FilterBench, metrics: dict) -> str:
     return "\n".join(lines)
 
 
+def branch_logs(scenario, result) -> list[tuple[str, dict]]:
+    """(branch name, its logs without the prefix, with "t") for each branch."""
+    runs = []
+    for branch in scenario.branches:
+        prefix = f"{branch.name}_"
+        logs = {k[len(prefix) :]: v for k, v in result.logs.items() if k.startswith(prefix)}
+        runs.append((branch.name, {"t": result.times, **logs}))
+    return runs
+
+
 def cmd_list(args: argparse.Namespace) -> int:
     for path in shipped_scenarios():
         scenario = load_scenario(path)
@@ -102,7 +112,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
     from dqdrake.analysis.bench_plots import plot_filter_bench
     from dqdrake.analysis.diagram_graph import write_diagram_graph
-    from dqdrake.analysis.plots import plot_estimates, plot_pose_tracking, plot_reference_motion
+    from dqdrake.analysis.plots import (
+        plot_comparison,
+        plot_estimates,
+        plot_pose_tracking,
+        plot_reference_motion,
+    )
     from dqdrake.analysis.replay import write_replay
 
     if args.duration is not None and not args.duration > 0.0:
@@ -127,6 +142,13 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"{scenario.name}: outputs in {out}/")
         print(_metrics_table(summary))
         print(bench_table(scenario, summary["metrics"]))
+        return 0 if result.status == "completed" else 2
+    if scenario.branches:
+        # Figures 31-34: the branches overlaid (the replay shows single loops only).
+        if not args.no_plots and result.times.size:
+            plot_comparison(branch_logs(scenario, result), out)
+        print(f"{scenario.name}: outputs in {out}/")
+        print(_metrics_table(summary))
         return 0 if result.status == "completed" else 2
     if not args.no_plots:
         plot_pose_tracking(result, out)

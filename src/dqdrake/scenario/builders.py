@@ -323,6 +323,14 @@ def create_initial_context(scenario: Scenario, diagram: Diagram) -> Context:
         prefix = f"{loop.name}_" if loop.name else ""
         chaser = diagram.GetSubsystemByName(prefix + "chaser")
         chaser.set_pose_and_dual_velocity(context, *state)
+        if scenario.pose_sensor is not None and loop.estimator is None:
+            # The hold starts with the t = 0 sample, not zeros, for whoever reads it at t = 0.
+            sensor = diagram.GetSubsystemByName(prefix + "pose_sensor")
+            hold = diagram.GetSubsystemByName(prefix + "pose_hold")
+            z_0 = sensor.GetOutputPort("pose_measurement").Eval(
+                sensor.GetMyContextFromRoot(context)
+            )
+            hold.SetVectorState(hold.GetMyMutableContextFromRoot(context), z_0)
         c = loop.controller
         if isinstance(c, VelocityFree) and c.filter_initial_state == "pose_error":
             # From the plant's own pose output, so z(0) = 0 to the last bit even in ECI, where
