@@ -50,22 +50,36 @@ def pose_tracking_metrics(errors: dict[str, np.ndarray], f_B: np.ndarray) -> dic
     }
 
 
+NOISE_WINDOW_S = 10.0
+
+
+def moving_mean(x: np.ndarray, window: int) -> np.ndarray:
+    """Centred moving mean of each column over ``window`` samples (shrinking at the ends)."""
+    kernel = np.ones(window)
+    counts = np.convolve(np.ones(len(x)), kernel, mode="same")
+    return np.column_stack([np.convolve(c, kernel, mode="same") / counts for c in x.T])
+
+
 def steady_state_metrics(
-    errors: dict[str, np.ndarray], f_c: np.ndarray, keep: np.ndarray
+    errors: dict[str, np.ndarray], f_c: np.ndarray, times: np.ndarray, after: float
 ) -> dict[str, float]:
-    """§4.7 after the transient (samples ``keep``): RMS position and attitude errors, and the
-    standard deviation of the control force and torque, sqrt(mean |f - mean f|^2)."""
+    """§4.7 after the transient (t >= ``after``): RMS position and attitude errors; the
+    standard deviation of the control force and torque, sqrt(mean |f - mean f|^2); and their
+    noise, the same about a centred 10 s moving mean (what is left once the slow, lightly
+    damped tracking motion is taken out: the sensor noise passed to the actuators)."""
 
     def rms(x):
         return float(np.sqrt(np.mean(x**2 if x.ndim == 1 else np.sum(x**2, axis=1))))
 
-    def std(x):
-        return rms(x - x.mean(axis=0))
-
-    f, r = f_c[keep], errors["r_BD_B"][keep]
+    keep = times >= after
+    dt = float(np.median(np.diff(times))) if len(times) > 1 else 1.0
+    slow = moving_mean(f_c, max(1, round(NOISE_WINDOW_S / dt)))
+    f, fast = f_c[keep], (f_c - slow)[keep]
     return {
-        "steady_state_rms_position_error_m": rms(r),
+        "steady_state_rms_position_error_m": rms(errors["r_BD_B"][keep]),
         "steady_state_rms_attitude_error_deg": rms(errors["attitude_error_deg"][keep]),
-        "steady_state_control_force_std_n": std(f[:, :3]),
-        "steady_state_control_torque_std_n_m": std(f[:, 3:]),
+        "steady_state_control_force_std_n": rms(f[:, :3] - f[:, :3].mean(axis=0)),
+        "steady_state_control_torque_std_n_m": rms(f[:, 3:] - f[:, 3:].mean(axis=0)),
+        "steady_state_control_force_noise_n": rms(fast[:, :3]),
+        "steady_state_control_torque_noise_n_m": rms(fast[:, 3:]),
     }

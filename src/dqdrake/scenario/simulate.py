@@ -102,9 +102,12 @@ def loop_metrics(
         metrics = pose_tracking_metrics(errors, logs[f"{p}dual_force"])
         metrics["delta_v_m_s"] = float(logs[f"{p}delta_v"][-1, 0])
         if scenario.steady_state_after > 0.0:
-            keep = times >= scenario.steady_state_after
-            if keep.any():
-                metrics.update(steady_state_metrics(errors, logs[f"{p}dual_force"], keep))
+            if times[-1] >= scenario.steady_state_after:
+                metrics.update(
+                    steady_state_metrics(
+                        errors, logs[f"{p}dual_force"], times, scenario.steady_state_after
+                    )
+                )
         if f"{p}mass_inertia_estimate" in logs:
             metrics.update(identification_metrics(scenario, loop, logs, p))
     logs.update({f"{p}error_{k}": v for k, v in errors.items()})
