@@ -31,8 +31,9 @@ POSE_MEASUREMENT_SIZE = 1 + MEASUREMENTS["pose"]
 class _PoseFilter(LeafSystem):
     """The shell: discrete state [core estimate (n_x), last k (1), nu (m), S (m*m)].
 
-    Subclasses give the core through ``_pack``/``_unpack``, ``_propagate``, ``_update``, and the
-    output maps ``_pose``, ``_bias``, ``_covariance_diagonal``, ``_velocity``.
+    Subclasses give the core through ``_unpack``, ``_propagate`` and ``_update``; ``_pack`` and
+    the output maps ``_pose``, ``_bias``, ``_covariance_diagonal``, ``_velocity`` default to an
+    estimate with q_hat (8), b_hat and P measured with a dual velocity.
     """
 
     def __init__(self, estimate_0, measurement: str, period: float, velocity_inputs) -> None:
@@ -89,6 +90,22 @@ class _PoseFilter(LeafSystem):
 
     def _state(self, context: Context) -> np.ndarray:
         return context.get_discrete_state(self._x).get_value()
+
+    # Defaults for estimates with q_hat (8), b_hat and P, measured with a dual velocity.
+    def _pack(self, e) -> np.ndarray:
+        return np.concatenate((e.q_hat, e.b_hat, np.ravel(e.P)))
+
+    def _pose(self, e) -> np.ndarray:
+        return e.q_hat
+
+    def _bias(self, e) -> np.ndarray:
+        return e.b_hat
+
+    def _covariance_diagonal(self, e) -> np.ndarray:
+        return np.diag(e.P)
+
+    def _velocity(self, e, inputs) -> np.ndarray:
+        return inputs["dual_velocity_measurement"] - self._bias(e)
 
     def _read(self, context: Context) -> dict[str, np.ndarray]:
         """The velocity/IMU inputs; an unconnected one reads as zero (§4.4)."""
@@ -152,9 +169,6 @@ class DqMekf(_PoseFilter):
         estimate = DqMekfEstimate(np.asarray(q_hat_0, float), np.asarray(b_hat_0, float), P_0)
         super().__init__(estimate, measurement, period, [("dual_velocity_measurement", 6)])
 
-    def _pack(self, e: DqMekfEstimate) -> np.ndarray:
-        return np.concatenate((e.q_hat, e.b_hat, np.ravel(e.P)))
-
     def _unpack(self, x: np.ndarray) -> DqMekfEstimate:
         return DqMekfEstimate(x[0:8], x[8:14], x[14:158].reshape(12, 12))
 
@@ -168,17 +182,6 @@ class DqMekf(_PoseFilter):
             e, innovation = dq_mekf.update_pose_position(e, q_m, r_m, self._R)
         return e, innovation.nu, innovation.S
 
-    def _pose(self, e):
-        return e.q_hat
-
-    def _bias(self, e):
-        return e.b_hat
-
-    def _covariance_diagonal(self, e):
-        return np.diag(e.P)
-
-    def _velocity(self, e, inputs):
-        return inputs["dual_velocity_measurement"] - e.b_hat
 
 
 class DqMekfImu(_PoseFilter):
@@ -213,9 +216,6 @@ class DqMekfImu(_PoseFilter):
         inputs = [("gyro_measurement", 3), ("specific_force_measurement", 3)]
         super().__init__(estimate, "pose", period, inputs)
 
-    def _pack(self, e: DqMekfImuEstimate) -> np.ndarray:
-        return np.concatenate((e.q_hat, e.b_hat, np.ravel(e.P)))
-
     def _unpack(self, x: np.ndarray) -> DqMekfImuEstimate:
         return DqMekfImuEstimate(x[0:8], x[8:17], x[17:242].reshape(15, 15))
 
@@ -232,15 +232,6 @@ class DqMekfImu(_PoseFilter):
     def _update(self, e, q_m, r_m):
         e, innovation = dq_mekf_imu.update_pose(e, q_m, self._R)
         return e, innovation.nu, innovation.S
-
-    def _pose(self, e):
-        return e.q_hat
-
-    def _bias(self, e):
-        return e.b_hat
-
-    def _covariance_diagonal(self, e):
-        return np.diag(e.P)
 
     def _velocity(self, e, inputs):
         return dq_mekf_imu.dual_velocity(e, inputs["gyro_measurement"])
@@ -292,15 +283,6 @@ class QvAekf(_PoseFilter):
 
     def _pose(self, e):
         return dq_from_pose(e.q_hat, r_B=e.r_hat)
-
-    def _bias(self, e):
-        return e.b_hat
-
-    def _covariance_diagonal(self, e):
-        return np.diag(e.P)
-
-    def _velocity(self, e, inputs):
-        return inputs["dual_velocity_measurement"] - e.b_hat
 
 
 class SqvAekf(_PoseFilter):
@@ -359,6 +341,3 @@ class SqvAekf(_PoseFilter):
 
     def _covariance_diagonal(self, e):
         return np.concatenate((np.diag(e.attitude.P), np.diag(e.position.P)))
-
-    def _velocity(self, e, inputs):
-        return inputs["dual_velocity_measurement"] - self._bias(e)

@@ -363,7 +363,13 @@ def validate(scenario: Scenario) -> Scenario:
         scenario.control_limit = limit
     _positive(scenario.steady_state_after, "steady_state_after", allow_zero=True)
 
-    sim = scenario.simulation
+    _validate_simulation(scenario.simulation)
+    if scenario.seed < 0:
+        raise ScenarioError(f"seed must be a non-negative integer, got {scenario.seed}")
+    return scenario
+
+
+def _validate_simulation(sim: Simulation) -> None:
     _positive(sim.duration, "simulation.duration")
     _positive(sim.accuracy, "simulation.accuracy")
     _positive(sim.max_step, "simulation.max_step")
@@ -372,9 +378,6 @@ def validate(scenario: Scenario) -> Scenario:
         raise ScenarioError(
             f"simulation.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
         )
-    if scenario.seed < 0:
-        raise ScenarioError(f"seed must be a non-negative integer, got {scenario.seed}")
-    return scenario
 
 
 def _validate_controller(c, where: str) -> None:
@@ -606,13 +609,5 @@ def validate_bench(bench: FilterBench) -> FilterBench:
         if f.kind == "dq_mekf_imu" and bench.imu is None:
             raise ScenarioError(f"{where}: a dq_mekf_imu needs the bench's imu")
     _positive(bench.settle_time, "settle_time", allow_zero=True)
-    sim = bench.simulation
-    _positive(sim.duration, "simulation.duration")
-    _positive(sim.accuracy, "simulation.accuracy")
-    _positive(sim.max_step, "simulation.max_step")
-    _positive(sim.log_period, "simulation.log_period")
-    if sim.integrator not in INTEGRATORS:
-        raise ScenarioError(
-            f"simulation.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
-        )
+    _validate_simulation(bench.simulation)
     return bench
