@@ -9,6 +9,7 @@ from dqdrake.estimation import (
     DqMekf,
     DqMekfEstimate,
     DqMekfImu,
+    QMekf,
     QvAekf,
     SqvAekf,
     dq_mekf_imu,
@@ -169,3 +170,25 @@ def test_attitude_position_filters_step_as_their_cores(name):
 def test_measurement_kind_must_be_known():
     with pytest.raises(ValueError, match="measurement must be one of"):
         DqMekf(Q_HAT_0, np.zeros(6), P_0, Q, R, measurement="position")
+
+
+def test_q_mekf_system_steps_as_its_core():
+    q0 = np.array([1.0, 0.0, 0.0, 0.0])
+    Q6, R4 = np.diag([1e-6] * 3 + [1e-8] * 3), 1e-6 * np.eye(4)
+    P6 = 1e-3 * np.eye(6)
+    system = QMekf(q0, np.zeros(3), P6, Q6, R4)
+    context = system.CreateDefaultContext()
+    omega_m = np.array([0.01, -0.02, 0.1])
+    system.GetInputPort("gyro_measurement").FixValue(context, omega_m)
+    q_m = np.array([0.9999, 0.01, 0.0, 0.0]) / np.linalg.norm([0.9999, 0.01, 0.0, 0.0])
+    system.GetInputPort("pose_measurement").FixValue(context, np.concatenate(([1.0], q_m)))
+    expected = q_mekf.QMekfEstimate(q0, np.zeros(3), P6)
+    for k in range(3):
+        step(system, context)
+        if k == 0:
+            expected, _, _ = q_mekf.update_attitude(expected, q_m, R4)
+        expected = q_mekf.propagate(expected, omega_m, 0.01, Q6)
+    pose = system.GetOutputPort("pose_estimate").Eval(context)
+    np.testing.assert_allclose(pose, np.concatenate((expected.q_hat, np.zeros(4))), atol=1e-15)
+    np.testing.assert_allclose(system.GetOutputPort("bias_estimate").Eval(context), expected.b_hat)
+    assert system.GetOutputPort("innovation").size() == 4

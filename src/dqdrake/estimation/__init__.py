@@ -18,6 +18,7 @@ from dqdrake.estimation.filter_systems import (
     POSE_MEASUREMENT_SIZE,
     DqMekf,
     DqMekfImu,
+    QMekf,
     QvAekf,
     SqvAekf,
 )
@@ -30,6 +31,7 @@ __all__ = [
     "DqMekfImuEstimate",
     "ImuModel",
     "Innovation",
+    "QMekf",
     "QvAekf",
     "SqvAekf",
     "error_state",

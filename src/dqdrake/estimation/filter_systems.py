@@ -8,7 +8,8 @@ outputs at any time t are the estimate for the last step time at or before t, ne
 future or a stale one: the seed's real-time arrangement of §4.1.
 
 Measurement ports carry ``[k, z]`` (DESIGN.md, measurement ports); ``z`` is either a pose dual
-quaternion (8; Eq. 130) or an attitude quaternion and a position in I (4 + 3; Eq. 137).
+quaternion (8; Eq. 130), an attitude quaternion and a position in I (4 + 3; Eq. 137), or an
+attitude quaternion alone (4; the Q-MEKF).
 """
 
 from __future__ import annotations
@@ -17,14 +18,14 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from dqdrake.algebra import dq_from_pose
-from dqdrake.estimation import dq_mekf, dq_mekf_imu, qv_aekf, sqv_aekf
+from dqdrake.estimation import dq_mekf, dq_mekf_imu, q_mekf, qv_aekf, sqv_aekf
 from dqdrake.estimation.dq_mekf import DqMekfEstimate
 from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
 from dqdrake.estimation.q_mekf import QMekfEstimate
 from dqdrake.estimation.qv_aekf import QvAekfEstimate
 from dqdrake.estimation.sqv_aekf import PositionEstimate, SqvAekfEstimate
 
-MEASUREMENTS = {"pose": 8, "attitude_position": 7}
+MEASUREMENTS = {"pose": 8, "attitude_position": 7, "attitude": 4}
 POSE_MEASUREMENT_SIZE = 1 + MEASUREMENTS["pose"]
 
 
@@ -121,10 +122,10 @@ class _PoseFilter(LeafSystem):
         out = x.copy()
         z = self._z.Eval(context) if self._z.HasValue(context) else None
         if z is not None and z[0] > 0 and z[0] != x[n_x]:
-            if self._measurement == "pose":
-                estimate, nu, S = self._update(estimate, z[1:], None)
-            else:
+            if self._measurement == "attitude_position":
                 estimate, nu, S = self._update(estimate, z[1:5], z[5:8])
+            else:
+                estimate, nu, S = self._update(estimate, z[1:], None)
             out[n_x] = z[0]
             out[n_x + 1 : n_x + 1 + m] = nu
             out[n_x + 1 + m :] = S.ravel()
@@ -181,7 +182,6 @@ class DqMekf(_PoseFilter):
         else:
             e, innovation = dq_mekf.update_pose_position(e, q_m, r_m, self._R)
         return e, innovation.nu, innovation.S
-
 
 
 class DqMekfImu(_PoseFilter):
@@ -341,3 +341,47 @@ class SqvAekf(_PoseFilter):
 
     def _covariance_diagonal(self, e):
         return np.concatenate((np.diag(e.attitude.P), np.diag(e.position.P)))
+
+
+class QMekf(_PoseFilter):
+    """The Q-MEKF (the real part of §4.3): attitude and gyro bias from a rate gyro and attitude
+    measurements (the camera of §6.7.2).
+
+    @system
+    name: QMekf
+    input_ports:
+    - gyro_measurement
+    - pose_measurement
+    output_ports:
+    - pose_estimate
+    - bias_estimate
+    - covariance_diagonal
+    - innovation
+    - innovation_covariance
+    - dual_velocity_estimate
+    @endsystem
+
+    ``gyro_measurement``: omega_m (3); ``pose_measurement``: [k, q_m (4)]. Outputs: the attitude
+    as a pose with zero translation (8), b_omega (3), diag(P6) (6), nu (4) and S (16), and
+    [omega_m - b_omega, 0] (6; no linear velocity is estimated).
+    """
+
+    def __init__(self, q_hat_0, b_hat_0, P_0, Q, R, period: float = 0.01) -> None:
+        self._Q, self._R = np.asarray(Q, float), np.asarray(R, float)
+        estimate = QMekfEstimate(np.asarray(q_hat_0, float), np.asarray(b_hat_0, float), P_0)
+        super().__init__(estimate, "attitude", period, [("gyro_measurement", 3)])
+
+    def _unpack(self, x: np.ndarray) -> QMekfEstimate:
+        return QMekfEstimate(x[0:4], x[4:7], x[7:43].reshape(6, 6))
+
+    def _propagate(self, e, inputs, dt):
+        return q_mekf.propagate(e, inputs["gyro_measurement"], dt, self._Q)
+
+    def _update(self, e, q_m, r_m):
+        return q_mekf.update_attitude(e, q_m, self._R)
+
+    def _pose(self, e):
+        return np.concatenate((e.q_hat, np.zeros(4)))
+
+    def _velocity(self, e, inputs):
+        return np.concatenate((inputs["gyro_measurement"] - e.b_hat, np.zeros(3)))
