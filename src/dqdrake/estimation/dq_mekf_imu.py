@@ -66,13 +66,6 @@ class DqMekfImuEstimate:
     P: np.ndarray
 
 
-def _b_v_rate(q: np.ndarray, omega: np.ndarray, b_v: np.ndarray, n: np.ndarray, imu: ImuModel):
-    """d/dt b_v = -d/dt v^B with v = -b_v and the angular acceleration neglected (Eq. 150)."""
-    g_B = quat_to_rotation(q[:4]).T @ imu.g_I
-    r = imu.r_AB_B
-    return -cross3(omega, b_v) - imu.c * n - g_B + cross3(omega, cross3(omega, r))
-
-
 def process_jacobians(
     q_hat: np.ndarray, omega_hat: np.ndarray, b_v_hat: np.ndarray, imu: ImuModel
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -138,13 +131,18 @@ def propagate(
     143); RK4 sub-steps, the pose renormalised after each (Eq. 125); P by Eq. (92)."""
     q, b, P = estimate.q_hat, estimate.b_hat, estimate.P
     omega = omega_m - b[0:3]
-    n = n_m - b[6:9]
     F, G = process_jacobians(q, omega, b[3:6], imu)
     GQG = G @ Q @ G.T
+    W = skew(omega)
+    # d/dt b_v = -d/dt v^B with v = -b_v and the angular acceleration neglected (Eq. 150):
+    # -omega x b_v - c n_hat - q* g_I q + omega x (omega x r_A), the last two held over dt
+    # with omega_m and n_m.
+    held = -imu.c * (n_m - b[6:9]) + W @ (W @ imu.r_AB_B)
 
     def rates(q_, b_v):
         w = np.array([0.0, *omega, 0.0, *(-b_v)])
-        return 0.5 * dq_mul(q_, w), _b_v_rate(q_, omega, b_v, n, imu)
+        g_B = quat_to_rotation(q_[:4]).T @ imu.g_I
+        return 0.5 * dq_mul(q_, w), held - W @ b_v - g_B
 
     b_v = b[3:6]
     h = dt / substeps
