@@ -18,6 +18,7 @@ import numpy as np
 from dqdrake.algebra import (
     dq_conj,
     dq_cross_matrix,
+    dq_exp,
     dq_left_matrix,
     dq_left_matrix_8x6,
     dq_mul,
@@ -78,10 +79,6 @@ def initial_covariance(q_hat: np.ndarray, P16_tilde: np.ndarray) -> np.ndarray:
     return P16[np.ix_(keep, keep)]
 
 
-def _pose_rate(q: np.ndarray, w: np.ndarray) -> np.ndarray:
-    return 0.5 * dq_mul(q, six_to_dq(w))  # Eq. (115)
-
-
 def propagate(
     estimate: DqMekfEstimate,
     w_m: np.ndarray,
@@ -89,11 +86,12 @@ def propagate(
     Q: np.ndarray,
     substeps: int = 1,
 ) -> DqMekfEstimate:
-    """Time update over dt (Eqs. 115-117, 92) with RK4 sub-steps, w_m held.
+    """Time update over dt (Eqs. 115-117, 92), w_m held.
 
-    w_hat = w_m - b_hat (Eq. 116) and b_hat is constant (Eq. 117); the pose is renormalised by
-    Eq. (125) after every sub-step. For §4.4 (no velocity measurement) pass w_m = 0 and
-    Q with a zero Q_omega block: the estimated dual velocity is then -b_hat.
+    w_hat = w_m - b_hat (Eq. 116) and b_hat is constant (Eq. 117), so Eq. (115) has the exact
+    solution q_hat(t + dt) = q_hat(t) exp(dt/2 w_hat), renormalised by Eq. (125); P takes
+    ``substeps`` RK4 steps. For §4.4 (no velocity measurement) pass w_m = 0 and Q with a zero
+    Q_omega block: the estimated dual velocity is then -b_hat.
     """
     q, b, P = estimate.q_hat, estimate.b_hat, estimate.P
     w_hat = w_m - b
@@ -101,12 +99,8 @@ def propagate(
     GQG = G @ Q @ G.T
     h = dt / substeps
     for _ in range(substeps):
-        k1 = _pose_rate(q, w_hat)
-        k2 = _pose_rate(q + 0.5 * h * k1, w_hat)
-        k3 = _pose_rate(q + 0.5 * h * k2, w_hat)
-        k4 = _pose_rate(q + h * k3, w_hat)
-        q = dq_normalize(q + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4))
         P = covariance_step(P, F, GQG, h)
+    q = dq_normalize(dq_mul(q, dq_exp(0.5 * dt * w_hat)))
     return DqMekfEstimate(q, b, P)
 
 
