@@ -1,0 +1,183 @@
+"""Parameters of the ASTROS 5-DOF platform (seed §6.1, §6.2, §6.4.2, §6.7.1), and the mass
+properties of the model's bodies derived from them.
+
+Frames (§6.1.2): I with K_I down (along gravity); S (upper stage) with origin at the centre of
+rotation CR, I_S toward VSCMG 1 and J_S toward VSCMG 2; L (lower stage) with origin at CR and
+K_L down the column; Gi (gimbal i) with I_Gi the gimbal axis, J_Gi the spin axis, K_Gi = I_Gi x
+J_Gi; Wi (wheel i) spinning about J_Gi.
+
+Two facts the seed leaves open, chosen here and configurable:
+
+- VSCMG geometry (A_g0, A_s0, A_t0 and the unit positions; the seed's Fig. 48 is not in the
+  text). Default: a box cluster, unit i on the +I_S, +J_S, -I_S, -J_S side at ``vscmg_radius``
+  and height ``vscmg_height`` (along K_S), gimbal axis I_Gi horizontal and radial (outward),
+  spin axis J_Gi = +K_S at gamma = 0, so K_Gi0 = I_Gi x K_S is horizontal and tangential.
+  The unit masses are not in the seed either (``wheel_mass``, ``gimbal_mass``); they only move
+  mass between the bus and the units, since the upper stage's totals are fixed.
+- The lower stage's CR inertia diag(20, 20, 10) kg m^2 with its centre of mass 1 m below CR
+  and m_l = 276 kg is not a rigid body's (its inertia about the centre of mass would have
+  negative roll and pitch moments). The floor lets the lower stage yaw only, about K_L, which
+  passes through its centre of mass, so only I_zz = 10 acts; the model keeps it and uses
+  ``lower_stage_inertia_com`` = diag(20, 20, 10) about the centre of mass for the others.
+
+The bus (body f) gets the mass, centre of mass and inertia that make the upper stage's totals
+(bus + gimbals + wheels, at gamma = 0) equal to m_s, r^S_{s/CR} and the seed's
+CR_I^S_{f+mci} + A_g I_cg A_g^T + A_s I_cs A_s^T + A_t I_ct A_t^T (Eq. 192).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from dqdrake.algebra import skew
+
+RPM = 2.0 * np.pi / 60.0
+
+
+# §6.4.2 (Fig. 47) and §6.7.1: thruster i's force direction in S and position r^S_{Ti/CR} [m].
+THRUSTER_DIRECTIONS = np.array(
+    [
+        [0, 1, 0],
+        [0, 0, 1],
+        [0, -1, 0],
+        [-1, 0, 0],
+        [0, 0, 1],
+        [1, 0, 0],
+        [0, -1, 0],
+        [0, 0, 1],
+        [0, 1, 0],
+        [1, 0, 0],
+        [0, 0, 1],
+        [-1, 0, 0],
+    ],
+    dtype=float,
+)
+THRUSTER_POSITIONS = np.array(
+    [
+        [0.482, -0.078, -0.017],
+        [0.483, 0.002, -0.106],
+        [0.484, 0.080, -0.018],
+        [0.077, 0.483, -0.015],
+        [-0.001, 0.483, -0.107],
+        [-0.080, 0.482, -0.013],
+        [-0.481, 0.081, -0.022],
+        [-0.483, -0.002, -0.116],
+        [-0.486, -0.091, -0.035],
+        [-0.078, -0.484, -0.026],
+        [0.001, -0.483, -0.117],
+        [0.086, -0.485, -0.036],
+    ]
+)
+
+
+@dc.dataclass
+class PlatformParameters:
+    """The platform's physical parameters, SI units (the seed's §6.7.1 values by default)."""
+
+    g: float = 9.8  # §6.2 item 3
+    m_t: float = 410.0  # total mass [kg]
+    m_s: float = 134.0  # upper stage with the VSCMGs [kg]
+    # Centres of mass of the upper stage (in S) and the lower stage (in L) from CR [m].
+    r_s_CR_S: np.ndarray = dc.field(default_factory=lambda: np.array([5e-6, 5e-6, 0.0]))
+    r_l_CR_L: np.ndarray = dc.field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
+    # CR_I^S_{f+mci} of Eq. (192) [kg m^2].
+    I_f_mci_CR_S: np.ndarray = dc.field(
+        default_factory=lambda: np.array(
+            [[12.2012, -0.0899, -0.0469], [-0.0899, 12.9943, -0.4187], [-0.0469, -0.4187, 16.2764]]
+        )
+    )
+    # The lower stage's principal moments about its own centre of mass [kg m^2] (see above).
+    lower_stage_inertia_com: np.ndarray = dc.field(
+        default_factory=lambda: np.array([20.0, 20.0, 10.0])
+    )
+    # Per VSCMG [kg m^2]: the wheel about its spin axis; gimbal + wheel about the spin, gimbal
+    # and transverse axes.
+    I_ws: np.ndarray = dc.field(default_factory=lambda: np.full(4, 0.004224))
+    I_cs: np.ndarray = dc.field(default_factory=lambda: np.full(4, 0.01456))
+    I_cg: np.ndarray = dc.field(default_factory=lambda: np.full(4, 0.0082))
+    I_ct: np.ndarray = dc.field(default_factory=lambda: np.full(4, 0.0121))
+    wheel_transverse_fraction: float = 0.6  # wheel transverse / spin moment (axisymmetric)
+    wheel_mass: float = 1.5  # [kg], not in the seed
+    gimbal_mass: float = 1.0  # [kg], not in the seed
+    vscmg_radius: float = 0.3  # [m] from K_S, not in the seed
+    vscmg_height: float = -0.1  # [m] along K_S (negative: above CR), not in the seed
+    r_A_CR_S: np.ndarray = dc.field(default_factory=lambda: np.array([0.113, -0.016, -0.089]))
+    thruster_directions: np.ndarray = dc.field(default_factory=lambda: THRUSTER_DIRECTIONS.copy())
+    thruster_positions: np.ndarray = dc.field(default_factory=lambda: THRUSTER_POSITIONS.copy())
+    T_max: np.ndarray = dc.field(  # measured maximum thrusts [N] (§6.7.1)
+        default_factory=lambda: np.array(
+            [3.65, 1.10, 3.86, 4.99, 1.00, 4.68, 2.32, 0.97, 3.11, 3.04, 0.88, 5.23]
+        )
+    )
+    thrust_factor: float = 1.1  # §6.2 item 10: actual maximum thrust / measured
+    valve_time_constants: np.ndarray = dc.field(  # §6.2 item 1 [s]
+        default_factory=lambda: (
+            1e-3 * np.array([6.7, 20.0, 6.7, 6.7, 13.3, 6.7, 6.7, 33.3, 6.7, 6.7, 6.7, 6.7])
+        )
+    )
+    gimbal_rate_deadzone: float = np.radians(4.0)  # §6.2 item 9 [rad/s]
+    gimbal_rate_limit: float = np.radians(25.0)  # §6.3.2 [rad/s]
+    wheel_acceleration_limit: float = 74.0  # §6.3.2 [rad/s^2]
+    wheel_speed_limit: float = 3500.0 * RPM  # §6.3.2: the run stops here [rad/s]
+    cr_height: float = -1.2  # z of CR in I [m] (K_I down: above the floor plane z = 0)
+
+    @property
+    def m_l(self) -> float:
+        return self.m_t - self.m_s
+
+    def unit_directions(self) -> np.ndarray:
+        """u_i (4x3): the sides +I_S, +J_S, -I_S, -J_S the units sit on."""
+        return np.array([[1.0, 0, 0], [0, 1.0, 0], [-1.0, 0, 0], [0, -1.0, 0]])
+
+    def vscmg_axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(A_g0, A_s0, A_t0), 3x4 each: gimbal, spin and transverse axes in S at gamma = 0."""
+        u = self.unit_directions()
+        A_g0 = u.T
+        A_s0 = np.tile([[0.0], [0.0], [1.0]], (1, 4))
+        A_t0 = np.cross(A_g0.T, A_s0.T).T
+        return A_g0, A_s0, A_t0
+
+    def vscmg_positions(self) -> np.ndarray:
+        """r^S_{ci/CR} (4x3): the gimbal + wheel centres of mass."""
+        return self.vscmg_radius * self.unit_directions() + [0.0, 0.0, self.vscmg_height]
+
+    def wheel_inertia(self, i: int) -> np.ndarray:
+        """The wheel's principal moments in Gi (about I_Gi, J_Gi, K_Gi): axisymmetric."""
+        spin = self.I_ws[i]
+        transverse = self.wheel_transverse_fraction * spin
+        return np.array([transverse, spin, transverse])
+
+    def gimbal_inertia(self, i: int) -> np.ndarray:
+        """The gimbal's principal moments in Gi about the common centre of mass: the seed's
+        gimbal + wheel moments (I_cg, I_cs, I_ct) less the wheel's."""
+        return np.array([self.I_cg[i], self.I_cs[i], self.I_ct[i]]) - self.wheel_inertia(i)
+
+    def upper_stage_inertia(self, gamma: np.ndarray) -> np.ndarray:
+        """CR_I^S_s(gamma) of Eq. (192) with Eqs. (195)-(197)."""
+        A_g, A_s, A_t = vscmg_axes_at(self.vscmg_axes(), gamma)
+        return (
+            self.I_f_mci_CR_S
+            + A_g @ np.diag(self.I_cg) @ A_g.T
+            + A_s @ np.diag(self.I_cs) @ A_s.T
+            + A_t @ np.diag(self.I_ct) @ A_t.T
+        )
+
+    def bus_mass_properties(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """(m_f, r^S_{f/CR}, inertia of the bus about its own centre of mass in S)."""
+        m_c = self.wheel_mass + self.gimbal_mass
+        r_c = self.vscmg_positions()
+        m_f = self.m_s - 4 * m_c
+        r_f = (self.m_s * self.r_s_CR_S - m_c * r_c.sum(axis=0)) / m_f
+        # CR_I_{f+mci} = CR_I_f + sum m_ci (-[r_ci]^2): the bus about CR, then about its CoM.
+        I_f_CR = self.I_f_mci_CR_S + sum(m_c * skew(r) @ skew(r) for r in r_c)
+        I_f = I_f_CR + m_f * skew(r_f) @ skew(r_f)
+        return m_f, r_f, I_f
+
+
+def vscmg_axes_at(axes_0, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A_g, A_s(gamma), A_t(gamma)) of Eqs. (195)-(197)."""
+    A_g0, A_s0, A_t0 = axes_0
+    c, s = np.diag(np.cos(gamma)), np.diag(np.sin(gamma))
+    return A_g0, A_s0 @ c + A_t0 @ s, A_t0 @ c - A_s0 @ s
