@@ -1,0 +1,301 @@
+"""The platform's actuators around the MultibodyPlant: thruster valves and forces, the VSCMG
+servo, and the floor slope (seed §6.1.7.1, §6.2 items 1, 9, 10; §6.3.2, §6.3.5).
+
+Thrusters: valve commands (0 closed, 1 open) -> an optional stuck-valve fault -> a first-order
+lag per valve (Drake's FirstOrderLowPassFilter, §6.2 item 1) -> thrust 1.1 T_max x opening
+(item 10) -> one spatial force on the upper stage (the sum of the twelve thrusts along their S
+axes at their S positions, applied at CR).
+
+VSCMG servo: the commanded gimbal rates and wheel accelerations are shaped (the +-4 deg/s
+gimbal-rate deadzone, the +-25 deg/s and +-74 rad/s^2 limits, zero for a non-operational unit)
+and tracked by motor torques on the gimbal and wheel joints. The seed assumes perfect tracking
+(its assumption 16); a real gimbal has finite bandwidth, so here each gimbal is a PD loop of
+bandwidth omega_b and damping zeta on the integrated command,
+
+    tau_g = I_cg (omega_b^2 (gamma_ref - gamma) + 2 zeta omega_b (gamma_dot_c - gamma_dot)),
+    gamma_ref' = gamma_dot_c,
+
+and each wheel a speed loop with feedforward, tau_w = I_ws (Omega_dot_c + k_w (Omega_ref -
+Omega)), Omega_ref' = Omega_dot_c. The loop is linear in [command, plant state], so it is one
+Drake LinearSystem (discrete at the plant step, or continuous for a continuous plant): no
+Python runs per plant step. The gimbal loop closes at omega_b (a second-order response to the
+commanded rate); commands below omega_b/(2 pi) are tracked with a small lag.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.primitives import LinearSystem
+
+from dqdrake.platform.plant import N_VSCMG, PlatformModel
+
+
+@dc.dataclass(frozen=True)
+class ValveFault:
+    """Thruster ``thruster`` (1-12) stuck ``closed`` or ``open`` for start <= t < end [s]."""
+
+    thruster: int
+    start: float
+    end: float
+    stuck: str = "closed"
+
+    def __post_init__(self) -> None:
+        if not 1 <= self.thruster <= 12:
+            raise ValueError(f"thruster must be 1-12, got {self.thruster}")
+        if self.stuck not in ("closed", "open"):
+            raise ValueError(f"stuck must be closed or open, got {self.stuck!r}")
+        if not self.end > self.start:
+            raise ValueError(f"end must be after start, got [{self.start}, {self.end}]")
+
+
+class ValveFaults(LeafSystem):
+    """Valve commands with stuck valves overridden.
+
+    @system
+    name: ValveFaults
+    input_ports:
+    - valve_command
+    output_ports:
+    - valve_command_applied
+    @endsystem
+    """
+
+    def __init__(self, faults: list[ValveFault]) -> None:
+        super().__init__()
+        self._faults = list(faults)
+        self._u = self.DeclareVectorInputPort("valve_command", 12)
+        self.DeclareVectorOutputPort("valve_command_applied", 12, self._calc)
+
+    def _calc(self, context: Context, output: BasicVector) -> None:
+        u = self._u.Eval(context).copy()
+        t = context.get_time()
+        for f in self._faults:
+            if f.start <= t < f.end:
+                u[f.thruster - 1] = 1.0 if f.stuck == "open" else 0.0
+        output.SetFromVector(u)
+
+
+class ThrusterForces(LeafSystem):
+    """The twelve thrusts as one spatial force on the upper stage, applied at CR.
+
+    @system
+    name: ThrusterForces
+    input_ports:
+    - thrust
+    - body_poses
+    output_ports:
+    - spatial_forces
+    - force_torque_S
+    @endsystem
+
+    ``thrust``: T_i >= 0 [N] (12); ``body_poses``: the plant's body poses. ``force_torque_S`` is
+    [sum f^S_Ti, sum r^S_Ti/CR x f^S_Ti] (6), what the allocation (Eqs. 241-244) commands.
+    """
+
+    def __init__(self, model: PlatformModel) -> None:
+        super().__init__()
+        p = model.parameters
+        self._body = model.upper_stage.index()
+        # [f; tau] = B T with B = [d_i; r_i x d_i] per thruster (Eqs. 241, 243).
+        self._B = np.vstack(
+            (
+                p.thruster_directions.T,
+                np.cross(p.thruster_positions, p.thruster_directions).T,
+            )
+        )
+        self._T = self.DeclareVectorInputPort("thrust", 12)
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", model.plant.get_body_poses_output_port().Allocate()
+        )
+        self.DeclareAbstractOutputPort(
+            "spatial_forces",
+            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            self._calc_forces,
+        )
+        self.DeclareVectorOutputPort(
+            "force_torque_S",
+            6,
+            lambda context, out: out.SetFromVector(self._B @ self._T.Eval(context)),
+            prerequisites_of_calc={self._T.ticket()},
+        )
+
+    def _calc_forces(self, context: Context, output) -> None:
+        w = self._B @ self._T.Eval(context)
+        R_IS = self._poses.Eval(context)[int(self._body)].rotation().matrix()
+        force = ExternallyAppliedSpatialForce()
+        force.body_index = self._body
+        force.p_BoBq_B = np.zeros(3)
+        force.F_Bq_W = SpatialForce(R_IS @ w[3:], R_IS @ w[:3])
+        output.set_value([force])
+
+
+@dc.dataclass(frozen=True)
+class ServoGains:
+    """Gimbal loop bandwidth [Hz] and damping, wheel speed-loop bandwidth [Hz]."""
+
+    gimbal_bandwidth_hz: float = 10.0
+    gimbal_damping: float = 0.7
+    wheel_bandwidth_hz: float = 5.0
+
+
+class VscmgCommandShaper(LeafSystem):
+    """Commanded gimbal rates and wheel accelerations as the hardware delivers them.
+
+    @system
+    name: VscmgCommandShaper
+    input_ports:
+    - gimbal_rate_command
+    - wheel_acceleration_command
+    output_ports:
+    - shaped_command
+    - gimbal_rate_command_applied
+    @endsystem
+
+    ``shaped_command`` is [gamma_dot_c (4), Omega_dot_c (4)] and
+    ``gimbal_rate_command_applied`` its first four entries: |gamma_dot| below the deadzone
+    (§6.2 item 9) becomes 0, then both are limited (§6.3.2); a non-operational unit (§6.3.5)
+    gets zeros.
+    """
+
+    def __init__(self, model: PlatformModel, operational=(True, True, True, True)) -> None:
+        super().__init__()
+        p = model.parameters
+        self._deadzone, self._rate_limit = p.gimbal_rate_deadzone, p.gimbal_rate_limit
+        self._accel_limit = p.wheel_acceleration_limit
+        self._on = np.asarray(operational, dtype=float)
+        if self._on.shape != (N_VSCMG,):
+            raise ValueError(f"operational must have {N_VSCMG} entries")
+        self._rate = self.DeclareVectorInputPort("gimbal_rate_command", N_VSCMG)
+        self._accel = self.DeclareVectorInputPort("wheel_acceleration_command", N_VSCMG)
+        inputs = {self._rate.ticket(), self._accel.ticket()}
+        self.DeclareVectorOutputPort(
+            "shaped_command", 2 * N_VSCMG, self._calc, prerequisites_of_calc=inputs
+        )
+        self.DeclareVectorOutputPort(
+            "gimbal_rate_command_applied",
+            N_VSCMG,
+            lambda context, out: out.SetFromVector(
+                self.shape(self._rate.Eval(context), self._accel.Eval(context))[:N_VSCMG]
+            ),
+            prerequisites_of_calc=inputs,
+        )
+
+    def shape(self, gamma_dot: np.ndarray, Omega_dot: np.ndarray) -> np.ndarray:
+        rate = np.where(np.abs(gamma_dot) < self._deadzone, 0.0, gamma_dot)
+        rate = np.clip(rate, -self._rate_limit, self._rate_limit)
+        accel = np.clip(Omega_dot, -self._accel_limit, self._accel_limit)
+        return np.concatenate((rate * self._on, accel * self._on))
+
+    def _calc(self, context: Context, output: BasicVector) -> None:
+        output.SetFromVector(self.shape(self._rate.Eval(context), self._accel.Eval(context)))
+
+
+def make_vscmg_servo(model: PlatformModel, gains: ServoGains | None = None) -> LinearSystem:
+    """The servo loops as one LinearSystem: input [shaped command (8), plant state], state
+    [gamma_ref (4), Omega_ref (4)], output the plant's actuation vector (gimbal and wheel motor
+    torques in actuator order). Discrete at the plant's step, or continuous."""
+    plant, p = model.plant, model.parameters
+    gains = gains or ServoGains()
+    n_x = plant.num_positions() + plant.num_velocities()
+    n_q, n_u = plant.num_positions(), plant.num_actuators()
+    w_b = 2.0 * np.pi * gains.gimbal_bandwidth_hz
+    k_w = 2.0 * np.pi * gains.wheel_bandwidth_hz
+    kp, kd = w_b**2, 2.0 * gains.gimbal_damping * w_b
+    m = 2 * N_VSCMG
+    C = np.zeros((n_u, m))
+    D = np.zeros((n_u, m + n_x))
+    for i in range(N_VSCMG):
+        g = plant.GetJointActuatorByName(model.gimbal_joints[i].name()).input_start()
+        w = plant.GetJointActuatorByName(model.wheel_joints[i].name()).input_start()
+        gj, wj = model.gimbal_joints[i], model.wheel_joints[i]
+        C[g, i] = p.I_cg[i] * kp
+        D[g, i] = p.I_cg[i] * kd
+        D[g, m + gj.position_start()] = -p.I_cg[i] * kp
+        D[g, m + n_q + gj.velocity_start()] = -p.I_cg[i] * kd
+        C[w, N_VSCMG + i] = p.I_ws[i] * k_w
+        D[w, N_VSCMG + i] = p.I_ws[i]
+        D[w, m + n_q + wj.velocity_start()] = -p.I_ws[i] * k_w
+    B = np.hstack((np.eye(m), np.zeros((m, n_x))))
+    h = plant.time_step()
+    if h > 0.0:
+        return LinearSystem(np.eye(m), h * B, C, D, time_period=h)
+    return LinearSystem(np.zeros((m, m)), B, C, D)
+
+
+class FloorSlope(LeafSystem):
+    """The gravity component along a sloped floor (§6.1.7.1), as generalized forces on the
+    floor joint's x and y.
+
+    @system
+    name: FloorSlope
+    input_ports:
+    - state
+    output_ports:
+    - generalized_force
+    @endsystem
+
+    The floor is z = f(x, y) (K_I down); at CR's (x, y) the tangents are [1, 0, f_x]/n_x and
+    [0, 1, f_y]/n_y (Eq. 209), and gravity's component along them, m_t g f_x / n_x and
+    m_t g f_y / n_y, pushes the platform downhill. ``slope`` is a constant (f_x, f_y), or a
+    ``slope_map`` (x_grid, y_grid, f_x (ny, nx), f_y (ny, nx)) interpolated bilinearly and
+    held at its edge values outside the grid.
+    """
+
+    def __init__(self, model: PlatformModel, slope=(0.0, 0.0), slope_map=None) -> None:
+        super().__init__()
+        if not model.has_floor:
+            raise ValueError(f"the {model.configuration} platform has no floor joint")
+        p, plant = model.parameters, model.plant
+        self._mg = p.m_t * p.g
+        self._slope = np.asarray(slope, dtype=float)
+        self._map = None
+        if slope_map is not None:
+            x, y, fx, fy = (np.asarray(a, dtype=float) for a in slope_map)
+            if fx.shape != (len(y), len(x)) or fy.shape != fx.shape:
+                raise ValueError("slope_map f_x and f_y must have shape (len(y_grid), len(x_grid))")
+            self._map = (x, y, fx, fy)
+        floor = plant.GetJointByName("floor")
+        self._iq, self._iv = floor.position_start(), floor.velocity_start()
+        self._nv = plant.num_velocities()
+        self._x = self.DeclareVectorInputPort("state", plant.num_positions() + self._nv)
+        # A constant slope does not depend on where the platform is: computed once.
+        depends = {self._x.ticket()} if self._map is not None else {self.nothing_ticket()}
+        self.DeclareVectorOutputPort(
+            "generalized_force", self._nv, self._calc, prerequisites_of_calc=depends
+        )
+
+    def slope_at(self, x: float, y: float) -> np.ndarray:
+        if self._map is None:
+            return self._slope
+        xs, ys, fx, fy = self._map
+        i = np.clip(np.searchsorted(xs, x) - 1, 0, len(xs) - 2)
+        j = np.clip(np.searchsorted(ys, y) - 1, 0, len(ys) - 2)
+        a = np.clip((x - xs[i]) / (xs[i + 1] - xs[i]), 0.0, 1.0)
+        b = np.clip((y - ys[j]) / (ys[j + 1] - ys[j]), 0.0, 1.0)
+
+        def bilinear(f):
+            return (
+                (1 - a) * (1 - b) * f[j, i]
+                + a * (1 - b) * f[j, i + 1]
+                + (1 - a) * b * f[j + 1, i]
+                + a * b * f[j + 1, i + 1]
+            )
+
+        return np.array([bilinear(fx), bilinear(fy)])
+
+    def _calc(self, context: Context, output: BasicVector) -> None:
+        if self._map is None:
+            f_x, f_y = self._slope
+        else:
+            q = self._x.Eval(context)
+            f_x, f_y = self.slope_at(q[self._iq], q[self._iq + 1])
+        tau = np.zeros(self._nv)
+        tau[self._iv] = self._mg * f_x / np.hypot(1.0, f_x)
+        tau[self._iv + 1] = self._mg * f_y / np.hypot(1.0, f_y)
+        output.SetFromVector(tau)

@@ -1,0 +1,263 @@
+"""The ASTROS platform with its actuators as one Diagram, wired in one function."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import FirstOrderLowPassFilter, Gain, Multiplexer
+from pydrake.systems.sensors import Accelerometer, Gyroscope
+
+from dqdrake.algebra import rotation_to_quat
+from dqdrake.platform.actuators import (
+    FloorSlope,
+    ServoGains,
+    ThrusterForces,
+    ValveFault,
+    ValveFaults,
+    VscmgCommandShaper,
+    make_vscmg_servo,
+)
+from dqdrake.platform.parameters import PlatformParameters
+from dqdrake.platform.plant import N_VSCMG, PlatformModel, make_platform_plant
+
+
+class PlatformKinematics(LeafSystem):
+    """The platform's state in the seed's variables.
+
+    @system
+    name: PlatformKinematics
+    input_ports:
+    - state
+    - body_poses
+    - body_spatial_velocities
+    output_ports:
+    - q_SI
+    - omega_SI_S
+    - r_CR_OI_I
+    - v_CR_I_I
+    - psi_L
+    - gamma
+    - gamma_dot
+    - Omega
+    @endsystem
+
+    q_SI (4, scalar first: the quaternion of R_I<-S), omega^S_S/I (3), r^I_CR/OI and v^I_CR/I (3
+    each), the lower stage's yaw psi_L (1, Eq. 207), gimbal angles and rates and wheel speeds (4
+    each, rad and rad/s).
+    """
+
+    def __init__(self, model: PlatformModel) -> None:
+        super().__init__()
+        plant = model.plant
+        n = plant.num_positions() + plant.num_velocities()
+        self._nq = plant.num_positions()
+        self._S, self._L = int(model.upper_stage.index()), int(model.lower_stage.index())
+        self._x = self.DeclareVectorInputPort("state", n)
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", plant.get_body_poses_output_port().Allocate()
+        )
+        self._velocities = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", plant.get_body_spatial_velocities_output_port().Allocate()
+        )
+        self._gq = [j.position_start() for j in model.gimbal_joints]
+        self._gv = [self._nq + j.velocity_start() for j in model.gimbal_joints]
+        self._wv = [self._nq + j.velocity_start() for j in model.wheel_joints]
+        floor = plant.GetJointByName("floor")
+        self._psi = floor.position_start() + 2 if model.has_floor else None
+
+        def out(name, size, calc, port):
+            self.DeclareVectorOutputPort(
+                name,
+                size,
+                lambda context, o: o.SetFromVector(calc(context)),
+                prerequisites_of_calc={port.ticket()},
+            )
+
+        out("q_SI", 4, lambda c: rotation_to_quat(self._R_IS(c)), self._poses)
+        out(
+            "omega_SI_S",
+            3,
+            lambda c: self._R_IS(c).T @ self._velocities.Eval(c)[self._S].rotational(),
+            self._velocities,
+        )
+        out("r_CR_OI_I", 3, lambda c: self._poses.Eval(c)[self._L].translation(), self._poses)
+        out(
+            "v_CR_I_I",
+            3,
+            lambda c: self._velocities.Eval(c)[self._L].translational(),
+            self._velocities,
+        )
+        out("psi_L", 1, lambda c: self._psi_L(c), self._x)
+        out("gamma", N_VSCMG, lambda c: self._x.Eval(c)[self._gq], self._x)
+        out("gamma_dot", N_VSCMG, lambda c: self._x.Eval(c)[self._gv], self._x)
+        out("Omega", N_VSCMG, lambda c: self._x.Eval(c)[self._wv], self._x)
+
+    def _R_IS(self, context: Context) -> np.ndarray:
+        return self._poses.Eval(context)[self._S].rotation().matrix()
+
+    def _psi_L(self, context: Context) -> np.ndarray:
+        return np.array([self._x.Eval(context)[self._psi] if self._psi is not None else 0.0])
+
+
+class PlatformPlant(Diagram):
+    """The platform MultibodyPlant with thruster valves, the VSCMG servo, the floor slope and
+    the IMU's truth.
+
+    @system
+    name: PlatformPlant
+    input_ports:
+    - valve_command
+    - gimbal_rate_command
+    - wheel_acceleration_command
+    output_ports:
+    - q_SI
+    - omega_SI_S
+    - r_CR_OI_I
+    - v_CR_I_I
+    - psi_L
+    - gamma
+    - gamma_dot
+    - Omega
+    - imu_specific_force
+    - imu_angular_velocity
+    - thrust
+    - thruster_force_torque_S
+    - gimbal_rate_command_applied
+    - state
+    @endsystem
+
+    ``valve_command``: 0 (closed) to 1 (open) per thruster; ``thrust``: the thrusts [N] after
+    the valves' lag; ``thruster_force_torque_S``: their total force and torque about CR in S.
+    ``gimbal_rate_command_applied`` is the shaped command (deadzone, limits, non-operational
+    units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_specific_force``
+    is the accelerometer's truth at r^S_A/CR in S axes: the proper acceleration a - g [m/s^2]
+    (Drake's Accelerometer; at rest it reads -g, "up"); ``imu_angular_velocity`` is omega^S_S/I
+    at the IMU (Drake's Gyroscope). On a discrete plant both come from the plant's sampled
+    acceleration output, one plant step behind.
+    """
+
+    def __init__(
+        self,
+        parameters: PlatformParameters | None = None,
+        configuration: str = "5dof",
+        time_step: float = 1e-3,
+        servo: ServoGains | None = None,
+        operational=(True, True, True, True),
+        valve_faults: list[ValveFault] = (),
+        slope=(0.0, 0.0),
+        slope_map=None,
+    ) -> None:
+        super().__init__()
+        builder = DiagramBuilder()
+        model = make_platform_plant(parameters, configuration, time_step, builder)
+        self.model = model
+        plant, p = model.plant, model.parameters
+        plant.set_name("plant")
+
+        faults = builder.AddNamedSystem("valve_faults", ValveFaults(list(valve_faults)))
+        valves = builder.AddNamedSystem(
+            "valves", FirstOrderLowPassFilter(np.asarray(p.valve_time_constants, float))
+        )
+        thrust = builder.AddNamedSystem("thrust", Gain(p.thrust_factor * np.asarray(p.T_max)))
+        thrusters = builder.AddNamedSystem("thrusters", ThrusterForces(model))
+        builder.Connect(faults.get_output_port(), valves.get_input_port())
+        builder.Connect(valves.get_output_port(), thrust.get_input_port())
+        builder.Connect(thrust.get_output_port(), thrusters.GetInputPort("thrust"))
+        builder.Connect(plant.get_body_poses_output_port(), thrusters.GetInputPort("body_poses"))
+        builder.Connect(
+            thrusters.GetOutputPort("spatial_forces"), plant.get_applied_spatial_force_input_port()
+        )
+
+        shaper = builder.AddNamedSystem("vscmg_commands", VscmgCommandShaper(model, operational))
+        servo_system = builder.AddNamedSystem(
+            "vscmg_servo", make_vscmg_servo(model, servo or ServoGains())
+        )
+        self._servo = servo_system
+        n_x = plant.num_positions() + plant.num_velocities()
+        mux = builder.AddNamedSystem("servo_inputs", Multiplexer([2 * N_VSCMG, n_x]))
+        builder.Connect(shaper.GetOutputPort("shaped_command"), mux.get_input_port(0))
+        builder.Connect(plant.get_state_output_port(), mux.get_input_port(1))
+        builder.Connect(mux.get_output_port(), servo_system.get_input_port())
+        builder.Connect(servo_system.get_output_port(), plant.get_actuation_input_port())
+
+        if model.has_floor:
+            floor = builder.AddNamedSystem("floor_slope", FloorSlope(model, slope, slope_map))
+            builder.Connect(plant.get_state_output_port(), floor.get_input_port())
+            builder.Connect(
+                floor.get_output_port(), plant.get_applied_generalized_force_input_port()
+            )
+
+        kinematics = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
+        builder.Connect(plant.get_state_output_port(), kinematics.GetInputPort("state"))
+        builder.Connect(plant.get_body_poses_output_port(), kinematics.GetInputPort("body_poses"))
+        builder.Connect(
+            plant.get_body_spatial_velocities_output_port(),
+            kinematics.GetInputPort("body_spatial_velocities"),
+        )
+        X_SA = RigidTransform(p.r_A_CR_S)
+        accelerometer = builder.AddNamedSystem(
+            "accelerometer", Accelerometer(model.upper_stage, X_SA, [0.0, 0.0, p.g])
+        )
+        gyroscope = builder.AddNamedSystem("gyroscope", Gyroscope(model.upper_stage, X_SA))
+        for sensor in (accelerometer, gyroscope):
+            builder.Connect(plant.get_body_poses_output_port(), sensor.get_body_poses_input_port())
+            builder.Connect(
+                plant.get_body_spatial_velocities_output_port(),
+                sensor.get_body_velocities_input_port(),
+            )
+        builder.Connect(
+            plant.get_body_spatial_accelerations_output_port(),
+            accelerometer.get_body_accelerations_input_port(),
+        )
+
+        builder.ExportInput(faults.get_input_port(), "valve_command")
+        builder.ExportInput(shaper.GetInputPort("gimbal_rate_command"), "gimbal_rate_command")
+        builder.ExportInput(
+            shaper.GetInputPort("wheel_acceleration_command"), "wheel_acceleration_command"
+        )
+        for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "psi_L", "gamma",
+                     "gamma_dot", "Omega"):  # fmt: skip
+            builder.ExportOutput(kinematics.GetOutputPort(name), name)
+        builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_specific_force")
+        builder.ExportOutput(gyroscope.get_measurement_output_port(), "imu_angular_velocity")
+        builder.ExportOutput(thrust.get_output_port(), "thrust")
+        builder.ExportOutput(thrusters.GetOutputPort("force_torque_S"), "thruster_force_torque_S")
+        builder.ExportOutput(
+            shaper.GetOutputPort("gimbal_rate_command_applied"), "gimbal_rate_command_applied"
+        )
+        builder.ExportOutput(plant.get_state_output_port(), "state")
+        builder.BuildInto(self)
+        self._wheel_speed_limit = p.wheel_speed_limit
+
+    def set_vscmg_state(self, context: Context, gamma, gamma_dot, Omega) -> None:
+        """Gimbal angles and rates and wheel speeds, and the servo references to match."""
+        plant = self.model.plant
+        plant_context = plant.GetMyMutableContextFromRoot(context)
+        q, v = plant.GetPositions(plant_context), plant.GetVelocities(plant_context)
+        for i, (g, w) in enumerate(
+            zip(self.model.gimbal_joints, self.model.wheel_joints, strict=True)
+        ):
+            q[g.position_start()] = gamma[i]
+            v[g.velocity_start()] = gamma_dot[i]
+            v[w.velocity_start()] = Omega[i]
+        plant.SetPositions(plant_context, q)
+        plant.SetVelocities(plant_context, v)
+        servo_context = self._servo.GetMyMutableContextFromRoot(context)
+        x_ref = np.concatenate((gamma, Omega))
+        if self._servo.time_period() > 0.0:
+            servo_context.SetDiscreteState(x_ref)
+        else:
+            servo_context.SetContinuousState(x_ref)
+
+    def limit_violation(self, context: Context) -> str | None:
+        """Why the run must stop (a wheel at or over its speed limit, §6.3.2), or None."""
+        Omega = self.GetOutputPort("Omega").Eval(context)
+        over = np.flatnonzero(np.abs(Omega) >= self._wheel_speed_limit)
+        if over.size:
+            i = int(over[0])
+            return (
+                f"wheel {i + 1} over speed at t={context.get_time():.2f} s "
+                f"({abs(Omega[i]) * 60 / (2 * np.pi):.0f} rpm)"
+            )
+        return None
