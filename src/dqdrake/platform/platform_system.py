@@ -231,9 +231,10 @@ class PlatformPlant(Diagram):
         self._wheel_speed_limit = p.wheel_speed_limit
 
     def set_vscmg_state(self, context: Context, gamma, gamma_dot, Omega) -> None:
-        """Gimbal angles and rates and wheel speeds, and the servo references to match."""
+        """Gimbal angles and rates and wheel speeds, and the servo references to match;
+        ``context`` is this diagram's context."""
         plant = self.model.plant
-        plant_context = plant.GetMyMutableContextFromRoot(context)
+        plant_context = self.GetMutableSubsystemContext(plant, context)
         q, v = plant.GetPositions(plant_context), plant.GetVelocities(plant_context)
         for i, (g, w) in enumerate(
             zip(self.model.gimbal_joints, self.model.wheel_joints, strict=True)
@@ -243,7 +244,7 @@ class PlatformPlant(Diagram):
             v[w.velocity_start()] = Omega[i]
         plant.SetPositions(plant_context, q)
         plant.SetVelocities(plant_context, v)
-        servo_context = self._servo.GetMyMutableContextFromRoot(context)
+        servo_context = self.GetMutableSubsystemContext(self._servo, context)
         x_ref = np.concatenate((gamma, Omega))
         if self._servo.time_period() > 0.0:
             servo_context.SetDiscreteState(x_ref)

@@ -1,0 +1,185 @@
+"""The platform's actuators: VSCMG servo tracking, deadzone and limits, non-operational
+units, thruster valves and forces, faults, the floor slope, the wheel speed limit, and the
+kinematic and IMU outputs."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput, Sine
+
+from dqdrake.platform.actuators import ServoGains, ValveFault
+from dqdrake.platform.parameters import RPM, PlatformParameters
+from dqdrake.platform.platform_system import PlatformPlant
+
+OMEGA_0 = np.array([1797.0, 1775.0, 1791.0, 0.0]) * RPM  # §6.7.1
+GAMMA_0 = np.radians([183.25, 359.37, 124.90, 0.0])
+
+
+def make(configuration="3dof", rate=None, accel=None, valves=None, **kw):
+    platform = PlatformPlant(configuration=configuration, **kw)
+    context = platform.CreateDefaultContext()
+    inputs = {"gimbal_rate_command": rate, "wheel_acceleration_command": accel}
+    for name, value in inputs.items():
+        platform.GetInputPort(name).FixValue(context, np.zeros(4) if value is None else value)
+    platform.GetInputPort("valve_command").FixValue(
+        context, np.zeros(12) if valves is None else valves
+    )
+    platform.set_vscmg_state(context, GAMMA_0, np.zeros(4), OMEGA_0)
+    return platform, context
+
+
+def run(platform, context, t):
+    simulator = Simulator(platform, context)
+    simulator.AdvanceTo(t)
+    return simulator
+
+
+def test_gimbal_rate_step_is_tracked_at_the_servo_bandwidth():
+    # A 10 deg/s step on gimbals 1-3: second-order response with omega_b = 2 pi 10 rad/s and
+    # zeta = 0.7 settles (2%) in about 4 / (zeta omega_b) = 0.09 s; the wheels' gyroscopic
+    # torques on the gimbals are rejected by the loop.
+    command = np.radians([10.0, -10.0, 10.0, 0.0])
+    platform, context = make(rate=command)
+    run(platform, context, 0.01)
+    early = platform.GetOutputPort("gamma_dot").Eval(context).copy()
+    run(platform, context, 0.5)
+    late = platform.GetOutputPort("gamma_dot").Eval(context)
+    assert np.all(np.abs(early[:3]) < 0.8 * np.abs(command[:3]))  # finite bandwidth
+    np.testing.assert_allclose(late[:3], command[:3], rtol=0.01)
+    np.testing.assert_allclose(
+        platform.GetOutputPort("gimbal_rate_command_applied").Eval(context), command
+    )
+
+
+@pytest.mark.parametrize("frequency_hz, low, high", [(1.0, 0.95, 1.05), (40.0, 0.25, 0.45)])
+def test_gimbal_rate_sinusoid_inside_and_beyond_the_bandwidth(frequency_hz, low, high):
+    # H(s) = (kd s + kp) / (s^2 + kd s + kp) from the commanded to the achieved rate: flat well
+    # inside f_b = 10 Hz, rolling off as 2 zeta f_b / f above it (0.35 at 40 Hz; measured 0.36).
+    builder = DiagramBuilder()
+    platform = builder.AddSystem(PlatformPlant(configuration="3dof"))
+    amplitude = np.radians([20.0, 0.0, 0.0, 0.0])
+    sine = builder.AddSystem(Sine(amplitude, np.full(4, 2 * np.pi * frequency_hz), np.zeros(4)))
+    builder.Connect(sine.get_output_port(0), platform.GetInputPort("gimbal_rate_command"))
+    log = LogVectorOutput(platform.GetOutputPort("gamma_dot"), builder, 1e-3)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    sub = platform.GetMyMutableContextFromRoot(context)
+    platform.GetInputPort("wheel_acceleration_command").FixValue(sub, np.zeros(4))
+    platform.GetInputPort("valve_command").FixValue(sub, np.zeros(12))
+    platform.set_vscmg_state(sub, GAMMA_0, np.zeros(4), OMEGA_0)
+    Simulator(diagram, context).AdvanceTo(2.0)
+    data = log.FindLog(context)
+    t, rate = data.sample_times(), data.data()[0]
+    late = t > 1.0
+    # The deadzone removes |command| < 4 deg/s, so compare peak amplitudes only.
+    ratio = np.abs(rate[late]).max() / amplitude[0]
+    assert low < ratio < high, ratio
+
+
+def test_deadzone_limits_and_a_non_operational_unit():
+    platform, context = make(
+        rate=np.radians([3.0, 40.0, -10.0, 10.0]),
+        accel=np.array([100.0, -100.0, 10.0, 10.0]),
+        operational=(True, True, True, False),
+    )
+    applied = platform.GetOutputPort("gimbal_rate_command_applied").Eval(context)
+    np.testing.assert_allclose(applied, np.radians([0.0, 25.0, -10.0, 0.0]))
+    run(platform, context, 1.0)
+    rate = platform.GetOutputPort("gamma_dot").Eval(context)
+    Omega = platform.GetOutputPort("Omega").Eval(context)
+    np.testing.assert_allclose(rate, np.radians([0.0, 25.0, -10.0, 0.0]), atol=np.radians(0.1))
+    # Wheel accelerations limited to 74 rad/s^2; unit 4 holds its (zero) speed.
+    np.testing.assert_allclose(Omega - OMEGA_0, [74.0, -74.0, 10.0, 0.0], atol=0.5)
+
+
+def test_a_wheel_over_its_speed_limit_stops_the_run():
+    platform, context = make(accel=np.array([74.0, 0.0, 0.0, 0.0]))
+    assert platform.limit_violation(context) is None
+    # From 1797 rpm at 74 rad/s^2, 3500 rpm is reached after (3500 - 1797) rpm / 74 = 2.4 s.
+    run(platform, context, 2.5)
+    reason = platform.limit_violation(context)
+    assert reason is not None and reason.startswith("wheel 1 over speed at t=2.50 s")
+
+
+def test_valve_lag_and_thrust_and_the_torque_it_produces():
+    # Thruster 8 (tau = 33.3 ms, T_max 0.97 N) opened at t = 0: after one time constant the
+    # thrust is 63.2% of 1.1 T_max; thruster 1 and 8's torque about CR turns the upper stage.
+    p = PlatformParameters(g=0.0)
+    valves = np.zeros(12)
+    valves[7] = 1.0
+    platform, context = make(valves=valves, parameters=p)
+    run(platform, context, 0.0333)
+    T = platform.GetOutputPort("thrust").Eval(context)
+    assert T[7] == pytest.approx((1 - np.exp(-1)) * 1.1 * 0.97, rel=0.02)
+    assert np.all(np.delete(T, 7) == 0.0)
+    wrench = platform.GetOutputPort("thruster_force_torque_S").Eval(context)
+    np.testing.assert_allclose(wrench[:3], [0, 0, T[7]])
+    np.testing.assert_allclose(wrench[3:], np.cross(p.thruster_positions[7], [0, 0, T[7]]))
+    run(platform, context, 1.0)
+    omega = platform.GetOutputPort("omega_SI_S").Eval(context)
+    # tau = r8 x [0, 0, T] = T [-0.002, 0.483, 0]: a pitch (J_S) rate. Its impulse over 1 s,
+    # less the valve's rise, over the J_S moment of inertia (the wheels' gyroscopic coupling
+    # turns part of it into other axes).
+    J = p.upper_stage_inertia(GAMMA_0)
+    h = 1.1 * 0.97 * (1.0 - 0.0333) * np.cross(p.thruster_positions[7], [0, 0, 1.0])
+    assert omega[1] > 0.2 * (np.linalg.solve(J, h))[1]
+
+
+def test_stuck_closed_valve():
+    valves = np.ones(12)
+    platform, context = make(valves=valves, valve_faults=[ValveFault(12, 0.0, 0.5)])
+    run(platform, context, 0.4)
+    assert platform.GetOutputPort("thrust").Eval(context)[11] == 0.0
+    run(platform, context, 0.8)
+    assert platform.GetOutputPort("thrust").Eval(context)[11] > 0.9 * 1.1 * 5.23
+
+
+def test_constant_floor_slope_pushes_the_platform_downhill():
+    # 2+1-DOF at rest on a slope f_x = 1e-3: CR accelerates at g f_x / sqrt(1 + f_x^2) along x.
+    platform, context = make("2+1dof", slope=(1e-3, 0.0))
+    run(platform, context, 2.0)
+    v = platform.GetOutputPort("v_CR_I_I").Eval(context)
+    assert v[0] == pytest.approx(9.8e-3 / np.hypot(1, 1e-3) * 2.0, rel=1e-3)
+    assert abs(v[1]) < 1e-6
+
+
+def test_slope_map_is_interpolated():
+    x = np.array([-1.0, 1.0])
+    y = np.array([-1.0, 1.0])
+    fx = np.array([[0.0, 2e-3], [0.0, 2e-3]])  # f_x rises from 0 to 2e-3 along x
+    platform, _ = make("2+1dof", slope_map=(x, y, fx, np.zeros((2, 2))))
+    floor = platform.GetSubsystemByName("floor_slope")
+    np.testing.assert_allclose(floor.slope_at(0.0, 0.3), [1e-3, 0.0])
+    np.testing.assert_allclose(floor.slope_at(5.0, 0.0), [2e-3, 0.0])
+
+
+def test_kinematic_and_imu_outputs_at_rest():
+    platform, context = make("5dof")
+    run(platform, context, 0.01)
+    np.testing.assert_allclose(
+        platform.GetOutputPort("q_SI").Eval(context), [1, 0, 0, 0], atol=1e-6
+    )
+    np.testing.assert_allclose(
+        platform.GetOutputPort("r_CR_OI_I").Eval(context), [0, 0, -1.2], atol=1e-9
+    )
+    # At rest and level the accelerometer reads -g along K_S (up) and the gyro zero.
+    n = platform.GetOutputPort("imu_specific_force").Eval(context)
+    np.testing.assert_allclose(n, [0.0, 0.0, -9.8], atol=1e-3)
+    np.testing.assert_allclose(
+        platform.GetOutputPort("imu_angular_velocity").Eval(context), 0.0, atol=1e-5
+    )
+    np.testing.assert_allclose(platform.GetOutputPort("gamma").Eval(context), GAMMA_0, atol=1e-6)
+
+
+def test_servo_gains_are_configurable():
+    fast, ctx_fast = make(
+        rate=np.radians([10.0, 0, 0, 0]), servo=ServoGains(gimbal_bandwidth_hz=40)
+    )
+    slow, ctx_slow = make(rate=np.radians([10.0, 0, 0, 0]), servo=ServoGains(gimbal_bandwidth_hz=5))
+    run(fast, ctx_fast, 0.02)
+    run(slow, ctx_slow, 0.02)
+    assert (
+        fast.GetOutputPort("gamma_dot").Eval(ctx_fast)[0]
+        > slow.GetOutputPort("gamma_dot").Eval(ctx_slow)[0]
+    )
