@@ -183,3 +183,30 @@ def test_servo_gains_are_configurable():
         fast.GetOutputPort("gamma_dot").Eval(ctx_fast)[0]
         > slow.GetOutputPort("gamma_dot").Eval(ctx_slow)[0]
     )
+
+
+def test_a_platform_run_can_be_replayed_in_meshcat():
+    import logging
+
+    from pydrake.geometry import Meshcat, MeshcatParams
+
+    from dqdrake.platform.platform_system import add_platform_visualizer
+
+    logging.getLogger("drake").setLevel(logging.WARNING)
+    meshcat = Meshcat(MeshcatParams(host="localhost"))
+    builder = DiagramBuilder()
+    platform = builder.AddSystem(PlatformPlant(configuration="5dof"))
+    visualizer = add_platform_visualizer(builder, platform, meshcat)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    sub = platform.GetMyMutableContextFromRoot(context)
+    platform.GetInputPort("gimbal_rate_command").FixValue(sub, np.radians([10, 10, 10, 0]))
+    platform.GetInputPort("wheel_acceleration_command").FixValue(sub, np.zeros(4))
+    platform.GetInputPort("valve_command").FixValue(sub, np.zeros(12))
+    visualizer.StartRecording()
+    Simulator(diagram, context).AdvanceTo(0.5)
+    visualizer.StopRecording()
+    visualizer.PublishRecording()
+    for path in ("upper_stage", "lower_stage", "gimbal_1", "wheel_4"):
+        assert meshcat.HasPath(f"/drake/visualizer/{path}")
+    assert len(meshcat.StaticHtml()) > 100_000

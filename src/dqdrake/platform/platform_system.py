@@ -125,6 +125,7 @@ class PlatformPlant(Diagram):
     - thruster_force_torque_S
     - gimbal_rate_command_applied
     - state
+    - query_object
     @endsystem
 
     ``valve_command``: 0 (closed) to 1 (open) per thruster; ``thrust``: the thrusts [N] after
@@ -134,7 +135,8 @@ class PlatformPlant(Diagram):
     is the accelerometer's truth at r^S_A/CR in S axes: the proper acceleration a - g [m/s^2]
     (Drake's Accelerometer; at rest it reads -g, "up"); ``imu_angular_velocity`` is omega^S_S/I
     at the IMU (Drake's Gyroscope). On a discrete plant both come from the plant's sampled
-    acceleration output, one plant step behind.
+    acceleration output, one plant step behind. ``query_object`` is the SceneGraph's, for
+    a MeshcatVisualizer (see :func:`add_platform_visualizer`).
     """
 
     def __init__(
@@ -152,6 +154,7 @@ class PlatformPlant(Diagram):
         builder = DiagramBuilder()
         model = make_platform_plant(parameters, configuration, time_step, builder)
         self.model = model
+        scene_graph = builder.GetSubsystemByName("scene_graph")
         plant, p = model.plant, model.parameters
         plant.set_name("plant")
 
@@ -227,6 +230,7 @@ class PlatformPlant(Diagram):
             shaper.GetOutputPort("gimbal_rate_command_applied"), "gimbal_rate_command_applied"
         )
         builder.ExportOutput(plant.get_state_output_port(), "state")
+        builder.ExportOutput(scene_graph.get_query_output_port(), "query_object")
         builder.BuildInto(self)
         self._wheel_speed_limit = p.wheel_speed_limit
 
@@ -262,3 +266,15 @@ class PlatformPlant(Diagram):
                 f"({abs(Omega[i]) * 60 / (2 * np.pi):.0f} rpm)"
             )
         return None
+
+
+def add_platform_visualizer(builder: DiagramBuilder, platform: PlatformPlant, meshcat):
+    """A MeshcatVisualizer of the platform's geometry; record a run with
+    ``visualizer.StartRecording()`` and save it with ``meshcat.StaticHtml()``."""
+    from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
+
+    params = MeshcatVisualizerParams()
+    params.publish_period = 0.05
+    return MeshcatVisualizer.AddToBuilder(
+        builder, platform.GetOutputPort("query_object"), meshcat, params
+    )
