@@ -181,3 +181,65 @@ def vscmg_axes_at(axes_0, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
     A_g0, A_s0, A_t0 = axes_0
     c, s = np.diag(np.cos(gamma)), np.diag(np.sin(gamma))
     return A_g0, A_s0 @ c + A_t0 @ s, A_t0 @ c - A_s0 @ s
+
+
+_VECTOR_SIZES = {
+    "r_s_CR_S": (3,),
+    "r_l_CR_L": (3,),
+    "I_f_mci_CR_S": (3, 3),
+    "lower_stage_inertia_com": (3,),
+    "I_ws": (4,),
+    "I_cs": (4,),
+    "I_cg": (4,),
+    "I_ct": (4,),
+    "r_A_CR_S": (3,),
+    "thruster_directions": (12, 3),
+    "thruster_positions": (12, 3),
+    "T_max": (12,),
+    "valve_time_constants": (12,),
+}
+
+
+def validate_parameters(p: PlatformParameters, where: str = "platform") -> PlatformParameters:
+    """Check shapes and physics; the error names the field. Arrays become numpy."""
+    from dqdrake.algebra import check_mass_properties
+
+    for name, shape in _VECTOR_SIZES.items():
+        value = np.asarray(getattr(p, name), dtype=float)
+        if value.shape != shape or not np.all(np.isfinite(value)):
+            raise ValueError(
+                f"{where}.{name} must be finite numbers of shape {shape}, got {value.shape}"
+            )
+        setattr(p, name, value)
+    if not p.g >= 0.0:
+        raise ValueError(f"{where}.g must be non-negative (0: gravity off), got {p.g}")
+    for name in ("m_t", "m_s", "wheel_mass", "gimbal_mass", "thrust_factor"):
+        if not getattr(p, name) > 0.0:
+            raise ValueError(f"{where}.{name} must be positive, got {getattr(p, name)}")
+    if np.any(p.T_max <= 0.0) or np.any(p.valve_time_constants <= 0.0):
+        raise ValueError(f"{where}.T_max and {where}.valve_time_constants must be positive")
+    if not np.allclose(np.linalg.norm(p.thruster_directions, axis=1), 1.0):
+        raise ValueError(f"{where}.thruster_directions must be unit vectors")
+    if not p.m_l > 0.0:
+        raise ValueError(
+            f"{where}: m_s = {p.m_s} kg leaves no mass for the lower stage (m_t = {p.m_t})"
+        )
+    m_f, _, I_f = p.bus_mass_properties()
+    if not m_f > 0.0:
+        raise ValueError(
+            f"{where}: the VSCMG units ({4 * (p.wheel_mass + p.gimbal_mass)} kg) outweigh the "
+            f"upper stage (m_s = {p.m_s} kg)"
+        )
+    check_mass_properties(m_f, I_f, name=f"{where}: the bus inertia implied by I_f_mci_CR_S")
+    check_mass_properties(
+        p.m_l, np.diag(p.lower_stage_inertia_com), f"{where}.lower_stage_inertia_com"
+    )
+    for i in range(4):
+        check_mass_properties(
+            p.wheel_mass, np.diag(p.wheel_inertia(i)), f"{where}: wheel {i + 1} inertia"
+        )
+        check_mass_properties(
+            p.gimbal_mass, np.diag(p.gimbal_inertia(i)),
+            f"{where}: gimbal {i + 1} inertia (I_cg, I_cs, I_ct less the wheel's)",
+        )  # fmt: skip
+    return p

@@ -35,7 +35,7 @@ from pydrake.multibody.tree import (
 )
 from pydrake.systems.framework import DiagramBuilder
 
-from dqdrake.platform.parameters import PlatformParameters
+from dqdrake.platform.parameters import PlatformParameters, validate_parameters
 
 CONFIGURATIONS = ("3dof", "5dof", "2+1dof")
 N_VSCMG = 4
@@ -195,7 +195,7 @@ def make_platform_plant(
     """A finalized platform plant: with ``builder``, added to it with a SceneGraph (for
     visualisation); otherwise a standalone plant (for unit tests). ``time_step`` 0 gives the
     continuous plant."""
-    p = parameters or PlatformParameters()
+    p = validate_parameters(parameters or PlatformParameters())
     if not time_step >= 0.0:
         raise ValueError(f"time_step must be non-negative, got {time_step}")
     if builder is not None:

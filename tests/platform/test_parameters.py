@@ -1,0 +1,38 @@
+"""Platform parameters: the seed's totals are kept, the derived bodies are physical, and bad
+values are named."""
+
+import numpy as np
+import pytest
+
+from dqdrake.platform.parameters import PlatformParameters, validate_parameters
+
+
+def test_the_upper_stage_totals_are_the_seeds():
+    p = PlatformParameters()
+    m_f, r_f, _ = p.bus_mass_properties()
+    m_c = p.wheel_mass + p.gimbal_mass
+    assert m_f + 4 * m_c == pytest.approx(p.m_s)
+    com = (m_f * r_f + m_c * p.vscmg_positions().sum(axis=0)) / p.m_s
+    np.testing.assert_allclose(com, p.r_s_CR_S, atol=1e-18)
+    # At gamma = 0 the VSCMG terms of Eq. (192) are diagonal in the box cluster.
+    J0 = p.upper_stage_inertia(np.zeros(4))
+    np.testing.assert_allclose(
+        J0 - p.I_f_mci_CR_S, np.diag([0.0082 * 2 + 0.0121 * 2] * 2 + [0.01456 * 4])
+    )
+
+
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("m_s", 500.0, "no mass for the lower stage"),
+        ("wheel_mass", 40.0, "outweigh the upper stage"),
+        ("I_cs", np.full(4, 0.5), "gimbal 1 inertia"),
+        ("T_max", np.ones(11), "T_max must be finite numbers of shape"),
+        ("lower_stage_inertia_com", np.array([1.0, 1.0, 10.0]), "triangle inequality"),
+    ],
+)
+def test_bad_parameters_are_named(field, value, message):
+    p = PlatformParameters()
+    setattr(p, field, value)
+    with pytest.raises(ValueError, match=message):
+        validate_parameters(p)
