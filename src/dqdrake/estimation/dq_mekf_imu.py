@@ -8,10 +8,12 @@ time derivative comes from the kinematics (Eqs. 148-150) instead of a random wal
 State: the pose estimate q_hat = q_BI (8), b_hat = [b_omega, b_v, b_n] (9) and the covariance P
 (15x15) of the error state x15 = [vec(dq), b_omega, b_v, b_n] (Eq. 151).
 
-Gravity: ``g_I`` is the gravitational acceleration in I (on the platform [0, 0, +9.81], K_I
-pointing down), so the body's acceleration is c n + q* g_I q minus the lever-arm terms. The
-seed writes Eq. (148) with -q* g^I q, i.e. with g^I taken as the specific force at rest; the
-two differ only in the sign of g, and F15 below carries -2[q* g_I q]^x accordingly.
+Gravity: the body's acceleration is c n + q* g_I q minus the lever-arm terms. For a physical
+accelerometer, n = (a - g)/c (the proper acceleration: at rest it reads "up", as Drake's
+Accelerometer and :class:`dqdrake.sensors.RigidBodyImu` do), ``g_I`` is the gravitational
+acceleration ([0, 0, +9.81] on the platform, K_I down). The seed's IMU reports n = (a + g)/c
+instead (§6.2 item 3), and its Eq. (148), a = c n - q* g^I q, is written for that convention
+with g^I the gravity; feed such measurements with g_I = -g. F15 below carries -2[q* g_I q]^x.
 """
 
 from __future__ import annotations
