@@ -163,9 +163,9 @@ def test_kinematic_and_imu_outputs_at_rest():
     np.testing.assert_allclose(
         platform.GetOutputPort("r_CR_OI_I").Eval(context), [0, 0, -1.2], atol=1e-9
     )
-    # At rest and level the accelerometer reads -g along K_S (up) and the gyro zero.
-    n = platform.GetOutputPort("imu_specific_force").Eval(context)
-    np.testing.assert_allclose(n, [0.0, 0.0, -9.8], atol=1e-3)
+    # At rest the IMU point does not accelerate and the gyro reads zero.
+    a = platform.GetOutputPort("imu_acceleration").Eval(context)
+    np.testing.assert_allclose(a, 0.0, atol=1e-3)
     np.testing.assert_allclose(
         platform.GetOutputPort("imu_angular_velocity").Eval(context), 0.0, atol=1e-5
     )

@@ -119,7 +119,7 @@ class PlatformPlant(Diagram):
     - gamma
     - gamma_dot
     - Omega
-    - imu_specific_force
+    - imu_acceleration
     - imu_angular_velocity
     - thrust
     - thruster_force_torque_S
@@ -131,10 +131,10 @@ class PlatformPlant(Diagram):
     ``valve_command``: 0 (closed) to 1 (open) per thruster; ``thrust``: the thrusts [N] after
     the valves' lag; ``thruster_force_torque_S``: their total force and torque about CR in S.
     ``gimbal_rate_command_applied`` is the shaped command (deadzone, limits, non-operational
-    units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_specific_force``
-    is the accelerometer's truth at r^S_A/CR in S axes: the proper acceleration a - g [m/s^2]
-    (Drake's Accelerometer; at rest it reads -g, "up"); ``imu_angular_velocity`` is omega^S_S/I
-    at the IMU (Drake's Gyroscope). On a discrete plant both come from the plant's sampled
+    units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_acceleration``
+    is the kinematic acceleration a^S_A/I of the IMU point r^S_A/CR in S axes [m/s^2] (Drake's
+    Accelerometer with no gravity; the IMU model adds gravity in the seed's convention);
+    ``imu_angular_velocity`` is omega^S_S/I at the IMU (Drake's Gyroscope). On a discrete plant both come from the plant's sampled
     acceleration output, one plant step behind. ``query_object`` is the SceneGraph's, for
     a MeshcatVisualizer (see :func:`add_platform_visualizer`).
     """
@@ -200,7 +200,7 @@ class PlatformPlant(Diagram):
         )
         X_SA = RigidTransform(p.r_A_CR_S)
         accelerometer = builder.AddNamedSystem(
-            "accelerometer", Accelerometer(model.upper_stage, X_SA, [0.0, 0.0, p.g])
+            "accelerometer", Accelerometer(model.upper_stage, X_SA, np.zeros(3))
         )
         gyroscope = builder.AddNamedSystem("gyroscope", Gyroscope(model.upper_stage, X_SA))
         for sensor in (accelerometer, gyroscope):
@@ -222,7 +222,7 @@ class PlatformPlant(Diagram):
         for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "psi_L", "gamma",
                      "gamma_dot", "Omega"):  # fmt: skip
             builder.ExportOutput(kinematics.GetOutputPort(name), name)
-        builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_specific_force")
+        builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_acceleration")
         builder.ExportOutput(gyroscope.get_measurement_output_port(), "imu_angular_velocity")
         builder.ExportOutput(thrust.get_output_port(), "thrust")
         builder.ExportOutput(thrusters.GetOutputPort("force_torque_S"), "thruster_force_torque_S")

@@ -1,18 +1,26 @@
-"""A pose sensor (VICON-like, or a relative-navigation sensor): attitude and position samples
-with additive white Gaussian noise (seed §4.6 Table 3, §4.7)."""
+"""Pose sensors: VICON (attitude and position in I), the vision system (pose relative to a
+target frame T fixed in I), or a relative-navigation sensor (§4.6 Table 3, §4.7, §6.2 items
+5-6): samples with additive white Gaussian noise, the quaternion renormalised."""
 
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import Context
 
-from dqdrake.algebra import dq_from_pose, dq_translation_in_body, dq_translation_in_parent
-from dqdrake.sensors.sampling import check_rate, sample_count, sample_noise
+from dqdrake.algebra import (
+    dq_conj,
+    dq_from_pose,
+    dq_mul,
+    dq_translation_in_body,
+    dq_translation_in_parent,
+)
+from dqdrake.sensors.sampled_sensor import SampledSensor
+from dqdrake.sensors.sampling import sample_noise
 
 POSITION_FRAMES = ("parent", "body")
 
 
-class PoseSensor(LeafSystem):
+class PoseSensor(SampledSensor):
     """Samples the pose q_XY of a frame X relative to Y at ``rate_hz``.
 
     @system
@@ -24,67 +32,66 @@ class PoseSensor(LeafSystem):
     - attitude_position_measurement
     @endsystem
 
-    ``pose``: q_XY (8). Sample k adds N(0, sigma_q^2) to each quaternion component and
-    renormalises (§4.7), and adds N(0, sigma_r^2) to each component of the position, in
+    ``pose``: q_XY (8). With ``target`` = q_TY (a frame T fixed in Y, e.g. the vision target),
+    the sensor measures q_XT = q_TY* q_XY instead. Sample k adds N(0, sigma_q^2) to each
+    quaternion component and renormalises, and N(0, sigma_r^2) to each position component, in
     ``position_frame`` coordinates: "parent" (r^Y_X/Y, as VICON gives it) or "body" (r^X_X/Y,
-    as §4.7's relative sensor gives r^B_B/D).
+    as §4.7's relative sensor gives r^B_B/D). sigma_q, sigma_r: a number or one per component.
 
-    Outputs (see :mod:`dqdrake.sensors.sampling` for k and timing): ``pose_measurement``
-    [k, q_m (8)], the pose dual quaternion of the noisy attitude and position (Eq. 130);
-    ``attitude_position_measurement`` [k, q_m (4), r^Y_m (3)] (Eq. 137).
+    Outputs ([k, z], :mod:`dqdrake.sensors.sampled_sensor` for timing, dropouts, latency):
+    ``pose_measurement`` [k, q_m (8)], the pose dual quaternion of the noisy attitude and
+    position (Eq. 130); ``attitude_position_measurement`` [k, q_m (4), r_m (3) in the parent
+    frame] (Eq. 137).
     """
 
     def __init__(
         self,
         rate_hz: float,
-        sigma_q: float,
-        sigma_r: float,
+        sigma_q,
+        sigma_r,
         seed: int,
         stream: int = 0,
         position_frame: str = "parent",
+        target: np.ndarray | None = None,
+        **sampling,
     ) -> None:
-        super().__init__()
+        super().__init__(rate_hz, seed, stream, **sampling)
         if position_frame not in POSITION_FRAMES:
             raise ValueError(
                 f"position_frame must be one of {', '.join(POSITION_FRAMES)}, "
                 f"got {position_frame!r}"
             )
-        for name, value in (("sigma_q", sigma_q), ("sigma_r", sigma_r)):
-            if not (np.isfinite(value) and value >= 0.0):
+        scale = np.concatenate(
+            (
+                np.broadcast_to(np.asarray(sigma_q, float), 4),
+                np.broadcast_to(np.asarray(sigma_r, float), 3),
+            )
+        )
+        for name, value in (("sigma_q", scale[:4]), ("sigma_r", scale[4:])):
+            if not (np.all(np.isfinite(value)) and np.all(value >= 0.0)):
                 raise ValueError(f"{name} must be non-negative, got {value}")
-        self._rate = check_rate(rate_hz)
-        self._scale = np.array([sigma_q] * 4 + [sigma_r] * 3)
-        self._seed, self._stream = int(seed), int(stream)
+        self._scale = scale
         self._body = position_frame == "body"
+        self._target_conj = None if target is None else dq_conj(np.asarray(target, float))
         self._pose = self.DeclareVectorInputPort("pose", 8)
-        deps = {self.time_ticket(), self._pose.ticket()}
-        self.DeclareVectorOutputPort(
-            "pose_measurement", 9, self._calc_pose, prerequisites_of_calc=deps
-        )
-        self.DeclareVectorOutputPort(
-            "attitude_position_measurement",
-            8,
-            self._calc_attitude_position,
-            prerequisites_of_calc=deps,
-        )
+        self.declare_measurement(7, z_0=np.array([1.0, 0, 0, 0, 0, 0, 0]))
+        self.declare_output("pose_measurement", 8, self._to_dual_quaternion)
+        self.declare_output("attitude_position_measurement", 7, self._to_parent_position)
 
-    def _calc_sample(self, context: Context) -> np.ndarray:
-        """[k, q_m (4), r_m (3) in the noise frame]."""
+    def measure(self, context: Context, k: int) -> np.ndarray:
+        """[q_m (4), r_m (3) in the noise frame]."""
         q = self._pose.Eval(context)
-        k = sample_count(context.get_time(), self._rate)
+        if self._target_conj is not None:
+            q = dq_mul(self._target_conj, q)
         r = dq_translation_in_body(q) if self._body else dq_translation_in_parent(q)
         noisy = np.concatenate((q[:4], r)) + sample_noise(self._seed, self._stream, k, self._scale)
         noisy[:4] /= np.linalg.norm(noisy[:4])
-        return np.concatenate(([float(k)], noisy))
+        return noisy
 
-    def _calc_pose(self, context: Context, output: BasicVector) -> None:
-        s = self._calc_sample(context)
-        frame = {"r_B": s[5:8]} if self._body else {"r_I": s[5:8]}
-        output.SetFromVector(np.concatenate((s[:1], dq_from_pose(s[1:5], **frame))))
+    def _to_dual_quaternion(self, z: np.ndarray) -> np.ndarray:
+        return dq_from_pose(z[:4], **({"r_B": z[4:]} if self._body else {"r_I": z[4:]}))
 
-    def _calc_attitude_position(self, context: Context, output: BasicVector) -> None:
-        s = self._calc_sample(context)
-        if self._body:
-            pose = dq_from_pose(s[1:5], r_B=s[5:8])
-            s = np.concatenate((s[:5], dq_translation_in_parent(pose)))
-        output.SetFromVector(s)
+    def _to_parent_position(self, z: np.ndarray) -> np.ndarray:
+        if not self._body:
+            return z
+        return np.concatenate((z[:4], dq_translation_in_parent(dq_from_pose(z[:4], r_B=z[4:]))))
