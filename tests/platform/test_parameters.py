@@ -36,3 +36,20 @@ def test_bad_parameters_are_named(field, value, message):
     setattr(p, field, value)
     with pytest.raises(ValueError, match=message):
         validate_parameters(p)
+
+
+def test_parameters_load_from_scenario_yaml_with_overrides():
+    from pydrake.common.yaml import yaml_load_typed
+
+    from dqdrake.platform.plant import make_platform_plant
+
+    text = "m_s: 130.0\nvscmg_radius: 0.25\nT_max: [3, 1, 3, 5, 1, 4.5, 2, 1, 3, 3, 1, 5]\n"
+    p = validate_parameters(yaml_load_typed(schema=PlatformParameters, data=text))
+    assert p.m_s == 130.0 and p.vscmg_radius == 0.25 and p.T_max[3] == 5.0
+    assert p.m_t == 410.0  # the rest keep the seed's defaults
+    model = make_platform_plant(p, "5dof", time_step=0.0)
+    plant = model.plant
+    bodies = [model.lower_stage, model.upper_stage, *model.gimbals, *model.wheels]
+    total = sum(body.default_mass() for body in bodies)
+    assert plant.num_bodies() == 1 + len(bodies)
+    assert total == pytest.approx(410.0)
