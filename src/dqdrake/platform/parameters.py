@@ -25,8 +25,6 @@ The bus (body f) gets the mass, centre of mass and inertia that make the upper s
 CR_I^S_{f+mci} + A_g I_cg A_g^T + A_s I_cs A_s^T + A_t I_ct A_t^T (Eq. 192).
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 
 import numpy as np

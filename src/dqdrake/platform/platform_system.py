@@ -134,8 +134,9 @@ class PlatformPlant(Diagram):
     units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_acceleration``
     is the kinematic acceleration a^S_A/I of the IMU point r^S_A/CR in S axes [m/s^2] (Drake's
     Accelerometer with no gravity; the IMU model adds gravity in the seed's convention);
-    ``imu_angular_velocity`` is omega^S_S/I at the IMU (Drake's Gyroscope). On a discrete plant both come from the plant's sampled
-    acceleration output, one plant step behind. ``query_object`` is the SceneGraph's, for
+    ``imu_angular_velocity`` is omega^S_S/I at the IMU (Drake's Gyroscope). On a discrete
+    plant the acceleration comes from the plant's sampled acceleration output, one plant step
+    behind. ``query_object`` is the SceneGraph's, for
     a MeshcatVisualizer (see :func:`add_platform_visualizer`).
     """
 
