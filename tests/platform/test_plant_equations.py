@@ -167,6 +167,26 @@ def test_3dof_accelerations_satisfy_eq_193():
     assert worst < 1e-9, worst
 
 
+def floor_case(model, context, rng, I_l_CR):
+    """A random state, VSCMG accelerations and thrusts with the seed's variables for the
+    configurations with a floor joint: (upper stage, state dict, forces, R_I<-L)."""
+    random_state(model, context, rng)
+    gamma, gamma_dot, Omega = joint_values(model, context)
+    gamma_ddot, Omega_dot = vscmg_accelerations(model, rng)
+    forces, f_S, tau_S = thrust_forces(model, context, rng.uniform(0, 5, 12))
+    u = model_upper_stage(model, context, gamma)
+    R_IS, R_IL, w_S, V_L = frames(model, context)
+    s = {
+        "R_SL": R_IS.T @ R_IL, "r_L": V_L.rotational()[2],
+        "v_CR_L": R_IL.T @ V_L.translational(), "w_S": w_S,
+        "vscmg": (gamma_dot, gamma_ddot, Omega, Omega_dot),
+        "g_S": R_IS.T @ [0, 0, PARAMS.g], "g_L": R_IL.T @ [0, 0, PARAMS.g],
+        "thrust_torque_S": tau_S, "thrust_force_S": f_S,
+        "I_l_CR": I_l_CR, "m_l": PARAMS.m_l, "r_l": PARAMS.r_l_CR_L, "m_t": PARAMS.m_t,
+    }  # fmt: skip
+    return u, s, forces, R_IL
+
+
 def test_5dof_accelerations_satisfy_eqs_202_203_206():
     model = make_platform_plant(PARAMS, "5dof", time_step=0.0)
     plant, context = model.plant, model.plant.CreateDefaultContext()
@@ -174,34 +194,20 @@ def test_5dof_accelerations_satisfy_eqs_202_203_206():
     I_l_CR = model.lower_stage.default_spatial_inertia().CalcRotationalInertia().CopyToFullMatrix3()
     worst = 0.0
     for _ in range(N_STATES):
-        random_state(model, context, rng)
-        gamma, gamma_dot, Omega = joint_values(model, context)
-        gamma_ddot, Omega_dot = vscmg_accelerations(model, rng)
-        forces, f_S, tau_S = thrust_forces(model, context, rng.uniform(0, 5, 12))
-        u = model_upper_stage(model, context, gamma)
-        R_IS, R_IL, w_S, V_L = frames(model, context)
-        R_SL = R_IS.T @ R_IL
-        r_L = V_L.rotational()[2]
-        v_CR_L = R_IL.T @ V_L.translational()
-        s = {
-            "R_SL": R_SL, "r_L": r_L, "v_CR_L": v_CR_L, "w_S": w_S,
-            "vscmg": (gamma_dot, gamma_ddot, Omega, Omega_dot),
-            "g_S": R_IS.T @ [0, 0, PARAMS.g], "g_L": R_IL.T @ [0, 0, PARAMS.g],
-            "thrust_torque_S": tau_S, "thrust_force_S": f_S,
-            "I_l_CR": I_l_CR, "m_l": PARAMS.m_l, "r_l": PARAMS.r_l_CR_L, "m_t": PARAMS.m_t,
-        }  # fmt: skip
+        u, s, forces, R_IL = floor_case(model, context, rng, I_l_CR)
         x = solve_linear(five_dof_residual, 6, u, s)
         w_dot, uv_dot, r_dot = x[:3], x[3:5], x[5]
-        w_L = np.array([0.0, 0.0, r_L])
-        a_CR_I = R_IL @ (np.array([*uv_dot, 0.0]) + np.cross(w_L, v_CR_L))
+        w_L = np.array([0.0, 0.0, s["r_L"]])
+        a_CR_I = R_IL @ (np.array([*uv_dot, 0.0]) + np.cross(w_L, s["v_CR_L"]))
         v_dot = np.zeros(plant.num_velocities())
         v_dot[model.joint_velocity_indices("floor")] = [a_CR_I[0], a_CR_I[1], r_dot]
         # Ball joint velocities: w^L_S/L = R_LS w^S - [0, 0, r_L]; their derivative.
+        R_SL, w_S = s["R_SL"], s["w_S"]
         w_SL_S = w_S - R_SL @ w_L
         v_dot[model.joint_velocity_indices("air_bearing")] = R_SL.T @ (
             np.cross(w_SL_S, w_S) + w_dot
         ) - np.array([0, 0, r_dot])
-        fill_vscmg(model, v_dot, gamma_ddot, Omega_dot)
+        fill_vscmg(model, v_dot, *s["vscmg"][1::2])
         worst = max(worst, check_inverse_dynamics(model, context, v_dot, forces))
     assert worst < 1e-9, worst
 
@@ -213,25 +219,12 @@ def test_2plus1dof_accelerations_satisfy_eqs_211_213():
     I_l_CR = model.lower_stage.default_spatial_inertia().CalcRotationalInertia().CopyToFullMatrix3()
     worst = 0.0
     for _ in range(N_STATES):
-        random_state(model, context, rng)
-        gamma, gamma_dot, Omega = joint_values(model, context)
-        gamma_ddot, Omega_dot = vscmg_accelerations(model, rng)
-        forces, f_S, tau_S = thrust_forces(model, context, rng.uniform(0, 5, 12))
-        u = model_upper_stage(model, context, gamma)
-        R_IS, R_IL, _, V_L = frames(model, context)
-        r_L = V_L.rotational()[2]
-        v_CR_L = R_IL.T @ V_L.translational()
-        s = {
-            "R_SL": R_IS.T @ R_IL, "r_L": r_L, "v_CR_L": v_CR_L,
-            "vscmg": (gamma_dot, gamma_ddot, Omega, Omega_dot),
-            "g_L": R_IL.T @ [0, 0, PARAMS.g], "thrust_torque_S": tau_S, "thrust_force_S": f_S,
-            "I_l_CR": I_l_CR, "m_l": PARAMS.m_l, "r_l": PARAMS.r_l_CR_L, "m_t": PARAMS.m_t,
-        }  # fmt: skip
+        u, s, forces, R_IL = floor_case(model, context, rng, I_l_CR)
         x = solve_linear(two_plus_one_residual, 3, u, s)
-        w_L = np.array([0.0, 0.0, r_L])
-        a_CR_I = R_IL @ (np.array([*x[:2], 0.0]) + np.cross(w_L, v_CR_L))
+        w_L = np.array([0.0, 0.0, s["r_L"]])
+        a_CR_I = R_IL @ (np.array([*x[:2], 0.0]) + np.cross(w_L, s["v_CR_L"]))
         v_dot = np.zeros(plant.num_velocities())
         v_dot[model.joint_velocity_indices("floor")] = [a_CR_I[0], a_CR_I[1], x[2]]
-        fill_vscmg(model, v_dot, gamma_ddot, Omega_dot)
+        fill_vscmg(model, v_dot, *s["vscmg"][1::2])
         worst = max(worst, check_inverse_dynamics(model, context, v_dot, forces))
     assert worst < 1e-9, worst
