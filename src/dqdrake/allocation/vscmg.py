@@ -1,0 +1,156 @@
+"""VSCMG control-moment allocation (seed §6.3), as plain functions.
+
+The VSCMG part of the upper stage's attitude equation (Eq. 215, the A_g I_cg gamma_ddot term
+neglected as in §6.3.1) is linear in the commands y = [gamma_dot, Omega_dot]:
+
+    [C D] y = L_tau,   C = -A_t I_ws diag(Omega) - [omega]^x A_g I_cg - V (I_cs - I_ct),
+                       D = -A_s I_ws,   L_tau = tau_c + omega x (A_s I_ws Omega)   (Eqs. 216-220)
+
+with V = [(J_i K_i^T + K_i J_i^T) omega]_i. The commands are the weighted minimum-norm solution
+y* = W^1/2 (Q W^1/2)^+ L (Eqs. 221, 226) for the mode's W (Eqs. 223-225), or, in CMG mode, the
+singularity-robust inverse of Eqs. (227)-(230). Wheel-speed equalization (Eqs. 231-234) adds
+the row [0, E] y = -k2 J_w to Q y = L. Only the operational units take commands (Eq. 237); the
+momentum of every wheel enters L_tau.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from dqdrake.algebra import skew
+from dqdrake.platform.parameters import vscmg_axes_at
+
+MODES = ("vscmg", "rw", "cmg")
+
+
+@dc.dataclass(frozen=True)
+class VscmgAllocationConfig:
+    """Mode and weights (§6.3.2; §6.7.1 used VSCMG mode with w1 = w2 = 0.01), the CMG-mode
+    singularity-robust parameters (Eqs. 228-230; not given by the seed: Wie's usual values),
+    equalization gain k2 (0: off), and which units are operational (§6.3.5)."""
+
+    mode: str = "vscmg"
+    w1: float = 0.01
+    w2: float = 0.01
+    alpha_0: float = 0.01
+    mu: float = 10.0
+    epsilon_0: float = 0.01
+    dither_rate: float = np.pi / 2
+    dither_phases: tuple = (0.0, np.pi / 2, np.pi)
+    k2: float = 0.0
+    operational: tuple = (True, True, True, True)
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}, got {self.mode!r}")
+        if not any(self.operational):
+            raise ValueError("at least one VSCMG must be operational")
+
+
+@dc.dataclass(frozen=True)
+class Cluster:
+    """The cluster's geometry and inertias (from PlatformParameters)."""
+
+    axes_0: tuple
+    I_ws: np.ndarray
+    I_cs: np.ndarray
+    I_cg: np.ndarray
+    I_ct: np.ndarray
+
+    @classmethod
+    def from_parameters(cls, p) -> Cluster:
+        return cls(p.vscmg_axes(), p.I_ws, p.I_cs, p.I_cg, p.I_ct)
+
+
+@dc.dataclass(frozen=True)
+class Allocation:
+    """gamma_dot and Omega_dot commands (4 each, zero for non-operational units), the
+    condition numbers of C and D (operational columns), and Q, L actually solved."""
+
+    gamma_dot: np.ndarray
+    Omega_dot: np.ndarray
+    sigma_c: float
+    cond_D: float
+    Q: np.ndarray
+    L: np.ndarray
+
+
+def steering_terms(cluster: Cluster, gamma, Omega, omega_S, tau_c):
+    """(C, D, L_tau) of Eqs. (216)-(220) for all four units."""
+    A_g, A_s, A_t = vscmg_axes_at(cluster.axes_0, np.asarray(gamma, float))
+    omega = np.asarray(omega_S, float)
+    Omega = np.asarray(Omega, float)
+    V = np.column_stack(
+        [
+            (np.outer(A_s[:, i], A_t[:, i]) + np.outer(A_t[:, i], A_s[:, i])) @ omega
+            for i in range(A_s.shape[1])
+        ]
+    )
+    C = (
+        -A_t @ np.diag(cluster.I_ws * Omega)
+        - skew(omega) @ A_g @ np.diag(cluster.I_cg)
+        - V @ np.diag(cluster.I_cs - cluster.I_ct)
+    )
+    D = -A_s @ np.diag(cluster.I_ws)
+    L_tau = np.asarray(tau_c, float) + np.cross(omega, A_s @ (cluster.I_ws * Omega))
+    return C, D, L_tau
+
+
+def weighted_minimum_norm(Q: np.ndarray, L: np.ndarray, W_diag: np.ndarray) -> np.ndarray:
+    """y* = W^1/2 (Q W^1/2)^+ L (Eq. 226) for a diagonal W >= 0."""
+    W_half = np.sqrt(W_diag)
+    return W_half * (np.linalg.pinv(Q * W_half) @ L)
+
+
+def allocate(
+    cluster: Cluster, config: VscmgAllocationConfig, gamma, Omega, omega_S, tau_c, t: float = 0.0
+) -> Allocation:
+    """The gimbal-rate and wheel-acceleration commands for the control torque tau_c (in S)."""
+    on = np.flatnonzero(config.operational)
+    C_all, D_all, L_tau = steering_terms(cluster, gamma, Omega, omega_S, tau_c)
+    C, D = C_all[:, on], D_all[:, on]
+    sigma_c = float(np.linalg.cond(C))
+    cond_D = float(np.linalg.cond(D))
+    n = len(on)
+    Q = np.hstack((C, D))
+    L = L_tau
+    if config.k2 > 0.0:
+        # Eqs. (231)-(234): J_w = 1/2 |P Omega|^2 with P = I - 1 1^T / n; dJ_w/dt = -k2 J_w.
+        P = np.eye(n) - np.ones((n, n)) / n
+        Omega_e = P @ np.asarray(Omega, float)[on]
+        Q = np.vstack((Q, np.concatenate((np.zeros(n), Omega_e @ P))))
+        L = np.concatenate((L, [-config.k2 * 0.5 * Omega_e @ Omega_e]))
+    if config.mode == "cmg":
+        gamma_dot, Omega_dot = _singularity_robust(C, L_tau, config, t), np.zeros(n)
+    else:
+        if config.mode == "rw":
+            W = np.concatenate((np.zeros(n), np.ones(n)))  # Eq. (224)
+        else:
+            W = np.concatenate((np.full(n, config.w1 * np.exp(-config.w2 * sigma_c)), np.ones(n)))
+        y = weighted_minimum_norm(Q, L, W)
+        gamma_dot, Omega_dot = y[:n], y[n:]
+    full_rate, full_accel = np.zeros(4), np.zeros(4)
+    full_rate[on], full_accel[on] = gamma_dot, Omega_dot
+    return Allocation(full_rate, full_accel, sigma_c, cond_D, Q, L)
+
+
+def _singularity_robust(C, L_tau, config: VscmgAllocationConfig, t: float) -> np.ndarray:
+    """gamma_dot = W C^T (C W C^T + V)^-1 L_tau with the dithered V of Eq. (228) and the
+    weight W of Eq. (230) (diagonal 1, off-diagonal alpha)."""
+    alpha = config.alpha_0 * np.exp(-config.mu * np.linalg.det(C @ C.T))
+    e1, e2, e3 = (
+        config.epsilon_0 * np.sin(config.dither_rate * t + phi) for phi in config.dither_phases
+    )
+    V = alpha * np.array([[1.0, e3, e2], [e3, 1.0, e1], [e2, e1, 1.0]])
+    n = C.shape[1]
+    W = np.full((n, n), alpha) + (1.0 - alpha) * np.eye(n)
+    return W @ C.T @ np.linalg.solve(C @ W @ C.T + V, L_tau)
+
+
+def torque_for_two_plus_one(tau_S: np.ndarray, R_IS: np.ndarray) -> np.ndarray:
+    """§6.3.4: the first two inertial torque coordinates zeroed (the floor takes them)."""
+    tau_I = R_IS @ tau_S
+    tau_I[:2] = 0.0
+    return R_IS.T @ tau_I
