@@ -1,0 +1,141 @@
+"""Pulse-width modulation of the thrusters with a Schmitt trigger (seed §6.5).
+
+Every carrier period (10 Hz) each thruster's commanded thrust T_i sets a duty cycle
+T_i / T_i,max clipped to [0, 1] (100% for T_i,max <= T_i <= T_i,max,LP, Figure 50); a Schmitt
+trigger (dead zone with hysteresis) gates it: the thruster turns on when T_i > T_on and off when
+T_i < T_off, and between the two keeps its previous state. The valve opens at the start of the
+period and closes after duty x period.
+
+The edges happen at their exact times: opening at the periodic event, closing where a witness
+function (the time to that valve's close) crosses zero, which the simulator isolates; the
+valve command is a function of time and the period's schedule, so no plant step quantises it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import (
+    BasicVector,
+    Context,
+    LeafSystem,
+    UnrestrictedUpdateEvent,
+    WitnessFunctionDirection,
+)
+
+N_THRUSTERS = 12
+
+
+def schmitt(on: np.ndarray, T: np.ndarray, T_on: float, T_off: float) -> np.ndarray:
+    """The trigger's new state: on above T_on, off below T_off, unchanged between."""
+    return np.where(T > T_on, True, np.where(T < T_off, False, on))
+
+
+def duty_cycle(T: np.ndarray, T_max: np.ndarray, on: np.ndarray) -> np.ndarray:
+    """T / T_max clipped to [0, 1], zero where the trigger is off (Figure 50)."""
+    return np.where(on, np.clip(T / T_max, 0.0, 1.0), 0.0)
+
+
+class PwmSchmitt(LeafSystem):
+    """Thrust commands to valve open/closed commands.
+
+    @system
+    name: PwmSchmitt
+    input_ports:
+    - thrust_command
+    output_ports:
+    - valve_command
+    - duty_cycle
+    @endsystem
+
+    ``thrust_command``: T_i [N] (12), read at the start of each carrier period;
+    ``valve_command``: 1 (open) or 0 (closed) per thruster; ``duty_cycle``: this period's duty.
+    The simulator must have an accuracy set (``context.SetAccuracy``) to isolate the edges.
+    """
+
+    def __init__(
+        self,
+        T_max: np.ndarray,
+        T_on: float = 0.1,
+        T_off: float = 0.075,
+        carrier_hz: float = 10.0,
+    ) -> None:
+        super().__init__()
+        self._T_max = np.asarray(T_max, float)
+        if self._T_max.shape != (N_THRUSTERS,) or np.any(self._T_max <= 0.0):
+            raise ValueError(f"T_max must be {N_THRUSTERS} positive thrusts")
+        if not 0.0 <= T_off <= T_on:
+            raise ValueError(f"need 0 <= T_off <= T_on, got T_off={T_off}, T_on={T_on}")
+        if not carrier_hz > 0.0:
+            raise ValueError(f"carrier_hz must be positive, got {carrier_hz}")
+        self._T_on, self._T_off, self._P = float(T_on), float(T_off), 1.0 / carrier_hz
+        self._T = self.DeclareVectorInputPort("thrust_command", N_THRUSTERS)
+        # [trigger on (12), duty (12), closed this period (12), period start]
+        self._x = self.DeclareDiscreteState(BasicVector(np.zeros(3 * N_THRUSTERS + 1)))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(self._P, 0.0, self._start_period)
+        # One witness per valve: the time left to its closing (the simulator isolates the zero).
+        self._witnesses = [
+            self.MakeWitnessFunction(
+                f"valve {i + 1} closing",
+                WitnessFunctionDirection.kPositiveThenNonPositive,
+                lambda context, i=i: (
+                    self._close_times(self._state(context))[i] - context.get_time()
+                ),
+                UnrestrictedUpdateEvent(
+                    lambda context, event, state, i=i: self._close(context, state, i)
+                ),
+            )
+            for i in range(N_THRUSTERS)
+        ]
+        state = {self.discrete_state_ticket(self._x)}
+        self.DeclareVectorOutputPort(
+            "valve_command",
+            N_THRUSTERS,
+            self._calc_valves,
+            prerequisites_of_calc=state | {self.time_ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "duty_cycle",
+            N_THRUSTERS,
+            lambda context, out: out.SetFromVector(
+                self._state(context)[N_THRUSTERS : 2 * N_THRUSTERS]
+            ),
+            prerequisites_of_calc=state,
+        )
+
+    def DoGetWitnessFunctions(self, context: Context):
+        """The valves that close inside this period (0 < duty < 1). The set must not depend on
+        the time within the period: a step's start and end must see the same witnesses."""
+        duty = self._state(context)[N_THRUSTERS : 2 * N_THRUSTERS]
+        return [self._witnesses[i] for i in np.flatnonzero((duty > 0.0) & (duty < 1.0))]
+
+    def _state(self, context: Context) -> np.ndarray:
+        return context.get_discrete_state(self._x).get_value()
+
+    def _close_times(self, x: np.ndarray) -> np.ndarray:
+        return x[-1] + x[N_THRUSTERS : 2 * N_THRUSTERS] * self._P
+
+    def _close(self, context: Context, state, i: int) -> None:
+        """The isolated crossing may lie an ulp before the close time: mark the valve closed
+        so that the next step sees it closed from its start."""
+        x = self._state(context).copy()
+        x[2 * N_THRUSTERS + i] = 1.0
+        state.get_mutable_discrete_state().get_mutable_vector(0).SetFromVector(x)
+
+    def _start_period(self, context: Context, state) -> None:
+        x = self._state(context).copy()
+        t = context.get_time()
+        T = self._T.Eval(context)
+        on = schmitt(x[:N_THRUSTERS] > 0.5, T, self._T_on, self._T_off)
+        x[:N_THRUSTERS] = on
+        x[N_THRUSTERS : 2 * N_THRUSTERS] = duty_cycle(T, self._T_max, on)
+        x[2 * N_THRUSTERS : 3 * N_THRUSTERS] = 0.0
+        x[-1] = t
+        state.get_mutable_discrete_state().get_mutable_vector(0).SetFromVector(x)
+
+    def _calc_valves(self, context: Context, output: BasicVector) -> None:
+        x = self._state(context)
+        elapsed = context.get_time() - x[-1]
+        duty, closed = x[N_THRUSTERS : 2 * N_THRUSTERS], x[2 * N_THRUSTERS : 3 * N_THRUSTERS]
+        # A full duty keeps the valve open up to and including the next period's start.
+        open_ = ((elapsed < duty * self._P) | (duty >= 1.0)) & (closed < 0.5)
+        output.SetFromVector(open_.astype(float))

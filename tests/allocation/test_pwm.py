@@ -1,0 +1,76 @@
+"""PWM + Schmitt trigger (§6.5): mean thrust, exact edges, hysteresis, saturation."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, Integrator
+
+from dqdrake.allocation.pwm import PwmSchmitt, duty_cycle, schmitt
+from dqdrake.platform.parameters import PlatformParameters
+
+T_MAX = PlatformParameters().T_max
+
+
+def open_time(T, duration, T_max=T_MAX, initial_on=None):
+    """Integral of each valve command over [0, duration] (Drake's Integrator), with the
+    commanded thrusts held."""
+    builder = DiagramBuilder()
+    pwm = builder.AddSystem(PwmSchmitt(T_max))
+    source = builder.AddSystem(ConstantVectorSource(np.asarray(T, float)))
+    integral = builder.AddSystem(Integrator(12))
+    builder.Connect(source.get_output_port(), pwm.get_input_port())
+    builder.Connect(pwm.GetOutputPort("valve_command"), integral.get_input_port())
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    context.SetAccuracy(1e-12)
+    if initial_on is not None:
+        x = pwm.GetMyContextFromRoot(context).get_discrete_state_vector().CopyToVector()
+        x[:12] = initial_on  # the trigger's state
+        pwm.GetMyMutableContextFromRoot(context).SetDiscreteState(x)
+    simulator = Simulator(diagram, context)
+    simulator.AdvanceTo(duration)
+    return integral.GetMyContextFromRoot(context).get_continuous_state_vector().CopyToVector()
+
+
+def test_mean_thrust_over_whole_periods_equals_the_command():
+    rng = np.random.default_rng(0)
+    T = rng.uniform(0.11, 1.0, 12) * T_MAX  # all above T_on = 0.1 N (T_max >= 0.88 N)
+    T = np.maximum(T, 0.11)
+    mean = open_time(T, 1.0) / 1.0 * T_MAX  # ten whole periods
+    np.testing.assert_allclose(mean, T, atol=1e-9)
+
+
+def test_full_thrust_opens_the_valve_for_the_whole_period():
+    T = 1.2 * T_MAX  # between T_max and T_max,LP = 1.5 T_max: duty 100%
+    np.testing.assert_allclose(open_time(T, 0.5), 0.5, atol=1e-12)
+
+
+def test_hysteresis_between_t_off_and_t_on():
+    T = np.full(12, 0.09)  # between T_off = 0.075 and T_on = 0.1
+    assert np.all(open_time(T, 0.5) == 0.0)  # starting off: stays off
+    on = open_time(T, 0.5, initial_on=np.ones(12))  # starting on: stays on
+    np.testing.assert_allclose(on, 0.5 * 0.09 / T_MAX, atol=1e-12)
+    np.testing.assert_array_equal(
+        schmitt(np.array([True, False]), np.array([0.05, 0.2]), 0.1, 0.075), [False, True]
+    )
+
+
+def test_edges_are_exact():
+    # One thruster at 30% duty: the valve closes at 0.03 s into each period, to the isolation
+    # accuracy, whatever the integrator would otherwise step.
+    T = np.zeros(12)
+    T[0] = 0.3 * T_MAX[0]
+    t = open_time(T, 0.35)  # 3 whole periods + 0.05 s of the 4th (valve closed after 0.03)
+    assert t[0] == pytest.approx(4 * 0.03, abs=1e-10)
+
+
+def test_duty_cycle_is_clipped():
+    np.testing.assert_allclose(
+        duty_cycle(np.array([-1.0, 0.5, 2.0]), np.ones(3), np.ones(3, bool)), [0.0, 0.5, 1.0]
+    )
+
+
+def test_bad_thresholds_are_named():
+    with pytest.raises(ValueError, match="T_off <= T_on"):
+        PwmSchmitt(T_MAX, T_on=0.05, T_off=0.075)
