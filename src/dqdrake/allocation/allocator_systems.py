@@ -1,0 +1,163 @@
+"""The allocators as 100 Hz Drake systems around the cores of ``vscmg`` and ``thruster_lp``."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+from dqdrake.algebra import quat_to_rotation
+from dqdrake.allocation.thruster_lp import ThrusterLp
+from dqdrake.allocation.vscmg import (
+    MODES,
+    Cluster,
+    VscmgAllocationConfig,
+    allocate,
+    torque_for_two_plus_one,
+)
+
+
+class VscmgAllocator(LeafSystem):
+    """Control torque to gimbal-rate and wheel-acceleration commands (§6.3), every
+    ``period`` seconds, held between updates.
+
+    @system
+    name: VscmgAllocator
+    input_ports:
+    - torque_command
+    - gamma
+    - Omega
+    - omega_SI_S
+    - q_SI
+    output_ports:
+    - gimbal_rate_command
+    - wheel_acceleration_command
+    - diagnostics
+    @endsystem
+
+    ``torque_command``: tau^S_c (3); ``q_SI`` is read only with ``two_plus_one`` (§6.3.4: the
+    first two inertial torque coordinates are zeroed). ``diagnostics``: [sigma_c = cond(C),
+    cond(D), mode index in ("vscmg", "rw", "cmg")].
+    """
+
+    def __init__(
+        self,
+        cluster: Cluster,
+        config: VscmgAllocationConfig | None = None,
+        period: float = 0.01,
+        two_plus_one: bool = False,
+    ) -> None:
+        super().__init__()
+        self._cluster, self._config = cluster, config or VscmgAllocationConfig()
+        self._two_plus_one = two_plus_one
+        self._tau = self.DeclareVectorInputPort("torque_command", 3)
+        self._gamma = self.DeclareVectorInputPort("gamma", 4)
+        self._Omega = self.DeclareVectorInputPort("Omega", 4)
+        self._omega = self.DeclareVectorInputPort("omega_SI_S", 3)
+        self._q = self.DeclareVectorInputPort("q_SI", 4)
+        self._x = self.DeclareDiscreteState(11)  # [gamma_dot (4), Omega_dot (4), diagnostics]
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        state = {self.discrete_state_ticket(self._x)}
+        for name, part in (
+            ("gimbal_rate_command", slice(0, 4)),
+            ("wheel_acceleration_command", slice(4, 8)),
+            ("diagnostics", slice(8, 11)),
+        ):
+            self.DeclareVectorOutputPort(
+                name,
+                part.stop - part.start,
+                lambda context, out, part=part: out.SetFromVector(
+                    context.get_discrete_state(self._x).get_value()[part]
+                ),
+                prerequisites_of_calc=state,
+            )
+
+    def _update(self, context: Context, state) -> None:
+        tau = self._tau.Eval(context)
+        if self._two_plus_one:
+            tau = torque_for_two_plus_one(tau, quat_to_rotation(self._q.Eval(context)))
+        a = allocate(
+            self._cluster,
+            self._config,
+            self._gamma.Eval(context),
+            self._Omega.Eval(context),
+            self._omega.Eval(context),
+            tau,
+            t=context.get_time(),
+        )
+        mode = float(MODES.index(self._config.mode))
+        state.get_mutable_vector(self._x).SetFromVector(
+            np.concatenate((a.gamma_dot, a.Omega_dot, [a.sigma_c, a.cond_D, mode]))
+        )
+
+
+class ThrusterAllocator(LeafSystem):
+    """Control force and torque to thruster thrusts by the LP of §6.4, every ``period``
+    seconds, held between updates.
+
+    @system
+    name: ThrusterAllocator
+    input_ports:
+    - force_torque_command
+    - q_SI
+    output_ports:
+    - thrust_command
+    - lp_status
+    @endsystem
+
+    ``force_torque_command``: u = [f^I_c,1, f^I_c,2, tau^S_c] (5). ``configuration``: "5dof"
+    uses u as given; "3dof" zeroes the force (§6.4.4); "2+1dof" zeroes the first two inertial
+    torque coordinates (§6.4.3). ``lp_status``: [1 if u was produced exactly, |u - P T|_1,
+    the number of infeasible updates so far]. With the ``stop`` policy an infeasible update
+    commands no thrust and :meth:`stop_reason` says why the run must end.
+    """
+
+    def __init__(self, lp: ThrusterLp, period: float = 0.01, configuration: str = "5dof") -> None:
+        super().__init__()
+        if configuration not in ("3dof", "5dof", "2+1dof"):
+            raise ValueError(f"configuration must be 3dof, 5dof or 2+1dof, got {configuration!r}")
+        self._lp, self._configuration = lp, configuration
+        self._u = self.DeclareVectorInputPort("force_torque_command", 5)
+        self._q = self.DeclareVectorInputPort("q_SI", 4)
+        # [T (12), feasible, violation, infeasible count, time of the first infeasible update]
+        x0 = np.concatenate((np.zeros(12), [1.0, 0.0, 0.0, -1.0]))
+        self._x = self.DeclareDiscreteState(BasicVector(x0))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        state = {self.discrete_state_ticket(self._x)}
+        self.DeclareVectorOutputPort(
+            "thrust_command",
+            12,
+            lambda context, out: out.SetFromVector(self._state(context)[:12]),
+            prerequisites_of_calc=state,
+        )
+        self.DeclareVectorOutputPort(
+            "lp_status",
+            3,
+            lambda context, out: out.SetFromVector(self._state(context)[12:15]),
+            prerequisites_of_calc=state,
+        )
+
+    def _state(self, context: Context) -> np.ndarray:
+        return context.get_discrete_state(self._x).get_value()
+
+    def _update(self, context: Context, state) -> None:
+        u = self._u.Eval(context).copy()
+        q = self._q.Eval(context)
+        if self._configuration == "3dof":
+            u[:2] = 0.0
+        elif self._configuration == "2+1dof":
+            u[2:] = torque_for_two_plus_one(u[2:], quat_to_rotation(q))
+        result = self._lp.solve(u, q)
+        x = self._state(context).copy()
+        x[:12], x[12], x[13] = result.T, float(result.feasible), result.violation
+        if not result.feasible:
+            x[14] += 1.0
+            if x[15] < 0.0:
+                x[15] = context.get_time()
+        state.get_mutable_vector(self._x).SetFromVector(x)
+
+    def stop_reason(self, context: Context) -> str | None:
+        """Why the run must end (an infeasible LP under the ``stop`` policy), or None."""
+        x = self._state(context)
+        if self._lp.policy == "stop" and x[14] > 0:
+            return f"thruster LP infeasible at t={x[15]:.2f} s"
+        return None

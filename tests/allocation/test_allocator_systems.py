@@ -1,0 +1,92 @@
+"""The allocators as 100 Hz systems: held outputs equal the cores; the LP's policies and
+configuration variants."""
+
+import numpy as np
+import pytest
+
+from dqdrake.allocation.allocator_systems import ThrusterAllocator, VscmgAllocator
+from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
+from dqdrake.allocation.vscmg import Cluster, VscmgAllocationConfig, allocate
+from dqdrake.platform.parameters import PlatformParameters
+
+P0 = PlatformParameters()
+CLUSTER = Cluster.from_parameters(P0)
+
+
+def step(system, context):
+    update = system.EvalUniquePeriodicDiscreteUpdate(context)
+    context.SetDiscreteState(update.get_vector(0).CopyToVector())
+
+
+def test_vscmg_allocator_holds_the_core_commands():
+    config = VscmgAllocationConfig(operational=(True, True, True, False))
+    system = VscmgAllocator(CLUSTER, config)
+    context = system.CreateDefaultContext()
+    inputs = {
+        "torque_command": np.array([0.01, -0.02, 0.03]),
+        "gamma": np.radians([183.25, 359.37, 124.90, 0.0]),
+        "Omega": np.array([188.2, 185.9, 187.6, 0.0]),
+        "omega_SI_S": np.array([0.01, 0.0, 0.05]),
+        "q_SI": np.array([1.0, 0, 0, 0]),
+    }
+    for name, value in inputs.items():
+        system.GetInputPort(name).FixValue(context, value)
+    step(system, context)
+    a = allocate(
+        CLUSTER,
+        config,
+        inputs["gamma"],
+        inputs["Omega"],
+        inputs["omega_SI_S"],
+        inputs["torque_command"],
+    )
+    np.testing.assert_allclose(
+        system.GetOutputPort("gimbal_rate_command").Eval(context), a.gamma_dot
+    )
+    np.testing.assert_allclose(
+        system.GetOutputPort("wheel_acceleration_command").Eval(context), a.Omega_dot
+    )
+    np.testing.assert_allclose(
+        system.GetOutputPort("diagnostics").Eval(context), [a.sigma_c, a.cond_D, 0.0]
+    )
+
+
+def make_lp(policy="stop"):
+    return ThrusterLp(P0.thruster_directions, P0.thruster_positions, 1.5 * P0.T_max, policy=policy)
+
+
+@pytest.mark.parametrize("configuration", ["5dof", "3dof", "2+1dof"])
+def test_thruster_allocator_produces_the_variant_of_the_command(configuration):
+    system = ThrusterAllocator(make_lp(), configuration=configuration)
+    context = system.CreateDefaultContext()
+    q = np.array([np.cos(0.2), 0.0, 0.0, np.sin(0.2)])
+    u = np.array([0.5, -0.3, 0.0, 0.0, 0.2])
+    system.GetInputPort("force_torque_command").FixValue(context, u)
+    system.GetInputPort("q_SI").FixValue(context, q)
+    step(system, context)
+    T = system.GetOutputPort("thrust_command").Eval(context)
+    produced = allocation_matrix(P0.thruster_directions, P0.thruster_positions, q) @ T
+    want = u.copy()
+    if configuration == "3dof":
+        want[:2] = 0.0
+    np.testing.assert_allclose(produced, want, atol=1e-9)
+    assert system.GetOutputPort("lp_status").Eval(context)[0] == 1.0
+
+
+def test_infeasible_command_under_each_policy():
+    u = np.array([50.0, 0.0, 0.0, 0.0, 0.0])
+    for policy in ("stop", "least_violation"):
+        system = ThrusterAllocator(make_lp(policy))
+        context = system.CreateDefaultContext()
+        system.GetInputPort("force_torque_command").FixValue(context, u)
+        system.GetInputPort("q_SI").FixValue(context, [1.0, 0, 0, 0])
+        step(system, context)
+        feasible, violation, count = system.GetOutputPort("lp_status").Eval(context)
+        assert feasible == 0.0 and count == 1.0
+        T = system.GetOutputPort("thrust_command").Eval(context)
+        if policy == "stop":
+            assert system.stop_reason(context) == "thruster LP infeasible at t=0.00 s"
+            assert np.all(T == 0.0)
+        else:
+            assert system.stop_reason(context) is None
+            assert 0.0 < violation < 50.0 and T.max() > 0.0
