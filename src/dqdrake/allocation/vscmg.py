@@ -99,7 +99,12 @@ def steering_terms(cluster: Cluster, gamma, Omega, omega_S, tau_c):
 
 
 def weighted_minimum_norm(Q: np.ndarray, L: np.ndarray, W_diag: np.ndarray) -> np.ndarray:
-    """y* = W^1/2 (Q W^1/2)^+ L (Eq. 226) for a diagonal W >= 0."""
+    """y* = W^1/2 (Q W^1/2)^+ L (Eq. 226) for a diagonal W >= 0: with Q W^1/2 of full row
+    rank this is W Q^T (Q W Q^T)^-1 L (a small solve), else the pseudo-inverse."""
+    QW = Q * W_diag
+    G = QW @ Q.T
+    if np.linalg.cond(G) < 1e10:
+        return QW.T @ np.linalg.solve(G, L)
     W_half = np.sqrt(W_diag)
     return W_half * (np.linalg.pinv(Q * W_half) @ L)
 
