@@ -1,5 +1,6 @@
 """Reference generators and pose-tracking controllers (seed Chapters 3 and 5)."""
 
+from dqdrake.control.euler_reference import EulerAttitudeReference, EulerSinusoid
 from dqdrake.control.inertial_from_relative import InertialFromRelative
 from dqdrake.control.laws import (
     pose_error_feedback,
@@ -15,6 +16,8 @@ from dqdrake.control.velocity_free import VelocityFreePoseTracker, VelocityFreeP
 
 __all__ = [
     "DualVelocityReference",
+    "EulerAttitudeReference",
+    "EulerSinusoid",
     "InertialFromRelative",
     "PoseError",
     "SinusoidalDualVelocity",
