@@ -9,14 +9,12 @@ from __future__ import annotations
 import numpy as np
 
 from dqdrake.algebra import (
-    dq_conj,
-    dq_mul,
-    dq_to_six,
     dq_translation_in_body,
     dq_translation_in_parent,
     quat_conj,
     quat_mul,
 )
+from dqdrake.estimation.dq_mekf import pose_error
 
 # Which covariance-diagonal entries are the variances of the six pose error components.
 POSE_COVARIANCE_ENTRIES = {
@@ -32,8 +30,7 @@ def pose_error_state(kind: str, q_hat: np.ndarray, q: np.ndarray) -> np.ndarray:
     estimate q_hat (8): vec(q_hat* q) for the DQ-MEKF, [vec(q_hat_r* q_r), r^B - r_hat^B] for
     the additive filters (Appendices A-B)."""
     if kind in ("dq_mekf", "dq_mekf_imu"):
-        dq = dq_mul(dq_conj(q_hat), q)
-        return dq_to_six(dq if dq[0] >= 0.0 else -dq)
+        return pose_error(q_hat, q)
     dq_r = quat_mul(quat_conj(q_hat[:4]), q[:4])
     dq_r = dq_r if dq_r[0] >= 0.0 else -dq_r
     return np.concatenate((dq_r[1:], dq_translation_in_body(q) - dq_translation_in_body(q_hat)))

@@ -112,6 +112,25 @@ class Innovation:
     S: np.ndarray
 
 
+def aligned(z_q: np.ndarray, q_hat: np.ndarray) -> np.ndarray:
+    """A measured (dual) quaternion in the sign closest to q_hat: q and -q are the same pose."""
+    z_q = np.asarray(z_q, dtype=float)
+    return -z_q if z_q[:4] @ q_hat[:4] < 0.0 else z_q
+
+
+def apply_update(estimate, nu: np.ndarray, H: np.ndarray, R: np.ndarray):
+    """The Kalman update for innovation nu (Eqs. 96-101, Joseph form), then the multiplicative
+    reset of q_hat (Eqs. 133-136) and the additive update of the biases, for any estimate
+    with fields q_hat (8), b_hat and P whose error state starts with vec(dq) (6)."""
+    q = estimate.q_hat
+    dx, P_plus, S = kalman_update(estimate.P, H, R, nu)  # dx of Eq. (132)
+    q_plus = dq_normalize(dq_mul(q, reset_dual_quaternion(dx[:6])))  # Eq. (133)
+    return (
+        dc.replace(estimate, q_hat=q_plus, b_hat=estimate.b_hat + dx[6:], P=P_plus),
+        Innovation(nu, S),
+    )
+
+
 def update_pose(
     estimate: DqMekfEstimate, q_m: np.ndarray, R: np.ndarray
 ) -> tuple[DqMekfEstimate, Innovation]:
@@ -120,12 +139,9 @@ def update_pose(
 
     q_m and -q_m are the same pose: the measurement is taken in the sign closest to q_hat.
     """
-    q, b, P = estimate.q_hat, estimate.b_hat, estimate.P
-    z = np.asarray(q_m, dtype=float)
-    if z[:4] @ q[:4] < 0.0:
-        z = -z
+    q = estimate.q_hat
     # z_hat = q_hat dq with dq = 1.
-    return _update(q, b, P, z - q, pose_measurement_jacobian(q), R)
+    return apply_update(estimate, aligned(q_m, q) - q, pose_measurement_jacobian(q), R)
 
 
 def pose_position_measurement_jacobian(q_hat: np.ndarray) -> np.ndarray:
@@ -141,24 +157,19 @@ def update_pose_position(
 ) -> tuple[DqMekfEstimate, Innovation]:
     """Measurement update with a measured attitude q_m (4) and position r^I_B/I (3) of
     covariance R (7x7), Eqs. (137)-(138); q_m is taken in the sign closest to q_hat."""
-    q, b, P = estimate.q_hat, estimate.b_hat, estimate.P
-    z_q = np.asarray(q_m, dtype=float)
-    if z_q @ q[:4] < 0.0:
-        z_q = -z_q
-    z = np.concatenate((z_q, r_m_I))
+    q = estimate.q_hat
+    z = np.concatenate((aligned(q_m, q), r_m_I))
     z_hat = np.concatenate((q[:4], dq_translation_in_parent(q)))
-    return _update(q, b, P, z - z_hat, pose_position_measurement_jacobian(q), R)
+    return apply_update(estimate, z - z_hat, pose_position_measurement_jacobian(q), R)
 
 
-def _update(q, b, P, nu, H, R) -> tuple[DqMekfEstimate, Innovation]:
-    dx, P_plus, S = kalman_update(P, H, R, nu)  # dx of Eq. (132)
-    q_plus = dq_normalize(dq_mul(q, reset_dual_quaternion(dx[:6])))  # Eq. (133)
-    return DqMekfEstimate(q_plus, b + dx[6:], P_plus), Innovation(nu, S)
+def pose_error(q_hat: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """vec(q_hat* q) (6), q taken in the hemisphere of q_hat."""
+    dq = dq_mul(dq_conj(q_hat), q)
+    return dq_to_six(dq if dq[0] >= 0.0 else -dq)
 
 
 def error_state(q_hat: np.ndarray, b_hat: np.ndarray, q: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """x12 - x12_hat = [vec(q_hat* q), b - b_hat] (Eq. 126), q in the hemisphere of q_hat."""
-    dq = dq_mul(dq_conj(q_hat), q)
-    if dq[0] < 0.0:
-        dq = -dq
-    return np.concatenate((dq_to_six(dq), b - b_hat))
+    """x - x_hat = [vec(q_hat* q), b - b_hat] (Eq. 126; x12, or x15 of §4.5), q in the
+    hemisphere of q_hat."""
+    return np.concatenate((pose_error(q_hat, q), b - b_hat))

@@ -29,12 +29,11 @@ from dqdrake.algebra import (
     dq_left_matrix_8x6,
     dq_mul,
     dq_normalize,
-    dq_to_six,
     quat_to_rotation,
     skew,
 )
-from dqdrake.estimation.dq_mekf import Innovation, reset_dual_quaternion
-from dqdrake.estimation.kalman import covariance_step, kalman_update
+from dqdrake.estimation.dq_mekf import Innovation, aligned, apply_update
+from dqdrake.estimation.kalman import covariance_step
 
 _SCALAR_20 = [0, 4, 8, 12, 16]
 
@@ -169,24 +168,11 @@ def update_pose(
 ) -> tuple[DqMekfImuEstimate, Innovation]:
     """Measurement update with a measured pose q_m (8, taken in q_hat's hemisphere) of
     covariance R (8x8): Eqs. (130), (156)-(157), the reset (133)-(136) and b_n+ = b_n- + db_n."""
-    q, b, P = estimate.q_hat, estimate.b_hat, estimate.P
-    z = np.asarray(q_m, dtype=float)
-    if z[:4] @ q[:4] < 0.0:
-        z = -z
-    nu = z - q  # z_hat = q_hat dq with dq = 1
-    dx, P_plus, S = kalman_update(P, pose_measurement_jacobian(q), R, nu)
-    q_plus = dq_normalize(dq_mul(q, reset_dual_quaternion(dx[:6])))
-    return DqMekfImuEstimate(q_plus, b + dx[6:], P_plus), Innovation(nu, S)
+    q = estimate.q_hat
+    # z_hat = q_hat dq with dq = 1.
+    return apply_update(estimate, aligned(q_m, q) - q, pose_measurement_jacobian(q), R)
 
 
 def dual_velocity(estimate: DqMekfImuEstimate, omega_m: np.ndarray) -> np.ndarray:
     """[omega_hat, v_hat] = [omega_m - b_omega, -b_v] (Eqs. 116, 147)."""
     return np.concatenate((omega_m - estimate.b_hat[0:3], -estimate.b_hat[3:6]))
-
-
-def error_state(q_hat: np.ndarray, b_hat: np.ndarray, q: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """x15 - x15_hat = [vec(q_hat* q), b - b_hat], q in the hemisphere of q_hat."""
-    dq = dq_mul(dq_conj(q_hat), q)
-    if dq[0] < 0.0:
-        dq = -dq
-    return np.concatenate((dq_to_six(dq), b - b_hat))
