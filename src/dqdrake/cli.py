@@ -136,34 +136,31 @@ def cmd_run(args: argparse.Namespace) -> int:
     summary = result.summary()
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
-    if isinstance(scenario, FilterBench):
+    bench = isinstance(scenario, FilterBench)
+    if bench:
         if not args.no_plots and result.times.size:
             plot_filter_bench(result, scenario, out)
-        print(f"{scenario.name}: outputs in {out}/")
-        print(_metrics_table(summary))
-        print(bench_table(scenario, summary["metrics"]))
-        return 0 if result.status == "completed" else 2
-    if scenario.branches:
+    elif scenario.branches:
         # Figures 31-34: the branches overlaid (the replay shows single loops only).
         if not args.no_plots and result.times.size:
             plot_comparison(branch_logs(scenario, result), out)
-        print(f"{scenario.name}: outputs in {out}/")
-        print(_metrics_table(summary))
-        return 0 if result.status == "completed" else 2
-    if not args.no_plots:
-        plot_pose_tracking(result, out)
-        if "relative_pose" in result.logs:
-            plot_reference_motion(result, out)
-        if "mass_inertia_estimate" in result.logs:
-            v_M = vectorize_dual_inertia(
-                dual_inertia_matrix(scenario.body.mass, scenario.body.inertia)
-            )
-            e = scenario.environment
-            plot_estimates(result, v_M, e.f_d if e is not None else np.zeros(6), out)
-    if not args.no_replay:
-        write_replay(result, scenario, out / "replay.html")
+    else:
+        if not args.no_plots:
+            plot_pose_tracking(result, out)
+            if "relative_pose" in result.logs:
+                plot_reference_motion(result, out)
+            if "mass_inertia_estimate" in result.logs:
+                v_M = vectorize_dual_inertia(
+                    dual_inertia_matrix(scenario.body.mass, scenario.body.inertia)
+                )
+                e = scenario.environment
+                plot_estimates(result, v_M, e.f_d if e is not None else np.zeros(6), out)
+        if not args.no_replay:
+            write_replay(result, scenario, out / "replay.html")
     print(f"{scenario.name}: outputs in {out}/")
     print(_metrics_table(summary))
+    if bench:
+        print(bench_table(scenario, summary["metrics"]))
     return 0 if result.status == "completed" else 2
 
 

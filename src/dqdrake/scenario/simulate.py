@@ -206,15 +206,14 @@ def simulate(
     metrics: dict[str, float | None] = {}
     finite = np.all(np.isfinite(np.hstack(list(logs.values()))), axis=1)
     n = len(times) if finite.all() else int(np.argmin(finite))
-    if n > 0 and bench:
+    if n > 0:
         logs = {k: v[:n] for k, v in logs.items()}
         times = times[:n]
-        metrics = bench_metrics(scenario, logs, times)
-    elif n > 0:
-        logs = {k: v[:n] for k, v in logs.items()}
-        times = times[:n]
-        for loop in scenario.loops():
-            metrics.update(loop_metrics(scenario, loop, logs, times))
+        if bench:
+            metrics = bench_metrics(scenario, logs, times)
+        else:
+            for loop in scenario.loops():
+                metrics.update(loop_metrics(scenario, loop, logs, times))
     return SimulationResult(
         scenario=scenario.name,
         seed=scenario.seed,
