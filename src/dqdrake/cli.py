@@ -91,16 +91,6 @@ def bench_table(bench: FilterBench, metrics: dict) -> str:
     return "\n".join(lines)
 
 
-def branch_logs(scenario, result) -> list[tuple[str, dict]]:
-    """(branch name, its logs without the prefix, with "t") for each branch."""
-    runs = []
-    for branch in scenario.branches:
-        prefix = f"{branch.name}_"
-        logs = {k[len(prefix) :]: v for k, v in result.logs.items() if k.startswith(prefix)}
-        runs.append((branch.name, {"t": result.times, **logs}))
-    return runs
-
-
 def cmd_list(args: argparse.Namespace) -> int:
     for path in shipped_scenarios():
         scenario = load_scenario(path)
@@ -109,16 +99,8 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
-    from dqdrake.analysis.bench_plots import plot_filter_bench
     from dqdrake.analysis.diagram_graph import write_diagram_graph
-    from dqdrake.analysis.plots import (
-        plot_comparison,
-        plot_estimates,
-        plot_pose_tracking,
-        plot_reference_motion,
-    )
-    from dqdrake.analysis.replay import write_replay
+    from dqdrake.scenario.kinds import kind_of
 
     if args.duration is not None and not args.duration > 0.0:
         raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
@@ -136,30 +118,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     summary = result.summary()
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
-    bench = isinstance(scenario, FilterBench)
-    if bench:
-        if not args.no_plots and result.times.size:
-            plot_filter_bench(result, scenario, out)
-    elif scenario.branches:
-        # Figures 31-34: the branches overlaid (the replay shows single loops only).
-        if not args.no_plots and result.times.size:
-            plot_comparison(branch_logs(scenario, result), out)
-    else:
-        if not args.no_plots:
-            plot_pose_tracking(result, out)
-            if "relative_pose" in result.logs:
-                plot_reference_motion(result, out)
-            if "mass_inertia_estimate" in result.logs:
-                v_M = vectorize_dual_inertia(
-                    dual_inertia_matrix(scenario.body.mass, scenario.body.inertia)
-                )
-                e = scenario.environment
-                plot_estimates(result, v_M, e.f_d if e is not None else np.zeros(6), out)
-        if not args.no_replay:
-            write_replay(result, scenario, out / "replay.html")
+    kind_of(scenario).write_outputs(result, scenario, out, not args.no_plots, not args.no_replay)
     print(f"{scenario.name}: outputs in {out}/")
     print(_metrics_table(summary))
-    if bench:
+    if isinstance(scenario, FilterBench):
         print(bench_table(scenario, summary["metrics"]))
     return 0 if result.status == "completed" else 2
 

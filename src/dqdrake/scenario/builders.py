@@ -57,7 +57,6 @@ from dqdrake.scenario.schema import (
     Branch,
     DqMekfEstimator,
     Ellipse,
-    FilterBench,
     InertiaFree,
     OrbitalReference,
     Scenario,
@@ -274,13 +273,15 @@ def _add_loop(builder: DiagramBuilder, scenario: Scenario, loop: Branch, referen
     return sources
 
 
-def build_diagram(scenario: Scenario | FilterBench) -> Diagram:
-    """The Diagram of ``scenario`` (one closed loop, one per branch, or a filter bench), with
-    named subsystems and ``log_*`` loggers."""
-    if isinstance(scenario, FilterBench):
-        from dqdrake.scenario.bench import build_bench_diagram
+def build_diagram(scenario) -> Diagram:
+    """The Diagram of a scenario of any kind, with named subsystems and ``log_*`` loggers."""
+    from dqdrake.scenario.kinds import kind_of
 
-        return build_bench_diagram(scenario)
+    return kind_of(scenario).build_diagram(scenario)
+
+
+def build_loop_diagram(scenario: Scenario) -> Diagram:
+    """The Diagram of a closed-loop scenario: one loop, or one per branch."""
     validate(scenario)
     builder = DiagramBuilder()
     reference = builder.AddNamedSystem("reference", make_reference(scenario.reference))

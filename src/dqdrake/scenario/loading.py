@@ -10,10 +10,8 @@ import numpy as np
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-from dqdrake.scenario.schema import FilterBench, Scenario, ScenarioError, validate, validate_bench
-
-REQUIRED_KEYS = ("name", "body", "initial_state", "reference", "controller", "simulation")
-BENCH_REQUIRED_KEYS = ("kind", "name", "truth", "pose_sensor", "filters", "simulation")
+from dqdrake.scenario.kinds import kind_named
+from dqdrake.scenario.schema import ScenarioError
 
 
 class _Tagged(dict):
@@ -128,39 +126,31 @@ def _check_scalar(value, annotation, path: str) -> None:
         raise ScenarioError(f"{path} must be {expected}, got {value!r}")
 
 
-def parse_scenario(text: str, source: str = "<string>") -> Scenario | FilterBench:
-    """A validated :class:`Scenario` (a closed loop) or, for ``kind: filter_bench``, a
-    :class:`FilterBench` from YAML text; errors name ``source`` and the field."""
+def parse_scenario(text: str, source: str = "<string>"):
+    """A validated scenario from YAML text: a closed-loop :class:`Scenario` when there is no
+    ``kind:``, else the schema of that kind (see :mod:`dqdrake.scenario.kinds`); errors name
+    ``source`` and the field."""
     try:
         raw = yaml.load(text, Loader=_TagLoader)
     except yaml.YAMLError as error:
         raise ScenarioError(f"{source}: not valid YAML: {error}") from None
     try:
-        kind = raw.get("kind") if isinstance(raw, dict) else None
-        if kind not in (None, "filter_bench"):
-            raise ScenarioError(
-                f"kind must be filter_bench, or absent for a closed loop, got {kind!r}"
-            )
-        bench = kind == "filter_bench"
-        schema, required = (
-            (FilterBench, BENCH_REQUIRED_KEYS) if bench else (Scenario, REQUIRED_KEYS)
-        )
-        _check_keys(raw, schema, "")
-        if not bench and "branches" in raw:
-            required = tuple(k for k in required if k != "controller")
+        kind = kind_named(raw.get("kind") if isinstance(raw, dict) else None)
+        _check_keys(raw, kind.schema, "")
+        required = kind.required_keys_of(raw) if kind.required_keys_of else kind.required_keys
         missing = [k for k in required if k not in raw]
         if missing:
             raise ScenarioError(f"missing required key(s) {', '.join(missing)}")
         try:
-            scenario = yaml_load_typed(schema=schema, data=text)
+            scenario = yaml_load_typed(schema=kind.schema, data=text)
         except (RuntimeError, ValueError, TypeError) as error:
             raise ScenarioError(str(error)) from None
-        return validate_bench(scenario) if bench else validate(scenario)
+        return kind.validate(scenario)
     except ScenarioError as error:
         raise ScenarioError(f"{source}: {error}") from None
 
 
-def load_scenario(path: str | Path) -> Scenario:
+def load_scenario(path: str | Path):
     """Load and validate a scenario file (see ``scenarios/`` for examples)."""
     path = Path(path)
     if not path.is_file():

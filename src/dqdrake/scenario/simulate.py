@@ -14,16 +14,8 @@ from pydrake.systems.framework import Diagram, EventStatus
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.analysis.identification import min_singular_value
 from dqdrake.analysis.metrics import steady_state_metrics
-from dqdrake.scenario.bench import bench_metrics
-from dqdrake.scenario.builders import build_diagram, create_initial_context
-from dqdrake.scenario.schema import (
-    FIXED_STEP_INTEGRATORS,
-    FilterBench,
-    InertiaFree,
-    Scenario,
-    validate,
-    validate_bench,
-)
+from dqdrake.scenario.kinds import kind_of
+from dqdrake.scenario.schema import FIXED_STEP_INTEGRATORS, InertiaFree, Scenario
 
 ProgressCallback = Callable[[float, float], None]
 
@@ -56,9 +48,11 @@ class SimulationResult:
         }
 
 
-def _state_monitor(diagram: Diagram) -> tuple[Callable, list[str]]:
+def _state_monitor(
+    diagram: Diagram, stop_check: Callable | None = None
+) -> tuple[Callable, list[str]]:
     """A Simulator monitor that stops the run on a non-finite continuous or discrete state
-    (a diverged filter), recording why."""
+    (a diverged filter), or when ``stop_check(context)`` gives a reason, recording why."""
     reasons: list[str] = []
 
     def monitor(context) -> EventStatus:
@@ -71,6 +65,11 @@ def _state_monitor(diagram: Diagram) -> tuple[Callable, list[str]]:
         if not finite:
             reasons.append(f"stopped at t={context.get_time():.2f} s: non-finite state")
             return EventStatus.ReachedTermination(diagram, reasons[-1])
+        if stop_check is not None:
+            reason = stop_check(context)
+            if reason is not None:
+                reasons.append(f"stopped at t={context.get_time():.2f} s: {reason}")
+                return EventStatus.ReachedTermination(diagram, reasons[-1])
         return EventStatus.Succeeded()
 
     return monitor, reasons
@@ -147,7 +146,7 @@ def identification_metrics(
 
 
 def simulate(
-    scenario: Scenario | FilterBench,
+    scenario,
     duration: float | None = None,
     progress: ProgressCallback | None = None,
 ) -> SimulationResult:
@@ -159,13 +158,13 @@ def simulate(
     ``duration`` overrides ``scenario.simulation.duration``; ``progress(t, t_final)`` is called
     about a hundred times along the run.
     """
-    bench = isinstance(scenario, FilterBench)
-    validate_bench(scenario) if bench else validate(scenario)
+    kind = kind_of(scenario)
+    kind.validate(scenario)
     t_final = float(duration if duration is not None else scenario.simulation.duration)
     if not t_final > 0.0:
         raise ValueError(f"duration must be positive, got {t_final}")
-    diagram = build_diagram(scenario)
-    context = diagram.CreateDefaultContext() if bench else create_initial_context(scenario, diagram)
+    diagram = kind.build_diagram(scenario)
+    context = kind.create_context(scenario, diagram)
     simulator = Simulator(diagram, context)
     sim = scenario.simulation
     ResetIntegratorFromFlags(simulator, sim.integrator, sim.max_step)
@@ -174,7 +173,9 @@ def simulate(
         integrator.set_fixed_step_mode(True)
     else:
         integrator.set_target_accuracy(sim.accuracy)
-    monitor, reasons = _state_monitor(diagram)
+    monitor, reasons = _state_monitor(
+        diagram, kind.stop_check(diagram) if kind.stop_check else None
+    )
     simulator.set_monitor(monitor)
     simulator.Initialize()
 
@@ -209,11 +210,7 @@ def simulate(
     if n > 0:
         logs = {k: v[:n] for k, v in logs.items()}
         times = times[:n]
-        if bench:
-            metrics = bench_metrics(scenario, logs, times)
-        else:
-            for loop in scenario.loops():
-                metrics.update(loop_metrics(scenario, loop, logs, times))
+        metrics = kind.metrics(scenario, logs, times)
     return SimulationResult(
         scenario=scenario.name,
         seed=scenario.seed,
