@@ -1,0 +1,161 @@
+"""Plots of quadrotor runs: position steps, the reorientation comparison, rotors, and the
+motor step response of the test stand."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from dqdrake.algebra import quat_to_euler321
+from dqdrake.quadrotor.metrics import axis_deviation, eigenaxis_errors
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _runs(result, scenario) -> list[tuple[str, dict]]:
+    from dqdrake.quadrotor.scenario import prefix
+
+    runs = []
+    for c in scenario.controllers:
+        p = prefix(c)
+        logs = {k[len(p) :]: v for k, v in result.logs.items() if k.startswith(p)}
+        runs.append((c.name or c.attitude_error, logs))
+    return runs
+
+
+def plot_position_steps(result, scenario, out: Path) -> list[Path]:
+    """position.png (r against r_ref) and attitude.png (Euler angles, error angle)."""
+    t, ref = result.times, result.logs["reference"]
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 7))
+    for name, logs in _runs(result, scenario):
+        for k, ax in enumerate(axes):
+            ax.plot(t, logs["body_state"][:, 4 + k], label=name, linewidth=1.2)
+    tol = scenario.reference.tolerance_m
+    for k, ax in enumerate(axes):
+        ax.plot(t, ref[:, k], "k--", linewidth=0.8, label="reference")
+        ax.fill_between(t, ref[:, k] - tol, ref[:, k] + tol, color="0.85", label=f"±{tol} m")
+        ax.set_ylabel(f"{'xyz'[k]} [m]")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle("Position steps")
+    paths = [_save(fig, out / "position.png")]
+    paths.append(_plot_attitude(result, scenario, out))
+    return paths
+
+
+def _plot_attitude(result, scenario, out: Path) -> Path:
+    t = result.times
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+    for name, logs in _runs(result, scenario):
+        euler = np.degrees([quat_to_euler321(q) for q in logs["body_state"][:, 0:4]])
+        for k, label in enumerate(("psi", "theta", "phi")):
+            axes[0].plot(t, euler[:, k], label=f"{name} {label}", linewidth=1.0)
+        a = eigenaxis_errors(logs["body_state"][:, 0:4], logs["desired_attitude"])
+        axes[1].semilogy(t, np.degrees(np.linalg.norm(a, axis=1)) + 1e-6, label=name)
+    axes[0].set_ylabel("3-2-1 Euler angles [deg]")
+    axes[1].set_ylabel("error angle alpha [deg]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8, ncol=3)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle("Attitude (error angle of Eq. 32, shortest path)")
+    return _save(fig, out / "attitude.png")
+
+
+def plot_reorientation(result, scenario, out: Path) -> list[Path]:
+    """reorientation.png: error angle, eigenaxis deviation from the initial axis, and the
+    rotation angle travelled, per controller."""
+    t = result.times
+    threshold = scenario.reference.threshold_deg
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 8))
+    for name, logs in _runs(result, scenario):
+        a = eigenaxis_errors(logs["body_state"][:, 0:4], logs["desired_attitude"])
+        alpha = np.degrees(np.linalg.norm(a, axis=1))
+        below = np.flatnonzero(alpha < threshold)
+        end = below[0] if below.size else len(t)
+        omega = np.linalg.norm(logs["body_state"][:, 7:10], axis=1)
+        travelled = np.concatenate(([0.0], np.cumsum(0.5 * (omega[1:] + omega[:-1]) * np.diff(t))))
+        axes[0].plot(t, alpha, label=name)
+        axes[1].plot(t[:end], np.degrees(axis_deviation(a[:end])), label=name)
+        axes[2].plot(
+            t, np.degrees(travelled), label=f"{name}: {math.degrees(travelled[-1]):.1f} deg"
+        )
+    axes[0].axhline(threshold, color="k", linestyle=":", linewidth=0.8)
+    axes[1].axhline(2.0, color="k", linestyle=":", linewidth=0.8, label="2 deg")
+    axes[0].set_ylabel("error angle [deg]")
+    axes[1].set_ylabel(f"axis deviation [deg]\n(until error < {threshold:g} deg)")
+    axes[1].set_yscale("symlog", linthresh=1.0)
+    axes[1].set_ylim(0.0, 200.0)
+    axes[2].set_ylabel("rotation travelled [deg]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle("Large reorientation: eigenaxis vs Euler-angle error")
+    return [_save(fig, out / "reorientation.png"), _plot_attitude(result, scenario, out)]
+
+
+def plot_rotors(result, scenario, out: Path) -> Path:
+    """rotors.png: rotor speeds and thrusts (with the commanded thrusts) per controller."""
+    t = result.times
+    runs = _runs(result, scenario)
+    fig, axes = plt.subplots(2, len(runs), sharex=True, figsize=(6 * len(runs), 6), squeeze=False)
+    for col, (name, logs) in enumerate(runs):
+        for j in range(4):
+            axes[0, col].plot(t, logs["rotor_speed"][:, j], label=f"omega_{j + 1}", linewidth=1.0)
+            line = axes[1, col].plot(t, logs["thrust"][:, j], label=f"T_{j + 1}", linewidth=1.0)
+            axes[1, col].plot(
+                t, logs["thrust_command"][:, j], ":", color=line[0].get_color(), linewidth=0.8
+            )
+        axes[0, col].set_title(name)
+        axes[0, col].set_ylabel("rotor speed [rad/s]")
+        axes[1, col].set_ylabel("thrust [N] (dotted: command)")
+        axes[1, col].set_xlabel("t [s]")
+        for ax in axes[:, col]:
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8, ncol=4)
+    return _save(fig, out / "rotors.png")
+
+
+def plot_motor_step(scenario, out: Path) -> Path:
+    """motor_step_response.png: the test-stand step up and back down around hover, with the
+    measured time constants (the asymmetric response of §II-B)."""
+    from dqdrake.quadrotor.test_stand import measured_time_constant, motor_step_response
+
+    p = scenario.vehicle
+    high = p.omega_0 + 0.25 * (p.omega_max - p.omega_0)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for start, end, label in ((p.omega_0, high, "up"), (high, p.omega_0, "down")):
+        t, omega = motor_step_response(p, start, end)
+        tau = measured_time_constant(t, omega[:, 0], end)
+        ax.plot(t * 1e3, omega[:, 0], label=f"step {label}: measured tau = {tau * 1e3:.1f} ms")
+    ax.set_xlabel("t after the duty step [ms]")
+    ax.set_ylabel("rotor speed [rad/s]")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    ax.set_title(
+        f"Motor step response (tau_up = {p.tau_up * 1e3:g} ms, tau_down = {p.tau_down * 1e3:g} ms)"
+    )
+    return _save(fig, out / "motor_step_response.png")
+
+
+def plot_run(result, scenario, out: Path) -> list[Path]:
+    from dqdrake.quadrotor.scenario import PositionSteps
+
+    if isinstance(scenario.reference, PositionSteps):
+        paths = plot_position_steps(result, scenario, out)
+    else:
+        paths = plot_reorientation(result, scenario, out)
+    return [*paths, plot_rotors(result, scenario, out), plot_motor_step(scenario, out)]
