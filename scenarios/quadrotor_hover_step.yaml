@@ -8,7 +8,8 @@ name: quadrotor_hover_step
 description: >-
   Quadrotor (1.2 kg, l = 0.23 m, BLDC rotors with tau_up = 40 ms, tau_down = 70 ms) holding
   hover at 1 m, then stepping 2 m along x at t = 1 s and 1.5 m along y at t = 8 s with the
-  eigenaxis controller; each step must settle within 0.05 m, altitude held.
+  eigenaxis controller; each step must settle within 0.05 m before the next, with the altitude
+  held within 0.05 m.
 seed: 1
 vehicle:
   mass: 1.2
@@ -35,6 +36,7 @@ reference: !PositionSteps
     - {time: 1.0, position: [2.0, 0.0, 1.0], yaw_deg: 0.0}
     - {time: 8.0, position: [2.0, 1.5, 1.0], yaw_deg: 0.0}
   tolerance_m: 0.05
+  altitude_tolerance_m: 0.05
 controllers:
   - name: ""
     attitude_error: eigenaxis

@@ -75,6 +75,17 @@ class InertiaFreePoseTracker(LeafSystem):
             ),
             prerequisites_of_calc={self.all_input_ports_ticket()},
         )
+        # The adaptation rates depend on the terms only, not on the estimates being integrated.
+        self._rates = self.DeclareCacheEntry(
+            "adaptation_rates",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(None),
+                calc=lambda context, value: value.set_value(
+                    adaptation_rates_from_terms(self._gains, self._model, self._terms.Eval(context))
+                ),
+            ),
+            prerequisites_of_calc={self._terms.ticket()},
+        )
         self.DeclareVectorOutputPort("dual_force", 6, self._calc_force)
         self.DeclareVectorOutputPort(
             "mass_inertia_estimate",
@@ -120,7 +131,7 @@ class InertiaFreePoseTracker(LeafSystem):
         if not self._adaptive or context.get_time() < self._freeze_until:
             derivatives.get_mutable_vector().SetFromVector(np.zeros(13))
             return
-        dv, df = adaptation_rates_from_terms(self._gains, self._model, self._terms.Eval(context))
+        dv, df = self._rates.Eval(context)
         if not self._adapt_disturbance:
             df = np.zeros(6)
         derivatives.get_mutable_vector().SetFromVector(np.concatenate((dv, df)))

@@ -8,7 +8,7 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSyst
 from pydrake.systems.primitives import FirstOrderLowPassFilter, Gain, Multiplexer
 from pydrake.systems.sensors import Accelerometer, Gyroscope
 
-from dqdrake.algebra import rotation_to_quat
+from dqdrake.algebra import dq_from_pose, rotation_to_quat
 from dqdrake.platform.actuators import (
     FloorSlope,
     ServoGains,
@@ -40,11 +40,14 @@ class PlatformKinematics(LeafSystem):
     - gamma
     - gamma_dot
     - Omega
+    - pose
+    - dual_velocity
     @endsystem
 
     q_SI (4, scalar first: the quaternion of R_I<-S), omega^S_S/I (3), r^I_CR/OI and v^I_CR/I (3
     each), the lower stage's yaw psi_L (1, Eq. 207), gimbal angles and rates and wheel speeds (4
-    each, rad and rad/s).
+    each, rad and rad/s); ``pose`` q_SI as a dual quaternion with r^I_CR/OI (8) and
+    ``dual_velocity`` w^S_S/I = [omega^S_S/I, R_S<-I v^I_CR/I] (6), the filters' truth.
     """
 
     def __init__(self, model: PlatformModel) -> None:
@@ -92,6 +95,20 @@ class PlatformKinematics(LeafSystem):
         out("gamma", N_VSCMG, lambda c: self._x.Eval(c)[self._gq], self._x)
         out("gamma_dot", N_VSCMG, lambda c: self._x.Eval(c)[self._gv], self._x)
         out("Omega", N_VSCMG, lambda c: self._x.Eval(c)[self._wv], self._x)
+        out("pose", 8, self._pose, self._poses)
+        out("dual_velocity", 6, self._dual_velocity, self._velocities)
+
+    def _pose(self, context: Context) -> np.ndarray:
+        X_IS = self._poses.Eval(context)[self._S]
+        q_SI = rotation_to_quat(X_IS.rotation().matrix())
+        return dq_from_pose(q_SI, r_I=self._poses.Eval(context)[self._L].translation())
+
+    def _dual_velocity(self, context: Context) -> np.ndarray:
+        R_IS = self._R_IS(context)
+        V = self._velocities.Eval(context)
+        return np.concatenate(
+            (R_IS.T @ V[self._S].rotational(), R_IS.T @ V[self._L].translational())
+        )
 
     def _R_IS(self, context: Context) -> np.ndarray:
         return self._poses.Eval(context)[self._S].rotation().matrix()
@@ -119,6 +136,8 @@ class PlatformPlant(Diagram):
     - gamma
     - gamma_dot
     - Omega
+    - pose
+    - dual_velocity
     - imu_acceleration
     - imu_angular_velocity
     - thrust
@@ -221,7 +240,7 @@ class PlatformPlant(Diagram):
             shaper.GetInputPort("wheel_acceleration_command"), "wheel_acceleration_command"
         )
         for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "psi_L", "gamma",
-                     "gamma_dot", "Omega"):  # fmt: skip
+                     "gamma_dot", "Omega", "pose", "dual_velocity"):  # fmt: skip
             builder.ExportOutput(kinematics.GetOutputPort(name), name)
         builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_acceleration")
         builder.ExportOutput(gyroscope.get_measurement_output_port(), "imu_angular_velocity")

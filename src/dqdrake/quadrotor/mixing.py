@@ -7,7 +7,7 @@ With the linearised drag delta_j = c T_j (Eq. 8), Eqs. (14)-(15) are linear in t
     [M_y]   [ l   0  -l   0 ] [T_3]
     [M_z]   [ c  -c   c  -c ] [T_4]
 
-Its determinant is -16 c l^2 (non-zero for l, c > 0), so the thrusts are unique for every
+Its determinant is -8 c l^2 (non-zero for l, c > 0), so the thrusts are unique for every
 wrench; the inverse is closed form.
 """
 

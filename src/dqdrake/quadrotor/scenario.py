@@ -61,12 +61,14 @@ class PositionStep:
 @dc.dataclass
 class PositionSteps:
     """Hover set points: ``position_0`` / ``yaw_0_deg`` until the first step, then each step.
-    A step settles when |r - r_ref| stays within ``tolerance_m`` before the next one."""
+    A step settles when |r - r_ref| stays within ``tolerance_m`` before the next one; the
+    altitude is held when |z - z_ref| stays within ``altitude_tolerance_m`` throughout."""
 
     position_0: np.ndarray = dc.field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
     yaw_0_deg: float = 0.0
     steps: list[PositionStep] = dc.field(default_factory=list)
     tolerance_m: float = 0.05
+    altitude_tolerance_m: float = 0.05
 
 
 @dc.dataclass
@@ -170,6 +172,7 @@ def _validate_reference(r) -> None:
     if isinstance(r, PositionSteps):
         r.position_0 = _vector(r.position_0, 3, "reference.position_0")
         _positive(r.tolerance_m, "reference.tolerance_m")
+        _positive(r.altitude_tolerance_m, "reference.altitude_tolerance_m")
         previous = 0.0
         for i, step in enumerate(r.steps):
             step.position = _vector(step.position, 3, f"reference.steps[{i}].position")

@@ -18,6 +18,7 @@ from dqdrake.scenario.kinds import kind_of
 from dqdrake.scenario.schema import FIXED_STEP_INTEGRATORS, InertiaFree, Scenario
 
 ProgressCallback = Callable[[float, float], None]
+CHECK_PERIOD = 0.01  # [s] of simulated time between the monitor's checks
 
 
 @dc.dataclass
@@ -54,8 +55,13 @@ def _state_monitor(
     """A Simulator monitor that stops the run on a non-finite continuous or discrete state
     (a diverged filter), or when ``stop_check(context)`` gives a reason, recording why."""
     reasons: list[str] = []
+    last_check = [-np.inf]
 
     def monitor(context) -> EventStatus:
+        # Checked every CHECK_PERIOD of simulated time, not at every step of a 1 ms plant.
+        if context.get_time() < last_check[0] + CHECK_PERIOD:
+            return EventStatus.Succeeded()
+        last_check[0] = context.get_time()
         x = context.get_continuous_state_vector().CopyToVector()
         discrete = context.get_discrete_state()
         finite = np.all(np.isfinite(x)) and all(
@@ -155,7 +161,8 @@ def simulate(
     A run that fails (non-finite state, overflow, integrator failure) returns with status
     "stopped", the reason, and the logs and metrics up to the last finite sample.
 
-    ``duration`` overrides ``scenario.simulation.duration``; ``progress(t, t_final)`` is called
+    The run starts at the initial context's time (0 unless the kind sets another) and lasts
+    ``duration`` (default ``scenario.simulation.duration``); ``progress(t, t_final)`` is called
     about a hundred times along the run.
     """
     kind = kind_of(scenario)
@@ -179,16 +186,17 @@ def simulate(
     simulator.set_monitor(monitor)
     simulator.Initialize()
 
+    t_start = context.get_time()
     wall_start = time.perf_counter()
     chunks = 100
     for k in range(1, chunks + 1):
         try:
-            status = simulator.AdvanceTo(t_final * k / chunks)
+            status = simulator.AdvanceTo(t_start + t_final * k / chunks)
         except (RuntimeError, ArithmeticError) as error:
             reasons.append(f"simulation failed at t={context.get_time():.2f} s: {error}")
             break
         if progress is not None:
-            progress(context.get_time(), t_final)
+            progress(context.get_time() - t_start, t_final)
         if status.reason() != status.ReturnReason.kReachedBoundaryTime:
             break
     wall_time = time.perf_counter() - wall_start

@@ -1,0 +1,193 @@
+"""Plots and the Meshcat replay of a platform run, laid out like the seed's Figures 51-108."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321
+from dqdrake.analysis.plots import _figure
+
+EULER = ("psi (yaw)", "theta (pitch)", "phi (roll)")
+XYZ = ("x", "y", "z")
+
+
+def _euler_deg(q: np.ndarray) -> np.ndarray:
+    return np.degrees(np.array([quat_to_euler321(row[:4]) for row in q]))
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_attitude(result, out_dir: Path) -> Path:
+    """attitude.png: desired, true and estimated Euler angles and angular velocities
+    (Figures 74, 81, 91)."""
+    t, logs = result.times, result.logs
+    fig, axes = plt.subplots(3, 2, sharex=True, figsize=(11, 8))
+    series = [("desired", "reference_pose", "reference_dual_velocity", "k--")]
+    series.append(("true", "truth_pose", "truth_dual_velocity", "C0-"))
+    if "pose_estimate" in logs:
+        series.append(("estimated", "pose_estimate", "dual_velocity_estimate", "C1:"))
+    for label, pose, velocity, style in series:
+        angles = _euler_deg(logs[pose])
+        rates = np.degrees(logs[velocity][:, :3])
+        for i in range(3):
+            axes[i, 0].plot(t, angles[:, i], style, linewidth=1.0, label=label)
+            axes[i, 1].plot(t, rates[:, i], style, linewidth=1.0, label=label)
+    for i in range(3):
+        axes[i, 0].set_ylabel(f"{EULER[i]} [deg]")
+        axes[i, 1].set_ylabel(f"omega_{i + 1} [deg/s]")
+    for ax in axes.flat:
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(f"{result.scenario}: attitude and angular velocity")
+    return _save(fig, out_dir / "attitude.png")
+
+
+def plot_tracking_errors(result, scenario, out_dir: Path) -> Path:
+    """tracking_errors.png: Euler-angle, rate, and (5-DOF) position and velocity errors,
+    with the transient windows shaded (Figures 75, 82, 92, 95)."""
+    t, logs = result.times, result.logs
+    panels = [
+        (np.degrees(logs["error_euler_error"]), EULER, "attitude error [deg]"),
+        (np.degrees(logs["error_rate_error"]), ("1", "2", "3"), "rate error [deg/s]"),
+    ]
+    if scenario.configuration != "3dof":
+        panels.append((100.0 * logs["error_position_error"], XYZ[:2], "position error [cm]"))
+        panels.append((logs["error_linear_velocity_error"], XYZ[:2], "velocity error [m/s]"))
+    path = _figure(f"{result.scenario}: tracking errors", t, panels, out_dir / "tracking.png")
+    return path
+
+
+def plot_estimation(result, out_dir: Path) -> Path:
+    """estimation_errors.png: the filter's pose error state vec(q_hat* q) (real and dual
+    parts) against its 3-sigma bounds, and the velocity errors (Figures 78, 86, 98, 100)."""
+    from dqdrake.estimation.dq_mekf import pose_error
+
+    t, logs = result.times, result.logs
+    x = np.array([pose_error(a, b) for a, b in zip(logs["pose_estimate"], logs["truth_pose"],
+                                                    strict=True)])  # fmt: skip
+    sigma = 3.0 * np.sqrt(np.maximum(logs["covariance_diagonal"][:, :6], 0.0))
+    w_error = logs["dual_velocity_estimate"] - logs["truth_dual_velocity"]
+    fig, axes = plt.subplots(4, 3, sharex=True, figsize=(12, 10))
+    names = ("vec(dq_r)", "vec(dq_d) [m]", "omega error [deg/s]", "v error [mm/s]")
+    for j in range(3):
+        for row, (values, bound) in enumerate(((x[:, j], sigma[:, j]),
+                                               (x[:, 3 + j], sigma[:, 3 + j]))):  # fmt: skip
+            ax = axes[row, j]
+            ax.plot(t, values, linewidth=0.8)
+            ax.plot(t, bound, "k:", linewidth=0.8)
+            ax.plot(t, -bound, "k:", linewidth=0.8)
+            ax.set_ylim(-4.0 * np.median(bound) - 1e-12, 4.0 * np.median(bound) + 1e-12)
+        axes[2, j].plot(t, np.degrees(w_error[:, j]), linewidth=0.8)
+        axes[3, j].plot(t, 1e3 * w_error[:, 3 + j], linewidth=0.8)
+        for row in range(4):
+            axes[row, j].set_ylabel(f"{names[row]} {j + 1}")
+            axes[row, j].grid(True, alpha=0.3)
+        axes[-1, j].set_xlabel("t [s]")
+    fig.suptitle(f"{result.scenario}: estimation errors (dotted: 3 sigma)")
+    return _save(fig, out_dir / "estimation_errors.png")
+
+
+def plot_path(result, out_dir: Path) -> Path:
+    """path.png: the x-y path of CR against the reference on the floor (Figure 94)."""
+    logs = result.logs
+    r = np.array([dq_translation_in_parent(q) for q in logs["truth_pose"]])
+    r_D = np.array([dq_translation_in_parent(q) for q in logs["reference_pose"]])
+    fig, ax = plt.subplots(figsize=(7, 7))
+    ax.plot(r_D[:, 0], r_D[:, 1], "k--", label="reference")
+    ax.plot(r[:, 0], r[:, 1], "C0-", linewidth=1.0, label="true")
+    if "pose_estimate" in logs:
+        r_hat = np.array([dq_translation_in_parent(q) for q in logs["pose_estimate"]])
+        ax.plot(r_hat[:, 0], r_hat[:, 1], "C1:", linewidth=1.0, label="estimated")
+    ax.set_xlabel("x_I [m]")
+    ax.set_ylabel("y_I [m]")
+    ax.set_aspect("equal")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    ax.set_title(f"{result.scenario}: path of CR")
+    return _save(fig, out_dir / "path.png")
+
+
+def plot_thrusters(result, scenario, out_dir: Path) -> list[Path]:
+    """lp_solution.png: each thruster's LP thrust against T_max and T_max,LP (Figures 72, 79,
+    89); duty_cycle.png: the PWM duty cycle per thruster (the on-off commands, 73, 80, 90)."""
+    t, logs = result.times, result.logs
+    T_max = np.asarray(scenario.platform.T_max, float)
+    margin = scenario.actuators.lp_margin
+    paths = []
+    for key, name, scale, ylabel in (("thrust_command", "lp_solution", T_max, "T_i / T_max"),
+                                     ("duty_cycle", "duty_cycle", np.ones(12), "duty")):  # fmt: skip
+        fig, axes = plt.subplots(4, 3, sharex=True, figsize=(12, 9))
+        for i, ax in enumerate(axes.flat):
+            ax.plot(t, logs[key][:, i] / scale[i], linewidth=0.7)
+            ax.axhline(1.0, color="r", linestyle="--", linewidth=0.7)
+            if key == "thrust_command":
+                ax.axhline(margin, color="k", linestyle=":", linewidth=0.7)
+            ax.set_ylabel(f"{ylabel} {i + 1}", fontsize=8)
+            ax.grid(True, alpha=0.3)
+        for ax in axes[-1]:
+            ax.set_xlabel("t [s]")
+        fig.suptitle(f"{result.scenario}: {name.replace('_', ' ')} (dashed: T_max)")
+        paths.append(_save(fig, out_dir / f"{name}.png"))
+    return paths
+
+
+def plot_vscmgs(result, out_dir: Path) -> list[Path]:
+    """vscmg.png: wheel speeds and accelerations, gimbal angles and rates, and the condition
+    numbers of C and D (Figures 52-54, 66-68)."""
+    t, logs = result.times, result.logs
+    rpm = 60.0 / (2.0 * np.pi)
+    units = ("1", "2", "3", "4")
+    panels = [
+        (logs["Omega"] * rpm, units, "Omega [rpm]"),
+        (logs["wheel_acceleration_command"], units, "Omega_dot cmd [rad/s2]"),
+        (np.degrees(logs["gamma"]), units, "gamma [deg]"),
+        (np.degrees(logs["gamma_dot"]), units, "gamma_dot [deg/s]"),
+        (np.log10(logs["allocation_diagnostics"][:, :2]), ("C", "D"), "log10 condition no."),
+    ]
+    return [_figure(f"{result.scenario}: VSCMGs", t, panels, out_dir / "vscmg.png")]
+
+
+def plot_mass_inertia(result, scenario, out_dir: Path) -> Path:
+    """mass_inertia.png: v(M_hat) against m_t and CR_I^S_s at the initial gimbal angles
+    (Figures 56, 69, 76, 83, 96)."""
+    from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
+    from dqdrake.analysis.plots import plot_estimates
+
+    p = scenario.platform
+    inertia = p.upper_stage_inertia(np.radians(scenario.initial_state.gamma_deg))
+    v_M = vectorize_dual_inertia(dual_inertia_matrix(p.m_t, inertia))
+    result.logs.setdefault("disturbance_estimate", np.zeros((len(result.times), 6)))
+    path = plot_estimates(result, v_M, np.zeros(6), out_dir)
+    return path.rename(out_dir / "mass_inertia.png")
+
+
+def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay: bool) -> None:
+    if plots and result.times.size:
+        plot_attitude(result, out_dir)
+        plot_tracking_errors(result, scenario, out_dir)
+        plot_mass_inertia(result, scenario, out_dir)
+        if "pose_estimate" in result.logs:
+            plot_estimation(result, out_dir)
+        if scenario.configuration != "3dof":
+            plot_path(result, out_dir)
+        if "thrust_command" in result.logs:
+            plot_thrusters(result, scenario, out_dir)
+        if "allocation_diagnostics" in result.logs:
+            plot_vscmgs(result, out_dir)
+    if replay and result.times.size:
+        from dqdrake.analysis.platform_replay import write_platform_replay
+
+        write_platform_replay(result, scenario, out_dir / "replay.html")

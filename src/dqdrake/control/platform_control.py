@@ -1,0 +1,129 @@
+"""The inertia-free controller's interface to the platform (seed §6.6).
+
+The 6-DOF law of Eq. (158) sees a platform that cannot leave the floor: the third coordinates of
+r^I_CR/OI and v^I_CR/I (here; the references are planar already) are zeroed before the law, and
+its force is turned into the allocators' command u = [f^I_c,1, f^I_c,2, tau^S_c] (Eq. 240) with
+the third inertial force coordinate zeroed (5-DOF, (2+1)-DOF) or the whole force zeroed
+(3-DOF). Before ``on_after`` the controller is off: the command is zero.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+from dqdrake.algebra import (
+    dq_from_pose,
+    dq_translation_in_parent,
+    quat_to_rotation,
+)
+
+PLANAR = np.diag([1.0, 1.0, 0.0])
+
+
+def planar_pose_and_velocity(q_SI: np.ndarray, w_S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """§6.6: the pose with the third coordinate of r^I_CR/OI zeroed and the dual velocity with
+    the third coordinate of v^I_CR/I zeroed (v^S = R_S<-I diag(1, 1, 0) R_I<-S v^S)."""
+    q = q_SI[:4]
+    R_IS = quat_to_rotation(q)
+    r_I = PLANAR @ dq_translation_in_parent(q_SI)
+    v_S = R_IS.T @ (PLANAR @ (R_IS @ w_S[3:]))
+    return dq_from_pose(q, r_I=r_I), np.concatenate((w_S[:3], v_S))
+
+
+def allocation_command(
+    f_c: np.ndarray, q_SI: np.ndarray, configuration: str, on: bool
+) -> np.ndarray:
+    """u = [f^I_c,1, f^I_c,2, tau^S_c] (5) from the law's f^S_c = [f^S, tau^S] (6) (§6.6)."""
+    if not on:
+        return np.zeros(5)
+    if configuration == "3dof":
+        return np.concatenate((np.zeros(2), f_c[3:]))
+    f_I = quat_to_rotation(q_SI[:4]) @ f_c[:3]
+    return np.concatenate((f_I[:2], f_c[3:]))
+
+
+class PlanarPoseEstimate(LeafSystem):
+    """The controller's view of the platform's pose and velocity (§6.6).
+
+    @system
+    name: PlanarPoseEstimate
+    input_ports:
+    - pose
+    - dual_velocity
+    output_ports:
+    - pose
+    - dual_velocity
+    @endsystem
+
+    ``pose`` q_SI (8) and ``dual_velocity`` w^S_S/I (6) in; the same with the third
+    coordinates of r^I_CR/OI and v^I_CR/I zeroed out.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._q = self.DeclareVectorInputPort("pose", 8)
+        self._w = self.DeclareVectorInputPort("dual_velocity", 6)
+        inputs = {self._q.ticket(), self._w.ticket()}
+        self.DeclareVectorOutputPort(
+            "pose",
+            8,
+            lambda context, out: out.SetFromVector(self._planar(context)[0]),
+            prerequisites_of_calc={self._q.ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "dual_velocity",
+            6,
+            lambda context, out: out.SetFromVector(self._planar(context)[1]),
+            prerequisites_of_calc=inputs,
+        )
+
+    def _planar(self, context: Context) -> tuple[np.ndarray, np.ndarray]:
+        return planar_pose_and_velocity(self._q.Eval(context), self._w.Eval(context))
+
+
+class AllocationCommand(LeafSystem):
+    """The law's dual force as the allocators' command (§6.6, Eq. 240).
+
+    @system
+    name: AllocationCommand
+    input_ports:
+    - dual_force
+    - q_SI
+    output_ports:
+    - force_torque_command
+    - torque_command
+    @endsystem
+
+    ``dual_force`` f^S_c = [f, tau] (6), ``q_SI`` the on-board attitude estimate (4).
+    ``force_torque_command`` u = [f^I_c,1, f^I_c,2, tau^S_c] (5) for the thruster LP,
+    ``torque_command`` tau^S_c (3) for the VSCMGs; both zero before ``on_after`` [s].
+    ``configuration``: "3dof" (f_c = 0), "5dof" or "2+1dof" (the third coordinate of f^I_c
+    zeroed; the (2+1)-DOF torque rule is the allocators').
+    """
+
+    def __init__(self, configuration: str, on_after: float = 0.0) -> None:
+        super().__init__()
+        self._configuration, self._on_after = configuration, float(on_after)
+        self._f = self.DeclareVectorInputPort("dual_force", 6)
+        self._q = self.DeclareVectorInputPort("q_SI", 4)
+        depends = {self._f.ticket(), self._q.ticket(), self.time_ticket()}
+        self.DeclareVectorOutputPort(
+            "force_torque_command", 5, self._calc_u, prerequisites_of_calc=depends
+        )
+        self.DeclareVectorOutputPort(
+            "torque_command",
+            3,
+            lambda context, out: out.SetFromVector(self._u(context)[2:]),
+            prerequisites_of_calc=depends,
+        )
+
+    def _u(self, context: Context) -> np.ndarray:
+        on = context.get_time() >= self._on_after
+        if not on:
+            return np.zeros(5)
+        return allocation_command(self._f.Eval(context), self._q.Eval(context),
+                                  self._configuration, on)  # fmt: skip
+
+    def _calc_u(self, context: Context, out: BasicVector) -> None:
+        out.SetFromVector(self._u(context))

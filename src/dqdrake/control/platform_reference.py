@@ -1,0 +1,172 @@
+"""The reference motions of the platform experiments (seed §6.7.1-§6.7.4), with analytic
+rates and accelerations, as one LeafSystem.
+
+A profile gives, at time t, the desired 3-2-1 angles [psi, theta, phi] of D relative to I with
+their first and second derivatives, and the desired position r^I_OD/OI with its velocity and
+acceleration (K_I down; the platform profiles are planar, z = 0, as §6.6 asks of the
+controller's r^I_OD/OI, v^I_D/I and their derivative).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
+
+from dqdrake.algebra import cross3, dq_from_pose, euler321_to_quat, quat_to_rotation
+from dqdrake.control.euler_reference import EulerSinusoid, body_rates
+
+ProfileSample = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def _still(angles, r_I) -> ProfileSample:
+    z = np.zeros(3)
+    return np.asarray(angles, float), z, z, np.asarray(r_I, float), z, z
+
+
+@dc.dataclass(frozen=True)
+class DelayedEulerSinusoid:
+    """§6.7.1 and §6.7.3: constant angles ``hold`` until ``start``, then the Euler-angle
+    sinusoid of (t - start) added to them, at the fixed position ``r_I`` [rad, s, m]."""
+
+    sinusoid: EulerSinusoid = dc.field(default_factory=EulerSinusoid)
+    start: float = 0.0
+    hold: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    r_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+    def __call__(self, t: float) -> ProfileSample:
+        if t < self.start:
+            return _still(self.hold, self.r_I)
+        x, dx, ddx = self.sinusoid.angles(t - self.start)
+        z = np.zeros(3)
+        return np.asarray(self.hold, float) + x, dx, ddx, np.asarray(self.r_I, float), z, z
+
+
+@dc.dataclass(frozen=True)
+class SteppedAttitude:
+    """§6.7.2: the attitude ``base`` changed by the angle increments ``steps[i]`` from
+    ``times[i]`` on (cumulative), at a fixed position [rad, s, m]."""
+
+    base: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    times: tuple[float, ...] = ()
+    steps: tuple[np.ndarray, ...] = ()
+    r_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+    def __call__(self, t: float) -> ProfileSample:
+        angles = np.asarray(self.base, float).copy()
+        for t_i, step in zip(self.times, self.steps, strict=True):
+            if t >= t_i:
+                angles = angles + step
+        return _still(angles, self.r_I)
+
+
+@dc.dataclass(frozen=True)
+class FivePhasePose:
+    """§6.7.4 (Fig. 84). Phase 1 (``filter_only`` s): the filter converges, the reference
+    holds phase 2's pose; phase 2 (``hold``): (x, y) = ``start``, psi = -90 deg; phase 3
+    (``arc``): a quarter circle of ``radius`` about ``centre`` at constant speed, psi = -pi/2 +
+    2 pi t / (4 arc), so -J_S points to the centre; phase 4 (``line``): a straight line along
+    -J_I at constant speed, psi = 0; phase 5 (``final_hold``): hold (x, y) = the line's end."""
+
+    centre: tuple[float, float] = (1.803, 2.151)
+    radius: float = 1.2
+    filter_only: float = 20.0
+    hold: float = 20.0
+    arc: float = 60.0
+    line: float = 60.0
+    final_hold: float = 20.0
+
+    @property
+    def duration(self) -> float:
+        return self.filter_only + self.hold + self.arc + self.line + self.final_hold
+
+    def phase_starts(self) -> np.ndarray:
+        """The start times of phases 2-5."""
+        return np.cumsum([self.filter_only, self.hold, self.arc, self.line])
+
+    def __call__(self, t: float) -> ProfileSample:
+        x_c, y_c = self.centre
+        R = self.radius
+        t_arc, t_line, t_final = self.phase_starts()[1:]
+        z = np.zeros(3)
+        if t < t_arc:
+            return _still([-np.pi / 2, 0.0, 0.0], [x_c + R, y_c, 0.0])
+        if t < t_line:
+            w = np.pi / (2.0 * self.arc)  # 2 pi / 240 for the seed's 60 s
+            a = w * (t - t_arc)
+            c, s = np.cos(a), np.sin(a)
+            return (
+                np.array([-np.pi / 2 + a, 0.0, 0.0]),
+                np.array([w, 0.0, 0.0]),
+                z,
+                np.array([x_c + R * c, y_c + R * s, 0.0]),
+                np.array([-R * w * s, R * w * c, 0.0]),
+                np.array([-R * w**2 * c, -R * w**2 * s, 0.0]),
+            )
+        if t < t_final:
+            speed = R / self.line
+            return (
+                z,
+                z,
+                z,
+                np.array([x_c, y_c + R - speed * (t - t_line), 0.0]),
+                np.array([0.0, -speed, 0.0]),
+                z,
+            )
+        return _still(z, [x_c, y_c, 0.0])
+
+
+def reference_signals(profile, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q_DI (8), w^D_D/I (6), its derivative (6)) of ``profile`` at t.
+
+    v^D = R_DI v^I and d/dt v^D = R_DI a^I - omega^D x v^D (from dR_DI/dt = -[omega^D]x R_DI).
+    """
+    angles, rates, accelerations, r_I, v_I, a_I = profile(t)
+    q_DI = euler321_to_quat(*angles)
+    omega, omega_dot = body_rates(angles, rates, accelerations)
+    R_DI = quat_to_rotation(q_DI).T
+    v_D = R_DI @ v_I
+    w = np.concatenate((omega, v_D))
+    w_dot = np.concatenate((omega_dot, R_DI @ a_I - cross3(omega, v_D)))
+    return dq_from_pose(q_DI, r_I=r_I), w, w_dot
+
+
+class PlatformReference(LeafSystem):
+    """A platform profile's desired pose and dual velocity, in closed form.
+
+    @system
+    name: PlatformReference
+    output_ports:
+    - pose
+    - dual_velocity
+    - dual_acceleration
+    @endsystem
+
+    ``pose`` q_DI (8), ``dual_velocity`` w^D_D/I = [omega^D, v^D] (6) and
+    ``dual_acceleration`` its time derivative (6): the ports of the Chapter 3 references.
+    """
+
+    def __init__(self, profile) -> None:
+        super().__init__()
+        self.profile = profile
+        # The three signals come from one evaluation of the profile per context time.
+        signals = self.DeclareCacheEntry(
+            "signals",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(None),
+                calc=lambda context, value: value.set_value(
+                    reference_signals(self.profile, context.get_time())
+                ),
+            ),
+            prerequisites_of_calc={self.time_ticket()},
+        )
+        for index, name, size in ((0, "pose", 8), (1, "dual_velocity", 6),
+                                  (2, "dual_acceleration", 6)):  # fmt: skip
+            self.DeclareVectorOutputPort(
+                name,
+                size,
+                lambda context, out, i=index: out.SetFromVector(signals.Eval(context)[i]),
+                prerequisites_of_calc={signals.ticket()},
+            )
