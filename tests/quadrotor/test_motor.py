@@ -51,9 +51,7 @@ def test_closed_form_step_matches_integrated_model(omega_end):
         rtol=1e-10,
         atol=1e-8,
     )
-    np.testing.assert_allclose(
-        sol.y[0], motor.step_response(P, P.omega_0, omega_end, t), rtol=1e-7
-    )
+    np.testing.assert_allclose(sol.y[0], motor.step_response(P, P.omega_0, omega_end, t), rtol=1e-7)
 
 
 def test_duty_is_limited_to_the_pwm_range():

@@ -18,7 +18,9 @@ P = QuadrotorParameters()
 def _plant_context(q_BI, omega_B, rotor_speed, duty):
     quad = QuadrotorPlant(P)
     context = quad.CreateDefaultContext()
-    quad.set_state(context, q_BI=q_BI, r_BI_I=[0.3, -0.2, 2.0], omega_BI_B=omega_B, rotor_speed=rotor_speed)
+    quad.set_state(
+        context, q_BI=q_BI, r_BI_I=[0.3, -0.2, 2.0], omega_BI_B=omega_B, rotor_speed=rotor_speed
+    )
     quad.GetInputPort("duty").FixValue(context, duty)
     return quad, context
 
@@ -37,9 +39,13 @@ def test_composite_mass_properties_are_the_vehicle_parameters():
     quad, context = _plant_context([1, 0, 0, 0], np.zeros(3), None, np.full(4, P.u_0))
     plant = quad.plant
     plant_context = plant.GetMyContextFromRoot(context)
-    bodies = [plant.get_body(i) for i in plant.GetBodyIndices(plant.GetModelInstanceByName("airframe"))]
+    bodies = [
+        plant.get_body(i) for i in plant.GetBodyIndices(plant.GetModelInstanceByName("airframe"))
+    ]
     bodies += [j.child_body() for j in quad.rotor_joints]
-    M = plant.CalcSpatialInertia(plant_context, quad.airframe.body_frame(), [b.index() for b in bodies])
+    M = plant.CalcSpatialInertia(
+        plant_context, quad.airframe.body_frame(), [b.index() for b in bodies]
+    )
     assert M.get_mass() == pytest.approx(P.mass, rel=1e-12)
     np.testing.assert_allclose(M.get_com(), np.zeros(3), atol=1e-15)
     np.testing.assert_allclose(M.CalcRotationalInertia().CopyToFullMatrix3(), P.J, atol=1e-15)

@@ -52,10 +52,11 @@ def tilt_quaternion(t: np.ndarray) -> np.ndarray:
     if not norm > 0.0:
         raise ValueError(f"the target acceleration vector t must be non-zero, got {t.tolist()}")
     t_hat = t / norm
-    alpha = math.acos(max(-1.0, min(1.0, float(t_hat[2]))))
     axis = cross3(E_Z, t_hat)
     s = float(np.linalg.norm(axis))
-    if s < 1e-12:
+    # alpha = arccos(t_hat_z), computed as atan2(sin, cos) to keep small tilts accurate.
+    alpha = math.atan2(s, float(t_hat[2]))
+    if s == 0.0:
         axis, s = np.array([1.0, 0.0, 0.0]), 1.0
     return np.concatenate(([math.cos(alpha / 2)], math.sin(alpha / 2) / s * axis))
 

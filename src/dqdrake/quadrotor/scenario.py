@@ -227,7 +227,7 @@ def validate(s: QuadrotorScenario) -> QuadrotorScenario:
             )
         if c.name and not c.name.isidentifier():
             raise ScenarioError(f"{where}.name must be an identifier, got {c.name!r}")
-        if names.count(c.name) > 1:
+        if c.name in names[:i]:
             raise ScenarioError(f"{where}.name {c.name!r} is used twice")
         _validate_controller(c, where)
     _positive(s.control_rate_hz, "control_rate_hz", allow_zero=True)
