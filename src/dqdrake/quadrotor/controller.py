@@ -137,6 +137,48 @@ class AttitudePositionControl(LeafSystem):
         output.SetFromVector(np.concatenate(([T_d], M)))
 
 
+def add_wrench_to_duty(
+    builder: DiagramBuilder,
+    p: QuadrotorParameters,
+    yaw_reaction_compensation: bool = True,
+    control_rate_hz: float = 0.0,
+):
+    """Adds [yaw prefilter ->] inverse mixing (Eq. 16) -> thrust limits [0, T_max] -> duty
+    [-> hold at control_rate_hz] to ``builder``; returns (the wrench [T, M_x, M_y, M_z] input
+    port, the duty output port, the limited thrusts' output port)."""
+    mixer = builder.AddNamedSystem(
+        "inverse_mixing", MatrixGain(inverse_mixing_matrix(p.arm_length, p.c))
+    )
+    wrench = mixer.get_input_port()
+    if yaw_reaction_compensation:
+        split = builder.AddNamedSystem("wrench_split", Demultiplexer([3, 1]))
+        prefilter = builder.AddNamedSystem(
+            "yaw_prefilter", FirstOrderLowPassFilter(p.yaw_reaction_time_constant, 1)
+        )
+        join = builder.AddNamedSystem("wrench_join", Multiplexer([3, 1]))
+        builder.Connect(split.get_output_port(0), join.get_input_port(0))
+        builder.Connect(split.get_output_port(1), prefilter.get_input_port())
+        builder.Connect(prefilter.get_output_port(), join.get_input_port(1))
+        builder.Connect(join.get_output_port(), wrench)
+        wrench = split.get_input_port()
+    limits = builder.AddNamedSystem(
+        "thrust_limits", Saturation(np.zeros(N_ROTORS), np.full(N_ROTORS, p.T_max))
+    )
+    u_at_zero = float(duty_for_thrust(p, 0.0))
+    to_duty = builder.AddNamedSystem(
+        "thrust_to_duty",
+        AffineSystem(D=np.eye(N_ROTORS) / (p.n * p.omega_max), y0=np.full(N_ROTORS, u_at_zero)),
+    )
+    builder.Connect(mixer.get_output_port(), limits.get_input_port())
+    builder.Connect(limits.get_output_port(), to_duty.get_input_port())
+    duty = to_duty.get_output_port()
+    if control_rate_hz > 0.0:
+        hold = builder.AddNamedSystem("duty_hold", ZeroOrderHold(1.0 / control_rate_hz, N_ROTORS))
+        builder.Connect(duty, hold.get_input_port())
+        duty = hold.get_output_port()
+    return wrench, duty, limits.get_output_port()
+
+
 class FlightController(Diagram):
     """The flight controller: law -> [yaw prefilter] -> inverse mixing (Eq. 16) -> thrust
     limits [0, T_max] -> duty (inverse of Eq. 8 and the duty-to-speed map) -> [hold].
@@ -164,44 +206,15 @@ class FlightController(Diagram):
         super().__init__()
         builder = DiagramBuilder()
         law_system = builder.AddNamedSystem("law", AttitudePositionControl(law, p))
-        wrench = law_system.GetOutputPort("wrench_command")
-        if law.yaw_reaction_compensation:
-            split = builder.AddNamedSystem("wrench_split", Demultiplexer([3, 1]))
-            prefilter = builder.AddNamedSystem(
-                "yaw_prefilter", FirstOrderLowPassFilter(p.yaw_reaction_time_constant, 1)
-            )
-            join = builder.AddNamedSystem("wrench_join", Multiplexer([3, 1]))
-            builder.Connect(wrench, split.get_input_port())
-            builder.Connect(split.get_output_port(0), join.get_input_port(0))
-            builder.Connect(split.get_output_port(1), prefilter.get_input_port())
-            builder.Connect(prefilter.get_output_port(), join.get_input_port(1))
-            wrench = join.get_output_port()
-        mixer = builder.AddNamedSystem(
-            "inverse_mixing", MatrixGain(inverse_mixing_matrix(p.arm_length, p.c))
+        wrench, duty, thrust_command = add_wrench_to_duty(
+            builder, p, law.yaw_reaction_compensation, control_rate_hz
         )
-        limits = builder.AddNamedSystem(
-            "thrust_limits", Saturation(np.zeros(N_ROTORS), np.full(N_ROTORS, p.T_max))
-        )
-        u_at_zero = float(duty_for_thrust(p, 0.0))
-        to_duty = builder.AddNamedSystem(
-            "thrust_to_duty",
-            AffineSystem(D=np.eye(N_ROTORS) / (p.n * p.omega_max), y0=np.full(N_ROTORS, u_at_zero)),
-        )
-        builder.Connect(wrench, mixer.get_input_port())
-        builder.Connect(mixer.get_output_port(), limits.get_input_port())
-        builder.Connect(limits.get_output_port(), to_duty.get_input_port())
-        duty = to_duty.get_output_port()
-        if control_rate_hz > 0.0:
-            hold = builder.AddNamedSystem(
-                "duty_hold", ZeroOrderHold(1.0 / control_rate_hz, N_ROTORS)
-            )
-            builder.Connect(duty, hold.get_input_port())
-            duty = hold.get_output_port()
+        builder.Connect(law_system.GetOutputPort("wrench_command"), wrench)
         for name in ("body_state", "reference", "rotor_speed"):
             builder.ExportInput(law_system.GetInputPort(name), name)
         builder.ExportOutput(duty, "duty")
         builder.ExportOutput(law_system.GetOutputPort("wrench_command"), "wrench_command")
-        builder.ExportOutput(limits.get_output_port(), "thrust_command")
+        builder.ExportOutput(thrust_command, "thrust_command")
         builder.ExportOutput(law_system.GetOutputPort("desired_attitude"), "desired_attitude")
         builder.ExportOutput(law_system.GetOutputPort("attitude_error"), "attitude_error")
         builder.BuildInto(self)

@@ -87,7 +87,7 @@ class QuadrotorParameters:
     @property
     def yaw_reaction_time_constant(self) -> float:
         """I_r / (c n): the lead of the yaw moment caused by the rotors' acceleration (see
-        :func:`dqdrake.quadrotor.control.yaw_prefilter`)."""
+        :mod:`dqdrake.quadrotor.controller`)."""
         return self.rotor_inertia / (self.c * self.n)
 
     def rotor_positions(self) -> np.ndarray:
