@@ -134,10 +134,9 @@ def _choice(value: str, options: tuple[str, ...], field: str) -> None:
 def _validate_vehicle(p: QuadrotorParameters) -> None:
     from dqdrake.algebra import check_mass_properties
 
-    for field in ("mass", "arm_length", "rotor_mass", "rotor_inertia", "omega_0", "n", "c"):
-        _positive(getattr(p, field), f"vehicle.{field}")
-    for field in ("omega_max", "tau_up", "tau_down", "g"):
-        _positive(getattr(p, field), f"vehicle.{field}")
+    for field in dc.fields(p):
+        if field.name != "inertia":
+            _positive(getattr(p, field.name), f"vehicle.{field.name}")
     p.inertia = _vector(p.inertia, 3, "vehicle.inertia")
     try:
         check_mass_properties(p.mass, p.J, name="vehicle.inertia")
@@ -220,13 +219,12 @@ def validate(s: QuadrotorScenario) -> QuadrotorScenario:
     names = [c.name for c in s.controllers]
     for i, c in enumerate(s.controllers):
         where = f"controllers[{i}]"
-        if len(s.controllers) > 1 and not c.name.isidentifier():
+        # A name prefixes its logs and metrics: only a single controller may go without one.
+        if (c.name or len(s.controllers) > 1) and not c.name.isidentifier():
             raise ScenarioError(
                 f"{where}.name must be an identifier (it prefixes the logs and metrics), "
                 f"got {c.name!r}"
             )
-        if c.name and not c.name.isidentifier():
-            raise ScenarioError(f"{where}.name must be an identifier, got {c.name!r}")
         if c.name in names[:i]:
             raise ScenarioError(f"{where}.name {c.name!r} is used twice")
         _validate_controller(c, where)
