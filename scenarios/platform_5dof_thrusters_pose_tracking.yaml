@@ -56,7 +56,7 @@ actuators: !ThrusterAllocation     # §6.4-§6.5: w = 1, T_max,LP = 1.5 T_max, T
   T_off: 0.075
 floor:
   slope: [0.25e-3, -0.2e-3]
-transients: [[20.0, 30.0], [40.0, 52.0], [100.0, 112.0], [160.0, 172.0]]
+transients: [[20.0, 30.0], [40.0, 60.0], [100.0, 120.0], [160.0, 175.0]]
 estimation_settle: 20.0
 simulation:
   duration: 162.5                  # to the experiment's 180 s

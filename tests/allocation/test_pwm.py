@@ -74,3 +74,42 @@ def test_duty_cycle_is_clipped():
 def test_bad_thresholds_are_named():
     with pytest.raises(ValueError, match="T_off <= T_on"):
         PwmSchmitt(T_MAX, T_on=0.05, T_off=0.075)
+
+
+def sampled_fractions(T, duration, step=1e-3):
+    """The step-mode command at every step start over [0, duration), with the thrusts held:
+    what a consumer sampling every ``step`` seconds reads (Drake's discrete update order)."""
+    builder = DiagramBuilder()
+    pwm = builder.AddSystem(PwmSchmitt(T_MAX, step=step))
+    source = builder.AddSystem(ConstantVectorSource(np.asarray(T, float)))
+    builder.Connect(source.get_output_port(), pwm.get_input_port())
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    simulator = Simulator(diagram, context)
+    pwm_context = pwm.GetMyContextFromRoot(context)
+    rows = []
+    for n in range(round(duration / step)):
+        simulator.AdvanceTo(n * step)
+        rows.append(pwm.GetOutputPort("valve_command").Eval(pwm_context).copy())
+    return np.array(rows)
+
+
+def test_step_mode_carries_each_closing_edge_in_the_fraction_of_its_step():
+    # 30.5% duty: the valve closes 0.5 step into step 30 of each 100-step period.
+    T = np.zeros(12)
+    T[0] = 0.305 * T_MAX[0]
+    T[3] = 1.2 * T_MAX[3]  # saturated: open throughout
+    f = sampled_fractions(T, 0.2)
+    np.testing.assert_allclose(f[:30, 0], 1.0)
+    assert f[30, 0] == pytest.approx(0.5, abs=1e-9)
+    np.testing.assert_allclose(f[31:100, 0], 0.0)
+    np.testing.assert_allclose(f[100:130, 0], 1.0)  # the next period, from its first instant
+    np.testing.assert_allclose(f[:, 3], 1.0)
+    np.testing.assert_allclose(f[:, [1, 2, 4]], 0.0)
+    # Whole periods: the open time is the duty cycle times the period, to rounding.
+    assert f[:, 0].sum() * 1e-3 == pytest.approx(2 * 0.0305, abs=1e-12)
+
+
+def test_step_mode_needs_a_step_that_divides_the_period():
+    with pytest.raises(ValueError, match="divide the carrier period"):
+        PwmSchmitt(T_MAX, step=0.003)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, Sine
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Sine
 
 from dqdrake.platform.actuators import ServoGains, ValveFault
 from dqdrake.platform.parameters import RPM, PlatformParameters
@@ -109,9 +109,13 @@ def test_valve_lag_and_thrust_and_the_torque_it_produces():
     valves = np.zeros(12)
     valves[7] = 1.0
     platform, context = make(valves=valves, parameters=p)
-    run(platform, context, 0.0333)
+    run(platform, context, 0.033)
     T = platform.GetOutputPort("thrust").Eval(context)
-    assert T[7] == pytest.approx((1 - np.exp(-1)) * 1.1 * 0.97, rel=0.02)
+    # At a step instant, the mean of 1 - exp(-t / tau) over the coming 1 ms step (tau = 33.3
+    # ms for thruster 8).
+    tau, t0, h = 0.0333, 0.033, 1e-3
+    mean = 1.0 - tau / h * (np.exp(-t0 / tau) - np.exp(-(t0 + h) / tau))
+    assert T[7] == pytest.approx(mean * 1.1 * 0.97, rel=1e-9)
     assert np.all(np.delete(T, 7) == 0.0)
     wrench = platform.GetOutputPort("thruster_force_torque_S").Eval(context)
     np.testing.assert_allclose(wrench[:3], [0, 0, T[7]])
@@ -210,3 +214,52 @@ def test_a_platform_run_can_be_replayed_in_meshcat():
     for path in ("upper_stage", "lower_stage", "gimbal_1", "wheel_4"):
         assert meshcat.HasPath(f"/drake/visualizer/{path}")
     assert len(meshcat.StaticHtml()) > 100_000
+
+
+def test_valve_step_is_the_exact_lag_over_a_step_with_an_edge_inside():
+    # Against a fine explicit integration of x' = (u - x) / tau with u = 1 then 0 at 0.3 h.
+    from dqdrake.platform.actuators import valve_step
+
+    tau, h, x0 = np.array([6.7e-3, 33.3e-3]), 1e-3, np.array([0.2, 0.9])
+    x1, mean = valve_step(x0, np.array([0.3, 0.3]), tau, h)
+    n = 300_000
+    dt = h / n
+    x, area = x0.copy(), np.zeros(2)
+    for k in range(n):
+        u = 1.0 if (k + 0.5) * dt < 0.3 * h else 0.0
+        x_mid = x + 0.5 * dt * (u - x) / tau  # midpoint rule
+        area += dt * x_mid
+        x = x + dt * (u - x_mid) / tau
+    np.testing.assert_allclose(x1, x, rtol=1e-9)
+    np.testing.assert_allclose(mean, area / h, rtol=1e-9)
+    # 0 and 1 are a closed and an open valve; one step equals two half steps.
+    np.testing.assert_allclose(valve_step(x0, np.zeros(2), tau, h)[0], x0 * np.exp(-h / tau))
+    half = valve_step(valve_step(x0, np.ones(2), tau, h / 2)[0], np.ones(2), tau, h / 2)[0]
+    np.testing.assert_allclose(valve_step(x0, np.ones(2), tau, h)[0], half, rtol=1e-14)
+
+
+def test_pwm_through_the_discrete_valves_delivers_the_commanded_impulse():
+    # PWM in step mode -> the 1 ms platform: over whole carrier periods, in periodic steady
+    # state, the mean thrust equals 1.1 x the commanded thrust (the lag has unit DC gain).
+    from dqdrake.allocation.pwm import PwmSchmitt
+
+    p = PlatformParameters(g=0.0)
+    builder = DiagramBuilder()
+    platform = builder.AddSystem(PlatformPlant(p, "3dof"))
+    T = np.zeros(12)
+    T[[1, 4]] = [0.437 * p.T_max[1], 0.6123 * p.T_max[4]]
+    pwm = builder.AddSystem(PwmSchmitt(p.T_max, step=1e-3))
+    source = builder.AddSystem(ConstantVectorSource(T))
+    builder.Connect(source.get_output_port(), pwm.get_input_port())
+    builder.Connect(pwm.GetOutputPort("valve_command"), platform.GetInputPort("valve_command"))
+    log = LogVectorOutput(platform.GetOutputPort("thrust"), builder, 1e-3)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    sub = platform.GetMyMutableContextFromRoot(context)
+    for name in ("gimbal_rate_command", "wheel_acceleration_command"):
+        platform.GetInputPort(name).FixValue(sub, np.zeros(4))
+    Simulator(diagram, context).AdvanceTo(2.0)
+    data = log.FindLog(context)
+    t, thrust = data.sample_times(), data.data()
+    late = (t >= 1.0 - 1e-9) & (t < 2.0 - 1e-9)  # ten whole periods, the lag settled
+    np.testing.assert_allclose(thrust[[1, 4]][:, late].mean(axis=1), 1.1 * T[[1, 4]], rtol=1e-6)

@@ -6,9 +6,15 @@ trigger (dead zone with hysteresis) gates it: the thruster turns on when T_i > T
 T_i < T_off, and between the two keeps its previous state. The valve opens at the start of the
 period and closes after duty x period.
 
-The edges happen at their exact times: opening at the periodic event, closing where a witness
-function (the time to that valve's close) crosses zero, which the simulator isolates; the
-valve command is a function of time and the period's schedule, so no plant step quantises it.
+The edges happen at their exact times, in one of two forms:
+
+- for a continuous consumer (``step`` None), the command is 1 or 0: the valve opens at the
+  periodic event and closes where a witness function (the time to that valve's close) crosses
+  zero, which the simulator isolates;
+- for a consumer sampled every ``step`` seconds (the discrete platform's valves), the command
+  is the fraction of [t, t + step) during which the valve is open, opening at t: a period
+  starts on a step boundary, so the closing edge inside a step is carried exactly by the
+  fraction, and no witness or step refinement is needed.
 """
 
 from __future__ import annotations
@@ -48,8 +54,9 @@ class PwmSchmitt(LeafSystem):
     @endsystem
 
     ``thrust_command``: T_i [N] (12), read at the start of each carrier period;
-    ``valve_command``: 1 (open) or 0 (closed) per thruster; ``duty_cycle``: this period's duty.
-    The simulator must have an accuracy set (``context.SetAccuracy``) to isolate the edges.
+    ``valve_command``: 1 (open) or 0 (closed) per thruster, or with ``step`` the open fraction
+    of the coming step; ``duty_cycle``: this period's duty. Without ``step`` the simulator must
+    have an accuracy set (``context.SetAccuracy``) to isolate the edges.
     """
 
     def __init__(
@@ -58,6 +65,7 @@ class PwmSchmitt(LeafSystem):
         T_on: float = 0.1,
         T_off: float = 0.075,
         carrier_hz: float = 10.0,
+        step: float | None = None,
     ) -> None:
         super().__init__()
         self._T_max = np.asarray(T_max, float)
@@ -68,9 +76,16 @@ class PwmSchmitt(LeafSystem):
         if not carrier_hz > 0.0:
             raise ValueError(f"carrier_hz must be positive, got {carrier_hz}")
         self._T_on, self._T_off, self._P = float(T_on), float(T_off), 1.0 / carrier_hz
+        self._step = None if step is None else float(step)
+        if self._step is not None:
+            ratio = self._P / self._step
+            if not (self._step > 0.0 and abs(ratio - round(ratio)) < 1e-9 and ratio >= 1):
+                raise ValueError(f"step must divide the carrier period {self._P} s, got {step}")
         self._T = self.DeclareVectorInputPort("thrust_command", N_THRUSTERS)
         # [trigger on (12), duty (12), closed this period (12), period start]
-        self._x = self.DeclareDiscreteState(BasicVector(np.zeros(3 * N_THRUSTERS + 1)))
+        x0 = np.zeros(3 * N_THRUSTERS + 1)
+        x0[-1] = -self._P  # no period has started yet
+        self._x = self.DeclareDiscreteState(BasicVector(x0))
         self.DeclarePeriodicUnrestrictedUpdateEvent(self._P, 0.0, self._start_period)
         # One witness per valve: the time left to its closing (the simulator isolates the zero).
         self._witnesses = [
@@ -87,12 +102,17 @@ class PwmSchmitt(LeafSystem):
             for i in range(N_THRUSTERS)
         ]
         state = {self.discrete_state_ticket(self._x)}
-        self.DeclareVectorOutputPort(
-            "valve_command",
-            N_THRUSTERS,
-            self._calc_valves,
-            prerequisites_of_calc=state | {self.time_ticket()},
-        )
+        if self._step is None:
+            self.DeclareVectorOutputPort(
+                "valve_command",
+                N_THRUSTERS,
+                self._calc_valves,
+                prerequisites_of_calc=state | {self.time_ticket()},
+            )
+        else:
+            # At a period's first instant the fraction comes from the new duty (feedthrough of
+            # the thrust command), so a consumer sampling then sees this period, not the last.
+            self.DeclareVectorOutputPort("valve_command", N_THRUSTERS, self._calc_fractions)
         self.DeclareVectorOutputPort(
             "duty_cycle",
             N_THRUSTERS,
@@ -105,6 +125,8 @@ class PwmSchmitt(LeafSystem):
     def DoGetWitnessFunctions(self, context: Context):
         """The valves that close inside this period (0 < duty < 1). The set must not depend on
         the time within the period: a step's start and end must see the same witnesses."""
+        if self._step is not None:
+            return []
         duty = self._state(context)[N_THRUSTERS : 2 * N_THRUSTERS]
         return [self._witnesses[i] for i in np.flatnonzero((duty > 0.0) & (duty < 1.0))]
 
@@ -121,16 +143,30 @@ class PwmSchmitt(LeafSystem):
         x[2 * N_THRUSTERS + i] = 1.0
         state.get_mutable_discrete_state().get_mutable_vector(0).SetFromVector(x)
 
-    def _start_period(self, context: Context, state) -> None:
+    def _new_period(self, context: Context) -> np.ndarray:
+        """The state for a period starting now: the trigger and duty from the thrust command."""
         x = self._state(context).copy()
-        t = context.get_time()
         T = self._T.Eval(context)
         on = schmitt(x[:N_THRUSTERS] > 0.5, T, self._T_on, self._T_off)
         x[:N_THRUSTERS] = on
         x[N_THRUSTERS : 2 * N_THRUSTERS] = duty_cycle(T, self._T_max, on)
         x[2 * N_THRUSTERS : 3 * N_THRUSTERS] = 0.0
-        x[-1] = t
-        state.get_mutable_discrete_state().get_mutable_vector(0).SetFromVector(x)
+        x[-1] = context.get_time()
+        return x
+
+    def _start_period(self, context: Context, state) -> None:
+        state.get_mutable_discrete_state().get_mutable_vector(0).SetFromVector(
+            self._new_period(context)
+        )
+
+    def _calc_fractions(self, context: Context, output: BasicVector) -> None:
+        x, t = self._state(context), context.get_time()
+        periods = t / self._P
+        if abs(periods - round(periods)) < 1e-9 * max(1.0, periods) and t > x[-1]:
+            x = self._new_period(context)
+        duty = x[N_THRUSTERS : 2 * N_THRUSTERS]
+        left = duty * self._P - (t - x[-1])
+        output.SetFromVector(np.where(duty >= 1.0, 1.0, np.clip(left / self._step, 0.0, 1.0)))
 
     def _calc_valves(self, context: Context, output: BasicVector) -> None:
         x = self._state(context)

@@ -68,9 +68,7 @@ def platform_metrics(scenario, logs: dict, times: np.ndarray) -> dict[str, float
     m["max_abs_euler_error_deg_after_transient"] = _max_abs(euler, keep)
     for i, axis in enumerate(AXES):
         m[f"max_abs_{axis}_error_deg_after_transient"] = _max_abs(euler[:, i], keep)
-    m["max_abs_rate_error_deg_s_after_transient"] = _max_abs(
-        np.degrees(errors["rate_error"]), keep
-    )
+    m["max_abs_rate_error_deg_s_after_transient"] = _max_abs(np.degrees(errors["rate_error"]), keep)
     if scenario.configuration != "3dof":
         m["max_abs_position_error_cm_after_transient"] = _max_abs(
             100.0 * errors["position_error"], keep

@@ -127,8 +127,11 @@ def plot_thrusters(result, scenario, out_dir: Path) -> list[Path]:
     T_max = np.asarray(scenario.platform.T_max, float)
     margin = scenario.actuators.lp_margin
     paths = []
-    for key, name, scale, ylabel in (("thrust_command", "lp_solution", T_max, "T_i / T_max"),
-                                     ("duty_cycle", "duty_cycle", np.ones(12), "duty")):  # fmt: skip
+    figures = (
+        ("thrust_command", "lp_solution", T_max, "T_i / T_max"),
+        ("duty_cycle", "duty_cycle", np.ones(12), "duty"),
+    )
+    for key, name, scale, ylabel in figures:
         fig, axes = plt.subplots(4, 3, sharex=True, figsize=(12, 9))
         for i, ax in enumerate(axes.flat):
             ax.plot(t, logs[key][:, i] / scale[i], linewidth=0.7)
@@ -155,7 +158,11 @@ def plot_vscmgs(result, out_dir: Path) -> list[Path]:
         (logs["wheel_acceleration_command"], units, "Omega_dot cmd [rad/s2]"),
         (np.degrees(logs["gamma"]), units, "gamma [deg]"),
         (np.degrees(logs["gamma_dot"]), units, "gamma_dot [deg/s]"),
-        (np.log10(logs["allocation_diagnostics"][:, :2]), ("C", "D"), "log10 condition no."),
+        (
+            np.log10(np.maximum(logs["allocation_diagnostics"][:, :2], 1.0)),
+            ("C", "D"),
+            "log10 condition no.",
+        ),
     ]
     return [_figure(f"{result.scenario}: VSCMGs", t, panels, out_dir / "vscmg.png")]
 

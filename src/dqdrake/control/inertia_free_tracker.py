@@ -44,6 +44,12 @@ class InertiaFreePoseTracker(LeafSystem):
     Nonadaptive (Eq. 166): ``adaptive=False`` and the estimates are held at ``v_M_0`` and
     ``f_d_0`` (pass the true values). Adaptation is frozen before ``freeze_until`` seconds;
     ``adapt_disturbance=False`` holds f_d_hat at ``f_d_0`` (a known disturbance, Proposition 4).
+
+    ``period`` > 0 (an on-board computer's cycle, with every input held over it by a
+    ZeroOrderHold of the same period): the estimates are discrete state, advanced at each tick
+    by ``period`` times the rates of Eqs. (160)-(161). The rates depend on the held inputs only,
+    not on the estimates, so this is the exact integral over the cycle, with no continuous
+    state for the simulator to integrate.
     """
 
     def __init__(
@@ -55,8 +61,10 @@ class InertiaFreePoseTracker(LeafSystem):
         adaptive: bool = True,
         freeze_until: float = 0.0,
         adapt_disturbance: bool = True,
+        period: float = 0.0,
     ) -> None:
         super().__init__()
+        self._period = float(period)
         self._adapt_disturbance = adapt_disturbance
         self._gains, self._model = gains, model
         self._adaptive, self._freeze_until = adaptive, float(freeze_until)
@@ -65,7 +73,14 @@ class InertiaFreePoseTracker(LeafSystem):
         self._q_DI = self.DeclareVectorInputPort("reference_pose", 8)
         self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
         self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
-        self.DeclareContinuousState(BasicVector(np.concatenate((v_M_0, f_d_0))))
+        x0 = BasicVector(np.concatenate((v_M_0, f_d_0)))
+        if self._period > 0.0:
+            self.DeclareDiscreteState(x0)
+            self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._tick)
+            estimates = self.xd_ticket()
+        else:
+            self.DeclareContinuousState(x0)
+            estimates = self.xc_ticket()
         # The output and the adaptation share the tracking terms: computed once per context.
         self._terms = self.DeclareCacheEntry(
             "tracking_terms",
@@ -91,18 +106,20 @@ class InertiaFreePoseTracker(LeafSystem):
             "mass_inertia_estimate",
             7,
             lambda context, out: out.SetFromVector(self._estimates(context)[0]),
-            prerequisites_of_calc={self.xc_ticket()},
+            prerequisites_of_calc={estimates},
         )
         self.DeclareVectorOutputPort(
             "disturbance_estimate",
             6,
             lambda context, out: out.SetFromVector(self._estimates(context)[1]),
-            prerequisites_of_calc={self.xc_ticket()},
+            prerequisites_of_calc={estimates},
         )
 
-    @staticmethod
-    def _estimates(context: Context) -> tuple[np.ndarray, np.ndarray]:
-        x = context.get_continuous_state_vector().CopyToVector()
+    def _estimates(self, context: Context) -> tuple[np.ndarray, np.ndarray]:
+        if self._period > 0.0:
+            x = context.get_discrete_state_vector().get_value()
+        else:
+            x = context.get_continuous_state_vector().CopyToVector()
         return x[:7], x[7:]
 
     def _calc_terms(self, context: Context) -> TrackingTerms:
@@ -127,11 +144,16 @@ class InertiaFreePoseTracker(LeafSystem):
             )
         )
 
-    def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
+    def _adaptation(self, context: Context) -> np.ndarray:
+        """d/dt [v(M_hat), f_d_hat] (13)."""
         if not self._adaptive or context.get_time() < self._freeze_until:
-            derivatives.get_mutable_vector().SetFromVector(np.zeros(13))
-            return
+            return np.zeros(13)
         dv, df = self._rates.Eval(context)
-        if not self._adapt_disturbance:
-            df = np.zeros(6)
-        derivatives.get_mutable_vector().SetFromVector(np.concatenate((dv, df)))
+        return np.concatenate((dv, df if self._adapt_disturbance else np.zeros(6)))
+
+    def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
+        derivatives.get_mutable_vector().SetFromVector(self._adaptation(context))
+
+    def _tick(self, context: Context, state) -> None:
+        x = context.get_discrete_state_vector().get_value()
+        state.get_mutable_vector().SetFromVector(x + self._period * self._adaptation(context))

@@ -1,10 +1,13 @@
 """The platform's actuators around the MultibodyPlant: thruster valves and forces, the VSCMG
 servo, and the floor slope (seed §6.1.7.1, §6.2 items 1, 9, 10; §6.3.2, §6.3.5).
 
-Thrusters: valve commands (0 closed, 1 open) -> an optional stuck-valve fault -> a first-order
-lag per valve (Drake's FirstOrderLowPassFilter, §6.2 item 1) -> thrust 1.1 T_max x opening
-(item 10) -> one spatial force on the upper stage (the sum of the twelve thrusts along their S
-axes at their S positions, applied at CR).
+Thrusters: valve commands -> an optional stuck-valve fault -> a first-order lag per valve
+(§6.2 item 1) -> thrust 1.1 T_max x opening (item 10) -> one spatial force on the upper stage
+(the sum of the twelve thrusts along their S axes at their S positions, applied at CR). On a
+discrete plant the lag is :class:`ValveLag`, exact over each plant step for a command given
+as the fraction of the step the valve is open (opening at the step's start; 0 closed, 1 open),
+and the plant is pushed by each valve's mean opening over the step, so its impulse is exact;
+on a continuous plant the lag is Drake's FirstOrderLowPassFilter of a 0/1 command.
 
 VSCMG servo: the commanded gimbal rates and wheel accelerations are shaped (the +-4 deg/s
 gimbal-rate deadzone, the +-25 deg/s and +-74 rad/s^2 limits, zero for a non-operational unit)
@@ -30,7 +33,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 from pydrake.systems.primitives import LinearSystem
 
 from dqdrake.platform.plant import N_VSCMG, PlatformModel
@@ -79,6 +82,68 @@ class ValveFaults(LeafSystem):
             if f.start <= t < f.end:
                 u[f.thruster - 1] = 1.0 if f.stuck == "open" else 0.0
         output.SetFromVector(u)
+
+
+def valve_step(x0, fraction, tau, h) -> tuple[np.ndarray, np.ndarray]:
+    """(x(h), mean of x over [0, h]) for x' = (u - x) / tau with u = 1 on [0, fraction h) and
+    u = 0 after: x = u + (x_a - u) e^(-s / tau) on each piece, whose integral over a piece of
+    length d is u d + (x_a - u) tau (1 - e^(-d / tau))."""
+    d_open = np.clip(fraction, 0.0, 1.0) * h
+    d_closed = h - d_open
+    e_open, e_closed = np.exp(-d_open / tau), np.exp(-d_closed / tau)
+    x_mid = 1.0 + (x0 - 1.0) * e_open
+    area = d_open + (x0 - 1.0) * tau * (1.0 - e_open) + x_mid * tau * (1.0 - e_closed)
+    return x_mid * e_closed, area / h
+
+
+class ValveLag(LeafSystem):
+    """The valves' first-order lag, exact over each step of ``h`` seconds (§6.2 item 1).
+
+    @system
+    name: ValveLag
+    input_ports:
+    - valve_command
+    output_ports:
+    - opening
+    @endsystem
+
+    ``valve_command``: per valve, the fraction of the coming step it is commanded open, opening
+    at the step's start (12); ``opening``: each valve's mean opening over the step that starts
+    at the current step instant (12), from the opening then (the state) and the command, as a
+    discrete plant reads it at that instant. ``tau``: the time constants [s] (12).
+    """
+
+    def __init__(self, tau: np.ndarray, h: float) -> None:
+        super().__init__()
+        self._tau, self._h = np.asarray(tau, float), float(h)
+        self._u = self.DeclareVectorInputPort("valve_command", 12)
+        self._x = self.DeclareDiscreteState(12)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
+        # The step's end state and mean opening: computed once for the output and the update.
+        self._step = self.DeclareCacheEntry(
+            "step",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(None),
+                calc=lambda context, value: value.set_value(
+                    valve_step(
+                        context.get_discrete_state(self._x).get_value(),
+                        self._u.Eval(context),
+                        self._tau,
+                        self._h,
+                    )
+                ),
+            ),
+            prerequisites_of_calc={self.xd_ticket(), self._u.ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "opening",
+            12,
+            lambda context, out: out.SetFromVector(self._step.Eval(context)[1]),
+            prerequisites_of_calc={self._step.ticket()},
+        )
+
+    def _update(self, context: Context, state) -> None:
+        state.get_mutable_vector(self._x).SetFromVector(self._step.Eval(context)[0])
 
 
 class ThrusterForces(LeafSystem):

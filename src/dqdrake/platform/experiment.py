@@ -57,6 +57,13 @@ from dqdrake.sensors.platform_sensors import ImuConfig, rate_gyros, vicon
 
 DEG = np.pi / 180.0
 CONTROL_PERIOD = 0.01  # the on-board computer's cycle [s] (§6.7: 100 Hz)
+HOLDS = (
+    "reference_pose_hold",
+    "reference_dual_velocity_hold",
+    "reference_dual_acceleration_hold",
+    "estimate_pose_hold",
+    "estimate_dual_velocity_hold",
+)
 
 
 class AttitudeMeasurementToPose(LeafSystem):
@@ -254,6 +261,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
             adaptive=c.adaptive,
             freeze_until=max(c.on_after, c.freeze_adaptation_until),
             adapt_disturbance=False,
+            period=CONTROL_PERIOD,
         ),
     )
     for port in ("pose", "dual_velocity"):
@@ -261,9 +269,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     # The on-board computer samples the reference with its 100 Hz cycle; between samples the
     # law's adaptation rates are constant, so the integrator's stages reuse them.
     for port, size in (("pose", 8), ("dual_velocity", 6), ("dual_acceleration", 6)):
-        hold = builder.AddNamedSystem(
-            f"reference_{port}_hold", ZeroOrderHold(CONTROL_PERIOD, size)
-        )
+        hold = builder.AddNamedSystem(f"reference_{port}_hold", ZeroOrderHold(CONTROL_PERIOD, size))
         builder.Connect(reference.GetOutputPort(port), hold.get_input_port())
         builder.Connect(hold.get_output_port(), controller.GetInputPort(f"reference_{port}"))
     command = builder.AddNamedSystem(
@@ -341,7 +347,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
         )
         builder.Connect(q_onboard, allocator.GetInputPort("q_SI"))
         pwm = builder.AddNamedSystem(
-            "pwm_schmitt", PwmSchmitt(T_max, a.T_on, a.T_off, a.carrier_hz)
+            "pwm_schmitt", PwmSchmitt(T_max, a.T_on, a.T_off, a.carrier_hz, step=s.plant_time_step)
         )
         builder.Connect(allocator.GetOutputPort("thrust_command"), pwm.get_input_port())
         builder.Connect(pwm.GetOutputPort("valve_command"), platform.GetInputPort("valve_command"))
@@ -381,11 +387,14 @@ def create_platform_context(s: PlatformScenario, diagram: Diagram) -> Context:
         # With the lower stage at zero yaw, the ball's roll-pitch-yaw are S's 3-2-1 angles.
         ball.set_angles(plant_context, (i.euler_deg * DEG)[::-1])
         ball.set_angular_velocity(plant_context, R_IS @ (i.omega_deg_s * DEG))
-    platform.set_vscmg_state(
-        platform_context, i.gamma_deg * DEG, np.zeros(4), i.Omega_rpm * RPM
-    )
+    platform.set_vscmg_state(platform_context, i.gamma_deg * DEG, np.zeros(4), i.Omega_rpm * RPM)
     imu = diagram.GetSubsystemByName("imu")
     imu.initialize(imu.GetMyMutableContextFromRoot(context))
+    # The on-board holds start with the t0 sample, not zeros, for whoever reads them at t0.
+    for name in HOLDS:
+        hold = diagram.GetSubsystemByName(name)
+        hold_context = hold.GetMyMutableContextFromRoot(context)
+        hold_context.SetDiscreteState(hold.get_input_port().Eval(hold_context))
     return context
 
 
@@ -407,6 +416,10 @@ def platform_stop_check(diagram: Diagram):
     return check
 
 
+REQUIRED_KEYS = ("kind", "name", "configuration", "initial_state", "reference", "estimator",
+                 "controller", "actuators", "simulation")  # fmt: skip
+
+
 def _register() -> None:
     from dqdrake.analysis.platform_metrics import platform_metrics
     from dqdrake.analysis.platform_plots import write_platform_outputs
@@ -416,8 +429,7 @@ def _register() -> None:
         ScenarioKind(
             name="platform",
             schema=PlatformScenario,
-            required_keys=("kind", "name", "configuration", "initial_state", "reference",
-                           "estimator", "controller", "actuators", "simulation"),  # fmt: skip
+            required_keys=REQUIRED_KEYS,
             validate=validate_platform,
             build_diagram=build_platform_diagram,
             create_context=create_platform_context,

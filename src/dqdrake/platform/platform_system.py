@@ -15,6 +15,7 @@ from dqdrake.platform.actuators import (
     ThrusterForces,
     ValveFault,
     ValveFaults,
+    ValveLag,
     VscmgCommandShaper,
     make_vscmg_servo,
 )
@@ -147,8 +148,11 @@ class PlatformPlant(Diagram):
     - query_object
     @endsystem
 
-    ``valve_command``: 0 (closed) to 1 (open) per thruster; ``thrust``: the thrusts [N] after
-    the valves' lag; ``thruster_force_torque_S``: their total force and torque about CR in S.
+    ``valve_command``: per thruster, on a discrete plant the fraction of each plant step the
+    valve is commanded open (opening at the step's start: 0 closed, 1 open; PwmSchmitt with
+    ``step`` = the plant step gives it), on a continuous plant 0 or 1; ``thrust``: the thrusts
+    [N] after the valves' lag (on a discrete plant their mean over the step);
+    ``thruster_force_torque_S``: their total force and torque about CR in S.
     ``gimbal_rate_command_applied`` is the shaped command (deadzone, limits, non-operational
     units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_acceleration``
     is the kinematic acceleration a^S_A/I of the IMU point r^S_A/CR in S axes [m/s^2] (Drake's
@@ -179,8 +183,9 @@ class PlatformPlant(Diagram):
         plant.set_name("plant")
 
         faults = builder.AddNamedSystem("valve_faults", ValveFaults(list(valve_faults)))
+        tau = np.asarray(p.valve_time_constants, float)
         valves = builder.AddNamedSystem(
-            "valves", FirstOrderLowPassFilter(np.asarray(p.valve_time_constants, float))
+            "valves", ValveLag(tau, time_step) if time_step > 0.0 else FirstOrderLowPassFilter(tau)
         )
         thrust = builder.AddNamedSystem("thrust", Gain(p.thrust_factor * np.asarray(p.T_max)))
         thrusters = builder.AddNamedSystem("thrusters", ThrusterForces(model))

@@ -6,7 +6,7 @@ ending ``_deg``, ``_deg_s``, ``_deg_s2``), wheel speeds in rpm, everything else 
 """
 
 import dataclasses as dc
-from typing import Optional, Union  # noqa: UP035
+from typing import Optional, Union
 
 import numpy as np
 

@@ -1,0 +1,193 @@
+"""The §6.7 platform experiments end to end (``kind: platform``): the shipped scenarios carry the
+seed's numbers, bad fields are named, shortened runs meet the seed's figures where they apply
+already, and the full runs (``long``) meet every figure of issue 8."""
+
+import copy
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dqdrake.algebra import euler321_to_quat
+from dqdrake.platform.scenario_schema import DqMekfImuEstimator, ThrusterAllocation
+from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
+from dqdrake.scenario.kinds import kind_of
+
+ROOT = Path(__file__).parents[2]
+
+
+def scenario(name):
+    return load_scenario(ROOT / "scenarios" / f"{name}.yaml")
+
+
+FIVE_DOF = scenario("platform_5dof_thrusters_pose_tracking")
+THREE_DOF = scenario("platform_3dof_thrusters_attitude_tracking")
+VSCMG = scenario("platform_3dof_vscmg_imu_attitude_tracking")
+
+
+def test_the_scenarios_carry_the_seeds_numbers():
+    s = FIVE_DOF
+    assert (s.configuration, s.start_time, s.start_time + s.simulation.duration) == (
+        "5dof",
+        17.5,
+        180.0,
+    )
+    c = s.controller
+    assert (c.K_r, c.K_q, c.K_v, c.K_omega, c.K_i, c.on_after) == (0.74, 0.2, 84.37, 15, 500, 20)
+    assert not c.v_M_0.any()
+    assert s.sensors.vicon.rate_hz == 10.0 and THREE_DOF.sensors.vicon.rate_hz == 1.0
+    assert isinstance(s.estimator, DqMekfImuEstimator)
+    np.testing.assert_allclose(s.estimator.R, [1e-9] * 4 + [2.5e-7] * 4)
+    assert isinstance(s.actuators, ThrusterAllocation) and s.actuators.lp_margin == 1.5
+    c = THREE_DOF.controller
+    assert (c.K_r, c.K_q, c.K_v, c.K_omega, c.K_i) == (0.3, 0.1, 25, 15, 1e5)
+    assert c.v_M_0[6] == 410.0
+    c = VSCMG.controller
+    assert (c.K_r, c.K_q, c.K_v, c.K_omega, c.K_i) == (0.1, 0.1, 15, 15, 1e4)
+    np.testing.assert_array_equal(VSCMG.actuators.operational, [1, 1, 1, 0])
+    assert (VSCMG.actuators.w1, VSCMG.actuators.w2, VSCMG.actuators.k2) == (0.01, 0.01, 0.0)
+    # The estimator's 17.50 s state: its quaternion is the seed's Euler angles.
+    np.testing.assert_allclose(
+        s.estimator.q_SI_0, euler321_to_quat(*np.radians([-90.4954, 1.4158, -0.3118])), atol=1e-5
+    )
+
+
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        ("configuration: 5dof", "configuration: 4dof", "configuration must be one of"),
+        ("{rate_hz: 10.0}", "{rate_hz: 300.0}", "sensors.vicon.rate_hz must be in"),
+        ("slope: [0.25e-3, -0.2e-3]", "slope: [0.001]", "floor.slope must be 2 finite numbers"),
+        ("transients: [[20.0, 30.0]", "transients: [[30.0, 20.0]", "transients must be a list"),
+        ("start_time: 17.5", "start_time: -1.0", "start_time must be non-negative"),
+        ("policy: least_violation", "policy: retry", "policy must be stop or least_violation"),
+        ("K_i: 500.0", "K_i: 0.0", "controller.K_i must be positive"),
+    ],
+)
+def test_bad_fields_are_named(old, new, message):
+    text = (ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml").read_text()
+    assert old in text
+    with pytest.raises(ScenarioError, match=message):
+        parse_scenario(text.replace(old, new))
+
+
+def test_the_diagram_wires_the_seeds_loop():
+    names = {system.get_name() for system in build_diagram(copy.deepcopy(FIVE_DOF)).GetSystems()}
+    loop = {"platform", "vicon", "rate_gyros", "imu", "estimator", "planar_view", "controller"}
+    assert loop | {"allocation_command", "thruster_allocator", "pwm_schmitt"} <= names
+    names = {system.get_name() for system in build_diagram(copy.deepcopy(VSCMG)).GetSystems()}
+    assert {"vscmg_allocator", "measured_pose", "gamma_sensor", "Omega_sensor"} <= names
+    assert kind_of(VSCMG).name == "platform"
+
+
+def within(value, seed, factor=1.5):
+    return seed / factor <= value <= seed * factor
+
+
+def test_5dof_shortened_run_estimates_as_the_seed_and_holds_the_pose():
+    # 17.5 s to 32 s: the filter from its 17.50 s state, the controller on at 20 s.
+    result = simulate(copy.deepcopy(FIVE_DOF), duration=14.5)
+    m = result.metrics
+    assert result.status == "completed", result.reason
+    assert within(m["rms_attitude_estimation_error_deg"], 0.24)
+    assert within(m["rms_angular_velocity_estimation_error_deg_s"], 0.37)
+    assert within(m["rms_position_estimation_error_mm"], 2.4)
+    assert within(m["rms_linear_velocity_estimation_error_mm_s"], 12.5)
+    assert m["max_abs_pitch_error_deg_after_transient"] < 1.0
+    assert m["max_abs_roll_error_deg_after_transient"] < 1.0
+    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
+    assert m["max_lp_thrust_over_T_max"] <= 1.5 + 1e-9
+    assert m["lp_least_violation_count"] == 0.0
+    # The thrusters fire only once the controller is on.
+    thrust = result.logs["thrust_command"]
+    assert not thrust[result.times < 20.0].any() and thrust[result.times > 21.0].any()
+
+
+def test_3dof_thrusters_shortened_run_estimates_as_the_seed():
+    result = simulate(copy.deepcopy(THREE_DOF), duration=31.9)  # 13.1 s to 45 s
+    m = result.metrics
+    assert result.status == "completed", result.reason
+    assert within(m["rms_attitude_estimation_error_deg"], 0.35)
+    assert within(m["rms_angular_velocity_estimation_error_deg_s"], 0.27)
+    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
+    assert m["max_abs_pitch_error_deg_after_transient"] < 1.0
+    assert m["max_abs_roll_error_deg_after_transient"] < 1.0
+    assert m["max_lp_thrust_over_T_max"] <= 1.0
+    assert "rms_position_estimation_error_mm" not in m  # 3-DOF: CR does not move
+
+
+def test_vscmg_shortened_run_starts_where_the_seed_does_and_closes_the_loop():
+    result = simulate(copy.deepcopy(VSCMG), duration=20.0)
+    assert result.status == "completed", result.reason
+    q_0 = euler321_to_quat(*np.radians([-6.1477, 0.3568, 1.4642]))
+    np.testing.assert_allclose(result.logs["q_SI"][0], q_0, atol=1e-12)
+    error = np.degrees(np.abs(result.logs["error_euler_error"]))
+    early, late = error[result.times < 1.0].max(), error[result.times > 15.0].max()
+    assert late < 0.5 * early, (early, late)
+    Omega = result.logs["Omega"]
+    assert np.all(np.abs(Omega[:, 3]) < 1e-3)  # unit 4 off: held at rest by its servo
+    assert np.all(np.isfinite(result.logs["allocation_diagnostics"]))
+
+
+def chromium() -> str | None:
+    return next(
+        (shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome")
+         if shutil.which(n)),
+        None,
+    )  # fmt: skip
+
+
+def test_replay_opens_in_headless_chromium_and_shows_the_platform(tmp_path):
+    from dqdrake.analysis.platform_replay import write_platform_replay
+
+    browser = chromium()
+    if browser is None:
+        pytest.skip("no Chromium on this machine (.ci/run installs it)")
+    result = simulate(copy.deepcopy(FIVE_DOF), duration=1.0)
+    page = write_platform_replay(result, FIVE_DOF, tmp_path / "replay.html")
+    shot = tmp_path / "shot.png"
+    subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader",
+         "--enable-unsafe-swiftshader", f"--screenshot={shot}", "--window-size=800,600",
+         "--virtual-time-budget=8000", page.as_uri()],
+        check=True, capture_output=True, timeout=120,
+    )  # fmt: skip
+    import matplotlib.image
+
+    image = matplotlib.image.imread(shot)[..., :3]
+    # Not blank: Meshcat's background gradient alone has a few colours; the platform's
+    # bodies add many more, and a large spread of intensities.
+    colours = np.unique((image * 255).astype(np.uint8).reshape(-1, 3), axis=0)
+    assert len(colours) > 200 and image.std() > 0.05, (len(colours), image.std())
+
+
+@pytest.mark.long
+def test_5dof_full_run_meets_the_seeds_figures():
+    result = simulate(copy.deepcopy(FIVE_DOF))
+    m = result.metrics
+    assert result.status == "completed", result.reason
+    assert within(m["rms_attitude_estimation_error_deg"], 0.24)
+    assert within(m["rms_angular_velocity_estimation_error_deg_s"], 0.37)
+    assert within(m["rms_position_estimation_error_mm"], 2.4)
+    assert within(m["rms_linear_velocity_estimation_error_mm_s"], 12.5)
+    assert m["max_abs_pitch_error_deg_after_transient"] < 1.0
+    assert m["max_abs_roll_error_deg_after_transient"] < 1.0
+    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
+    assert m["max_abs_position_error_cm_after_transient"] < 4.0
+    assert m["max_abs_linear_velocity_error_m_s_after_transient"] < 0.05
+
+
+@pytest.mark.long
+def test_3dof_thrusters_full_run_meets_the_seeds_figures():
+    result = simulate(copy.deepcopy(THREE_DOF))
+    m = result.metrics
+    assert result.status == "completed", result.reason
+    assert within(m["rms_attitude_estimation_error_deg"], 0.35)
+    assert within(m["rms_angular_velocity_estimation_error_deg_s"], 0.27)
+    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
+    assert m["max_abs_pitch_error_deg_after_transient"] < 1.0
+    assert m["max_abs_roll_error_deg_after_transient"] < 1.0
+    assert m["max_abs_rate_error_deg_s_after_transient"] < 1.0
+    assert m["max_lp_thrust_over_T_max"] <= 1.0
