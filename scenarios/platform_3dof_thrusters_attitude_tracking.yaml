@@ -51,6 +51,9 @@ actuators: !ThrusterAllocation     # §6.4-§6.5: w = 1, T_max,LP = 1.5 T_max, T
   T_off: 0.075
 transients: [[20.0, 30.0], [40.0, 50.0]]
 estimation_settle: 20.0
+# A 2 ms plant step: the 1 ms step gives the same metrics to 0.1% (§6.7.4 measured), at
+# half the cost; the valves' lag and the PWM edges are exact at either step.
+plant_time_step: 0.002
 simulation:
   duration: 186.9                  # to the experiment's 200 s
   integrator: runge_kutta3

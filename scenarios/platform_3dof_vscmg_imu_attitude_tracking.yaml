@@ -34,7 +34,7 @@ actuators: !VscmgAllocation
   w2: 0.01
   k2: 0.0
   operational: [1, 1, 1, 0]
-transients: [[0.0, 20.0]]
+transients: [[0.0, 30.0]]        # the 8 deg initial yaw error decays with a ~10 s time constant
 simulation:
   duration: 200.0
   integrator: runge_kutta3

@@ -1,12 +1,15 @@
 # Seed §6.7.4: pose tracking on the 5-DOF platform with the cold-gas thrusters. The DQ-MEKF of
-# §4.5 (Table 17 initial estimate, Table 16 covariances) merges VICON at 10 Hz, the rate gyros
-# and the IMU's accelerometer at 100 Hz; the inertia-free controller (Eq. 158 without gravity
-# terms, §6.6) starts from v(M_hat) = 0 and is switched on at 20 s; its force and torque go
-# through the LP of §6.4 and the PWM + Schmitt trigger of §6.5 to the valves. The run starts
-# at the experiment's 17.50 s (the lower stage's levitation), with the platform's and the
-# filter's state at that instant (§6.7.4; the filter's covariance from Table 16), and ends at
-# 180 s; the reference is the five-phase pose of Fig. 84 on the experiment's clock. The seed's measured floor-slope map is not in its text: a
-# constant slope of 1.1 mrad stands in for it (floor.map_* takes a map).
+# §4.5 (Table 16 covariances) merges VICON at 10 Hz, the rate gyros and the IMU's accelerometer
+# at 100 Hz; the inertia-free controller (Eq. 158 without gravity terms, §6.6) starts from
+# v(M_hat) = 0 and is switched on at 20 s; its force and torque go through the LP of §6.4 and
+# the PWM + Schmitt trigger of §6.5 to the valves. The run starts at the experiment's 17.50 s
+# (the lower stage's levitation), with the platform's and the filter's state at that instant,
+# and ends at 180 s; the reference is the five-phase pose of Fig. 84 on the experiment's clock.
+# The seed's measured floor-slope map is not in its text: a constant slope of 0.32 mrad stands
+# in for it (floor.map_* takes a map). It pushes the platform with m_t g 0.32e-3 = 1.3 N, which
+# the law, without integral action on position, balances with a ~3 cm offset, about the ±4 cm
+# the seed reports; a slope of a few mrad (8-12 N) would exceed what the horizontal thrusters
+# can hold (about 8.5 N along I_I).
 kind: platform
 name: platform_5dof_thrusters_pose_tracking
 description: "§6.7.4: 5-DOF pose tracking with thrusters, DQ-MEKF on VICON 10 Hz + gyros + IMU"
@@ -58,6 +61,9 @@ floor:
   slope: [0.25e-3, -0.2e-3]
 transients: [[20.0, 30.0], [40.0, 60.0], [100.0, 120.0], [160.0, 175.0]]
 estimation_settle: 20.0
+# A 2 ms plant step: the 1 ms step gives the same metrics to 0.1% (§6.7.4 measured), at
+# half the cost; the valves' lag and the PWM edges are exact at either step.
+plant_time_step: 0.002
 simulation:
   duration: 162.5                  # to the experiment's 180 s
   integrator: runge_kutta3

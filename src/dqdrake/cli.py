@@ -157,6 +157,44 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_montecarlo(args: argparse.Namespace) -> int:
+    import dataclasses as dc
+
+    from dqdrake.montecarlo import CampaignError, campaign_from_scenario, load_campaign
+    from dqdrake.montecarlo.campaign import is_campaign_file
+    from dqdrake.montecarlo.runner import run_campaign
+    from dqdrake.montecarlo.worker import run_one
+
+    if args.workers is not None and args.scheduler is not None:
+        raise ScenarioError("give --workers or --scheduler, not both")
+    for flag, value in (("--runs", args.runs), ("--workers", args.workers)):
+        if value is not None and value < 1:
+            raise ScenarioError(f"{flag} must be a positive integer, got {value}")
+    if args.duration is not None and not args.duration > 0.0:
+        raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
+    try:
+        if is_campaign_file(args.campaign):
+            campaign = load_campaign(args.campaign)
+        else:
+            campaign = campaign_from_scenario(args.campaign, runs=args.runs or 1)
+        changes = {"runs": args.runs, "duration": args.duration, "base_seed": args.base_seed}
+        campaign = dc.replace(campaign, **{k: v for k, v in changes.items() if v is not None})
+        if args.reproduce is not None:
+            row = run_one(campaign, args.reproduce)
+            print(json.dumps(row if campaign.nees is None else {**row, "nees": "..."}, indent=2))
+            return 0 if row["status"] == "completed" else 2
+        out = Path(args.out) if args.out else Path("results") / "montecarlo" / campaign.name
+        summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler)
+    except CampaignError as error:
+        raise ScenarioError(str(error)) from None
+    except KeyboardInterrupt:
+        print("dqdrake: interrupted; run the same command again to finish", file=sys.stderr)
+        return 130
+    print(f"{campaign.name}: outputs in {out}/")
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
 def make_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="dqdrake", description="Dual-quaternion spacecraft pose control, as Drake systems."
@@ -185,6 +223,23 @@ def make_parser() -> argparse.ArgumentParser:
     compare.add_argument("runs", nargs="+", help="output directories of `dqdrake run`")
     compare.add_argument("--out", default="results/compare", help="where to write the PNGs")
     compare.set_defaults(func=cmd_compare)
+
+    mc = sub.add_parser(
+        "montecarlo", help="a Monte Carlo campaign: dispersed runs, percentiles, NEES band"
+    )
+    mc.add_argument("campaign", help="campaign YAML (campaigns/) or a scenario YAML (seeds only)")
+    mc.add_argument("--runs", type=int, help="number of runs (default: the campaign's; 1)")
+    mc.add_argument("--duration", type=float, help="override the simulated duration [s]")
+    mc.add_argument("--base-seed", type=int, help="override the campaign's base_seed")
+    mc.add_argument("--workers", type=int, help="local processes (default: every core)")
+    mc.add_argument("--scheduler", help="address of a Dask scheduler, e.g. tcp://host:8786")
+    mc.add_argument(
+        "--out",
+        help="output folder (default results/montecarlo/<campaign name>/); "
+        "an interrupted campaign resumes there",
+    )
+    mc.add_argument("--reproduce", type=int, metavar="RUN", help="run one run alone, print its row")
+    mc.set_defaults(func=cmd_montecarlo)
     return parser
 
 
