@@ -30,10 +30,8 @@ def main() -> None:
             result = simulate(scenario, duration=args.duration)
             walls.append(time.perf_counter() - start)
         wall = statistics.median(walls)
-        print(
-            f"{scenario.name:<55} {result.sim_time_s:8.1f} {wall:9.2f} "
-            f"{result.sim_time_s / wall:7.1f}"
-        )
+        simulated = result.sim_time_s - getattr(scenario, "start_time", 0.0)
+        print(f"{scenario.name:<55} {simulated:8.1f} {wall:9.2f} {simulated / wall:7.1f}")
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ from __future__ import annotations
 import dataclasses as dc
 import hashlib
 import json
+import os
 from pathlib import Path
 
 import yaml
@@ -164,7 +165,7 @@ def parse_campaign(raw, source: str, folder: Path) -> Campaign:
     if not isinstance(raw["scenario"], str):
         raise CampaignError(f"{source}: scenario must be the path of a scenario YAML file")
     scenario = Path(raw["scenario"])
-    scenario = scenario if scenario.is_absolute() else folder / scenario
+    scenario = Path(os.path.normpath(scenario if scenario.is_absolute() else folder / scenario))
     if not scenario.is_file():
         raise CampaignError(f"{source}: scenario: no file at {scenario}")
     runs, base_seed = raw["runs"], raw.get("base_seed", 0)
