@@ -60,9 +60,8 @@ def campaign_file(tmp_path_factory):
 def serial(campaign_file, tmp_path_factory):
     """The uninterrupted reference: every run in this process, one after the other."""
     out = tmp_path_factory.mktemp("serial")
-    start = time.perf_counter()
     summary = run_campaign(load_campaign(campaign_file), out, workers=1)
-    return out, time.perf_counter() - start, summary
+    return out, summary["wall_time_s"], summary
 
 
 def test_serial_campaign_writes_every_report(serial):
@@ -95,14 +94,15 @@ def test_a_run_is_reproduced_alone(serial, campaign_file):
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the speed-up needs two cores")
 def test_local_pool_uses_both_cores_and_gives_the_serial_metrics(serial, campaign_file, tmp_path):
     out, serial_wall, _ = serial
-    start = time.perf_counter()
     summary = run_campaign(load_campaign(campaign_file), tmp_path, workers=2)
-    pool_wall = time.perf_counter() - start
-    print(f"serial {serial_wall:.1f} s, pool of 2 {pool_wall:.1f} s")
+    pool_wall = summary["wall_time_s"]  # from the first submission to the last row
+    busy = summary["sum_of_run_wall_times_s"] / pool_wall
+    print(f"serial {serial_wall:.1f} s, pool of 2 {pool_wall:.1f} s, {busy:.2f} runs at once")
     assert summary["complete"]
     assert _metrics(tmp_path) == _metrics(out)
+    assert busy > 1.6  # two runs in flight nearly all the time
     # Two processes on two cores: about half the serial time; 0.75 leaves room for the
-    # pool's start and a machine that is not idle.
+    # pool's start. (It cannot hold while another job occupies one of the two cores.)
     assert pool_wall < 0.75 * serial_wall
 
 

@@ -127,3 +127,52 @@ class AllocationCommand(LeafSystem):
 
     def _calc_u(self, context: Context, out: BasicVector) -> None:
         out.SetFromVector(self._u(context))
+
+
+def spin_up_acceleration(Omega: np.ndarray, target: np.ndarray, a_max: float, tau: float):
+    """Wheel accelerations that bring Omega to ``target`` at up to ``a_max`` [rad/s^2], the
+    last stretch as a first-order approach of time constant ``tau`` (no overshoot)."""
+    return np.clip((target - Omega) / tau, -a_max, a_max)
+
+
+class WheelSpinUp(LeafSystem):
+    """§6.7.2: before ``until`` [s] the gimbals hold still and the wheels spin up to
+    ``Omega_target`` (rad/s per unit; 0 for a unit that is off); afterwards the steering
+    commands pass through.
+
+    @system
+    name: WheelSpinUp
+    input_ports:
+    - gimbal_rate_command
+    - wheel_acceleration_command
+    - Omega
+    output_ports:
+    - gimbal_rate_command
+    - wheel_acceleration_command
+    @endsystem
+
+    ``Omega``: the measured wheel speeds (4). ``acceleration``: the spin-up rate [rad/s^2].
+    """
+
+    def __init__(self, until: float, Omega_target, acceleration: float, tau: float = 0.5):
+        super().__init__()
+        self._until, self._target = float(until), np.asarray(Omega_target, float)
+        self._a, self._tau = float(acceleration), float(tau)
+        self._rate = self.DeclareVectorInputPort("gimbal_rate_command", 4)
+        self._accel = self.DeclareVectorInputPort("wheel_acceleration_command", 4)
+        self._Omega = self.DeclareVectorInputPort("Omega", 4)
+        self.DeclareVectorOutputPort("gimbal_rate_command", 4, self._calc_rate)
+        self.DeclareVectorOutputPort("wheel_acceleration_command", 4, self._calc_accel)
+
+    def _spinning_up(self, context: Context) -> bool:
+        return context.get_time() < self._until
+
+    def _calc_rate(self, context: Context, out: BasicVector) -> None:
+        out.SetFromVector(np.zeros(4) if self._spinning_up(context) else self._rate.Eval(context))
+
+    def _calc_accel(self, context: Context, out: BasicVector) -> None:
+        if self._spinning_up(context):
+            a = spin_up_acceleration(self._Omega.Eval(context), self._target, self._a, self._tau)
+        else:
+            a = self._accel.Eval(context)
+        out.SetFromVector(a)

@@ -46,20 +46,26 @@ class DelayedEulerSinusoid:
 
 @dc.dataclass(frozen=True)
 class SteppedAttitude:
-    """§6.7.2: the attitude ``base`` changed by the angle increments ``steps[i]`` from
-    ``times[i]`` on (cumulative), at a fixed position [rad, s, m]."""
+    """The attitude ``base`` changed by the angle increments ``steps[i]``, each applied at a
+    constant rate over ``duration`` seconds from ``times[i]`` on (cumulative), at a fixed
+    position [rad, s, m]; §6.7.2's target rotations (a zero duration: a jump)."""
 
     base: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     times: tuple[float, ...] = ()
     steps: tuple[np.ndarray, ...] = ()
+    duration: float = 0.0
     r_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
 
     def __call__(self, t: float) -> ProfileSample:
-        angles = np.asarray(self.base, float).copy()
+        angles, rates = np.asarray(self.base, float).copy(), np.zeros(3)
         for t_i, step in zip(self.times, self.steps, strict=True):
-            if t >= t_i:
+            if t >= t_i + self.duration:
                 angles = angles + step
-        return _still(angles, self.r_I)
+            elif t >= t_i:
+                angles = angles + step * (t - t_i) / self.duration
+                rates = rates + step / self.duration
+        z = np.zeros(3)
+        return angles, rates, z, np.asarray(self.r_I, float), z, z
 
 
 @dc.dataclass(frozen=True)

@@ -122,7 +122,8 @@ def run_campaign(
             _run_local(campaign, pending, min(n_workers, len(pending)), on_row)
     finally:
         store.close()
-        summary = write_reports(campaign, store, out, time.perf_counter() - wall, where)
+        runs_wall = time.perf_counter() - wall
+        summary = write_reports(campaign, store, out, runs_wall, where)
     return summary
 
 
@@ -147,7 +148,7 @@ def write_reports(campaign: Campaign, store: RunStore, out: Path, wall: float, w
         "complete": len(rows) == campaign.runs,
         "statuses": statuses,
         "executed_on": where,
-        "wall_time_s": round(wall, 3),
+        "wall_time_s": round(wall, 3),  # of this invocation's runs, the reports not counted
         "sum_of_run_wall_times_s": round(sum(r["wall_time_s"] for r in rows), 3),
     }
     if campaign.nees is not None:

@@ -24,7 +24,7 @@ from pydrake.systems.primitives import (
     ZeroOrderHold,
 )
 
-from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_to_rotation
+from dqdrake.algebra import dq_conj, dq_from_pose, dq_mul, euler321_to_quat, quat_to_rotation
 from dqdrake.allocation import Cluster, VscmgAllocationConfig, VscmgAllocator
 from dqdrake.allocation.allocator_systems import ThrusterAllocator
 from dqdrake.allocation.pwm import PwmSchmitt
@@ -32,14 +32,15 @@ from dqdrake.allocation.thruster_lp import ThrusterLp
 from dqdrake.control.euler_reference import EulerSinusoid
 from dqdrake.control.inertia_free import EnvironmentModel, InertiaFreeGains
 from dqdrake.control.inertia_free_tracker import InertiaFreePoseTracker
-from dqdrake.control.platform_control import AllocationCommand, PlanarPoseEstimate
+from dqdrake.control.platform_control import AllocationCommand, PlanarPoseEstimate, WheelSpinUp
 from dqdrake.control.platform_reference import (
     DelayedEulerSinusoid,
     FivePhasePose,
     PlatformReference,
     SteppedAttitude,
 )
-from dqdrake.estimation import DqMekfImu, dq_mekf_imu
+from dqdrake.dynamics import desired_velocity_in_body
+from dqdrake.estimation import DqMekfImu, QMekf, dq_mekf_imu
 from dqdrake.estimation.dq_mekf_imu import ImuModel
 from dqdrake.platform.parameters import RPM
 from dqdrake.platform.platform_system import PlatformPlant
@@ -49,11 +50,12 @@ from dqdrake.platform.scenario_schema import (
     FivePhasePoseReference,
     ImuDirect,
     PlatformScenario,
+    QMekfEstimator,
     VscmgAllocation,
     validate_platform,
 )
 from dqdrake.sensors import CrossbowImu, gimbal_encoders, hall_sensors
-from dqdrake.sensors.platform_sensors import ImuConfig, rate_gyros, vicon
+from dqdrake.sensors.platform_sensors import ImuConfig, butterworth, rate_gyros, vicon, vision
 
 DEG = np.pi / 180.0
 CONTROL_PERIOD = 0.01  # the on-board computer's cycle [s] (§6.7: 100 Hz)
@@ -110,9 +112,57 @@ def make_profile(s: PlatformScenario):
         return FivePhasePose(
             tuple(r.centre), r.radius, r.filter_only, r.hold, r.arc, r.line, r.final_hold
         )
+    raise TypeError(f"unknown reference {type(r).__name__}")
+
+
+def target_profile(s: PlatformScenario) -> SteppedAttitude:
+    """The vision target T's motion relative to I (§6.7.2: turned by hand three times)."""
+    v = s.sensors.vision
     return SteppedAttitude(
-        r.base_deg * DEG, tuple(r.times), tuple(DEG * np.asarray(r.steps_deg)), r.r_I
+        v.target_euler_deg * DEG,
+        tuple(v.rotation_times),
+        tuple(DEG * np.asarray(v.rotations_deg)),
+        v.rotation_duration,
+        v.r_OT_OI_I,
     )
+
+
+class RelativePose(LeafSystem):
+    """The platform's pose and dual velocity relative to a moving frame T.
+
+    @system
+    name: RelativePose
+    input_ports:
+    - pose
+    - dual_velocity
+    - target_pose
+    - target_dual_velocity
+    output_ports:
+    - pose
+    - dual_velocity
+    @endsystem
+
+    q_ST = q_TI* q_SI (8) and w^S_S/T = w^S_S/I - q_ST* w^T_T/I q_ST (6, Eq. 55).
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._q = self.DeclareVectorInputPort("pose", 8)
+        self._w = self.DeclareVectorInputPort("dual_velocity", 6)
+        self._q_T = self.DeclareVectorInputPort("target_pose", 8)
+        self._w_T = self.DeclareVectorInputPort("target_dual_velocity", 6)
+        self.DeclareVectorOutputPort("pose", 8, self._calc_pose)
+        self.DeclareVectorOutputPort("dual_velocity", 6, self._calc_velocity)
+
+    def _q_ST(self, context: Context) -> np.ndarray:
+        return dq_mul(dq_conj(self._q_T.Eval(context)), self._q.Eval(context))
+
+    def _calc_pose(self, context: Context, out: BasicVector) -> None:
+        out.SetFromVector(self._q_ST(context))
+
+    def _calc_velocity(self, context: Context, out: BasicVector) -> None:
+        w_T = desired_velocity_in_body(self._q_ST(context), self._w_T.Eval(context))
+        out.SetFromVector(self._w.Eval(context) - w_T)
 
 
 def platform_parameters(s: PlatformScenario):
@@ -154,6 +204,26 @@ def _strip_counter(builder: DiagramBuilder, name: str, port, size: int):
     return split.get_output_port(1)
 
 
+def _add_rate_gyros(builder: DiagramBuilder, s: PlatformScenario, platform):
+    """The rate gyros on the platform's omega^S_S/I, through their Butterworth filter if
+    the scenario has one; returns the port of the on-board angular velocity (3)."""
+    g = s.sensors.rate_gyros
+    gyros = builder.AddNamedSystem(
+        "rate_gyros",
+        rate_gyros(s.seed, rate_hz=g.rate_hz, sigma=g.sigma_deg_s * DEG,
+                   bias=g.bias_deg_s * DEG, drift=g.drift_deg_s2 * DEG),
+    )  # fmt: skip
+    builder.Connect(platform.GetOutputPort("omega_SI_S"), gyros.get_input_port())
+    omega = _strip_counter(builder, "gyro_value", gyros.get_output_port(), 3)
+    if g.filter_cutoff_hz > 0.0:
+        low_pass = builder.AddNamedSystem(
+            "gyro_filter", butterworth(4, g.filter_cutoff_hz, g.rate_hz, 3)
+        )
+        builder.Connect(omega, low_pass.get_input_port())
+        omega = low_pass.get_output_port()
+    return omega
+
+
 def build_platform_diagram(s: PlatformScenario) -> Diagram:
     """The Diagram of a platform scenario, with ``log_*`` loggers."""
     validate_platform(s)
@@ -191,18 +261,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
             builder, "imu_rate_value", imu.GetOutputPort("angular_velocity_measurement"), 3
         )
     elif isinstance(e, DqMekfImuEstimator):
-        g = s.sensors.rate_gyros
-        gyros = builder.AddNamedSystem(
-            "rate_gyros",
-            rate_gyros(
-                s.seed,
-                rate_hz=g.rate_hz,
-                sigma=g.sigma_deg_s * DEG,
-                bias=g.bias_deg_s * DEG,
-                drift=g.drift_deg_s2 * DEG,
-            ),
-        )
-        builder.Connect(platform.GetOutputPort("omega_SI_S"), gyros.get_input_port())
+        omega_onboard = _add_rate_gyros(builder, s, platform)
         v = s.sensors.vicon
         camera = builder.AddNamedSystem(
             "vicon",
@@ -220,7 +279,6 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
         builder.Connect(
             camera.GetOutputPort("pose_measurement"), estimator.GetInputPort("pose_measurement")
         )
-        omega_onboard = _strip_counter(builder, "gyro_value", gyros.get_output_port(), 3)
         builder.Connect(omega_onboard, estimator.GetInputPort("gyro_measurement"))
         builder.Connect(
             _strip_counter(
@@ -228,13 +286,41 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
             ),
             estimator.GetInputPort("specific_force_measurement"),
         )
+    elif isinstance(e, QMekfEstimator):
+        # §6.7.2: the controller works relative to the target T (its reference is q_DT).
+        omega_onboard = _add_rate_gyros(builder, s, platform)
+        target = builder.AddNamedSystem("target", PlatformReference(target_profile(s)))
+        relative = builder.AddNamedSystem("relative_pose", RelativePose())
+        for port in ("pose", "dual_velocity"):
+            builder.Connect(platform.GetOutputPort(port), relative.GetInputPort(port))
+            builder.Connect(target.GetOutputPort(port), relative.GetInputPort(f"target_{port}"))
+            logs[f"truth_{port}"] = relative.GetOutputPort(port)
+        logs["target_pose"] = target.GetOutputPort("pose")
+        v = s.sensors.vision
+        camera = builder.AddNamedSystem(
+            "vision", vision(None, s.seed, rate_hz=v.rate_hz, sigma_q=v.sigma_q,
+                             sigma_r=v.sigma_r, latency=v.latency),
+        )  # fmt: skip
+        builder.Connect(relative.GetOutputPort("pose"), camera.get_input_port())
+        split = builder.AddNamedSystem("vision_split", Demultiplexer([5, 3]))
+        builder.Connect(
+            camera.GetOutputPort("attitude_position_measurement"), split.get_input_port()
+        )
+        estimator = builder.AddNamedSystem(
+            "estimator",
+            QMekf(e.q_ST_0, e.b_omega_deg_s * DEG, np.diag(e.P_0), np.diag(e.Q), np.diag(e.R),
+                  1.0 / e.rate_hz),
+        )  # fmt: skip
+        builder.Connect(split.get_output_port(0), estimator.GetInputPort("pose_measurement"))
+        builder.Connect(omega_onboard, estimator.GetInputPort("gyro_measurement"))
+    else:
+        raise TypeError(f"unknown estimator {type(e).__name__}")
+    if not isinstance(e, ImuDirect):
         pose = estimator.GetOutputPort("pose_estimate")
         velocity = estimator.GetOutputPort("dual_velocity_estimate")
         for port in ("pose_estimate", "dual_velocity_estimate", "covariance_diagonal",
                      "bias_estimate", "innovation"):  # fmt: skip
             logs[port] = estimator.GetOutputPort(port)
-    else:
-        raise NotImplementedError(f"estimator {type(e).__name__} is not wired yet")
 
     # The on-board computer reads the estimate once per 100 Hz cycle (the filter's a priori
     # estimate for that instant, with the gyro sample of that instant).
@@ -315,15 +401,25 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
                 make(seed=s.seed, sigma=sigmas[port] * np.asarray(operational, float)),
             )
             builder.Connect(platform.GetOutputPort(port), sensor.get_input_port())
-            builder.Connect(
-                _strip_counter(builder, f"{port}_value", sensor.get_output_port(), 4),
-                allocator.GetInputPort(port),
-            )
+            measured = _strip_counter(builder, f"{port}_value", sensor.get_output_port(), 4)
+            builder.Connect(measured, allocator.GetInputPort(port))
+            if port == "Omega":
+                Omega_measured = measured
         builder.Connect(omega_onboard, allocator.GetInputPort("omega_SI_S"))
         builder.Connect(q_onboard, allocator.GetInputPort("q_SI"))
+        commands = allocator
+        if a.spin_up_rpm > 0.0:
+            commands = builder.AddNamedSystem(
+                "wheel_spin_up",
+                WheelSpinUp(c.on_after, a.spin_up_rpm * RPM * np.asarray(operational, float),
+                            a.spin_up_acceleration),
+            )  # fmt: skip
+            for port in ("gimbal_rate_command", "wheel_acceleration_command"):
+                builder.Connect(allocator.GetOutputPort(port), commands.GetInputPort(port))
+            builder.Connect(Omega_measured, commands.GetInputPort("Omega"))
         for port in ("gimbal_rate_command", "wheel_acceleration_command"):
-            builder.Connect(allocator.GetOutputPort(port), platform.GetInputPort(port))
-            logs[port] = allocator.GetOutputPort(port)
+            builder.Connect(commands.GetOutputPort(port), platform.GetInputPort(port))
+            logs[port] = commands.GetOutputPort(port)
         logs["allocation_diagnostics"] = allocator.GetOutputPort("diagnostics")
     else:
         for port in ("gimbal_rate_command", "wheel_acceleration_command"):

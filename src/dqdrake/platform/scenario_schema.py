@@ -50,19 +50,6 @@ class EulerSinusoidReference:
 
 
 @dc.dataclass
-class SteppedAttitudeReference:
-    """§6.7.2: a constant attitude ``base_deg``, changed by the increments ``steps_deg``
-    (one row [d psi, d theta, d phi] per entry of ``times`` [s], cumulative)."""
-
-    base_deg: np.ndarray = _zeros(3)
-    times: np.ndarray = _array(42.0, 68.0, 92.0)
-    steps_deg: np.ndarray = dc.field(
-        default_factory=lambda: np.array([[-3.0, -3.0, 0.0], [3.0, 3.0, 0.0], [-3.0, -3.0, 0.0]])
-    )
-    r_I: np.ndarray = _zeros(3)
-
-
-@dc.dataclass
 class FivePhasePoseReference:
     """§6.7.4 (Fig. 84): durations [s] of the five phases, the circle's centre and radius
     [m]."""
@@ -96,12 +83,13 @@ class ImuSensorConfig:
 
 @dc.dataclass
 class RateGyroConfig:
-    """The Humphrey RG02 rate gyros (§6.2 item 4)."""
+    """The Humphrey RG02 rate gyros (§6.2 item 4), optionally low-pass filtered."""
 
     rate_hz: float = 100.0
     sigma_deg_s: float = 0.05
     bias_deg_s: np.ndarray = _array(-0.9, 1.1, 0.8)
     drift_deg_s2: np.ndarray = _array(1.2e-3, -2.3e-3, -1.0e-3)
+    filter_cutoff_hz: float = 0.0  # > 0: a 4th-order Butterworth low-pass (§6.7.2); 0: none
 
 
 @dc.dataclass
@@ -118,15 +106,21 @@ class ViconConfig:
 
 @dc.dataclass
 class VisionConfig:
-    """The camera (§6.2 item 6): the pose relative to a target frame T fixed in I (q_TI,
-    r^I_OT/OI), asynchronous at ``rate_hz``, optionally late by ``latency`` [s]."""
+    """The camera (§6.2 item 6): the pose of S relative to a target frame T (3-2-1 angles
+    ``target_euler_deg`` of T relative to I, at r^I_OT/OI), asynchronous at ``rate_hz``,
+    optionally late by ``latency`` [s]. The target can be turned (§6.7.2): by the increments
+    ``rotations_deg`` (one row [d psi, d theta, d phi] per entry of ``rotation_times``), each
+    at a constant rate over ``rotation_duration`` [s]."""
 
     rate_hz: float = 10.0
     sigma_q: float = 1e-4
     sigma_r: float = 1.7e-3
-    q_TI: np.ndarray = _array(1.0, 0.0, 0.0, 0.0)
+    target_euler_deg: np.ndarray = _zeros(3)
     r_OT_OI_I: np.ndarray = _zeros(3)
     latency: float = 0.0
+    rotation_times: np.ndarray = _zeros(0)
+    rotations_deg: np.ndarray = _zeros(0)
+    rotation_duration: float = 0.0
 
 
 @dc.dataclass
@@ -146,10 +140,11 @@ class ImuDirect:
 
 @dc.dataclass
 class QMekfEstimator:
-    """§6.7.2: the Q-MEKF on the vision attitude and the rate gyros (Tables 13-14): the
-    initial q_SI, b_omega, and the diagonals of P (6), Q (6) and R (4)."""
+    """§6.7.2: the Q-MEKF on the camera's attitude q_ST and the rate gyros (Tables 13-14): the
+    initial q_ST, b_omega, and the diagonals of P (6), Q (6) and R (4, the measured quaternion).
+    The controller then works in T: the reference is q_DT."""
 
-    q_SI_0: np.ndarray = _array(1.0, 0.0, 0.0, 0.0)
+    q_ST_0: np.ndarray = _array(1.0, 0.0, 0.0, 0.0)
     b_omega_deg_s: np.ndarray = _zeros(3)
     P_0: np.ndarray = _zeros(6)
     Q: np.ndarray = _zeros(6)
@@ -247,9 +242,9 @@ class PlatformScenario:
     configuration: str = "3dof"
     platform: PlatformParameters = dc.field(default_factory=PlatformParameters)
     initial_state: PlatformInitialState = dc.field(default_factory=PlatformInitialState)
-    reference: Union[  # noqa: UP007
-        EulerSinusoidReference, SteppedAttitudeReference, FivePhasePoseReference
-    ] = dc.field(default_factory=EulerSinusoidReference)
+    reference: Union[EulerSinusoidReference, FivePhasePoseReference] = dc.field(  # noqa: UP007
+        default_factory=EulerSinusoidReference
+    )
     sensors: PlatformSensorsConfig = dc.field(default_factory=PlatformSensorsConfig)
     estimator: Union[ImuDirect, QMekfEstimator, DqMekfImuEstimator] = dc.field(  # noqa: UP007
         default_factory=ImuDirect
@@ -316,13 +311,6 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
             setattr(r, name, _vec(getattr(r, name), 3, f"reference.{name}"))
         if np.any(r.period < 0.0):
             raise ScenarioError("reference.period must be non-negative (0: constant)")
-    elif isinstance(r, SteppedAttitudeReference):
-        r.base_deg = _vec(r.base_deg, 3, "reference.base_deg")
-        r.r_I = _vec(r.r_I, 3, "reference.r_I")
-        r.times = np.atleast_1d(np.asarray(r.times, dtype=float))
-        r.steps_deg = np.asarray(r.steps_deg, dtype=float).reshape(-1, 3)
-        if len(r.times) != len(r.steps_deg):
-            raise ScenarioError("reference.steps_deg needs one row per entry of reference.times")
     else:
         r.centre = _vec(r.centre, 2, "reference.centre")
         for name in ("radius", "arc", "line"):
@@ -332,7 +320,7 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
     _validate_sensors(s.sensors)
     e = s.estimator
     if isinstance(e, QMekfEstimator):
-        e.q_SI_0 = _unit(e.q_SI_0, "estimator.q_SI_0")
+        e.q_ST_0 = _unit(e.q_ST_0, "estimator.q_ST_0")
         e.b_omega_deg_s = _vec(e.b_omega_deg_s, 3, "estimator.b_omega_deg_s")
         for name, size in (("P_0", 6), ("Q", 6), ("R", 4)):
             setattr(e, name, _diag(getattr(e, name), size, f"estimator.{name}"))
@@ -422,6 +410,8 @@ def _validate_sensors(s: PlatformSensorsConfig) -> None:
     _nonneg(g.sigma_deg_s, "sensors.rate_gyros.sigma_deg_s")
     for name in ("bias_deg_s", "drift_deg_s2"):
         setattr(g, name, _vec(getattr(g, name), 3, f"sensors.rate_gyros.{name}"))
+    if not 0.0 <= g.filter_cutoff_hz < g.rate_hz / 2.0:
+        raise ScenarioError("sensors.rate_gyros.filter_cutoff_hz must be in [0, rate_hz / 2)")
     v = s.vicon
     if not 0.0 < v.rate_hz <= 250.0:
         raise ScenarioError("sensors.vicon.rate_hz must be in (0, 250]")
@@ -432,8 +422,15 @@ def _validate_sensors(s: PlatformSensorsConfig) -> None:
         raise ScenarioError("sensors.vicon.dropout_probability must be in [0, 1)")
     c = s.vision
     _nonneg(c.rate_hz, "sensors.vision.rate_hz", positive=True)
-    c.q_TI = _unit(c.q_TI, "sensors.vision.q_TI")
+    c.target_euler_deg = _vec(c.target_euler_deg, 3, "sensors.vision.target_euler_deg")
     c.r_OT_OI_I = _vec(c.r_OT_OI_I, 3, "sensors.vision.r_OT_OI_I")
+    c.rotation_times = np.atleast_1d(np.asarray(c.rotation_times, dtype=float))
+    c.rotations_deg = np.asarray(c.rotations_deg, dtype=float).reshape(-1, 3)
+    if len(c.rotation_times) != len(c.rotations_deg):
+        raise ScenarioError(
+            "sensors.vision.rotations_deg needs one row per entry of sensors.vision.rotation_times"
+        )
+    _nonneg(c.rotation_duration, "sensors.vision.rotation_duration")
     if not 0.0 <= c.latency < 1.0 / c.rate_hz:
         raise ScenarioError("sensors.vision.latency must be in [0, 1 / rate_hz)")
     _nonneg(s.encoder_sigma_deg, "sensors.encoder_sigma_deg")
