@@ -150,12 +150,12 @@ def test_camera_shortened_run_spins_up_the_wheels_then_regulates_relative_to_the
     assert m["rms_attitude_estimation_error_deg"] < 0.1
     error = np.degrees(np.abs(result.logs["error_euler_error"]))
     assert error[t > 28.0].max() < 3.0, error[t > 28.0].max()
-    # The truth logged is relative to the target: q_ST(0) is the seed's (-1.5, 7.8, -89.5) deg.
-    np.testing.assert_allclose(
-        result.logs["truth_pose"][0, :4],
-        euler321_to_quat(*np.radians([-1.5, 7.8, -89.5])),
-        atol=1e-9,
-    )
+    # The truth logged is relative to the target: q_ST(0) is the seed's (-1.5, 7.8, -89.5) deg
+    # (the target's angles in the scenario are rounded to 1e-4 deg), Table 13's a posteriori
+    # guess [0.7090, -0.7018, 0.0570, 0.0385].
+    q_ST = result.logs["truth_pose"][0, :4]
+    np.testing.assert_allclose(q_ST, euler321_to_quat(*np.radians([-1.5, 7.8, -89.5])), atol=1e-5)
+    np.testing.assert_allclose(q_ST, [0.7090, -0.7018, 0.0570, 0.0385], atol=2e-4)
 
 
 def chromium() -> str | None:
