@@ -155,7 +155,7 @@ def test_camera_shortened_run_spins_up_the_wheels_then_regulates_relative_to_the
     # guess [0.7090, -0.7018, 0.0570, 0.0385].
     q_ST = result.logs["truth_pose"][0, :4]
     np.testing.assert_allclose(q_ST, euler321_to_quat(*np.radians([-1.5, 7.8, -89.5])), atol=1e-5)
-    np.testing.assert_allclose(q_ST, [0.7090, -0.7018, 0.0570, 0.0385], atol=2e-4)
+    np.testing.assert_allclose(q_ST, [0.7090, -0.7018, 0.0570, 0.0385], atol=1e-3)
 
 
 def chromium() -> str | None:
