@@ -3,9 +3,8 @@
 # Every run has its own sensor-noise seed (derived from base_seed and the run index) and
 # draws of the entries below; run r is reproduced alone with
 #   dqdrake montecarlo campaigns/platform_5dof_dispersed.yaml --reproduce r
-# A thruster failure (one thruster producing nothing while the LP still counts on it) needs a
-# per-thruster actual/measured thrust factor in the schema (platform.thrust_factor is one
-# number); see campaigns/platform_3dof_vscmg_failure.yaml for a VSCMG failure.
+# In 10% of the runs one thruster produces nothing while the LP still counts on it
+# (thruster_health); see campaigns/platform_3dof_vscmg_failure.yaml for a VSCMG failure.
 name: platform_5dof_dispersed
 description: "§6.7.4 pose tracking, dispersed initial state/estimate, CoM offset, thrust, noise"
 scenario: ../scenarios/platform_5dof_thrusters_pose_tracking.yaml
@@ -30,3 +29,5 @@ dispersions:
             sensors.vicon.sigma_q, sensors.vicon.sigma_r]
     uniform_half_width: 0.25                 # one noise scale per run: sigma * U(0.75, 1.25)
     operation: multiply
+  - path: thruster_health                    # one thruster failed (closed) in 10% of the runs
+    failure: {probability: 0.1, choices: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11], value: 0.0}

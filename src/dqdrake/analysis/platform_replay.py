@@ -2,7 +2,7 @@
 reference path drawn on the floor (seed future-work item 10.4).
 
 The replay re-poses a plant of the run's configuration from the logged plant state (no second
-simulation), one frame per sample of at most ``frames_per_second`` of simulated time.
+simulation), at most ``frames_per_second`` frames per simulated second (:func:`frame_indices`).
 """
 
 from __future__ import annotations
@@ -13,8 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from dqdrake.algebra import dq_translation_in_parent
-
-MAX_FRAMES = 3000
+from dqdrake.analysis.replay import frame_indices
 
 
 def make_platform_replay(result, scenario, frames_per_second: float = 10.0):
@@ -54,9 +53,7 @@ def make_platform_replay(result, scenario, frames_per_second: float = 10.0):
 
     times, state = result.times, result.logs["state"]
     nq = model.plant.num_positions()
-    frames_per_second = min(frames_per_second, MAX_FRAMES / max(times[-1], 1e-9))
-    frame_times = np.arange(0.0, times[-1] + 1e-9, 1.0 / frames_per_second)
-    indices = np.minimum(np.searchsorted(times, frame_times), len(times) - 1)
+    _, indices = frame_indices(times, frames_per_second)
     visualizer.StartRecording(set_transforms_while_recording=False)
     for k in indices:
         context.SetTime(times[k])

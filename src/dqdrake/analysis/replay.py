@@ -30,7 +30,8 @@ def equivalent_box(mass: float, inertia: np.ndarray) -> tuple[np.ndarray, np.nda
     return edges, axes
 
 
-def _set_triad(meshcat, path: str, length: float, radius: float) -> None:
+def set_triad(meshcat, path: str, length: float, radius: float) -> None:
+    """Red, green and blue cylinders along the x, y and z axes of the frame at ``path``."""
     from pydrake.geometry import Cylinder, Rgba
     from pydrake.math import RigidTransform, RotationMatrix
 
@@ -49,15 +50,22 @@ def _set_triad(meshcat, path: str, length: float, radius: float) -> None:
 MAX_FRAMES = 3000
 
 
+def frame_indices(times: np.ndarray, frames_per_second: float) -> tuple[float, np.ndarray]:
+    """(frames per simulated second, the log sample of each frame): frames from the first to
+    the last sample at ``frames_per_second``, fewer per second if the run would need more
+    than ``MAX_FRAMES`` (playback speed is set in Meshcat's controls)."""
+    span = max(times[-1] - times[0], 1e-9)
+    frames_per_second = min(frames_per_second, MAX_FRAMES / span)
+    frame_times = np.arange(times[0], times[-1] + 1e-9, 1.0 / frames_per_second)
+    return frames_per_second, np.minimum(np.searchsorted(times, frame_times), len(times) - 1)
+
+
 def replay_frames(result, frames_per_second: float = 10.0) -> tuple[float, list[tuple]]:
     """(frames per simulated second, [(X_chaser, X_desired)] per frame) for the replay.
 
     Poses are in I, or in the target frame T when the run logged ``target_pose``.
     """
-    times = result.times
-    frames_per_second = min(frames_per_second, MAX_FRAMES / max(times[-1], 1e-9))
-    frame_times = np.arange(0.0, times[-1] + 1e-9, 1.0 / frames_per_second)
-    indices = np.minimum(np.searchsorted(times, frame_times), len(times) - 1)
+    frames_per_second, indices = frame_indices(result.times, frames_per_second)
     view = result.logs.get("target_pose")
     frames = []
     for k in indices:
@@ -92,8 +100,8 @@ def make_replay(result, scenario, frames_per_second: float = 10.0):
     size, R_B_box = equivalent_box(scenario.body.mass, scenario.body.inertia)
     meshcat.SetObject("/chaser/body", Box(*size), Rgba(0.85, 0.6, 0.25, 0.8))
     meshcat.SetTransform("/chaser/body", RigidTransform(RotationMatrix(R_B_box), np.zeros(3)))
-    _set_triad(meshcat, "/chaser/axes", 1.2 * size.max(), 0.02 * size.max())
-    _set_triad(meshcat, "/desired", 1.2 * size.max(), 0.03 * size.max())
+    set_triad(meshcat, "/chaser/axes", 1.2 * size.max(), 0.02 * size.max())
+    set_triad(meshcat, "/desired", 1.2 * size.max(), 0.03 * size.max())
 
     frames_per_second, frames = replay_frames(result, frames_per_second)
     animation = MeshcatAnimation(frames_per_second)

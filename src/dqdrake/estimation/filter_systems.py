@@ -89,6 +89,20 @@ class _PoseFilter(LeafSystem):
             prerequisites_of_calc=state | {p.ticket() for p in self._inputs.values()},
         )
 
+    def declare_pose_covariance_output(self) -> None:
+        """An output ``pose_covariance``: the 6x6 block of P of the pose error vec(dq) (the
+        filters whose error state starts with it, Eqs. 123 and 151), row-major (36), for NEES
+        with its off-diagonal terms."""
+        n_x = self._n_x
+        self.DeclareVectorOutputPort(
+            "pose_covariance",
+            36,
+            lambda context, out: out.SetFromVector(
+                np.ravel(self._unpack(self._state(context)[:n_x]).P[:6, :6])
+            ),
+            prerequisites_of_calc={self.discrete_state_ticket(self._x)},
+        )
+
     def _state(self, context: Context) -> np.ndarray:
         return context.get_discrete_state(self._x).get_value()
 
@@ -200,6 +214,7 @@ class DqMekfImu(_PoseFilter):
     - innovation
     - innovation_covariance
     - dual_velocity_estimate
+    - pose_covariance
     @endsystem
 
     ``gyro_measurement``: omega_m (3, body axes); ``specific_force_measurement``: n_m (3, the
@@ -207,7 +222,7 @@ class DqMekfImu(_PoseFilter):
     over it. ``pose_measurement``: [k, q_m (8)] (Eq. 130).
 
     Outputs: q_hat (8), b_hat = [b_omega, b_v, b_n] (9), diag(P15) (15), nu (8) and S (64) of
-    the last update, and [omega_m - b_omega, -b_v] (6).
+    the last update, [omega_m - b_omega, -b_v] (6), and the pose block of P (36).
     """
 
     def __init__(self, q_hat_0, b_hat_0, P_0, Q, R, imu: ImuModel, period: float = 0.01) -> None:
@@ -215,6 +230,7 @@ class DqMekfImu(_PoseFilter):
         estimate = DqMekfImuEstimate(np.asarray(q_hat_0, float), np.asarray(b_hat_0, float), P_0)
         inputs = [("gyro_measurement", 3), ("specific_force_measurement", 3)]
         super().__init__(estimate, "pose", period, inputs)
+        self.declare_pose_covariance_output()
 
     def _unpack(self, x: np.ndarray) -> DqMekfImuEstimate:
         return DqMekfImuEstimate(x[0:8], x[8:17], x[17:242].reshape(15, 15))

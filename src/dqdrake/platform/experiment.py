@@ -237,7 +237,14 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     floor = {"slope": f.slope, "slope_map": slope_map} if s.configuration != "3dof" else {}
     platform = builder.AddNamedSystem(
         "platform",
-        PlatformPlant(p, s.configuration, s.plant_time_step, operational=operational, **floor),
+        PlatformPlant(
+            p,
+            s.configuration,
+            s.plant_time_step,
+            operational=operational,
+            thruster_health=s.thruster_health,
+            **floor,
+        ),
     )
     logs = {}
     for name in ("pose", "dual_velocity", "q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I",
@@ -286,6 +293,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
             ),
             estimator.GetInputPort("specific_force_measurement"),
         )
+        logs["pose_covariance"] = estimator.GetOutputPort("pose_covariance")
     elif isinstance(e, QMekfEstimator):
         # §6.7.2: the controller works relative to the target T (its reference is q_DT).
         omega_onboard = _add_rate_gyros(builder, s, platform)

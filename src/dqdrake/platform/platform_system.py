@@ -153,6 +153,8 @@ class PlatformPlant(Diagram):
     ``step`` = the plant step gives it), on a continuous plant 0 or 1; ``thrust``: the thrusts
     [N] after the valves' lag (on a discrete plant their mean over the step);
     ``thruster_force_torque_S``: their total force and torque about CR in S.
+    ``thruster_health``: per thruster, its actual thrust over the nominal 1.1 T_max (12; 0 a
+    thruster that delivers nothing, as a failure the allocation does not know of).
     ``gimbal_rate_command_applied`` is the shaped command (deadzone, limits, non-operational
     units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_acceleration``
     is the kinematic acceleration a^S_A/I of the IMU point r^S_A/CR in S axes [m/s^2] (Drake's
@@ -173,6 +175,7 @@ class PlatformPlant(Diagram):
         valve_faults: list[ValveFault] = (),
         slope=(0.0, 0.0),
         slope_map=None,
+        thruster_health=None,
     ) -> None:
         super().__init__()
         builder = DiagramBuilder()
@@ -187,7 +190,12 @@ class PlatformPlant(Diagram):
         valves = builder.AddNamedSystem(
             "valves", ValveLag(tau, time_step) if time_step > 0.0 else FirstOrderLowPassFilter(tau)
         )
-        thrust = builder.AddNamedSystem("thrust", Gain(p.thrust_factor * np.asarray(p.T_max)))
+        health = np.ones(12) if thruster_health is None else np.asarray(thruster_health, float)
+        if health.shape != (12,) or np.any(health < 0.0):
+            raise ValueError("thruster_health must be 12 non-negative factors")
+        thrust = builder.AddNamedSystem(
+            "thrust", Gain(p.thrust_factor * health * np.asarray(p.T_max))
+        )
         thrusters = builder.AddNamedSystem("thrusters", ThrusterForces(model))
         builder.Connect(faults.get_output_port(), valves.get_input_port())
         builder.Connect(valves.get_output_port(), thrust.get_input_port())

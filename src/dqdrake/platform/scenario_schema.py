@@ -12,7 +12,12 @@ import numpy as np
 
 from dqdrake.platform.parameters import PlatformParameters, validate_parameters
 from dqdrake.platform.plant import CONFIGURATIONS
-from dqdrake.scenario.schema import ScenarioError, Simulation, _validate_simulation
+from dqdrake.scenario.schema import (
+    ScenarioError,
+    Simulation,
+    _validate_simulation,
+    validate_header,
+)
 
 
 def _zeros(n: int):
@@ -254,6 +259,8 @@ class PlatformScenario:
         default_factory=VscmgAllocation
     )
     floor: FloorConfig = dc.field(default_factory=FloorConfig)
+    # Per thruster, actual thrust / nominal (1 healthy, 0 failed); the LP does not know it.
+    thruster_health: np.ndarray = dc.field(default_factory=lambda: np.ones(12))
     # Metrics skip these windows [[start, end], ...] (the transients after each phase change).
     transients: np.ndarray = _zeros(0)
     estimation_settle: float = 20.0  # RMS estimation errors from here on [s]
@@ -287,12 +294,7 @@ def _windows(value, where: str) -> np.ndarray:
 
 def validate_platform(s: PlatformScenario) -> PlatformScenario:
     """Check every field; arrays become numpy; errors name the field."""
-    if s.kind != "platform":
-        raise ScenarioError(f"kind must be platform, got {s.kind!r}")
-    if not s.name:
-        raise ScenarioError("name must be a non-empty string")
-    if s.seed < 0:
-        raise ScenarioError(f"seed must be a non-negative integer, got {s.seed}")
+    validate_header(s, "platform")
     if s.configuration not in CONFIGURATIONS:
         raise ScenarioError(
             f"configuration must be one of {', '.join(CONFIGURATIONS)}, got {s.configuration!r}"
@@ -372,6 +374,9 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
         shape = (len(f.map_y), len(f.map_x))
         if f.map_f_x.shape != shape or f.map_f_y.shape != shape:
             raise ScenarioError(f"floor.map_f_x and floor.map_f_y must have shape {shape}")
+    s.thruster_health = _vec(s.thruster_health, 12, "thruster_health")
+    if np.any(s.thruster_health < 0.0):
+        raise ScenarioError("thruster_health must be non-negative (0: a failed thruster)")
     s.transients = _windows(s.transients, "transients")
     _nonneg(s.start_time, "start_time")
     _nonneg(s.estimation_settle, "estimation_settle")

@@ -13,26 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from dqdrake.analysis.replay import frame_indices, set_triad
 from dqdrake.quadrotor.parameters import SPIN_DIRECTIONS
-
-MAX_FRAMES = 3000
-_AXIS_COLOURS = ((1.0, 0.1, 0.1), (0.1, 0.8, 0.1), (0.1, 0.3, 1.0))
-
-
-def _set_triad(meshcat, path: str, length: float, radius: float) -> None:
-    from pydrake.geometry import Cylinder, Rgba
-    from pydrake.math import RigidTransform, RotationMatrix
-
-    placements = (
-        RotationMatrix.MakeYRotation(np.pi / 2),
-        RotationMatrix.MakeXRotation(-np.pi / 2),
-        RotationMatrix(),
-    )
-    for axis, (R, colour) in enumerate(zip(placements, _AXIS_COLOURS, strict=True)):
-        offset = np.zeros(3)
-        offset[axis] = length / 2
-        meshcat.SetObject(f"{path}/{'xyz'[axis]}", Cylinder(radius, length), Rgba(*colour, 1.0))
-        meshcat.SetTransform(f"{path}/{'xyz'[axis]}", RigidTransform(R, offset))
 
 
 def _set_vehicle(meshcat, path: str, p) -> None:
@@ -48,7 +30,7 @@ def _set_vehicle(meshcat, path: str, p) -> None:
         meshcat.SetTransform(
             f"{path}/rotor_{j + 1}", RigidTransform(r_j + np.array([0.0, 0.0, 0.02]))
         )
-    _set_triad(meshcat, f"{path}/axes", 1.6 * l, 0.006)
+    set_triad(meshcat, f"{path}/axes", 1.6 * l, 0.006)
 
 
 def make_replay(result, scenario, frames_per_second: float = 20.0):
@@ -71,14 +53,11 @@ def make_replay(result, scenario, frames_per_second: float = 20.0):
     names = [prefix(c) or "vehicle_" for c in scenario.controllers]
     for name in names:
         _set_vehicle(meshcat, f"/{name}quadrotor", p)
-        _set_triad(meshcat, f"/{name}desired", 2.2 * p.arm_length, 0.004)
+        set_triad(meshcat, f"/{name}desired", 2.2 * p.arm_length, 0.004)
     if flying:
         meshcat.SetObject("/set_point", Sphere(0.04), Rgba(0.1, 0.7, 0.2, 0.8))
 
-    times = result.times
-    frames_per_second = min(frames_per_second, MAX_FRAMES / max(times[-1], 1e-9))
-    frame_times = np.arange(0.0, times[-1] + 1e-9, 1.0 / frames_per_second)
-    indices = np.minimum(np.searchsorted(times, frame_times), len(times) - 1)
+    frames_per_second, indices = frame_indices(result.times, frames_per_second)
     animation = MeshcatAnimation(frames_per_second)
     for frame, k in enumerate(indices):
         for n, (name, c) in enumerate(zip(names, scenario.controllers, strict=True)):

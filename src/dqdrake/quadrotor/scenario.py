@@ -36,6 +36,7 @@ from dqdrake.scenario.schema import (
     _unit_quaternion,
     _validate_simulation,
     _vector,
+    validate_header,
 )
 
 
@@ -201,12 +202,7 @@ def _validate_controller(c: QuadrotorController, where: str) -> None:
 
 def validate(s: QuadrotorScenario) -> QuadrotorScenario:
     """Check every field (ScenarioError naming it); arrays become numpy, quaternions unit."""
-    if s.kind != "quadrotor":
-        raise ScenarioError(f"kind must be 'quadrotor', got {s.kind!r}")
-    if not s.name:
-        raise ScenarioError("name must be a non-empty string")
-    if s.seed < 0:
-        raise ScenarioError(f"seed must be a non-negative integer, got {s.seed}")
+    validate_header(s, "quadrotor")
     _validate_vehicle(s.vehicle)
     x = s.initial_state
     x.r_BI_I = _vector(x.r_BI_I, 3, "initial_state.r_BI_I")

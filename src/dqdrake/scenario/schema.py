@@ -556,14 +556,19 @@ def _covariance_diagonal(value, size: int, field: str) -> np.ndarray:
     return d
 
 
+def validate_header(s, kind: str) -> None:
+    """The fields of every ``kind:`` scenario: the kind itself, a name and a seed."""
+    if s.kind != kind:
+        raise ScenarioError(f"kind must be {kind}, got {s.kind!r}")
+    if not s.name:
+        raise ScenarioError("name must be a non-empty string")
+    if s.seed < 0:
+        raise ScenarioError(f"seed must be a non-negative integer, got {s.seed}")
+
+
 def validate_bench(bench: FilterBench) -> FilterBench:
     """Check every field of a filter bench; arrays become numpy, quaternions unit."""
-    if bench.kind != "filter_bench":
-        raise ScenarioError(f"kind must be filter_bench, got {bench.kind!r}")
-    if not bench.name:
-        raise ScenarioError("name must be a non-empty string")
-    if bench.seed < 0:
-        raise ScenarioError(f"seed must be a non-negative integer, got {bench.seed}")
+    validate_header(bench, "filter_bench")
     _validate_sinusoidal_reference(bench.truth, "truth")
     _validate_pose_sensor(bench.pose_sensor, "pose_sensor")
     if bench.pose_sensor.position_frame != "parent":
