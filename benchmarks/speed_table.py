@@ -1,0 +1,169 @@
+"""Speed of every shipped scenario against the limit of its plant, and the per-step cost of
+the platform's on-board components (issue 9, item 1).
+
+For each scenario: simulated time, wall time, real-time factor, and the share of the wall
+time spent in Python (profiled with cProfile: everything outside the C++ of
+``Simulator.AdvanceTo`` itself); for platform scenarios, next to it the real-time factor of
+the same plant (configuration and step) with constant commands and no controller, estimator
+or allocation. Then the median cost of one call of each on-board component's core.
+
+Run: python benchmarks/speed_table.py [--duration S] [--only SUBSTRING] [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import pstats
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from platform_real_time_factor import real_time_factor  # noqa: E402
+
+from dqdrake.scenario import load_scenario, simulate  # noqa: E402
+
+SCENARIOS = HERE.parent / "scenarios"
+
+
+def python_share(stats: pstats.Stats) -> float:
+    """1 - (time inside AdvanceTo's own C++) / (total profiled time)."""
+    total = stats.total_tt
+    native = sum(
+        tt for (_, _, name), (_, _, tt, _, _) in stats.stats.items() if name.endswith("AdvanceTo>")
+    )
+    return 1.0 - native / total if total > 0 else float("nan")
+
+
+def scenario_row(path: Path, duration: float | None) -> tuple:
+    scenario = load_scenario(path)
+    start = time.perf_counter()
+    result = simulate(scenario, duration=duration)
+    wall = time.perf_counter() - start
+    simulated = result.sim_time_s - getattr(scenario, "start_time", 0.0)
+    profiler = cProfile.Profile()
+    profiler.enable()
+    simulate(load_scenario(path), duration=duration)
+    profiler.disable()
+    share = python_share(pstats.Stats(profiler))
+    plant = None
+    if getattr(scenario, "kind", None) == "platform":
+        plant = real_time_factor(scenario.configuration, scenario.plant_time_step, 10.0)
+    return scenario.name, simulated, wall, simulated / wall, share, plant
+
+
+def median_us(step, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        step()
+        times.append(time.perf_counter() - start)
+    return 1e6 * statistics.median(times)
+
+
+def component_medians(repeat: int) -> dict[str, float]:
+    """One call of each on-board component's core at a §6.7.4-like state [us]."""
+    from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_exp
+    from dqdrake.allocation.pwm import duty_cycle, schmitt
+    from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
+    from dqdrake.allocation.vscmg import Cluster, VscmgAllocationConfig, allocate
+    from dqdrake.control.inertia_free import (
+        EnvironmentModel,
+        InertiaFreeGains,
+        adaptation_rates_from_terms,
+        dual_force_from_terms,
+        tracking_terms,
+    )
+    from dqdrake.dynamics import error_dual_quaternion
+    from dqdrake.estimation import DqMekfImuEstimate, ImuModel, dq_mekf_imu
+    from dqdrake.platform.actuators import valve_step
+    from dqdrake.platform.parameters import PlatformParameters
+
+    p = PlatformParameters()
+    q = dq_from_pose(euler321_to_quat(-1.5, 0.02, -0.01), r_I=[3.0, 2.15, -1.006])
+    q_D = dq_from_pose(euler321_to_quat(-1.49, 0.0, 0.0), r_I=[3.003, 2.151, 0.0])
+    w = np.array([0.005, -0.002, 0.03, 0.01, -0.02, 0.0])
+    w_D = np.array([0.0, 0.0, 0.026, 0.0, 0.031, 0.0])
+    imu = ImuModel(c=9.8, r_AB_B=p.r_A_CR_S, g_I=[0.0, 0.0, -9.8])
+    Q15 = np.diag([7e-7] * 3 + [0.0] * 3 + [2e-6] * 3 + [2e-7] * 3 + [1.6e-5] * 3)
+    R8 = np.diag([1e-9] * 4 + [2.5e-7] * 4)
+    estimate = DqMekfImuEstimate(q, np.zeros(9), 1e-4 * np.eye(15))
+    n_m = np.array([0.01, 0.02, 1.0])
+
+    def filter_step():
+        e, _ = dq_mekf_imu.update_pose(estimate, q, R8)
+        dq_mekf_imu.propagate(e, w[:3], n_m, 0.01, Q15, imu)
+
+    gains = InertiaFreeGains(0.74 * np.eye(3), 0.2 * np.eye(3), 84.37 * np.eye(3),
+                             15 * np.eye(3), 500 * np.eye(7), np.eye(3), np.eye(3))  # fmt: skip
+    model = EnvironmentModel(False, False, False)
+    v_M = np.array([12.2, -0.09, -0.05, 13.0, -0.42, 16.3, 410.0])
+
+    def controller_step():
+        from dqdrake.algebra import dq_translation_in_parent, dual_inertia_from_vector
+
+        terms = tracking_terms(gains, model, error_dual_quaternion(q, q_D), w, w_D, np.zeros(6),
+                               q[:4], dq_translation_in_parent(q))  # fmt: skip
+        dual_force_from_terms(dual_inertia_from_vector(v_M), np.zeros(6), gains, model, terms)
+        adaptation_rates_from_terms(gains, model, terms)
+
+    rng = np.random.default_rng(0)
+    q_SI = quat_exp(np.array([0.1, -0.1, 0.5]))
+    P = allocation_matrix(p.thruster_directions, p.thruster_positions, q_SI)
+    u = P @ (rng.uniform(0, 1, 12) * 1.5 * p.T_max)
+    lp = ThrusterLp(p.thruster_directions, p.thruster_positions, 1.5 * p.T_max)
+    cluster = Cluster.from_parameters(p)
+    config = VscmgAllocationConfig(operational=(True, True, True, False))
+    vscmg_state = (np.radians([183.25, 359.37, 124.90, 0]), np.array([188.2, 185.9, 187.6, 0.0]),
+                   np.array([0.01, -0.002, 0.05]), np.array([0.01, 0.02, -0.03]))  # fmt: skip
+    T = rng.uniform(0.0, 1.2, 12) * p.T_max
+    on = np.ones(12, bool)
+    tau = np.asarray(p.valve_time_constants)
+    x_valves = rng.uniform(0, 1, 12)
+
+    def pwm_step():
+        duty_cycle(T, p.T_max, schmitt(on, T, 0.1, 0.075))
+        valve_step(x_valves, rng.uniform(0, 1, 12), tau, 2e-3)
+
+    return {
+        "DQ-MEKF with IMU, update + propagation (100 Hz)": median_us(filter_step, repeat),
+        "inertia-free controller: terms, force, adaptation (100 Hz)": median_us(
+            controller_step, repeat
+        ),
+        "thruster LP solve, Clp (100 Hz)": median_us(lambda: lp.solve(u, q_SI), repeat),
+        "VSCMG allocation, VSCMG mode (100 Hz)": median_us(
+            lambda: allocate(cluster, config, *vscmg_state), repeat
+        ),
+        "PWM/Schmitt duty + exact valve step (per plant step)": median_us(pwm_step, repeat),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=20.0,
+                        help="simulated seconds per scenario (0: the full runs)")  # fmt: skip
+    parser.add_argument("--only", default="", help="only scenarios whose name contains this")
+    parser.add_argument("--repeat", type=int, default=2000, help="calls per component median")
+    args = parser.parse_args()
+    duration = args.duration or None
+    columns = ("sim [s]", 8), ("wall [s]", 9), ("RTF", 6), ("Python", 7), ("plant RTF", 10)
+    print(f"{'scenario':<52}" + "".join(f" {name:>{width}}" for name, width in columns))
+    for path in sorted(SCENARIOS.glob(f"*{args.only}*.yaml")):
+        name, simulated, wall, rtf, share, plant = scenario_row(path, duration)
+        plant_cell = "" if plant is None else f"{plant:10.1f}"
+        print(
+            f"{name:<52} {simulated:8.1f} {wall:9.2f} {rtf:6.1f} {100 * share:6.0f}% {plant_cell}"
+        )
+    print("\nmedian cost of one call [us]")
+    for name, us in component_medians(args.repeat).items():
+        print(f"  {name:<62} {us:8.1f}")
+
+
+if __name__ == "__main__":
+    main()
