@@ -22,7 +22,7 @@ def main() -> None:
     parser.add_argument("--only", default="", help="only scenarios whose name contains this")
     args = parser.parse_args()
     print(f"{'scenario':<55} {'sim [s]':>8} {'wall [s]':>9} {'RTF':>7}")
-    for path in sorted(SCENARIOS.glob(f"*{args.only}*.yaml")):
+    for path in sorted(SCENARIOS.glob(f"*{args.only}*.yaml" if args.only else "*.yaml")):
         scenario = load_scenario(path)
         walls = []
         for _ in range(args.repeat):

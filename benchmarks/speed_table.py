@@ -154,7 +154,7 @@ def main() -> None:
     duration = args.duration or None
     columns = ("sim [s]", 8), ("wall [s]", 9), ("RTF", 6), ("Python", 7), ("plant RTF", 10)
     print(f"{'scenario':<52}" + "".join(f" {name:>{width}}" for name, width in columns))
-    for path in sorted(SCENARIOS.glob(f"*{args.only}*.yaml")):
+    for path in sorted(SCENARIOS.glob(f"*{args.only}*.yaml" if args.only else "*.yaml")):
         name, simulated, wall, rtf, share, plant = scenario_row(path, duration)
         plant_cell = "" if plant is None else f"{plant:10.1f}"
         print(

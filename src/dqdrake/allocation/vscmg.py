@@ -19,7 +19,7 @@ import dataclasses as dc
 
 import numpy as np
 
-from dqdrake.algebra import skew
+from dqdrake.algebra import cross3, skew
 from dqdrake.platform.parameters import vscmg_axes_at
 
 MODES = ("vscmg", "rw", "cmg")
@@ -82,20 +82,23 @@ def steering_terms(cluster: Cluster, gamma, Omega, omega_S, tau_c):
     A_g, A_s, A_t = vscmg_axes_at(cluster.axes_0, np.asarray(gamma, float))
     omega = np.asarray(omega_S, float)
     Omega = np.asarray(Omega, float)
-    V = np.column_stack(
-        [
-            (np.outer(A_s[:, i], A_t[:, i]) + np.outer(A_t[:, i], A_s[:, i])) @ omega
-            for i in range(A_s.shape[1])
-        ]
-    )
+    # Column i of V is (a_s a_t^T + a_t a_s^T) omega = a_s (a_t . omega) + a_t (a_s . omega);
+    # products with diagonal matrices are column scalings.
+    V = A_s * (omega @ A_t) + A_t * (omega @ A_s)
     C = (
-        -A_t @ np.diag(cluster.I_ws * Omega)
-        - skew(omega) @ A_g @ np.diag(cluster.I_cg)
-        - V @ np.diag(cluster.I_cs - cluster.I_ct)
+        -A_t * (cluster.I_ws * Omega)
+        - skew(omega) @ (A_g * cluster.I_cg)
+        - V * (cluster.I_cs - cluster.I_ct)
     )
-    D = -A_s @ np.diag(cluster.I_ws)
-    L_tau = np.asarray(tau_c, float) + np.cross(omega, A_s @ (cluster.I_ws * Omega))
+    D = -A_s * cluster.I_ws
+    L_tau = np.asarray(tau_c, float) + cross3(omega, A_s @ (cluster.I_ws * Omega))
     return C, D, L_tau
+
+
+def condition_number(A: np.ndarray) -> float:
+    """The 2-norm condition number from the singular values (inf when rank deficient)."""
+    s = np.linalg.svd(A, compute_uv=False)
+    return float(s[0] / s[-1]) if s[-1] > 0.0 else float("inf")
 
 
 def weighted_minimum_norm(Q: np.ndarray, L: np.ndarray, W_diag: np.ndarray) -> np.ndarray:
@@ -103,7 +106,7 @@ def weighted_minimum_norm(Q: np.ndarray, L: np.ndarray, W_diag: np.ndarray) -> n
     rank this is W Q^T (Q W Q^T)^-1 L (a small solve), else the pseudo-inverse."""
     QW = Q * W_diag
     G = QW @ Q.T
-    if np.linalg.cond(G) < 1e10:
+    if condition_number(G) < 1e10:
         return QW.T @ np.linalg.solve(G, L)
     W_half = np.sqrt(W_diag)
     return W_half * (np.linalg.pinv(Q * W_half) @ L)
@@ -116,8 +119,8 @@ def allocate(
     on = np.flatnonzero(config.operational)
     C_all, D_all, L_tau = steering_terms(cluster, gamma, Omega, omega_S, tau_c)
     C, D = C_all[:, on], D_all[:, on]
-    sigma_c = float(np.linalg.cond(C))
-    cond_D = float(np.linalg.cond(D))
+    sigma_c = condition_number(C)
+    cond_D = condition_number(D)
     n = len(on)
     Q = np.hstack((C, D))
     L = L_tau
