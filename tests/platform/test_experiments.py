@@ -87,18 +87,37 @@ def within(value, seed, factor=1.5):
     return seed / factor <= value <= seed * factor
 
 
+# The seed's figures: ("rms", x) within a factor 1.5 of x, ("max", x) below x.
+ATTITUDE_BOUNDS = {
+    "max_abs_yaw_error_deg_after_transient": ("max", 2.0),
+    "max_abs_pitch_error_deg_after_transient": ("max", 1.0),
+    "max_abs_roll_error_deg_after_transient": ("max", 1.0),
+}
+FIVE_DOF_ESTIMATION = {
+    "rms_attitude_estimation_error_deg": ("rms", 0.24),
+    "rms_angular_velocity_estimation_error_deg_s": ("rms", 0.37),
+    "rms_position_estimation_error_mm": ("rms", 2.4),
+    "rms_linear_velocity_estimation_error_mm_s": ("rms", 12.5),
+}
+THREE_DOF_ESTIMATION = {
+    "rms_attitude_estimation_error_deg": ("rms", 0.35),
+    "rms_angular_velocity_estimation_error_deg_s": ("rms", 0.27),
+}
+
+
+def assert_figures(result, *tables) -> None:
+    assert result.status == "completed", result.reason
+    for table in tables:
+        for key, (rule, seed) in table.items():
+            value = result.metrics[key]
+            assert within(value, seed) if rule == "rms" else value < seed, (key, value, seed)
+
+
 def test_5dof_shortened_run_estimates_as_the_seed_and_holds_the_pose():
     # 17.5 s to 32 s: the filter from its 17.50 s state, the controller on at 20 s.
     result = simulate(copy.deepcopy(FIVE_DOF), duration=14.5)
     m = result.metrics
-    assert result.status == "completed", result.reason
-    assert within(m["rms_attitude_estimation_error_deg"], 0.24)
-    assert within(m["rms_angular_velocity_estimation_error_deg_s"], 0.37)
-    assert within(m["rms_position_estimation_error_mm"], 2.4)
-    assert within(m["rms_linear_velocity_estimation_error_mm_s"], 12.5)
-    assert m["max_abs_pitch_error_deg_after_transient"] < 1.0
-    assert m["max_abs_roll_error_deg_after_transient"] < 1.0
-    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
+    assert_figures(result, FIVE_DOF_ESTIMATION, ATTITUDE_BOUNDS)
     assert m["max_lp_thrust_over_T_max"] <= 1.5 + 1e-9
     assert m["lp_least_violation_count"] == 0.0
     # The thrusters fire only once the controller is on.
@@ -109,12 +128,7 @@ def test_5dof_shortened_run_estimates_as_the_seed_and_holds_the_pose():
 def test_3dof_thrusters_shortened_run_estimates_as_the_seed():
     result = simulate(copy.deepcopy(THREE_DOF), duration=31.9)  # 13.1 s to 45 s
     m = result.metrics
-    assert result.status == "completed", result.reason
-    assert within(m["rms_attitude_estimation_error_deg"], 0.35)
-    assert within(m["rms_angular_velocity_estimation_error_deg_s"], 0.27)
-    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
-    assert m["max_abs_pitch_error_deg_after_transient"] < 1.0
-    assert m["max_abs_roll_error_deg_after_transient"] < 1.0
+    assert_figures(result, THREE_DOF_ESTIMATION, ATTITUDE_BOUNDS)
     assert m["max_lp_thrust_over_T_max"] <= 1.0
     assert "rms_position_estimation_error_mm" not in m  # 3-DOF: CR does not move
 
@@ -193,39 +207,28 @@ def test_replay_opens_in_headless_chromium_and_shows_the_platform(tmp_path):
 @pytest.mark.long
 def test_5dof_full_run_meets_the_seeds_figures():
     result = simulate(copy.deepcopy(FIVE_DOF))
-    m = result.metrics
-    assert result.status == "completed", result.reason
-    assert within(m["rms_attitude_estimation_error_deg"], 0.24)
-    assert within(m["rms_angular_velocity_estimation_error_deg_s"], 0.37)
-    assert within(m["rms_position_estimation_error_mm"], 2.4)
-    assert within(m["rms_linear_velocity_estimation_error_mm_s"], 12.5)
-    assert m["max_abs_pitch_error_deg_after_transient"] < 1.0
-    assert m["max_abs_roll_error_deg_after_transient"] < 1.0
-    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
-    assert m["max_abs_position_error_cm_after_transient"] < 4.0
-    assert m["max_abs_linear_velocity_error_m_s_after_transient"] < 0.05
+    translation = {
+        "max_abs_position_error_cm_after_transient": ("max", 4.0),
+        "max_abs_linear_velocity_error_m_s_after_transient": ("max", 0.05),
+    }
+    assert_figures(result, FIVE_DOF_ESTIMATION, ATTITUDE_BOUNDS, translation)
 
 
 @pytest.mark.long
 def test_camera_full_run_regulates_within_the_seeds_bounds_after_each_target_rotation():
     result = simulate(copy.deepcopy(CAMERA))
-    m = result.metrics
-    assert result.status == "completed", result.reason
-    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
-    assert m["max_abs_pitch_error_deg_after_transient"] < 2.0
-    assert m["max_abs_roll_error_deg_after_transient"] < 2.5  # measured 2.33 (seed: 2)
-    assert m["max_abs_rate_error_deg_s_after_transient"] < 1.0
+    bounds = {  # the seed's experiment: +-2 deg, +-1 deg/s (roll measured 2.33 here)
+        "max_abs_yaw_error_deg_after_transient": ("max", 2.0),
+        "max_abs_pitch_error_deg_after_transient": ("max", 2.0),
+        "max_abs_roll_error_deg_after_transient": ("max", 2.5),
+        "max_abs_rate_error_deg_s_after_transient": ("max", 1.0),
+    }
+    assert_figures(result, bounds)
 
 
 @pytest.mark.long
 def test_3dof_thrusters_full_run_meets_the_seeds_figures():
     result = simulate(copy.deepcopy(THREE_DOF))
-    m = result.metrics
-    assert result.status == "completed", result.reason
-    assert within(m["rms_attitude_estimation_error_deg"], 0.35)
-    assert within(m["rms_angular_velocity_estimation_error_deg_s"], 0.27)
-    assert m["max_abs_yaw_error_deg_after_transient"] < 2.0
-    assert m["max_abs_pitch_error_deg_after_transient"] < 1.0
-    assert m["max_abs_roll_error_deg_after_transient"] < 1.0
-    assert m["max_abs_rate_error_deg_s_after_transient"] < 1.0
-    assert m["max_lp_thrust_over_T_max"] <= 1.0
+    rate = {"max_abs_rate_error_deg_s_after_transient": ("max", 1.0)}
+    assert_figures(result, THREE_DOF_ESTIMATION, ATTITUDE_BOUNDS, rate)
+    assert result.metrics["max_lp_thrust_over_T_max"] <= 1.0
