@@ -232,3 +232,31 @@ def test_3dof_thrusters_full_run_meets_the_seeds_figures():
     rate = {"max_abs_rate_error_deg_s_after_transient": ("max", 1.0)}
     assert_figures(result, THREE_DOF_ESTIMATION, ATTITUDE_BOUNDS, rate)
     assert result.metrics["max_lp_thrust_over_T_max"] <= 1.0
+
+
+@pytest.mark.parametrize(
+    "name, figures",
+    [
+        ("platform_5dof_thrusters_pose_tracking",
+         {"estimation_errors", "path", "lp_solution", "duty_cycle"}),
+        ("platform_3dof_vscmg_imu_attitude_tracking", {"vscmg"}),
+    ],
+)  # fmt: skip
+def test_dqdrake_run_writes_the_summary_plots_replay_and_graph(tmp_path, name, figures):
+    import json
+
+    from dqdrake.cli import main
+
+    out = tmp_path / name
+    code = main(["run", str(ROOT / "scenarios" / f"{name}.yaml"), "--duration", "3", "--quiet",
+                 "--out", str(out)])  # fmt: skip
+    assert code == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert (
+        summary["status"] == "completed"
+        and "max_abs_euler_error_deg_after_transient" in (summary["metrics"])
+    )
+    written = {p.stem for p in out.glob("*.png")}
+    assert {"attitude", "tracking", "mass_inertia"} | figures <= written, written
+    assert (out / "replay.html").read_text().startswith("<!DOCTYPE html>")
+    assert (out / "diagram.dot").is_file() and (out / "log.npz").is_file()

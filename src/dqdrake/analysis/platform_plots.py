@@ -9,6 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from scipy.ndimage import maximum_filter1d
 
 from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321
 from dqdrake.analysis.plots import _figure
@@ -72,13 +73,18 @@ def plot_tracking_errors(result, scenario, out_dir: Path) -> Path:
 
 def plot_estimation(result, out_dir: Path) -> Path:
     """estimation_errors.png: the filter's pose error state vec(q_hat* q) (real and dual
-    parts) against its 3-sigma bounds, and the velocity errors (Figures 78, 86, 98, 100)."""
+    parts) against its a priori 3-sigma bounds (the envelope over 1 s, the slowest pose rate
+    of the experiments), and the velocity errors (Figures 78, 86, 98, 100)."""
     from dqdrake.estimation.dq_mekf import pose_error
 
     t, logs = result.times, result.logs
     x = np.array([pose_error(a, b) for a, b in zip(logs["pose_estimate"], logs["truth_pose"],
                                                     strict=True)])  # fmt: skip
     sigma = 3.0 * np.sqrt(np.maximum(logs["covariance_diagonal"][:, :6], 0.0))
+    # The bound shrinks at each pose update and grows between: its envelope over a window of
+    # the slowest update period is the a priori bound, drawn as one line.
+    window = max(1, round(1.0 / (t[1] - t[0]))) if len(t) > 1 else 1
+    sigma = maximum_filter1d(sigma, size=window, axis=0)
     w_error = logs["dual_velocity_estimate"] - logs["truth_dual_velocity"]
     fig, axes = plt.subplots(4, 3, sharex=True, figsize=(12, 10))
     names = ("vec(dq_r)", "vec(dq_d) [m]", "omega error [deg/s]", "v error [mm/s]")
@@ -89,14 +95,15 @@ def plot_estimation(result, out_dir: Path) -> Path:
             ax.plot(t, values, linewidth=0.8)
             ax.plot(t, bound, "k:", linewidth=0.8)
             ax.plot(t, -bound, "k:", linewidth=0.8)
-            ax.set_ylim(-4.0 * np.median(bound) - 1e-12, 4.0 * np.median(bound) + 1e-12)
+            span = max(2.0 * np.median(bound), 1.2 * np.percentile(np.abs(values), 99.5))
+            ax.set_ylim(-span - 1e-12, span + 1e-12)
         axes[2, j].plot(t, np.degrees(w_error[:, j]), linewidth=0.8)
         axes[3, j].plot(t, 1e3 * w_error[:, 3 + j], linewidth=0.8)
         for row in range(4):
             axes[row, j].set_ylabel(f"{names[row]} {j + 1}")
             axes[row, j].grid(True, alpha=0.3)
         axes[-1, j].set_xlabel("t [s]")
-    fig.suptitle(f"{result.scenario}: estimation errors (dotted: 3 sigma)")
+    fig.suptitle(f"{result.scenario}: estimation errors (dotted: a priori 3 sigma)")
     return _save(fig, out_dir / "estimation_errors.png")
 
 
