@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import cProfile
 import pstats
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -25,6 +24,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+from allocation_step import median_us  # noqa: E402
 from platform_real_time_factor import real_time_factor  # noqa: E402
 
 from dqdrake.scenario import load_scenario, simulate  # noqa: E402
@@ -56,15 +56,6 @@ def scenario_row(path: Path, duration: float | None) -> tuple:
     if getattr(scenario, "kind", None) == "platform":
         plant = real_time_factor(scenario.configuration, scenario.plant_time_step, 10.0)
     return scenario.name, simulated, wall, simulated / wall, share, plant
-
-
-def median_us(step, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        step()
-        times.append(time.perf_counter() - start)
-    return 1e6 * statistics.median(times)
 
 
 def component_medians(repeat: int) -> dict[str, float]:

@@ -7,21 +7,18 @@ simulation), at most ``frames_per_second`` frames per simulated second (:func:`f
 
 from __future__ import annotations
 
-import logging
 from pathlib import Path
 
 import numpy as np
 
 from dqdrake.algebra import dq_translation_in_parent
-from dqdrake.analysis.replay import frame_indices
+from dqdrake.analysis.replay import frame_indices, local_meshcat
 
 
 def make_platform_replay(result, scenario, frames_per_second: float = 10.0):
     """A Meshcat holding the platform's geometry animated from ``result.logs["state"]``, the
     path of CR (blue) and the reference path (black)."""
     from pydrake.geometry import (
-        Meshcat,
-        MeshcatParams,
         MeshcatVisualizer,
         MeshcatVisualizerParams,
         Rgba,
@@ -31,13 +28,7 @@ def make_platform_replay(result, scenario, frames_per_second: float = 10.0):
     from dqdrake.platform.experiment import platform_parameters
     from dqdrake.platform.plant import make_platform_plant
 
-    drake_log = logging.getLogger("drake")
-    level = drake_log.level
-    drake_log.setLevel(logging.WARNING)
-    try:
-        meshcat = Meshcat(MeshcatParams(host="localhost"))
-    finally:
-        drake_log.setLevel(level)
+    meshcat = local_meshcat()
     builder = DiagramBuilder()
     model = make_platform_plant(platform_parameters(scenario), scenario.configuration, 0.0,
                                 builder)  # fmt: skip

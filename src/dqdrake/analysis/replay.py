@@ -50,6 +50,20 @@ def set_triad(meshcat, path: str, length: float, radius: float) -> None:
 MAX_FRAMES = 3000
 
 
+def local_meshcat():
+    """A Meshcat on localhost, without Drake's line announcing its URL (replays are saved as
+    HTML, not watched live)."""
+    from pydrake.geometry import Meshcat, MeshcatParams
+
+    drake_log = logging.getLogger("drake")
+    level = drake_log.level
+    drake_log.setLevel(logging.WARNING)
+    try:
+        return Meshcat(MeshcatParams(host="localhost"))
+    finally:
+        drake_log.setLevel(level)
+
+
 def frame_indices(times: np.ndarray, frames_per_second: float) -> tuple[float, np.ndarray]:
     """(frames per simulated second, the log sample of each frame): frames from the first to
     the last sample at ``frames_per_second``, fewer per second if the run would need more
@@ -87,16 +101,10 @@ def make_replay(result, scenario, frames_per_second: float = 10.0):
     motion is visible; long runs are sampled at fewer frames per simulated second so that at
     most ``MAX_FRAMES`` frames are stored (playback speed is set in Meshcat's controls).
     """
-    from pydrake.geometry import Box, Meshcat, MeshcatAnimation, MeshcatParams, Rgba
+    from pydrake.geometry import Box, MeshcatAnimation, Rgba
     from pydrake.math import RigidTransform, RotationMatrix
 
-    drake_log = logging.getLogger("drake")
-    level = drake_log.level
-    drake_log.setLevel(logging.WARNING)
-    try:
-        meshcat = Meshcat(MeshcatParams(host="localhost"))
-    finally:
-        drake_log.setLevel(level)
+    meshcat = local_meshcat()
     size, R_B_box = equivalent_box(scenario.body.mass, scenario.body.inertia)
     meshcat.SetObject("/chaser/body", Box(*size), Rgba(0.85, 0.6, 0.25, 0.8))
     meshcat.SetTransform("/chaser/body", RigidTransform(RotationMatrix(R_B_box), np.zeros(3)))

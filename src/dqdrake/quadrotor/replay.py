@@ -8,12 +8,11 @@ a fixed anchor (side by side, 1 m apart) with its logged attitude only.
 
 from __future__ import annotations
 
-import logging
 from pathlib import Path
 
 import numpy as np
 
-from dqdrake.analysis.replay import frame_indices, set_triad
+from dqdrake.analysis.replay import frame_indices, local_meshcat, set_triad
 from dqdrake.quadrotor.parameters import SPIN_DIRECTIONS
 
 
@@ -36,18 +35,12 @@ def _set_vehicle(meshcat, path: str, p) -> None:
 def make_replay(result, scenario, frames_per_second: float = 20.0):
     """A Meshcat holding the scene and the animation (see the module docstring)."""
     from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
-    from pydrake.geometry import Meshcat, MeshcatAnimation, MeshcatParams, Rgba, Sphere
+    from pydrake.geometry import MeshcatAnimation, Rgba, Sphere
     from pydrake.math import RigidTransform
 
     from dqdrake.quadrotor.scenario import PositionSteps, prefix
 
-    drake_log = logging.getLogger("drake")
-    level = drake_log.level
-    drake_log.setLevel(logging.WARNING)
-    try:
-        meshcat = Meshcat(MeshcatParams(host="localhost"))
-    finally:
-        drake_log.setLevel(level)
+    meshcat = local_meshcat()
     flying = isinstance(scenario.reference, PositionSteps)
     p = scenario.vehicle
     names = [prefix(c) or "vehicle_" for c in scenario.controllers]
