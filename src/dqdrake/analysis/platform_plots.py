@@ -183,9 +183,7 @@ def plot_mass_inertia(result, scenario, out_dir: Path) -> Path:
     p = scenario.platform
     inertia = p.upper_stage_inertia(np.radians(scenario.initial_state.gamma_deg))
     v_M = vectorize_dual_inertia(dual_inertia_matrix(p.m_t, inertia))
-    result.logs.setdefault("disturbance_estimate", np.zeros((len(result.times), 6)))
-    path = plot_estimates(result, v_M, np.zeros(6), out_dir)
-    return path.rename(out_dir / "mass_inertia.png")
+    return plot_estimates(result, v_M, np.zeros(6), out_dir, name="mass_inertia")
 
 
 def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay: bool) -> None:

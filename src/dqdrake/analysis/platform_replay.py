@@ -55,9 +55,9 @@ def make_platform_replay(result, scenario, frames_per_second: float = 10.0):
 
     for name, log, colour in (("reference_path", "reference_pose", (0.0, 0.0, 0.0, 1.0)),
                               ("path", "truth_pose", (0.1, 0.3, 1.0, 1.0))):  # fmt: skip
-        r = np.array([dq_translation_in_parent(q) for q in result.logs[log]])
         if scenario.configuration == "3dof" and name == "reference_path":
             continue
+        r = np.array([dq_translation_in_parent(q) for q in result.logs[log]])
         r[:, 2] = -0.01  # just above the floor (K_I down)
         meshcat.SetLine(f"/{name}", r.T, 3.0, Rgba(*colour))
     return meshcat

@@ -31,8 +31,10 @@ def _figure(title: str, t, panels, path: Path) -> Path:
     return path
 
 
-def plot_estimates(result, v_M_true: np.ndarray, f_d_true: np.ndarray, out_dir: Path) -> Path:
-    """estimates.png: v(M_hat) and f_d_hat against the truth (the seed's Figures 38-39)."""
+def plot_estimates(
+    result, v_M_true: np.ndarray, f_d_true: np.ndarray, out_dir: Path, name: str = "estimates"
+) -> Path:
+    """<name>.png: v(M_hat) and f_d_hat against the truth (the seed's Figures 38-39)."""
     t, logs = result.times, result.logs
     labels = ["I11", "I12", "I13", "I22", "I23", "I33", "m"]
     fig, axes = plt.subplots(5, 3, sharex=True, figsize=(11, 10))
@@ -62,7 +64,7 @@ def plot_estimates(result, v_M_true: np.ndarray, f_d_true: np.ndarray, out_dir: 
         ax.xaxis.set_tick_params(labelbottom=True)
     fig.suptitle(f"{result.scenario}: mass, inertia and disturbance estimates")
     fig.tight_layout()
-    path = out_dir / "estimates.png"
+    path = out_dir / f"{name}.png"
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

@@ -161,8 +161,18 @@ class WheelSpinUp(LeafSystem):
         self._rate = self.DeclareVectorInputPort("gimbal_rate_command", 4)
         self._accel = self.DeclareVectorInputPort("wheel_acceleration_command", 4)
         self._Omega = self.DeclareVectorInputPort("Omega", 4)
-        self.DeclareVectorOutputPort("gimbal_rate_command", 4, self._calc_rate)
-        self.DeclareVectorOutputPort("wheel_acceleration_command", 4, self._calc_accel)
+        self.DeclareVectorOutputPort(
+            "gimbal_rate_command",
+            4,
+            self._calc_rate,
+            prerequisites_of_calc={self.time_ticket(), self._rate.ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "wheel_acceleration_command",
+            4,
+            self._calc_accel,
+            prerequisites_of_calc={self.time_ticket(), self._accel.ticket(), self._Omega.ticket()},
+        )
 
     def _spinning_up(self, context: Context) -> bool:
         return context.get_time() < self._until

@@ -59,13 +59,6 @@ from dqdrake.sensors.platform_sensors import ImuConfig, butterworth, rate_gyros,
 
 DEG = np.pi / 180.0
 CONTROL_PERIOD = 0.01  # the on-board computer's cycle [s] (§6.7: 100 Hz)
-HOLDS = (
-    "reference_pose_hold",
-    "reference_dual_velocity_hold",
-    "reference_dual_acceleration_hold",
-    "estimate_pose_hold",
-    "estimate_dual_velocity_hold",
-)
 
 
 class AttitudeMeasurementToPose(LeafSystem):
@@ -151,8 +144,14 @@ class RelativePose(LeafSystem):
         self._w = self.DeclareVectorInputPort("dual_velocity", 6)
         self._q_T = self.DeclareVectorInputPort("target_pose", 8)
         self._w_T = self.DeclareVectorInputPort("target_dual_velocity", 6)
-        self.DeclareVectorOutputPort("pose", 8, self._calc_pose)
-        self.DeclareVectorOutputPort("dual_velocity", 6, self._calc_velocity)
+        poses = {self._q.ticket(), self._q_T.ticket()}
+        self.DeclareVectorOutputPort("pose", 8, self._calc_pose, prerequisites_of_calc=poses)
+        self.DeclareVectorOutputPort(
+            "dual_velocity",
+            6,
+            self._calc_velocity,
+            prerequisites_of_calc=poses | {self._w.ticket(), self._w_T.ticket()},
+        )
 
     def _q_ST(self, context: Context) -> np.ndarray:
         return dq_mul(dq_conj(self._q_T.Eval(context)), self._q.Eval(context))
@@ -202,6 +201,13 @@ def _strip_counter(builder: DiagramBuilder, name: str, port, size: int):
     split = builder.AddNamedSystem(name, Demultiplexer([1, size]))
     builder.Connect(port, split.get_input_port())
     return split.get_output_port(1)
+
+
+def _on_board_hold(builder: DiagramBuilder, name: str, source, sink, size: int) -> None:
+    """``source`` -> a ZeroOrderHold at the on-board computer's 100 Hz cycle -> ``sink``."""
+    hold = builder.AddNamedSystem(f"{name}_hold", ZeroOrderHold(CONTROL_PERIOD, size))
+    builder.Connect(source, hold.get_input_port())
+    builder.Connect(hold.get_output_port(), sink)
 
 
 def _add_rate_gyros(builder: DiagramBuilder, s: PlatformScenario, platform):
@@ -334,9 +340,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     # estimate for that instant, with the gyro sample of that instant).
     planar = builder.AddNamedSystem("planar_view", PlanarPoseEstimate())
     for port, source, size in (("pose", pose, 8), ("dual_velocity", velocity, 6)):
-        hold = builder.AddNamedSystem(f"estimate_{port}_hold", ZeroOrderHold(CONTROL_PERIOD, size))
-        builder.Connect(source, hold.get_input_port())
-        builder.Connect(hold.get_output_port(), planar.GetInputPort(port))
+        _on_board_hold(builder, f"estimate_{port}", source, planar.GetInputPort(port), size)
     reference = builder.AddNamedSystem("reference", PlatformReference(make_profile(s)))
     c = s.controller
     gains = InertiaFreeGains(
@@ -360,12 +364,11 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     )
     for port in ("pose", "dual_velocity"):
         builder.Connect(planar.GetOutputPort(port), controller.GetInputPort(port))
-    # The on-board computer samples the reference with its 100 Hz cycle; between samples the
-    # law's adaptation rates are constant, so the integrator's stages reuse them.
+    # The reference is sampled at the same cycle: with every input held, the law's once-per-
+    # cycle adaptation update is the exact integral over the cycle.
     for port, size in (("pose", 8), ("dual_velocity", 6), ("dual_acceleration", 6)):
-        hold = builder.AddNamedSystem(f"reference_{port}_hold", ZeroOrderHold(CONTROL_PERIOD, size))
-        builder.Connect(reference.GetOutputPort(port), hold.get_input_port())
-        builder.Connect(hold.get_output_port(), controller.GetInputPort(f"reference_{port}"))
+        _on_board_hold(builder, f"reference_{port}", reference.GetOutputPort(port),
+                       controller.GetInputPort(f"reference_{port}"), size)  # fmt: skip
     command = builder.AddNamedSystem(
         "allocation_command", AllocationCommand(s.configuration, c.on_after)
     )
@@ -379,6 +382,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
         reference_dual_velocity=reference.GetOutputPort("dual_velocity"),
         dual_force=controller.GetOutputPort("dual_force"),
         mass_inertia_estimate=controller.GetOutputPort("mass_inertia_estimate"),
+        disturbance_estimate=controller.GetOutputPort("disturbance_estimate"),
         force_torque_command=command.GetOutputPort("force_torque_command"),
     )
 
@@ -495,10 +499,10 @@ def create_platform_context(s: PlatformScenario, diagram: Diagram) -> Context:
     imu = diagram.GetSubsystemByName("imu")
     imu.initialize(imu.GetMyMutableContextFromRoot(context))
     # The on-board holds start with the t0 sample, not zeros, for whoever reads them at t0.
-    for name in HOLDS:
-        hold = diagram.GetSubsystemByName(name)
-        hold_context = hold.GetMyMutableContextFromRoot(context)
-        hold_context.SetDiscreteState(hold.get_input_port().Eval(hold_context))
+    for hold in diagram.GetSystems():
+        if isinstance(hold, ZeroOrderHold):
+            hold_context = hold.GetMyMutableContextFromRoot(context)
+            hold_context.SetDiscreteState(hold.get_input_port().Eval(hold_context))
     return context
 
 

@@ -67,20 +67,21 @@ def _bench_outputs(result, bench: FilterBench, out: Path, plots: bool, replay: b
         plot_filter_bench(result, bench, out)
 
 
+LOOP_KEYS = ("name", "body", "initial_state", "reference", "controller", "simulation")
+
 CLOSED_LOOP = register_kind(
     ScenarioKind(
         name=None,
         schema=Scenario,
-        required_keys=("name", "body", "initial_state", "reference", "controller", "simulation"),
+        required_keys=LOOP_KEYS,
         validate=validate,
         build_diagram=build_loop_diagram,
         create_context=create_initial_context,
         metrics=_loop_metrics,
         write_outputs=_loop_outputs,
+        # Branches carry their own controllers.
         required_keys_of=lambda raw: tuple(
-            k
-            for k in ("name", "body", "initial_state", "reference", "controller", "simulation")
-            if not (k == "controller" and "branches" in raw)
+            k for k in LOOP_KEYS if not (k == "controller" and "branches" in raw)
         ),
     )
 )
