@@ -26,6 +26,16 @@ TARGETS = {
         "max_abs_roll_error_deg_after_transient": (2.0, "<="),
         "max_abs_rate_error_deg_s_after_transient": (1.0, "<="),
     },
+    "platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated": {
+        "max_abs_euler_error_deg_after_transient": (1.0, "<="),
+        "max_abs_rate_error_deg_s_after_transient": (0.5, "<="),
+    },
+    "platform_3dof_vscmg_camera_attitude_regulation_deadzone_compensated": {
+        "max_abs_yaw_error_deg_after_transient": (2.0, "<="),
+        "max_abs_pitch_error_deg_after_transient": (2.0, "<="),
+        "max_abs_roll_error_deg_after_transient": (2.0, "<="),
+        "max_abs_rate_error_deg_s_after_transient": (1.0, "<="),
+    },
     "platform_3dof_thrusters_attitude_tracking": {
         "rms_attitude_estimation_error_deg": (0.35, "rms"),
         "rms_angular_velocity_estimation_error_deg_s": (0.27, "rms"),

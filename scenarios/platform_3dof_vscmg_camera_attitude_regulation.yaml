@@ -15,6 +15,8 @@ description: "§6.7.2: 3-DOF attitude regulation relative to a target, camera + 
 seed: 1
 start_time: 16.0
 configuration: 3dof
+platform:
+  vscmg_elevation_deg: -35.26      # the pyramid of Wie (beta = 54.74 deg); see parameters.py
 initial_state:                     # §6.7.2: S relative to T (-1.5, 7.8, -89.5) deg, level in I
   euler_deg: [0.0, 0.0, 0.0]
   omega_deg_s: [0.0, 0.0, 0.0]

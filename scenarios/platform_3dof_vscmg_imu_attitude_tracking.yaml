@@ -9,6 +9,8 @@ name: platform_3dof_vscmg_imu_attitude_tracking
 description: "§6.7.1: 3-DOF attitude tracking with VSCMGs 1-3 and the IMU straight into the law"
 seed: 1
 configuration: 3dof
+platform:
+  vscmg_elevation_deg: -35.26      # the pyramid of Wie (beta = 54.74 deg); see parameters.py
 initial_state:                     # §6.7.1
   euler_deg: [-6.1477, 0.3568, 1.4642]
   omega_deg_s: [0.9225, -0.1146, -0.2578]          # [0.0161, -0.0020, -0.0045] rad/s
@@ -34,7 +36,7 @@ actuators: !VscmgAllocation
   w2: 0.01
   k2: 0.0
   operational: [1, 1, 1, 0]
-transients: [[0.0, 30.0]]        # the 8 deg initial yaw error decays with a ~10 s time constant
+transients: [[0.0, 60.0]]        # the 8.7 deg initial yaw error falls by e in about 20 s
 simulation:
   duration: 200.0
   integrator: runge_kutta3

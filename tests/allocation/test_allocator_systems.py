@@ -51,6 +51,35 @@ def test_vscmg_allocator_holds_the_core_commands():
     )
 
 
+def test_deadzone_compensation_issues_pulses_whose_mean_is_the_core_command():
+    deadzone = P0.gimbal_rate_deadzone
+    config = VscmgAllocationConfig(
+        operational=(True, True, True, False), deadzone_compensation=deadzone
+    )
+    system = VscmgAllocator(CLUSTER, config)
+    context = system.CreateDefaultContext()
+    gamma, Omega = np.radians([183.25, 359.37, 124.90, 0.0]), np.array([188.2, 185.9, 187.6, 0.0])
+    tau = np.array([0.004, -0.003, 0.005])  # small: every gimbal's core command is in the zone
+    for name, value in (
+        ("torque_command", tau),
+        ("gamma", gamma),
+        ("Omega", Omega),
+        ("omega_SI_S", np.zeros(3)),
+        ("q_SI", np.array([1.0, 0, 0, 0])),
+    ):
+        system.GetInputPort(name).FixValue(context, value)  # fmt: skip
+    core = allocate(CLUSTER, config, gamma, Omega, np.zeros(3), tau).gamma_dot
+    assert np.all(np.abs(core[:3]) < deadzone) and np.all(core[:3] != 0.0)
+    issued = []
+    for _ in range(500):
+        step(system, context)
+        issued.append(system.GetOutputPort("gimbal_rate_command").Eval(context))
+    issued = np.array(issued)
+    assert np.all((issued == 0.0) | (np.abs(issued) >= deadzone))
+    # Over 5 s the executed angle is within one pulse (deadzone x 10 ms) of the commanded one.
+    np.testing.assert_array_less(np.abs(issued.sum(0) - 500 * core) * 0.01, deadzone * 0.01)
+
+
 def make_lp(policy="stop"):
     return ThrusterLp(P0.thruster_directions, P0.thruster_positions, 1.5 * P0.T_max, policy=policy)
 

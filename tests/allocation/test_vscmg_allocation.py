@@ -1,15 +1,19 @@
 """VSCMG allocation (§6.3): the commands reproduce the requested moment, the modes, the
-weighting's response to singularity, wheel-speed equalization, non-operational units."""
+weighting's response to singularity, wheel-speed equalization, non-operational units, and
+the deadzone-compensation pulses."""
 
 import dataclasses as dc
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from dqdrake.allocation.vscmg import (
     Cluster,
     VscmgAllocationConfig,
     allocate,
+    deadzone_pulses,
     steering_terms,
     torque_for_two_plus_one,
 )
@@ -133,3 +137,34 @@ def test_bad_configuration_is_named():
         VscmgAllocationConfig(mode="magic")
     with pytest.raises(ValueError, match="operational"):
         dc.replace(VscmgAllocationConfig(), operational=(False,) * 4)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    commands=st.lists(
+        st.lists(st.floats(-0.2, 0.2, allow_nan=False), min_size=4, max_size=4),
+        min_size=1,
+        max_size=300,
+    )
+)
+def test_deadzone_pulses_execute_the_commanded_angle_outside_the_deadzone(commands):
+    rate, period = np.radians(4.0), 0.01
+    owed, executed, commanded = np.zeros(4), np.zeros(4), np.zeros(4)
+    for gamma_dot in np.asarray(commands):
+        issued, owed = deadzone_pulses(gamma_dot, owed, rate, period)
+        assert np.all((issued == 0.0) | (np.abs(issued) >= rate))
+        executed += issued * period
+        commanded += gamma_dot * period
+        assert np.all(np.abs(commanded - executed) < rate * period + 1e-15)
+        np.testing.assert_allclose(commanded - executed, owed, atol=1e-15)
+
+
+def test_deadzone_pulses_give_a_slow_command_its_mean_rate():
+    rate, period, slow = np.radians(4.0), 0.01, np.radians(1.0)
+    owed, issued = np.zeros(1), []
+    for _ in range(400):
+        out, owed = deadzone_pulses(np.array([slow]), owed, rate, period)
+        issued.append(out[0])
+    issued = np.array(issued)
+    assert set(np.round(np.degrees(issued), 9)) == {0.0, 4.0}
+    assert np.mean(issued) == pytest.approx(slow, rel=1e-2)

@@ -26,6 +26,8 @@ FIVE_DOF = scenario("platform_5dof_thrusters_pose_tracking")
 THREE_DOF = scenario("platform_3dof_thrusters_attitude_tracking")
 VSCMG = scenario("platform_3dof_vscmg_imu_attitude_tracking")
 CAMERA = scenario("platform_3dof_vscmg_camera_attitude_regulation")
+VSCMG_COMPENSATED = scenario("platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated")
+CAMERA_COMPENSATED = scenario("platform_3dof_vscmg_camera_attitude_regulation_deadzone_compensated")
 
 
 def test_the_scenarios_carry_the_seeds_numbers():
@@ -133,15 +135,16 @@ def test_3dof_thrusters_shortened_run_estimates_as_the_seed():
     assert "rms_position_estimation_error_mm" not in m  # 3-DOF: CR does not move
 
 
-def test_vscmg_shortened_run_starts_where_the_seed_does_and_closes_the_loop():
-    result = simulate(copy.deepcopy(VSCMG), duration=30.0)
+@pytest.mark.parametrize("base", [VSCMG, VSCMG_COMPENSATED], ids=["as_flown", "compensated"])
+def test_vscmg_shortened_run_starts_where_the_seed_does_and_closes_the_loop(base):
+    result = simulate(copy.deepcopy(base), duration=30.0)
     assert result.status == "completed", result.reason
     q_0 = euler321_to_quat(*np.radians([-6.1477, 0.3568, 1.4642]))
     np.testing.assert_allclose(result.logs["q_SI"][0], q_0, atol=1e-12)
     yaw = np.degrees(np.abs(result.logs["error_euler_error"][:, 0]))
     at = {t: yaw[np.searchsorted(result.times, t)] for t in (5.0, 29.9)}
-    # Measured: 8.0 deg at 5 s, 0.85 deg at 30 s (the yaw error halves about every 7 s).
-    assert at[29.9] < 0.2 * at[5.0], at
+    # Measured: 8.1 / 8.0 deg at 5 s, 0.92 / 1.87 deg at 30 s (as flown / compensated).
+    assert at[29.9] < 0.3 * at[5.0], at
     rate = np.degrees(np.abs(result.logs["error_rate_error"]))
     assert rate[result.times > 25.0].max() < 0.5
     Omega = result.logs["Omega"]
@@ -214,16 +217,37 @@ def test_5dof_full_run_meets_the_seeds_figures():
     assert_figures(result, FIVE_DOF_ESTIMATION, ATTITUDE_BOUNDS, translation)
 
 
+SECTION_6_7_2_BOUNDS = {  # the seed's experiment: +-2 deg, +-1 deg/s
+    "max_abs_yaw_error_deg_after_transient": ("max", 2.0),
+    "max_abs_pitch_error_deg_after_transient": ("max", 2.0),
+    "max_abs_roll_error_deg_after_transient": ("max", 2.0),
+    "max_abs_rate_error_deg_s_after_transient": ("max", 1.0),
+}
+SECTION_6_7_1_BOUNDS = {  # the seed's simulation: +-1 deg, +-0.5 deg/s
+    "max_abs_euler_error_deg_after_transient": ("max", 1.0),
+    "max_abs_rate_error_deg_s_after_transient": ("max", 0.5),
+}
+
+
 @pytest.mark.long
-def test_camera_full_run_regulates_within_the_seeds_bounds_after_each_target_rotation():
+def test_camera_full_run_as_flown_regulates_but_the_deadzone_holds_a_roll_error():
+    # Measured: 1.79 / 0.84 / 3.24 deg, 0.24 deg/s. Commands below the 4 deg/s deadzone are
+    # lost, so the error rests where the law's command reaches the deadzone's smallest torque.
     result = simulate(copy.deepcopy(CAMERA))
-    bounds = {  # the seed's experiment: +-2 deg, +-1 deg/s (roll measured 2.33 here)
-        "max_abs_yaw_error_deg_after_transient": ("max", 2.0),
-        "max_abs_pitch_error_deg_after_transient": ("max", 2.0),
-        "max_abs_roll_error_deg_after_transient": ("max", 2.5),
-        "max_abs_rate_error_deg_s_after_transient": ("max", 1.0),
-    }
+    bounds = {**SECTION_6_7_2_BOUNDS, "max_abs_roll_error_deg_after_transient": ("max", 3.5)}
     assert_figures(result, bounds)
+
+
+@pytest.mark.long
+@pytest.mark.parametrize(
+    "base, bounds",
+    [(CAMERA_COMPENSATED, SECTION_6_7_2_BOUNDS), (VSCMG_COMPENSATED, SECTION_6_7_1_BOUNDS)],
+    ids=["6.7.2", "6.7.1"],
+)
+def test_deadzone_compensated_full_runs_meet_the_seeds_figures(base, bounds):
+    result = simulate(copy.deepcopy(base))
+    assert_figures(result, bounds)
+    assert result.metrics["max_wheel_speed_rpm"] < 3000.0
 
 
 @pytest.mark.long

@@ -21,6 +21,20 @@ def test_the_upper_stage_totals_are_the_seeds():
     )
 
 
+@pytest.mark.parametrize("elevation", [0.0, 35.26, -20.0])
+def test_vscmg_axes_are_right_handed_frames_with_the_gimbal_axes_at_the_elevation(elevation):
+    A_g, A_s, A_t = PlatformParameters(vscmg_elevation_deg=elevation).vscmg_axes()
+    for i in range(4):
+        R = np.column_stack((A_g[:, i], A_s[:, i], A_t[:, i]))
+        np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-15)
+        assert np.linalg.det(R) == pytest.approx(1.0)
+        # Above the I_S-J_S plane means toward -K_S (K_S points down).
+        assert np.degrees(np.arcsin(-A_g[2, i])) == pytest.approx(elevation)
+    # Zero elevation is the box: radial gimbal axes, spin axes along K_S.
+    if elevation == 0.0:
+        np.testing.assert_allclose(A_s, np.tile([[0.0], [0.0], [1.0]], (1, 4)), atol=1e-15)
+
+
 @pytest.mark.parametrize(
     "field, value, message",
     [

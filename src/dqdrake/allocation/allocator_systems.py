@@ -12,6 +12,7 @@ from dqdrake.allocation.vscmg import (
     Cluster,
     VscmgAllocationConfig,
     allocate,
+    deadzone_pulses,
     torque_for_two_plus_one,
 )
 
@@ -36,7 +37,9 @@ class VscmgAllocator(LeafSystem):
 
     ``torque_command``: tau^S_c (3); ``q_SI`` is read only with ``two_plus_one`` (§6.3.4: the
     first two inertial torque coordinates are zeroed). ``diagnostics``: [sigma_c = cond(C),
-    cond(D), mode index in ("vscmg", "rw", "cmg")].
+    cond(D), mode index in ("vscmg", "rw", "cmg")]. With ``config.deadzone_compensation`` > 0
+    the gimbal-rate commands pass through :func:`deadzone_pulses`, whose owed angles are
+    discrete state.
     """
 
     def __init__(
@@ -54,7 +57,9 @@ class VscmgAllocator(LeafSystem):
         self._Omega = self.DeclareVectorInputPort("Omega", 4)
         self._omega = self.DeclareVectorInputPort("omega_SI_S", 3)
         self._q = self.DeclareVectorInputPort("q_SI", 4)
-        self._x = self.DeclareDiscreteState(11)  # [gamma_dot (4), Omega_dot (4), diagnostics]
+        # [gamma_dot (4), Omega_dot (4), diagnostics (3), owed gimbal angles (4)]
+        self._x = self.DeclareDiscreteState(15)
+        self._period = period
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         state = {self.discrete_state_ticket(self._x)}
         for name, part in (
@@ -85,8 +90,14 @@ class VscmgAllocator(LeafSystem):
             t=context.get_time(),
         )
         mode = float(MODES.index(self._config.mode))
+        gamma_dot, owed = a.gamma_dot, np.zeros(4)
+        if self._config.deadzone_compensation > 0.0:
+            owed_before = context.get_discrete_state(self._x).get_value()[11:]
+            gamma_dot, owed = deadzone_pulses(
+                gamma_dot, owed_before, self._config.deadzone_compensation, self._period
+            )
         state.get_mutable_vector(self._x).SetFromVector(
-            np.concatenate((a.gamma_dot, a.Omega_dot, [a.sigma_c, a.cond_D, mode]))
+            np.concatenate((gamma_dot, a.Omega_dot, [a.sigma_c, a.cond_D, mode], owed))
         )
 
 

@@ -41,12 +41,17 @@ class VscmgAllocationConfig:
     dither_phases: tuple = (0.0, np.pi / 2, np.pi)
     k2: float = 0.0
     operational: tuple = (True, True, True, True)
+    deadzone_compensation: float = 0.0
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, got {self.mode!r}")
         if not any(self.operational):
             raise ValueError("at least one VSCMG must be operational")
+        if not self.deadzone_compensation >= 0.0:
+            raise ValueError(
+                f"deadzone_compensation must be non-negative, got {self.deadzone_compensation}"
+            )
 
 
 @dc.dataclass(frozen=True)
@@ -142,6 +147,25 @@ def allocate(
     full_rate, full_accel = np.zeros(4), np.zeros(4)
     full_rate[on], full_accel[on] = gamma_dot, Omega_dot
     return Allocation(full_rate, full_accel, sigma_c, cond_D, Q, L)
+
+
+def deadzone_pulses(
+    gamma_dot: np.ndarray, owed: np.ndarray, rate: float, period: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Gimbal-rate deadzone compensation by pulses (the seed's future-work item, §10.2).
+
+    ``owed`` is the gimbal angle commanded but not yet executed. A command at least ``rate``
+    in magnitude passes; a smaller one is added to ``owed``, and once ``owed`` reaches one
+    cycle's worth (``rate * period``) a pulse of ``rate`` with its sign is issued instead. The
+    executed angle then follows the commanded one to within ``rate * period`` (|owed| stays
+    below it), and every issued rate is 0 or at least ``rate``: outside a deadzone of that
+    size. Returns (issued gamma_dot, owed after this cycle).
+    """
+    owed = owed + gamma_dot * period
+    step = rate * period
+    pulse = np.where(np.abs(owed) >= step, np.sign(owed) * rate, 0.0)
+    issued = np.where(np.abs(gamma_dot) >= rate, gamma_dot, pulse)
+    return issued, owed - issued * period
 
 
 def _singularity_robust(C, L_tau, config: VscmgAllocationConfig, t: float) -> np.ndarray:

@@ -394,7 +394,12 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
             VscmgAllocator(
                 Cluster.from_parameters(p),
                 VscmgAllocationConfig(
-                    mode=a.mode, w1=a.w1, w2=a.w2, k2=a.k2, operational=operational
+                    mode=a.mode,
+                    w1=a.w1,
+                    w2=a.w2,
+                    k2=a.k2,
+                    operational=operational,
+                    deadzone_compensation=DEG * a.deadzone_compensation_deg_s,
                 ),
                 period=1.0 / a.rate_hz,
                 two_plus_one=s.configuration == "2+1dof",

@@ -9,9 +9,17 @@ J_Gi; Wi (wheel i) spinning about J_Gi.
 Two facts the seed leaves open, chosen here and configurable:
 
 - VSCMG geometry (A_g0, A_s0, A_t0 and the unit positions; the seed's Fig. 48 is not in the
-  text). Default: a box cluster, unit i on the +I_S, +J_S, -I_S, -J_S side at ``vscmg_radius``
-  and height ``vscmg_height`` (along K_S), gimbal axis I_Gi horizontal and radial (outward),
-  spin axis J_Gi = +K_S at gamma = 0, so K_Gi0 = I_Gi x K_S is horizontal and tangential.
+  text). Unit i sits on the +I_S, +J_S, -I_S, -J_S side at ``vscmg_radius`` and height
+  ``vscmg_height`` (along K_S); its gimbal axis I_Gi is radial (outward), raised by
+  ``vscmg_elevation_deg`` above the I_S-J_S plane (toward -K_S); at gamma = 0 its spin axis
+  J_Gi is in the plane of I_Gi and K_S, +K_S at zero elevation, and K_Gi0 = I_Gi x J_Gi is
+  horizontal and tangential. The default, zero elevation, is a box cluster. The VSCMG
+  scenarios use -35.26 deg, Wie's pyramid (skew 54.74 deg) with the gimbal axes lowered: with
+  units 1-3 only, the box's gimbal axes 1 and 3 are collinear, so the gimbals can exchange
+  momentum along I_S through unit 2 alone, and its D matrix is near singular at the seed's
+  gamma(0) (cond 207 in §6.7.1, 727 in §6.7.2; the lowered pyramid: 23 and 21). With the
+  deadzone compensated, the lowered pyramid traverses no singular configuration in §6.7.2
+  (max cond C 22), as the seed observed of its experiment; the raised one reaches 1e4.
   The unit masses are not in the seed either (``wheel_mass``, ``gimbal_mass``); they only move
   mass between the bus and the units, since the upper stage's totals are fixed.
 - The lower stage's CR inertia diag(20, 20, 10) kg m^2 with its centre of mass 1 m below CR
@@ -101,6 +109,7 @@ class PlatformParameters:
     gimbal_mass: float = 1.0  # [kg], not in the seed
     vscmg_radius: float = 0.3  # [m] from K_S, not in the seed
     vscmg_height: float = -0.1  # [m] along K_S (negative: above CR), not in the seed
+    vscmg_elevation_deg: float = 0.0  # gimbal axes above the I_S-J_S plane [deg], not in the seed
     r_A_CR_S: np.ndarray = dc.field(default_factory=lambda: np.array([0.113, -0.016, -0.089]))
     thruster_directions: np.ndarray = dc.field(default_factory=lambda: THRUSTER_DIRECTIONS.copy())
     thruster_positions: np.ndarray = dc.field(default_factory=lambda: THRUSTER_POSITIONS.copy())
@@ -132,8 +141,9 @@ class PlatformParameters:
     def vscmg_axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(A_g0, A_s0, A_t0), 3x4 each: gimbal, spin and transverse axes in S at gamma = 0."""
         u = self.unit_directions()
-        A_g0 = u.T
-        A_s0 = np.tile([[0.0], [0.0], [1.0]], (1, 4))
+        e, K_S = np.radians(self.vscmg_elevation_deg), np.array([0.0, 0.0, 1.0])
+        A_g0 = (np.cos(e) * u - np.sin(e) * K_S).T
+        A_s0 = (np.sin(e) * u + np.cos(e) * K_S).T
         A_t0 = np.cross(A_g0.T, A_s0.T).T
         return A_g0, A_s0, A_t0
 

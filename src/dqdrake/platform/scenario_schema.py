@@ -193,7 +193,9 @@ class PlatformController:
 @dc.dataclass
 class VscmgAllocation:
     """§6.3: mode (vscmg, rw, cmg), Eq. (223) weights, equalization gain k2 (0: off), the
-    operational units, and the allocator's rate."""
+    operational units, the allocator's rate, and the gimbal-rate deadzone compensation
+    (``deadzone_compensation_deg_s`` > 0: pulses of that rate, not in the seed's runs; 0:
+    off, as flown)."""
 
     mode: str = "vscmg"
     w1: float = 0.01
@@ -203,6 +205,7 @@ class VscmgAllocation:
     rate_hz: float = 100.0
     spin_up_rpm: float = 0.0  # > 0: the wheels are driven to this speed before on_after
     spin_up_acceleration: float = 20.0  # [rad/s^2] during the spin-up
+    deadzone_compensation_deg_s: float = 0.0
 
 
 @dc.dataclass
@@ -346,7 +349,7 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
         a.operational = _vec(a.operational, 4, "actuators.operational")
         if not np.all(np.isin(a.operational, (0.0, 1.0))) or not a.operational.any():
             raise ScenarioError("actuators.operational must be four 0/1 flags, at least one 1")
-        for name in ("w1", "w2", "k2", "spin_up_rpm"):
+        for name in ("w1", "w2", "k2", "spin_up_rpm", "deadzone_compensation_deg_s"):
             _nonneg(getattr(a, name), f"actuators.{name}")
         _nonneg(a.rate_hz, "actuators.rate_hz", positive=True)
         _nonneg(a.spin_up_acceleration, "actuators.spin_up_acceleration", positive=True)
