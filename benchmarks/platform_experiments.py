@@ -15,27 +15,21 @@ from dqdrake.scenario import load_scenario, simulate
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
 # metric: (the seed's figure, how it is judged) per scenario; "rms" rows within a factor 1.5.
+SECTION_6_7_1 = {  # the seed's simulation
+    "max_abs_euler_error_deg_after_transient": (1.0, "<="),
+    "max_abs_rate_error_deg_s_after_transient": (0.5, "<="),
+}
+SECTION_6_7_2 = {  # the seed's experiment
+    "max_abs_yaw_error_deg_after_transient": (2.0, "<="),
+    "max_abs_pitch_error_deg_after_transient": (2.0, "<="),
+    "max_abs_roll_error_deg_after_transient": (2.0, "<="),
+    "max_abs_rate_error_deg_s_after_transient": (1.0, "<="),
+}
 TARGETS = {
-    "platform_3dof_vscmg_imu_attitude_tracking": {
-        "max_abs_euler_error_deg_after_transient": (1.0, "<="),
-        "max_abs_rate_error_deg_s_after_transient": (0.5, "<="),
-    },
-    "platform_3dof_vscmg_camera_attitude_regulation": {
-        "max_abs_yaw_error_deg_after_transient": (2.0, "<="),
-        "max_abs_pitch_error_deg_after_transient": (2.0, "<="),
-        "max_abs_roll_error_deg_after_transient": (2.0, "<="),
-        "max_abs_rate_error_deg_s_after_transient": (1.0, "<="),
-    },
-    "platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated": {
-        "max_abs_euler_error_deg_after_transient": (1.0, "<="),
-        "max_abs_rate_error_deg_s_after_transient": (0.5, "<="),
-    },
-    "platform_3dof_vscmg_camera_attitude_regulation_deadzone_compensated": {
-        "max_abs_yaw_error_deg_after_transient": (2.0, "<="),
-        "max_abs_pitch_error_deg_after_transient": (2.0, "<="),
-        "max_abs_roll_error_deg_after_transient": (2.0, "<="),
-        "max_abs_rate_error_deg_s_after_transient": (1.0, "<="),
-    },
+    "platform_3dof_vscmg_imu_attitude_tracking": SECTION_6_7_1,
+    "platform_3dof_vscmg_camera_attitude_regulation": SECTION_6_7_2,
+    "platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated": SECTION_6_7_1,
+    "platform_3dof_vscmg_camera_attitude_regulation_deadzone_compensated": SECTION_6_7_2,
     "platform_3dof_thrusters_attitude_tracking": {
         "rms_attitude_estimation_error_deg": (0.35, "rms"),
         "rms_angular_velocity_estimation_error_deg_s": (0.27, "rms"),
