@@ -150,6 +150,9 @@ def test_vscmg_shortened_run_starts_where_the_seed_does_and_closes_the_loop(base
     Omega = result.logs["Omega"]
     assert np.abs(Omega[:, 3]).max() < 1e-2  # unit 4 off: held at rest by its servo [rad/s]
     assert np.all(np.isfinite(result.logs["allocation_diagnostics"]))
+    # As flown, some commands fall inside the 4 deg/s deadzone and are lost; compensated, none.
+    lost = result.metrics["fraction_of_gimbal_commands_in_deadzone"]
+    assert (lost == 0.0) if base is VSCMG_COMPENSATED else (lost > 0.05), lost
 
 
 def test_camera_shortened_run_spins_up_the_wheels_then_regulates_relative_to_the_target():
