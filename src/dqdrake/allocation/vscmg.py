@@ -29,7 +29,9 @@ MODES = ("vscmg", "rw", "cmg")
 class VscmgAllocationConfig:
     """Mode and weights (§6.3.2; §6.7.1 used VSCMG mode with w1 = w2 = 0.01), the CMG-mode
     singularity-robust parameters (Eqs. 228-230; not given by the seed: Wie's usual values),
-    equalization gain k2 (0: off), and which units are operational (§6.3.5)."""
+    equalization gain k2 (0: off), which units are operational (§6.3.5), and the gimbal-rate
+    deadzone compensation [rad/s] (0: off, as flown; > 0: :func:`deadzone_pulses` at that
+    rate, applied by :class:`VscmgAllocator`)."""
 
     mode: str = "vscmg"
     w1: float = 0.01
