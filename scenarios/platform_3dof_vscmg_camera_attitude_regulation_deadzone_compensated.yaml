@@ -1,9 +1,9 @@
 # §6.7.2 as in platform_3dof_vscmg_camera_attitude_regulation.yaml,
 # with the gimbal-rate deadzone compensated (the seed's future-work item, §10.2): a
 # gimbal command below the 4 deg/s deadzone is owed and issued as 4 deg/s pulses of one
-# 10 ms cycle, so the gimbal angle follows the command to 0.04 deg and no issued rate
-# falls inside the deadzone. Everything else is the as-flown scenario's. Without it the
-# deadzone freezes the gimbals wherever the Eq. (223) weighting makes their commands
+# 10 ms cycle, so the issued gimbal angle follows the command to 0.04 deg and no issued
+# rate falls inside the deadzone. Everything else is the as-flown scenario's. Without it
+# the deadzone freezes the gimbals wherever the Eq. (223) weighting makes their commands
 # small: next to singular configurations, which they then cannot leave.
 # Seed §6.7.2: attitude regulation relative to a target object on the 3-DOF platform with
 # VSCMGs 1-3. The camera measures q_ST at 10 Hz; the rate gyros (100 Hz, through a 4th-order

@@ -49,6 +49,8 @@ def test_vscmg_allocator_holds_the_core_commands():
     np.testing.assert_allclose(
         system.GetOutputPort("diagnostics").Eval(context), [a.sigma_c, a.cond_D, 0.0]
     )
+    owed = context.get_discrete_state(0).get_value()[11:]
+    np.testing.assert_array_equal(owed, 0.0)  # compensation off: nothing is owed
 
 
 def test_deadzone_compensation_issues_pulses_whose_mean_is_the_core_command():
@@ -58,16 +60,16 @@ def test_deadzone_compensation_issues_pulses_whose_mean_is_the_core_command():
     )
     system = VscmgAllocator(CLUSTER, config)
     context = system.CreateDefaultContext()
-    gamma, Omega = np.radians([183.25, 359.37, 124.90, 0.0]), np.array([188.2, 185.9, 187.6, 0.0])
-    tau = np.array([0.004, -0.003, 0.005])  # small: every gimbal's core command is in the zone
-    for name, value in (
-        ("torque_command", tau),
-        ("gamma", gamma),
-        ("Omega", Omega),
-        ("omega_SI_S", np.zeros(3)),
-        ("q_SI", np.array([1.0, 0, 0, 0])),
-    ):
-        system.GetInputPort(name).FixValue(context, value)  # fmt: skip
+    inputs = {
+        "torque_command": np.array([0.004, -0.003, 0.005]),  # every core command in the zone
+        "gamma": np.radians([183.25, 359.37, 124.90, 0.0]),
+        "Omega": np.array([188.2, 185.9, 187.6, 0.0]),
+        "omega_SI_S": np.zeros(3),
+        "q_SI": np.array([1.0, 0, 0, 0]),
+    }
+    for name, value in inputs.items():
+        system.GetInputPort(name).FixValue(context, value)
+    gamma, Omega, tau = inputs["gamma"], inputs["Omega"], inputs["torque_command"]
     core = allocate(CLUSTER, config, gamma, Omega, np.zeros(3), tau).gamma_dot
     assert np.all(np.abs(core[:3]) < deadzone) and np.all(core[:3] != 0.0)
     issued = []

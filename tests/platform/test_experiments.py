@@ -76,6 +76,16 @@ def test_bad_fields_are_named(old, new, message):
         parse_scenario(text.replace(old, new))
 
 
+@pytest.mark.parametrize("rate", ["2.0", "30.0"])
+def test_a_compensation_rate_the_shaper_would_drop_or_clip_is_refused(rate):
+    name = "platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated.yaml"
+    text = (ROOT / "scenarios" / name).read_text()
+    old = "deadzone_compensation_deg_s: 4.0"
+    assert old in text
+    with pytest.raises(ScenarioError, match="deadzone_compensation_deg_s must be 0 .off. or"):
+        parse_scenario(text.replace(old, f"deadzone_compensation_deg_s: {rate}"))
+
+
 def test_the_diagram_wires_the_seeds_loop():
     names = {system.get_name() for system in build_diagram(copy.deepcopy(FIVE_DOF)).GetSystems()}
     loop = {"platform", "vicon", "rate_gyros", "imu", "estimator", "planar_view", "controller"}

@@ -30,6 +30,10 @@ def test_vscmg_axes_are_right_handed_frames_with_the_gimbal_axes_at_the_elevatio
         assert np.linalg.det(R) == pytest.approx(1.0)
         # Above the I_S-J_S plane means toward -K_S (K_S points down).
         assert np.degrees(np.arcsin(-A_g[2, i])) == pytest.approx(elevation)
+    # K_Gi0 is horizontal and tangential (normal to the unit's side).
+    np.testing.assert_allclose(A_t[2], 0.0, atol=1e-15)
+    sides = PlatformParameters().unit_directions().T
+    np.testing.assert_allclose(np.sum(A_t * sides, axis=0), 0.0, atol=1e-15)
     # Zero elevation is the box: radial gimbal axes, spin axes along K_S.
     if elevation == 0.0:
         np.testing.assert_allclose(A_s, np.tile([[0.0], [0.0], [1.0]], (1, 4)), atol=1e-15)
@@ -43,6 +47,7 @@ def test_vscmg_axes_are_right_handed_frames_with_the_gimbal_axes_at_the_elevatio
         ("I_cs", np.full(4, 0.5), "gimbal 1 inertia"),
         ("T_max", np.ones(11), "T_max must be finite numbers of shape"),
         ("lower_stage_inertia_com", np.array([1.0, 1.0, 10.0]), "triangle inequality"),
+        ("vscmg_elevation_deg", 90.0, "vscmg_elevation_deg must be within"),
     ],
 )
 def test_bad_parameters_are_named(field, value, message):

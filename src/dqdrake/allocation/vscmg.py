@@ -159,7 +159,7 @@ def deadzone_pulses(
     ``owed`` is the gimbal angle commanded but not yet executed. A command at least ``rate``
     in magnitude passes; a smaller one is added to ``owed``, and once ``owed`` reaches one
     cycle's worth (``rate * period``) a pulse of ``rate`` with its sign is issued instead. The
-    executed angle then follows the commanded one to within ``rate * period`` (|owed| stays
+    issued angle then follows the commanded one to within ``rate * period`` (|owed| stays
     below it), and every issued rate is 0 or at least ``rate``: outside a deadzone of that
     size. Returns (issued gamma_dot, owed after this cycle).
     """

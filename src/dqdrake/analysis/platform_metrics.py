@@ -106,12 +106,13 @@ def platform_metrics(scenario, logs: dict, times: np.ndarray) -> dict[str, float
             np.max(np.abs(logs["wheel_acceleration_command"]))
         )
         m["max_wheel_speed_rpm"] = float(np.max(np.abs(logs["Omega"])) * 60.0 / (2.0 * np.pi))
-        # Commands the hardware drops (§6.2 item 9): nonzero, inside the deadzone.
-        rate = np.abs(
-            logs["gimbal_rate_command"][:, np.asarray(scenario.actuators.operational) > 0]
-        )
-        lost = (rate > 0.0) & (rate < scenario.platform.gimbal_rate_deadzone)
-        m["fraction_of_gimbal_commands_in_deadzone"] = float(np.mean(lost))
+        # Of the operational units' nonzero gimbal-rate commands, those inside the deadzone,
+        # which the hardware drops (§6.2 item 9).
+        on = np.asarray(scenario.actuators.operational) > 0
+        rate = np.abs(logs["gimbal_rate_command"][:, on])
+        nonzero = rate > 0.0
+        lost = nonzero & (rate < scenario.platform.gimbal_rate_deadzone)
+        m["fraction_of_gimbal_commands_in_deadzone"] = float(lost.sum() / max(nonzero.sum(), 1))
     v_M = logs["mass_inertia_estimate"][-1]
     m["final_mass_estimate_kg"] = float(v_M[6])
     for name, value in zip(("I11", "I12", "I13", "I22", "I23", "I33"), v_M[:6], strict=True):

@@ -16,10 +16,7 @@ Two facts the seed leaves open, chosen here and configurable:
   horizontal and tangential. The default, zero elevation, is a box cluster. The VSCMG
   scenarios use -35.26 deg, Wie's pyramid (skew 54.74 deg) with the gimbal axes lowered: with
   units 1-3 only, the box's gimbal axes 1 and 3 are collinear, so the gimbals can exchange
-  momentum along I_S through unit 2 alone, and its D matrix is near singular at the seed's
-  gamma(0) (cond 207 in §6.7.1, 727 in §6.7.2; the lowered pyramid: 23 and 21). With the
-  deadzone compensated, the lowered pyramid traverses no singular configuration in §6.7.2
-  (max cond C 22), as the seed observed of its experiment; the raised one reaches 1e4.
+  momentum along I_S through unit 2 alone (README: the platform experiments).
   The unit masses are not in the seed either (``wheel_mass``, ``gimbal_mass``); they only move
   mass between the bus and the units, since the upper stage's totals are fixed.
 - The lower stage's CR inertia diag(20, 20, 10) kg m^2 with its centre of mass 1 m below CR
@@ -224,6 +221,11 @@ def validate_parameters(p: PlatformParameters, where: str = "platform") -> Platf
     for name in ("m_t", "m_s", "wheel_mass", "gimbal_mass", "thrust_factor"):
         if not getattr(p, name) > 0.0:
             raise ValueError(f"{where}.{name} must be positive, got {getattr(p, name)}")
+    if not abs(p.vscmg_elevation_deg) < 90.0:
+        raise ValueError(
+            f"{where}.vscmg_elevation_deg must be within (-90, 90) deg (at +-90 every gimbal "
+            f"axis is K_S), got {p.vscmg_elevation_deg}"
+        )
     if np.any(p.T_max <= 0.0) or np.any(p.valve_time_constants <= 0.0):
         raise ValueError(f"{where}.T_max and {where}.valve_time_constants must be positive")
     if not np.allclose(np.linalg.norm(p.thruster_directions, axis=1), 1.0):
