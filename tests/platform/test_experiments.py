@@ -82,7 +82,7 @@ def test_a_compensation_rate_the_shaper_would_drop_or_clip_is_refused(rate):
     text = (ROOT / "scenarios" / name).read_text()
     old = "deadzone_compensation_deg_s: 4.0"
     assert old in text
-    with pytest.raises(ScenarioError, match="deadzone_compensation_deg_s must be 0 .off. or"):
+    with pytest.raises(ScenarioError, match=r"deadzone_compensation_deg_s must be 0 \(off\) or"):
         parse_scenario(text.replace(old, f"deadzone_compensation_deg_s: {rate}"))
 
 
