@@ -252,6 +252,16 @@ def test_camera_full_run_as_flown_regulates_but_the_deadzone_holds_a_roll_error(
 
 
 @pytest.mark.long
+def test_imu_full_run_as_flown_completes_but_misses_one_degree():
+    # Measured: 1.98 deg / 0.20 deg/s after 60 s, 71% of the nonzero gimbal commands inside
+    # the deadzone; the compensated variant below meets +-1 deg.
+    result = simulate(copy.deepcopy(VSCMG))
+    bounds = {**SECTION_6_7_1_BOUNDS, "max_abs_euler_error_deg_after_transient": ("max", 2.5)}
+    assert_figures(result, bounds)
+    assert result.metrics["fraction_of_gimbal_commands_in_deadzone"] > 0.2
+
+
+@pytest.mark.long
 @pytest.mark.parametrize(
     "base, bounds",
     [(CAMERA_COMPENSATED, SECTION_6_7_2_BOUNDS), (VSCMG_COMPENSATED, SECTION_6_7_1_BOUNDS)],
