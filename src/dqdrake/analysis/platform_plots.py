@@ -154,9 +154,9 @@ def plot_thrusters(result, scenario, out_dir: Path) -> list[Path]:
     return paths
 
 
-def plot_vscmgs(result, out_dir: Path) -> list[Path]:
-    """vscmg.png: wheel speeds and accelerations, gimbal angles and rates, and the condition
-    numbers of C and D (Figures 52-54, 66-68)."""
+def plot_vscmgs(result, scenario, out_dir: Path) -> list[Path]:
+    """vscmg.png: wheel speeds and accelerations, gimbal angles and rates (dashed: the
+    deadzone), and the condition numbers of C and D (Figures 52-54, 66-68)."""
     t, logs = result.times, result.logs
     rpm = 60.0 / (2.0 * np.pi)
     units = ("1", "2", "3", "4")
@@ -171,7 +171,9 @@ def plot_vscmgs(result, out_dir: Path) -> list[Path]:
             "log10 condition no.",
         ),
     ]
-    return [_figure(f"{result.scenario}: VSCMGs", t, panels, out_dir / "vscmg.png")]
+    deadzone = np.degrees(scenario.platform.gimbal_rate_deadzone)
+    title = f"{result.scenario}: VSCMGs (dashed: the gimbal-rate deadzone)"
+    return [_figure(title, t, panels, out_dir / "vscmg.png", guides={3: (-deadzone, deadzone)})]
 
 
 def plot_mass_inertia(result, scenario, out_dir: Path) -> Path:
@@ -198,7 +200,7 @@ def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay:
         if "thrust_command" in result.logs:
             plot_thrusters(result, scenario, out_dir)
         if "allocation_diagnostics" in result.logs:
-            plot_vscmgs(result, out_dir)
+            plot_vscmgs(result, scenario, out_dir)
     if replay and result.times.size:
         from dqdrake.analysis.platform_replay import write_platform_replay
 

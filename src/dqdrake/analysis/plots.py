@@ -19,10 +19,14 @@ def _panel(ax, t, data, labels, ylabel) -> None:
     ax.legend(loc="upper right", fontsize=8, ncol=len(labels))
 
 
-def _figure(title: str, t, panels, path: Path) -> Path:
+def _figure(title: str, t, panels, path: Path, guides: dict | None = None) -> Path:
+    """One panel per (data, labels, ylabel); ``guides`` maps a panel's index to y values
+    drawn as dashed lines (limits, deadzones)."""
     fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(8, 2.6 * len(panels)))
-    for ax, (data, labels, ylabel) in zip(np.atleast_1d(axes), panels, strict=True):
+    for k, (ax, (data, labels, ylabel)) in enumerate(zip(np.atleast_1d(axes), panels, strict=True)):
         _panel(ax, t, data, labels, ylabel)
+        for y in (guides or {}).get(k, ()):
+            ax.axhline(y, color="k", linestyle="--", linewidth=0.8)
     np.atleast_1d(axes)[-1].set_xlabel("t [s]")
     fig.suptitle(title)
     fig.tight_layout()
