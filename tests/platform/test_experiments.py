@@ -76,7 +76,7 @@ def test_bad_fields_are_named(old, new, message):
         parse_scenario(text.replace(old, new))
 
 
-@pytest.mark.parametrize("rate", ["2.0", "30.0"])
+@pytest.mark.parametrize("rate", ["2.0", "3.9999999995", "30.0"])
 def test_a_compensation_rate_the_shaper_would_drop_or_clip_is_refused(rate):
     name = "platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated.yaml"
     text = (ROOT / "scenarios" / name).read_text()

@@ -399,7 +399,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
                     w2=a.w2,
                     k2=a.k2,
                     operational=operational,
-                    deadzone_compensation=DEG * a.deadzone_compensation_deg_s,
+                    deadzone_compensation=np.radians(a.deadzone_compensation_deg_s),
                 ),
                 period=1.0 / a.rate_hz,
                 two_plus_one=s.configuration == "2+1dof",

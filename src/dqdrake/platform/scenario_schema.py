@@ -353,13 +353,14 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
             _nonneg(getattr(a, name), f"actuators.{name}")
         _nonneg(a.rate_hz, "actuators.rate_hz", positive=True)
         _nonneg(a.spin_up_acceleration, "actuators.spin_up_acceleration", positive=True)
-        low, high = np.degrees([s.platform.gimbal_rate_deadzone, s.platform.gimbal_rate_limit])
+        # Compared in rad/s, as the command shaper compares the pulses it receives.
+        low, high = s.platform.gimbal_rate_deadzone, s.platform.gimbal_rate_limit
         rate = a.deadzone_compensation_deg_s
-        if rate != 0.0 and not low - 1e-9 <= rate <= high:
+        if rate != 0.0 and not low <= np.radians(rate) <= high:
             raise ScenarioError(
                 f"actuators.deadzone_compensation_deg_s must be 0 (off) or between the gimbal "
-                f"deadzone {low:g} and rate limit {high:g} deg/s (pulses outside are lost or "
-                f"clipped), got {rate}"
+                f"deadzone {np.degrees(low):g} and rate limit {np.degrees(high):g} deg/s "
+                f"(pulses outside are lost or clipped), got {rate}"
             )
     else:
         a.weights = _vec(a.weights, 12, "actuators.weights")
