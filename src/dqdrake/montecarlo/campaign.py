@@ -106,14 +106,18 @@ def _is_int(value) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
 
+def _reject_unknown_keys(raw: dict, allowed, where: str) -> None:
+    unknown = sorted(set(raw) - set(allowed))
+    if unknown:
+        raise CampaignError(
+            f"{where}: unknown key(s) {', '.join(unknown)}; expected: {', '.join(allowed)}"
+        )
+
+
 def _parse_entry(raw, where: str) -> Dispersion:
     if not isinstance(raw, dict):
         raise CampaignError(f"{where} must be a mapping with path (or paths) and a draw")
-    unknown = sorted(set(raw) - set(ENTRY_KEYS))
-    if unknown:
-        raise CampaignError(
-            f"{where}: unknown key(s) {', '.join(unknown)}; expected: {', '.join(ENTRY_KEYS)}"
-        )
+    _reject_unknown_keys(raw, ENTRY_KEYS, where)
     if ("path" in raw) == ("paths" in raw):
         raise CampaignError(f"{where}: give path (one field) or paths (a list), not both")
     paths = [raw["path"]] if "path" in raw else raw["paths"]
@@ -154,11 +158,7 @@ def parse_campaign(raw, source: str, folder: Path) -> Campaign:
     errors; ``folder`` resolves a relative scenario path)."""
     if not isinstance(raw, dict):
         raise CampaignError(f"{source}: a campaign file is a mapping of {', '.join(CAMPAIGN_KEYS)}")
-    unknown = sorted(set(raw) - set(CAMPAIGN_KEYS))
-    if unknown:
-        raise CampaignError(
-            f"{source}: unknown key(s) {', '.join(unknown)}; expected: {', '.join(CAMPAIGN_KEYS)}"
-        )
+    _reject_unknown_keys(raw, CAMPAIGN_KEYS, source)
     for key in ("scenario", "runs"):
         if key not in raw:
             raise CampaignError(f"{source}: missing required key {key}")
