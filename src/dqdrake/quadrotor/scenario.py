@@ -83,21 +83,24 @@ class AccelerationTarget:
     threshold_deg: float = 1.0
 
 
+_LAW = ControlLaw()
+
+
 @dc.dataclass
 class QuadrotorController:
-    """One controller (see :class:`dqdrake.quadrotor.controller.ControlLaw`); gains per axis
-    [x, y, z], per unit inertia for the attitude."""
+    """One controller (see :class:`dqdrake.quadrotor.controller.ControlLaw`, whose defaults
+    these are); gains per axis [x, y, z], per unit inertia for the attitude."""
 
     name: str = ""
-    attitude_error: str = "eigenaxis"
-    composition: str = "tilt_first"
-    thrust_law: str = "magnitude"
-    kp_position: np.ndarray = dc.field(default_factory=lambda: np.full(3, 1.44))
-    kd_position: np.ndarray = dc.field(default_factory=lambda: np.full(3, 2.4))
-    kp_attitude: np.ndarray = dc.field(default_factory=lambda: np.full(3, 36.0))
-    kd_attitude: np.ndarray = dc.field(default_factory=lambda: np.full(3, 12.0))
-    gyroscopic_compensation: bool = True
-    yaw_reaction_compensation: bool = True
+    attitude_error: str = _LAW.attitude_error
+    composition: str = _LAW.composition
+    thrust_law: str = _LAW.thrust_law
+    kp_position: np.ndarray = dc.field(default_factory=lambda: np.copy(_LAW.kp_position))
+    kd_position: np.ndarray = dc.field(default_factory=lambda: np.copy(_LAW.kd_position))
+    kp_attitude: np.ndarray = dc.field(default_factory=lambda: np.copy(_LAW.kp_attitude))
+    kd_attitude: np.ndarray = dc.field(default_factory=lambda: np.copy(_LAW.kd_attitude))
+    gyroscopic_compensation: bool = _LAW.gyroscopic_compensation
+    yaw_reaction_compensation: bool = _LAW.yaw_reaction_compensation
 
 
 @dc.dataclass
@@ -234,18 +237,9 @@ def prefix(c: QuadrotorController) -> str:
 
 
 def control_law(c: QuadrotorController, reference) -> ControlLaw:
-    return ControlLaw(
-        attitude_error=c.attitude_error,
-        composition=c.composition,
-        thrust_law=c.thrust_law,
-        position_feedback=isinstance(reference, PositionSteps),
-        kp_position=c.kp_position,
-        kd_position=c.kd_position,
-        kp_attitude=c.kp_attitude,
-        kd_attitude=c.kd_attitude,
-        gyroscopic_compensation=c.gyroscopic_compensation,
-        yaw_reaction_compensation=c.yaw_reaction_compensation,
-    )
+    """The law of ``c``; the position loop is closed for position steps only."""
+    chosen = {f.name: getattr(c, f.name) for f in dc.fields(ControlLaw) if hasattr(c, f.name)}
+    return ControlLaw(position_feedback=isinstance(reference, PositionSteps), **chosen)
 
 
 def reference_samples(r, duration: float) -> tuple[np.ndarray, np.ndarray]:
