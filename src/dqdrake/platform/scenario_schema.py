@@ -10,6 +10,7 @@ from typing import Optional, Union
 
 import numpy as np
 
+from dqdrake.control.platform_reference import FivePhasePose
 from dqdrake.platform.parameters import PlatformParameters, validate_parameters
 from dqdrake.platform.plant import CONFIGURATIONS
 from dqdrake.scenario.schema import (
@@ -18,6 +19,8 @@ from dqdrake.scenario.schema import (
     _validate_simulation,
     validate_header,
 )
+
+_FIVE_PHASES = FivePhasePose()
 
 
 def _zeros(n: int):
@@ -56,16 +59,16 @@ class EulerSinusoidReference:
 
 @dc.dataclass
 class FivePhasePoseReference:
-    """§6.7.4 (Fig. 84): durations [s] of the five phases, the circle's centre and radius
-    [m]."""
+    """§6.7.4 (Fig. 84): durations [s] of the five phases, the circle's centre and radius [m];
+    the defaults are :class:`dqdrake.control.platform_reference.FivePhasePose`'s."""
 
-    centre: np.ndarray = _array(1.803, 2.151)
-    radius: float = 1.2
-    filter_only: float = 20.0
-    hold: float = 20.0
-    arc: float = 60.0
-    line: float = 60.0
-    final_hold: float = 20.0
+    centre: np.ndarray = _array(*_FIVE_PHASES.centre)
+    radius: float = _FIVE_PHASES.radius
+    filter_only: float = _FIVE_PHASES.filter_only
+    hold: float = _FIVE_PHASES.hold
+    arc: float = _FIVE_PHASES.arc
+    line: float = _FIVE_PHASES.line
+    final_hold: float = _FIVE_PHASES.final_hold
 
 
 @dc.dataclass
