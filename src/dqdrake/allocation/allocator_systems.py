@@ -21,19 +21,19 @@ class VscmgAllocator(LeafSystem):
     """Control torque to gimbal-rate and wheel-acceleration commands (§6.3), every
     ``period`` seconds, held between updates.
 
-    @system
-    name: VscmgAllocator
-    input_ports:
-    - torque_command
-    - gamma
-    - Omega
-    - omega_SI_S
-    - q_SI
-    output_ports:
-    - gimbal_rate_command
-    - wheel_acceleration_command
-    - diagnostics
-    @endsystem
+    .. pydrake_system::
+
+        name: VscmgAllocator
+        input_ports:
+        - torque_command
+        - gamma
+        - Omega
+        - omega_SI_S
+        - q_SI
+        output_ports:
+        - gimbal_rate_command
+        - wheel_acceleration_command
+        - diagnostics
 
     ``torque_command``: tau^S_c (3); ``q_SI`` is read only with ``two_plus_one`` (§6.3.4: the
     first two inertial torque coordinates are zeroed). ``diagnostics``: [sigma_c = cond(C),
@@ -105,15 +105,15 @@ class ThrusterAllocator(LeafSystem):
     """Control force and torque to thruster thrusts by the LP of §6.4, every ``period``
     seconds, held between updates.
 
-    @system
-    name: ThrusterAllocator
-    input_ports:
-    - force_torque_command
-    - q_SI
-    output_ports:
-    - thrust_command
-    - lp_status
-    @endsystem
+    .. pydrake_system::
+
+        name: ThrusterAllocator
+        input_ports:
+        - force_torque_command
+        - q_SI
+        output_ports:
+        - thrust_command
+        - lp_status
 
     ``force_torque_command``: u = [f^I_c,1, f^I_c,2, tau^S_c] (5). ``configuration``: "5dof"
     uses u as given; "3dof" zeroes the force (§6.4.4); "2+1dof" zeroes the first two inertial

@@ -44,14 +44,14 @@ def duty_cycle(T: np.ndarray, T_max: np.ndarray, on: np.ndarray) -> np.ndarray:
 class PwmSchmitt(LeafSystem):
     """Thrust commands to valve open/closed commands.
 
-    @system
-    name: PwmSchmitt
-    input_ports:
-    - thrust_command
-    output_ports:
-    - valve_command
-    - duty_cycle
-    @endsystem
+    .. pydrake_system::
+
+        name: PwmSchmitt
+        input_ports:
+        - thrust_command
+        output_ports:
+        - valve_command
+        - duty_cycle
 
     ``thrust_command``: T_i [N] (12), read at the start of each carrier period;
     ``valve_command``: 1 (open) or 0 (closed) per thruster, or with ``step`` the open fraction

@@ -9,13 +9,13 @@ from pydrake.systems.framework import Context, ContinuousStateIndex, LeafSystem
 class DeltaV(LeafSystem):
     """Integrates |f_c| / m, with f_c the force part of the control dual force.
 
-    @system
-    name: DeltaV
-    input_ports:
-    - dual_force
-    output_ports:
-    - delta_v
-    @endsystem
+    .. pydrake_system::
+
+        name: DeltaV
+        input_ports:
+        - dual_force
+        output_ports:
+        - delta_v
     """
 
     def __init__(self, mass: float) -> None:

@@ -57,13 +57,13 @@ def body_rates(angles, rates, accelerations) -> tuple[np.ndarray, np.ndarray]:
 class EulerAttitudeReference(LeafSystem):
     """The desired frame D at a fixed position with a 3-2-1 Euler-angle attitude profile.
 
-    @system
-    name: EulerAttitudeReference
-    output_ports:
-    - pose
-    - dual_velocity
-    - dual_acceleration
-    @endsystem
+    .. pydrake_system::
+
+        name: EulerAttitudeReference
+        output_ports:
+        - pose
+        - dual_velocity
+        - dual_acceleration
 
     ``pose`` q_DI (8), ``dual_velocity`` w^D_D/I = [omega, 0] and ``dual_acceleration`` its
     derivative (6 each): the ports of :class:`DualVelocityReference`, in closed form.

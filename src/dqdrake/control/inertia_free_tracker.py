@@ -21,19 +21,19 @@ from dqdrake.dynamics import error_dual_quaternion
 class InertiaFreePoseTracker(LeafSystem):
     """The control dual force f^B_c of Eq. (158), adapting v(M_hat) and f_d_hat (Eqs. 160-161).
 
-    @system
-    name: InertiaFreePoseTracker
-    input_ports:
-    - pose
-    - dual_velocity
-    - reference_pose
-    - reference_dual_velocity
-    - reference_dual_acceleration
-    output_ports:
-    - dual_force
-    - mass_inertia_estimate
-    - disturbance_estimate
-    @endsystem
+    .. pydrake_system::
+
+        name: InertiaFreePoseTracker
+        input_ports:
+        - pose
+        - dual_velocity
+        - reference_pose
+        - reference_dual_velocity
+        - reference_dual_acceleration
+        output_ports:
+        - dual_force
+        - mass_inertia_estimate
+        - disturbance_estimate
 
     ``pose`` q_BI (8, I = ECI), ``dual_velocity`` w^B_B/I (6), reference as for the Chapter 3
     trackers. ``dual_force`` is the control f^B_c = [f, tau] (6), not the total force: the

@@ -15,17 +15,17 @@ class InertialFromRelative(LeafSystem):
     """q_BI = q_DI q_BD and w^B_B/I = w^B_B/D + q_BD* w^D_D/I q_BD (Eqs. 54-55), from a measured
     or estimated relative pose and dual velocity and the reference.
 
-    @system
-    name: InertialFromRelative
-    input_ports:
-    - relative_pose
-    - relative_dual_velocity
-    - reference_pose
-    - reference_dual_velocity
-    output_ports:
-    - pose
-    - dual_velocity
-    @endsystem
+    .. pydrake_system::
+
+        name: InertialFromRelative
+        input_ports:
+        - relative_pose
+        - relative_dual_velocity
+        - reference_pose
+        - reference_dual_velocity
+        output_ports:
+        - pose
+        - dual_velocity
 
     ``relative_dual_velocity`` w^B_B/D (6) may be left unconnected when only the pose is used.
     """

@@ -46,15 +46,15 @@ def allocation_command(
 class PlanarPoseEstimate(LeafSystem):
     """The controller's view of the platform's pose and velocity (§6.6).
 
-    @system
-    name: PlanarPoseEstimate
-    input_ports:
-    - pose
-    - dual_velocity
-    output_ports:
-    - pose
-    - dual_velocity
-    @endsystem
+    .. pydrake_system::
+
+        name: PlanarPoseEstimate
+        input_ports:
+        - pose
+        - dual_velocity
+        output_ports:
+        - pose
+        - dual_velocity
 
     ``pose`` q_SI (8) and ``dual_velocity`` w^S_S/I (6) in; the same with the third
     coordinates of r^I_CR/OI and v^I_CR/I zeroed out.
@@ -85,15 +85,15 @@ class PlanarPoseEstimate(LeafSystem):
 class AllocationCommand(LeafSystem):
     """The law's dual force as the allocators' command (§6.6, Eq. 240).
 
-    @system
-    name: AllocationCommand
-    input_ports:
-    - dual_force
-    - q_SI
-    output_ports:
-    - force_torque_command
-    - torque_command
-    @endsystem
+    .. pydrake_system::
+
+        name: AllocationCommand
+        input_ports:
+        - dual_force
+        - q_SI
+        output_ports:
+        - force_torque_command
+        - torque_command
 
     ``dual_force`` f^S_c = [f, tau] (6), ``q_SI`` the on-board attitude estimate (4).
     ``force_torque_command`` u = [f^I_c,1, f^I_c,2, tau^S_c] (5) for the thruster LP,
@@ -140,16 +140,16 @@ class WheelSpinUp(LeafSystem):
     ``Omega_target`` (rad/s per unit; 0 for a unit that is off); afterwards the steering
     commands pass through.
 
-    @system
-    name: WheelSpinUp
-    input_ports:
-    - gimbal_rate_command
-    - wheel_acceleration_command
-    - Omega
-    output_ports:
-    - gimbal_rate_command
-    - wheel_acceleration_command
-    @endsystem
+    .. pydrake_system::
+
+        name: WheelSpinUp
+        input_ports:
+        - gimbal_rate_command
+        - wheel_acceleration_command
+        - Omega
+        output_ports:
+        - gimbal_rate_command
+        - wheel_acceleration_command
 
     ``Omega``: the measured wheel speeds (4). ``acceleration``: the spin-up rate [rad/s^2].
     """

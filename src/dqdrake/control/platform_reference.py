@@ -142,13 +142,13 @@ def reference_signals(profile, t: float) -> tuple[np.ndarray, np.ndarray, np.nda
 class PlatformReference(LeafSystem):
     """A platform profile's desired pose and dual velocity, in closed form.
 
-    @system
-    name: PlatformReference
-    output_ports:
-    - pose
-    - dual_velocity
-    - dual_acceleration
-    @endsystem
+    .. pydrake_system::
+
+        name: PlatformReference
+        output_ports:
+        - pose
+        - dual_velocity
+        - dual_acceleration
 
     ``pose`` q_DI (8), ``dual_velocity`` w^D_D/I = [omega^D, v^D] (6) and
     ``dual_acceleration`` its time derivative (6): the ports of the Chapter 3 references.

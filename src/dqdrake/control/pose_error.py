@@ -10,14 +10,14 @@ from dqdrake.dynamics import error_dual_quaternion
 class PoseError(LeafSystem):
     """q_BD = q_DI* q_BI, Eq. (54).
 
-    @system
-    name: PoseError
-    input_ports:
-    - pose
-    - reference_pose
-    output_ports:
-    - pose_error
-    @endsystem
+    .. pydrake_system::
+
+        name: PoseError
+        input_ports:
+        - pose
+        - reference_pose
+        output_ports:
+        - pose_error
     """
 
     def __init__(self) -> None:

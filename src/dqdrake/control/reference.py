@@ -53,13 +53,13 @@ class SinusoidalDualVelocity:
 class DualVelocityReference(LeafSystem):
     """Integrates dq_DI/dt = 1/2 q_DI w^D_{D/I}(t) (Eq. 51) for a given dual velocity profile.
 
-    @system
-    name: DualVelocityReference
-    output_ports:
-    - pose
-    - dual_velocity
-    - dual_acceleration
-    @endsystem
+    .. pydrake_system::
+
+        name: DualVelocityReference
+        output_ports:
+        - pose
+        - dual_velocity
+        - dual_acceleration
 
     ``pose`` is q_DI (8, continuous state), ``dual_velocity`` is w^D_{D/I} (6) and
     ``dual_acceleration`` its time derivative (6); the last two depend on time only. ``profile``

@@ -13,17 +13,17 @@ from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
 class VelocityFeedbackPoseTracker(LeafSystem):
     """f^B of Eq. (79) from the measured pose and dual velocity and the reference.
 
-    @system
-    name: VelocityFeedbackPoseTracker
-    input_ports:
-    - pose
-    - dual_velocity
-    - reference_pose
-    - reference_dual_velocity
-    - reference_dual_acceleration
-    output_ports:
-    - dual_force
-    @endsystem
+    .. pydrake_system::
+
+        name: VelocityFeedbackPoseTracker
+        input_ports:
+        - pose
+        - dual_velocity
+        - reference_pose
+        - reference_dual_velocity
+        - reference_dual_acceleration
+        output_ports:
+        - dual_force
 
     ``pose`` q_BI (8), ``dual_velocity`` w^B_{B/I} (6), ``reference_pose`` q_DI (8),
     ``reference_dual_velocity`` w^D_{D/I} (6) and its derivative (6); ``dual_force`` is

@@ -14,16 +14,16 @@ from dqdrake.control.pose_error import PoseError
 class VelocityFreePoseTrackingLaw(LeafSystem):
     """f^B of Eq. (82) from the pose error and the filter output z.
 
-    @system
-    name: VelocityFreePoseTrackingLaw
-    input_ports:
-    - pose_error
-    - filter_output
-    - reference_dual_velocity
-    - reference_dual_acceleration
-    output_ports:
-    - dual_force
-    @endsystem
+    .. pydrake_system::
+
+        name: VelocityFreePoseTrackingLaw
+        input_ports:
+        - pose_error
+        - filter_output
+        - reference_dual_velocity
+        - reference_dual_acceleration
+        output_ports:
+        - dual_force
 
     ``pose_error`` q_BD (8), ``filter_output`` z (8), reference w^D_{D/I} and its derivative
     (6 each); ``dual_force`` f^B = [f, tau] (6). Parameters: mass, inertia, kp > 0.
@@ -57,17 +57,17 @@ class VelocityFreePoseTrackingLaw(LeafSystem):
 class VelocityFreePoseTracker(Diagram):
     """Theorem 2's controller: pose error, the LTI filter of Remark 3, and the law (82).
 
-    @system
-    name: VelocityFreePoseTracker
-    input_ports:
-    - pose
-    - reference_pose
-    - reference_dual_velocity
-    - reference_dual_acceleration
-    output_ports:
-    - dual_force
-    - filter_output
-    @endsystem
+    .. pydrake_system::
+
+        name: VelocityFreePoseTracker
+        input_ports:
+        - pose
+        - reference_pose
+        - reference_dual_velocity
+        - reference_dual_acceleration
+        output_ports:
+        - dual_force
+        - filter_output
 
     The filter is Drake's ``LinearSystem`` with state x_p (8, initially 0 as in §3.3.1).
     """

@@ -154,19 +154,19 @@ class _PoseFilter(LeafSystem):
 class DqMekf(_PoseFilter):
     """The DQ-MEKF of §4.3-§4.4.
 
-    @system
-    name: DqMekf
-    input_ports:
-    - dual_velocity_measurement
-    - pose_measurement
-    output_ports:
-    - pose_estimate
-    - bias_estimate
-    - covariance_diagonal
-    - innovation
-    - innovation_covariance
-    - dual_velocity_estimate
-    @endsystem
+    .. pydrake_system::
+
+        name: DqMekf
+        input_ports:
+        - dual_velocity_measurement
+        - pose_measurement
+        output_ports:
+        - pose_estimate
+        - bias_estimate
+        - covariance_diagonal
+        - innovation
+        - innovation_covariance
+        - dual_velocity_estimate
 
     ``dual_velocity_measurement``: w_m = [omega_m, v_m] in body axes (6; Eq. 103). Velocity-free
     (§4.4): leave it unconnected and give Q a zero Q_omega block; ``dual_velocity_estimate``
@@ -201,21 +201,21 @@ class DqMekf(_PoseFilter):
 class DqMekfImu(_PoseFilter):
     """The DQ-MEKF with rate-gyro and accelerometer measurements (§4.5).
 
-    @system
-    name: DqMekfImu
-    input_ports:
-    - gyro_measurement
-    - specific_force_measurement
-    - pose_measurement
-    output_ports:
-    - pose_estimate
-    - bias_estimate
-    - covariance_diagonal
-    - innovation
-    - innovation_covariance
-    - dual_velocity_estimate
-    - pose_covariance
-    @endsystem
+    .. pydrake_system::
+
+        name: DqMekfImu
+        input_ports:
+        - gyro_measurement
+        - specific_force_measurement
+        - pose_measurement
+        output_ports:
+        - pose_estimate
+        - bias_estimate
+        - covariance_diagonal
+        - innovation
+        - innovation_covariance
+        - dual_velocity_estimate
+        - pose_covariance
 
     ``gyro_measurement``: omega_m (3, body axes); ``specific_force_measurement``: n_m (3, the
     accelerometer's non-dimensional specific force, Eq. 140); both read at each step and held
@@ -256,19 +256,19 @@ class DqMekfImu(_PoseFilter):
 class QvAekf(_PoseFilter):
     """The QV-AEKF of Appendix A, for comparison.
 
-    @system
-    name: QvAekf
-    input_ports:
-    - dual_velocity_measurement
-    - pose_measurement
-    output_ports:
-    - pose_estimate
-    - bias_estimate
-    - covariance_diagonal
-    - innovation
-    - innovation_covariance
-    - dual_velocity_estimate
-    @endsystem
+    .. pydrake_system::
+
+        name: QvAekf
+        input_ports:
+        - dual_velocity_measurement
+        - pose_measurement
+        output_ports:
+        - pose_estimate
+        - bias_estimate
+        - covariance_diagonal
+        - innovation
+        - innovation_covariance
+        - dual_velocity_estimate
 
     As :class:`DqMekf` with ``measurement="attitude_position"`` ([k, q_m (4), r^I_m (3)],
     Eq. 254); the state is [q_hat (4), r^B_hat (3), b_hat (6)] with P12 of Eq. (250), and
@@ -304,19 +304,19 @@ class QvAekf(_PoseFilter):
 class SqvAekf(_PoseFilter):
     """The SQV-AEKF of Appendix B, for comparison: an attitude Q-MEKF and a position filter.
 
-    @system
-    name: SqvAekf
-    input_ports:
-    - dual_velocity_measurement
-    - pose_measurement
-    output_ports:
-    - pose_estimate
-    - bias_estimate
-    - covariance_diagonal
-    - innovation
-    - innovation_covariance
-    - dual_velocity_estimate
-    @endsystem
+    .. pydrake_system::
+
+        name: SqvAekf
+        input_ports:
+        - dual_velocity_measurement
+        - pose_measurement
+        output_ports:
+        - pose_estimate
+        - bias_estimate
+        - covariance_diagonal
+        - innovation
+        - innovation_covariance
+        - dual_velocity_estimate
 
     As :class:`QvAekf`; ``covariance_diagonal`` is [diag(P_attitude) (6), diag(P_position) (6)]
     ([vec(dq), b_omega, r^B, b_v]).
@@ -363,19 +363,19 @@ class QMekf(_PoseFilter):
     """The Q-MEKF (the real part of §4.3): attitude and gyro bias from a rate gyro and attitude
     measurements (the camera of §6.7.2).
 
-    @system
-    name: QMekf
-    input_ports:
-    - gyro_measurement
-    - pose_measurement
-    output_ports:
-    - pose_estimate
-    - bias_estimate
-    - covariance_diagonal
-    - innovation
-    - innovation_covariance
-    - dual_velocity_estimate
-    @endsystem
+    .. pydrake_system::
+
+        name: QMekf
+        input_ports:
+        - gyro_measurement
+        - pose_measurement
+        output_ports:
+        - pose_estimate
+        - bias_estimate
+        - covariance_diagonal
+        - innovation
+        - innovation_covariance
+        - dual_velocity_estimate
 
     ``gyro_measurement``: omega_m (3); ``pose_measurement``: [k, q_m (4)]. Outputs: the attitude
     as a pose with zero translation (8), b_omega (3), diag(P6) (6), nu (4) and S (16), and

@@ -51,14 +51,14 @@ def dq_to_free_body_state(q_BI: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
 class FreeBodyDualQuaternionState(LeafSystem):
     """Pose and dual velocity of a free body from its MultibodyPlant state.
 
-    @system
-    name: FreeBodyDualQuaternionState
-    input_ports:
-    - state
-    output_ports:
-    - pose
-    - dual_velocity
-    @endsystem
+    .. pydrake_system::
+
+        name: FreeBodyDualQuaternionState
+        input_ports:
+        - state
+        output_ports:
+        - pose
+        - dual_velocity
 
     ``state`` is [q_WB (4), p_WB (3), w_WB_W (3), v_WB_W (3)]; ``pose`` is q_BI (8, Eq. 44) and
     ``dual_velocity`` is w^B_{B/I} = [omega^B_{B/I}, v^B_{B/I}] (Eq. 52).
@@ -84,14 +84,14 @@ class FreeBodyDualQuaternionState(LeafSystem):
 class BodyDualForceToSpatialForce(LeafSystem):
     """Turns a body-frame dual force into an ExternallyAppliedSpatialForce at the centre of mass.
 
-    @system
-    name: BodyDualForceToSpatialForce
-    input_ports:
-    - dual_force
-    - pose
-    output_ports:
-    - spatial_forces
-    @endsystem
+    .. pydrake_system::
+
+        name: BodyDualForceToSpatialForce
+        input_ports:
+        - dual_force
+        - pose
+        output_ports:
+        - spatial_forces
 
     ``dual_force`` is f^B = f^B + eps tau^B as the six-vector [f, tau] (Eq. 58), body
     coordinates; ``pose`` is q_BI, used for R_IB.
@@ -122,15 +122,15 @@ class BodyDualForceToSpatialForce(LeafSystem):
 class ChaserPlant(Diagram):
     """A free rigid body driven by a body-frame dual force.
 
-    @system
-    name: ChaserPlant
-    input_ports:
-    - dual_force
-    output_ports:
-    - pose
-    - dual_velocity
-    - state
-    @endsystem
+    .. pydrake_system::
+
+        name: ChaserPlant
+        input_ports:
+        - dual_force
+        output_ports:
+        - pose
+        - dual_velocity
+        - state
 
     ``pose`` and ``dual_velocity`` depend on state only, so a controller may close the loop
     around this plant directly.

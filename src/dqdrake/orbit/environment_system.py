@@ -12,13 +12,13 @@ from dqdrake.dynamics.environment import _environment_dual_force, disturbance
 class OrbitalEnvironment(LeafSystem):
     """f^B_g + f^B_grad_g + f^B_J2 + f^B_d (Eqs. 72-78) on a body at pose q_BI in ECI.
 
-    @system
-    name: OrbitalEnvironment
-    input_ports:
-    - pose
-    output_ports:
-    - dual_force
-    @endsystem
+    .. pydrake_system::
+
+        name: OrbitalEnvironment
+        input_ports:
+        - pose
+        output_ports:
+        - dual_force
 
     ``pose`` is q_BI (8) with I the ECI frame; ``dual_force`` is [force, torque] (6) in body
     coordinates. Each term is switchable; ``f_d`` is the constant disturbance [f_d, tau_d].

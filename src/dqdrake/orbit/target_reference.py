@@ -174,16 +174,16 @@ class _Frames(NamedTuple):
 class TargetReference(LeafSystem):
     """Target translation under gravity (+ J2), the target frame T and the desired frame D.
 
-    @system
-    name: TargetReference
-    output_ports:
-    - pose
-    - dual_velocity
-    - dual_acceleration
-    - target_pose
-    - relative_pose
-    - relative_velocity
-    @endsystem
+    .. pydrake_system::
+
+        name: TargetReference
+        output_ports:
+        - pose
+        - dual_velocity
+        - dual_acceleration
+        - target_pose
+        - relative_pose
+        - relative_velocity
 
     Continuous state [r^I_T/I, v^I_T/I, q_TI's attitude (4), q_DT] (18). The attitude
     integrates the real part of Eq. (50) with omega^I_T/I = r x v / |r|^2; q_TI's translation

@@ -60,13 +60,13 @@ class ValveFault:
 class ValveFaults(LeafSystem):
     """Valve commands with stuck valves overridden.
 
-    @system
-    name: ValveFaults
-    input_ports:
-    - valve_command
-    output_ports:
-    - valve_command_applied
-    @endsystem
+    .. pydrake_system::
+
+        name: ValveFaults
+        input_ports:
+        - valve_command
+        output_ports:
+        - valve_command_applied
     """
 
     def __init__(self, faults: list[ValveFault]) -> None:
@@ -99,13 +99,13 @@ def valve_step(x0, fraction, tau, h) -> tuple[np.ndarray, np.ndarray]:
 class ValveLag(LeafSystem):
     """The valves' first-order lag, exact over each step of ``h`` seconds (§6.2 item 1).
 
-    @system
-    name: ValveLag
-    input_ports:
-    - valve_command
-    output_ports:
-    - opening
-    @endsystem
+    .. pydrake_system::
+
+        name: ValveLag
+        input_ports:
+        - valve_command
+        output_ports:
+        - opening
 
     ``valve_command``: per valve, the fraction of the coming step it is commanded open, opening
     at the step's start (12); ``opening``: each valve's mean opening over the step that starts
@@ -149,15 +149,15 @@ class ValveLag(LeafSystem):
 class ThrusterForces(LeafSystem):
     """The twelve thrusts as one spatial force on the upper stage, applied at CR.
 
-    @system
-    name: ThrusterForces
-    input_ports:
-    - thrust
-    - body_poses
-    output_ports:
-    - spatial_forces
-    - force_torque_S
-    @endsystem
+    .. pydrake_system::
+
+        name: ThrusterForces
+        input_ports:
+        - thrust
+        - body_poses
+        output_ports:
+        - spatial_forces
+        - force_torque_S
 
     ``thrust``: T_i >= 0 [N] (12); ``body_poses``: the plant's body poses. ``force_torque_S`` is
     [sum f^S_Ti, sum r^S_Ti/CR x f^S_Ti] (6), what the allocation (Eqs. 241-244) commands.
@@ -212,15 +212,15 @@ class ServoGains:
 class VscmgCommandShaper(LeafSystem):
     """Commanded gimbal rates and wheel accelerations as the hardware delivers them.
 
-    @system
-    name: VscmgCommandShaper
-    input_ports:
-    - gimbal_rate_command
-    - wheel_acceleration_command
-    output_ports:
-    - shaped_command
-    - gimbal_rate_command_applied
-    @endsystem
+    .. pydrake_system::
+
+        name: VscmgCommandShaper
+        input_ports:
+        - gimbal_rate_command
+        - wheel_acceleration_command
+        output_ports:
+        - shaped_command
+        - gimbal_rate_command_applied
 
     ``shaped_command`` is [gamma_dot_c (4), Omega_dot_c (4)] and
     ``gimbal_rate_command_applied`` its first four entries: |gamma_dot| below the deadzone
@@ -297,13 +297,13 @@ class FloorSlope(LeafSystem):
     """The gravity component along a sloped floor (§6.1.7.1), as generalized forces on the
     floor joint's x and y.
 
-    @system
-    name: FloorSlope
-    input_ports:
-    - state
-    output_ports:
-    - generalized_force
-    @endsystem
+    .. pydrake_system::
+
+        name: FloorSlope
+        input_ports:
+        - state
+        output_ports:
+        - generalized_force
 
     The floor is z = f(x, y) (K_I down); at CR's (x, y) the tangents are [1, 0, f_x]/n_x and
     [0, 1, f_y]/n_y (Eq. 209), and gravity's component along them, m_t g f_x / n_x and

@@ -65,15 +65,15 @@ class AttitudeMeasurementToPose(LeafSystem):
     """[k, q_SI] and [k, omega] measurements as the controller's pose and dual velocity (the
     translation zero: the 3-DOF stage turns about CR).
 
-    @system
-    name: AttitudeMeasurementToPose
-    input_ports:
-    - attitude_measurement
-    - angular_velocity_measurement
-    output_ports:
-    - pose
-    - dual_velocity
-    @endsystem
+    .. pydrake_system::
+
+        name: AttitudeMeasurementToPose
+        input_ports:
+        - attitude_measurement
+        - angular_velocity_measurement
+        output_ports:
+        - pose
+        - dual_velocity
     """
 
     def __init__(self) -> None:
@@ -123,17 +123,17 @@ def target_profile(s: PlatformScenario) -> SteppedAttitude:
 class RelativePose(LeafSystem):
     """The platform's pose and dual velocity relative to a moving frame T.
 
-    @system
-    name: RelativePose
-    input_ports:
-    - pose
-    - dual_velocity
-    - target_pose
-    - target_dual_velocity
-    output_ports:
-    - pose
-    - dual_velocity
-    @endsystem
+    .. pydrake_system::
+
+        name: RelativePose
+        input_ports:
+        - pose
+        - dual_velocity
+        - target_pose
+        - target_dual_velocity
+        output_ports:
+        - pose
+        - dual_velocity
 
     q_ST = q_TI* q_SI (8) and w^S_S/T = w^S_S/I - q_ST* w^T_T/I q_ST (6, Eq. 55).
     """

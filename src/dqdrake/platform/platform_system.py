@@ -26,24 +26,24 @@ from dqdrake.platform.plant import N_VSCMG, PlatformModel, make_platform_plant
 class PlatformKinematics(LeafSystem):
     """The platform's state in the seed's variables.
 
-    @system
-    name: PlatformKinematics
-    input_ports:
-    - state
-    - body_poses
-    - body_spatial_velocities
-    output_ports:
-    - q_SI
-    - omega_SI_S
-    - r_CR_OI_I
-    - v_CR_I_I
-    - psi_L
-    - gamma
-    - gamma_dot
-    - Omega
-    - pose
-    - dual_velocity
-    @endsystem
+    .. pydrake_system::
+
+        name: PlatformKinematics
+        input_ports:
+        - state
+        - body_poses
+        - body_spatial_velocities
+        output_ports:
+        - q_SI
+        - omega_SI_S
+        - r_CR_OI_I
+        - v_CR_I_I
+        - psi_L
+        - gamma
+        - gamma_dot
+        - Omega
+        - pose
+        - dual_velocity
 
     q_SI (4, scalar first: the quaternion of R_I<-S), omega^S_S/I (3), r^I_CR/OI and v^I_CR/I (3
     each), the lower stage's yaw psi_L (1, Eq. 207), gimbal angles and rates and wheel speeds (4
@@ -122,31 +122,31 @@ class PlatformPlant(Diagram):
     """The platform MultibodyPlant with thruster valves, the VSCMG servo, the floor slope and
     the IMU's truth.
 
-    @system
-    name: PlatformPlant
-    input_ports:
-    - valve_command
-    - gimbal_rate_command
-    - wheel_acceleration_command
-    output_ports:
-    - q_SI
-    - omega_SI_S
-    - r_CR_OI_I
-    - v_CR_I_I
-    - psi_L
-    - gamma
-    - gamma_dot
-    - Omega
-    - pose
-    - dual_velocity
-    - imu_acceleration
-    - imu_angular_velocity
-    - thrust
-    - thruster_force_torque_S
-    - gimbal_rate_command_applied
-    - state
-    - query_object
-    @endsystem
+    .. pydrake_system::
+
+        name: PlatformPlant
+        input_ports:
+        - valve_command
+        - gimbal_rate_command
+        - wheel_acceleration_command
+        output_ports:
+        - q_SI
+        - omega_SI_S
+        - r_CR_OI_I
+        - v_CR_I_I
+        - psi_L
+        - gamma
+        - gamma_dot
+        - Omega
+        - pose
+        - dual_velocity
+        - imu_acceleration
+        - imu_angular_velocity
+        - thrust
+        - thruster_force_torque_S
+        - gimbal_rate_command_applied
+        - state
+        - query_object
 
     ``valve_command``: per thruster, on a discrete plant the fraction of each plant step the
     valve is commanded open (opening at the step's start: 0 closed, 1 open; PwmSchmitt with

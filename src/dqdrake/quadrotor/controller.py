@@ -67,17 +67,17 @@ class AttitudePositionControl(LeafSystem):
     """Position loop -> t (Eq. 21) -> Q_d (Eqs. 22-24), T_d (Eq. 25 or 26) -> error (Eq. 27,
     32, or Euler angles) -> axis PD -> commanded thrust and moments [T_d, M_x, M_y, M_z].
 
-    @system
-    name: AttitudePositionControl
-    input_ports:
-    - body_state
-    - reference
-    - rotor_speed
-    output_ports:
-    - wrench_command
-    - desired_attitude
-    - attitude_error
-    @endsystem
+    .. pydrake_system::
+
+        name: AttitudePositionControl
+        input_ports:
+        - body_state
+        - reference
+        - rotor_speed
+        output_ports:
+        - wrench_command
+        - desired_attitude
+        - attitude_error
 
     body_state: [q_BI, r_BI_I, omega_BI_B, v_BI_I] (13); reference: [r_ref (3) m, v_ref (3) m/s,
     a_ref (3) m/s^2, psi_ref rad] (10); rotor_speed: omega_j [rad/s] (4, for h_r);
@@ -183,19 +183,19 @@ class FlightController(Diagram):
     """The flight controller: law -> [yaw prefilter] -> inverse mixing (Eq. 16) -> thrust
     limits [0, T_max] -> duty (inverse of Eq. 8 and the duty-to-speed map) -> [hold].
 
-    @system
-    name: FlightController
-    input_ports:
-    - body_state
-    - reference
-    - rotor_speed
-    output_ports:
-    - duty
-    - wrench_command
-    - thrust_command
-    - desired_attitude
-    - attitude_error
-    @endsystem
+    .. pydrake_system::
+
+        name: FlightController
+        input_ports:
+        - body_state
+        - reference
+        - rotor_speed
+        output_ports:
+        - duty
+        - wrench_command
+        - thrust_command
+        - desired_attitude
+        - attitude_error
 
     duty: u_j (4), held at ``control_rate_hz`` when it is positive; thrust_command: the
     limited rotor thrusts T_j [N] (4); the others as :class:`AttitudePositionControl`.

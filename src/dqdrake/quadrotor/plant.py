@@ -83,14 +83,14 @@ class BldcMotors(LeafSystem):
     """The four BLDC motors (§II-B): the torque on each rotor that gives the asymmetric
     first-order speed response from the duty (see :mod:`dqdrake.quadrotor.motor`).
 
-    @system
-    name: BldcMotors
-    input_ports:
-    - duty
-    - rotor_speed
-    output_ports:
-    - motor_torque
-    @endsystem
+    .. pydrake_system::
+
+        name: BldcMotors
+        input_ports:
+        - duty
+        - rotor_speed
+        output_ports:
+        - motor_torque
 
     duty: u_j in [0, 1] (4); rotor_speed: omega_j [rad/s] (4), each about its own spin axis;
     motor_torque: tau_m,j [N m] (4), for the rotor joints' actuators.
@@ -115,15 +115,15 @@ class RotorAerodynamics(LeafSystem):
     forces on the rotor bodies: T_j along K_B at the rotor's centre, -delta_j = -c T_j about
     its spin axis s_j K_B.
 
-    @system
-    name: RotorAerodynamics
-    input_ports:
-    - rotor_speed
-    - body_state
-    output_ports:
-    - spatial_forces
-    - thrust
-    @endsystem
+    .. pydrake_system::
+
+        name: RotorAerodynamics
+        input_ports:
+        - rotor_speed
+        - body_state
+        output_ports:
+        - spatial_forces
+        - thrust
 
     rotor_speed: omega_j [rad/s] (4); body_state: [q_BI, r_BI_I, omega_BI_B, v_BI_I] (13);
     spatial_forces: list of ExternallyAppliedSpatialForce (for the plant's applied spatial
@@ -166,13 +166,13 @@ class RotorAerodynamics(LeafSystem):
 class AirframeState(LeafSystem):
     """The airframe's free-body state as the controller's ``body_state``.
 
-    @system
-    name: AirframeState
-    input_ports:
-    - airframe_state
-    output_ports:
-    - body_state
-    @endsystem
+    .. pydrake_system::
+
+        name: AirframeState
+        input_ports:
+        - airframe_state
+        output_ports:
+        - body_state
 
     airframe_state: the plant's state of the ``airframe`` instance, [q_BI (4), r_BI_I (3),
     w_BI_I (3), v_BI_I (3)] (Drake's quaternion floating joint); body_state: [q_BI, r_BI_I,
@@ -194,16 +194,16 @@ class AirframeState(LeafSystem):
 class QuadrotorPlant(Diagram):
     """The quadrotor: motors -> MultibodyPlant <- rotor aerodynamics.
 
-    @system
-    name: QuadrotorPlant
-    input_ports:
-    - duty
-    output_ports:
-    - body_state
-    - rotor_speed
-    - thrust
-    - motor_torque
-    @endsystem
+    .. pydrake_system::
+
+        name: QuadrotorPlant
+        input_ports:
+        - duty
+        output_ports:
+        - body_state
+        - rotor_speed
+        - thrust
+        - motor_torque
 
     duty: the four PWM duties u_j in [0, 1]; body_state: [q_BI (4), r_BI_I (3) m, omega_BI_B
     (3) rad/s, v_BI_I (3) m/s]; rotor_speed: omega_j [rad/s]; thrust: T_j [N]; motor_torque:

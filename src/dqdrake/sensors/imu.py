@@ -17,16 +17,16 @@ class RigidBodyImu(LeafSystem):
     (Eq. 140) at ``rate_hz``, with constant biases and white noise of the given standard
     deviations per sample.
 
-    @system
-    name: RigidBodyImu
-    input_ports:
-    - pose
-    - dual_velocity
-    - dual_acceleration
-    output_ports:
-    - gyro_measurement
-    - specific_force_measurement
-    @endsystem
+    .. pydrake_system::
+
+        name: RigidBodyImu
+        input_ports:
+        - pose
+        - dual_velocity
+        - dual_acceleration
+        output_ports:
+        - gyro_measurement
+        - specific_force_measurement
 
     Inputs: q_BI (8), w^B_B/I = [omega, v] (6, body axes) and its derivative d/dt w^B (6, of the
     body-axis components). The specific force at the accelerometer A is

@@ -27,13 +27,13 @@ RPM = 2.0 * np.pi / 60.0
 class BiasedSensor(SampledSensor):
     """z = truth + b + d t_k + N(0, sigma^2), per component, for a truth input of ``size``.
 
-    @system
-    name: BiasedSensor
-    input_ports:
-    - truth
-    output_ports:
-    - measurement
-    @endsystem
+    .. pydrake_system::
+
+        name: BiasedSensor
+        input_ports:
+        - truth
+        output_ports:
+        - measurement
     """
 
     def __init__(self, size, rate_hz, sigma, bias, drift, seed, stream, **sampling) -> None:
@@ -112,15 +112,15 @@ class ImuConfig:
 class ImuSamples(SampledSensor):
     """The Crossbow AHRS400CC's raw samples (§6.2 items 2-3) before its low-pass filters.
 
-    @system
-    name: ImuSamples
-    input_ports:
-    - q_SI
-    - omega_SI_S
-    - acceleration_A_S
-    output_ports:
-    - measurement
-    @endsystem
+    .. pydrake_system::
+
+        name: ImuSamples
+        input_ports:
+        - q_SI
+        - omega_SI_S
+        - acceleration_A_S
+        output_ports:
+        - measurement
 
     z = [omega_m (3), q_m (4), n_m (3)]: omega^S_S/I + bias + drift t + noise; q_SI + noise,
     renormalised; n = (a^S_A/I + R_S<-I R_I<-I_true [0, 0, g]) / c + bias + noise, with
@@ -180,17 +180,17 @@ class CrossbowImu(Diagram):
     """The IMU: raw samples, then 4th-order Butterworth low-pass filters on the angular
     velocity and the attitude (§6.2 item 2); the specific force unfiltered.
 
-    @system
-    name: CrossbowImu
-    input_ports:
-    - q_SI
-    - omega_SI_S
-    - acceleration_A_S
-    output_ports:
-    - angular_velocity_measurement
-    - attitude_measurement
-    - specific_force_measurement
-    @endsystem
+    .. pydrake_system::
+
+        name: CrossbowImu
+        input_ports:
+        - q_SI
+        - omega_SI_S
+        - acceleration_A_S
+        output_ports:
+        - angular_velocity_measurement
+        - attitude_measurement
+        - specific_force_measurement
 
     Outputs [k, omega_f (3)], [k, q_f (4)] (filtered component-wise; renormalise before use)
     and [k, n_m (3)]. Call :meth:`initialize` with the context to start the filters in their

@@ -23,14 +23,14 @@ POSITION_FRAMES = ("parent", "body")
 class PoseSensor(SampledSensor):
     """Samples the pose q_XY of a frame X relative to Y at ``rate_hz``.
 
-    @system
-    name: PoseSensor
-    input_ports:
-    - pose
-    output_ports:
-    - pose_measurement
-    - attitude_position_measurement
-    @endsystem
+    .. pydrake_system::
+
+        name: PoseSensor
+        input_ports:
+        - pose
+        output_ports:
+        - pose_measurement
+        - attitude_position_measurement
 
     ``pose``: q_XY (8). With ``target`` = q_TY (a frame T fixed in Y, e.g. the vision target),
     the sensor measures q_XT = q_TY* q_XY instead. Sample k adds N(0, sigma_q^2) to each
