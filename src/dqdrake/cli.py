@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 
 from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, simulate
-from dqdrake.scenario.schema import FilterBench
 
 REPO_SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -68,29 +67,6 @@ def _metrics_table(summary: dict) -> str:
     return "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
 
 
-BENCH_ROWS = (
-    ("attitude [deg]", "rms_attitude_error_deg"),
-    ("position [mm]", "rms_position_error_mm"),
-    ("angular velocity [deg/s]", "rms_angular_velocity_error_deg_s"),
-    ("linear velocity [mm/s]", "rms_linear_velocity_error_mm_s"),
-)
-
-
-def bench_table(bench: FilterBench, metrics: dict) -> str:
-    """The RMS errors after the settle time, a column per filter (the seed's Tables 6-7)."""
-    names = [f.name for f in bench.filters]
-    head = f"RMS estimation error after {bench.settle_time:g} s"
-    width = max(len(head), *(len(r) for r, _ in BENCH_ROWS))
-    lines = [f"  {head:<{width}}" + "".join(f"  {n:>12}" for n in names)]
-    for label, key in BENCH_ROWS:
-        cells = (metrics.get(f"{n}_{key}") for n in names)
-        lines.append(
-            f"  {label:<{width}}"
-            + "".join(f"  {'n/a' if v is None else f'{v:.4g}':>12}" for v in cells)
-        )
-    return "\n".join(lines)
-
-
 def cmd_list(args: argparse.Namespace) -> int:
     for path in shipped_scenarios():
         scenario = load_scenario(path)
@@ -121,8 +97,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     kind_of(scenario).write_outputs(result, scenario, out, not args.no_plots, not args.no_replay)
     print(f"{scenario.name}: outputs in {out}/")
     print(_metrics_table(summary))
-    if isinstance(scenario, FilterBench):
-        print(bench_table(scenario, summary["metrics"]))
+    kind = kind_of(scenario)
+    report = kind.report(scenario, summary["metrics"]) if kind.report else None
+    if report:
+        print(report)
     return 0 if result.status == "completed" else 2
 
 

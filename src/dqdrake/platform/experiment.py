@@ -545,10 +545,8 @@ def _register() -> None:
             required_keys=REQUIRED_KEYS,
             validate=validate_platform,
             build_diagram=build_platform_diagram,
-            create_context=create_platform_context,
             metrics=platform_metrics,
             write_outputs=write_platform_outputs,
-            stop_check=platform_stop_check,
         )
     )
 

@@ -365,7 +365,6 @@ QUADROTOR = register_kind(
         required_keys=REQUIRED_KEYS,
         validate=validate,
         build_diagram=build_diagram,
-        create_context=create_context,
         metrics=metrics,
         write_outputs=write_outputs,
     )

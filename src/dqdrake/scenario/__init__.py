@@ -1,20 +1,32 @@
-"""Scenarios: schema, loading and validation, diagram builders, and simulation."""
+"""Scenarios: the kind registry, loading and field validation, and simulation.
 
-from dqdrake.scenario import registered as _registered  # noqa: F401  (the built-in kinds)
-from dqdrake.scenario.builders import build_diagram, create_initial_context, initial_body_state
+The kinds themselves (schemas, diagrams, metrics, outputs) live in :mod:`dqdrake.kinds`.
+"""
+
+from dqdrake.scenario.fields import ScenarioError
+from dqdrake.scenario.kinds import ScenarioKind, kind_of, register_kind
 from dqdrake.scenario.loading import load_scenario, parse_scenario
-from dqdrake.scenario.schema import Scenario, ScenarioError, validate
 from dqdrake.scenario.simulate import SimulationResult, simulate
+from dqdrake.scenario.simulation import Simulation, simulator_config, start_time
+
+
+def build_diagram(scenario):
+    """The Diagram of a scenario of any kind: named subsystems, ``log_*`` loggers, the
+    scenario's initial conditions in its default context."""
+    return kind_of(scenario).build_diagram(scenario)
+
 
 __all__ = [
-    "Scenario",
     "ScenarioError",
+    "ScenarioKind",
+    "Simulation",
     "SimulationResult",
     "build_diagram",
-    "create_initial_context",
-    "initial_body_state",
+    "kind_of",
     "load_scenario",
     "parse_scenario",
+    "register_kind",
     "simulate",
-    "validate",
+    "simulator_config",
+    "start_time",
 ]

@@ -273,13 +273,6 @@ def _add_loop(builder: DiagramBuilder, scenario: Scenario, loop: Branch, referen
     return sources
 
 
-def build_diagram(scenario) -> Diagram:
-    """The Diagram of a scenario of any kind, with named subsystems and ``log_*`` loggers."""
-    from dqdrake.scenario.kinds import kind_of
-
-    return kind_of(scenario).build_diagram(scenario)
-
-
 def build_loop_diagram(scenario: Scenario) -> Diagram:
     """The Diagram of a closed-loop scenario: one loop, or one per branch."""
     validate(scenario)

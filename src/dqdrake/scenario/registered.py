@@ -1,22 +1,10 @@
-"""The two kinds defined by this package: closed loops (no ``kind:``) and filter benches."""
+"""Outputs of the closed-loop and filter-bench kinds (moving into their kind packages)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from dqdrake.scenario.bench import bench_metrics, build_bench_diagram
-from dqdrake.scenario.builders import build_loop_diagram, create_initial_context
-from dqdrake.scenario.kinds import ScenarioKind, register_kind
-from dqdrake.scenario.schema import FilterBench, Scenario, validate, validate_bench
-
-
-def _loop_metrics(scenario: Scenario, logs: dict, times) -> dict:
-    from dqdrake.scenario.simulate import loop_metrics
-
-    metrics: dict = {}
-    for loop in scenario.loops():
-        metrics.update(loop_metrics(scenario, loop, logs, times))
-    return metrics
+from dqdrake.scenario.schema import FilterBench, Scenario
 
 
 def branch_logs(scenario: Scenario, result) -> list[tuple[str, dict]]:
@@ -67,34 +55,24 @@ def _bench_outputs(result, bench: FilterBench, out: Path, plots: bool, replay: b
         plot_filter_bench(result, bench, out)
 
 
-LOOP_KEYS = ("name", "body", "initial_state", "reference", "controller", "simulation")
-
-CLOSED_LOOP = register_kind(
-    ScenarioKind(
-        name=None,
-        schema=Scenario,
-        required_keys=LOOP_KEYS,
-        validate=validate,
-        build_diagram=build_loop_diagram,
-        create_context=create_initial_context,
-        metrics=_loop_metrics,
-        write_outputs=_loop_outputs,
-        # Branches carry their own controllers.
-        required_keys_of=lambda raw: tuple(
-            k for k in LOOP_KEYS if not (k == "controller" and "branches" in raw)
-        ),
-    )
+BENCH_ROWS = (
+    ("attitude [deg]", "rms_attitude_error_deg"),
+    ("position [mm]", "rms_position_error_mm"),
+    ("angular velocity [deg/s]", "rms_angular_velocity_error_deg_s"),
+    ("linear velocity [mm/s]", "rms_linear_velocity_error_mm_s"),
 )
 
-FILTER_BENCH = register_kind(
-    ScenarioKind(
-        name="filter_bench",
-        schema=FilterBench,
-        required_keys=("kind", "name", "truth", "pose_sensor", "filters", "simulation"),
-        validate=validate_bench,
-        build_diagram=build_bench_diagram,
-        create_context=lambda bench, diagram: diagram.CreateDefaultContext(),
-        metrics=bench_metrics,
-        write_outputs=_bench_outputs,
-    )
-)
+
+def bench_report(bench: FilterBench, metrics: dict) -> str:
+    """The RMS errors after the settle time, a column per filter (the seed's Tables 6-7)."""
+    names = [f.name for f in bench.filters]
+    head = f"RMS estimation error after {bench.settle_time:g} s"
+    width = max(len(head), *(len(r) for r, _ in BENCH_ROWS))
+    lines = [f"  {head:<{width}}" + "".join(f"  {n:>12}" for n in names)]
+    for label, key in BENCH_ROWS:
+        cells = (metrics.get(f"{n}_{key}") for n in names)
+        lines.append(
+            f"  {label:<{width}}"
+            + "".join(f"  {'n/a' if v is None else f'{v:.4g}':>12}" for v in cells)
+        )
+    return "\n".join(lines)

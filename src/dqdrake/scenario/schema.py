@@ -12,11 +12,18 @@ from typing import Optional, Union
 
 import numpy as np
 
-UNIT_TOLERANCE = 1e-4
-
-
-class ScenarioError(ValueError):
-    """A scenario field is missing, malformed or non-physical; the message names the field."""
+from dqdrake.scenario.fields import (
+    ScenarioError,
+    validate_header,
+)
+from dqdrake.scenario.fields import covariance_diagonal as _covariance_diagonal
+from dqdrake.scenario.fields import positive as _positive
+from dqdrake.scenario.fields import unit_quaternion as _unit_quaternion
+from dqdrake.scenario.fields import vector as _vector
+from dqdrake.scenario.simulation import (
+    Simulation,
+)
+from dqdrake.scenario.simulation import validate_simulation as _validate_simulation
 
 
 @dc.dataclass
@@ -204,18 +211,6 @@ class Branch:
 
 
 @dc.dataclass
-class Simulation:
-    """How to integrate: Drake integrator name, target accuracy (error-controlled integrators),
-    step bound (the fixed step of explicit_euler and runge_kutta2) and log period, all SI."""
-
-    duration: float = 10.0
-    integrator: str = "runge_kutta3"
-    accuracy: float = 1e-8
-    max_step: float = 0.1
-    log_period: float = 0.02
-
-
-@dc.dataclass
 class Scenario:
     name: str = ""
     description: str = ""
@@ -258,44 +253,6 @@ INERTIA_FREE_GAINS = (
     ("K_f", 3),
     ("K_tau", 3),
 )
-FIXED_STEP_INTEGRATORS = ("explicit_euler", "runge_kutta2")
-INTEGRATORS = (
-    *FIXED_STEP_INTEGRATORS,
-    "runge_kutta3",
-    "runge_kutta5",
-    "bogacki_shampine3",
-    "radau3",
-    "implicit_euler",
-)
-
-
-def _vector(value, size: int, field: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
-    if a.shape != (size,):
-        raise ScenarioError(f"{field} must be a list of {size} numbers, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ScenarioError(f"{field} must be finite, got {a.tolist()}")
-    return a
-
-
-def _unit_quaternion(value, field: str) -> np.ndarray:
-    q = _vector(value, 4, field)
-    n = float(np.linalg.norm(q))
-    if abs(n - 1.0) > UNIT_TOLERANCE:
-        raise ScenarioError(
-            f"{field} must be a unit quaternion [q0, q1, q2, q3] (norm within {UNIT_TOLERANCE} "
-            f"of 1), got norm {n:.6g}"
-        )
-    return q / n
-
-
-def _positive(value: float, field: str, allow_zero: bool = False) -> float:
-    v = float(value)
-    if not np.isfinite(v) or v < 0.0 or (v == 0.0 and not allow_zero):
-        raise ScenarioError(
-            f"{field} must be {'non-negative' if allow_zero else 'positive'}, got {value}"
-        )
-    return v
 
 
 def validate(scenario: Scenario) -> Scenario:
@@ -367,17 +324,6 @@ def validate(scenario: Scenario) -> Scenario:
     if scenario.seed < 0:
         raise ScenarioError(f"seed must be a non-negative integer, got {scenario.seed}")
     return scenario
-
-
-def _validate_simulation(sim: Simulation) -> None:
-    _positive(sim.duration, "simulation.duration")
-    _positive(sim.accuracy, "simulation.accuracy")
-    _positive(sim.max_step, "simulation.max_step")
-    _positive(sim.log_period, "simulation.log_period")
-    if sim.integrator not in INTEGRATORS:
-        raise ScenarioError(
-            f"simulation.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
-        )
 
 
 def _validate_controller(c, where: str) -> None:
@@ -547,23 +493,6 @@ FILTER_KINDS = {  # kind: (P_tilde_0 or P_0 size, Q size, measurements)
     "sqv_aekf": ("P_0", 12, 12, ("attitude_position",)),
 }
 MEASUREMENT_SIZES = {"attitude_position": 7, "pose": 8}
-
-
-def _covariance_diagonal(value, size: int, field: str) -> np.ndarray:
-    d = _vector(value, size, field)
-    if np.any(d < 0.0):
-        raise ScenarioError(f"{field} must be non-negative (a covariance diagonal)")
-    return d
-
-
-def validate_header(s, kind: str) -> None:
-    """The fields of every ``kind:`` scenario: the kind itself, a name and a seed."""
-    if s.kind != kind:
-        raise ScenarioError(f"kind must be {kind}, got {s.kind!r}")
-    if not s.name:
-        raise ScenarioError("name must be a non-empty string")
-    if s.seed < 0:
-        raise ScenarioError(f"seed must be a non-negative integer, got {s.seed}")
 
 
 def validate_bench(bench: FilterBench) -> FilterBench:

@@ -1,0 +1,3 @@
+"""The quadrotor manoeuvres (``kind: quadrotor``)."""
+
+import dqdrake.quadrotor.scenario  # noqa: F401  (registers the kind)

@@ -1,0 +1,29 @@
+"""The logs of a run: one ``VectorLogSink`` named ``log_<signal>`` per reported signal."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, OutputPort
+from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
+
+LOG_PREFIX = "log_"
+
+
+def add_logs(builder: DiagramBuilder, signals: Mapping[str, OutputPort], period: float) -> None:
+    """A logger ``log_<name>`` sampling each port every ``period`` seconds."""
+    for name, port in signals.items():
+        LogVectorOutput(port, builder, period).set_name(LOG_PREFIX + name)
+
+
+def collect_logs(diagram: Diagram, context: Context) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """(times (N,), {signal: data (N, n)}) from every ``log_*`` logger of ``diagram``."""
+    times = np.zeros(0)
+    logs: dict[str, np.ndarray] = {}
+    for system in diagram.GetSystems():
+        if isinstance(system, VectorLogSink) and system.get_name().startswith(LOG_PREFIX):
+            log = system.FindLog(context)
+            times = log.sample_times().copy()
+            logs[system.get_name()[len(LOG_PREFIX) :]] = log.data().T.copy()
+    return times, logs

@@ -1,0 +1,68 @@
+"""A system that ends a run from inside the diagram: on a non-finite input, or when a stop
+condition of the scenario holds (a wheel over speed, an infeasible allocation)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+import numpy as np
+from pydrake.systems.framework import Context, DiagramBuilder, EventStatus, LeafSystem, OutputPort
+
+StopCondition = Callable[[Mapping[str, np.ndarray], float], "str | None"]
+
+
+class RunMonitor(LeafSystem):
+    """Checks its inputs periodically and asks the Simulator to stop the run.
+
+    .. pydrake_system::
+
+        name: RunMonitor
+        input_ports:
+        - <one port per monitored signal>
+
+    Every ``period`` (from t = 0) the monitor evaluates its inputs; a non-finite value ends the
+    run ("non-finite <signal>"), and so does ``stop(values, t)`` returning a reason. The run
+    ends through ``EventStatus.ReachedTermination``: ``Simulator.AdvanceTo`` returns early with
+    that message, whoever runs the diagram. Give it the same period as the loggers (or a
+    divisor of every event period of the diagram), so that it adds no step boundaries to an
+    error-controlled integrator.
+    """
+
+    def __init__(
+        self, sizes: Mapping[str, int], period: float, stop: StopCondition | None = None
+    ) -> None:
+        super().__init__()
+        if not period > 0.0:
+            raise ValueError(f"period must be positive, got {period}")
+        self._ports = {
+            name: self.DeclareVectorInputPort(name, size) for name, size in sizes.items()
+        }
+        self._stop = stop
+        self.DeclarePeriodicPublishEvent(period, 0.0, self._check)
+
+    def _check(self, context: Context) -> EventStatus:
+        values = {name: port.Eval(context) for name, port in self._ports.items()}
+        for name, value in values.items():
+            if not np.all(np.isfinite(value)):
+                return EventStatus.ReachedTermination(self, f"non-finite {name}")
+        if self._stop is not None:
+            reason = self._stop(values, context.get_time())
+            if reason is not None:
+                return EventStatus.ReachedTermination(self, reason)
+        return EventStatus.Succeeded()
+
+
+def add_run_monitor(
+    builder: DiagramBuilder,
+    signals: Mapping[str, OutputPort],
+    period: float,
+    stop: StopCondition | None = None,
+    name: str = "run_monitor",
+) -> RunMonitor:
+    """A :class:`RunMonitor` named ``name`` reading ``signals`` (vector output ports)."""
+    monitor = builder.AddNamedSystem(
+        name, RunMonitor({k: p.size() for k, p in signals.items()}, period, stop)
+    )
+    for signal, port in signals.items():
+        builder.Connect(port, monitor.GetInputPort(signal))
+    return monitor
