@@ -1,6 +1,8 @@
 """Reference generators and pose-tracking controllers (seed Chapters 3 and 5)."""
 
 from dqdrake.control.euler_reference import EulerAttitudeReference, EulerSinusoid
+from dqdrake.control.inertia_free import EnvironmentModel, InertiaFreeGains
+from dqdrake.control.inertia_free_tracker import InertiaFreePoseTracker
 from dqdrake.control.inertial_from_relative import InertialFromRelative
 from dqdrake.control.laws import (
     pose_error_feedback,
@@ -9,21 +11,38 @@ from dqdrake.control.laws import (
     velocity_free_dual_force,
     velocity_free_filter_matrices,
 )
+from dqdrake.control.platform_control import AllocationCommand, PlanarPoseEstimate, WheelSpinUp
+from dqdrake.control.platform_reference import (
+    DelayedEulerSinusoid,
+    FivePhasePose,
+    PlatformReference,
+    SteppedAttitude,
+)
 from dqdrake.control.pose_error import PoseError
 from dqdrake.control.reference import DualVelocityReference, SinusoidalDualVelocity
 from dqdrake.control.velocity_feedback import VelocityFeedbackPoseTracker
 from dqdrake.control.velocity_free import VelocityFreePoseTracker, VelocityFreePoseTrackingLaw
 
 __all__ = [
+    "AllocationCommand",
+    "DelayedEulerSinusoid",
     "DualVelocityReference",
+    "EnvironmentModel",
     "EulerAttitudeReference",
     "EulerSinusoid",
+    "FivePhasePose",
+    "InertiaFreeGains",
+    "InertiaFreePoseTracker",
     "InertialFromRelative",
+    "PlanarPoseEstimate",
+    "PlatformReference",
     "PoseError",
     "SinusoidalDualVelocity",
+    "SteppedAttitude",
     "VelocityFeedbackPoseTracker",
     "VelocityFreePoseTracker",
     "VelocityFreePoseTrackingLaw",
+    "WheelSpinUp",
     "pose_error_feedback",
     "tracking_feedforward",
     "velocity_feedback_dual_force",

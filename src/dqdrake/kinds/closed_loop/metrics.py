@@ -10,7 +10,6 @@ from dqdrake.analysis.identification import min_singular_value
 from dqdrake.analysis.metrics import steady_state_metrics
 from dqdrake.scenario.schema import InertiaFree, Scenario
 
-
 IDENTIFIED_THRESHOLD = 1e-3
 INERTIA_NAMES = ("I11", "I12", "I13", "I22", "I23", "I33")
 

@@ -1,0 +1,3 @@
+"""Flight computers: the on-board side of each experiment (estimator, controller,
+allocation) as one subdiagram whose inputs are a station's measurement ports and the
+reference, and whose outputs are the commands the station takes."""
