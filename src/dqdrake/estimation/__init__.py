@@ -1,10 +1,10 @@
 """Pose estimators (seed Chapter 4): the DQ-MEKF family as plain functions."""
 
+from dqdrake.estimation.covariance import initial_covariance
 from dqdrake.estimation.dq_mekf import (
     DqMekfEstimate,
     Innovation,
     error_state,
-    initial_covariance,
     pose_measurement_jacobian,
     pose_position_measurement_jacobian,
     process_jacobians,

@@ -71,6 +71,8 @@ def reset_dual_quaternion(dx: np.ndarray) -> np.ndarray:
 def initial_covariance(q_hat: np.ndarray, P16_tilde: np.ndarray) -> np.ndarray:
     """P_12x12(t0) from the covariance of [q, b] (16x16): P16 = S P16~ S^T with
     S = blkdiag([q_hat*]^L, I8) (Eqs. 128-129), without the four scalar rows and columns."""
+    if np.shape(P16_tilde) != (16, 16):
+        raise ValueError(f"P16_tilde must be 16x16, got shape {np.shape(P16_tilde)}")
     S = np.zeros((16, 16))
     S[:8, :8] = dq_left_matrix(dq_conj(q_hat))
     S[8:, 8:] = np.eye(8)

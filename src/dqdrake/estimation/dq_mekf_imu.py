@@ -34,28 +34,9 @@ from dqdrake.algebra import (
 )
 from dqdrake.estimation.dq_mekf import Innovation, aligned, apply_update
 from dqdrake.estimation.kalman import covariance_step
+from dqdrake.sensors.imu_model import ImuModel
 
 _SCALAR_20 = [0, 4, 8, 12, 16]
-
-
-@dc.dataclass(frozen=True)
-class ImuModel:
-    """The accelerometer's scaling constant c [m/s^2 per unit of n], its location r^B_A/B [m]
-    and the gravitational acceleration g_I [m/s^2] (§4.6: c = 9.8, r = [0.113, -0.016,
-    -0.089])."""
-
-    c: float = 9.8
-    r_AB_B: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
-    g_I: np.ndarray = dc.field(default_factory=lambda: np.array([0.0, 0.0, 9.81]))
-
-    def __post_init__(self) -> None:
-        if not (np.isfinite(self.c) and self.c > 0.0):
-            raise ValueError(f"c must be positive, got {self.c}")
-        for name in ("r_AB_B", "g_I"):
-            value = np.asarray(getattr(self, name), dtype=float)
-            if value.shape != (3,):
-                raise ValueError(f"{name} must have 3 entries, got shape {value.shape}")
-            object.__setattr__(self, name, value)
 
 
 @dc.dataclass(frozen=True)
@@ -111,6 +92,8 @@ def process_noise(
 def initial_covariance(q_hat: np.ndarray, P20_tilde: np.ndarray) -> np.ndarray:
     """P15(t0) from the covariance of [q (8), b_omega dual (8), b_n (4)]: P20 = S P20~ S^T
     (Eqs. 154-155) without the five scalar rows and columns."""
+    if np.shape(P20_tilde) != (20, 20):
+        raise ValueError(f"P20_tilde must be 20x20, got shape {np.shape(P20_tilde)}")
     S = np.eye(20)
     S[:8, :8] = dq_left_matrix(dq_conj(q_hat))
     P20 = S @ P20_tilde @ S.T

@@ -17,8 +17,12 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
+import dqdrake.estimation.dq_mekf as dq_mekf
+import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
+import dqdrake.estimation.q_mekf as q_mekf
+import dqdrake.estimation.qv_aekf as qv_aekf
+import dqdrake.estimation.sqv_aekf as sqv_aekf
 from dqdrake.algebra import dq_from_pose
-from dqdrake.estimation import dq_mekf, dq_mekf_imu, q_mekf, qv_aekf, sqv_aekf
 from dqdrake.estimation.dq_mekf import DqMekfEstimate
 from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
 from dqdrake.estimation.q_mekf import QMekfEstimate

@@ -11,8 +11,8 @@ import dataclasses as dc
 
 import numpy as np
 
+import dqdrake.estimation.q_mekf as q_mekf
 from dqdrake.algebra import cross3, quat_to_rotation, skew
-from dqdrake.estimation import q_mekf
 from dqdrake.estimation.kalman import covariance_step, kalman_update
 from dqdrake.estimation.q_mekf import QMekfEstimate
 

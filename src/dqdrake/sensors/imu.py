@@ -8,7 +8,7 @@ import numpy as np
 from pydrake.systems.framework import Context, LeafSystem
 
 from dqdrake.algebra import cross3, quat_to_rotation
-from dqdrake.estimation.dq_mekf_imu import ImuModel
+from dqdrake.sensors.imu_model import ImuModel
 from dqdrake.sensors.sampling import check_rate, sample_count, sample_noise
 
 

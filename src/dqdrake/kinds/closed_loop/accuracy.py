@@ -1,4 +1,4 @@
-"""Integration-accuracy check: the same scenario at its accuracy and a tighter one."""
+"""Integration-accuracy check of a closed loop: the same scenario at its accuracy and a tighter one."""
 
 from __future__ import annotations
 
