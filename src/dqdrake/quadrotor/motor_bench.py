@@ -1,5 +1,5 @@
-"""A motor test stand: the quadrotor plant with its airframe welded to the world, one duty
-step on all four motors, and the time constant measured from the simulated rotor speed."""
+"""A motor bench: the quadrotor station with its airframe welded to the world, one duty step
+on all four motors, and the time constant measured from the simulated rotor speed."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from dqdrake.quadrotor.motor import duty_for_speed
 from dqdrake.quadrotor.parameters import N_ROTORS, QuadrotorParameters
-from dqdrake.quadrotor.plant import QuadrotorPlant
+from dqdrake.quadrotor.station import QuadrotorInitialState, QuadrotorStation
 
 
 def motor_step_response(
@@ -24,20 +24,19 @@ def motor_step_response(
     """(t, omega (N, 4)): the rotors from steady omega_start, the duty stepped at t = 0 to the
     duty whose steady speed is omega_end, simulated through the MultibodyPlant."""
     builder = DiagramBuilder()
-    plant = builder.AddNamedSystem("quadrotor", QuadrotorPlant(p, fixed_base=True))
+    start = QuadrotorInitialState(rotor_speed=np.full(N_ROTORS, omega_start))
+    station = builder.AddNamedSystem("station", QuadrotorStation(p, start, fixed_base=True))
     u = np.full((N_ROTORS, 2), duty_for_speed(p, omega_end))
     duty = builder.AddNamedSystem(
         "duty", TrajectorySource(PiecewisePolynomial.ZeroOrderHold([0.0, duration + 1.0], u))
     )
-    builder.Connect(duty.get_output_port(), plant.GetInputPort("duty"))
-    log = LogVectorOutput(plant.GetOutputPort("rotor_speed"), builder, log_period)
+    builder.Connect(duty.get_output_port(), station.GetInputPort("duty"))
+    log = LogVectorOutput(station.GetOutputPort("rotor_speed"), builder, log_period)
     diagram = builder.Build()
-    context = diagram.CreateDefaultContext()
-    plant.set_state(context, rotor_speed=np.full(N_ROTORS, omega_start))
-    simulator = Simulator(diagram, context)
+    simulator = Simulator(diagram)
     simulator.get_mutable_integrator().set_target_accuracy(1e-7)
     simulator.AdvanceTo(duration)
-    data = log.FindLog(context)
+    data = log.FindLog(simulator.get_context())
     return data.sample_times().copy(), data.data().T.copy()
 
 

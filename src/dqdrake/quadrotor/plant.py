@@ -1,5 +1,7 @@
-"""The quadrotor plant: a MultibodyPlant (airframe + four rotor bodies on revolute joints,
-gravity on) with its BLDC motors and rotor aerodynamics, as one Diagram.
+"""The quadrotor's physical parts: the MultibodyPlant model (airframe + four rotor bodies on
+revolute joints, gravity on) and the systems around it, its BLDC motors, the rotor
+aerodynamics and the airframe's state in the controller's form (composed by
+:class:`~dqdrake.quadrotor.station.QuadrotorStation`).
 
 The rotors are bodies spinning on their joints, so the gyroscopic moments of Eqs. (9)-(12)
 and the reaction of the rotors' acceleration on the airframe come out of the multibody
@@ -11,10 +13,9 @@ about s_j K_B with an actuator each, j = 1..4).
 from __future__ import annotations
 
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
-from pydrake.multibody.math import SpatialForce, SpatialVelocity
+from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.multibody.tree import (
     FixedOffsetFrame,
@@ -22,15 +23,13 @@ from pydrake.multibody.tree import (
     RotationalInertia,
     SpatialInertia,
 )
-from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer
+from pydrake.systems.framework import LeafSystem
 
 from dqdrake.algebra import quat_to_rotation
-from dqdrake.quadrotor import motor
+from dqdrake.quadrotor.motor import motor_torque, thrust
 from dqdrake.quadrotor.parameters import N_ROTORS, SPIN_DIRECTIONS, QuadrotorParameters
 
 BODY_STATE_SIZE = 13
-HOVER_BODY_STATE = np.array([1.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0])
 
 
 def body_state_parts(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -38,11 +37,13 @@ def body_state_parts(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
     return x[0:4], x[4:7], x[7:10], x[10:13]
 
 
-def add_quadrotor(plant: MultibodyPlant, p: QuadrotorParameters, fixed_base: bool = False):
+def add_quadrotor(
+    plant: MultibodyPlant, p: QuadrotorParameters, X_IB: RigidTransform | None = None
+):
     """Adds the airframe, the rotors, their joints and actuators to ``plant`` (not finalized).
 
-    ``fixed_base`` welds the airframe to the world (a motor test stand). Returns
-    (airframe body, rotor joints)."""
+    ``X_IB`` (given) welds the airframe to the world at that pose (a motor bench); otherwise
+    the airframe is a free body. Returns (airframe body, rotor joints)."""
     airframe_instance = plant.AddModelInstance("airframe")
     rotor_instance = plant.AddModelInstance("rotors")
     m_a, J_a = p.airframe_mass_properties()
@@ -53,8 +54,8 @@ def add_quadrotor(plant: MultibodyPlant, p: QuadrotorParameters, fixed_base: boo
             m_a, np.zeros(3), RotationalInertia(J_a[0, 0], J_a[1, 1], J_a[2, 2])
         ),
     )
-    if fixed_base:
-        plant.WeldFrames(plant.world_frame(), airframe.body_frame())
+    if X_IB is not None:
+        plant.WeldFrames(plant.world_frame(), airframe.body_frame(), X_IB)
     I_r = p.rotor_inertia
     joints = []
     for j, (r_j, s_j) in enumerate(zip(p.rotor_positions(), SPIN_DIRECTIONS, strict=True)):
@@ -107,7 +108,7 @@ class BldcMotors(LeafSystem):
     def _calc_torque(self, context, output) -> None:
         u = self._u.Eval(context)
         omega = self._omega.Eval(context)
-        output.SetFromVector(motor.motor_torque(self._p, u, omega))
+        output.SetFromVector(motor_torque(self._p, u, omega))
 
 
 class RotorAerodynamics(LeafSystem):
@@ -145,13 +146,13 @@ class RotorAerodynamics(LeafSystem):
         self.DeclareVectorOutputPort("thrust", N_ROTORS, self._calc_thrust, {self._omega.ticket()})
 
     def _calc_thrust(self, context, output) -> None:
-        output.SetFromVector(motor.thrust(self._p, self._omega.Eval(context)))
+        output.SetFromVector(thrust(self._p, self._omega.Eval(context)))
 
     def _calc_forces(self, context, output) -> None:
         omega = self._omega.Eval(context)
         q_BI = self._state.Eval(context)[0:4]
         k_B_I = quat_to_rotation(q_BI)[:, 2]
-        T = motor.thrust(self._p, omega)
+        T = thrust(self._p, omega)
         delta = self._p.c * T
         forces = []
         for body, T_j, delta_j, s_j in zip(self._bodies, T, delta, SPIN_DIRECTIONS, strict=True):
@@ -189,92 +190,3 @@ class AirframeState(LeafSystem):
         q = x[0:4] / np.linalg.norm(x[0:4])
         omega_B = quat_to_rotation(q).T @ x[7:10]
         output.SetFromVector(np.concatenate((q, x[4:7], omega_B, x[10:13])))
-
-
-class QuadrotorPlant(Diagram):
-    """The quadrotor: motors -> MultibodyPlant <- rotor aerodynamics.
-
-    .. pydrake_system::
-
-        name: QuadrotorPlant
-        input_ports:
-        - duty
-        output_ports:
-        - body_state
-        - rotor_speed
-        - thrust
-        - motor_torque
-
-    duty: the four PWM duties u_j in [0, 1]; body_state: [q_BI (4), r_BI_I (3) m, omega_BI_B
-    (3) rad/s, v_BI_I (3) m/s]; rotor_speed: omega_j [rad/s]; thrust: T_j [N]; motor_torque:
-    tau_m,j [N m]. Parameters: a :class:`QuadrotorParameters`; ``fixed_base`` welds the
-    airframe to the world (body_state is then the constant hover pose).
-    """
-
-    def __init__(self, p: QuadrotorParameters, fixed_base: bool = False) -> None:
-        super().__init__()
-        self.parameters = p
-        builder = DiagramBuilder()
-        plant = builder.AddNamedSystem("plant", MultibodyPlant(0.0))
-        self.airframe, self.rotor_joints = add_quadrotor(plant, p, fixed_base)
-        plant.Finalize()
-        self.plant = plant
-        rotors = plant.GetModelInstanceByName("rotors")
-        rotor_state = builder.AddNamedSystem("rotor_state", Demultiplexer([N_ROTORS, N_ROTORS]))
-        builder.Connect(plant.get_state_output_port(rotors), rotor_state.get_input_port())
-        motors = builder.AddNamedSystem("motors", BldcMotors(p))
-        aero = builder.AddNamedSystem(
-            "rotor_aerodynamics",
-            RotorAerodynamics(p, [j.child_body().index() for j in self.rotor_joints]),
-        )
-        if fixed_base:
-            state = builder.AddNamedSystem("airframe_state", ConstantVectorSource(HOVER_BODY_STATE))
-            body_state = state.get_output_port()
-        else:
-            state = builder.AddNamedSystem("airframe_state", AirframeState())
-            builder.Connect(
-                plant.get_state_output_port(plant.GetModelInstanceByName("airframe")),
-                state.get_input_port(),
-            )
-            body_state = state.get_output_port()
-        omega = rotor_state.get_output_port(1)
-        builder.Connect(omega, motors.GetInputPort("rotor_speed"))
-        builder.Connect(omega, aero.GetInputPort("rotor_speed"))
-        builder.Connect(body_state, aero.GetInputPort("body_state"))
-        builder.Connect(motors.get_output_port(), plant.get_actuation_input_port(rotors))
-        builder.Connect(
-            aero.GetOutputPort("spatial_forces"), plant.get_applied_spatial_force_input_port()
-        )
-        builder.ExportInput(motors.GetInputPort("duty"), "duty")
-        builder.ExportOutput(body_state, "body_state")
-        builder.ExportOutput(omega, "rotor_speed")
-        builder.ExportOutput(aero.GetOutputPort("thrust"), "thrust")
-        builder.ExportOutput(motors.get_output_port(), "motor_torque")
-        builder.BuildInto(self)
-
-    def set_state(
-        self,
-        context,
-        q_BI=(1.0, 0.0, 0.0, 0.0),
-        r_BI_I=(0.0, 0.0, 0.0),
-        omega_BI_B=(0.0, 0.0, 0.0),
-        v_BI_I=(0.0, 0.0, 0.0),
-        rotor_speed=None,
-    ) -> None:
-        """Sets the airframe's pose and velocity and the rotor speeds (default: hover speed
-        omega_0) in the root ``context`` of a diagram holding this system."""
-        plant_context = self.plant.GetMyMutableContextFromRoot(context)
-        if self.airframe.is_floating_base_body():
-            q = np.asarray(q_BI, dtype=float)
-            R_IB = quat_to_rotation(q)
-            self.plant.SetFreeBodyPose(
-                plant_context, self.airframe, RigidTransform(DrakeQuaternion(q), r_BI_I)
-            )
-            self.plant.SetFreeBodySpatialVelocity(
-                plant_context,
-                self.airframe,
-                SpatialVelocity(R_IB @ np.asarray(omega_BI_B, dtype=float), v_BI_I),
-            )
-        speeds = np.full(N_ROTORS, self.parameters.omega_0) if rotor_speed is None else rotor_speed
-        for joint, omega in zip(self.rotor_joints, speeds, strict=True):
-            joint.set_angular_rate(plant_context, float(omega))

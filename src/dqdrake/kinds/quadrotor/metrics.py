@@ -1,4 +1,5 @@
-"""Metrics of quadrotor runs from logged samples (plain numpy)."""
+"""Metrics of quadrotor runs from logged samples (plain numpy), and the ``kind: quadrotor``
+summary built from them."""
 
 from __future__ import annotations
 
@@ -7,7 +8,9 @@ import math
 
 import numpy as np
 
+from dqdrake.kinds.quadrotor.schema import AccelerationTarget, QuadrotorScenario, prefix
 from dqdrake.quadrotor.control import eigenaxis_error, error_quaternion
+from dqdrake.units import DEG
 
 
 def eigenaxis_errors(q_BI: np.ndarray, Q_d: np.ndarray) -> np.ndarray:
@@ -95,3 +98,43 @@ def position_step_metrics(
         "final_position_error_m": float(error[-1]),
         "max_altitude_error_m": float(np.max(np.abs(r_BI_I[:, 2] - r_ref[:, 2]))),
     }
+
+
+def metrics(s: QuadrotorScenario, logs: dict, times: np.ndarray) -> dict[str, float | None]:
+    """Per controller (prefixed with its name): the reorientation metrics and the largest
+    altitude change for an acceleration target; the position-step metrics and the rotation
+    angle travelled for position steps; the largest and smallest rotor thrusts."""
+    out: dict[str, float | None] = {}
+    for c in s.controllers:
+        p = prefix(c)
+        x = logs[f"{p}body_state"]
+        thrust = logs[f"{p}thrust"]
+        values: dict[str, float | None] = {}
+        if isinstance(s.reference, AccelerationTarget):
+            values.update(
+                reorientation_metrics(
+                    times,
+                    x[:, 0:4],
+                    x[:, 7:10],
+                    logs[f"{p}desired_attitude"],
+                    s.reference.threshold_deg * DEG,
+                )
+            )
+            values["max_altitude_error_m"] = float(np.max(np.abs(x[:, 6] - x[0, 6])))
+        else:
+            values.update(
+                position_step_metrics(
+                    times,
+                    x[:, 4:7],
+                    logs["reference"][:, 0:3],
+                    [0.0] + [step.time for step in s.reference.steps],
+                    s.reference.tolerance_m,
+                )
+            )
+            values["total_rotation_angle_deg"] = math.degrees(
+                total_rotation_angle(times, x[:, 7:10])
+            )
+        values["max_rotor_thrust_n"] = float(thrust.max())
+        values["min_rotor_thrust_n"] = float(thrust.min())
+        out.update({p + k: v for k, v in values.items()})
+    return out

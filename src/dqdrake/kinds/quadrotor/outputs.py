@@ -1,31 +1,43 @@
-"""Plots of quadrotor runs: position steps, the reorientation comparison, rotors, and the
-motor step response of the test stand."""
+"""What ``dqdrake run`` writes for a quadrotor scenario besides the summary and logs: plots
+(position steps, the reorientation comparison, rotors, the motor bench's step response) and a
+self-contained Meshcat replay.
+
+The replay draws each controller's vehicle (arms, rotor disks coloured by spin direction, body
+axes) and its desired attitude Q_d as a triad. Position-step runs are drawn where the vehicles
+fly, with the set point as a sphere; in a reorientation (constant target acceleration) the
+vehicles accelerate away, so each is drawn at a fixed anchor (side by side, 1 m apart) with its
+logged attitude only.
+
+Figures are ``matplotlib.figure.Figure`` objects saved directly (no pyplot, no backend
+selected).
+"""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
+from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
+from pydrake.geometry import Box, Cylinder, MeshcatAnimation, Rgba, Sphere
+from pydrake.math import RigidTransform
 
 from dqdrake.algebra import quat_to_euler321
-from dqdrake.quadrotor.metrics import axis_deviation, eigenaxis_errors
+from dqdrake.analysis.replay import frame_indices, local_meshcat, set_triad
+from dqdrake.kinds.quadrotor.metrics import axis_deviation, eigenaxis_errors
+from dqdrake.kinds.quadrotor.schema import PositionSteps, prefix
+from dqdrake.quadrotor.motor_bench import measured_time_constant, motor_step_response
+from dqdrake.quadrotor.parameters import SPIN_DIRECTIONS
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig: Figure, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
 def _runs(result, scenario) -> list[tuple[str, dict]]:
-    from dqdrake.quadrotor.scenario import prefix
-
     runs = []
     for c in scenario.controllers:
         p = prefix(c)
@@ -37,7 +49,8 @@ def _runs(result, scenario) -> list[tuple[str, dict]]:
 def plot_position_steps(result, scenario, out: Path) -> list[Path]:
     """position.png (r against r_ref) and attitude.png (Euler angles, error angle)."""
     t, ref = result.times, result.logs["reference"]
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 7))
+    fig = Figure(figsize=(8, 7))
+    axes = fig.subplots(3, 1, sharex=True)
     for name, logs in _runs(result, scenario):
         for k, ax in enumerate(axes):
             ax.plot(t, logs["body_state"][:, 4 + k], label=name, linewidth=1.2)
@@ -57,7 +70,8 @@ def plot_position_steps(result, scenario, out: Path) -> list[Path]:
 
 def _plot_attitude(result, scenario, out: Path) -> Path:
     t = result.times
-    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+    fig = Figure(figsize=(8, 6))
+    axes = fig.subplots(2, 1, sharex=True)
     for name, logs in _runs(result, scenario):
         euler = np.degrees([quat_to_euler321(q) for q in logs["body_state"][:, 0:4]])
         for k, label in enumerate(("psi", "theta", "phi")):
@@ -79,7 +93,8 @@ def plot_reorientation(result, scenario, out: Path) -> list[Path]:
     rotation angle travelled, per controller."""
     t = result.times
     threshold = scenario.reference.threshold_deg
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 8))
+    fig = Figure(figsize=(8, 8))
+    axes = fig.subplots(3, 1, sharex=True)
     for name, logs in _runs(result, scenario):
         a = eigenaxis_errors(logs["body_state"][:, 0:4], logs["desired_attitude"])
         alpha = np.degrees(np.linalg.norm(a, axis=1))
@@ -111,7 +126,8 @@ def plot_rotors(result, scenario, out: Path) -> Path:
     """rotors.png: rotor speeds and thrusts (with the commanded thrusts) per controller."""
     t = result.times
     runs = _runs(result, scenario)
-    fig, axes = plt.subplots(2, len(runs), sharex=True, figsize=(6 * len(runs), 6), squeeze=False)
+    fig = Figure(figsize=(6 * len(runs), 6))
+    axes = fig.subplots(2, len(runs), sharex=True, squeeze=False)
     for col, (name, logs) in enumerate(runs):
         for j in range(4):
             axes[0, col].plot(t, logs["rotor_speed"][:, j], label=f"omega_{j + 1}", linewidth=1.0)
@@ -130,13 +146,12 @@ def plot_rotors(result, scenario, out: Path) -> Path:
 
 
 def plot_motor_step(scenario, out: Path) -> Path:
-    """motor_step_response.png: the test-stand step up and back down around hover, with the
+    """motor_step_response.png: the motor bench's step up and back down around hover, with the
     measured time constants (the asymmetric response of §II-B)."""
-    from dqdrake.quadrotor.test_stand import measured_time_constant, motor_step_response
-
     p = scenario.vehicle
     high = p.omega_0 + 0.25 * (p.omega_max - p.omega_0)
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig = Figure(figsize=(8, 4))
+    ax = fig.subplots()
     for start, end, label in ((p.omega_0, high, "up"), (high, p.omega_0, "down")):
         t, omega = motor_step_response(p, start, end)
         tau = measured_time_constant(t, omega[:, 0], end)
@@ -152,10 +167,67 @@ def plot_motor_step(scenario, out: Path) -> Path:
 
 
 def plot_run(result, scenario, out: Path) -> list[Path]:
-    from dqdrake.quadrotor.scenario import PositionSteps
-
+    """Every plot of a run (see the module docstring)."""
     if isinstance(scenario.reference, PositionSteps):
         paths = plot_position_steps(result, scenario, out)
     else:
         paths = plot_reorientation(result, scenario, out)
     return [*paths, plot_rotors(result, scenario, out), plot_motor_step(scenario, out)]
+
+
+def _set_vehicle(meshcat, path: str, p) -> None:
+    l = p.arm_length
+    meshcat.SetObject(f"{path}/arm_x", Box(2 * l, 0.02, 0.015), Rgba(0.3, 0.3, 0.3, 1.0))
+    meshcat.SetObject(f"{path}/arm_y", Box(0.02, 2 * l, 0.015), Rgba(0.3, 0.3, 0.3, 1.0))
+    for j, (r_j, s_j) in enumerate(zip(p.rotor_positions(), SPIN_DIRECTIONS, strict=True)):
+        colour = (0.9, 0.3, 0.2, 0.6) if s_j < 0 else (0.2, 0.4, 0.9, 0.6)
+        meshcat.SetObject(f"{path}/rotor_{j + 1}", Cylinder(0.12, 0.005), Rgba(*colour))
+        meshcat.SetTransform(
+            f"{path}/rotor_{j + 1}", RigidTransform(r_j + np.array([0.0, 0.0, 0.02]))
+        )
+    set_triad(meshcat, f"{path}/axes", 1.6 * l, 0.006)
+
+
+def make_replay(result, scenario, frames_per_second: float = 20.0):
+    """A Meshcat holding the scene and the animation (see the module docstring)."""
+    meshcat = local_meshcat()
+    flying = isinstance(scenario.reference, PositionSteps)
+    p = scenario.vehicle
+    names = [prefix(c) or "vehicle_" for c in scenario.controllers]
+    for name in names:
+        _set_vehicle(meshcat, f"/{name}quadrotor", p)
+        set_triad(meshcat, f"/{name}desired", 2.2 * p.arm_length, 0.004)
+    if flying:
+        meshcat.SetObject("/set_point", Sphere(0.04), Rgba(0.1, 0.7, 0.2, 0.8))
+
+    frames_per_second, indices = frame_indices(result.times, frames_per_second)
+    animation = MeshcatAnimation(frames_per_second)
+    for frame, k in enumerate(indices):
+        for n, (name, c) in enumerate(zip(names, scenario.controllers, strict=True)):
+            x = result.logs[f"{prefix(c)}body_state"][k]
+            Q_d = result.logs[f"{prefix(c)}desired_attitude"][k]
+            anchor = x[4:7] if flying else np.array([0.0, 1.0 * n, 0.0])
+            q = DrakeQuaternion(x[0:4] / np.linalg.norm(x[0:4]))
+            animation.SetTransform(frame, f"/{name}quadrotor", RigidTransform(q, anchor))
+            desired = DrakeQuaternion(Q_d / np.linalg.norm(Q_d))
+            animation.SetTransform(frame, f"/{name}desired", RigidTransform(desired, anchor))
+        if flying:
+            animation.SetTransform(
+                frame, "/set_point", RigidTransform(result.logs["reference"][k, 0:3])
+            )
+    meshcat.SetAnimation(animation)
+    return meshcat
+
+
+def write_replay(result, scenario, path: Path, frames_per_second: float = 20.0) -> Path:
+    """Write ``path``: a self-contained HTML page replaying the run."""
+    path.write_text(make_replay(result, scenario, frames_per_second).StaticHtml())
+    return path
+
+
+def write_outputs(result, s, out: Path, plots: bool, replay: bool) -> None:
+    """The kind's plots and replay under ``out`` (nothing for a run without samples)."""
+    if plots and result.times.size:
+        plot_run(result, s, out)
+    if replay and result.times.size:
+        write_replay(result, s, out / "replay.html")
