@@ -1,5 +1,5 @@
-"""The flight controller's systems: the law's outputs against the functional core, and the
-yaw prefilter on the welded test stand, where the airframe's reaction torques are measured."""
+"""The flight computer's systems: the law's outputs against the functional core, and the
+yaw prefilter on the welded motor bench, where the airframe's reaction torques are measured."""
 
 import dataclasses as dc
 
@@ -9,16 +9,12 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
+from dqdrake.flight.quadrotor import QuadrotorFlightComputer, add_wrench_to_duty
 from dqdrake.quadrotor import control
-from dqdrake.quadrotor.controller import (
-    AttitudePositionControl,
-    ControlLaw,
-    FlightController,
-    add_wrench_to_duty,
-)
+from dqdrake.quadrotor.controller import AttitudePositionControl, ControlLaw
 from dqdrake.quadrotor.motor import duty_for_thrust
 from dqdrake.quadrotor.parameters import QuadrotorParameters
-from dqdrake.quadrotor.plant import QuadrotorPlant
+from dqdrake.quadrotor.station import QuadrotorStation
 
 P = QuadrotorParameters()
 
@@ -58,7 +54,7 @@ def test_law_outputs_follow_the_equations():
 
 
 def test_hover_commands_the_hover_duty():
-    system = FlightController(ControlLaw(), P)
+    system = QuadrotorFlightComputer(ControlLaw(), P)
     reference = np.array([0.0, 0.0, 1.0, 0, 0, 0, 0, 0, 0, 0.0])
     context = _fix(
         system, [1.0, 0, 0, 0], [0, 0, 1.0], np.zeros(3), np.zeros(3), reference, np.full(4, 560.0)
@@ -72,15 +68,14 @@ def _airframe_torque(p, yaw_reaction_compensation, wrench, times):
     """The rotors' moment on the welded airframe (minus the weld's reaction torque) at
     ``times`` after the wrench command steps from hover to ``wrench``."""
     builder = DiagramBuilder()
-    quad = builder.AddNamedSystem("quadrotor", QuadrotorPlant(p, fixed_base=True))
+    quad = builder.AddNamedSystem("quadrotor", QuadrotorStation(p, fixed_base=True))
     wrench_in, duty, _ = add_wrench_to_duty(builder, p, yaw_reaction_compensation)
     source = builder.AddNamedSystem("wrench", ConstantVectorSource(wrench))
     builder.Connect(source.get_output_port(), wrench_in)
     builder.Connect(duty, quad.GetInputPort("duty"))
     diagram = builder.Build()
-    context = diagram.CreateDefaultContext()
-    quad.set_state(context)
-    simulator = Simulator(diagram, context)
+    simulator = Simulator(diagram)
+    context = simulator.get_context()
     simulator.get_mutable_integrator().set_target_accuracy(1e-7)
     plant = quad.plant
     plant_context = plant.GetMyContextFromRoot(context)

@@ -1,13 +1,13 @@
 """The BLDC motor model (§II-B): asymmetric first-order speed response, linearised thrust and
-drag (Eq. 8), and the two time constants measured on the MultibodyPlant test stand."""
+drag (Eq. 8), and the two time constants measured on the MultibodyPlant motor bench."""
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
 from dqdrake.quadrotor import motor
+from dqdrake.quadrotor.motor_bench import measured_time_constant, motor_step_response
 from dqdrake.quadrotor.parameters import QuadrotorParameters
-from dqdrake.quadrotor.test_stand import measured_time_constant, motor_step_response
 
 P = QuadrotorParameters()
 
@@ -61,7 +61,7 @@ def test_duty_is_limited_to_the_pwm_range():
 
 
 def test_plant_step_response_shows_the_two_time_constants():
-    """Duty step up from hover and back down on the welded test stand; the 63.2 % times of
+    """Duty step up from hover and back down on the welded motor bench; the 63.2 % times of
     the simulated rotor speed are tau_up and tau_down (to 0.1 %: the airframe is welded, so
     the only difference from the first-order model is integration error)."""
     high = 700.0

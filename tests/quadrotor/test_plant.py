@@ -10,18 +10,22 @@ from dqdrake.quadrotor import motor
 from dqdrake.quadrotor.control import rotor_angular_momentum
 from dqdrake.quadrotor.mixing import mixing_matrix
 from dqdrake.quadrotor.parameters import SPIN_DIRECTIONS, QuadrotorParameters
-from dqdrake.quadrotor.plant import QuadrotorPlant
+from dqdrake.quadrotor.station import QuadrotorInitialState, QuadrotorStation
 
 P = QuadrotorParameters()
 
 
 def _plant_context(q_BI, omega_B, rotor_speed, duty):
-    quad = QuadrotorPlant(P)
-    context = quad.CreateDefaultContext()
-    quad.set_state(
-        context, q_BI=q_BI, r_BI_I=[0.3, -0.2, 2.0], omega_BI_B=omega_B, rotor_speed=rotor_speed
+    x0 = QuadrotorInitialState(
+        r_BI_I=np.array([0.3, -0.2, 2.0]),
+        q_BI=np.asarray(q_BI, dtype=float),
+        omega_BI_B=np.asarray(omega_B, dtype=float),
+        rotor_speed=rotor_speed,
     )
+    quad = QuadrotorStation(P, x0)
+    context = quad.CreateDefaultContext()
     quad.GetInputPort("duty").FixValue(context, duty)
+    quad.ExecuteInitializationEvents(context)
     return quad, context
 
 

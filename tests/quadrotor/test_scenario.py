@@ -91,7 +91,9 @@ def test_comparison_names_must_be_distinct_identifiers():
     text = REORIENTATION.read_text()
     with pytest.raises(ScenarioError, match=r"controllers\[1\].name 'eigenaxis' is used twice"):
         parse_scenario(text.replace("name: euler", "name: eigenaxis"), source="x")
-    with pytest.raises(ScenarioError, match=r"controllers\[1\].name must be an identifier"):
+    with pytest.raises(
+        ScenarioError, match=r"controllers\[1\].name must be a non-empty identifier"
+    ):
         parse_scenario(text.replace("name: euler", 'name: ""'), source="x")
 
 
