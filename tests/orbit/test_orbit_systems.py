@@ -17,7 +17,7 @@ from dqdrake.orbit import ChaserPlant
 from dqdrake.orbit.elements import MOLNIYA
 from dqdrake.orbit.environment_system import OrbitalEnvironment
 from dqdrake.orbit.target_frame import target_frame_pose
-from dqdrake.orbit.target_reference import EllipseMotion, TargetReference
+from dqdrake.orbit.target_reference import Ellipse, TargetReference
 
 MASS = 100.0
 INERTIA = np.array([[22.0, 0.2, 0.5], [0.2, 20.0, 0.4], [0.5, 0.4, 23.0]])
@@ -48,17 +48,18 @@ def test_environment_system_outputs_eq_72():
 
 def test_chaser_in_gravity_and_j2_follows_an_independent_orbit_propagation():
     # Chaser MBP in ECI + environment (gravity, J2) vs scipy on r'' = a_g + a_J2, 2000 s.
+    r0, v0 = MOLNIYA.to_state()
+    q0 = dq_from_pose([1.0, 0.0, 0.0, 0.0], r_I=r0)
     builder = DiagramBuilder()
-    chaser = builder.AddSystem(ChaserPlant(MASS, INERTIA))
+    chaser = builder.AddSystem(
+        ChaserPlant(MASS, INERTIA, q_BI_0=q0, w_BI_B_0=np.concatenate((np.zeros(3), v0)))
+    )
     env = builder.AddSystem(OrbitalEnvironment(MASS, INERTIA, gravity_gradient=False))
     builder.Connect(chaser.GetOutputPort("pose"), env.get_input_port())
     builder.Connect(env.get_output_port(), chaser.GetInputPort("dual_force"))
     diagram = builder.Build()
-    context = diagram.CreateDefaultContext()
-    r0, v0 = MOLNIYA.to_state()
-    q0 = dq_from_pose([1.0, 0.0, 0.0, 0.0], r_I=r0)
-    chaser.set_pose_and_dual_velocity(context, q0, np.concatenate((np.zeros(3), v0)))
-    simulator = Simulator(diagram, context)
+    simulator = Simulator(diagram)
+    context = simulator.get_context()
     ResetIntegratorFromFlags(simulator, "runge_kutta5", 50.0)
     simulator.get_mutable_integrator().set_target_accuracy(1e-13)
     simulator.AdvanceTo(2000.0)
@@ -80,7 +81,8 @@ def test_target_reference_pose_and_velocity_are_consistent():
         v0,
         target_frame_pose(r0, v0),
         dq_from_pose([1.0, 0, 0, 0], r_I=[10.0, 0, 0]),
-        EllipseMotion(10.0, 20.0, n),
+        Ellipse(10.0, 20.0),
+        n,
     )
     builder = DiagramBuilder()
     builder.AddSystem(reference)

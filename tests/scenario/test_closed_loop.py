@@ -19,7 +19,6 @@ from dqdrake.control import (
 )
 from dqdrake.dynamics import pose_derivative, relative_dual_velocity_derivative
 from dqdrake.scenario import load_scenario, simulate
-from dqdrake.scenario.builders import make_reference_profile
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 T = 10.0
@@ -27,7 +26,7 @@ T = 10.0
 
 def _relative_reference(scenario):
     M = dual_inertia_matrix(scenario.body.mass, scenario.body.inertia)
-    profile = make_reference_profile(scenario.reference)
+    profile = scenario.reference.profile()
     c = scenario.controller
     s = scenario.initial_state
     x0 = [dq_from_pose(s.q_BD, r_B=s.r_BD_B), s.omega_BD_B, s.v_BD_B]

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
-from dqdrake.scenario.schema import FilterBench
+from dqdrake.kinds.filter_bench import FilterBench
 
 CASE_1 = {
     rate: load_scenario(f"scenarios/filter_bench_case1_{rate}.yaml") for rate in ("10hz", "0p5hz")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from dqdrake.scenario import load_scenario, simulate
-from dqdrake.scenario.simulate import INERTIA_NAMES
+from dqdrake.kinds.closed_loop.metrics import INERTIA_NAMES
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 NAME = "orbit_geo_mass_inertia_identification"

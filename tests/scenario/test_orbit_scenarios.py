@@ -5,7 +5,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dqdrake.scenario import build_diagram, create_initial_context, load_scenario, simulate
+from pydrake.systems.analysis import Simulator
+
+from dqdrake.scenario import build_diagram, load_scenario, simulate
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 
@@ -28,14 +30,27 @@ def test_orbit_tracking_transient_converges(name, duration):
     assert 0.0 < result.metrics["delta_v_m_s"] < 1.0
 
 
+def _initialized(diagram):
+    """The context a Simulator starts from: the default one after its initialization events."""
+    simulator = Simulator(diagram)
+    simulator.Initialize()
+    return simulator.get_context()
+
+
 def test_known_environment_is_compensated_in_the_control_force():
     # f_c = f^B - f_env (logged, integrated into delta-v) and the plant gets f_c + f_env.
     scenario = load_scenario(SCENARIOS / "orbit_molniya_ellipse_tracking.yaml")
     diagram = build_diagram(scenario)
-    for name in ("environment", "negate_known", "control_force", "total_force", "delta_v"):
-        assert diagram.HasSubsystemNamed(name)
-    context = create_initial_context(scenario, diagram)
-    sub = {n: diagram.GetSubsystemByName(n) for n in ("controller", "environment", "control_force")}
+    station = diagram.GetSubsystemByName("station")
+    computer = diagram.GetSubsystemByName("flight_computer")
+    assert {"environment", "total_force"} <= {s.get_name() for s in station.GetSystems()}
+    assert {"negate_known", "control_force"} <= {s.get_name() for s in computer.GetSystems()}
+    context = _initialized(diagram)
+    sub = {
+        "controller": computer.GetSubsystemByName("controller"),
+        "environment": station.GetSubsystemByName("environment"),
+        "control_force": computer.GetSubsystemByName("control_force"),
+    }
     value = {
         n: system.get_output_port(0).Eval(system.GetMyContextFromRoot(context))
         for n, system in sub.items()
@@ -43,16 +58,21 @@ def test_known_environment_is_compensated_in_the_control_force():
     np.testing.assert_allclose(
         value["control_force"], value["controller"] - value["environment"], rtol=0, atol=1e-9
     )
+    assert np.linalg.norm(value["environment"][:3]) > 1.0  # gravity on 100 kg: ~10-100 N
 
 
 def test_velocity_free_filter_starts_at_the_initial_pose_error():
     scenario = load_scenario(SCENARIOS / "orbit_molniya_ellipse_tracking_velocity_free.yaml")
     diagram = build_diagram(scenario)
-    context = create_initial_context(scenario, diagram)
-    controller = diagram.GetSubsystemByName("controller")
-    z = controller.GetOutputPort("filter_output").Eval(controller.GetMyContextFromRoot(context))
-    # x_p(0) = q_BD(0): z = kd kf (q_BD - x_p) = 0 at t = 0 (§3.3.2).
-    np.testing.assert_allclose(z, 0.0, atol=1e-12)
+    controller = diagram.GetSubsystemByName("flight_computer").GetSubsystemByName("controller")
+    # x_p(0) = q_BD(0): z = kd kf (q_BD - x_p) = 0 at t = 0 (§3.3.2), to the last bit (x_p(0)
+    # comes from the plant's own pose output and the reference), before and after the
+    # initialization events.
+    for context in (diagram.CreateDefaultContext(), _initialized(diagram)):
+        port = controller.GetOutputPort("filter_output")
+        np.testing.assert_array_equal(
+            port.Eval(controller.GetMyContextFromRoot(context)), np.zeros(8)
+        )
 
 
 @pytest.mark.parametrize(
@@ -99,7 +119,6 @@ SEED_DELTA_V_531 = 3.9211  # m/s, §5.3.1 nonadaptive; the adaptive law needs 0.
 )
 def test_approach_circumnavigate_dock_full_run(name, seed_delta_v, rel):
     from dqdrake.orbit.elements import MOLNIYA
-    from dqdrake.orbit.target_reference import ApproachCircumnavigateDock
 
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     result = simulate(scenario)
@@ -109,10 +128,7 @@ def test_approach_circumnavigate_dock_full_run(name, seed_delta_v, rel):
     # m/s (1e-10 accuracy changes them by 3e-7 relative).
     assert m["delta_v_m_s"] == pytest.approx(seed_delta_v, rel=rel)
     # At the end of each phase: position < 1 cm and attitude < 0.1 deg.
-    motion = scenario.reference.relative_motion
-    ends = ApproachCircumnavigateDock(
-        MOLNIYA.mean_motion(), motion.start, motion.radius, motion.speed, motion.dock_end
-    ).phase_ends
+    ends = scenario.reference.relative_motion.phase_ends(MOLNIYA.mean_motion())
     r = np.linalg.norm(result.logs["error_r_BD_B"], axis=1)
     angle = result.logs["error_attitude_error_deg"].ravel()
     for t_end in ends:

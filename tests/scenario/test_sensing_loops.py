@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from dqdrake.algebra import dq_translation_in_body
+from dqdrake.kinds.closed_loop import validate
 from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
 
 PATH = "scenarios/orbit_velocity_free_vs_dq_mekf.yaml"
@@ -19,12 +20,20 @@ def short_run():
     return simulate(copy.deepcopy(SCENARIO), duration=30.0)
 
 
+def _names(diagram):
+    return {s.get_name() for s in diagram.GetSystems()}
+
+
 def test_both_branches_are_wired_with_their_own_sensing():
-    names = {s.get_name() for s in build_diagram(copy.deepcopy(SCENARIO)).GetSystems()}
+    diagram = build_diagram(copy.deepcopy(SCENARIO))
+    assert {"reference", "run_monitor"} <= _names(diagram)
     for branch in ("velocity_free", "dq_mekf"):
-        assert {f"{branch}_chaser", f"{branch}_controller", f"{branch}_pose_sensor"} <= names
-    assert "velocity_free_pose_hold" in names and "dq_mekf_estimator" in names
-    assert "reference" in names
+        station = diagram.GetSubsystemByName(f"{branch}_station")
+        assert {"chaser", "environment", "pose_sensor"} <= _names(station)
+    held = _names(diagram.GetSubsystemByName("velocity_free_flight_computer"))
+    estimated = _names(diagram.GetSubsystemByName("dq_mekf_flight_computer"))
+    assert {"pose_hold", "controller", "control_hold", "control_limit"} <= held
+    assert {"estimator", "controller", "control_hold", "control_limit"} <= estimated
 
 
 @pytest.mark.parametrize(
@@ -41,8 +50,6 @@ def test_both_branches_are_wired_with_their_own_sensing():
     ],
 )
 def test_bad_sensing_fields_are_named(edit, message):
-    from dqdrake.scenario import validate
-
     scenario = copy.deepcopy(SCENARIO)
     edit(scenario)
     with pytest.raises(ScenarioError, match=message):

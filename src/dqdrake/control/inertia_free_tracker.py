@@ -1,12 +1,21 @@
-"""The inertia-free pose tracker of Theorem 3 (Eq. 158) and its nonadaptive form (Eq. 166)."""
+"""The inertia-free pose tracker of Theorem 3 (Eq. 158) and its nonadaptive form (Eq. 166).
 
-from __future__ import annotations
+:class:`InertiaFree` is its configuration for a chaser in orbit (``controller: !InertiaFree``);
+this module is loaded by ``yaml_load_typed``, so its annotations are real types.
+"""
+
+import dataclasses as dc
 
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from dqdrake.algebra import dq_translation_in_parent, dual_inertia_from_vector
+from dqdrake.algebra import (
+    dq_translation_in_parent,
+    dual_inertia_from_vector,
+    dual_inertia_matrix,
+    vectorize_dual_inertia,
+)
 from dqdrake.control.inertia_free import (
     EnvironmentModel,
     InertiaFreeGains,
@@ -16,6 +25,77 @@ from dqdrake.control.inertia_free import (
     tracking_terms,
 )
 from dqdrake.dynamics import error_dual_quaternion
+from dqdrake.scenario.fields import ScenarioError, positive, vector
+
+
+@dc.dataclass
+class InertiaFree:
+    """Theorem 3, Eq. (158) (``adaptive: true``) or Eq. (166) with the true M and f_d.
+
+    Gains are 3x3 matrices or their diagonals (K_i: 7x7 or 7 entries); v_M_0 = initial
+    [I11, I12, I13, I22, I23, I33, m] estimate, f_d_0 = initial [f_d, tau_d] estimate.
+    ``adapt_disturbance: false`` holds f_d_hat at f_d_0 (Proposition 4: f_d known).
+    ``model_*``: which gravitational terms the law compensates with M_hat.
+    """
+
+    adaptive: bool = True
+    K_r: np.ndarray = dc.field(default_factory=lambda: np.full(3, 0.1))
+    K_q: np.ndarray = dc.field(default_factory=lambda: np.full(3, 0.25))
+    K_v: np.ndarray = dc.field(default_factory=lambda: np.full(3, 15.0))
+    K_omega: np.ndarray = dc.field(default_factory=lambda: np.full(3, 15.0))
+    K_i: np.ndarray = dc.field(default_factory=lambda: np.full(7, 100.0))
+    K_f: np.ndarray = dc.field(default_factory=lambda: np.full(3, 0.8))
+    K_tau: np.ndarray = dc.field(default_factory=lambda: np.full(3, 0.8))
+    v_M_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(7))
+    f_d_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
+    freeze_adaptation_until: float = 0.0
+    adapt_disturbance: bool = True
+    model_gravity: bool = True
+    model_j2: bool = True
+    model_gravity_gradient: bool = True
+
+    def gains(self) -> InertiaFreeGains:
+        return InertiaFreeGains(
+            self.K_r, self.K_q, self.K_v, self.K_omega, self.K_i, self.K_f, self.K_tau
+        )
+
+    def model(self) -> EnvironmentModel:
+        return EnvironmentModel(self.model_gravity, self.model_j2, self.model_gravity_gradient)
+
+
+INERTIA_FREE_GAINS = (
+    ("K_r", 3),
+    ("K_q", 3),
+    ("K_v", 3),
+    ("K_omega", 3),
+    ("K_i", 7),
+    ("K_f", 3),
+    ("K_tau", 3),
+)
+
+
+def _gain_matrix(value, size: int, field: str) -> np.ndarray:
+    K = np.asarray(value, dtype=float)
+    if K.shape == (size,):
+        K = np.diag(K)
+    if K.shape != (size, size):
+        raise ScenarioError(
+            f"{field} must be {size} diagonal entries or a {size}x{size} matrix, "
+            f"got shape {K.shape}"
+        )
+    if not np.allclose(K, K.T) or np.linalg.eigvalsh(K)[0] <= 0.0:
+        raise ScenarioError(f"{field} must be symmetric positive definite")
+    return K
+
+
+def validate_inertia_free(c: InertiaFree, where: str = "controller") -> InertiaFree:
+    """Check every field; returns ``c`` with the gains as matrices."""
+    for name, size in INERTIA_FREE_GAINS:
+        setattr(c, name, _gain_matrix(getattr(c, name), size, f"{where}.{name}"))
+    c.v_M_0 = vector(c.v_M_0, 7, f"{where}.v_M_0")
+    c.f_d_0 = vector(c.f_d_0, 6, f"{where}.f_d_0")
+    positive(c.freeze_adaptation_until, f"{where}.freeze_adaptation_until", allow_zero=True)
+    return c
 
 
 class InertiaFreePoseTracker(LeafSystem):
@@ -113,6 +193,33 @@ class InertiaFreePoseTracker(LeafSystem):
             6,
             lambda context, out: out.SetFromVector(self._estimates(context)[1]),
             prerequisites_of_calc={estimates},
+        )
+
+    @classmethod
+    def from_config(
+        cls,
+        config: InertiaFree,
+        mass: float,
+        inertia: np.ndarray,
+        f_d: np.ndarray | None = None,
+    ) -> "InertiaFreePoseTracker":
+        """The tracker of an :class:`InertiaFree` configuration. Adaptive, it starts from
+        v_M_0 and f_d_0; nonadaptive (Eq. 166), it is handed the body's true v(M) and the
+        true disturbance ``f_d`` (zero if None)."""
+        validate_inertia_free(config)
+        if config.adaptive:
+            v_M_0, f_d_0 = config.v_M_0, config.f_d_0
+        else:
+            v_M_0 = vectorize_dual_inertia(dual_inertia_matrix(mass, inertia))
+            f_d_0 = f_d if f_d is not None else np.zeros(6)
+        return cls(
+            config.gains(),
+            config.model(),
+            v_M_0,
+            f_d_0,
+            config.adaptive,
+            config.freeze_adaptation_until,
+            adapt_disturbance=config.adapt_disturbance,
         )
 
     def _estimates(self, context: Context) -> tuple[np.ndarray, np.ndarray]:

@@ -20,14 +20,15 @@ class InertialFromRelative(LeafSystem):
         name: InertialFromRelative
         input_ports:
         - relative_pose
-        - relative_dual_velocity
+        - relative_dual_velocity (optional)
         - reference_pose
         - reference_dual_velocity
         output_ports:
         - pose
         - dual_velocity
 
-    ``relative_dual_velocity`` w^B_B/D (6) may be left unconnected when only the pose is used.
+    ``relative_dual_velocity`` w^B_B/D (6) may be left unconnected when only the pose is used:
+    ``dual_velocity`` is then the frame D's velocity alone, q_BD* w^D_D/I q_BD (w^B_B/D = 0).
     """
 
     def __init__(self) -> None:

@@ -1,14 +1,20 @@
-"""Reference motions: a desired frame D whose pose q_DI integrates a dual velocity profile."""
+"""Reference motions: a desired frame D whose pose q_DI integrates a dual velocity profile.
 
-from __future__ import annotations
+:class:`SinusoidalReference` is the configuration of the sinusoidal reference (a scenario's
+``reference: !SinusoidalReference`` or a filter bench's ``truth:`` section); this module is
+loaded by ``yaml_load_typed``, so its annotations are real types (no postponed evaluation).
+"""
 
+import dataclasses as dc
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
+from dqdrake.algebra import dq_from_pose
 from dqdrake.dynamics import pose_derivative
+from dqdrake.scenario.fields import ScenarioError, unit_quaternion, vector
 
 
 class DualVelocityProfile(Protocol):
@@ -50,6 +56,55 @@ class SinusoidalDualVelocity:
         return -amplitude * rate * np.sin(rate * t + phase)
 
 
+def _zeros3() -> np.ndarray:
+    return np.zeros(3)
+
+
+@dc.dataclass
+class SinusoidalReference:
+    """Desired frame D: q_DI(0), r^I_{D/I}(0) [m] and w^D_{D/I}(t) = A cos(2 pi f t + phase)
+    per component (amplitudes in rad/s and m/s, frequencies in Hz, phases in degrees)."""
+
+    q_DI_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    r_DI_I_0: np.ndarray = dc.field(default_factory=_zeros3)
+    omega_amplitude: np.ndarray = dc.field(default_factory=_zeros3)
+    omega_frequency_hz: np.ndarray = dc.field(default_factory=_zeros3)
+    omega_phase_deg: np.ndarray = dc.field(default_factory=_zeros3)
+    v_amplitude: np.ndarray = dc.field(default_factory=_zeros3)
+    v_frequency_hz: np.ndarray = dc.field(default_factory=_zeros3)
+    v_phase_deg: np.ndarray = dc.field(default_factory=_zeros3)
+
+    def profile(self) -> SinusoidalDualVelocity:
+        """The dual velocity profile w^D_{D/I}(t) (phases in radians)."""
+        return SinusoidalDualVelocity(
+            omega_amplitude=self.omega_amplitude,
+            omega_frequency=self.omega_frequency_hz,
+            omega_phase=np.radians(self.omega_phase_deg),
+            v_amplitude=self.v_amplitude,
+            v_frequency=self.v_frequency_hz,
+            v_phase=np.radians(self.v_phase_deg),
+        )
+
+    def initial_pose(self) -> np.ndarray:
+        """q_DI(0) (8, Eq. 44)."""
+        return dq_from_pose(self.q_DI_0, r_I=self.r_DI_I_0)
+
+
+def validate_sinusoidal_reference(
+    r: SinusoidalReference, where: str = "reference"
+) -> SinusoidalReference:
+    """Check every field (arrays of 3, frequencies non-negative, q_DI_0 unit); returns ``r``
+    with numpy arrays and q_DI_0 normalised."""
+    r.q_DI_0 = unit_quaternion(r.q_DI_0, f"{where}.q_DI_0")
+    for field in dc.fields(r):
+        if field.name != "q_DI_0":
+            setattr(r, field.name, vector(getattr(r, field.name), 3, f"{where}.{field.name}"))
+    for field in ("omega_frequency_hz", "v_frequency_hz"):
+        if np.any(getattr(r, field) < 0.0):
+            raise ScenarioError(f"{where}.{field} must be non-negative")
+    return r
+
+
 class DualVelocityReference(LeafSystem):
     """Integrates dq_DI/dt = 1/2 q_DI w^D_{D/I}(t) (Eq. 51) for a given dual velocity profile.
 
@@ -88,3 +143,9 @@ class DualVelocityReference(LeafSystem):
         q_DI = context.get_continuous_state_vector().CopyToVector()
         w_DI_D = self._profile.dual_velocity(context.get_time())
         derivatives.get_mutable_vector().SetFromVector(pose_derivative(q_DI, w_DI_D))
+
+    @classmethod
+    def from_config(cls, config: SinusoidalReference) -> "DualVelocityReference":
+        """The sinusoidal reference of a (validated) :class:`SinusoidalReference`."""
+        validate_sinusoidal_reference(config)
+        return cls(config.profile(), config.initial_pose())

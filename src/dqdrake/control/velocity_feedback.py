@@ -1,6 +1,10 @@
-"""The velocity-feedback pose-tracking controller of Theorem 1 (seed §3.1)."""
+"""The velocity-feedback pose-tracking controller of Theorem 1 (seed §3.1).
 
-from __future__ import annotations
+:class:`VelocityFeedback` is its configuration (``controller: !VelocityFeedback``); this
+module is loaded by ``yaml_load_typed``, so its annotations are real types.
+"""
+
+import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -8,6 +12,21 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from dqdrake.algebra import dual_inertia_matrix
 from dqdrake.control.laws import velocity_feedback_dual_force
 from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
+from dqdrake.scenario.fields import positive
+
+
+@dc.dataclass
+class VelocityFeedback:
+    """Theorem 1, Eq. (79): gains kp, kd > 0."""
+
+    kp: float = 0.2
+    kd: float = 0.4
+
+
+def validate_velocity_feedback(c: VelocityFeedback, where: str = "controller") -> VelocityFeedback:
+    positive(c.kp, f"{where}.kp")
+    positive(c.kd, f"{where}.kd")
+    return c
 
 
 class VelocityFeedbackPoseTracker(LeafSystem):
@@ -42,6 +61,15 @@ class VelocityFeedbackPoseTracker(LeafSystem):
         self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
         self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
         self.DeclareVectorOutputPort("dual_force", 6, self._calc)
+
+    @classmethod
+    def from_config(
+        cls, config: VelocityFeedback, mass: float, inertia: np.ndarray
+    ) -> "VelocityFeedbackPoseTracker":
+        """The tracker of a :class:`VelocityFeedback` configuration for a body of this mass
+        and inertia (the law's feedforward uses them, Eq. 79)."""
+        validate_velocity_feedback(config)
+        return cls(mass, inertia, config.kp, config.kd)
 
     def _calc(self, context, output: BasicVector) -> None:
         q_BD = error_dual_quaternion(self._pose.Eval(context), self._q_DI.Eval(context))

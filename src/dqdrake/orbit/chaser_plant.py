@@ -3,9 +3,12 @@
 The plant integrates the Newton-Euler equations of a free body in Drake's world frame, which is
 the inertial frame I; the body frame B has its origin at the centre of mass. Uniform gravity is
 off: orbital gravity, J2 and gravity gradient enter as applied dual forces.
+
+:class:`RigidBody` is the body's configuration (a scenario's ``body:`` section); this module is
+loaded by ``yaml_load_typed``, so its annotations are real types.
 """
 
-from __future__ import annotations
+import dataclasses as dc
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -13,7 +16,7 @@ from pydrake.math import RotationMatrix
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.multibody.tree import BodyIndex, RotationalInertia, SpatialInertia
-from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 
 from dqdrake.algebra import (
     check_mass_properties,
@@ -21,6 +24,31 @@ from dqdrake.algebra import (
     dq_translation_in_parent,
     quat_to_rotation,
 )
+from dqdrake.scenario.fields import ScenarioError, positive
+from dqdrake.systems import set_initial_plant_state
+
+
+@dc.dataclass
+class RigidBody:
+    """Mass [kg] and inertia [kg m^2] about the centre of mass in body axes: a 3x3 matrix, or
+    the three principal moments when the body axes are principal."""
+
+    mass: float = 1.0
+    inertia: np.ndarray = dc.field(default_factory=lambda: np.eye(3))
+
+
+def validate_rigid_body(body: RigidBody, where: str = "body") -> RigidBody:
+    """Check the mass and inertia (positive definite, physical); returns ``body`` with the
+    inertia as a 3x3 array."""
+    positive(body.mass, f"{where}.mass")
+    inertia = np.asarray(body.inertia, dtype=float)
+    if inertia.shape == (3,):
+        inertia = np.diag(inertia)
+    try:
+        body.inertia = check_mass_properties(body.mass, inertia, name=f"{where}.inertia")
+    except ValueError as error:
+        raise ScenarioError(str(error)) from None
+    return body
 
 
 def free_body_pose(x: np.ndarray) -> np.ndarray:
@@ -134,9 +162,20 @@ class ChaserPlant(Diagram):
 
     ``pose`` and ``dual_velocity`` depend on state only, so a controller may close the loop
     around this plant directly.
+
+    With ``q_BI_0`` (8) and ``w_BI_B_0`` (6) the plant starts there in every context a
+    Simulator initialises (an initialization event of the MultibodyPlant); without them it
+    starts at the identity pose at rest.
     """
 
-    def __init__(self, mass: float, inertia: np.ndarray, name: str = "chaser") -> None:
+    def __init__(
+        self,
+        mass: float,
+        inertia: np.ndarray,
+        name: str = "chaser",
+        q_BI_0: np.ndarray | None = None,
+        w_BI_B_0: np.ndarray | None = None,
+    ) -> None:
         super().__init__()
         I = check_mass_properties(mass, inertia)
         builder = DiagramBuilder()
@@ -151,6 +190,10 @@ class ChaserPlant(Diagram):
             ),
         )
         plant.Finalize()
+        if (q_BI_0 is None) != (w_BI_B_0 is None):
+            raise ValueError("give both q_BI_0 and w_BI_B_0 (the initial state), or neither")
+        if q_BI_0 is not None:
+            set_initial_plant_state(plant, dq_to_free_body_state(q_BI_0, w_BI_B_0))
         to_dq = builder.AddNamedSystem("dual_quaternion_state", FreeBodyDualQuaternionState())
         forces = builder.AddNamedSystem(
             "dual_force_to_spatial_force", BodyDualForceToSpatialForce(body.index())
@@ -169,9 +212,14 @@ class ChaserPlant(Diagram):
         self.mass = float(mass)
         self.inertia = I
 
-    def set_pose_and_dual_velocity(
-        self, root_context: Context, q_BI: np.ndarray, w_BI_B: np.ndarray
-    ) -> None:
-        """Set the state from q_BI (8, unit) and w^B_{B/I} (6) in a context of the root diagram."""
-        plant_context = self.plant.GetMyMutableContextFromRoot(root_context)
-        self.plant.SetPositionsAndVelocities(plant_context, dq_to_free_body_state(q_BI, w_BI_B))
+    @classmethod
+    def from_config(
+        cls,
+        body: RigidBody,
+        name: str = "chaser",
+        q_BI_0: np.ndarray | None = None,
+        w_BI_B_0: np.ndarray | None = None,
+    ) -> "ChaserPlant":
+        """The plant of a :class:`RigidBody` configuration (validated here)."""
+        validate_rigid_body(body)
+        return cls(body.mass, body.inertia, name, q_BI_0, w_BI_B_0)

@@ -78,3 +78,4 @@ def _rot_x(angle: float) -> np.ndarray:
 
 MOLNIYA = OrbitalElements.from_perigee_altitude(813.2e3, 0.7, 63.4, 329.6, 270.0, 180.0)
 GEO = OrbitalElements.from_perigee_altitude(35786e3, 0.0, 0.0, 0.0, 0.0, 0.0)
+ORBITS = {"molniya": MOLNIYA, "geo": GEO}  # Table 2, by the name a scenario gives

@@ -1,12 +1,40 @@
-"""The orbital environment of Eq. (72) as a system feeding the chaser plant."""
+"""The orbital environment of Eq. (72) as a system feeding the chaser plant.
 
-from __future__ import annotations
+:class:`OrbitalEnvironmentConfig` is its configuration (a scenario's ``environment:``
+section); this module is loaded by ``yaml_load_typed``, so its annotations are real types.
+"""
+
+import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from dqdrake.algebra import dq_translation_in_parent, dual_inertia_matrix
 from dqdrake.dynamics.environment import _environment_dual_force, disturbance
+from dqdrake.scenario.fields import vector
+
+
+@dc.dataclass
+class OrbitalEnvironmentConfig:
+    """Eq. (72) on the chaser: each term switchable, f_d = [f_d, tau_d] in body axes [N, N m].
+
+    ``known``: the Chapter 3 controllers cancel these forces (their assumption iii); their
+    output is the total dual force and the control is f_c = f^B - (known environment).
+    """
+
+    gravity: bool = True
+    j2: bool = True
+    gravity_gradient: bool = True
+    f_d: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
+    known: bool = True
+
+
+def validate_environment(
+    e: OrbitalEnvironmentConfig, where: str = "environment"
+) -> OrbitalEnvironmentConfig:
+    """Check the disturbance (6 finite numbers); returns ``e`` with f_d as a numpy array."""
+    e.f_d = vector(e.f_d, 6, f"{where}.f_d")
+    return e
 
 
 class OrbitalEnvironment(LeafSystem):
@@ -40,6 +68,22 @@ class OrbitalEnvironment(LeafSystem):
         self._f_d = None if f_d is None else disturbance(f_d)
         self._pose = self.DeclareVectorInputPort("pose", 8)
         self.DeclareVectorOutputPort("dual_force", 6, self._calc)
+
+    @classmethod
+    def from_config(
+        cls, config: OrbitalEnvironmentConfig, mass: float, inertia: np.ndarray
+    ) -> "OrbitalEnvironment":
+        """The environment of an :class:`OrbitalEnvironmentConfig` on a body of this mass and
+        inertia."""
+        validate_environment(config)
+        return cls(
+            mass,
+            inertia,
+            gravity=config.gravity,
+            j2=config.j2,
+            gravity_gradient=config.gravity_gradient,
+            f_d=config.f_d,
+        )
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         q_BI = self._pose.Eval(context)

@@ -1,10 +1,14 @@
-"""The target in orbit and a desired frame moving relative to it (seed §3.3.2)."""
+"""The target in orbit and a desired frame moving relative to it (seed §3.3.2).
 
-from __future__ import annotations
+The relative motions (:class:`Ellipse`, :class:`ApproachCircumnavigateDock`,
+:class:`TriangleWaveIdentification`) and :class:`OrbitalReference` are configurations as well
+as models (a scenario's ``reference: !OrbitalReference`` section); this module is loaded by
+``yaml_load_typed``, so its annotations are real types.
+"""
 
 import dataclasses as dc
 import math
-from typing import NamedTuple, Protocol
+from typing import NamedTuple, Protocol, Union
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -19,6 +23,7 @@ from dqdrake.algebra import (
     six_to_dq,
 )
 from dqdrake.dynamics.environment import gravity_acceleration, j2_acceleration
+from dqdrake.orbit.elements import ORBITS
 from dqdrake.orbit.target_frame import (
     desired_dual_acceleration,
     desired_dual_velocity,
@@ -26,43 +31,49 @@ from dqdrake.orbit.target_frame import (
     relative_dual_velocity_in_parent,
     target_dual_acceleration,
     target_dual_velocity,
+    target_frame_pose,
 )
+from dqdrake.scenario.fields import one_of, positive, unit_quaternion, vector
+
+Motion = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
 class RelativeMotion(Protocol):
-    """Motion of D relative to T in T coordinates: (omega, alpha, v, a) of D at time t."""
+    """Motion of D relative to T in T coordinates: (omega, alpha, v, a) of D at time t, for a
+    target whose orbit has mean motion n [rad/s]."""
 
-    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
+    def motion(self, t: float, n: float) -> Motion: ...
 
 
-@dc.dataclass(frozen=True)
-class EllipseMotion:
-    """§3.3.2: omega^T_D/T = [0, 0, n], v^T_D/T = [-a_e n sin nt, b_e n cos nt, 0].
+@dc.dataclass
+class Ellipse:
+    """§3.3.2: omega^T_D/T = [0, 0, n], v^T_D/T = [-a_e n sin nt, b_e n cos nt, 0] at the
+    target's mean motion n.
 
     Started at r^T_D/T(0) = [a_e, 0, 0], D's origin traces the ellipse with semi-axes a_e
-    along I_T and b_e along J_T.
+    along I_T and b_e along J_T [m].
     """
 
-    a_e: float
-    b_e: float
-    n: float
+    a_e: float = 10.0
+    b_e: float = 20.0
 
-    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        c, s = math.cos(self.n * t), math.sin(self.n * t)
-        n = self.n
+    def motion(self, t: float, n: float) -> Motion:
+        c, s = math.cos(n * t), math.sin(n * t)
         omega = np.array([0.0, 0.0, n])
         v = np.array([-self.a_e * n * s, self.b_e * n * c, 0.0])
         a = np.array([-self.a_e * n * n * c, -self.b_e * n * n * s, 0.0])
         return omega, np.zeros(3), v, a
 
 
-@dc.dataclass(frozen=True)
+@dc.dataclass
 class ApproachCircumnavigateDock:
-    """§5.3.1's three phases of D relative to T (T coordinates), starting at [0, -start, 0]:
+    """§5.3.1's three phases of D relative to T (T coordinates), starting at [0, -start, 0]
+    [m, m/s]:
 
     1. approach along J_T from -start to -radius at ``speed``;
-    2. one full circle of ``radius`` in the J_T-K_T plane, omega^T_D/T = [-n, 0, 0], D
-       turning with the circle (v = omega x r, so it keeps pointing at the target);
+    2. one full circle of ``radius`` in the J_T-K_T plane at the target's mean motion n,
+       omega^T_D/T = [-n, 0, 0], D turning with the circle (v = omega x r, so it keeps
+       pointing at the target);
     3. docking along J_T from -radius to -dock_end at ``speed``.
 
     The seed writes phase 2's velocity as [0, -a_e n sin(nt), b_e n cos(nt)]; started where
@@ -70,25 +81,24 @@ class ApproachCircumnavigateDock:
     the sign that omega = [-n, 0, 0] implies.
     """
 
-    n: float
     start: float = 30.0
     radius: float = 20.0
     speed: float = 0.025
     dock_end: float = 0.0
 
-    @property
-    def phase_ends(self) -> tuple[float, float, float]:
+    def phase_ends(self, n: float) -> tuple[float, float, float]:
+        """When the approach, the circle and the docking end [s], at mean motion n."""
         t1 = (self.start - self.radius) / self.speed
-        t2 = t1 + 2.0 * math.pi / self.n
+        t2 = t1 + 2.0 * math.pi / n
         return t1, t2, t2 + (self.radius - self.dock_end) / self.speed
 
-    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        t1, t2, t3 = self.phase_ends
+    def motion(self, t: float, n: float) -> Motion:
+        t1, t2, t3 = self.phase_ends(n)
         zero = np.zeros(3)
         if t < t1 or (t2 <= t < t3):
             return zero, zero, np.array([0.0, self.speed, 0.0]), zero
         if t1 <= t < t2:
-            n, R = self.n, self.radius
+            R = self.radius
             c, s = math.cos(n * (t - t1)), math.sin(n * (t - t1))
             v = np.array([0.0, R * n * s, R * n * c])
             a = np.array([0.0, R * n * n * c, -R * n * n * s])
@@ -109,7 +119,7 @@ def triangle_wave(t: float, period: float, amplitude: float) -> tuple[float, flo
     return -amplitude + slope * (t - 3 * period / 4), slope
 
 
-@dc.dataclass(frozen=True)
+@dc.dataclass
 class TriangleWaveIdentification:
     """A §5.3.2 identification manoeuvre of D about T's origin: trains of triangle waves.
 
@@ -141,7 +151,8 @@ class TriangleWaveIdentification:
     def duration(self) -> float:
         return self.v_segment + 3 * self.rounds * self.omega_segment
 
-    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def motion(self, t: float, n: float) -> Motion:
+        """The waves at time t (they do not depend on the mean motion n)."""
         omega, alpha, v, a = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
         if 0.0 <= t < self.v_segment:
             period = self.v_segment / self.v_periods
@@ -156,6 +167,35 @@ class TriangleWaveIdentification:
                 self.omega_amplitude,
             )
         return omega, alpha, v, a
+
+
+@dc.dataclass
+class OrbitalReference:
+    """Target in a Table 2 orbit (``molniya`` or ``geo``), propagated under gravity (+ J2);
+    D starts at q_DT_0, r^T_D/T(0) = r_DT_T_0 [m] and moves relative to T."""
+
+    orbit: str = "molniya"
+    j2: bool = True
+    q_DT_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    r_DT_T_0: np.ndarray = dc.field(default_factory=lambda: np.array([10.0, 0.0, 0.0]))
+    relative_motion: Union[  # noqa: UP007
+        Ellipse, ApproachCircumnavigateDock, TriangleWaveIdentification
+    ] = dc.field(default_factory=Ellipse)
+
+
+def validate_orbital_reference(r: OrbitalReference, where: str = "reference") -> OrbitalReference:
+    """Check every field (a known orbit, q_DT_0 unit, the motion's sizes positive); returns
+    ``r`` with numpy arrays and q_DT_0 normalised."""
+    one_of(r.orbit, ORBITS, f"{where}.orbit")
+    r.q_DT_0 = unit_quaternion(r.q_DT_0, f"{where}.q_DT_0")
+    r.r_DT_T_0 = vector(r.r_DT_T_0, 3, f"{where}.r_DT_T_0")
+    for field in dc.fields(r.relative_motion):
+        positive(
+            getattr(r.relative_motion, field.name),
+            f"{where}.relative_motion.{field.name}",
+            allow_zero=field.name == "dock_end",
+        )
+    return r
 
 
 class _Frames(NamedTuple):
@@ -191,7 +231,9 @@ class TargetReference(LeafSystem):
     twice, and within a Runge-Kutta step the two copies disagree by ~h^2 |omega|^2 |r| (tens
     of metres for a 2 s step at a Molniya perigee), which the controller turns into
     trial-stage forces that stall the step-size control. q_DT integrates Eq. (50) with the
-    relative motion. The constructor takes the initial poses q_TI and q_DT (8 each).
+    relative motion. The constructor takes the initial poses q_TI and q_DT (8 each) and the
+    mean motion n [rad/s] that the relative motion is timed by (:meth:`from_config` builds it
+    from an :class:`OrbitalReference`).
 
     ``pose`` is q_DI = q_TI q_DT, ``dual_velocity`` w^D_D/I
     (Eq. 86), ``dual_acceleration`` its derivative (Eq. 87), ``target_pose`` q_TI,
@@ -206,11 +248,13 @@ class TargetReference(LeafSystem):
         q_TI: np.ndarray,
         q_DT: np.ndarray,
         relative_motion: RelativeMotion,
+        mean_motion: float,
         j2: bool = True,
     ) -> None:
         super().__init__()
         self._motion = relative_motion
         self._j2 = j2
+        self._n = float(mean_motion)
         x0 = np.concatenate((r_TI_I, v_TI_I, q_TI[:4], q_DT))
         self.DeclareContinuousState(BasicVector(x0))
         prerequisites = {self.xc_ticket(), self.time_ticket()}
@@ -262,6 +306,24 @@ class TargetReference(LeafSystem):
             prerequisites_of_calc=prerequisites,
         )
 
+    @classmethod
+    def from_config(cls, config: OrbitalReference) -> "TargetReference":
+        """The target and desired frames of an :class:`OrbitalReference` (validated here):
+        the target starts at the orbit's Table 2 state, T as the frame of its position and
+        angular momentum (§3.3.2), D at q_DT_0 in T, timed by the orbit's mean motion."""
+        validate_orbital_reference(config)
+        elements = ORBITS[config.orbit]
+        r, v = elements.to_state()
+        return cls(
+            r,
+            v,
+            target_frame_pose(r, v),
+            dq_from_pose(config.q_DT_0, r_I=config.r_DT_T_0),
+            config.relative_motion,
+            elements.mean_motion(),
+            j2=config.j2,
+        )
+
     @staticmethod
     def _calc_poses(context: Context):
         """(r_TI_I, v_TI_I, q_TI, q_DT, q_DI): q_TI's attitude from Eq. (50), its translation
@@ -275,7 +337,7 @@ class TargetReference(LeafSystem):
 
     def _calc_frames(self, context: Context) -> _Frames:
         r, v, _, q_DT, q_DI = self._poses.Eval(context)
-        omega, alpha, v_rel, a_rel = self._motion.motion(context.get_time())
+        omega, alpha, v_rel, a_rel = self._motion.motion(context.get_time(), self._n)
         r_DT_T = dq_translation_in_parent(q_DT)
         w_TI_I = target_dual_velocity(r, v)
         w_DT_T = relative_dual_velocity_in_parent(r_DT_T, omega, v_rel)

@@ -1,8 +1,12 @@
 """Pose sensors: VICON (attitude and position in I), the vision system (pose relative to a
 target frame T fixed in I), or a relative-navigation sensor (§4.6 Table 3, §4.7, §6.2 items
-5-6): samples with additive white Gaussian noise, the quaternion renormalised."""
+5-6): samples with additive white Gaussian noise, the quaternion renormalised.
 
-from __future__ import annotations
+:class:`PoseSensorConfig` is the sensor's configuration (a scenario's ``pose_sensor:``
+section); this module is loaded by ``yaml_load_typed``, so its annotations are real types.
+"""
+
+import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.framework import Context
@@ -14,10 +18,33 @@ from dqdrake.algebra import (
     dq_translation_in_body,
     dq_translation_in_parent,
 )
+from dqdrake.scenario.fields import one_of, positive
 from dqdrake.sensors.sampled_sensor import SampledSensor
 from dqdrake.sensors.sampling import sample_noise
 
 POSITION_FRAMES = ("parent", "body")
+
+
+@dc.dataclass
+class PoseSensorConfig:
+    """Attitude and position samples at ``rate_hz`` with AWGN: ``sigma_q`` per quaternion
+    component (renormalised), ``sigma_r`` [m] per position component, in ``position_frame``
+    coordinates: "parent" (r^I_B/I; the bench, VICON) or "body" (r^B_B/D; §4.7). In a closed
+    loop the sensor measures q_BD."""
+
+    rate_hz: float = 10.0
+    sigma_q: float = 1e-3
+    sigma_r: float = 1.58e-3
+    position_frame: str = "parent"
+
+
+def validate_pose_sensor(p: PoseSensorConfig, where: str = "pose_sensor") -> PoseSensorConfig:
+    """Check every field of a :class:`PoseSensorConfig`; returns ``p``."""
+    positive(p.rate_hz, f"{where}.rate_hz")
+    positive(p.sigma_q, f"{where}.sigma_q", allow_zero=True)
+    positive(p.sigma_r, f"{where}.sigma_r", allow_zero=True)
+    one_of(p.position_frame, POSITION_FRAMES, f"{where}.position_frame")
+    return p
 
 
 class PoseSensor(SampledSensor):
@@ -77,6 +104,19 @@ class PoseSensor(SampledSensor):
         self.declare_measurement(7, z_0=np.array([1.0, 0, 0, 0, 0, 0, 0]))
         self.declare_output("pose_measurement", 8, self._to_dual_quaternion)
         self.declare_output("attitude_position_measurement", 7, self._to_parent_position)
+
+    @classmethod
+    def from_config(cls, config: PoseSensorConfig, seed: int, stream: int = 0) -> "PoseSensor":
+        """The sensor of a :class:`PoseSensorConfig`, its noise seeded by (seed, stream)."""
+        validate_pose_sensor(config)
+        return cls(
+            config.rate_hz,
+            config.sigma_q,
+            config.sigma_r,
+            seed,
+            stream,
+            config.position_frame,
+        )
 
     def measure(self, context: Context, k: int) -> np.ndarray:
         """[q_m (4), r_m (3) in the noise frame]."""

@@ -1,4 +1,5 @@
-"""Integration-accuracy check of a closed loop: the same scenario at its accuracy and a tighter one."""
+"""Integration-accuracy check of a closed loop: the same scenario at its accuracy and at a
+tighter one."""
 
 from __future__ import annotations
 

@@ -8,7 +8,8 @@ import numpy as np
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.analysis.identification import min_singular_value
 from dqdrake.analysis.metrics import steady_state_metrics
-from dqdrake.scenario.schema import InertiaFree, Scenario
+from dqdrake.control.inertia_free_tracker import InertiaFree
+from dqdrake.kinds.closed_loop.schema import Scenario
 
 IDENTIFIED_THRESHOLD = 1e-3
 INERTIA_NAMES = ("I11", "I12", "I13", "I22", "I23", "I33")
