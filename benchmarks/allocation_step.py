@@ -14,7 +14,7 @@ import numpy as np
 
 from dqdrake.algebra import quat_exp
 from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
-from dqdrake.allocation.vscmg import Cluster, VscmgAllocationConfig, allocate
+from dqdrake.allocation.vscmg import Cluster, VscmgAllocation, allocate
 from dqdrake.platform.parameters import PlatformParameters
 
 
@@ -38,13 +38,13 @@ def main() -> None:
     u = P @ (rng.uniform(0, 1, 12) * 1.5 * p.T_max)
     for solver in ("clp", "clarabel"):
         lp = ThrusterLp(p.thruster_directions, p.thruster_positions, 1.5 * p.T_max, solver=solver)
-        t = median_us(lp.solve, args.repeat, u, q)
+        t = median_us(lp.solve, args.repeat, u, q, lp.programs())
         print(f"thruster LP ({solver:>8}): median {t:6.1f} us")
     cluster = Cluster.from_parameters(p)
     state = (np.radians([183.25, 359.37, 124.90, 0]), np.array([188.2, 185.9, 187.6, 0.0]),
              np.array([0.01, -0.002, 0.05]), np.array([0.01, 0.02, -0.03]))  # fmt: skip
     for mode in ("vscmg", "cmg"):
-        config = VscmgAllocationConfig(mode=mode, operational=(True, True, True, False))
+        config = VscmgAllocation(mode=mode, operational=np.array([1.0, 1.0, 1.0, 0.0]))
         t = median_us(allocate, args.repeat, cluster, config, *state)
         print(f"VSCMG allocation ({mode:>5}): median {t:6.1f} us")
 

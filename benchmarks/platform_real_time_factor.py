@@ -16,22 +16,22 @@ import time
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
-from dqdrake.platform.parameters import RPM
-from dqdrake.platform.platform_system import PlatformPlant
+from dqdrake.platform import PlatformInitialState, PlatformPlant
 
 
 def real_time_factor(configuration: str, time_step: float, duration: float) -> float:
-    platform = PlatformPlant(configuration=configuration, time_step=time_step)
+    initial = PlatformInitialState(
+        gamma_deg=np.array([183.25, 359.37, 124.90, 0.0]),
+        Omega_rpm=np.array([1797.0, 1775.0, 1791.0, 0.0]),
+    )
+    platform = PlatformPlant(configuration=configuration, time_step=time_step,
+                             initial_state=initial)  # fmt: skip
     context = platform.CreateDefaultContext()
     platform.GetInputPort("gimbal_rate_command").FixValue(context, np.radians([10, -10, 10, 0]))
     platform.GetInputPort("wheel_acceleration_command").FixValue(context, np.zeros(4))
     valves = np.zeros(12)
     valves[[0, 6]] = 1.0
     platform.GetInputPort("valve_command").FixValue(context, valves)
-    platform.set_vscmg_state(
-        context, np.radians([183.25, 359.37, 124.90, 0]), np.zeros(4),
-        np.array([1797.0, 1775.0, 1791.0, 0.0]) * RPM,
-    )  # fmt: skip
     simulator = Simulator(platform, context)
     simulator.Initialize()
     start = time.perf_counter()

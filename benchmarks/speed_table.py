@@ -63,7 +63,7 @@ def component_medians(repeat: int) -> dict[str, float]:
     from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_exp
     from dqdrake.allocation.pwm import duty_cycle, schmitt
     from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
-    from dqdrake.allocation.vscmg import Cluster, VscmgAllocationConfig, allocate
+    from dqdrake.allocation.vscmg import Cluster, VscmgAllocation, allocate
     from dqdrake.control.inertia_free import (
         EnvironmentModel,
         InertiaFreeGains,
@@ -109,8 +109,9 @@ def component_medians(repeat: int) -> dict[str, float]:
     P = allocation_matrix(p.thruster_directions, p.thruster_positions, q_SI)
     u = P @ (rng.uniform(0, 1, 12) * 1.5 * p.T_max)
     lp = ThrusterLp(p.thruster_directions, p.thruster_positions, 1.5 * p.T_max)
+    programs = lp.programs()
     cluster = Cluster.from_parameters(p)
-    config = VscmgAllocationConfig(operational=(True, True, True, False))
+    config = VscmgAllocation(operational=np.array([1.0, 1.0, 1.0, 0.0]))
     vscmg_state = (np.radians([183.25, 359.37, 124.90, 0]), np.array([188.2, 185.9, 187.6, 0.0]),
                    np.array([0.01, -0.002, 0.05]), np.array([0.01, 0.02, -0.03]))  # fmt: skip
     T = rng.uniform(0.0, 1.2, 12) * p.T_max
@@ -127,7 +128,7 @@ def component_medians(repeat: int) -> dict[str, float]:
         "inertia-free controller: terms, force, adaptation (100 Hz)": median_us(
             controller_step, repeat
         ),
-        "thruster LP solve, Clp (100 Hz)": median_us(lambda: lp.solve(u, q_SI), repeat),
+        "thruster LP solve, Clp (100 Hz)": median_us(lambda: lp.solve(u, q_SI, programs), repeat),
         "VSCMG allocation, VSCMG mode (100 Hz)": median_us(
             lambda: allocate(cluster, config, *vscmg_state), repeat
         ),

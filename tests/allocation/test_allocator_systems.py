@@ -6,7 +6,7 @@ import pytest
 
 from dqdrake.allocation.allocator_systems import ThrusterAllocator, VscmgAllocator
 from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
-from dqdrake.allocation.vscmg import Cluster, VscmgAllocationConfig, allocate
+from dqdrake.allocation.vscmg import Cluster, VscmgAllocation, allocate
 from dqdrake.platform.parameters import PlatformParameters
 
 P0 = PlatformParameters()
@@ -19,7 +19,7 @@ def step(system, context):
 
 
 def test_vscmg_allocator_holds_the_core_commands():
-    config = VscmgAllocationConfig(operational=(True, True, True, False))
+    config = VscmgAllocation(operational=np.array([1.0, 1.0, 1.0, 0.0]))
     system = VscmgAllocator(CLUSTER, config)
     context = system.CreateDefaultContext()
     inputs = {
@@ -55,8 +55,9 @@ def test_vscmg_allocator_holds_the_core_commands():
 
 def test_deadzone_compensation_issues_pulses_whose_mean_is_the_core_command():
     deadzone = P0.gimbal_rate_deadzone
-    config = VscmgAllocationConfig(
-        operational=(True, True, True, False), deadzone_compensation=deadzone
+    config = VscmgAllocation(
+        operational=np.array([1.0, 1.0, 1.0, 0.0]),
+        deadzone_compensation_deg_s=np.degrees(deadzone),
     )
     system = VscmgAllocator(CLUSTER, config)
     context = system.CreateDefaultContext()

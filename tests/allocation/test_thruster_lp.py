@@ -27,13 +27,14 @@ def random_attitude(rng):
 @pytest.mark.parametrize("solver", ["clp", "clarabel"])
 def test_random_feasible_instances_match_highs(solver):
     lp = make(solver=solver)
+    programs = lp.programs()  # one workspace for every solve, as a system's context has
     rng = np.random.default_rng(0)
     n = 1000 if solver == "clp" else 200
     for _ in range(n):
         q = random_attitude(rng)
         P = allocation_matrix(P0.thruster_directions, P0.thruster_positions, q)
         u = P @ (rng.uniform(0, 1, 12) * T_LP)  # feasible by construction
-        result = lp.solve(u, q)
+        result = lp.solve(u, q, programs)
         assert result.feasible
         T = result.T
         tol = 1e-9 if solver == "clp" else 1e-7
@@ -54,7 +55,8 @@ def test_infeasible_instances_take_the_policy_path():
     q = np.array([1.0, 0, 0, 0])
     u = np.array([100.0, 0, 0, 0, 0])  # 100 N: far beyond the thrusters
     stop = make("stop").solve(u, q)
-    assert not stop.feasible and np.all(stop.T == 0.0)
+    # No thrust: what is not produced is all of u.
+    assert not stop.feasible and np.all(stop.T == 0.0) and stop.violation == 100.0
     least = make("least_violation").solve(u, q)
     assert not least.feasible
     P = allocation_matrix(P0.thruster_directions, P0.thruster_positions, q)

@@ -11,8 +11,9 @@ from hypothesis import strategies as st
 
 from dqdrake.allocation.vscmg import (
     Cluster,
-    VscmgAllocationConfig,
+    VscmgAllocation,
     allocate,
+    check_vscmg_allocation,
     deadzone_pulses,
     steering_terms,
     torque_for_two_plus_one,
@@ -20,6 +21,7 @@ from dqdrake.allocation.vscmg import (
 from dqdrake.platform.parameters import PlatformParameters
 
 CLUSTER = Cluster.from_parameters(PlatformParameters())
+ALL_FOUR = np.ones(4)
 
 
 def random_case(rng):
@@ -39,7 +41,7 @@ def produced(case, a, config):
 @pytest.mark.parametrize("mode", ["vscmg", "rw", "cmg"])
 def test_commands_reproduce_the_requested_moment(mode):
     # CMG mode with alpha_0 = 0 is the exact pseudo-inverse; its robust form is checked below.
-    config = VscmgAllocationConfig(mode=mode, alpha_0=0.0)
+    config = VscmgAllocation(operational=ALL_FOUR, mode=mode, alpha_0=0.0)
     rng = np.random.default_rng(0)
     for _ in range(200):
         case = random_case(rng)
@@ -58,7 +60,7 @@ def test_singularity_robust_cmg_steering_trades_torque_error_for_bounded_rates()
     # Away from singularity (alpha = alpha_0 exp(-mu det(C C^T)) small) the moment error is
     # small; at the singular gamma = pi/2 the exact pseudo-inverse's rates blow up, the robust
     # ones stay bounded (Eqs. 227-230).
-    config = VscmgAllocationConfig(mode="cmg")
+    config = VscmgAllocation(operational=ALL_FOUR, mode="cmg")
     rng = np.random.default_rng(1)
     for _ in range(50):
         case = random_case(rng)
@@ -84,7 +86,7 @@ def test_singularity_robust_cmg_steering_trades_torque_error_for_bounded_rates()
 def test_wheel_accelerations_grow_as_the_gimbals_approach_a_singularity():
     # At gamma = pi/2 every transverse axis is -K_S: C loses rank and sigma_c grows; the
     # VSCMG weighting (Eq. 223) then moves the torque to the wheels.
-    config = VscmgAllocationConfig()
+    config = VscmgAllocation(operational=ALL_FOUR)
     tau = np.array([0.02, -0.01, 0.0])
     results = []
     for delta in (1.0, 0.3, 0.1, 0.03, 0.01):
@@ -96,7 +98,7 @@ def test_wheel_accelerations_grow_as_the_gimbals_approach_a_singularity():
 
 
 def test_equalization_decays_the_wheel_speed_spread_exponentially():
-    config = VscmgAllocationConfig(k2=0.5)
+    config = VscmgAllocation(operational=ALL_FOUR, k2=0.5)
     gamma, Omega = np.array([0.3, 1.0, 2.0, 4.0]), np.array([150.0, 200.0, 170.0, 220.0])
     dt, k2 = 1e-3, config.k2
 
@@ -112,7 +114,7 @@ def test_equalization_decays_the_wheel_speed_spread_exponentially():
 
 
 def test_a_non_operational_unit_gets_no_command_and_the_others_still_produce_the_moment():
-    config = VscmgAllocationConfig(operational=(True, True, True, False))
+    config = VscmgAllocation(operational=np.array([1.0, 1.0, 1.0, 0.0]))
     rng = np.random.default_rng(3)
     for _ in range(50):
         case = random_case(rng)
@@ -133,10 +135,10 @@ def test_two_plus_one_rule_keeps_only_the_vertical_inertial_torque():
 
 
 def test_bad_configuration_is_named():
-    with pytest.raises(ValueError, match="mode must be one of"):
-        VscmgAllocationConfig(mode="magic")
-    with pytest.raises(ValueError, match="operational"):
-        dc.replace(VscmgAllocationConfig(), operational=(False,) * 4)
+    with pytest.raises(ValueError, match="actuators.mode must be one of"):
+        check_vscmg_allocation(VscmgAllocation(mode="magic"))
+    with pytest.raises(ValueError, match="actuators.operational must be four 0/1 flags"):
+        check_vscmg_allocation(VscmgAllocation(operational=np.zeros(4)))
 
 
 @settings(max_examples=60, deadline=None)

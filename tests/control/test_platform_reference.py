@@ -12,18 +12,17 @@ from dqdrake.algebra import (
     quat_mul,
     quat_to_rotation,
 )
-from dqdrake.control.euler_reference import EulerSinusoid
 from dqdrake.control.platform_control import allocation_command, planar_pose_and_velocity
 from dqdrake.control.platform_reference import (
-    DelayedEulerSinusoid,
-    FivePhasePose,
+    EulerSinusoidReference,
+    FivePhasePoseReference,
     SteppedAttitude,
     reference_signals,
 )
 
 PROFILES = {
-    "delayed_sinusoid": DelayedEulerSinusoid(EulerSinusoid(), start=40.0),
-    "five_phase": FivePhasePose(),
+    "delayed_sinusoid": EulerSinusoidReference(start=40.0),
+    "five_phase": FivePhasePoseReference(),
 }
 
 
@@ -51,7 +50,7 @@ def test_dual_velocity_and_acceleration_match_finite_differences(name, t):
 
 
 def test_five_phases_follow_the_seed():
-    p = FivePhasePose()
+    p = FivePhasePoseReference()
     assert p.duration == 180.0
     np.testing.assert_allclose(p.phase_starts(), [20.0, 40.0, 100.0, 160.0])
 
@@ -78,7 +77,7 @@ def test_five_phases_follow_the_seed():
 
 
 def test_delayed_sinusoid_and_steps():
-    profile = DelayedEulerSinusoid(EulerSinusoid(), start=40.0)
+    profile = EulerSinusoidReference(start=40.0)
     assert profile(39.9)[0] == pytest.approx(np.zeros(3))
     np.testing.assert_allclose(profile(65.0)[0], np.radians([30.0, 0.0, 0.0]), atol=1e-12)
     steps = SteppedAttitude(

@@ -1,6 +1,6 @@
 """The platform's actuators: VSCMG servo tracking, deadzone and limits, non-operational
 units, thruster valves and forces, faults, the floor slope, the wheel speed limit, and the
-kinematic and IMU outputs."""
+kinematic and IMU outputs; the plant starts at its initial state from a default context."""
 
 import numpy as np
 import pytest
@@ -8,31 +8,42 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Sine
 
-from dqdrake.platform.actuators import ServoGains, ValveFault
-from dqdrake.platform.parameters import RPM, PlatformParameters
-from dqdrake.platform.platform_system import PlatformPlant
+from dqdrake.platform import (
+    FloorConfig,
+    PlatformInitialState,
+    PlatformParameters,
+    PlatformPlant,
+    ServoGains,
+    ValveFault,
+    wheel_over_speed,
+)
+from dqdrake.units import RPM
 
-OMEGA_0 = np.array([1797.0, 1775.0, 1791.0, 0.0]) * RPM  # §6.7.1
+OMEGA_0_RPM = np.array([1797.0, 1775.0, 1791.0, 0.0])  # §6.7.1
+OMEGA_0 = OMEGA_0_RPM * RPM
 GAMMA_0 = np.radians([183.25, 359.37, 124.90, 0.0])
+INITIAL = PlatformInitialState(gamma_deg=np.degrees(GAMMA_0), Omega_rpm=OMEGA_0_RPM)
 
 
 def make(configuration="3dof", rate=None, accel=None, valves=None, **kw):
-    platform = PlatformPlant(configuration=configuration, **kw)
-    context = platform.CreateDefaultContext()
+    """The plant at the §6.7.1 gimbal angles and wheel speeds, its commands fixed, and a
+    Simulator of it (its context starts at the initial state once initialised)."""
+    platform = PlatformPlant(configuration=configuration, initial_state=INITIAL, **kw)
+    simulator = Simulator(platform)
+    context = simulator.get_mutable_context()
     inputs = {"gimbal_rate_command": rate, "wheel_acceleration_command": accel}
     for name, value in inputs.items():
         platform.GetInputPort(name).FixValue(context, np.zeros(4) if value is None else value)
     platform.GetInputPort("valve_command").FixValue(
         context, np.zeros(12) if valves is None else valves
     )
-    platform.set_vscmg_state(context, GAMMA_0, np.zeros(4), OMEGA_0)
-    return platform, context
+    simulator.Initialize()
+    return platform, simulator
 
 
-def run(platform, context, t):
-    simulator = Simulator(platform, context)
+def run(simulator, t):
     simulator.AdvanceTo(t)
-    return simulator
+    return simulator.get_context()
 
 
 def test_gimbal_rate_step_is_tracked_at_the_servo_bandwidth():
@@ -40,10 +51,9 @@ def test_gimbal_rate_step_is_tracked_at_the_servo_bandwidth():
     # zeta = 0.7 settles (2%) in about 4 / (zeta omega_b) = 0.09 s; the wheels' gyroscopic
     # torques on the gimbals are rejected by the loop.
     command = np.radians([10.0, -10.0, 10.0, 0.0])
-    platform, context = make(rate=command)
-    run(platform, context, 0.01)
-    early = platform.GetOutputPort("gamma_dot").Eval(context).copy()
-    run(platform, context, 0.5)
+    platform, simulator = make(rate=command)
+    early = platform.GetOutputPort("gamma_dot").Eval(run(simulator, 0.01)).copy()
+    context = run(simulator, 0.5)
     late = platform.GetOutputPort("gamma_dot").Eval(context)
     assert np.all(np.abs(early[:3]) < 0.8 * np.abs(command[:3]))  # finite bandwidth
     np.testing.assert_allclose(late[:3], command[:3], rtol=0.01)
@@ -57,7 +67,7 @@ def test_gimbal_rate_sinusoid_inside_and_beyond_the_bandwidth(frequency_hz, low,
     # H(s) = (kd s + kp) / (s^2 + kd s + kp) from the commanded to the achieved rate: flat well
     # inside f_b = 10 Hz, rolling off as 2 zeta f_b / f above it (0.35 at 40 Hz; measured 0.36).
     builder = DiagramBuilder()
-    platform = builder.AddSystem(PlatformPlant(configuration="3dof"))
+    platform = builder.AddSystem(PlatformPlant(configuration="3dof", initial_state=INITIAL))
     amplitude = np.radians([20.0, 0.0, 0.0, 0.0])
     sine = builder.AddSystem(Sine(amplitude, np.full(4, 2 * np.pi * frequency_hz), np.zeros(4)))
     builder.Connect(sine.get_output_port(0), platform.GetInputPort("gimbal_rate_command"))
@@ -67,7 +77,6 @@ def test_gimbal_rate_sinusoid_inside_and_beyond_the_bandwidth(frequency_hz, low,
     sub = platform.GetMyMutableContextFromRoot(context)
     platform.GetInputPort("wheel_acceleration_command").FixValue(sub, np.zeros(4))
     platform.GetInputPort("valve_command").FixValue(sub, np.zeros(12))
-    platform.set_vscmg_state(sub, GAMMA_0, np.zeros(4), OMEGA_0)
     Simulator(diagram, context).AdvanceTo(2.0)
     data = log.FindLog(context)
     t, rate = data.sample_times(), data.data()[0]
@@ -78,14 +87,15 @@ def test_gimbal_rate_sinusoid_inside_and_beyond_the_bandwidth(frequency_hz, low,
 
 
 def test_deadzone_limits_and_a_non_operational_unit():
-    platform, context = make(
+    platform, simulator = make(
         rate=np.radians([3.0, 40.0, -10.0, 10.0]),
         accel=np.array([100.0, -100.0, 10.0, 10.0]),
         operational=(True, True, True, False),
     )
+    context = simulator.get_context()
     applied = platform.GetOutputPort("gimbal_rate_command_applied").Eval(context)
     np.testing.assert_allclose(applied, np.radians([0.0, 25.0, -10.0, 0.0]))
-    run(platform, context, 1.0)
+    run(simulator, 1.0)
     rate = platform.GetOutputPort("gamma_dot").Eval(context)
     Omega = platform.GetOutputPort("Omega").Eval(context)
     np.testing.assert_allclose(rate, np.radians([0.0, 25.0, -10.0, 0.0]), atol=np.radians(0.1))
@@ -93,13 +103,19 @@ def test_deadzone_limits_and_a_non_operational_unit():
     np.testing.assert_allclose(Omega - OMEGA_0, [74.0, -74.0, 10.0, 0.0], atol=0.5)
 
 
-def test_a_wheel_over_its_speed_limit_stops_the_run():
-    platform, context = make(accel=np.array([74.0, 0.0, 0.0, 0.0]))
-    assert platform.limit_violation(context) is None
+def test_a_wheel_over_its_speed_limit_is_the_reason_to_stop():
+    platform, simulator = make(accel=np.array([74.0, 0.0, 0.0, 0.0]))
+    limit = PlatformParameters().wheel_speed_limit
+
+    def reason():
+        context = simulator.get_context()
+        Omega = platform.GetOutputPort("Omega").Eval(context)
+        return wheel_over_speed(Omega, limit, context.get_time())
+
+    assert reason() is None
     # From 1797 rpm at 74 rad/s^2, 3500 rpm is reached after (3500 - 1797) rpm / 74 = 2.4 s.
-    run(platform, context, 2.5)
-    reason = platform.limit_violation(context)
-    assert reason is not None and reason.startswith("wheel 1 over speed at t=2.50 s")
+    run(simulator, 2.5)
+    assert reason() is not None and reason().startswith("wheel 1 over speed at t=2.50 s")
 
 
 def test_valve_lag_and_thrust_and_the_torque_it_produces():
@@ -108,8 +124,8 @@ def test_valve_lag_and_thrust_and_the_torque_it_produces():
     p = PlatformParameters(g=0.0)
     valves = np.zeros(12)
     valves[7] = 1.0
-    platform, context = make(valves=valves, parameters=p)
-    run(platform, context, 0.033)
+    platform, simulator = make(valves=valves, parameters=p)
+    context = run(simulator, 0.033)
     T = platform.GetOutputPort("thrust").Eval(context)
     # At a step instant, the mean of 1 - exp(-t / tau) over the coming 1 ms step (tau = 33.3
     # ms for thruster 8).
@@ -120,7 +136,7 @@ def test_valve_lag_and_thrust_and_the_torque_it_produces():
     wrench = platform.GetOutputPort("thruster_force_torque_S").Eval(context)
     np.testing.assert_allclose(wrench[:3], [0, 0, T[7]])
     np.testing.assert_allclose(wrench[3:], np.cross(p.thruster_positions[7], [0, 0, T[7]]))
-    run(platform, context, 1.0)
+    run(simulator, 1.0)
     omega = platform.GetOutputPort("omega_SI_S").Eval(context)
     # tau = r8 x [0, 0, T] = T [-0.002, 0.483, 0]: a pitch (J_S) rate. Its impulse over 1 s,
     # less the valve's rise, over the J_S moment of inertia (the wheels' gyroscopic coupling
@@ -132,17 +148,15 @@ def test_valve_lag_and_thrust_and_the_torque_it_produces():
 
 def test_stuck_closed_valve():
     valves = np.ones(12)
-    platform, context = make(valves=valves, valve_faults=[ValveFault(12, 0.0, 0.5)])
-    run(platform, context, 0.4)
-    assert platform.GetOutputPort("thrust").Eval(context)[11] == 0.0
-    run(platform, context, 0.8)
-    assert platform.GetOutputPort("thrust").Eval(context)[11] > 0.9 * 1.1 * 5.23
+    platform, simulator = make(valves=valves, valve_faults=[ValveFault(12, 0.0, 0.5)])
+    assert platform.GetOutputPort("thrust").Eval(run(simulator, 0.4))[11] == 0.0
+    assert platform.GetOutputPort("thrust").Eval(run(simulator, 0.8))[11] > 0.9 * 1.1 * 5.23
 
 
 def test_constant_floor_slope_pushes_the_platform_downhill():
     # 2+1-DOF at rest on a slope f_x = 1e-3: CR accelerates at g f_x / sqrt(1 + f_x^2) along x.
-    platform, context = make("2+1dof", slope=(1e-3, 0.0))
-    run(platform, context, 2.0)
+    platform, simulator = make("2+1dof", floor=FloorConfig(slope=np.array([1e-3, 0.0])))
+    context = run(simulator, 2.0)
     v = platform.GetOutputPort("v_CR_I_I").Eval(context)
     assert v[0] == pytest.approx(9.8e-3 / np.hypot(1, 1e-3) * 2.0, rel=1e-3)
     assert abs(v[1]) < 1e-6
@@ -152,15 +166,16 @@ def test_slope_map_is_interpolated():
     x = np.array([-1.0, 1.0])
     y = np.array([-1.0, 1.0])
     fx = np.array([[0.0, 2e-3], [0.0, 2e-3]])  # f_x rises from 0 to 2e-3 along x
-    platform, _ = make("2+1dof", slope_map=(x, y, fx, np.zeros((2, 2))))
-    floor = platform.GetSubsystemByName("floor_slope")
-    np.testing.assert_allclose(floor.slope_at(0.0, 0.3), [1e-3, 0.0])
-    np.testing.assert_allclose(floor.slope_at(5.0, 0.0), [2e-3, 0.0])
+    floor = FloorConfig(map_x=x, map_y=y, map_f_x=fx, map_f_y=np.zeros((2, 2)))
+    platform, _ = make("2+1dof", floor=floor)
+    slope = platform.GetSubsystemByName("floor_slope")
+    np.testing.assert_allclose(slope.slope_at(0.0, 0.3), [1e-3, 0.0])
+    np.testing.assert_allclose(slope.slope_at(5.0, 0.0), [2e-3, 0.0])
 
 
 def test_kinematic_and_imu_outputs_at_rest():
-    platform, context = make("5dof")
-    run(platform, context, 0.01)
+    platform, simulator = make("5dof")
+    context = run(simulator, 0.01)
     np.testing.assert_allclose(
         platform.GetOutputPort("q_SI").Eval(context), [1, 0, 0, 0], atol=1e-6
     )
@@ -177,12 +192,11 @@ def test_kinematic_and_imu_outputs_at_rest():
 
 
 def test_servo_gains_are_configurable():
-    fast, ctx_fast = make(
+    fast, sim_fast = make(
         rate=np.radians([10.0, 0, 0, 0]), servo=ServoGains(gimbal_bandwidth_hz=40)
     )
-    slow, ctx_slow = make(rate=np.radians([10.0, 0, 0, 0]), servo=ServoGains(gimbal_bandwidth_hz=5))
-    run(fast, ctx_fast, 0.02)
-    run(slow, ctx_slow, 0.02)
+    slow, sim_slow = make(rate=np.radians([10.0, 0, 0, 0]), servo=ServoGains(gimbal_bandwidth_hz=5))
+    ctx_fast, ctx_slow = run(sim_fast, 0.02), run(sim_slow, 0.02)
     assert (
         fast.GetOutputPort("gamma_dot").Eval(ctx_fast)[0]
         > slow.GetOutputPort("gamma_dot").Eval(ctx_slow)[0]
@@ -194,7 +208,7 @@ def test_a_platform_run_can_be_replayed_in_meshcat():
 
     from pydrake.geometry import Meshcat, MeshcatParams
 
-    from dqdrake.platform.platform_system import add_platform_visualizer
+    from dqdrake.platform import add_platform_visualizer
 
     logging.getLogger("drake").setLevel(logging.WARNING)
     meshcat = Meshcat(MeshcatParams(host="localhost"))

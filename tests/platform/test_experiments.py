@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from dqdrake.algebra import euler321_to_quat
-from dqdrake.platform.scenario_schema import DqMekfImuEstimator, ThrusterAllocation
+from dqdrake.allocation import ThrusterAllocation
+from dqdrake.flight import DqMekfImuEstimator
 from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
 from dqdrake.scenario.kinds import kind_of
 
@@ -62,10 +63,10 @@ def test_the_scenarios_carry_the_seeds_numbers():
     [
         ("configuration: 5dof", "configuration: 4dof", "configuration must be one of"),
         ("{rate_hz: 10.0}", "{rate_hz: 300.0}", "sensors.vicon.rate_hz must be in"),
-        ("slope: [0.25e-3, -0.2e-3]", "slope: [0.001]", "floor.slope must be 2 finite numbers"),
+        ("slope: [0.25e-3, -0.2e-3]", "slope: [0.001]", "floor.slope must be a list of 2 numbers"),
         ("transients: [[20.0, 30.0]", "transients: [[30.0, 20.0]", "transients must be a list"),
         ("start_time: 17.5", "start_time: -1.0", "start_time must be non-negative"),
-        ("policy: least_violation", "policy: retry", "policy must be stop or least_violation"),
+        ("policy: least_violation", "policy: retry", "actuators.policy must be one of stop"),
         ("K_i: 500.0", "K_i: 0.0", "controller.K_i must be positive"),
     ],
 )
@@ -86,11 +87,24 @@ def test_a_compensation_rate_the_shaper_would_drop_or_clip_is_refused(rate):
         parse_scenario(text.replace(old, f"deadzone_compensation_deg_s: {rate}"))
 
 
+def system_names(diagram) -> set[str]:
+    """Every system's name, nested diagrams' included."""
+    names = set()
+    for system in diagram.GetSystems():
+        names.add(system.get_name())
+        if hasattr(system, "GetSystems"):
+            names |= system_names(system)
+    return names
+
+
 def test_the_diagram_wires_the_seeds_loop():
-    names = {system.get_name() for system in build_diagram(copy.deepcopy(FIVE_DOF)).GetSystems()}
+    diagram = build_diagram(copy.deepcopy(FIVE_DOF))
+    top = {system.get_name() for system in diagram.GetSystems()}
+    assert {"station", "flight_computer", "reference", "run_monitor"} <= top
+    names = system_names(diagram)
     loop = {"platform", "vicon", "rate_gyros", "imu", "estimator", "planar_view", "controller"}
     assert loop | {"allocation_command", "thruster_allocator", "pwm_schmitt"} <= names
-    names = {system.get_name() for system in build_diagram(copy.deepcopy(VSCMG)).GetSystems()}
+    names = system_names(build_diagram(copy.deepcopy(VSCMG)))
     assert {"vscmg_allocator", "measured_pose", "gamma_sensor", "Omega_sensor"} <= names
     assert kind_of(VSCMG).name == "platform"
 
@@ -197,7 +211,7 @@ def chromium() -> str | None:
 
 
 def test_replay_opens_in_headless_chromium_and_shows_the_platform(tmp_path):
-    from dqdrake.analysis.platform_replay import write_platform_replay
+    from dqdrake.kinds.platform.outputs import write_platform_replay
 
     browser = chromium()
     if browser is None:

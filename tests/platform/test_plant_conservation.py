@@ -8,7 +8,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Sine
 
 from dqdrake.platform.parameters import PlatformParameters, vscmg_axes_at
-from dqdrake.platform.plant import make_platform_plant
+from dqdrake.platform.plant import CR_AT_REST, make_platform_plant
 
 PARAMS = PlatformParameters(g=0.0)
 ACCURACY = 1e-9  # measured: 8e-10 (3dof), 1e-14 and 6e-10 (5dof) relative drift over 100 s
@@ -55,7 +55,7 @@ def momentum(model, context, about):
 @pytest.mark.parametrize("torques", [(0.002, 0.01)])
 def test_3dof_angular_momentum_about_CR_is_conserved(torques):
     model, start, end = run("3dof", 100.0, torques)
-    CR = np.array([0.0, 0.0, PARAMS.cr_height])
+    CR = np.array(CR_AT_REST)
     h0 = momentum(model, start, CR).rotational()
     h1 = momentum(model, end, CR).rotational()
     # The gimbals and wheels moved (below).
@@ -106,5 +106,5 @@ def test_spinning_up_a_wheel_gives_the_upper_stage_the_opposite_angular_momentum
     stage = A_s[:, 0] @ (h_stage + others)
     assert A_s[:, 0] @ omega_S < -0.01
     assert stage == pytest.approx(-PARAMS.I_ws[0] * Omega_1, rel=1e-8)
-    CR = np.array([0.0, 0.0, PARAMS.cr_height])
+    CR = np.array(CR_AT_REST)
     assert np.linalg.norm(momentum(model, plant_context, CR).rotational()) < 1e-9

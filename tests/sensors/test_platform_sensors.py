@@ -19,7 +19,8 @@ from dqdrake.sensors import (
     vicon,
     vision,
 )
-from dqdrake.sensors.platform_sensors import DEG, RPM, ImuSamples
+from dqdrake.sensors.platform_sensors import ImuSamples, ViconConfig, VisionConfig
+from dqdrake.units import DEG, RPM
 
 N = 20000
 
@@ -66,7 +67,7 @@ def test_biased_sensor_statistics_match_the_seed(make, size, bias, drift, sigma)
 
 
 def imu_samples(config, q, omega, a, seed=4):
-    sensor = ImuSamples(config, seed, stream=15)
+    sensor = ImuSamples(config, 9.8, seed, stream=15)
     context = sensor.CreateDefaultContext()
     for name, value in (("q_SI", q), ("omega_SI_S", omega), ("acceleration_A_S", a)):
         sensor.GetInputPort(name).FixValue(context, value)
@@ -74,15 +75,15 @@ def imu_samples(config, q, omega, a, seed=4):
 
 
 def test_imu_gyro_and_accelerometer_statistics():
-    config = ImuConfig(gyro_bias=np.array([0.01, -0.02, 0.0]), gyro_drift=np.array([1e-4, 0, 0]))
+    bias, drift = np.array([0.01, -0.02, 0.0]), np.array([1e-4, 0, 0])  # [rad/s, rad/s^2]
+    config = ImuConfig(gyro_bias_deg_s=bias / DEG, gyro_drift_deg_s2=drift / DEG)
     q = quat_exp(np.array([0.1, -0.2, 0.3]))
     sensor, context = imu_samples(config, q, np.array([0.1, 0.0, -0.1]), np.zeros(3))
     z = samples(sensor, context)
     times = np.arange(N) / 100.0
     check_statistics(
-        z[:, :3] - [0.1, 0.0, -0.1], times, config.gyro_bias, config.gyro_drift,
-        np.full(3, config.gyro_sigma),
-    )  # fmt: skip
+        z[:, :3] - [0.1, 0.0, -0.1], times, bias, drift, np.full(3, config.gyro_sigma_deg_s * DEG)
+    )
     n_true = quat_to_rotation(q).T @ [0, 0, 9.8] / 9.8
     check_statistics(
         z[:, 7:] - n_true, times, config.accel_bias, np.zeros(3), np.full(3, config.accel_sigma)
@@ -106,7 +107,7 @@ def test_pose_sensor_statistics_vicon_and_vision():
     spread = np.mean(np.sum((z[:, :4] - q) ** 2, axis=1)) / (3 * 1.2e-3**2)
     assert abs(spread - 1.0) < 3 * np.sqrt(2 / (3 * N)) + 1e-3, spread
     target = dq_from_pose(quat_exp(np.array([0.0, 0.0, 0.5])), r_I=[1.0, 1.0, -1.0])
-    camera = vision(target, seed=5)
+    camera = vision(5, target=target)
     context = camera.CreateDefaultContext()
     camera.get_input_port().FixValue(context, pose)
     z = samples(camera, context, 5000)
@@ -120,7 +121,7 @@ def test_pose_sensor_statistics_vicon_and_vision():
 
 def test_specific_force_at_rest_and_level_is_gravity_over_c():
     sensor, context = imu_samples(
-        ImuConfig(gyro_sigma=0.0, accel_sigma=0.0, accel_bias=np.zeros(3)),
+        ImuConfig(gyro_sigma_deg_s=0.0, accel_sigma=0.0, accel_bias=np.zeros(3)),
         np.array([1.0, 0, 0, 0]), np.zeros(3), np.zeros(3),
     )  # fmt: skip
     np.testing.assert_allclose(sensor.measure(context, 1)[7:], [0.0, 0.0, 1.0], atol=1e-15)
@@ -130,9 +131,14 @@ def test_specific_force_from_the_plant_matches_the_rigid_body_kinematics():
     # A 3-DOF continuous plant, tumbling with the wheels spinning and a thruster firing: the
     # accelerometer's a_A (Drake) equals alpha x r_A + omega x (omega x r_A) (CR fixed), with
     # alpha from the plant's own generalized accelerations.
-    from dqdrake.platform.platform_system import PlatformPlant
+    from dqdrake.platform import PlatformInitialState, PlatformPlant
 
-    platform = PlatformPlant(configuration="3dof", time_step=0.0)
+    initial = PlatformInitialState(
+        omega_deg_s=np.array([0.05, -0.1, 0.2]) / DEG,
+        gamma_deg=np.array([30.0, 60.0, 90.0, 0.0]),
+        Omega_rpm=np.full(4, 150.0 / RPM),
+    )
+    platform = PlatformPlant(configuration="3dof", time_step=0.0, initial_state=initial)
     context = platform.CreateDefaultContext()
     platform.GetInputPort("gimbal_rate_command").FixValue(context, DEG * np.array([10, 0, -10, 0]))
     platform.GetInputPort("wheel_acceleration_command").FixValue(context, np.array([5.0, 0, 0, 0]))
@@ -142,12 +148,6 @@ def test_specific_force_from_the_plant_matches_the_rigid_body_kinematics():
     model = platform.model
     plant = model.plant
     plant_context = platform.GetMutableSubsystemContext(plant, context)
-    v = plant.GetVelocities(plant_context)
-    v[model.joint_velocity_indices("air_bearing")] = [0.05, -0.1, 0.2]
-    plant.SetVelocities(plant_context, v)
-    platform.set_vscmg_state(
-        context, DEG * np.array([30, 60, 90, 0]), np.zeros(4), np.full(4, 150.0)
-    )
     Simulator(platform, context).AdvanceTo(0.2)
     a_drake = platform.GetOutputPort("imu_acceleration").Eval(context)
     R_IS = model.upper_stage.EvalPoseInWorld(plant_context).rotation().matrix()
@@ -187,13 +187,22 @@ def test_butterworth_gain_at_dc_and_at_the_cutoff(frequency, gain):
 
 
 def test_imu_filters_start_in_steady_state_and_pass_dc():
-    imu = CrossbowImu(ImuConfig(gyro_sigma=0.0, accel_sigma=0.0), seed=1)
-    context = imu.CreateDefaultContext()
+    imu = CrossbowImu(ImuConfig(gyro_sigma_deg_s=0.0, accel_sigma=0.0), seed=1)
     q = quat_exp(np.array([0.1, 0.0, 0.2]))
-    imu.GetInputPort("q_SI").FixValue(context, q)
-    imu.GetInputPort("omega_SI_S").FixValue(context, [0.1, 0.2, 0.3])
-    imu.GetInputPort("acceleration_A_S").FixValue(context, np.zeros(3))
-    imu.initialize(context)
+
+    def fixed_context():
+        context = imu.CreateDefaultContext()
+        imu.GetInputPort("q_SI").FixValue(context, q)
+        imu.GetInputPort("omega_SI_S").FixValue(context, [0.1, 0.2, 0.3])
+        imu.GetInputPort("acceleration_A_S").FixValue(context, np.zeros(3))
+        return context
+
+    imu.start_filters_at(imu.raw_sample(fixed_context(), 1))
+    context = fixed_context()  # its default state: the filters in steady state
+    np.testing.assert_allclose(
+        imu.GetOutputPort("angular_velocity_measurement").Eval(context)[1:], [0.1, 0.2, 0.3],
+        atol=1e-12,
+    )  # fmt: skip
     Simulator(imu, context).AdvanceTo(1.0)
     np.testing.assert_allclose(
         imu.GetOutputPort("attitude_measurement").Eval(context)[1:], q, atol=1e-9
@@ -229,7 +238,7 @@ def run_and_log_k(sensor, t_end, input_value):
 
 def test_a_dropout_window_holds_the_last_sample_so_the_filter_sees_no_new_k():
     pose = dq_from_pose([1.0, 0, 0, 0], r_I=[0, 0, -1.2])
-    sensor = vicon(seed=1, rate_hz=10.0, dropout_windows=[(0.3, 0.6)])
+    sensor = vicon(1, ViconConfig(rate_hz=10.0, dropout_windows=np.array([[0.3, 0.6]])))
     t, k = run_and_log_k(sensor, 1.0, pose)
     # Logged before each step's updates: at t the output holds the sample of the last instant.
     held = {round(ti, 2): ki for ti, ki in zip(t, k, strict=True)}
@@ -245,7 +254,7 @@ def test_random_dropouts_drop_the_stated_fraction():
 
 def test_latency_delays_delivery():
     target = dq_from_pose([1.0, 0, 0, 0], r_I=[1.0, 0, 0])
-    camera = vision(target, seed=1, latency=0.05)
+    camera = vision(1, VisionConfig(latency=0.05), target=target)
     t, k = run_and_log_k(camera, 0.5, dq_from_pose([1.0, 0, 0, 0], r_I=[0, 0, 0]))
     held = {round(ti, 2): ki for ti, ki in zip(t, k, strict=True)}
     # Sample 2 (taken at 0.1 s) is delivered at 0.15 s.
@@ -254,4 +263,4 @@ def test_latency_delays_delivery():
 
 def test_vicon_rate_limit():
     with pytest.raises(ValueError, match="250 Hz"):
-        vicon(seed=1, rate_hz=300.0)
+        vicon(1, ViconConfig(rate_hz=300.0))

@@ -1,19 +1,39 @@
 """Actuator allocation (seed §6.3-§6.5): VSCMG steering, the thruster LP, PWM + Schmitt."""
 
-from dqdrake.allocation.allocator_systems import ThrusterAllocator, VscmgAllocator
+from dqdrake.allocation.allocator_systems import ThrusterAllocator, VscmgAllocator, lp_stop_reason
 from dqdrake.allocation.pwm import PwmSchmitt
-from dqdrake.allocation.thruster_lp import LpResult, ThrusterLp, allocation_matrix
-from dqdrake.allocation.vscmg import Allocation, Cluster, VscmgAllocationConfig, allocate
+from dqdrake.allocation.thruster_lp import (
+    POLICIES,
+    SOLVERS,
+    LpResult,
+    ThrusterAllocation,
+    ThrusterLp,
+    allocation_matrix,
+)
+from dqdrake.allocation.vscmg import (
+    MODES,
+    Allocation,
+    Cluster,
+    VscmgAllocation,
+    allocate,
+    check_vscmg_allocation,
+)
 
 __all__ = [
+    "MODES",
+    "POLICIES",
+    "SOLVERS",
     "Allocation",
     "Cluster",
     "LpResult",
     "PwmSchmitt",
+    "ThrusterAllocation",
     "ThrusterAllocator",
     "ThrusterLp",
-    "VscmgAllocationConfig",
+    "VscmgAllocation",
     "VscmgAllocator",
     "allocate",
     "allocation_matrix",
+    "check_vscmg_allocation",
+    "lp_stop_reason",
 ]

@@ -3,23 +3,26 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
 from dqdrake.algebra import quat_to_rotation
 from dqdrake.allocation.thruster_lp import ThrusterLp
 from dqdrake.allocation.vscmg import (
     MODES,
     Cluster,
-    VscmgAllocationConfig,
+    VscmgAllocation,
     allocate,
+    check_vscmg_allocation,
     deadzone_pulses,
     torque_for_two_plus_one,
 )
+from dqdrake.platform.plant import CONFIGURATIONS
 
 
 class VscmgAllocator(LeafSystem):
-    """Control torque to gimbal-rate and wheel-acceleration commands (§6.3), every
-    ``period`` seconds, held between updates.
+    """Control torque to gimbal-rate and wheel-acceleration commands (§6.3) at the
+    configuration's rate, held between updates.
 
     .. pydrake_system::
 
@@ -37,20 +40,22 @@ class VscmgAllocator(LeafSystem):
 
     ``torque_command``: tau^S_c (3); ``q_SI`` is read only with ``two_plus_one`` (§6.3.4: the
     first two inertial torque coordinates are zeroed). ``diagnostics``: [sigma_c = cond(C),
-    cond(D), mode index in ("vscmg", "rw", "cmg")]. With ``config.deadzone_compensation`` > 0
-    the gimbal-rate commands pass through :func:`deadzone_pulses`, whose owed angles are
-    discrete state.
+    cond(D), mode index in ``MODES``]. With ``config.deadzone_compensation_deg_s`` > 0 the
+    gimbal-rate commands pass through :func:`deadzone_pulses`, whose owed angles are discrete
+    state. (The spin-up fields of ``config`` are :class:`dqdrake.control.WheelSpinUp`'s.)
     """
 
     def __init__(
         self,
         cluster: Cluster,
-        config: VscmgAllocationConfig | None = None,
-        period: float = 0.01,
+        config: VscmgAllocation | None = None,
         two_plus_one: bool = False,
     ) -> None:
         super().__init__()
-        self._cluster, self._config = cluster, config or VscmgAllocationConfig()
+        self._cluster = cluster
+        self._config = check_vscmg_allocation(config or VscmgAllocation())
+        self._compensation = float(np.radians(self._config.deadzone_compensation_deg_s))
+        period = 1.0 / self._config.rate_hz
         self._two_plus_one = two_plus_one
         self._tau = self.DeclareVectorInputPort("torque_command", 3)
         self._gamma = self.DeclareVectorInputPort("gamma", 4)
@@ -91,10 +96,10 @@ class VscmgAllocator(LeafSystem):
         )
         mode = float(MODES.index(self._config.mode))
         gamma_dot, owed = a.gamma_dot, np.zeros(4)
-        if self._config.deadzone_compensation > 0.0:
+        if self._compensation > 0.0:
             owed_before = context.get_discrete_state(self._x).get_value()[11:]
             gamma_dot, owed = deadzone_pulses(
-                gamma_dot, owed_before, self._config.deadzone_compensation, self._period
+                gamma_dot, owed_before, self._compensation, self._period
             )
         state.get_mutable_vector(self._x).SetFromVector(
             np.concatenate((gamma_dot, a.Omega_dot, [a.sigma_c, a.cond_D, mode], owed))
@@ -114,19 +119,32 @@ class ThrusterAllocator(LeafSystem):
         output_ports:
         - thrust_command
         - lp_status
+        - first_infeasible_time
 
     ``force_torque_command``: u = [f^I_c,1, f^I_c,2, tau^S_c] (5). ``configuration``: "5dof"
     uses u as given; "3dof" zeroes the force (§6.4.4); "2+1dof" zeroes the first two inertial
     torque coordinates (§6.4.3). ``lp_status``: [1 if u was produced exactly, |u - P T|_1,
-    the number of infeasible updates so far]. With the ``stop`` policy an infeasible update
-    commands no thrust and :meth:`stop_reason` says why the run must end.
+    the number of infeasible updates so far]; ``first_infeasible_time``: when the first
+    infeasible update was [s] (-1: none yet). With the ``stop`` policy an infeasible update
+    commands no thrust and :func:`lp_stop_reason` says why the run must end. The LP's
+    programs are a per-context workspace (a cache entry), not the system's.
     """
 
     def __init__(self, lp: ThrusterLp, period: float = 0.01, configuration: str = "5dof") -> None:
         super().__init__()
-        if configuration not in ("3dof", "5dof", "2+1dof"):
-            raise ValueError(f"configuration must be 3dof, 5dof or 2+1dof, got {configuration!r}")
+        if configuration not in CONFIGURATIONS:
+            raise ValueError(
+                f"configuration must be one of {', '.join(CONFIGURATIONS)}, got {configuration!r}"
+            )
         self._lp, self._configuration = lp, configuration
+        self._programs = self.DeclareCacheEntry(
+            "lp_programs",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(lp.programs()),
+                calc=lambda context, value: None,
+            ),
+            prerequisites_of_calc={self.nothing_ticket()},
+        )
         self._u = self.DeclareVectorInputPort("force_torque_command", 5)
         self._q = self.DeclareVectorInputPort("q_SI", 4)
         # [T (12), feasible, violation, infeasible count, time of the first infeasible update]
@@ -146,6 +164,16 @@ class ThrusterAllocator(LeafSystem):
             lambda context, out: out.SetFromVector(self._state(context)[12:15]),
             prerequisites_of_calc=state,
         )
+        self.DeclareVectorOutputPort(
+            "first_infeasible_time",
+            1,
+            lambda context, out: out.SetFromVector(self._state(context)[15:]),
+            prerequisites_of_calc=state,
+        )
+
+    @property
+    def policy(self) -> str:
+        return self._lp.policy
 
     def _state(self, context: Context) -> np.ndarray:
         return context.get_discrete_state(self._x).get_value()
@@ -157,7 +185,7 @@ class ThrusterAllocator(LeafSystem):
             u[:2] = 0.0
         elif self._configuration == "2+1dof":
             u[2:] = torque_for_two_plus_one(u[2:], quat_to_rotation(q))
-        result = self._lp.solve(u, q)
+        result = self._lp.solve(u, q, self._programs.Eval(context))
         x = self._state(context).copy()
         x[:12], x[12], x[13] = result.T, float(result.feasible), result.violation
         if not result.feasible:
@@ -169,6 +197,12 @@ class ThrusterAllocator(LeafSystem):
     def stop_reason(self, context: Context) -> str | None:
         """Why the run must end (an infeasible LP under the ``stop`` policy), or None."""
         x = self._state(context)
-        if self._lp.policy == "stop" and x[14] > 0:
-            return f"thruster LP infeasible at t={x[15]:.2f} s"
-        return None
+        return lp_stop_reason(self._lp.policy, x[12:15], x[15])
+
+
+def lp_stop_reason(policy: str, lp_status: np.ndarray, first_infeasible_time: float) -> str | None:
+    """Why a run must end (an infeasible LP under the ``stop`` policy), or None, from
+    :class:`ThrusterAllocator`'s ``lp_status`` and ``first_infeasible_time``."""
+    if policy == "stop" and lp_status[2] > 0:
+        return f"thruster LP infeasible at t={float(first_infeasible_time):.2f} s"
+    return None

@@ -11,9 +11,10 @@ y* = W^1/2 (Q W^1/2)^+ L (Eqs. 221, 226) for the mode's W (Eqs. 223-225), or, in
 singularity-robust inverse of Eqs. (227)-(230). Wheel-speed equalization (Eqs. 231-234) adds
 the row [0, E] y = -k2 J_w to Q y = L. Only the operational units take commands (Eq. 237); the
 momentum of every wheel enters L_tau.
-"""
 
-from __future__ import annotations
+(No ``from __future__ import annotations`` here: ``yaml_load_typed`` reads VscmgAllocation's
+real types.)
+"""
 
 import dataclasses as dc
 
@@ -25,35 +26,61 @@ from dqdrake.platform.parameters import vscmg_axes_at
 MODES = ("vscmg", "rw", "cmg")
 
 
-@dc.dataclass(frozen=True)
-class VscmgAllocationConfig:
-    """Mode and weights (§6.3.2; §6.7.1 used VSCMG mode with w1 = w2 = 0.01), the CMG-mode
-    singularity-robust parameters (Eqs. 228-230; not given by the seed: Wie's usual values),
-    equalization gain k2 (0: off), which units are operational (§6.3.5), and the gimbal-rate
-    deadzone compensation [rad/s] (0: off, as flown; > 0: :func:`deadzone_pulses` at that
-    rate, applied by :class:`VscmgAllocator`)."""
+@dc.dataclass
+class VscmgAllocation:
+    """The VSCMG steering of §6.3 as the on-board computer runs it: the mode (vscmg, rw, cmg)
+    and Eq. (223)'s weights (§6.7.1 used VSCMG mode with w1 = w2 = 0.01), the equalization gain
+    k2 (0: off), the operational units (four 0/1 flags, §6.3.5), the allocator's rate [Hz],
+    the gimbal-rate deadzone compensation [deg/s] (0: off, as flown; > 0:
+    :func:`deadzone_pulses` at that rate, the seed's future-work item 10.2), the wheel spin-up
+    before the controller starts (to ``spin_up_rpm`` at ``spin_up_acceleration`` [rad/s^2];
+    0 rpm: none, §6.7.2), and the CMG mode's singularity-robust parameters (Eqs. 228-230; not
+    given by the seed: Wie's usual values). Check it with :func:`check_vscmg_allocation`."""
 
     mode: str = "vscmg"
     w1: float = 0.01
     w2: float = 0.01
+    k2: float = 0.0
+    operational: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 1.0, 1.0, 0.0]))
+    rate_hz: float = 100.0
+    spin_up_rpm: float = 0.0
+    spin_up_acceleration: float = 20.0
+    deadzone_compensation_deg_s: float = 0.0
     alpha_0: float = 0.01
     mu: float = 10.0
     epsilon_0: float = 0.01
     dither_rate: float = np.pi / 2
-    dither_phases: tuple = (0.0, np.pi / 2, np.pi)
-    k2: float = 0.0
-    operational: tuple = (True, True, True, True)
-    deadzone_compensation: float = 0.0
+    dither_phases: np.ndarray = dc.field(default_factory=lambda: np.array([0.0, np.pi / 2, np.pi]))
 
-    def __post_init__(self) -> None:
-        if self.mode not in MODES:
-            raise ValueError(f"mode must be one of {', '.join(MODES)}, got {self.mode!r}")
-        if not any(self.operational):
-            raise ValueError("at least one VSCMG must be operational")
-        if not self.deadzone_compensation >= 0.0:
-            raise ValueError(
-                f"deadzone_compensation must be non-negative, got {self.deadzone_compensation}"
-            )
+
+def check_vscmg_allocation(a: VscmgAllocation, where: str = "actuators") -> VscmgAllocation:
+    """The mode, the flags and the non-negative entries (arrays become numpy); the ValueError
+    names the field."""
+    if a.mode not in MODES:
+        raise ValueError(f"{where}.mode must be one of {', '.join(MODES)}, got {a.mode!r}")
+    a.operational = np.asarray(a.operational, dtype=float)
+    if (
+        a.operational.shape != (4,)
+        or not np.all(np.isin(a.operational, (0.0, 1.0)))
+        or not a.operational.any()
+    ):
+        raise ValueError(
+            f"{where}.operational must be four 0/1 flags, at least one 1, got "
+            f"{a.operational.tolist()}"
+        )
+    a.dither_phases = np.asarray(a.dither_phases, dtype=float)
+    if a.dither_phases.shape != (3,):
+        raise ValueError(f"{where}.dither_phases must be 3 phases [rad]")
+    for name in ("w1", "w2", "k2", "spin_up_rpm", "deadzone_compensation_deg_s", "alpha_0",
+                 "mu", "epsilon_0"):  # fmt: skip
+        value = getattr(a, name)
+        if not (np.isfinite(value) and value >= 0.0):
+            raise ValueError(f"{where}.{name} must be non-negative, got {value}")
+    for name in ("rate_hz", "spin_up_acceleration"):
+        value = getattr(a, name)
+        if not (np.isfinite(value) and value > 0.0):
+            raise ValueError(f"{where}.{name} must be positive, got {value}")
+    return a
 
 
 @dc.dataclass(frozen=True)
@@ -67,7 +94,7 @@ class Cluster:
     I_ct: np.ndarray
 
     @classmethod
-    def from_parameters(cls, p) -> Cluster:
+    def from_parameters(cls, p) -> "Cluster":
         return cls(p.vscmg_axes(), p.I_ws, p.I_cs, p.I_cg, p.I_ct)
 
 
@@ -120,7 +147,7 @@ def weighted_minimum_norm(Q: np.ndarray, L: np.ndarray, W_diag: np.ndarray) -> n
 
 
 def allocate(
-    cluster: Cluster, config: VscmgAllocationConfig, gamma, Omega, omega_S, tau_c, t: float = 0.0
+    cluster: Cluster, config: VscmgAllocation, gamma, Omega, omega_S, tau_c, t: float = 0.0
 ) -> Allocation:
     """The gimbal-rate and wheel-acceleration commands for the control torque tau_c (in S)."""
     on = np.flatnonzero(config.operational)
@@ -170,7 +197,7 @@ def deadzone_pulses(
     return issued, owed - issued * period
 
 
-def _singularity_robust(C, L_tau, config: VscmgAllocationConfig, t: float) -> np.ndarray:
+def _singularity_robust(C, L_tau, config: VscmgAllocation, t: float) -> np.ndarray:
     """gamma_dot = W C^T (C W C^T + V)^-1 L_tau with the dithered V of Eq. (228) and the
     weight W of Eq. (230) (diagonal 1, off-diagonal alpha)."""
     alpha = config.alpha_0 * np.exp(-config.mu * np.linalg.det(C @ C.T))

@@ -13,8 +13,8 @@ from dqdrake.control.laws import (
 )
 from dqdrake.control.platform_control import AllocationCommand, PlanarPoseEstimate, WheelSpinUp
 from dqdrake.control.platform_reference import (
-    DelayedEulerSinusoid,
-    FivePhasePose,
+    EulerSinusoidReference,
+    FivePhasePoseReference,
     PlatformReference,
     SteppedAttitude,
 )
@@ -25,12 +25,12 @@ from dqdrake.control.velocity_free import VelocityFreePoseTracker, VelocityFreeP
 
 __all__ = [
     "AllocationCommand",
-    "DelayedEulerSinusoid",
     "DualVelocityReference",
     "EnvironmentModel",
     "EulerAttitudeReference",
     "EulerSinusoid",
-    "FivePhasePose",
+    "EulerSinusoidReference",
+    "FivePhasePoseReference",
     "InertiaFreeGains",
     "InertiaFreePoseTracker",
     "InertialFromRelative",

@@ -4,10 +4,11 @@ rates and accelerations, as one LeafSystem.
 A profile gives, at time t, the desired 3-2-1 angles [psi, theta, phi] of D relative to I with
 their first and second derivatives, and the desired position r^I_OD/OI with its velocity and
 acceleration (K_I down; the platform profiles are planar, z = 0, as §6.6 asks of the
-controller's r^I_OD/OI, v^I_D/I and their derivative).
+controller's r^I_OD/OI, v^I_D/I and their derivative). The profiles of the experiments,
+:class:`EulerSinusoidReference` and :class:`FivePhasePoseReference`, are what a platform
+scenario's ``reference`` section holds. (No ``from __future__ import annotations`` here:
+``yaml_load_typed`` reads the real types.)
 """
-
-from __future__ import annotations
 
 import dataclasses as dc
 
@@ -17,6 +18,7 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from dqdrake.algebra import cross3, dq_from_pose, euler321_to_quat, quat_to_rotation
 from dqdrake.control.euler_reference import EulerSinusoid, body_rates
+from dqdrake.units import DEG
 
 ProfileSample = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
@@ -26,22 +28,27 @@ def _still(angles, r_I) -> ProfileSample:
     return np.asarray(angles, float), z, z, np.asarray(r_I, float), z, z
 
 
-@dc.dataclass(frozen=True)
-class DelayedEulerSinusoid:
-    """§6.7.1 and §6.7.3: constant angles ``hold`` until ``start``, then the Euler-angle
-    sinusoid of (t - start) added to them, at the fixed position ``r_I`` [rad, s, m]."""
+@dc.dataclass
+class EulerSinusoidReference:
+    """§6.7.1 and §6.7.3: the 3-2-1 angles ``hold_deg`` until ``start`` [s], then each angle
+    adds amplitude sin(2 pi (t - start) / period) (a zero period: no motion) [deg, s], at the
+    fixed position ``r_I`` [m]."""
 
-    sinusoid: EulerSinusoid = dc.field(default_factory=EulerSinusoid)
+    amplitude_deg: np.ndarray = dc.field(default_factory=lambda: np.array([30.0, 0.0, 5.0]))
+    period: np.ndarray = dc.field(default_factory=lambda: np.array([100.0, 0.0, 50.0]))
     start: float = 0.0
-    hold: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    hold_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     r_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
 
     def __call__(self, t: float) -> ProfileSample:
+        hold = np.asarray(self.hold_deg, float) * DEG
         if t < self.start:
-            return _still(self.hold, self.r_I)
-        x, dx, ddx = self.sinusoid.angles(t - self.start)
+            return _still(hold, self.r_I)
+        sinusoid = EulerSinusoid(amplitude=np.asarray(self.amplitude_deg, float) * DEG,
+                                 period=np.asarray(self.period, float))  # fmt: skip
+        x, dx, ddx = sinusoid.angles(t - self.start)
         z = np.zeros(3)
-        return np.asarray(self.hold, float) + x, dx, ddx, np.asarray(self.r_I, float), z, z
+        return hold + x, dx, ddx, np.asarray(self.r_I, float), z, z
 
 
 @dc.dataclass(frozen=True)
@@ -68,15 +75,16 @@ class SteppedAttitude:
         return angles, rates, z, np.asarray(self.r_I, float), z, z
 
 
-@dc.dataclass(frozen=True)
-class FivePhasePose:
-    """§6.7.4 (Fig. 84). Phase 1 (``filter_only`` s): the filter converges, the reference
-    holds phase 2's pose; phase 2 (``hold``): (x, y) = ``start``, psi = -90 deg; phase 3
-    (``arc``): a quarter circle of ``radius`` about ``centre`` at constant speed, psi = -pi/2 +
-    2 pi t / (4 arc), so -J_S points to the centre; phase 4 (``line``): a straight line along
-    -J_I at constant speed, psi = 0; phase 5 (``final_hold``): hold (x, y) = the line's end."""
+@dc.dataclass
+class FivePhasePoseReference:
+    """§6.7.4 (Fig. 84), durations [s], the circle's centre and radius [m]. Phase 1
+    (``filter_only``): the filter converges, the reference holds phase 2's pose; phase 2
+    (``hold``): (x, y) = centre + (radius, 0), psi = -90 deg; phase 3 (``arc``): a quarter
+    circle of ``radius`` about ``centre`` at constant speed, psi = -pi/2 + 2 pi t / (4 arc), so
+    -J_S points to the centre; phase 4 (``line``): a straight line along -J_I at constant
+    speed, psi = 0; phase 5 (``final_hold``): hold (x, y) = the line's end."""
 
-    centre: tuple[float, float] = (1.803, 2.151)
+    centre: np.ndarray = dc.field(default_factory=lambda: np.array([1.803, 2.151]))
     radius: float = 1.2
     filter_only: float = 20.0
     hold: float = 20.0

@@ -8,12 +8,36 @@ from dqdrake.flight.chaser import (
     HeldPoseFlightComputer,
     TruthFlightComputer,
 )
+from dqdrake.flight.platform import (
+    CONTROL_PERIOD,
+    DqMekfImuEstimator,
+    ImuDirect,
+    PlatformControlLaw,
+    PlatformController,
+    PlatformFlightComputer,
+    PlatformNavigation,
+    QMekfEstimator,
+    ThrusterActuation,
+    VscmgActuation,
+    connect_by_name,
+)
 from dqdrake.flight.quadrotor import QuadrotorFlightComputer
 
 __all__ = [
+    "CONTROL_PERIOD",
     "DqMekfEstimator",
     "DqMekfFlightComputer",
+    "DqMekfImuEstimator",
     "HeldPoseFlightComputer",
+    "ImuDirect",
+    "PlatformControlLaw",
+    "PlatformController",
+    "PlatformFlightComputer",
+    "PlatformNavigation",
+    "QMekfEstimator",
     "QuadrotorFlightComputer",
+    "ThrusterActuation",
     "TruthFlightComputer",
+    "VscmgActuation",
+    "connect_by_name",
 ]

@@ -23,9 +23,10 @@ Omega)), Omega_ref' = Omega_dot_c. The loop is linear in [command, plant state],
 Drake LinearSystem (discrete at the plant step, or continuous for a continuous plant): no
 Python runs per plant step. The gimbal loop closes at omega_b (a second-order response to the
 commanded rate); commands below omega_b/(2 pi) are tracked with a small lag.
-"""
 
-from __future__ import annotations
+(No ``from __future__ import annotations`` here: ``yaml_load_typed`` reads FloorConfig's
+real types.)
+"""
 
 import dataclasses as dc
 
@@ -64,9 +65,11 @@ class ValveFaults(LeafSystem):
 
         name: ValveFaults
         input_ports:
-        - valve_command
+        - valve_command (optional)
         output_ports:
         - valve_command_applied
+
+    ``valve_command`` unconnected: every valve closed.
     """
 
     def __init__(self, faults: list[ValveFault]) -> None:
@@ -76,7 +79,7 @@ class ValveFaults(LeafSystem):
         self.DeclareVectorOutputPort("valve_command_applied", 12, self._calc)
 
     def _calc(self, context: Context, output: BasicVector) -> None:
-        u = self._u.Eval(context).copy()
+        u = self._u.Eval(context).copy() if self._u.HasValue(context) else np.zeros(12)
         t = context.get_time()
         for f in self._faults:
             if f.start <= t < f.end:
@@ -216,8 +219,8 @@ class VscmgCommandShaper(LeafSystem):
 
         name: VscmgCommandShaper
         input_ports:
-        - gimbal_rate_command
-        - wheel_acceleration_command
+        - gimbal_rate_command (optional)
+        - wheel_acceleration_command (optional)
         output_ports:
         - shaped_command
         - gimbal_rate_command_applied
@@ -225,7 +228,7 @@ class VscmgCommandShaper(LeafSystem):
     ``shaped_command`` is [gamma_dot_c (4), Omega_dot_c (4)] and
     ``gimbal_rate_command_applied`` its first four entries: |gamma_dot| below the deadzone
     (§6.2 item 9) becomes 0, then both are limited (§6.3.2); a non-operational unit (§6.3.5)
-    gets zeros.
+    gets zeros. An unconnected command is zero (the servo holds the gimbals and wheels).
     """
 
     def __init__(self, model: PlatformModel, operational=(True, True, True, True)) -> None:
@@ -245,9 +248,7 @@ class VscmgCommandShaper(LeafSystem):
         self.DeclareVectorOutputPort(
             "gimbal_rate_command_applied",
             N_VSCMG,
-            lambda context, out: out.SetFromVector(
-                self.shape(self._rate.Eval(context), self._accel.Eval(context))[:N_VSCMG]
-            ),
+            lambda context, out: out.SetFromVector(self._shaped(context)[:N_VSCMG]),
             prerequisites_of_calc=inputs,
         )
 
@@ -257,8 +258,15 @@ class VscmgCommandShaper(LeafSystem):
         accel = np.clip(Omega_dot, -self._accel_limit, self._accel_limit)
         return np.concatenate((rate * self._on, accel * self._on))
 
+    def _shaped(self, context: Context) -> np.ndarray:
+        rate, accel = (
+            port.Eval(context) if port.HasValue(context) else np.zeros(N_VSCMG)
+            for port in (self._rate, self._accel)
+        )
+        return self.shape(rate, accel)
+
     def _calc(self, context: Context, output: BasicVector) -> None:
-        output.SetFromVector(self.shape(self._rate.Eval(context), self._accel.Eval(context)))
+        output.SetFromVector(self._shaped(context))
 
 
 def make_vscmg_servo(model: PlatformModel, gains: ServoGains | None = None) -> LinearSystem:
@@ -293,6 +301,20 @@ def make_vscmg_servo(model: PlatformModel, gains: ServoGains | None = None) -> L
     return LinearSystem(np.zeros((m, m)), B, C, D)
 
 
+@dc.dataclass
+class FloorConfig:
+    """The floor's slope (f_x, f_y) = dz/dx, dz/dy with K_I down [rad], constant unless a map
+    is given: grids ``map_x``, ``map_y`` [m] and ``map_f_x``, ``map_f_y`` of shape
+    (len(map_y), len(map_x)) (§6.1.7.1), interpolated bilinearly and held at the edge values
+    outside the grid."""
+
+    slope: np.ndarray = dc.field(default_factory=lambda: np.zeros(2))
+    map_x: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    map_y: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    map_f_x: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    map_f_y: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+
+
 class FloorSlope(LeafSystem):
     """The gravity component along a sloped floor (§6.1.7.1), as generalized forces on the
     floor joint's x and y.
@@ -307,23 +329,28 @@ class FloorSlope(LeafSystem):
 
     The floor is z = f(x, y) (K_I down); at CR's (x, y) the tangents are [1, 0, f_x]/n_x and
     [0, 1, f_y]/n_y (Eq. 209), and gravity's component along them, m_t g f_x / n_x and
-    m_t g f_y / n_y, pushes the platform downhill. ``slope`` is a constant (f_x, f_y), or a
-    ``slope_map`` (x_grid, y_grid, f_x (ny, nx), f_y (ny, nx)) interpolated bilinearly and
-    held at its edge values outside the grid.
+    m_t g f_y / n_y, pushes the platform downhill (``floor``: a :class:`FloorConfig`).
     """
 
-    def __init__(self, model: PlatformModel, slope=(0.0, 0.0), slope_map=None) -> None:
+    def __init__(self, model: PlatformModel, floor: FloorConfig | None = None) -> None:
         super().__init__()
         if not model.has_floor:
             raise ValueError(f"the {model.configuration} platform has no floor joint")
+        floor = floor or FloorConfig()
         p, plant = model.parameters, model.plant
         self._mg = p.m_t * p.g
-        self._slope = np.asarray(slope, dtype=float)
+        self._slope = np.asarray(floor.slope, dtype=float)
+        if self._slope.shape != (2,):
+            raise ValueError(f"floor.slope must be (f_x, f_y), got {self._slope.tolist()}")
         self._map = None
-        if slope_map is not None:
-            x, y, fx, fy = (np.asarray(a, dtype=float) for a in slope_map)
+        if np.size(floor.map_x):
+            x, y = (np.asarray(a, dtype=float).reshape(-1) for a in (floor.map_x, floor.map_y))
+            fx, fy = (np.asarray(a, dtype=float) for a in (floor.map_f_x, floor.map_f_y))
             if fx.shape != (len(y), len(x)) or fy.shape != fx.shape:
-                raise ValueError("slope_map f_x and f_y must have shape (len(y_grid), len(x_grid))")
+                raise ValueError(
+                    f"floor.map_f_x and floor.map_f_y must have shape (len(map_y), len(map_x)) "
+                    f"= {(len(y), len(x))}"
+                )
             self._map = (x, y, fx, fy)
         floor = plant.GetJointByName("floor")
         self._iq, self._iv = floor.position_start(), floor.velocity_start()

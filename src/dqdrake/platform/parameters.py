@@ -35,8 +35,7 @@ import dataclasses as dc
 import numpy as np
 
 from dqdrake.algebra import skew
-
-RPM = 2.0 * np.pi / 60.0
+from dqdrake.units import RPM
 
 
 # §6.4.2 (Fig. 47) and §6.7.1: thruster i's force direction in S and position r^S_{Ti/CR} [m].
@@ -125,7 +124,6 @@ class PlatformParameters:
     gimbal_rate_limit: float = np.radians(25.0)  # §6.3.2 [rad/s]
     wheel_acceleration_limit: float = 74.0  # §6.3.2 [rad/s^2]
     wheel_speed_limit: float = 3500.0 * RPM  # §6.3.2: the run stops here [rad/s]
-    cr_height: float = -1.2  # z of CR in I [m] (K_I down: above the floor plane z = 0)
 
     @property
     def m_l(self) -> float:

@@ -39,6 +39,7 @@ from dqdrake.platform.parameters import PlatformParameters, validate_parameters
 
 CONFIGURATIONS = ("3dof", "5dof", "2+1dof")
 N_VSCMG = 4
+CR_AT_REST = (0.0, 0.0, -1.2)  # r^I_CR/OI of the platform at rest [m] (K_I down: 1.2 m up)
 
 
 @dc.dataclass(frozen=True)
@@ -74,8 +75,12 @@ class PlatformModel:
         return list(range(joint.velocity_start(), joint.velocity_start() + joint.num_velocities()))
 
 
-def add_platform_bodies(plant: MultibodyPlant, p: PlatformParameters, configuration: str):
-    """Adds the bodies, joints, actuators and visual geometry to ``plant`` (not finalized)."""
+def add_platform_bodies(
+    plant: MultibodyPlant, p: PlatformParameters, configuration: str, r_CR_OI_I=CR_AT_REST
+):
+    """Adds the bodies, joints, actuators and visual geometry to ``plant`` (not finalized).
+    ``r_CR_OI_I`` places CR: the floor plane passes through its height; on the 3-DOF
+    platform the lower stage is welded there."""
     if configuration not in CONFIGURATIONS:
         raise ValueError(
             f"configuration must be one of {', '.join(CONFIGURATIONS)}, got {configuration!r}"
@@ -97,11 +102,13 @@ def add_platform_bodies(plant: MultibodyPlant, p: PlatformParameters, configurat
         ),
     )
     world = plant.world_frame()
-    X_W_CR = RigidTransform([0.0, 0.0, p.cr_height])
+    r_CR = np.asarray(r_CR_OI_I, dtype=float)
     if configuration == "3dof":
-        plant.AddJoint(WeldJoint("floor", world, lower.body_frame(), X_W_CR))
+        plant.AddJoint(WeldJoint("floor", world, lower.body_frame(), RigidTransform(r_CR)))
     else:
-        plane = plant.AddFrame(FixedOffsetFrame("floor_plane", world, X_W_CR))
+        plane = plant.AddFrame(
+            FixedOffsetFrame("floor_plane", world, RigidTransform([0.0, 0.0, r_CR[2]]))
+        )
         plant.AddJoint(PlanarJoint("floor", plane, lower.body_frame()))
     if configuration == "2+1dof":
         plant.AddJoint(
@@ -191,10 +198,11 @@ def make_platform_plant(
     configuration: str = "5dof",
     time_step: float = 1e-3,
     builder: DiagramBuilder | None = None,
+    r_CR_OI_I=CR_AT_REST,
 ) -> PlatformModel:
     """A finalized platform plant: with ``builder``, added to it with a SceneGraph (for
     visualisation); otherwise a standalone plant (for unit tests). ``time_step`` 0 gives the
-    continuous plant."""
+    continuous plant; ``r_CR_OI_I`` places CR (see :func:`add_platform_bodies`)."""
     p = validate_parameters(parameters or PlatformParameters())
     if not time_step >= 0.0:
         raise ValueError(f"time_step must be non-negative, got {time_step}")
@@ -202,6 +210,6 @@ def make_platform_plant(
         plant, _ = AddMultibodyPlantSceneGraph(builder, time_step)
     else:
         plant = MultibodyPlant(time_step)
-    handles = add_platform_bodies(plant, p, configuration)
+    handles = add_platform_bodies(plant, p, configuration, r_CR_OI_I)
     plant.Finalize()
     return PlatformModel(plant, configuration, p, *handles)

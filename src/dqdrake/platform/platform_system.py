@@ -1,6 +1,9 @@
-"""The ASTROS platform with its actuators as one Diagram, wired in one function."""
+"""The ASTROS platform with its actuators as one Diagram starting at an initial state, and
+the kinematics of its plant state in the seed's variables."""
 
 from __future__ import annotations
+
+import dataclasses as dc
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -10,6 +13,7 @@ from pydrake.systems.sensors import Accelerometer, Gyroscope
 
 from dqdrake.algebra import dq_from_pose, rotation_to_quat
 from dqdrake.platform.actuators import (
+    FloorConfig,
     FloorSlope,
     ServoGains,
     ThrusterForces,
@@ -19,8 +23,16 @@ from dqdrake.platform.actuators import (
     VscmgCommandShaper,
     make_vscmg_servo,
 )
+from dqdrake.platform.initial_state import (
+    PlatformInitialState,
+    check_initial_state,
+    initial_plant_state,
+    servo_reference,
+)
 from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.platform.plant import N_VSCMG, PlatformModel, make_platform_plant
+from dqdrake.systems import set_initial_plant_state
+from dqdrake.units import RPM
 
 
 class PlatformKinematics(LeafSystem):
@@ -70,34 +82,32 @@ class PlatformKinematics(LeafSystem):
         floor = plant.GetJointByName("floor")
         self._psi = floor.position_start() + 2 if model.has_floor else None
 
-        def out(name, size, calc, port):
+        def out(name, size, calc, *ports):
             self.DeclareVectorOutputPort(
                 name,
                 size,
                 lambda context, o: o.SetFromVector(calc(context)),
-                prerequisites_of_calc={port.ticket()},
+                prerequisites_of_calc={port.ticket() for port in ports},
             )
 
-        out("q_SI", 4, lambda c: rotation_to_quat(self._R_IS(c)), self._poses)
+        poses, velocities = self._poses, self._velocities
+        out("q_SI", 4, lambda c: rotation_to_quat(self._R_IS(c)), poses)
+        # omega^S and w^S are the world-frame velocities rotated into S: poses and velocities.
         out(
             "omega_SI_S",
             3,
             lambda c: self._R_IS(c).T @ self._velocities.Eval(c)[self._S].rotational(),
-            self._velocities,
+            poses,
+            velocities,
         )
-        out("r_CR_OI_I", 3, lambda c: self._poses.Eval(c)[self._L].translation(), self._poses)
-        out(
-            "v_CR_I_I",
-            3,
-            lambda c: self._velocities.Eval(c)[self._L].translational(),
-            self._velocities,
-        )
+        out("r_CR_OI_I", 3, lambda c: self._poses.Eval(c)[self._L].translation(), poses)
+        out("v_CR_I_I", 3, lambda c: velocities.Eval(c)[self._L].translational(), velocities)
         out("psi_L", 1, lambda c: self._psi_L(c), self._x)
         out("gamma", N_VSCMG, lambda c: self._x.Eval(c)[self._gq], self._x)
         out("gamma_dot", N_VSCMG, lambda c: self._x.Eval(c)[self._gv], self._x)
         out("Omega", N_VSCMG, lambda c: self._x.Eval(c)[self._wv], self._x)
-        out("pose", 8, self._pose, self._poses)
-        out("dual_velocity", 6, self._dual_velocity, self._velocities)
+        out("pose", 8, self._pose, poses)
+        out("dual_velocity", 6, self._dual_velocity, poses, velocities)
 
     def _pose(self, context: Context) -> np.ndarray:
         X_IS = self._poses.Eval(context)[self._S]
@@ -120,15 +130,15 @@ class PlatformKinematics(LeafSystem):
 
 class PlatformPlant(Diagram):
     """The platform MultibodyPlant with thruster valves, the VSCMG servo, the floor slope and
-    the IMU's truth.
+    the IMU's truth, starting at an initial state.
 
     .. pydrake_system::
 
         name: PlatformPlant
         input_ports:
-        - valve_command
-        - gimbal_rate_command
-        - wheel_acceleration_command
+        - valve_command (optional)
+        - gimbal_rate_command (optional)
+        - wheel_acceleration_command (optional)
         output_ports:
         - q_SI
         - omega_SI_S
@@ -148,21 +158,25 @@ class PlatformPlant(Diagram):
         - state
         - query_object
 
-    ``valve_command``: per thruster, on a discrete plant the fraction of each plant step the
-    valve is commanded open (opening at the step's start: 0 closed, 1 open; PwmSchmitt with
-    ``step`` = the plant step gives it), on a continuous plant 0 or 1; ``thrust``: the thrusts
-    [N] after the valves' lag (on a discrete plant their mean over the step);
-    ``thruster_force_torque_S``: their total force and torque about CR in S.
-    ``thruster_health``: per thruster, its actual thrust over the nominal 1.1 T_max (12; 0 a
-    thruster that delivers nothing, as a failure the allocation does not know of).
-    ``gimbal_rate_command_applied`` is the shaped command (deadzone, limits, non-operational
-    units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_acceleration``
-    is the kinematic acceleration a^S_A/I of the IMU point r^S_A/CR in S axes [m/s^2] (Drake's
-    Accelerometer with no gravity; the IMU model adds gravity in the seed's convention);
-    ``imu_angular_velocity`` is omega^S_S/I at the IMU (Drake's Gyroscope). On a discrete
-    plant the acceleration comes from the plant's sampled acceleration output, one plant step
-    behind. ``query_object`` is the SceneGraph's, for
-    a MeshcatVisualizer (see :func:`add_platform_visualizer`).
+    ``initial_state`` (a :class:`PlatformInitialState`, checked against ``configuration``)
+    places CR and is where every run starts: the plant's initial [q; v] and the servo's
+    references are the diagram's own (an initialization event and a default state), so a
+    default context simulates from it. ``valve_command``: per thruster, on a discrete plant
+    the fraction of each plant step the valve is commanded open (opening at the step's start:
+    0 closed, 1 open; PwmSchmitt with ``step`` = the plant step gives it), on a continuous
+    plant 0 or 1; unconnected, every valve is closed. ``gimbal_rate_command`` and
+    ``wheel_acceleration_command`` unconnected are zero. ``thrust``: the thrusts [N] after the
+    valves' lag (on a discrete plant their mean over the step); ``thruster_force_torque_S``:
+    their total force and torque about CR in S. ``thruster_health``: per thruster, its actual
+    thrust over the nominal 1.1 T_max (12; 0 a thruster that delivers nothing, as a failure
+    the allocation does not know of). ``gimbal_rate_command_applied`` is the shaped command
+    (deadzone, limits, non-operational units) the servo tracks; ``gamma_dot`` is what the
+    gimbals achieve. ``imu_acceleration`` is the kinematic acceleration a^S_A/I of the IMU
+    point r^S_A/CR in S axes [m/s^2] (Drake's Accelerometer with no gravity; the IMU model adds
+    gravity in the seed's convention); ``imu_angular_velocity`` is omega^S_S/I at the IMU
+    (Drake's Gyroscope). On a discrete plant the acceleration comes from the plant's sampled
+    acceleration output, one plant step behind. ``query_object`` is the SceneGraph's, for a
+    MeshcatVisualizer (see :func:`add_platform_visualizer`).
     """
 
     def __init__(
@@ -170,20 +184,26 @@ class PlatformPlant(Diagram):
         parameters: PlatformParameters | None = None,
         configuration: str = "5dof",
         time_step: float = 1e-3,
+        initial_state: PlatformInitialState | None = None,
         servo: ServoGains | None = None,
         operational=(True, True, True, True),
         valve_faults: list[ValveFault] = (),
-        slope=(0.0, 0.0),
-        slope_map=None,
+        floor: FloorConfig | None = None,
         thruster_health=None,
     ) -> None:
         super().__init__()
+        initial = check_initial_state(
+            dc.replace(initial_state or PlatformInitialState()), configuration
+        )
         builder = DiagramBuilder()
-        model = make_platform_plant(parameters, configuration, time_step, builder)
+        model = make_platform_plant(
+            parameters, configuration, time_step, builder, r_CR_OI_I=initial.r_CR_OI_I
+        )
         self.model = model
         scene_graph = builder.GetSubsystemByName("scene_graph")
         plant, p = model.plant, model.parameters
         plant.set_name("plant")
+        set_initial_plant_state(plant, initial_plant_state(model, initial))
 
         faults = builder.AddNamedSystem("valve_faults", ValveFaults(list(valve_faults)))
         tau = np.asarray(p.valve_time_constants, float)
@@ -209,7 +229,7 @@ class PlatformPlant(Diagram):
         servo_system = builder.AddNamedSystem(
             "vscmg_servo", make_vscmg_servo(model, servo or ServoGains())
         )
-        self._servo = servo_system
+        servo_system.configure_default_state(servo_reference(initial))
         n_x = plant.num_positions() + plant.num_velocities()
         mux = builder.AddNamedSystem("servo_inputs", Multiplexer([2 * N_VSCMG, n_x]))
         builder.Connect(shaper.GetOutputPort("shaped_command"), mux.get_input_port(0))
@@ -218,10 +238,10 @@ class PlatformPlant(Diagram):
         builder.Connect(servo_system.get_output_port(), plant.get_actuation_input_port())
 
         if model.has_floor:
-            floor = builder.AddNamedSystem("floor_slope", FloorSlope(model, slope, slope_map))
-            builder.Connect(plant.get_state_output_port(), floor.get_input_port())
+            slope = builder.AddNamedSystem("floor_slope", FloorSlope(model, floor))
+            builder.Connect(plant.get_state_output_port(), slope.get_input_port())
             builder.Connect(
-                floor.get_output_port(), plant.get_applied_generalized_force_input_port()
+                slope.get_output_port(), plant.get_applied_generalized_force_input_port()
             )
 
         kinematics = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
@@ -265,40 +285,16 @@ class PlatformPlant(Diagram):
         builder.ExportOutput(plant.get_state_output_port(), "state")
         builder.ExportOutput(scene_graph.get_query_output_port(), "query_object")
         builder.BuildInto(self)
-        self._wheel_speed_limit = p.wheel_speed_limit
 
-    def set_vscmg_state(self, context: Context, gamma, gamma_dot, Omega) -> None:
-        """Gimbal angles and rates and wheel speeds, and the servo references to match;
-        ``context`` is this diagram's context."""
-        plant = self.model.plant
-        plant_context = self.GetMutableSubsystemContext(plant, context)
-        q, v = plant.GetPositions(plant_context), plant.GetVelocities(plant_context)
-        for i, (g, w) in enumerate(
-            zip(self.model.gimbal_joints, self.model.wheel_joints, strict=True)
-        ):
-            q[g.position_start()] = gamma[i]
-            v[g.velocity_start()] = gamma_dot[i]
-            v[w.velocity_start()] = Omega[i]
-        plant.SetPositions(plant_context, q)
-        plant.SetVelocities(plant_context, v)
-        servo_context = self.GetMutableSubsystemContext(self._servo, context)
-        x_ref = np.concatenate((gamma, Omega))
-        if self._servo.time_period() > 0.0:
-            servo_context.SetDiscreteState(x_ref)
-        else:
-            servo_context.SetContinuousState(x_ref)
 
-    def limit_violation(self, context: Context) -> str | None:
-        """Why the run must stop (a wheel at or over its speed limit, §6.3.2), or None."""
-        Omega = self.GetOutputPort("Omega").Eval(context)
-        over = np.flatnonzero(np.abs(Omega) >= self._wheel_speed_limit)
-        if over.size:
-            i = int(over[0])
-            return (
-                f"wheel {i + 1} over speed at t={context.get_time():.2f} s "
-                f"({abs(Omega[i]) * 60 / (2 * np.pi):.0f} rpm)"
-            )
-        return None
+def wheel_over_speed(Omega: np.ndarray, limit: float, t: float) -> str | None:
+    """Why a run must stop at time t (a wheel at or over its speed limit [rad/s], §6.3.2), or
+    None."""
+    over = np.flatnonzero(np.abs(Omega) >= limit)
+    if over.size:
+        i = int(over[0])
+        return f"wheel {i + 1} over speed at t={t:.2f} s ({abs(Omega[i]) / RPM:.0f} rpm)"
+    return None
 
 
 def add_platform_visualizer(builder: DiagramBuilder, platform: PlatformPlant, meshcat):

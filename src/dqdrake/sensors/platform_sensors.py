@@ -1,12 +1,13 @@
 """The ASTROS platform's sensors (seed §6.2 items 2-8, Table 3): the Crossbow IMU, the
-Humphrey rate gyros, the gimbal encoders and the wheel Hall sensors. VICON and the vision
+Humphrey rate gyros, the gimbal encoders and the wheel Hall sensors; VICON and the vision
 system are :class:`dqdrake.sensors.PoseSensor`s (see :func:`vicon` and :func:`vision`).
 
 Each is a :class:`dqdrake.sensors.sampled_sensor.SampledSensor`: ``[k, z]`` outputs, noise of
 sample k from (seed, stream, k), optional dropouts. Biases drift linearly: b(t_k) = b + d t_k.
+The configurations (``ImuConfig``, ``RateGyroConfig``, ``ViconConfig``, ``VisionConfig``) are
+what a platform scenario's ``sensors`` section holds: angles in degrees, as in the seed. (No
+``from __future__ import annotations`` here: ``yaml_load_typed`` reads the real types.)
 """
-
-from __future__ import annotations
 
 import dataclasses as dc
 
@@ -15,13 +16,87 @@ import scipy.signal
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, LinearSystem, Multiplexer
 
-from dqdrake.algebra import quat_to_rotation
+from dqdrake.algebra import euler321_to_quat, quat_to_rotation
 from dqdrake.sensors.pose_sensor import PoseSensor
 from dqdrake.sensors.sampled_sensor import SampledSensor
 from dqdrake.sensors.sampling import sample_noise
+from dqdrake.units import DEG, RPM
 
-DEG = np.pi / 180.0
-RPM = 2.0 * np.pi / 60.0
+
+def _zeros(n: int):
+    return dc.field(default_factory=lambda: np.zeros(n))
+
+
+def _array(*values):
+    return dc.field(default_factory=lambda: np.array(values, dtype=float))
+
+
+@dc.dataclass
+class RateGyroConfig:
+    """The Humphrey RG02 rate gyros (§6.2 item 4) at ``rate_hz``: noise sigma, bias and its
+    drift per axis [deg/s, deg/s, deg/s^2]. ``filter_cutoff_hz`` > 0: the on-board computer
+    low-passes the samples with a 4th-order Butterworth filter of that cut-off (§6.7.2; part
+    of the flight computer, not of the sensor); 0: no filter."""
+
+    rate_hz: float = 100.0
+    sigma_deg_s: float = 0.05
+    bias_deg_s: np.ndarray = _array(-0.9, 1.1, 0.8)
+    drift_deg_s2: np.ndarray = _array(1.2e-3, -2.3e-3, -1.0e-3)
+    filter_cutoff_hz: float = 0.0
+
+
+@dc.dataclass
+class ViconConfig:
+    """VICON (§6.2 item 5): q_SI and r^I_CR/OI at ``rate_hz`` (up to 250 Hz) with noise sigma
+    per quaternion component and per position component [m]; optional dropout windows
+    [[start, end], ...] [s] and a random dropout probability per sample."""
+
+    rate_hz: float = 10.0
+    sigma_q: float = 1.2e-3
+    sigma_r: float = 1.5e-3
+    dropout_windows: np.ndarray = _zeros(0)
+    dropout_probability: float = 0.0
+
+
+@dc.dataclass
+class VisionConfig:
+    """The camera (§6.2 item 6): the pose of S relative to a target frame T, at ``rate_hz``
+    with noise sigma per quaternion component and per position component [m], optionally
+    late by ``latency`` [s]. The target: 3-2-1 angles ``target_euler_deg`` of T relative to I
+    at r^I_OT/OI, turned (§6.7.2) by the increments ``rotations_deg`` (one row [d psi,
+    d theta, d phi] per entry of ``rotation_times`` [s]), each at a constant rate over
+    ``rotation_duration`` [s]."""
+
+    rate_hz: float = 10.0
+    sigma_q: float = 1e-4
+    sigma_r: float = 1.7e-3
+    target_euler_deg: np.ndarray = _zeros(3)
+    r_OT_OI_I: np.ndarray = _zeros(3)
+    latency: float = 0.0
+    rotation_times: np.ndarray = _zeros(0)
+    rotations_deg: np.ndarray = _zeros(0)
+    rotation_duration: float = 0.0
+
+
+@dc.dataclass
+class ImuConfig:
+    """The Crossbow AHRS400CC (§6.2 items 2-3): its rate, gyro noise sigma, bias and drift
+    [deg/s, deg/s, deg/s^2], attitude noise sigma per quaternion component, accelerometer
+    noise sigma and bias (of the non-dimensional specific force), its scale c [m/s^2], the
+    3-2-1 angles ``misalignment_deg`` of R_I<-I_true, and its low-pass filters' cut-off and
+    order."""
+
+    rate_hz: float = 100.0
+    gyro_sigma_deg_s: float = 0.14
+    gyro_bias_deg_s: np.ndarray = _zeros(3)
+    gyro_drift_deg_s2: np.ndarray = _zeros(3)
+    attitude_sigma: float = 0.0
+    accel_sigma: float = 4.3e-4
+    accel_bias: np.ndarray = _array(0.014, 0.021, -0.0006)
+    c: float = 9.8
+    misalignment_deg: np.ndarray = _zeros(3)
+    filter_cutoff_hz: float = 10.0
+    filter_order: int = 4
 
 
 class BiasedSensor(SampledSensor):
@@ -52,11 +127,14 @@ class BiasedSensor(SampledSensor):
         return self._truth.Eval(context) + self._bias + self._drift * self.sample_time(k) + noise
 
 
-def rate_gyros(seed: int, stream: int = 10, **config) -> BiasedSensor:
-    """Humphrey RG02 rate gyros, 100 Hz (§6.2 item 4): omega^S_S/I + bias + drift + noise."""
-    c = {"rate_hz": 100.0, "sigma": 0.05 * DEG, "bias": DEG * np.array([-0.9, 1.1, 0.8]),
-         "drift": DEG * np.array([1.2e-3, -2.3e-3, -1.0e-3])} | config  # fmt: skip
-    return BiasedSensor(3, seed=seed, stream=stream, **c)
+def rate_gyros(
+    seed: int, config: RateGyroConfig | None = None, stream: int = 10, **sampling
+) -> BiasedSensor:
+    """Humphrey RG02 rate gyros (§6.2 item 4): omega^S_S/I + bias + drift + noise (the
+    sensor alone: ``config.filter_cutoff_hz`` is the on-board filter's)."""
+    c = config or RateGyroConfig()
+    return BiasedSensor(3, c.rate_hz, c.sigma_deg_s * DEG, c.bias_deg_s * DEG,
+                        c.drift_deg_s2 * DEG, seed=seed, stream=stream, **sampling)  # fmt: skip
 
 
 def gimbal_encoders(seed: int, stream: int = 11, **config) -> BiasedSensor:
@@ -73,40 +151,33 @@ def hall_sensors(seed: int, stream: int = 12, **config) -> BiasedSensor:
     return BiasedSensor(4, seed=seed, stream=stream, **c)
 
 
-def vicon(seed: int, stream: int = 13, rate_hz: float = 10.0, **config) -> PoseSensor:
+def vicon(seed: int, config: ViconConfig | None = None, stream: int = 13) -> PoseSensor:
     """VICON (§6.2 item 5): q_SI with sigma 1.2e-3 per component (renormalised), r^I_CR/OI
     with sigma 1.5 mm; up to 250 Hz (1 and 10 Hz in the experiments)."""
-    if rate_hz > 250.0:
-        raise ValueError(f"VICON runs at up to 250 Hz, got rate_hz = {rate_hz}")
-    c = {"sigma_q": 1.2e-3, "sigma_r": 1.5e-3} | config
-    return PoseSensor(rate_hz, seed=seed, stream=stream, **c)
+    c = config or ViconConfig()
+    if c.rate_hz > 250.0:
+        raise ValueError(f"VICON runs at up to 250 Hz, got rate_hz = {c.rate_hz}")
+    return PoseSensor(
+        c.rate_hz,
+        sigma_q=c.sigma_q,
+        sigma_r=c.sigma_r,
+        seed=seed,
+        stream=stream,
+        dropout_windows=[tuple(w) for w in np.reshape(c.dropout_windows, (-1, 2))],
+        dropout_probability=c.dropout_probability,
+    )
 
 
-def vision(target: np.ndarray, seed: int, stream: int = 14, **config) -> PoseSensor:
-    """The vision system (§6.2 item 6): the pose relative to a target frame T fixed in I
-    (``target`` = q_TI, a dual quaternion), q_ST with sigma 1e-4, r^T_CR/OT with sigma 1.7 mm,
-    10 Hz by default, optionally with a latency."""
-    c = {"rate_hz": 10.0, "sigma_q": 1e-4, "sigma_r": 1.7e-3} | config
-    rate = c.pop("rate_hz")
-    return PoseSensor(rate, seed=seed, stream=stream, target=target, **c)
-
-
-@dc.dataclass
-class ImuConfig:
-    """Crossbow AHRS400CC parameters (§6.2 items 2-3, SI units) and its filters' cut-off."""
-
-    rate_hz: float = 100.0
-    gyro_sigma: float = 0.14 * DEG
-    gyro_bias: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
-    gyro_drift: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
-    attitude_sigma: float = 0.0
-    accel_sigma: float = 4.3e-4
-    accel_bias: np.ndarray = dc.field(default_factory=lambda: np.array([0.014, 0.021, -0.0006]))
-    c: float = 9.8
-    g: float = 9.8
-    R_I_Itrue: np.ndarray = dc.field(default_factory=lambda: np.eye(3))
-    filter_cutoff_hz: float = 10.0
-    filter_order: int = 4
+def vision(
+    seed: int, config: VisionConfig | None = None, target=None, stream: int = 14
+) -> PoseSensor:
+    """The vision system (§6.2 item 6): q_ST with sigma 1e-4, r^T_CR/OT with sigma 1.7 mm,
+    10 Hz by default, optionally with a latency. Its input is the pose relative to the target
+    (the target's motion is the station's); with ``target`` = q_TI (a dual quaternion of a
+    frame fixed in I) it takes q_SI and forms the relative pose itself."""
+    c = config or VisionConfig()
+    return PoseSensor(c.rate_hz, sigma_q=c.sigma_q, sigma_r=c.sigma_r, seed=seed, stream=stream,
+                      target=target, latency=c.latency)  # fmt: skip
 
 
 class ImuSamples(SampledSensor):
@@ -128,17 +199,23 @@ class ImuSamples(SampledSensor):
     sign convention: at rest on a level floor n = [0, 0, g / c]).
     """
 
-    def __init__(self, config: ImuConfig, seed: int, stream: int, **sampling) -> None:
+    def __init__(self, config: ImuConfig, g: float, seed: int, stream: int, **sampling) -> None:
         super().__init__(config.rate_hz, seed, stream, **sampling)
-        self._c = config
+        self._c = config.c
+        self._gyro_bias = np.asarray(config.gyro_bias_deg_s, float) * DEG
+        self._gyro_drift = np.asarray(config.gyro_drift_deg_s2, float) * DEG
+        self._accel_bias = np.asarray(config.accel_bias, float)
         self._scale = np.concatenate(
             (
-                np.broadcast_to(config.gyro_sigma, 3),
+                np.broadcast_to(config.gyro_sigma_deg_s * DEG, 3),
                 np.broadcast_to(config.attitude_sigma, 4),
                 np.broadcast_to(config.accel_sigma, 3),
             )
         )
-        self._gravity_I = config.R_I_Itrue @ np.array([0.0, 0.0, config.g])
+        R_I_Itrue = quat_to_rotation(
+            euler321_to_quat(*(np.asarray(config.misalignment_deg, float) * DEG))
+        )
+        self._gravity_I = R_I_Itrue @ np.array([0.0, 0.0, g])
         self._q = self.DeclareVectorInputPort("q_SI", 4)
         self._w = self.DeclareVectorInputPort("omega_SI_S", 3)
         self._a = self.DeclareVectorInputPort("acceleration_A_S", 3)
@@ -146,14 +223,13 @@ class ImuSamples(SampledSensor):
         self.declare_output("measurement", 10)
 
     def measure(self, context: Context, k: int) -> np.ndarray:
-        c = self._c
         noise = sample_noise(self._seed, self._stream, k, self._scale)
         q = self._q.Eval(context)
-        omega = self._w.Eval(context) + c.gyro_bias + c.gyro_drift * self.sample_time(k)
+        omega = self._w.Eval(context) + self._gyro_bias + self._gyro_drift * self.sample_time(k)
         q_m = q + noise[3:7]
-        n = (self._a.Eval(context) + quat_to_rotation(q).T @ self._gravity_I) / c.c
+        n = (self._a.Eval(context) + quat_to_rotation(q).T @ self._gravity_I) / self._c
         return np.concatenate(
-            (omega + noise[:3], q_m / np.linalg.norm(q_m), n + c.accel_bias + noise[7:])
+            (omega + noise[:3], q_m / np.linalg.norm(q_m), n + self._accel_bias + noise[7:])
         )
 
 
@@ -177,8 +253,8 @@ def steady_state(system: LinearSystem, u: np.ndarray) -> np.ndarray:
 
 
 class CrossbowImu(Diagram):
-    """The IMU: raw samples, then 4th-order Butterworth low-pass filters on the angular
-    velocity and the attitude (§6.2 item 2); the specific force unfiltered.
+    """The IMU: raw samples, then Butterworth low-pass filters on the angular velocity and the
+    attitude (§6.2 item 2; the AHRS filters on board the unit); the specific force unfiltered.
 
     .. pydrake_system::
 
@@ -193,15 +269,17 @@ class CrossbowImu(Diagram):
         - specific_force_measurement
 
     Outputs [k, omega_f (3)], [k, q_f (4)] (filtered component-wise; renormalise before use)
-    and [k, n_m (3)]. Call :meth:`initialize` with the context to start the filters in their
-    steady state for the t = 0 sample (otherwise they start from zero).
+    and [k, n_m (3)]. ``g`` [m/s^2]: gravity's magnitude. The filters start from zero, or, after
+    :meth:`start_filters_at`, in the steady state of a raw sample (their default state).
     """
 
-    def __init__(self, config: ImuConfig | None = None, seed: int = 1, stream: int = 15) -> None:
+    def __init__(
+        self, config: ImuConfig | None = None, g: float = 9.8, seed: int = 1, stream: int = 15
+    ) -> None:
         super().__init__()
         c = config or ImuConfig()
         builder = DiagramBuilder()
-        raw = builder.AddNamedSystem("samples", ImuSamples(c, seed, stream))
+        raw = builder.AddNamedSystem("samples", ImuSamples(c, g, seed, stream))
         split = builder.AddNamedSystem("split", Demultiplexer([1, 3, 4, 3]))
         builder.Connect(raw.get_output_port(), split.get_input_port())
         rate = builder.AddNamedSystem(
@@ -210,7 +288,7 @@ class CrossbowImu(Diagram):
         attitude = builder.AddNamedSystem(
             "attitude_filter", butterworth(c.filter_order, c.filter_cutoff_hz, c.rate_hz, 4)
         )
-        self._raw, self._filters = raw, ((rate, 1), (attitude, 2))
+        self._raw, self._filters = raw, (rate, attitude)
         builder.Connect(split.get_output_port(1), rate.get_input_port())
         builder.Connect(split.get_output_port(2), attitude.get_input_port())
         for name, source, size in (
@@ -226,13 +304,14 @@ class CrossbowImu(Diagram):
             builder.ExportInput(raw.GetInputPort(port), port)
         builder.BuildInto(self)
 
-    def initialize(self, context: Context) -> None:
-        """Start both filters in the steady state of the t = 0 sample (``context`` is this
-        diagram's context, with its inputs connected or fixed)."""
-        raw_context = self.GetSubsystemContext(self._raw, context)
-        z = self._raw.measure(raw_context, 1)
-        parts = np.split(z, [3, 7])
-        for system, index in self._filters:
-            self.GetMutableSubsystemContext(system, context).SetDiscreteState(
-                steady_state(system, parts[index - 1])
-            )
+    def raw_sample(self, context: Context, k: int) -> np.ndarray:
+        """The raw sample k [omega_m, q_m, n_m] (10) from the inputs in ``context`` (this
+        diagram's context, its inputs connected or fixed)."""
+        return self._raw.measure(self.GetSubsystemContext(self._raw, context), k)
+
+    def start_filters_at(self, z: np.ndarray) -> None:
+        """Make the steady state of the raw sample ``z`` (10) both filters' default state: a
+        run then starts as if that sample had been read for a long time."""
+        omega, q, _ = np.split(np.asarray(z, float), [3, 7])
+        for system, part in zip(self._filters, (omega, q), strict=True):
+            system.configure_default_state(steady_state(system, part))

@@ -1,3 +1,20 @@
-"""The platform experiments of §6.7 (``kind: platform``)."""
+"""The platform experiments of seed §6.7 (``kind: platform``): the ASTROS station driven by
+its flight computer, against a reference."""
 
-import dqdrake.platform.experiment  # noqa: F401  (registers the kind)
+from dqdrake.kinds.platform.build import build_platform_diagram
+from dqdrake.kinds.platform.metrics import platform_metrics
+from dqdrake.kinds.platform.outputs import write_platform_outputs
+from dqdrake.kinds.platform.schema import REQUIRED_KEYS, PlatformScenario, validate_platform
+from dqdrake.scenario.kinds import ScenarioKind, register_kind
+
+PLATFORM = register_kind(
+    ScenarioKind(
+        name="platform",
+        schema=PlatformScenario,
+        required_keys=REQUIRED_KEYS,
+        validate=validate_platform,
+        build_diagram=build_platform_diagram,
+        metrics=platform_metrics,
+        write_outputs=write_platform_outputs,
+    )
+)

@@ -1,18 +1,22 @@
-"""Plots and the Meshcat replay of a platform run, laid out like the seed's Figures 51-108."""
+"""Plots and the Meshcat replay of a platform run, laid out like the seed's Figures 51-108
+(matplotlib Figure objects, no pyplot: importing this module selects no backend).
+
+The replay re-poses a plant of the run's configuration from the logged plant state (no second
+simulation), at most ``frames_per_second`` frames per simulated second, with the path trail of
+CR and the reference path drawn on the floor (seed future-work item 10.4).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 from scipy.ndimage import maximum_filter1d
 
 from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321
-from dqdrake.analysis.plots import _figure
+from dqdrake.analysis.plots import _figure, plot_estimates
+from dqdrake.analysis.replay import frame_indices, local_meshcat
 
 EULER = ("psi (yaw)", "theta (pitch)", "phi (roll)")
 XYZ = ("x", "y", "z")
@@ -22,18 +26,22 @@ def _euler_deg(q: np.ndarray) -> np.ndarray:
     return np.degrees(np.array([quat_to_euler321(row[:4]) for row in q]))
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig: Figure, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
+
+
+def _subplots(rows: int, columns: int, figsize, **kw):
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(rows, columns, **kw)
 
 
 def plot_attitude(result, out_dir: Path) -> Path:
     """attitude.png: desired, true and estimated Euler angles and angular velocities
     (Figures 74, 81, 91)."""
     t, logs = result.times, result.logs
-    fig, axes = plt.subplots(3, 2, sharex=True, figsize=(11, 8))
+    fig, axes = _subplots(3, 2, (11, 8), sharex=True)
     series = [("desired", "reference_pose", "reference_dual_velocity", "k--")]
     series.append(("true", "truth_pose", "truth_dual_velocity", "C0-"))
     if "pose_estimate" in logs:
@@ -86,7 +94,7 @@ def plot_estimation(result, out_dir: Path) -> Path:
     window = max(1, round(1.0 / (t[1] - t[0]))) if len(t) > 1 else 1
     sigma = maximum_filter1d(sigma, size=window, axis=0)
     w_error = logs["dual_velocity_estimate"] - logs["truth_dual_velocity"]
-    fig, axes = plt.subplots(4, 3, sharex=True, figsize=(12, 10))
+    fig, axes = _subplots(4, 3, (12, 10), sharex=True)
     names = ("vec(dq_r)", "vec(dq_d) [m]", "omega error [deg/s]", "v error [mm/s]")
     for j in range(3):
         for row, (values, bound) in enumerate(((x[:, j], sigma[:, j]),
@@ -112,7 +120,7 @@ def plot_path(result, out_dir: Path) -> Path:
     logs = result.logs
     r = np.array([dq_translation_in_parent(q) for q in logs["truth_pose"]])
     r_D = np.array([dq_translation_in_parent(q) for q in logs["reference_pose"]])
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = _subplots(1, 1, (7, 7))
     ax.plot(r_D[:, 0], r_D[:, 1], "k--", label="reference")
     ax.plot(r[:, 0], r[:, 1], "C0-", linewidth=1.0, label="true")
     if "pose_estimate" in logs:
@@ -139,7 +147,7 @@ def plot_thrusters(result, scenario, out_dir: Path) -> list[Path]:
         ("duty_cycle", "duty_cycle", np.ones(12), "duty"),
     )
     for key, name, scale, ylabel in figures:
-        fig, axes = plt.subplots(4, 3, sharex=True, figsize=(12, 9))
+        fig, axes = _subplots(4, 3, (12, 9), sharex=True)
         for i, ax in enumerate(axes.flat):
             ax.plot(t, logs[key][:, i] / scale[i], linewidth=0.7)
             ax.axhline(1.0, color="r", linestyle="--", linewidth=0.7)
@@ -180,7 +188,6 @@ def plot_mass_inertia(result, scenario, out_dir: Path) -> Path:
     """mass_inertia.png: v(M_hat) against m_t and CR_I^S_s at the initial gimbal angles
     (Figures 56, 69, 76, 83, 96)."""
     from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
-    from dqdrake.analysis.plots import plot_estimates
 
     p = scenario.platform
     inertia = p.upper_stage_inertia(np.radians(scenario.initial_state.gamma_deg))
@@ -202,6 +209,53 @@ def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay:
         if "allocation_diagnostics" in result.logs:
             plot_vscmgs(result, scenario, out_dir)
     if replay and result.times.size:
-        from dqdrake.analysis.platform_replay import write_platform_replay
-
         write_platform_replay(result, scenario, out_dir / "replay.html")
+
+
+def make_platform_replay(result, scenario, frames_per_second: float = 10.0):
+    """A Meshcat holding the platform's geometry animated from ``result.logs["state"]``, the
+    path of CR (blue) and the reference path (black)."""
+    from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Rgba
+    from pydrake.systems.framework import DiagramBuilder
+
+    from dqdrake.platform import make_platform_plant
+
+    meshcat = local_meshcat()
+    builder = DiagramBuilder()
+    model = make_platform_plant(scenario.platform, scenario.configuration, 0.0, builder,
+                                r_CR_OI_I=scenario.initial_state.r_CR_OI_I)  # fmt: skip
+    params = MeshcatVisualizerParams()
+    params.publish_period = 1.0 / frames_per_second
+    visualizer = MeshcatVisualizer.AddToBuilder(
+        builder, builder.GetSubsystemByName("scene_graph"), meshcat, params
+    )
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant_context = model.plant.GetMyMutableContextFromRoot(context)
+    vis_context = visualizer.GetMyContextFromRoot(context)
+
+    times, state = result.times, result.logs["state"]
+    nq = model.plant.num_positions()
+    _, indices = frame_indices(times, frames_per_second)
+    visualizer.StartRecording(set_transforms_while_recording=False)
+    for k in indices:
+        context.SetTime(times[k])
+        model.plant.SetPositions(plant_context, state[k, :nq])
+        visualizer.ForcedPublish(vis_context)
+    visualizer.StopRecording()
+    visualizer.PublishRecording()
+
+    for name, log, colour in (("reference_path", "reference_pose", (0.0, 0.0, 0.0, 1.0)),
+                              ("path", "truth_pose", (0.1, 0.3, 1.0, 1.0))):  # fmt: skip
+        if scenario.configuration == "3dof" and name == "reference_path":
+            continue
+        r = np.array([dq_translation_in_parent(q) for q in result.logs[log]])
+        r[:, 2] = -0.01  # just above the floor (K_I down)
+        meshcat.SetLine(f"/{name}", r.T, 3.0, Rgba(*colour))
+    return meshcat
+
+
+def write_platform_replay(result, scenario, path: Path, frames_per_second: float = 10.0) -> Path:
+    """Write ``path``: the replay as one HTML page (see :func:`make_platform_replay`)."""
+    path.write_text(make_platform_replay(result, scenario, frames_per_second).StaticHtml())
+    return path

@@ -1,0 +1,253 @@
+"""The ASTROS platform as a hardware station (seed §6.1-§6.2): the plant with its actuators,
+every sensor on or around it, and the vision target; inputs are what the on-board computer
+sends, outputs the raw measurements it reads and the truth.
+
+The sensor noise streams are fixed per sensor (rate gyros 10, encoders 11, Hall 12, VICON 13,
+vision 14, IMU 15), each seeded from the station's ``seed``. (No
+``from __future__ import annotations`` here: ``yaml_load_typed`` reads the real types.)
+"""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
+
+from dqdrake.algebra import dq_conj, dq_mul
+from dqdrake.control.platform_reference import PlatformReference, SteppedAttitude
+from dqdrake.dynamics import desired_velocity_in_body
+from dqdrake.platform.actuators import FloorConfig, ServoGains, ValveFault
+from dqdrake.platform.initial_state import PlatformInitialState
+from dqdrake.platform.parameters import PlatformParameters
+from dqdrake.platform.platform_system import PlatformPlant
+from dqdrake.sensors.platform_sensors import (
+    CrossbowImu,
+    ImuConfig,
+    RateGyroConfig,
+    ViconConfig,
+    VisionConfig,
+    gimbal_encoders,
+    hall_sensors,
+    rate_gyros,
+    vicon,
+    vision,
+)
+from dqdrake.sensors.sampling import sample_count
+from dqdrake.units import DEG, RPM
+
+COMMANDS = ("valve_command", "gimbal_rate_command", "wheel_acceleration_command")
+TRUTH = ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "psi_L", "gamma", "gamma_dot", "Omega",
+         "pose", "dual_velocity", "thrust", "thruster_force_torque_S",
+         "gimbal_rate_command_applied", "state", "query_object")  # fmt: skip
+
+
+@dc.dataclass
+class PlatformSensorsConfig:
+    """Every sensor of the platform (§6.2): the IMU, the rate gyros, VICON, the camera and its
+    target, and the noise sigma of the gimbal encoders [deg] and the Hall sensors [rpm]."""
+
+    imu: ImuConfig = dc.field(default_factory=ImuConfig)
+    rate_gyros: RateGyroConfig = dc.field(default_factory=RateGyroConfig)
+    vicon: ViconConfig = dc.field(default_factory=ViconConfig)
+    vision: VisionConfig = dc.field(default_factory=VisionConfig)
+    encoder_sigma_deg: float = 0.3
+    hall_sigma_rpm: float = 5.0
+
+
+def target_profile(config: VisionConfig) -> SteppedAttitude:
+    """The vision target T's motion relative to I (§6.7.2: turned by hand three times)."""
+    return SteppedAttitude(
+        np.asarray(config.target_euler_deg, float) * DEG,
+        tuple(config.rotation_times),
+        tuple(DEG * np.asarray(config.rotations_deg, float).reshape(-1, 3)),
+        config.rotation_duration,
+        config.r_OT_OI_I,
+    )
+
+
+class RelativePose(LeafSystem):
+    """The platform's pose and dual velocity relative to a moving frame T.
+
+    .. pydrake_system::
+
+        name: RelativePose
+        input_ports:
+        - pose
+        - dual_velocity
+        - target_pose
+        - target_dual_velocity
+        output_ports:
+        - pose
+        - dual_velocity
+
+    q_ST = q_TI* q_SI (8) and w^S_S/T = w^S_S/I - q_ST* w^T_T/I q_ST (6, Eq. 55).
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._q = self.DeclareVectorInputPort("pose", 8)
+        self._w = self.DeclareVectorInputPort("dual_velocity", 6)
+        self._q_T = self.DeclareVectorInputPort("target_pose", 8)
+        self._w_T = self.DeclareVectorInputPort("target_dual_velocity", 6)
+        poses = {self._q.ticket(), self._q_T.ticket()}
+        self.DeclareVectorOutputPort("pose", 8, self._calc_pose, prerequisites_of_calc=poses)
+        self.DeclareVectorOutputPort(
+            "dual_velocity",
+            6,
+            self._calc_velocity,
+            prerequisites_of_calc=poses | {self._w.ticket(), self._w_T.ticket()},
+        )
+
+    def _q_ST(self, context: Context) -> np.ndarray:
+        return dq_mul(dq_conj(self._q_T.Eval(context)), self._q.Eval(context))
+
+    def _calc_pose(self, context: Context, out: BasicVector) -> None:
+        out.SetFromVector(self._q_ST(context))
+
+    def _calc_velocity(self, context: Context, out: BasicVector) -> None:
+        w_T = desired_velocity_in_body(self._q_ST(context), self._w_T.Eval(context))
+        out.SetFromVector(self._w.Eval(context) - w_T)
+
+
+class PlatformStation(Diagram):
+    """The platform (:class:`PlatformPlant`), its sensors and the vision target.
+
+    .. pydrake_system::
+
+        name: PlatformStation
+        input_ports:
+        - valve_command (optional)
+        - gimbal_rate_command (optional)
+        - wheel_acceleration_command (optional)
+        output_ports:
+        - imu_angular_velocity_measurement
+        - imu_attitude_measurement
+        - imu_specific_force_measurement
+        - gyro_measurement
+        - vicon_pose_measurement
+        - vicon_attitude_position_measurement
+        - vision_pose_measurement
+        - vision_attitude_position_measurement
+        - gamma_measurement
+        - Omega_measurement
+        - q_SI
+        - omega_SI_S
+        - r_CR_OI_I
+        - v_CR_I_I
+        - psi_L
+        - gamma
+        - gamma_dot
+        - Omega
+        - pose
+        - dual_velocity
+        - thrust
+        - thruster_force_torque_S
+        - gimbal_rate_command_applied
+        - state
+        - query_object
+        - target_pose
+        - target_dual_velocity
+        - relative_pose
+        - relative_dual_velocity
+
+    Inputs, what the on-board computer sends: the valve commands (12; the open fraction of
+    each plant step on a discrete plant), the gimbal-rate commands [rad/s] and the wheel
+    acceleration commands [rad/s^2] (4 each); unconnected, the valves stay closed and the
+    VSCMG commands are zero.
+
+    Outputs ending in ``_measurement`` are the sensors' raw ``[k, z]`` ports: the IMU's
+    filtered angular velocity (3) and attitude (4) and its specific force (3) (the AHRS
+    filters are the unit's own), the rate gyros' omega_m (3, unfiltered), VICON's and the
+    camera's pose (8) and attitude + position (7), the gimbal encoders' gamma (4) and the Hall
+    sensors' Omega (4). The camera measures the pose relative to the target T. The others are
+    truth: the plant's outputs (see :class:`PlatformPlant`), the target's pose q_TI and dual
+    velocity, and the platform's relative to it (q_ST, w^S_S/T).
+
+    The station starts at ``initial_state`` at ``start_time`` [s] from its default context:
+    the plant and the servo hold it (:class:`PlatformPlant`), and the IMU's filters start in
+    the steady state of the sample taken then. ``operational``: the VSCMG units that take
+    commands (the others are held by their servo, and their encoders and Hall sensors read
+    exactly).
+    """
+
+    def __init__(
+        self,
+        configuration: str = "5dof",
+        initial_state: PlatformInitialState | None = None,
+        sensors: PlatformSensorsConfig | None = None,
+        parameters: PlatformParameters | None = None,
+        time_step: float = 1e-3,
+        floor: FloorConfig | None = None,
+        thruster_health=None,
+        operational=(True, True, True, True),
+        seed: int = 1,
+        start_time: float = 0.0,
+        servo: ServoGains | None = None,
+        valve_faults: list[ValveFault] = (),
+    ) -> None:
+        super().__init__()
+        sensors = sensors or PlatformSensorsConfig()
+        parameters = parameters or PlatformParameters()
+        builder = DiagramBuilder()
+        plant = builder.AddNamedSystem(
+            "platform",
+            PlatformPlant(
+                parameters,
+                configuration,
+                time_step,
+                initial_state=initial_state,
+                servo=servo,
+                operational=operational,
+                valve_faults=valve_faults,
+                floor=floor,
+                thruster_health=thruster_health,
+            ),
+        )
+        self.plant = plant
+        for name in COMMANDS:
+            builder.ExportInput(plant.GetInputPort(name), name)
+        for name in TRUTH:
+            builder.ExportOutput(plant.GetOutputPort(name), name)
+
+        imu = builder.AddNamedSystem("imu", CrossbowImu(sensors.imu, parameters.g, seed=seed))
+        for port, source in (("q_SI", "q_SI"), ("omega_SI_S", "omega_SI_S"),
+                             ("acceleration_A_S", "imu_acceleration")):  # fmt: skip
+            builder.Connect(plant.GetOutputPort(source), imu.GetInputPort(port))
+        for port in ("angular_velocity", "attitude", "specific_force"):
+            builder.ExportOutput(imu.GetOutputPort(f"{port}_measurement"), f"imu_{port}_measurement")
+
+        gyros = builder.AddNamedSystem("rate_gyros", rate_gyros(seed, sensors.rate_gyros))
+        builder.Connect(plant.GetOutputPort("omega_SI_S"), gyros.get_input_port())
+        builder.ExportOutput(gyros.get_output_port(), "gyro_measurement")
+
+        target = builder.AddNamedSystem("target", PlatformReference(target_profile(sensors.vision)))
+        relative = builder.AddNamedSystem("relative_pose", RelativePose())
+        for port in ("pose", "dual_velocity"):
+            builder.Connect(plant.GetOutputPort(port), relative.GetInputPort(port))
+            builder.Connect(target.GetOutputPort(port), relative.GetInputPort(f"target_{port}"))
+            builder.ExportOutput(target.GetOutputPort(port), f"target_{port}")
+            builder.ExportOutput(relative.GetOutputPort(port), f"relative_{port}")
+        for name, camera, truth in (
+            ("vicon", vicon(seed, sensors.vicon), plant.GetOutputPort("pose")),
+            ("vision", vision(seed, sensors.vision), relative.GetOutputPort("pose")),
+        ):
+            builder.AddNamedSystem(name, camera)
+            builder.Connect(truth, camera.get_input_port())
+            for port in ("pose", "attitude_position"):
+                builder.ExportOutput(camera.GetOutputPort(f"{port}_measurement"),
+                                     f"{name}_{port}_measurement")  # fmt: skip
+
+        on = np.asarray(operational, dtype=float)
+        for port, make, sigma in (("gamma", gimbal_encoders, DEG * sensors.encoder_sigma_deg),
+                                  ("Omega", hall_sensors, RPM * sensors.hall_sigma_rpm)):  # fmt: skip
+            sensor = builder.AddNamedSystem(f"{port}_sensor", make(seed=seed, sigma=sigma * on))
+            builder.Connect(plant.GetOutputPort(port), sensor.get_input_port())
+            builder.ExportOutput(sensor.get_output_port(), f"{port}_measurement")
+        builder.BuildInto(self)
+
+        # The IMU's filters start in the steady state of the sample taken at the start: that
+        # sample, from the station initialised at start_time, made their default state.
+        context = self.CreateDefaultContext()
+        context.SetTime(start_time)
+        self.ExecuteInitializationEvents(context)
+        k_0 = sample_count(start_time, sensors.imu.rate_hz)
+        imu.start_filters_at(imu.raw_sample(imu.GetMyContextFromRoot(context), k_0))
