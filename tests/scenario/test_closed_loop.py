@@ -9,16 +9,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import Simulator
 from scipy.integrate import solve_ivp
 
 from dqdrake.algebra import dq_from_pose, dual_inertia_matrix
+from dqdrake.analysis import tracking_errors
 from dqdrake.control import (
     velocity_feedback_dual_force,
     velocity_free_dual_force,
     velocity_free_filter_matrices,
 )
 from dqdrake.dynamics import pose_derivative, relative_dual_velocity_derivative
-from dqdrake.scenario import load_scenario, simulate
+from dqdrake.scenario import build_diagram, load_scenario, simulate
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 T = 10.0
@@ -85,3 +87,35 @@ def test_drake_closed_loop_matches_relative_dynamics(name):
         np.testing.assert_allclose(sign * q_BD, x[:8], atol=1e-6)
         np.testing.assert_allclose(result.logs["error_omega_BD_B"][k], x[8:11], atol=1e-6)
         np.testing.assert_allclose(result.logs["error_v_BD_B"][k], x[11:14], atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "name", ["rigid_body_sinusoidal_tracking", "orbit_velocity_free_vs_dq_mekf"]
+)
+def test_a_plain_simulator_starts_every_loop_in_the_scenario_initial_state(name):
+    # Simulator(build_diagram(s)) with nothing set from outside starts at the scenario's
+    # relative state (r^B_B/D(0) = [20, 20, 10] m, [5, 5, 5] m in orbit), not at the identity.
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    diagram = build_diagram(scenario)
+    simulator = Simulator(diagram)
+    simulator.Initialize()
+    context = simulator.get_context()
+
+    def value(system, port):
+        return system.GetOutputPort(port).Eval(system.GetMyContextFromRoot(context))[None]
+
+    reference = diagram.GetSubsystemByName("reference")
+    s = scenario.initial_state
+    for loop in scenario.loops():
+        station = diagram.GetSubsystemByName(f"{loop.name}_station" if loop.name else "station")
+        errors = tracking_errors(
+            value(station, "pose"),
+            value(station, "dual_velocity"),
+            value(reference, "pose"),
+            value(reference, "dual_velocity"),
+        )
+        # In ECI (|r| ~ 1e7 m) the relative position is resolved to ~1e-8 m.
+        np.testing.assert_allclose(errors["r_BD_B"][0], s.r_BD_B, rtol=0, atol=1e-7)
+        np.testing.assert_allclose(errors["omega_BD_B"][0], s.omega_BD_B, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(errors["v_BD_B"][0], s.v_BD_B, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(errors["q_BD"][0, :4], s.q_BD, rtol=0, atol=1e-12)

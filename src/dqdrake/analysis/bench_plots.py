@@ -1,14 +1,12 @@
-"""Plots of a filter bench, laid out like the seed's Figures 19-22 and 24-27."""
+"""Plots of a filter bench, laid out like the seed's Figures 19-22 and 24-27 (matplotlib Figure
+objects, no pyplot: importing this module selects no backend)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 from dqdrake.analysis.estimation_metrics import (
     POSE_COVARIANCE_ENTRIES,
@@ -20,7 +18,6 @@ from dqdrake.analysis.estimation_metrics import (
 def _save(fig, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -28,7 +25,8 @@ def plot_estimation_errors(result, bench, out_dir: Path) -> Path:
     """estimation_errors.png: attitude, position, angular and linear velocity errors of every
     filter on common axes (Figures 19-20, 24-25)."""
     t, logs = result.times, result.logs
-    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(9, 10))
+    fig = Figure(figsize=(9, 10))
+    axes = fig.subplots(4, 1, sharex=True)
     for f in bench.filters:
         e = estimation_errors(
             logs["truth_pose"],
@@ -67,7 +65,8 @@ def plot_consistency(result, f, out_dir: Path) -> Path:
     m = nu.shape[1]
     S_diag = logs[f"{f.name}_innovation_covariance"][:, :: m + 1][:, :m]
     rows = update_rows(nu)
-    fig, axes = plt.subplots(6, 2, sharex=True, figsize=(11, 12))
+    fig = Figure(figsize=(11, 12))
+    axes = fig.subplots(6, 2, sharex=True)
     state_labels = (
         ["dq_r1", "dq_r2", "dq_r3", "dq_d1", "dq_d2", "dq_d3"]
         if f.kind.startswith("dq_mekf")
@@ -100,7 +99,8 @@ def plot_imu_biases(result, bench, f, out_dir: Path) -> Path:
     """biases_<filter>.png: the gyro and accelerometer bias estimates against the simulated
     biases (Figures 26-27 show measured minus bias-corrected signals; the difference is this)."""
     t, b = result.times, result.logs[f"{f.name}_bias_estimate"]
-    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 6))
+    fig = Figure(figsize=(9, 6))
+    axes = fig.subplots(2, 1, sharex=True)
     for k, axis in enumerate("xyz"):
         line = axes[0].plot(t, np.degrees(b[:, k]), linewidth=0.9, label=f"b_omega,{axis}")
         axes[0].axhline(bench.imu.gyro_bias_deg_s[k], color=line[0].get_color(), ls="--", lw=0.7)

@@ -1,14 +1,12 @@
-"""Plots of a pose-tracking run, laid out like the seed's Figures 7-9."""
+"""Plots of a pose-tracking run, laid out like the seed's Figures 7-9 (matplotlib Figure objects,
+no pyplot: importing this module selects no backend)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 
 def _panel(ax, t, data, labels, ylabel) -> None:
@@ -22,7 +20,8 @@ def _panel(ax, t, data, labels, ylabel) -> None:
 def _figure(title: str, t, panels, path: Path, guides: dict | None = None) -> Path:
     """One panel per (data, labels, ylabel); ``guides`` maps a panel's index to y values
     drawn as dashed lines (limits, deadzones)."""
-    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(8, 2.6 * len(panels)))
+    fig = Figure(figsize=(8, 2.6 * len(panels)))
+    axes = fig.subplots(len(panels), 1, sharex=True)
     for k, (ax, (data, labels, ylabel)) in enumerate(zip(np.atleast_1d(axes), panels, strict=True)):
         _panel(ax, t, data, labels, ylabel)
         for y in (guides or {}).get(k, ()):
@@ -31,7 +30,6 @@ def _figure(title: str, t, panels, path: Path, guides: dict | None = None) -> Pa
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -41,7 +39,8 @@ def plot_estimates(
     """<name>.png: v(M_hat) and f_d_hat against the truth (the seed's Figures 38-39)."""
     t, logs = result.times, result.logs
     labels = ["I11", "I12", "I13", "I22", "I23", "I33", "m"]
-    fig, axes = plt.subplots(5, 3, sharex=True, figsize=(11, 10))
+    fig = Figure(figsize=(11, 10))
+    axes = fig.subplots(5, 3, sharex=True)
     for k, ax in enumerate(axes.flat[:7]):
         ax.plot(t, logs["mass_inertia_estimate"][:, k], linewidth=1.0, label="estimate")
         ax.axhline(v_M_true[k], color="k", linestyle="--", linewidth=0.8, label="truth")
@@ -70,7 +69,6 @@ def plot_estimates(
     fig.tight_layout()
     path = out_dir / f"{name}.png"
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -182,9 +180,8 @@ def plot_comparison(runs: list[tuple[str, dict]], out_dir: Path) -> list[Path]:
     written = []
     for filename, title, columns in layouts:
         rows = max(len(labels) for _, labels, _ in columns)
-        fig, axes = plt.subplots(
-            rows, len(columns), sharex=True, figsize=(11, 1.9 * rows), squeeze=False
-        )
+        fig = Figure(figsize=(11, 1.9 * rows))
+        axes = fig.subplots(rows, len(columns), sharex=True, squeeze=False)
         for j, (key, labels, scale) in enumerate(columns):
             _overlay(axes[: len(labels), j], runs, key, labels, scale)
             for ax in axes[len(labels) :, j]:
@@ -194,6 +191,5 @@ def plot_comparison(runs: list[tuple[str, dict]], out_dir: Path) -> list[Path]:
         fig.suptitle(title)
         fig.tight_layout()
         fig.savefig(out_dir / filename, dpi=110)
-        plt.close(fig)
         written.append(out_dir / filename)
     return written
