@@ -2,7 +2,7 @@
 
 from dqdrake.control.euler_reference import EulerAttitudeReference, EulerSinusoid
 from dqdrake.control.inertia_free import EnvironmentModel, InertiaFreeGains
-from dqdrake.control.inertia_free_tracker import InertiaFreePoseTracker
+from dqdrake.control.inertia_free_tracker import InertiaFree, InertiaFreePoseTracker
 from dqdrake.control.inertial_from_relative import InertialFromRelative
 from dqdrake.control.laws import (
     pose_error_feedback,
@@ -19,9 +19,17 @@ from dqdrake.control.platform_reference import (
     SteppedAttitude,
 )
 from dqdrake.control.pose_error import PoseError
-from dqdrake.control.reference import DualVelocityReference, SinusoidalDualVelocity
-from dqdrake.control.velocity_feedback import VelocityFeedbackPoseTracker
-from dqdrake.control.velocity_free import VelocityFreePoseTracker, VelocityFreePoseTrackingLaw
+from dqdrake.control.reference import (
+    DualVelocityReference,
+    SinusoidalDualVelocity,
+    SinusoidalReference,
+)
+from dqdrake.control.velocity_feedback import VelocityFeedback, VelocityFeedbackPoseTracker
+from dqdrake.control.velocity_free import (
+    VelocityFree,
+    VelocityFreePoseTracker,
+    VelocityFreePoseTrackingLaw,
+)
 
 __all__ = [
     "AllocationCommand",
@@ -31,6 +39,7 @@ __all__ = [
     "EulerSinusoid",
     "EulerSinusoidReference",
     "FivePhasePoseReference",
+    "InertiaFree",
     "InertiaFreeGains",
     "InertiaFreePoseTracker",
     "InertialFromRelative",
@@ -38,8 +47,11 @@ __all__ = [
     "PlatformReference",
     "PoseError",
     "SinusoidalDualVelocity",
+    "SinusoidalReference",
     "SteppedAttitude",
+    "VelocityFeedback",
     "VelocityFeedbackPoseTracker",
+    "VelocityFree",
     "VelocityFreePoseTracker",
     "VelocityFreePoseTrackingLaw",
     "WheelSpinUp",
