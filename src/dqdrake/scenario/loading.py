@@ -11,7 +11,7 @@ import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from dqdrake.scenario.kinds import kind_named
-from dqdrake.scenario.schema import ScenarioError
+from dqdrake.scenario.fields import ScenarioError
 
 
 class _Tagged(dict):
