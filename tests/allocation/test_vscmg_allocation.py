@@ -135,9 +135,9 @@ def test_two_plus_one_rule_keeps_only_the_vertical_inertial_torque():
 
 
 def test_bad_configuration_is_named():
-    with pytest.raises(ValueError, match="actuators.mode must be one of"):
+    with pytest.raises(ValueError, match=r"actuators\.mode must be one of"):
         check_vscmg_allocation(VscmgAllocation(mode="magic"))
-    with pytest.raises(ValueError, match="actuators.operational must be four 0/1 flags"):
+    with pytest.raises(ValueError, match=r"actuators\.operational must be four 0/1 flags"):
         check_vscmg_allocation(VscmgAllocation(operational=np.zeros(4)))
 
 

@@ -62,10 +62,6 @@ REFERENCE_INPUTS = (("reference_pose", 8), ("reference_dual_velocity", 6),
                     ("reference_dual_acceleration", 6))  # fmt: skip
 
 
-def _zeros(n: int):
-    return dc.field(default_factory=lambda: np.zeros(n))
-
-
 @dc.dataclass
 class ImuDirect:
     """§6.7.1: the IMU's filtered attitude and rate go straight to the controller."""
@@ -78,10 +74,10 @@ class QMekfEstimator:
     quaternion), and the rate [Hz]. The controller then works in T: the reference is q_DT."""
 
     q_ST_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
-    b_omega_deg_s: np.ndarray = _zeros(3)
-    P_0: np.ndarray = _zeros(6)
-    Q: np.ndarray = _zeros(6)
-    R: np.ndarray = _zeros(4)
+    b_omega_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    P_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
+    Q: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
+    R: np.ndarray = dc.field(default_factory=lambda: np.zeros(4))
     rate_hz: float = 100.0
 
 
@@ -92,13 +88,13 @@ class DqMekfImuEstimator:
     Eq. 154), Q (15, Eq. 153) and R (8), and the rate [Hz]."""
 
     q_SI_0: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
-    r_CR_OI_I_0: np.ndarray = _zeros(3)
-    b_omega_deg_s: np.ndarray = _zeros(3)
-    b_v: np.ndarray = _zeros(3)
-    b_n: np.ndarray = _zeros(3)
-    P_tilde_0: np.ndarray = _zeros(20)
-    Q: np.ndarray = _zeros(15)
-    R: np.ndarray = _zeros(8)
+    r_CR_OI_I_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_omega_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_v: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_n: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    P_tilde_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(20))
+    Q: np.ndarray = dc.field(default_factory=lambda: np.zeros(15))
+    R: np.ndarray = dc.field(default_factory=lambda: np.zeros(8))
     rate_hz: float = 100.0
 
 
@@ -114,10 +110,14 @@ class PlatformController:
     K_v: float = 15.0
     K_omega: float = 15.0
     K_i: float = 1e4
-    v_M_0: np.ndarray = _zeros(7)
+    v_M_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(7))
     on_after: float = 0.0
     freeze_adaptation_until: float = 0.0
     adaptive: bool = True
+
+
+def _input_names(system) -> tuple[str, ...]:
+    return tuple(system.get_input_port(i).get_name() for i in range(system.num_input_ports()))
 
 
 def on_board_hold(builder: DiagramBuilder, name: str, source: OutputPort, sink) -> None:
@@ -269,6 +269,7 @@ class PlatformNavigation(Diagram):
             if filter_.HasOutputPort("pose_covariance"):
                 builder.ExportOutput(filter_.GetOutputPort("pose_covariance"), "pose_covariance")
         builder.BuildInto(self)
+        self.measurements = _input_names(self)
 
     @staticmethod
     def _gyros(builder: DiagramBuilder, sensors: PlatformSensorsConfig) -> OutputPort:
@@ -412,6 +413,7 @@ class ThrusterActuation(Diagram):
             builder.ExportOutput(allocator.GetOutputPort(port), port)
         builder.ExportOutput(pwm.GetOutputPort("duty_cycle"), "duty_cycle")
         builder.BuildInto(self)
+        self.measurements, self.commands = (), ("valve_command",)
 
 
 class VscmgActuation(Diagram):
@@ -484,6 +486,8 @@ class VscmgActuation(Diagram):
         builder.ExportOutput(command.GetOutputPort("force_torque_command"), "force_torque_command")
         builder.ExportOutput(allocator.GetOutputPort("diagnostics"), "allocation_diagnostics")
         builder.BuildInto(self)
+        self.measurements = ("gamma_measurement", "Omega_measurement")
+        self.commands = ("gimbal_rate_command", "wheel_acceleration_command")
 
 
 def make_actuation(
@@ -501,17 +505,12 @@ def make_actuation(
     raise TypeError(f"unknown actuators {type(actuators).__name__}")
 
 
-def connect_by_name(builder: DiagramBuilder, source, sink) -> list[str]:
-    """Connect every input port of ``sink`` to the output port of ``source`` with its name;
-    returns the names connected (a missing output is an error that names it)."""
-    names = []
-    for i in range(sink.num_input_ports()):
-        name = sink.get_input_port(i).get_name()
-        if not source.HasOutputPort(name):
-            raise ValueError(f"{source.get_name()} has no output {name!r} for {sink.get_name()}")
-        builder.Connect(source.GetOutputPort(name), sink.get_input_port(i))
-        names.append(name)
-    return names
+def connect_by_name(builder: DiagramBuilder, source, sink, names) -> None:
+    """Connect ``source``'s output port to ``sink``'s input port of the same name, for each
+    of ``names`` (e.g. a flight computer's ``measurements`` from a station, its ``commands``
+    to the station)."""
+    for name in names:
+        builder.Connect(source.GetOutputPort(name), sink.GetInputPort(name))
 
 
 class PlatformFlightComputer(Diagram):
@@ -531,11 +530,11 @@ class PlatformFlightComputer(Diagram):
         - <the commands: valve_command, or gimbal_rate_command and wheel_acceleration_command>
         - <every output of the navigation, the law and the actuation but the commands>
 
-    Inputs are named as the station's outputs (and a
-    :class:`dqdrake.control.PlatformReference`'s, prefixed ``reference_``); outputs as the
-    station's inputs, plus what the parts report (the estimator's outputs, ``dual_force``,
-    ``mass_inertia_estimate``, ``force_torque_command``, the LP status, ...). Subsystems:
-    ``navigation``, ``control_law``, ``actuation``.
+    Inputs are named as the station's outputs (``measurements``: their names) and as a
+    :class:`dqdrake.control.PlatformReference`'s, prefixed ``reference_``; outputs as the
+    station's inputs (``commands``), plus what the parts report (the estimator's outputs,
+    ``dual_force``, ``mass_inertia_estimate``, ``force_torque_command``, the LP status, ...).
+    Subsystems: ``navigation``, ``control_law``, ``actuation``.
     """
 
     def __init__(
@@ -566,16 +565,15 @@ class PlatformFlightComputer(Diagram):
         for port in ("q_SI", "omega_SI_S"):
             if actuation.HasInputPort(port):
                 builder.Connect(navigation.GetOutputPort(port), actuation.GetInputPort(port))
-        exported = set()
-        for part in (navigation, law, actuation):
-            for i in range(part.num_input_ports()):
-                port = part.get_input_port(i)
-                if not builder.IsConnectedOrExported(port):
-                    if port.get_name() not in exported:
-                        builder.ExportInput(port, port.get_name())
-                        exported.add(port.get_name())
-                    else:
-                        builder.ConnectInput(port.get_name(), port)
+        # The station's measurements (the actuation's encoder and Hall ports too) and the
+        # reference are the computer's inputs.
+        self.measurements = navigation.measurements + actuation.measurements
+        self.commands = actuation.commands
+        for name in self.measurements:
+            part = navigation if navigation.HasInputPort(name) else actuation
+            builder.ExportInput(part.GetInputPort(name), name)
+        for name, _ in REFERENCE_INPUTS:
+            builder.ExportInput(law.GetInputPort(name), name)
         for part, skip in ((navigation, ("pose", "dual_velocity", "q_SI", "omega_SI_S")),
                            (law, ()), (actuation, ())):  # fmt: skip
             for i in range(part.num_output_ports()):

@@ -37,7 +37,6 @@ import numpy as np
 from dqdrake.algebra import skew
 from dqdrake.units import RPM
 
-
 # §6.4.2 (Fig. 47) and §6.7.1: thruster i's force direction in S and position r^S_{Ti/CR} [m].
 THRUSTER_DIRECTIONS = np.array(
     [

@@ -213,7 +213,9 @@ class PlatformStation(Diagram):
                              ("acceleration_A_S", "imu_acceleration")):  # fmt: skip
             builder.Connect(plant.GetOutputPort(source), imu.GetInputPort(port))
         for port in ("angular_velocity", "attitude", "specific_force"):
-            builder.ExportOutput(imu.GetOutputPort(f"{port}_measurement"), f"imu_{port}_measurement")
+            builder.ExportOutput(
+                imu.GetOutputPort(f"{port}_measurement"), f"imu_{port}_measurement"
+            )
 
         gyros = builder.AddNamedSystem("rate_gyros", rate_gyros(seed, sensors.rate_gyros))
         builder.Connect(plant.GetOutputPort("omega_SI_S"), gyros.get_input_port())
@@ -237,8 +239,9 @@ class PlatformStation(Diagram):
                                      f"{name}_{port}_measurement")  # fmt: skip
 
         on = np.asarray(operational, dtype=float)
-        for port, make, sigma in (("gamma", gimbal_encoders, DEG * sensors.encoder_sigma_deg),
-                                  ("Omega", hall_sensors, RPM * sensors.hall_sigma_rpm)):  # fmt: skip
+        encoders = ("gamma", gimbal_encoders, DEG * sensors.encoder_sigma_deg)
+        hall = ("Omega", hall_sensors, RPM * sensors.hall_sigma_rpm)
+        for port, make, sigma in (encoders, hall):
             sensor = builder.AddNamedSystem(f"{port}_sensor", make(seed=seed, sigma=sigma * on))
             builder.Connect(plant.GetOutputPort(port), sensor.get_input_port())
             builder.ExportOutput(sensor.get_output_port(), f"{port}_measurement")

@@ -23,14 +23,6 @@ from dqdrake.sensors.sampling import sample_noise
 from dqdrake.units import DEG, RPM
 
 
-def _zeros(n: int):
-    return dc.field(default_factory=lambda: np.zeros(n))
-
-
-def _array(*values):
-    return dc.field(default_factory=lambda: np.array(values, dtype=float))
-
-
 @dc.dataclass
 class RateGyroConfig:
     """The Humphrey RG02 rate gyros (§6.2 item 4) at ``rate_hz``: noise sigma, bias and its
@@ -40,8 +32,10 @@ class RateGyroConfig:
 
     rate_hz: float = 100.0
     sigma_deg_s: float = 0.05
-    bias_deg_s: np.ndarray = _array(-0.9, 1.1, 0.8)
-    drift_deg_s2: np.ndarray = _array(1.2e-3, -2.3e-3, -1.0e-3)
+    bias_deg_s: np.ndarray = dc.field(default_factory=lambda: np.array([-0.9, 1.1, 0.8]))
+    drift_deg_s2: np.ndarray = dc.field(
+        default_factory=lambda: np.array([1.2e-3, -2.3e-3, -1.0e-3])
+    )
     filter_cutoff_hz: float = 0.0
 
 
@@ -54,7 +48,7 @@ class ViconConfig:
     rate_hz: float = 10.0
     sigma_q: float = 1.2e-3
     sigma_r: float = 1.5e-3
-    dropout_windows: np.ndarray = _zeros(0)
+    dropout_windows: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
     dropout_probability: float = 0.0
 
 
@@ -70,11 +64,11 @@ class VisionConfig:
     rate_hz: float = 10.0
     sigma_q: float = 1e-4
     sigma_r: float = 1.7e-3
-    target_euler_deg: np.ndarray = _zeros(3)
-    r_OT_OI_I: np.ndarray = _zeros(3)
+    target_euler_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    r_OT_OI_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     latency: float = 0.0
-    rotation_times: np.ndarray = _zeros(0)
-    rotations_deg: np.ndarray = _zeros(0)
+    rotation_times: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    rotations_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
     rotation_duration: float = 0.0
 
 
@@ -88,13 +82,13 @@ class ImuConfig:
 
     rate_hz: float = 100.0
     gyro_sigma_deg_s: float = 0.14
-    gyro_bias_deg_s: np.ndarray = _zeros(3)
-    gyro_drift_deg_s2: np.ndarray = _zeros(3)
+    gyro_bias_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    gyro_drift_deg_s2: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     attitude_sigma: float = 0.0
     accel_sigma: float = 4.3e-4
-    accel_bias: np.ndarray = _array(0.014, 0.021, -0.0006)
+    accel_bias: np.ndarray = dc.field(default_factory=lambda: np.array([0.014, 0.021, -0.0006]))
     c: float = 9.8
-    misalignment_deg: np.ndarray = _zeros(3)
+    misalignment_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     filter_cutoff_hz: float = 10.0
     filter_order: int = 4
 

@@ -16,7 +16,12 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from dqdrake.allocation import ThrusterAllocation, lp_stop_reason
 from dqdrake.control import PlatformReference
-from dqdrake.flight import CONTROL_PERIOD, PlatformFlightComputer, QMekfEstimator
+from dqdrake.flight import (
+    CONTROL_PERIOD,
+    PlatformFlightComputer,
+    QMekfEstimator,
+    connect_by_name,
+)
 from dqdrake.kinds.platform.schema import PlatformScenario, operational_units, validate_platform
 from dqdrake.platform import PlatformStation, wheel_over_speed
 from dqdrake.systems import add_logs, add_run_monitor
@@ -75,15 +80,10 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     station = builder.AddNamedSystem("station", make_station(s))
     flight = builder.AddNamedSystem("flight_computer", make_flight_computer(s))
     reference = builder.AddNamedSystem("reference", PlatformReference(s.reference))
-    for i in range(flight.num_input_ports()):
-        name = flight.get_input_port(i).get_name()
-        source = (reference.GetOutputPort(name.removeprefix("reference_"))
-                  if name.startswith("reference_") else station.GetOutputPort(name))  # fmt: skip
-        builder.Connect(source, flight.get_input_port(i))
-    for i in range(station.num_input_ports()):
-        name = station.get_input_port(i).get_name()
-        if flight.HasOutputPort(name):
-            builder.Connect(flight.GetOutputPort(name), station.get_input_port(i))
+    connect_by_name(builder, station, flight, flight.measurements)
+    for port in ("pose", "dual_velocity", "dual_acceleration"):
+        builder.Connect(reference.GetOutputPort(port), flight.GetInputPort(f"reference_{port}"))
+    connect_by_name(builder, flight, station, flight.commands)
 
     # §6.7.2 works relative to the target: its truth is the pose relative to T.
     relative = "relative_" if isinstance(s.estimator, QMekfEstimator) else ""
@@ -100,7 +100,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     )
     logs.update({name: flight.GetOutputPort(name) for name in FLIGHT_LOGS
                  if flight.HasOutputPort(name)})  # fmt: skip
-    if flight.HasOutputPort("valve_command"):
+    if "valve_command" in flight.commands:
         logs["thrust"] = station.GetOutputPort("thrust")
     add_logs(builder, logs, s.simulation.log_period)
     monitored = dict(logs)

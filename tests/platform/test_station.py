@@ -1,0 +1,146 @@
+"""The platform station: it starts at its initial state from a default context (plant, servo,
+IMU filters), derives where CR is from that state and refuses a configuration that cannot
+hold it; the kinematics outputs declare what they read."""
+
+import numpy as np
+import pytest
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.analysis import Simulator
+
+from dqdrake.algebra import euler321_to_quat
+from dqdrake.platform import (
+    PlatformInitialState,
+    PlatformKinematics,
+    PlatformStation,
+    make_platform_plant,
+)
+from dqdrake.sensors.platform_sensors import steady_state
+from dqdrake.sensors.sampling import sample_count
+from dqdrake.units import DEG, RPM
+
+# §6.7.4 at 17.50 s, with the §6.7.1 gimbal angles and wheel speeds.
+START = PlatformInitialState(
+    euler_deg=np.array([-90.4911, 1.4355, -0.3164]),
+    omega_deg_s=np.array([0.3462, 0.1096, 0.1624]),
+    r_CR_OI_I=np.array([3.0043, 2.1512, -1.0060]),
+    gamma_deg=np.array([183.25, 359.37, 124.90, 0.0]),
+    Omega_rpm=np.array([1797.0, 1775.0, 1791.0, 0.0]),
+)
+T0 = 17.5
+
+
+def initialised(station):
+    simulator = Simulator(station)
+    simulator.get_mutable_context().SetTime(T0)
+    simulator.Initialize()
+    return simulator
+
+
+@pytest.mark.parametrize("configuration", ["5dof", "3dof"])
+def test_the_station_starts_at_its_initial_state_from_a_default_context(configuration):
+    station = PlatformStation(configuration, START, start_time=T0)
+    simulator = initialised(station)
+
+    def out(name, context=None):
+        return station.GetOutputPort(name).Eval(context or simulator.get_context())
+
+    # CR where the state puts it (not at a default height): the floor plane through its z,
+    # the 3-DOF lower stage welded there.
+    np.testing.assert_array_equal(out("r_CR_OI_I"), START.r_CR_OI_I)
+    q = euler321_to_quat(*(START.euler_deg * DEG))
+    np.testing.assert_allclose(out("q_SI") * np.sign(out("q_SI")[0]), q, atol=1e-12)
+    np.testing.assert_allclose(out("omega_SI_S"), START.omega_deg_s * DEG, atol=1e-12)
+    np.testing.assert_array_equal(out("gamma"), START.gamma_deg * DEG)
+    np.testing.assert_array_equal(out("Omega"), START.Omega_rpm * RPM)
+    # The servo's references are the initial gimbal angles and wheel speeds: with no command
+    # the units hold them, to the gyroscopic torques' small deflection (a zero reference would
+    # drive the gimbals to 0 within 0.1 s).
+    simulator.AdvanceTo(T0 + 0.2)
+    np.testing.assert_allclose(out("gamma"), START.gamma_deg * DEG, atol=1e-3)
+    np.testing.assert_allclose(out("Omega"), START.Omega_rpm * RPM, atol=0.05)
+    # A run from a fresh default context starts there again (nothing was left behind).
+    np.testing.assert_array_equal(
+        out("state", initialised(station).get_context()),
+        out("state", initialised(station).get_context()),
+    )
+
+
+def test_imu_filters_default_to_the_steady_state_of_the_first_sample():
+    station = PlatformStation("5dof", START, start_time=T0)
+    imu = station.GetSubsystemByName("imu")
+    rate, attitude = (imu.GetSubsystemByName(n) for n in ("rate_filter", "attitude_filter"))
+    simulator = initialised(station)
+    context = simulator.get_context()
+    imu_context = imu.GetMyContextFromRoot(context)
+    k_0 = sample_count(T0, 100.0)  # sample 1751, taken at the start
+    z = imu.raw_sample(imu_context, k_0)
+    # The filters' default state (before any event) is the steady state of that sample ...
+    default = station.CreateDefaultContext()
+    for system, part in ((rate, z[:3]), (attitude, z[3:7])):
+        x = system.GetMyContextFromRoot(default).get_discrete_state_vector().CopyToVector()
+        np.testing.assert_array_equal(x, steady_state(system, part))
+    # ... so at the start the filtered outputs equal the sample (unit DC gain), where filters
+    # starting from zero would give a few per cent of it.
+    w = station.GetOutputPort("imu_angular_velocity_measurement").Eval(context)
+    q = station.GetOutputPort("imu_attitude_measurement").Eval(context)
+    assert w[0] == q[0] == k_0
+    np.testing.assert_allclose(w[1:], z[:3], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(q[1:], z[3:7], rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    "configuration, field, value, message",
+    [
+        ("3dof", "v_CR_I_I", [0.01, 0.0, 0.0], "the 3-DOF platform's CR is fixed"),
+        ("5dof", "v_CR_I_I", [0.0, 0.0, 0.01], "CR moves in the floor plane"),
+        ("2+1dof", "euler_deg", [10.0, 0.0, 2.0], "upper stage is level"),
+        ("2+1dof", "omega_deg_s", [0.1, 0.0, 1.0], "turns about K_S only"),
+    ],
+)
+def test_a_state_the_configuration_cannot_hold_is_refused(configuration, field, value, message):
+    start = PlatformInitialState(**{field: np.array(value)})
+    with pytest.raises(ValueError, match=rf"initial_state\.{field} must be zero .*{message}"):
+        PlatformStation(configuration, start)
+
+
+def test_the_two_plus_one_station_takes_the_initial_yaw_and_yaw_rate():
+    start = PlatformInitialState(
+        euler_deg=np.array([30.0, 0, 0]), omega_deg_s=np.array([0, 0, 2.0])
+    )
+    station = PlatformStation("2+1dof", start)
+    context = initialised(station).get_context()
+    q = station.GetOutputPort("q_SI").Eval(context)
+    np.testing.assert_allclose(q, euler321_to_quat(30 * DEG, 0.0, 0.0), atol=1e-12)
+    np.testing.assert_allclose(
+        station.GetOutputPort("omega_SI_S").Eval(context), [0, 0, 2 * DEG], atol=1e-12
+    )
+
+
+@pytest.mark.parametrize("output", ["omega_SI_S", "dual_velocity"])
+def test_kinematics_outputs_that_rotate_velocities_into_S_depend_on_the_poses(output):
+    # omega^S = R_IS^T omega^I: with the velocities unchanged and only the upper stage's pose
+    # turned, the output must change (a stale cache would return the old value).
+    model = make_platform_plant(configuration="5dof", time_step=0.0)
+    kinematics = PlatformKinematics(model)
+    context = kinematics.CreateDefaultContext()
+    n_bodies = model.plant.num_bodies()
+    S = int(model.upper_stage.index())
+    velocities = [SpatialVelocity(np.zeros(3), np.zeros(3)) for _ in range(n_bodies)]
+    velocities[S] = SpatialVelocity(np.array([0.1, -0.2, 0.3]), np.array([1.0, 2.0, 3.0]))
+    port = kinematics.GetInputPort("body_spatial_velocities")
+    port.FixValue(context, AbstractValue.Make(velocities))
+    kinematics.GetInputPort("state").FixValue(
+        context, np.zeros(model.plant.num_positions() + model.plant.num_velocities())
+    )
+
+    def with_yaw(yaw: float) -> np.ndarray:
+        poses = [RigidTransform() for _ in range(n_bodies)]
+        poses[S] = RigidTransform(RollPitchYaw(0.0, 0.0, yaw), np.zeros(3))
+        kinematics.GetInputPort("body_poses").FixValue(context, AbstractValue.Make(poses))
+        return kinematics.GetOutputPort(output).Eval(context).copy()
+
+    level, turned = with_yaw(0.0), with_yaw(np.pi / 2)
+    np.testing.assert_allclose(level[:3], [0.1, -0.2, 0.3])
+    np.testing.assert_allclose(turned[:3], [-0.2, -0.1, 0.3], atol=1e-15)  # R_z(90)^T omega
