@@ -6,8 +6,8 @@ import copy
 import numpy as np
 import pytest
 
-from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
 from dqdrake.kinds.filter_bench import FilterBench
+from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
 
 CASE_1 = {
     rate: load_scenario(f"scenarios/filter_bench_case1_{rate}.yaml") for rate in ("10hz", "0p5hz")

@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dqdrake.scenario import load_scenario, simulate
 from dqdrake.kinds.closed_loop.metrics import INERTIA_NAMES
+from dqdrake.scenario import load_scenario, simulate
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 NAME = "orbit_geo_mass_inertia_identification"

@@ -4,7 +4,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from pydrake.systems.analysis import Simulator
 
 from dqdrake.scenario import build_diagram, load_scenario, simulate

@@ -10,8 +10,8 @@ import numpy as np
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-from dqdrake.scenario.kinds import kind_named
 from dqdrake.scenario.fields import ScenarioError
+from dqdrake.scenario.kinds import kind_named
 
 
 class _Tagged(dict):
