@@ -52,7 +52,7 @@ W0 = np.array([0.3, -0.5, 0.8, 0.1, 0.2, -0.3])
 
 
 def test_torque_free_tumbling_matches_dual_quaternion_equations():
-    # Issue bar: the same pose after 100 s to 1e-8. Drake RK5 at accuracy 1e-14 and DOP853 at
+    # Bar: the same pose after 100 s to 1e-8. Drake RK5 at accuracy 1e-14 and DOP853 at
     # rtol 1e-13 agree to ~1e-9 here (measured), so 1e-8 leaves a 10x margin.
     q_drake, w_drake = _simulate_chaser(np.zeros(6), Q0, W0, 100.0)
     q_ref, w_ref = _reference(np.zeros(6), Q0, W0, 100.0)

@@ -75,7 +75,7 @@ def test_imu_filter_needs_the_imu():
 
 
 def test_case_1_at_10_hz_is_consistent(case_1):
-    # Issue 4 / seed §4.6.1: >= 95% of each dq component inside 3 sigma after 20 s (seed 96.7%)
+    # Seed §4.6.1: >= 95% of each dq component inside 3 sigma after 20 s (seed 96.7%)
     # and of each innovation component (seed 98.8%). Measured over seeds 1-6: >= 99.5%, >= 99.4%.
     m = case_1["10hz"]
     assert m["dq_mekf_nees_3sigma_min_fraction"] >= 0.95

@@ -20,7 +20,7 @@ def test_adaptive_law_identifies_mass_and_inertia_from_zero():
     result = simulate(load_scenario(SCENARIOS / f"{NAME}.yaml"))
     assert result.status == "completed"
     m = result.metrics
-    # Issue bar: every entry within 1% of the truth. Measured: m 0.48% low (the one v_y wave
+    # Bar: every entry within 1% of the truth. Measured: m 0.48% low (the one v_y wave
     # leaves it still converging), every I_ij within 0.01%.
     assert m["identified_mass_kg"] == pytest.approx(TRUTH["mass"], rel=0.01)
     for name in INERTIA_NAMES:

@@ -96,7 +96,7 @@ def test_approach_phase_transient(name):
 
 
 def test_eci_accuracy_choice_shortened():
-    # Issue 3, item 1: the relative pose must change by < 1e-4 m between the chosen accuracy
+    # The accuracy choice: the relative pose must change by < 1e-4 m between the chosen accuracy
     # (1e-8) and a 100x tighter one. benchmarks/eci_accuracy.py runs the full orbit (measured:
     # 6.9e-6 m, 5.9e-5 deg over 36,930 s); this is its 300 s form, the initial transient.
     from dqdrake.kinds.closed_loop.accuracy import compare
@@ -123,7 +123,7 @@ def test_approach_circumnavigate_dock_full_run(name, seed_delta_v, rel):
     result = simulate(scenario)
     assert result.status == "completed"
     m = result.metrics
-    # Issue bars: 5% (nonadaptive) and 10% (adaptive) of the seed. Measured 3.9250 and 4.0960
+    # Bars: 5% (nonadaptive) and 10% (adaptive) of the seed. Measured 3.9250 and 4.0960
     # m/s (1e-10 accuracy changes them by 3e-7 relative).
     assert m["delta_v_m_s"] == pytest.approx(seed_delta_v, rel=rel)
     # At the end of each phase: position < 1 cm and attitude < 0.1 deg.

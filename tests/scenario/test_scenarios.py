@@ -32,7 +32,7 @@ def test_case_converges_by_300_s(name):
     assert result.status == "completed"
     assert result.times[-1] == pytest.approx(300.0)
     m = result.metrics
-    # Issue bars: position < 1e-3 m and attitude < 0.05 deg at t = 300 s (measured ~5e-6 m,
+    # Bars: position < 1e-3 m and attitude < 0.05 deg at t = 300 s (measured ~5e-6 m,
     # ~1e-4 deg).
     assert m["final_position_error_m"] < 1e-3
     assert m["final_attitude_error_deg"] < 0.05
