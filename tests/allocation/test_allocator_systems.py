@@ -115,10 +115,32 @@ def test_infeasible_command_under_each_policy():
         step(system, context)
         feasible, violation, count = system.GetOutputPort("lp_status").Eval(context)
         assert feasible == 0.0 and count == 1.0
+        assert system.GetOutputPort("first_infeasible_time").Eval(context)[0] == 0.0
         T = system.GetOutputPort("thrust_command").Eval(context)
         if policy == "stop":
             assert system.stop_reason(context) == "thruster LP infeasible at t=0.00 s"
-            assert np.all(T == 0.0)
+            assert np.all(T == 0.0) and violation == 50.0  # nothing of u produced
         else:
             assert system.stop_reason(context) is None
             assert 0.0 < violation < 50.0 and T.max() > 0.0
+
+
+def test_each_context_solves_in_its_own_lp_workspace():
+    # The LP's programs are scratch held per context (a cache entry), not by the system: a
+    # cloned context, or another one stepped in between, solves exactly as a fresh one.
+    system = ThrusterAllocator(make_lp("least_violation"))
+    q = np.array([np.cos(0.2), 0.0, 0.0, np.sin(0.2)])
+
+    def stepped(context, u):
+        system.GetInputPort("force_torque_command").FixValue(context, u)
+        system.GetInputPort("q_SI").FixValue(context, q)
+        step(system, context)
+        return system.GetOutputPort("thrust_command").Eval(context).copy()
+
+    u = np.array([0.5, -0.3, 0.0, 0.0, 0.2])
+    fresh = stepped(system.CreateDefaultContext(), u)
+    first = system.CreateDefaultContext()
+    clone = first.Clone()
+    stepped(first, np.array([50.0, 0.0, 0.0, 0.0, 0.0]))  # infeasible: the slack program
+    np.testing.assert_array_equal(stepped(clone, u), fresh)
+    np.testing.assert_array_equal(stepped(first, u), fresh)

@@ -321,3 +321,42 @@ def test_dqdrake_run_writes_the_summary_plots_replay_and_graph(tmp_path, name, f
     assert {"attitude", "tracking", "mass_inertia"} | figures <= written, written
     assert (out / "replay.html").read_text().startswith("<!DOCTYPE html>")
     assert (out / "diagram.dot").is_file() and (out / "log.npz").is_file()
+
+
+def test_an_infeasible_lp_under_the_stop_policy_ends_the_run():
+    # Thrusters a thousand times too weak for the law switched on at 17.6 s: the LP's first
+    # update then is infeasible, and the run monitor ends the run at its next 100 Hz check.
+    s = copy.deepcopy(FIVE_DOF)
+    s.actuators.policy = "stop"
+    s.controller.on_after = 17.6
+    s.platform.T_max = s.platform.T_max * 1e-3
+    result = simulate(s, duration=0.5)
+    assert result.status == "stopped"
+    assert result.reason == "stopped at t=17.61 s: thruster LP infeasible at t=17.60 s"
+    assert result.metrics["lp_least_violation_count"] == 0.0  # logged before that update
+
+
+def test_a_wheel_at_its_speed_limit_ends_the_run_at_once():
+    s = copy.deepcopy(VSCMG)
+    s.initial_state.Omega_rpm = np.array([1797.0, 3500.0, 1791.0, 0.0])
+    result = simulate(s, duration=1.0)
+    assert result.status == "stopped"
+    assert result.reason == "stopped at t=0.00 s: wheel 2 over speed at t=0.00 s (3500 rpm)"
+
+
+def test_the_stop_condition_reads_the_wheel_speeds_and_the_lp_status():
+    from dqdrake.kinds.platform.build import stop_condition
+
+    s = copy.deepcopy(FIVE_DOF)
+    s.actuators.policy = "stop"
+    stop = stop_condition(s)
+    calm = {"Omega": np.zeros(4), "lp_status": np.array([1.0, 0.0, 0.0]),
+            "first_infeasible_time": np.array([-1.0])}  # fmt: skip
+    assert stop(calm, 81.2) is None
+    fast = dict(calm, Omega=np.array([0.0, -3600.0, 0.0, 0.0]) * 2 * np.pi / 60)
+    assert stop(fast, 81.2) == "wheel 2 over speed at t=81.20 s (3600 rpm)"
+    infeasible = dict(calm, lp_status=np.array([0.0, 3.0, 2.0]),
+                      first_infeasible_time=np.array([30.01]))  # fmt: skip
+    assert stop(infeasible, 30.5) == "thruster LP infeasible at t=30.01 s"
+    s.actuators.policy = "least_violation"
+    assert stop_condition(s)(infeasible, 30.5) is None

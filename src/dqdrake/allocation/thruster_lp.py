@@ -84,9 +84,9 @@ class ThrusterLp:
             raise ValueError(f"policy must be one of {', '.join(POLICIES)}, got {policy!r}")
         if solver not in SOLVERS:
             raise ValueError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
-        self._d, self._r = np.asarray(directions, float), np.asarray(positions, float)
-        self._T_max = np.asarray(T_max_lp, float)
-        self._w = np.ones(12) if weights is None else np.asarray(weights, float)
+        self._d, self._r = np.array(directions, float), np.array(positions, float)
+        self._T_max = np.array(T_max_lp, float)
+        self._w = np.ones(12) if weights is None else np.array(weights, float)
         self.policy = policy
         self._solver = SOLVERS[solver]()
 

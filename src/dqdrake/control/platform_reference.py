@@ -10,6 +10,7 @@ scenario's ``reference`` section holds. (No ``from __future__ import annotations
 ``yaml_load_typed`` reads the real types.)
 """
 
+import copy
 import dataclasses as dc
 
 import numpy as np
@@ -160,11 +161,12 @@ class PlatformReference(LeafSystem):
 
     ``pose`` q_DI (8), ``dual_velocity`` w^D_D/I = [omega^D, v^D] (6) and
     ``dual_acceleration`` its time derivative (6): the ports of the Chapter 3 references.
+    ``profile`` is copied: changing the caller's afterwards does not change the system.
     """
 
     def __init__(self, profile) -> None:
         super().__init__()
-        self.profile = profile
+        self.profile = copy.deepcopy(profile)
         # The three signals come from one evaluation of the profile per context time.
         signals = self.DeclareCacheEntry(
             "signals",

@@ -171,7 +171,8 @@ def make_dq_mekf_imu(
     q_hat_0 = dq_from_pose(e.q_SI_0, r_I=e.r_CR_OI_I_0)
     P_0 = dq_mekf_imu_core.initial_covariance(q_hat_0, np.diag(e.P_tilde_0))
     b_0 = np.concatenate((e.b_omega_deg_s * DEG, e.b_v, e.b_n))
-    imu = ImuModel(c=sensors.imu.c, r_AB_B=parameters.r_A_CR_S, g_I=[0.0, 0.0, -parameters.g])
+    imu = ImuModel(c=sensors.imu.c, r_AB_B=np.array(parameters.r_A_CR_S, float),
+                   g_I=[0.0, 0.0, -parameters.g])  # fmt: skip
     return DqMekfImu(q_hat_0, b_0, P_0, np.diag(e.Q), np.diag(e.R), imu, 1.0 / e.rate_hz)
 
 

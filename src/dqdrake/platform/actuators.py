@@ -118,7 +118,7 @@ class ValveLag(LeafSystem):
 
     def __init__(self, tau: np.ndarray, h: float) -> None:
         super().__init__()
-        self._tau, self._h = np.asarray(tau, float), float(h)
+        self._tau, self._h = np.array(tau, float), float(h)
         self._u = self.DeclareVectorInputPort("valve_command", 12)
         self._x = self.DeclareDiscreteState(12)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
@@ -339,13 +339,13 @@ class FloorSlope(LeafSystem):
         floor = floor or FloorConfig()
         p, plant = model.parameters, model.plant
         self._mg = p.m_t * p.g
-        self._slope = np.asarray(floor.slope, dtype=float)
+        self._slope = np.array(floor.slope, dtype=float)
         if self._slope.shape != (2,):
             raise ValueError(f"floor.slope must be (f_x, f_y), got {self._slope.tolist()}")
         self._map = None
         if np.size(floor.map_x):
-            x, y = (np.asarray(a, dtype=float).reshape(-1) for a in (floor.map_x, floor.map_y))
-            fx, fy = (np.asarray(a, dtype=float) for a in (floor.map_f_x, floor.map_f_y))
+            x, y = (np.array(a, dtype=float).reshape(-1) for a in (floor.map_x, floor.map_y))
+            fx, fy = (np.array(a, dtype=float) for a in (floor.map_f_x, floor.map_f_y))
             if fx.shape != (len(y), len(x)) or fy.shape != fx.shape:
                 raise ValueError(
                     f"floor.map_f_x and floor.map_f_y must have shape (len(map_y), len(map_x)) "

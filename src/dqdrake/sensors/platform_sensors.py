@@ -198,7 +198,7 @@ class ImuSamples(SampledSensor):
         self._c = config.c
         self._gyro_bias = np.asarray(config.gyro_bias_deg_s, float) * DEG
         self._gyro_drift = np.asarray(config.gyro_drift_deg_s2, float) * DEG
-        self._accel_bias = np.asarray(config.accel_bias, float)
+        self._accel_bias = np.array(config.accel_bias, float)
         self._scale = np.concatenate(
             (
                 np.broadcast_to(config.gyro_sigma_deg_s * DEG, 3),

@@ -6,8 +6,9 @@ station (plant, actuators, sensors) ──► flight computer (100 Hz: navigatio
    ▲                                                                                │
    └──────────── valve commands, or gimbal-rate and wheel-acceleration commands ◄───┘
 
-The run stops (RunMonitor, every 100 Hz cycle) at a non-finite logged signal, a wheel over its
-speed limit, or an infeasible LP under the ``stop`` policy.
+The run stops (two RunMonitors) at a wheel over its speed limit or an infeasible LP under the
+``stop`` policy (checked every 100 Hz cycle), or at a non-finite logged signal (checked at the
+log period, when the loggers read them).
 """
 
 from __future__ import annotations
@@ -103,10 +104,14 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     if "valve_command" in flight.commands:
         logs["thrust"] = station.GetOutputPort("thrust")
     add_logs(builder, logs, s.simulation.log_period)
-    monitored = dict(logs)
-    if flight.HasOutputPort("first_infeasible_time"):
-        monitored["first_infeasible_time"] = flight.GetOutputPort("first_infeasible_time")
-    add_run_monitor(builder, monitored, CONTROL_PERIOD, stop_condition(s))
+    # The stop conditions every on-board cycle; the logged signals checked for non-finite
+    # values where the loggers read them (at the log period, a multiple of the cycle).
+    limits = {"Omega": station.GetOutputPort("Omega")}
+    for name in ("lp_status", "first_infeasible_time"):
+        if flight.HasOutputPort(name):
+            limits[name] = flight.GetOutputPort(name)
+    add_run_monitor(builder, limits, CONTROL_PERIOD, stop_condition(s))
+    add_run_monitor(builder, logs, s.simulation.log_period, name="run_monitor_logs")
     diagram = builder.Build()
     diagram.set_name(s.name)
     return diagram

@@ -19,6 +19,7 @@ from dqdrake.algebra import (
     quat_to_rotation,
 )
 from dqdrake.analysis.estimation_metrics import estimation_errors, rms_table
+from dqdrake.units import RPM
 
 AXES = ("yaw", "pitch", "roll")
 
@@ -105,7 +106,7 @@ def platform_metrics(scenario, logs: dict, times: np.ndarray) -> dict[str, float
         m["max_abs_wheel_acceleration_command"] = float(
             np.max(np.abs(logs["wheel_acceleration_command"]))
         )
-        m["max_wheel_speed_rpm"] = float(np.max(np.abs(logs["Omega"])) * 60.0 / (2.0 * np.pi))
+        m["max_wheel_speed_rpm"] = float(np.max(np.abs(logs["Omega"])) / RPM)
         # Of the operational units' nonzero gimbal-rate commands, those inside the deadzone,
         # which the hardware drops (§6.2 item 9).
         on = np.asarray(scenario.actuators.operational) > 0

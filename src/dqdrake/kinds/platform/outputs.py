@@ -17,6 +17,7 @@ from scipy.ndimage import maximum_filter1d
 from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321
 from dqdrake.analysis.plots import _figure, plot_estimates
 from dqdrake.analysis.replay import frame_indices, local_meshcat
+from dqdrake.units import RPM
 
 EULER = ("psi (yaw)", "theta (pitch)", "phi (roll)")
 XYZ = ("x", "y", "z")
@@ -166,7 +167,7 @@ def plot_vscmgs(result, scenario, out_dir: Path) -> list[Path]:
     """vscmg.png: wheel speeds and accelerations, gimbal angles and rates (dashed: the
     deadzone), and the condition numbers of C and D (Figures 52-54, 66-68)."""
     t, logs = result.times, result.logs
-    rpm = 60.0 / (2.0 * np.pi)
+    rpm = 1.0 / RPM
     units = ("1", "2", "3", "4")
     panels = [
         (logs["Omega"] * rpm, units, "Omega [rpm]"),
