@@ -68,6 +68,14 @@ def test_the_scenarios_carry_the_seeds_numbers():
         ("start_time: 17.5", "start_time: -1.0", "start_time must be non-negative"),
         ("policy: least_violation", "policy: retry", "actuators.policy must be one of stop"),
         ("K_i: 500.0", "K_i: 0.0", "controller.K_i must be positive"),
+        # The floor is a plane through CR: the state may not leave it.
+        (
+            "v_CR_I_I: [0.0, 0.0, 0.0]",
+            "v_CR_I_I: [0.0, 0.0, 0.1]",
+            r"initial_state\.v_CR_I_I must be zero in entry 2 on the 5dof platform",
+        ),
+        # CR's height is the initial state's, not a parameter of its own.
+        ("seed: 1\n", "seed: 1\nplatform: {cr_height: -1.2}\n", "unknown key 'platform.cr_height'"),
     ],
 )
 def test_bad_fields_are_named(old, new, message):

@@ -67,9 +67,11 @@ def check_initial_state(
     for name, part, why in moving.get(configuration, ()):
         value = getattr(state, name)[part]
         if np.any(value != 0.0):
+            which = (f"entry {part.start}" if part.stop - part.start == 1
+                     else f"entries {part.start}-{part.stop - 1}")  # fmt: skip
             raise ValueError(
-                f"{where}.{name} must be zero in entries {part.start}-{part.stop - 1} on the "
-                f"{configuration} platform ({why}), got {getattr(state, name).tolist()}"
+                f"{where}.{name} must be zero in {which} on the {configuration} platform "
+                f"({why}), got {getattr(state, name).tolist()}"
             )
     return state
 
