@@ -74,9 +74,12 @@ def build(s, gains):
     return builder.Build()
 
 
-def tracking_errors(times, logs, after: float) -> dict[str, float]:
-    """The largest x-y position and attitude errors of the truth against the reference."""
+def tracking_errors(times, logs, after: float) -> dict[str, float | None]:
+    """The largest x-y position and attitude errors of the truth against the reference from
+    ``after`` on (None for a run that ends before)."""
     keep = times >= after
+    if not keep.any():
+        return {"max_position_error_cm": None, "max_attitude_error_deg": None}
     q, q_D = logs["truth_pose"][keep], logs["reference_pose"][keep]
     r = np.array([dq_translation_in_parent(a) - dq_translation_in_parent(b)
                   for a, b in zip(q, q_D, strict=True)])  # fmt: skip
@@ -87,7 +90,7 @@ def tracking_errors(times, logs, after: float) -> dict[str, float]:
     }
 
 
-def main(argv=None) -> dict[str, float]:
+def main(argv=None) -> dict[str, float | None]:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, default=None, help="simulated time [s]")
     parser.add_argument("--graph-dir", type=Path, default=HERE, help="where the graph goes")
