@@ -18,3 +18,12 @@ def test_diagram_graph_is_current(path):
     assert dot.exists(), f"missing {dot}: run `dqdrake diagram --all`"
     expected = canonical_graphviz(build_diagram(load_scenario(path)))
     assert dot.read_text() == expected, f"{dot} is stale: run `dqdrake diagram --all`"
+
+
+def test_readme_picture_is_current():
+    """docs/station_and_flight_computer.dot: the §6.7.4 diagram one level deep, the README's
+    picture of the station / flight-computer split."""
+    dot = ROOT / "docs" / "station_and_flight_computer.dot"
+    scenario = load_scenario(ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml")
+    expected = canonical_graphviz(build_diagram(scenario), max_depth=1)
+    assert dot.read_text() == expected, f"{dot} is stale: regenerate it (see this test)"
