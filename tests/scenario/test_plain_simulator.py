@@ -12,7 +12,8 @@ from dqdrake.scenario import build_diagram, load_scenario, simulate, simulator_c
 from dqdrake.systems import collect_logs
 
 SCENARIOS = sorted((Path(__file__).parents[2] / "scenarios").glob("*.yaml"))
-DURATION = 0.6  # [s]: past the first samples of every sensor and on-board cycle
+DURATION = 0.6  # [s]: past the first samples of every sensor and on-board cycle, or
+LOG_PERIODS = 2.5  # this many log periods where those are longer (five samples)
 
 
 def plain_run(diagram, scenario, duration):
@@ -36,12 +37,13 @@ def assert_same_logs(a, b):
 @pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
 def test_plain_simulator_reproduces_simulate(path):
     scenario = load_scenario(path)
-    result = simulate(scenario, duration=DURATION)
+    duration = max(DURATION, LOG_PERIODS * scenario.simulation.log_period)
+    result = simulate(scenario, duration=duration)
     assert result.status == "completed", result.reason
     diagram = build_diagram(scenario)
-    first = plain_run(diagram, scenario, DURATION)
-    assert len(first[0]) > 1
+    first = plain_run(diagram, scenario, duration)
+    assert len(first[0]) > 2
     # simulate() adds derived entries (tracking errors) to its logs: compare the logged ones.
     logged = {k: result.logs[k] for k in first[1]}
     assert_same_logs(first, (result.times, logged))
-    assert_same_logs(plain_run(diagram, scenario, DURATION), first)
+    assert_same_logs(plain_run(diagram, scenario, duration), first)

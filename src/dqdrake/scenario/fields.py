@@ -34,7 +34,16 @@ def unit_quaternion(value, field: str) -> np.ndarray:
             f"{field} must be a unit quaternion [q0, q1, q2, q3] (norm within {UNIT_TOLERANCE} "
             f"of 1), got norm {n:.6g}"
         )
-    return q / n
+    # Repeating q / |q| may move the last bit again, and may cycle between two values: return
+    # one fixed representative of the cycle it ends in, so that a scenario validated twice (a
+    # Monte Carlo run, a script) keeps its bits.
+    seen: list[tuple[float, ...]] = []
+    key = tuple(q / n)
+    while key not in seen:
+        seen.append(key)
+        q = np.array(key)
+        key = tuple(q / np.linalg.norm(q))
+    return np.array(min(seen[seen.index(key) :]))
 
 
 def positive(value: float, field: str, allow_zero: bool = False) -> float:

@@ -1,0 +1,30 @@
+"""The shared field validators: one quaternion rule, and validating twice keeps the bits."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from dqdrake.scenario.fields import ScenarioError, unit_quaternion
+
+near_unit = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(
+    lambda q: np.linalg.norm(q) > 0.5
+).map(lambda q: np.round(np.asarray(q) / np.linalg.norm(q), 4))
+
+
+@given(near_unit)
+def test_unit_quaternion_is_idempotent(q):
+    """A quaternion printed to four decimals is normalised once and for all: a scenario
+    validated again (a Monte Carlo run, a script) keeps its bits."""
+    if abs(np.linalg.norm(q) - 1.0) > 1e-4:
+        return
+    once = unit_quaternion(q, "q")
+    np.testing.assert_array_equal(unit_quaternion(once, "q"), once)
+    assert abs(np.linalg.norm(once) - 1.0) <= 2e-16
+
+
+def test_unit_quaternion_refuses_a_norm_off_by_more_than_the_tolerance():
+    with pytest.raises(ScenarioError, match=r"initial_state.q_BD must be a unit quaternion"):
+        unit_quaternion([1.0, 0.0, 0.0, 0.02], "initial_state.q_BD")
+    with pytest.raises(ScenarioError, match=r"must be a list of 4 numbers"):
+        unit_quaternion([1.0, 0.0, 0.0], "q")
