@@ -37,7 +37,7 @@ def test_adaptive_law_identifies_mass_and_inertia_from_zero():
 def test_nonadaptive_delta_v_matches_the_seed():
     result = simulate(load_scenario(SCENARIOS / f"{NAME}_nonadaptive.yaml"))
     assert result.status == "completed"
-    # Measured 16.0064 m/s against the seed's 16.0103 (0.02%).
+    # Measured 16.0058 m/s against the seed's 16.0103 (0.03%).
     assert result.metrics["delta_v_m_s"] == pytest.approx(SEED_DELTA_V_NONADAPTIVE, rel=0.01)
     # Eq. (166) is handed the truth: nothing is identified, so nothing is reported as such.
     assert result.metrics["identified_mass_kg"] is None
