@@ -17,8 +17,9 @@ dispersions:
     normal_sigma: [0.05, 0.05, 0.05]
   - path: initial_state.r_CR_OI_I            # [m]; z is the bearing's height: kept
     normal_sigma: [0.005, 0.005, 0.0]
-  - path: estimator.q_SI_0                   # per component, renormalised on validation
-    normal_sigma: 0.002
+  - path: estimator.q_SI_0                   # the guess turned by N(0, 0.004^2) rad per axis
+    normal_sigma: 0.004
+    operation: rotate
   - path: estimator.r_CR_OI_I_0              # [m]
     normal_sigma: [0.003, 0.003, 0.0]
   - path: platform.r_s_CR_S                  # upper stage's centre of mass from CR [m]

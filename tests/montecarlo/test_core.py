@@ -34,6 +34,7 @@ class Inner:
     factor: float = 1.1
     flags: np.ndarray = dc.field(default_factory=lambda: np.ones(4))
     count: int = 3
+    q_SI: np.ndarray = dc.field(default_factory=lambda: np.array([0.5, 0.5, -0.5, 0.5]))
 
 
 @dc.dataclass
@@ -90,6 +91,26 @@ def test_multiply_applies_one_common_scale_to_every_path():
         assert 0.75 <= d["sigma_a"] / 0.1 <= 1.25
 
 
+def test_rotate_turns_a_quaternion_by_the_drawn_rotation_vector():
+    """q (x) exp(dtheta/2): a unit quaternion whose rotation from the nominal has the drawn
+    angle, with the stated spread per axis."""
+    from dqdrake.algebra import quat_conj, quat_mul
+
+    entry = [Dispersion(("inner.q_SI",), normal_sigma=0.01, operation="rotate")]
+    q_0 = Inner().q_SI
+    vectors = []
+    for r in range(400):
+        q = np.array(draw_dispersions(Toy(), entry, 3, r)["inner.q_SI"])
+        assert np.linalg.norm(q) == pytest.approx(1.0, abs=1e-15)
+        dq = quat_mul(quat_conj(q_0), q)
+        vectors.append(2.0 * dq[1:] * np.sign(dq[0]))
+    spread = np.std(vectors, axis=0)
+    assert np.all(np.abs(spread / 0.01 - 1.0) < 0.15)  # 400 draws: 3 sigma of the std is 11%
+    with pytest.raises(DispersionError, match="rotate applies to a quaternion"):
+        draw_dispersions(Toy(), [Dispersion(("inner.euler_deg",), normal_sigma=0.1,
+                                            operation="rotate")], 3, 0)  # fmt: skip
+
+
 def test_failure_sets_one_chosen_element_with_its_probability():
     entry = [Dispersion(("inner.flags",), failure=Failure(0.3, 0.0, (0, 1, 2)))]
     flags = np.array([draw_dispersions(Toy(), entry, 1, r)["inner.flags"] for r in range(2000)])
@@ -136,7 +157,7 @@ def test_dispersion_entry_checks():
         Dispersion(("a",), normal_sigma=1.0, uniform_half_width=1.0)
     with pytest.raises(DispersionError, match="non-negative"):
         Dispersion(("a",), normal_sigma=-1.0)
-    with pytest.raises(DispersionError, match="add or multiply"):
+    with pytest.raises(DispersionError, match="one of add, multiply, rotate"):
         Dispersion(("a",), normal_sigma=1.0, operation="scale")
     with pytest.raises(DispersionError, match="probability"):
         Dispersion(("a",), failure=Failure(1.5))

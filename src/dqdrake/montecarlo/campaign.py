@@ -9,7 +9,7 @@ A campaign YAML (see ``campaigns/``) has the keys
 - ``overrides``: {dotted path: value}, fixed changes to the scenario before the draws;
 - ``dispersions``: a list of entries (:mod:`dqdrake.montecarlo.dispersion`), each with
   ``path`` or ``paths`` and one of ``normal_sigma``, ``uniform_half_width``, ``failure``, and
-  ``operation`` (add or multiply);
+  ``operation`` (add, multiply or rotate);
 - ``nees``: optional, ``{settle: s}``: each run also reduces the DQ-MEKF's pose NEES series
   (a scenario whose estimator is the DQ-MEKF); ``settle`` [s]: the band fraction is also
   reported for samples from there on.

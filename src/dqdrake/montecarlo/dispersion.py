@@ -16,8 +16,10 @@ An entry names one field (``path``) or several sharing one draw (``paths``), e.g
   i (chosen uniformly among ``choices``) is set to v (a flag of ``actuators.operational``, a
   per-thruster factor).
 
-``operation`` (``add``, the default, or ``multiply``) says what a normal or uniform draw does:
-value + draw, or value * (1 + draw) (a relative scale, e.g. of the sensor sigmas).
+``operation`` (``add``, the default, ``multiply`` or ``rotate``) says what a normal or uniform
+draw does: value + draw, value * (1 + draw) (a relative scale, e.g. of the sensor sigmas), or,
+for a quaternion field [q0, q1, q2, q3], q ⊗ exp(δθ/2): a rotation by the drawn rotation
+vector δθ (3 elements, rad, in the rotated frame), so the result stays a unit quaternion.
 
 Determinism: entry j of run r draws from ``numpy.random.default_rng(SeedSequence([base_seed,
 r], spawn_key=(j,)))``, so the draws of a run depend on (base_seed, r, j) only: any run can be
@@ -32,7 +34,9 @@ from typing import Any
 
 import numpy as np
 
-OPERATIONS = ("add", "multiply")
+from dqdrake.algebra import quat_mul
+
+OPERATIONS = ("add", "multiply", "rotate")
 
 
 class DispersionError(ValueError):
@@ -73,7 +77,7 @@ class Dispersion:
             )
         if self.operation not in OPERATIONS:
             raise DispersionError(
-                f"{where}: operation must be add or multiply, got {self.operation!r}"
+                f"{where}: operation must be one of {', '.join(OPERATIONS)}, got {self.operation!r}"
             )
         for name in ("normal_sigma", "uniform_half_width"):
             value = getattr(self, name)
@@ -178,6 +182,8 @@ def draw_dispersions(
         nominal = {p: _numeric(get_path(scenario, p), p) for p in d.paths}
         shapes = {a.shape for a in nominal.values()}
         shape = max(shapes, key=len) if d.failure is None else ()
+        if d.operation == "rotate":
+            shape = (3,)
         drawn = draw(d, rng, shape)
         for path, a in nominal.items():
             if path in values:
@@ -196,6 +202,8 @@ def draw_dispersions(
                             f"shape {a.shape}"
                         )
                     new[() if index is None else index] = d.failure.value
+            elif d.operation == "rotate":
+                new = _rotated(a, np.asarray(drawn, dtype=float), path)
             else:
                 try:
                     step = np.broadcast_to(drawn, a.shape) if a.ndim else drawn
@@ -211,6 +219,20 @@ def draw_dispersions(
                 new = a + step if d.operation == "add" else a * (1.0 + step)
             values[path] = new.tolist() if new.ndim else float(new)
     return values
+
+
+def _rotated(q: np.ndarray, theta: np.ndarray, path: str) -> np.ndarray:
+    """q ⊗ exp(θ/2) (Eq. 20's product; θ a rotation vector in the frame q rotates to)."""
+    if q.shape != (4,):
+        raise DispersionError(
+            f"{path}: operation rotate applies to a quaternion [q0, q1, q2, q3], got shape "
+            f"{q.shape}"
+        )
+    angle = float(np.linalg.norm(theta))
+    axis = theta / angle if angle > 0.0 else np.zeros(3)
+    dq = np.concatenate(([np.cos(angle / 2.0)], np.sin(angle / 2.0) * axis))
+    r = quat_mul(q / np.linalg.norm(q), dq)
+    return r / np.linalg.norm(r)
 
 
 def apply_values(scenario, values: dict[str, Any]):
