@@ -7,9 +7,11 @@ from hypothesis import strategies as st
 
 from dqdrake.scenario.fields import ScenarioError, unit_quaternion
 
-near_unit = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(
-    lambda q: np.linalg.norm(q) > 0.5
-).map(lambda q: np.round(np.asarray(q) / np.linalg.norm(q), 4))
+near_unit = (
+    st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4)
+    .filter(lambda q: np.linalg.norm(q) > 0.5)
+    .map(lambda q: np.round(np.asarray(q) / np.linalg.norm(q), 4))
+)
 
 
 @given(near_unit)
