@@ -1,4 +1,4 @@
-"""Median time of one thruster LP solve (Clp and Clarabel) and one VSCMG allocation (issue 7's
+"""Median time of one thruster LP solve (Clp and Clarabel) and one VSCMG allocation (our
 targets: LP <= 200 us, VSCMG <= 100 us).
 
 Run: python benchmarks/allocation_step.py [--repeat N]

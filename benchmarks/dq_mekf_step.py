@@ -1,5 +1,5 @@
 """Median time of one 100 Hz filter step: propagation (one RK4 sub-step), plus a pose update
-when a pose arrives (issue 4's target: <= 100 us), for the DQ-MEKF (§4.3-4.4) and the gyro +
+when a pose arrives (our target: <= 100 us), for the DQ-MEKF (§4.3-4.4) and the gyro +
 accelerometer DQ-MEKF (§4.5), as plain functions and as the Drake systems' discrete update.
 
 Run: python benchmarks/dq_mekf_step.py [--repeat N]

@@ -1,7 +1,7 @@
 """ECI integration accuracy: the relative pose error at the chosen accuracy vs 100x tighter.
 
 The chaser is integrated in ECI (|r| up to 4e7 m) while the quantity of interest is the
-relative pose (~1 m). Issue 3's bar: over a full orbit, the relative position error changes by
+relative pose (~1 m). Our bar: over a full orbit, the relative position error changes by
 less than 1e-4 m between the scenario's accuracy and a 100x tighter one.
 
 Run: python benchmarks/eci_accuracy.py [SCENARIO.yaml] [--duration S]

@@ -1,5 +1,5 @@
 """The four-experiment table of seed §6.7: each platform scenario's full run, its wall time,
-and its metrics next to the seed's simulation figures (issue 8's targets).
+and its metrics next to the seed's simulation figures (our targets).
 
 Run: python benchmarks/platform_experiments.py [--only SUBSTRING]
 """

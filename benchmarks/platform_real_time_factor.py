@@ -1,6 +1,6 @@
 """Real-time factor of the platform plant with its servos and valves alone (no controller),
 for each configuration and plant step: the reference the full platform scenarios are compared
-with (issue 5's target: >= 10x real time for 5dof at 1 ms).
+with (our target: >= 10x real time for 5dof at 1 ms).
 
 The VSCMGs hold the §6.7.1 initial state with gimbals 1-3 commanded at +-10 deg/s and two
 valves open, so every part of the plant is working.

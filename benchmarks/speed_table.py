@@ -1,5 +1,5 @@
 """Speed of every shipped scenario against the limit of its plant, and the per-step cost of
-the platform's on-board components (issue 9, item 1).
+the platform's on-board components.
 
 For each scenario: simulated time, wall time, real-time factor, and the share of the wall
 time spent in Python (profiled with cProfile: everything outside the C++ of

@@ -81,6 +81,6 @@ def test_consistent_on_a_simulated_tumbling_body():
                 np.abs(error_state(est.q_hat, est.b_hat, q, b)) < 3 * np.sqrt(np.diag(est.P))
             )
     assert np.abs(units).max() < 1e-15
-    # >= 95% inside 3 sigma, as for the DQ-MEKF (issue 4's bar).
+    # >= 95% inside 3 sigma, as for the DQ-MEKF (our bar).
     assert np.all(np.mean(inside, axis=0)[:3] >= 0.95), np.mean(inside, axis=0)
     assert np.all(np.mean(innovations, axis=0) >= 0.95), np.mean(innovations, axis=0)

@@ -1,6 +1,6 @@
 """The §6.7 platform experiments end to end (``kind: platform``): the shipped scenarios carry the
 seed's numbers, bad fields are named, shortened runs meet the seed's figures where they apply
-already, and the full runs (``long``) meet every figure of issue 8."""
+already, and the full runs (``long``) meet every figure of the seed's §6.7."""
 
 import copy
 import shutil

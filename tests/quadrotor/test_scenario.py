@@ -1,4 +1,4 @@
-"""The kind: quadrotor scenarios: loading with errors that name the field, the issue's claims
+"""The kind: quadrotor scenarios: loading with errors that name the field, the paper's claims
 on the shipped scenarios (full length: @long; shortened forms always run), and dqdrake run."""
 
 import json
@@ -129,7 +129,7 @@ def test_reorientation_shortened_the_eigenaxis_holds_its_axis():
 
 @pytest.mark.long
 def test_reorientation_eigenaxis_fixed_axis_and_shorter_path(reorientation):
-    """The issue's claim: with equal axis dynamics, the instantaneous error eigenaxis stays
+    """The paper's claim: with equal axis dynamics, the instantaneous error eigenaxis stays
     within 2 deg of the initial one until the error is below 1 deg, and the eigenaxis
     controller travels a smaller total rotation than the Euler-angle controller (and about
     the initial error angle itself: it is the shortest rotation, less the final error)."""
