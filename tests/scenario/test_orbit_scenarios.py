@@ -123,7 +123,7 @@ def test_approach_circumnavigate_dock_full_run(name, seed_delta_v, rel):
     result = simulate(scenario)
     assert result.status == "completed"
     m = result.metrics
-    # Bars: 5% (nonadaptive) and 10% (adaptive) of the seed. Measured 3.9250 and 4.0960
+    # Bars: 5% (nonadaptive) and 10% (adaptive) of the seed. Measured 3.9250 and 4.0958
     # m/s (1e-10 accuracy changes them by 3e-7 relative).
     assert m["delta_v_m_s"] == pytest.approx(seed_delta_v, rel=rel)
     # At the end of each phase: position < 1 cm and attitude < 0.1 deg.
