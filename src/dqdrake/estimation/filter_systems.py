@@ -162,7 +162,7 @@ class DqMekf(_PoseFilter):
 
         name: DqMekf
         input_ports:
-        - dual_velocity_measurement
+        - dual_velocity_measurement (optional)
         - pose_measurement
         output_ports:
         - pose_estimate
@@ -264,7 +264,7 @@ class QvAekf(_PoseFilter):
 
         name: QvAekf
         input_ports:
-        - dual_velocity_measurement
+        - dual_velocity_measurement (optional)
         - pose_measurement
         output_ports:
         - pose_estimate
@@ -312,7 +312,7 @@ class SqvAekf(_PoseFilter):
 
         name: SqvAekf
         input_ports:
-        - dual_velocity_measurement
+        - dual_velocity_measurement (optional)
         - pose_measurement
         output_ports:
         - pose_estimate
