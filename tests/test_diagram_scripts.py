@@ -1,7 +1,7 @@
-"""The platform scripts in diagrams/: each, shortened, composes public blocks, runs Drake's
-own Simulator and writes its graph; the two that mirror a shipped scenario reproduce the
-metrics of ``simulate()`` of it over the same duration to 1e-12, and the custom controller
-tracks the §6.7.4 reference."""
+"""The scripts in diagrams/: each, shortened, composes public blocks, runs Drake's own Simulator
+and writes its graph; those that mirror a shipped scenario reproduce the metrics of
+``simulate()`` of it over the same duration to 1e-12, and the custom controller tracks the
+§6.7.4 reference. (diagrams/quadrotor.py: tests/quadrotor/test_diagram_script.py.)"""
 
 import importlib.util
 import math
@@ -11,12 +11,16 @@ import pytest
 
 from dqdrake.scenario import load_scenario, simulate
 
-ROOT = Path(__file__).parents[2]
-# (script, the scenario it mirrors, shortened duration [s]): §6.7.4 runs past its controller's
-# switch-on (20 s) and first transient window (to 30 s) so that every metric has samples.
+ROOT = Path(__file__).parents[1]
+# (script, the scenario it mirrors, shortened duration [s], how many metrics must be finite:
+# None for all of them; else metrics still without samples must be None in both):
+# - the bench's RMS errors count after its 20 s settle time, so it runs past it;
+# - §6.7.4 runs past its controller's switch-on (20 s) and first transient window (to 30 s).
 MIRRORS = [
-    ("platform_thrusters", "platform_5dof_thrusters_pose_tracking", 12.6),
-    ("platform_vscmg", "platform_3dof_vscmg_imu_attitude_tracking", 3.0),
+    ("orbit_tracking", "orbit_molniya_ellipse_tracking", 20.0, None),
+    ("filter_bench", "filter_bench_case1_10hz", 20.5, None),
+    ("platform_thrusters", "platform_5dof_thrusters_pose_tracking", 12.6, 12),
+    ("platform_vscmg", "platform_3dof_vscmg_imu_attitude_tracking", 3.0, 12),
 ]
 
 
@@ -27,8 +31,12 @@ def load_script(name: str):
     return module
 
 
-@pytest.mark.parametrize(("script", "scenario", "duration"), MIRRORS, ids=[m[0] for m in MIRRORS])
-def test_script_reproduces_the_scenario_metrics(script, scenario, duration, tmp_path, capsys):
+@pytest.mark.parametrize(
+    ("script", "scenario", "duration", "min_finite"), MIRRORS, ids=[m[0] for m in MIRRORS]
+)
+def test_script_reproduces_the_scenario_metrics(
+    script, scenario, duration, min_finite, tmp_path, capsys
+):
     metrics = load_script(script).main(["--duration", str(duration), "--graph-dir", str(tmp_path)])
     assert (tmp_path / f"{script}.dot").read_text().startswith("digraph")
     assert scenario in capsys.readouterr().out
@@ -36,13 +44,13 @@ def test_script_reproduces_the_scenario_metrics(script, scenario, duration, tmp_
     assert metrics.keys() == expected.keys()
     finite = 0
     for name, value in expected.items():
-        if value is None:  # no sample after the transients yet: None in both
+        if value is None and min_finite is not None:  # no sample yet: None in both
             assert metrics[name] is None, name
             continue
         finite += 1
-        assert math.isfinite(value), name
+        assert value is not None and math.isfinite(value), name
         assert metrics[name] == pytest.approx(value, rel=1e-12, abs=1e-300), name
-    assert finite >= 12, finite
+    assert finite >= (len(expected) if min_finite is None else min_finite), finite
 
 
 def test_custom_controller_tracks_the_five_phase_reference(tmp_path, capsys):
