@@ -106,19 +106,6 @@ def _windows(value, field: str) -> np.ndarray:
     return a
 
 
-def _unit(value, field: str) -> np.ndarray:
-    """:func:`unit_quaternion`, its normalisation repeated until it changes nothing (at most
-    a few times): validating a scenario again leaves its quaternions' bits as they are, so a
-    script that loads a scenario once builds what ``simulate`` (which validates again) does."""
-    q = unit_quaternion(value, field)
-    for _ in range(4):
-        again = q / float(np.linalg.norm(q))
-        if np.array_equal(again, q):
-            break
-        q = again
-    return q
-
-
 def _model_check(check, *args) -> None:
     """A model's own check, its ValueError as a ScenarioError."""
     try:
@@ -201,13 +188,13 @@ def _validate_reference(r) -> None:
 
 def _validate_estimator(e) -> None:
     if isinstance(e, QMekfEstimator):
-        e.q_ST_0 = _unit(e.q_ST_0, "estimator.q_ST_0")
+        e.q_ST_0 = unit_quaternion(e.q_ST_0, "estimator.q_ST_0")
         e.b_omega_deg_s = vector(e.b_omega_deg_s, 3, "estimator.b_omega_deg_s")
         for name, size in (("P_0", 6), ("Q", 6), ("R", 4)):
             setattr(e, name, covariance_diagonal(getattr(e, name), size, f"estimator.{name}"))
         positive(e.rate_hz, "estimator.rate_hz")
     elif isinstance(e, DqMekfImuEstimator):
-        e.q_SI_0 = _unit(e.q_SI_0, "estimator.q_SI_0")
+        e.q_SI_0 = unit_quaternion(e.q_SI_0, "estimator.q_SI_0")
         for name in ("r_CR_OI_I_0", "b_omega_deg_s", "b_v", "b_n"):
             setattr(e, name, vector(getattr(e, name), 3, f"estimator.{name}"))
         for name, size in (("P_tilde_0", 20), ("Q", 15), ("R", 8)):
