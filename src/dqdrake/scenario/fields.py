@@ -3,6 +3,7 @@ shape ("<field> must be ..., got ...")."""
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
 
 import numpy as np
@@ -79,11 +80,17 @@ def identifier(value: str, field: str) -> str:
     return value
 
 
+_FILE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
+
+
 def validate_header(s, kind: str | None) -> None:
     """The fields of every scenario: its kind (for a ``kind:`` scenario), a name, a seed."""
     if kind is not None and s.kind != kind:
         raise ScenarioError(f"kind must be {kind}, got {s.kind!r}")
-    if not s.name:
-        raise ScenarioError("name must be a non-empty string")
+    if not isinstance(s.name, str) or not _FILE_NAME.fullmatch(s.name):
+        raise ScenarioError(
+            "name must be a file name of letters, digits, '_', '-' and '.' not starting with "
+            f"'.' (it names the output folder results/<name>/), got {s.name!r}"
+        )
     if s.seed < 0:
         raise ScenarioError(f"seed must be a non-negative integer, got {s.seed}")

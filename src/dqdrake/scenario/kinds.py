@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from dqdrake.scenario.fields import ScenarioError
+from dqdrake.scenario.limits import check_run_length
 
 
 @dc.dataclass(frozen=True)
@@ -28,7 +29,8 @@ class ScenarioKind:
     name: the ``kind:`` value (``None`` for the closed loops, which carry no ``kind:``).
     schema: the dataclass the YAML is loaded into.
     required_keys: the top-level keys a file must give.
-    validate(s) -> s: checks every field (raising ScenarioError), converting arrays.
+    validate(s) -> s: checks every field (raising ScenarioError), converting arrays; the
+        registry adds :func:`~dqdrake.scenario.limits.check_run_length` to it.
     build_diagram(s) -> Diagram with ``log_<name>`` VectorLogSinks for what is reported, its
         initial conditions in its default context, and a RunMonitor for its stop conditions.
     metrics(s, logs, times) -> {name: float | None}; may add derived entries to ``logs``.
@@ -54,7 +56,18 @@ _KINDS: dict[str | None, ScenarioKind] = {}
 _discovered = False
 
 
+def _validated_with_run_length(validate: Callable[[Any], Any]) -> Callable[[Any], Any]:
+    def validate_scenario(scenario):
+        scenario = validate(scenario)
+        check_run_length(scenario)
+        return scenario
+
+    return validate_scenario
+
+
 def register_kind(kind: ScenarioKind) -> ScenarioKind:
+    """Register ``kind``; its ``validate`` also refuses runs that could never finish."""
+    kind = dc.replace(kind, validate=_validated_with_run_length(kind.validate))
     _KINDS[kind.name] = kind
     return kind
 

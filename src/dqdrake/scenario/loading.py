@@ -3,32 +3,16 @@
 from __future__ import annotations
 
 import dataclasses as dc
+import math
 import typing
 from pathlib import Path
 
 import numpy as np
-import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from dqdrake.scenario.fields import ScenarioError
 from dqdrake.scenario.kinds import kind_named
-
-
-class _Tagged(dict):
-    """A mapping that carried a YAML tag such as ``!VelocityFree``."""
-
-    def __init__(self, tag: str, value) -> None:
-        super().__init__(value or {})
-        self.tag = tag
-
-
-class _TagLoader(yaml.SafeLoader):
-    pass
-
-
-_TagLoader.add_multi_constructor(
-    "!", lambda loader, suffix, node: _Tagged(suffix, loader.construct_mapping(node, deep=True))
-)
+from dqdrake.scenario.yaml_text import Tagged, load_yaml
 
 
 def _union_options(annotation) -> tuple[type, ...]:
@@ -68,8 +52,8 @@ def _check_keys(data, schema: type, path: str) -> None:
         options = _union_options(annotation)
         if options:
             names = [o.__name__ for o in options]
-            if not isinstance(value, _Tagged) or value.tag not in names:
-                got = f"!{value.tag}" if isinstance(value, _Tagged) else "an untagged value"
+            if not isinstance(value, Tagged) or value.tag not in names:
+                got = f"!{value.tag}" if isinstance(value, Tagged) else "an untagged value"
                 raise ScenarioError(
                     f"{sub} must be tagged with one of {', '.join('!' + n for n in names)}, "
                     f"got {got}"
@@ -91,6 +75,18 @@ def _check_keys(data, schema: type, path: str) -> None:
 
 def _is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _check_finite(value, path: str) -> None:
+    """Every number given in the file is finite (``.nan``, ``.inf`` are refused by name)."""
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _check_finite(item, f"{path}.{key}" if path else str(key))
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            _check_finite(item, f"{path}[{i}]")
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise ScenarioError(f"{path} must be a finite number, got {value}")
 
 
 def _check_array(value, path: str) -> None:
@@ -130,13 +126,13 @@ def parse_scenario(text: str, source: str = "<string>"):
     """A validated scenario from YAML text: a closed-loop :class:`Scenario` when there is no
     ``kind:``, else the schema of that kind (see :mod:`dqdrake.scenario.kinds`); errors name
     ``source`` and the field."""
+    raw = load_yaml(text, source)
     try:
-        raw = yaml.load(text, Loader=_TagLoader)
-    except yaml.YAMLError as error:
-        raise ScenarioError(f"{source}: not valid YAML: {error}") from None
-    try:
-        kind = kind_named(raw.get("kind") if isinstance(raw, dict) else None)
+        if not isinstance(raw, dict):
+            raise ScenarioError("a scenario file must be a mapping of fields (key: value lines)")
+        kind = kind_named(raw.get("kind"))
         _check_keys(raw, kind.schema, "")
+        _check_finite(raw, "")
         required = kind.required_keys_of(raw) if kind.required_keys_of else kind.required_keys
         missing = [k for k in required if k not in raw]
         if missing:
