@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dqdrake.cli import main
+from dqdrake.cli import EXIT_BAD_INPUT, EXIT_STOPPED, main
 
 ROOT = Path(__file__).parents[1]
 SCENARIO = ROOT / "scenarios" / "rigid_body_sinusoidal_tracking_velocity_free_kf1.yaml"
@@ -78,7 +78,7 @@ def test_diagram_all_writes_one_graph_per_scenario(tmp_path):
 def test_bad_scenario_is_one_clear_error(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text(SCENARIO.read_text().replace("kf: 1.0", "kf: -1.0"))
-    assert main(["run", str(bad), "--out", str(tmp_path / "out")]) == 1
+    assert main(["run", str(bad), "--out", str(tmp_path / "out")]) == EXIT_BAD_INPUT
     err = capsys.readouterr().err
     assert err.strip().splitlines() == [
         f"dqdrake: error: {bad}: controller.kf must be positive, got -1.0"
@@ -117,7 +117,7 @@ def test_compare_overlays_runs(tmp_path):
         "compare_control.png",
     ):
         assert (tmp_path / "cmp" / name).stat().st_size > 10_000
-    assert main(["compare", str(tmp_path), "--out", str(tmp_path / "cmp")]) == 1
+    assert main(["compare", str(tmp_path), "--out", str(tmp_path / "cmp")]) == EXIT_BAD_INPUT
 
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the blow-up is the point
@@ -126,7 +126,8 @@ def test_stopped_run_still_writes_its_summary(tmp_path):
     text = SCENARIO.read_text().replace("kf: 1.0", "kf: 1000.0")
     bad.write_text(text.replace("integrator: runge_kutta5", "integrator: explicit_euler"))
     assert (
-        main(["run", str(bad), "--out", str(tmp_path / "out"), "--duration", "20", "--quiet"]) == 2
+        main(["run", str(bad), "--out", str(tmp_path / "out"), "--duration", "20", "--quiet"])
+        == EXIT_STOPPED
     )
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["status"] == "stopped" and "t=" in summary["reason"]

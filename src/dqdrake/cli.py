@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses as dc
 import json
+import signal
 import sys
 import time
 from pathlib import Path
@@ -13,6 +15,12 @@ import numpy as np
 from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, simulate
 
 REPO_SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+
+EXIT_COMPLETED = 0
+EXIT_BAD_INPUT = 2  # also argparse's status for a usage error
+EXIT_STOPPED = 3
+EXIT_INTERRUPTED = 130
+EXIT_STATUS = {"completed": EXIT_COMPLETED, "stopped": EXIT_STOPPED}
 
 
 def scenarios_dir() -> Path:
@@ -32,16 +40,17 @@ class ProgressBar:
         self._start = time.perf_counter()
         self._interactive = stream.isatty()
         self._last_decile = -1
+        self._line_open = False
 
-    def __call__(self, t: float, t_final: float) -> None:
-        fraction = min(1.0, t / t_final)
+    def __call__(self, t: float, t_start: float, t_final: float) -> None:
+        fraction = min(1.0, (t - t_start) / (t_final - t_start))
         if not self._interactive:
             decile = int(10 * fraction)
             if decile == self._last_decile:
                 return
             self._last_decile = decile
         elapsed = time.perf_counter() - self._start
-        rtf = t / elapsed if elapsed > 0 else float("inf")
+        rtf = (t - t_start) / elapsed if elapsed > 0 else float("inf")
         left = elapsed * (1.0 - fraction) / fraction if fraction > 0 else float("nan")
         bar = "#" * int(self._width * fraction)
         self._stream.write(
@@ -49,9 +58,46 @@ class ProgressBar:
             + f"[{bar:<{self._width}}] {100 * fraction:5.1f}%  t = {t:8.2f} / {t_final:.2f} s"
             f"  {rtf:6.1f}x real time  {left:5.0f} s left"
         )
-        if fraction >= 1.0 or not self._interactive:
+        self._line_open = self._interactive and fraction < 1.0
+        if not self._line_open:
             self._stream.write("\n")
         self._stream.flush()
+
+    def end(self) -> None:
+        """Close an unfinished status line (a run that stopped early)."""
+        if self._line_open:
+            self._stream.write("\n")
+            self._stream.flush()
+            self._line_open = False
+
+
+class StopOnSignals:
+    """While active, the first SIGINT or SIGTERM asks the run to stop at the current time
+    (:attr:`requested`); a second one ends the process as usual."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous: dict = {}
+
+    def _handle(self, signum, frame) -> None:
+        self.requested = True
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        print(
+            f"\ndqdrake: {signal.Signals(signum).name}: stopping the run and writing its "
+            "outputs (again to abort)",
+            file=sys.stderr,
+        )
+
+    def __enter__(self) -> StopOnSignals:
+        self._previous = {sig: signal.signal(sig, self._handle) for sig in self.SIGNALS}
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
 
 
 def _metrics_table(summary: dict) -> str:
@@ -74,34 +120,72 @@ def cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_run(args: argparse.Namespace) -> int:
-    from dqdrake.analysis.diagram_graph import write_diagram_graph
-    from dqdrake.scenario.kinds import kind_of
-
-    if args.duration is not None and not args.duration > 0.0:
+def _check_run_flags(args: argparse.Namespace) -> None:
+    if args.duration is not None and not 0.0 < args.duration < float("inf"):
         raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
     if args.seed is not None and args.seed < 0:
         raise ScenarioError(f"--seed must be a non-negative integer, got {args.seed}")
-    scenario = load_scenario(args.scenario)
+
+
+def _with_overrides(scenario, args: argparse.Namespace):
+    """``scenario`` with ``--seed`` and ``--duration`` applied and validated again (so a
+    duration that could never finish is refused here, before the run)."""
+    from dqdrake.scenario.kinds import kind_of
+
     if args.seed is not None:
         scenario.seed = args.seed
-    out = Path(args.out) if args.out else Path("results") / scenario.name
-    out.mkdir(parents=True, exist_ok=True)
+    if args.duration is not None:
+        scenario.simulation = dc.replace(scenario.simulation, duration=args.duration)
+        try:
+            kind_of(scenario).validate(scenario)
+        except ScenarioError as error:
+            raise ScenarioError(f"--duration {args.duration:g}: {error}") from None
+    return scenario
 
-    progress = None if args.quiet else ProgressBar()
-    result = simulate(scenario, duration=args.duration, progress=progress)
+
+def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: bool = True):
+    """Every output of a run into the folder ``out``: the diagram graph, summary.json,
+    log.npz, the kind's plots and replay, and report.html."""
+    from dqdrake.analysis.diagram_graph import write_diagram_graph
+    from dqdrake.scenario.kinds import kind_of
+
     write_diagram_graph(result.diagram, out, "diagram")
-    summary = result.summary()
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    (out / "summary.json").write_text(json.dumps(result.summary(), indent=2) + "\n")
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
-    kind_of(scenario).write_outputs(result, scenario, out, not args.no_plots, not args.no_replay)
+    kind_of(scenario).write_outputs(result, scenario, out, plots, replay)
+
+
+def run_and_write(scenario, out: Path, args: argparse.Namespace) -> int:
+    """Run ``scenario`` into the folder ``out`` (checked and locked before the run, replaced
+    whole after it), print the metrics table, and return the exit status."""
+    from dqdrake.output_folder import OutputFolder
+    from dqdrake.scenario.kinds import kind_of
+
+    with OutputFolder(out, scenario.name, force=args.force) as folder:
+        progress = None if args.quiet else ProgressBar()
+        with StopOnSignals() as stop:
+            result = simulate(scenario, progress=progress, stop_requested=lambda: stop.requested)
+            if progress is not None:
+                progress.end()
+            write_run_outputs(
+                result, scenario, folder.staging, not args.no_plots, not args.no_replay
+            )
+            folder.commit()
+    summary = result.summary()
     print(f"{scenario.name}: outputs in {out}/")
     print(_metrics_table(summary))
     kind = kind_of(scenario)
     report = kind.report(scenario, summary["metrics"]) if kind.report else None
     if report:
         print(report)
-    return 0 if result.status == "completed" else 2
+    return EXIT_STATUS.get(result.status, EXIT_INTERRUPTED)
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    _check_run_flags(args)
+    scenario = _with_overrides(load_scenario(args.scenario), args)
+    out = Path(args.out) if args.out else Path("results") / scenario.name
+    return run_and_write(scenario, out, args)
 
 
 def cmd_diagram(args: argparse.Namespace) -> int:
@@ -120,35 +204,38 @@ def cmd_diagram(args: argparse.Namespace) -> int:
 
 def cmd_compare(args: argparse.Namespace) -> int:
     from dqdrake.analysis.plots import plot_comparison
+    from dqdrake.output_folder import scenario_of_run
 
     runs = []
     for run in map(Path, args.runs):
-        if not (run / "log.npz").is_file():
+        name = scenario_of_run(run)
+        if name is None or not (run / "log.npz").is_file():
             raise ScenarioError(
-                f"{run} holds no log.npz: give directories written by `dqdrake run`"
+                f"{run} is not a folder written by `dqdrake run` (it needs summary.json and "
+                "log.npz)"
             )
-        name = json.loads((run / "summary.json").read_text())["scenario"]
-        with np.load(run / "log.npz") as log:
-            runs.append((name, dict(log)))
+        try:
+            with np.load(run / "log.npz") as log:
+                runs.append((name, dict(log)))
+        except (OSError, ValueError) as error:
+            raise ScenarioError(f"{run / 'log.npz'} cannot be read: {error}") from None
     for path in plot_comparison(runs, Path(args.out)):
         print(path)
     return 0
 
 
 def cmd_montecarlo(args: argparse.Namespace) -> int:
-    import dataclasses as dc
-
     from dqdrake.montecarlo import CampaignError, campaign_from_scenario, load_campaign
     from dqdrake.montecarlo.campaign import is_campaign_file
     from dqdrake.montecarlo.runner import run_campaign
-    from dqdrake.montecarlo.worker import run_one
+    from dqdrake.montecarlo.worker import dispersed_scenario
 
     if args.workers is not None and args.scheduler is not None:
         raise ScenarioError("give --workers or --scheduler, not both")
     for flag, value in (("--runs", args.runs), ("--workers", args.workers)):
         if value is not None and value < 1:
             raise ScenarioError(f"{flag} must be a positive integer, got {value}")
-    if args.duration is not None and not args.duration > 0.0:
+    if args.duration is not None and not 0.0 < args.duration < float("inf"):
         raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
     try:
         if is_campaign_file(args.campaign):
@@ -157,20 +244,42 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
             campaign = campaign_from_scenario(args.campaign, runs=args.runs or 1)
         changes = {"runs": args.runs, "duration": args.duration, "base_seed": args.base_seed}
         campaign = dc.replace(campaign, **{k: v for k, v in changes.items() if v is not None})
-        if args.reproduce is not None:
-            row = run_one(campaign, args.reproduce)
-            print(json.dumps(row if campaign.nees is None else {**row, "nees": "..."}, indent=2))
-            return 0 if row["status"] == "completed" else 2
         out = Path(args.out) if args.out else Path("results") / "montecarlo" / campaign.name
+        if args.reproduce is not None:
+            if not 0 <= args.reproduce < campaign.runs:
+                raise ScenarioError(
+                    f"--reproduce must be a run of the campaign, 0 to {campaign.runs - 1}, "
+                    f"got {args.reproduce}"
+                )
+            scenario, drawn = dispersed_scenario(campaign, args.reproduce)
+            print(f"run {args.reproduce}: seed {scenario.seed}")
+            for path, value in drawn.items():
+                print(f"  {path} = {np.array2string(np.asarray(value), precision=6)}")
+            if not args.out:
+                out = out / f"run_{args.reproduce}"
+            return run_and_write(scenario, out, args)
         summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler)
     except CampaignError as error:
         raise ScenarioError(str(error)) from None
     except KeyboardInterrupt:
         print("dqdrake: interrupted; run the same command again to finish", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     print(f"{campaign.name}: outputs in {out}/")
     print(json.dumps(summary, indent=2))
     return 0
+
+
+def _add_output_flags(parser: argparse.ArgumentParser, prefix: str = "") -> None:
+    parser.add_argument("--no-plots", action="store_true", help=prefix + "skip the PNG plots")
+    parser.add_argument(
+        "--no-replay", action="store_true", help=prefix + "skip the Meshcat replay.html"
+    )
+    parser.add_argument("--quiet", action="store_true", help=prefix + "no progress line")
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help=prefix + "replace a run of another scenario in --out",
+    )
 
 
 def make_parser() -> argparse.ArgumentParser:
@@ -186,9 +295,7 @@ def make_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", help="output directory (default results/<scenario name>/)")
     run.add_argument("--seed", type=int, help="override the scenario's seed")
     run.add_argument("--duration", type=float, help="override the simulated duration [s]")
-    run.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
-    run.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay.html")
-    run.add_argument("--quiet", action="store_true", help="no progress line")
+    _add_output_flags(run)
     run.set_defaults(func=cmd_run)
 
     diagram = sub.add_parser("diagram", help="write the Graphviz graph of scenario diagrams")
@@ -216,7 +323,14 @@ def make_parser() -> argparse.ArgumentParser:
         help="output folder (default results/montecarlo/<campaign name>/); "
         "an interrupted campaign resumes there",
     )
-    mc.add_argument("--reproduce", type=int, metavar="RUN", help="run one run alone, print its row")
+    mc.add_argument(
+        "--reproduce",
+        type=int,
+        metavar="RUN",
+        help="run one run alone and write its outputs as `dqdrake run` does "
+        "(default --out results/montecarlo/<campaign name>/run_<RUN>/)",
+    )
+    _add_output_flags(mc, "with --reproduce: ")
     mc.set_defaults(func=cmd_montecarlo)
     return parser
 
@@ -227,7 +341,7 @@ def main(argv: list[str] | None = None) -> int:
         return args.func(args)
     except (ScenarioError, ValueError) as error:
         print(f"dqdrake: error: {error}", file=sys.stderr)
-        return 1
+        return EXIT_BAD_INPUT
 
 
 if __name__ == "__main__":

@@ -26,7 +26,8 @@ from dqdrake.scenario.kinds import kind_of
 from dqdrake.scenario.simulation import simulator_config
 from dqdrake.systems.logs import collect_logs
 
-ProgressCallback = Callable[[float, float], None]
+ProgressCallback = Callable[[float, float, float], None]
+INTERRUPTED = "interrupted"
 
 
 @dc.dataclass
@@ -58,16 +59,24 @@ class SimulationResult:
         }
 
 
-def _progress_monitor(progress: ProgressCallback, t_start: float, duration: float):
-    """A Simulator monitor reporting ``progress(t - t_start, duration)`` at each percent."""
-    step = duration / 100.0
+def _monitor(
+    progress: ProgressCallback | None,
+    stop_requested: Callable[[], bool] | None,
+    t_start: float,
+    t_end: float,
+):
+    """A Simulator monitor: ``progress(t, t_start, t_end)`` at each percent of the run, and a
+    termination as soon as ``stop_requested()`` is true."""
+    step = (t_end - t_start) / 100.0
     next_report = [t_start + step]
 
     def monitor(context) -> EventStatus:
+        if stop_requested is not None and stop_requested():
+            return EventStatus.ReachedTermination(None, INTERRUPTED)
         t = context.get_time()
-        if t >= next_report[0]:
+        if progress is not None and t >= next_report[0]:
             next_report[0] = t + step
-            progress(t - t_start, duration)
+            progress(t, t_start, t_end)
         return EventStatus.Succeeded()
 
     return monitor
@@ -77,18 +86,24 @@ def simulate(
     scenario,
     duration: float | None = None,
     progress: ProgressCallback | None = None,
+    stop_requested: Callable[[], bool] | None = None,
 ) -> SimulationResult:
     """Build and run ``scenario`` from its diagram's default context; never writes files.
 
     The run starts at the scenario's start time and lasts ``duration`` (default
-    ``scenario.simulation.duration``); ``progress(t, duration)`` is called about a hundred
-    times along it. A run that the diagram stops (non-finite signal, a limit) or that fails
-    (overflow, integrator failure) returns with status "stopped", the reason, and the logs and
-    metrics up to the last finite sample.
+    ``scenario.simulation.duration``); ``progress(t, t_start, t_end)`` is called about a
+    hundred times along it, on the scenario's clock. A run that the diagram stops (non-finite
+    signal, a limit) or that fails (overflow, integrator failure) returns with status
+    "stopped", the reason, and the logs and metrics up to the last finite sample; one whose
+    ``stop_requested()`` turns true (e.g. on Ctrl-C) returns at once with status
+    "interrupted" and everything up to that time.
     """
     kind = kind_of(scenario)
+    if duration is not None:
+        scenario = dc.replace(scenario, simulation=dc.replace(scenario.simulation))
+        scenario.simulation.duration = float(duration)
     kind.validate(scenario)
-    t_final = float(duration if duration is not None else scenario.simulation.duration)
+    t_final = float(scenario.simulation.duration)
     if not math.isfinite(t_final) or not t_final > 0.0:
         raise ScenarioError(f"duration must be a positive number of seconds, got {t_final}")
     diagram = kind.build_diagram(scenario)
@@ -96,20 +111,26 @@ def simulate(
     ApplySimulatorConfig(simulator_config(scenario), simulator)
     context = simulator.get_context()
     t_start = context.get_time()
-    if progress is not None:
-        simulator.set_monitor(_progress_monitor(progress, t_start, t_final))
+    if progress is not None or stop_requested is not None:
+        simulator.set_monitor(_monitor(progress, stop_requested, t_start, t_start + t_final))
 
     reason = None
+    interrupted = False
     wall_start = time.perf_counter()
     try:
         status = simulator.AdvanceTo(t_start + t_final)
         if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
-            reason = f"stopped at t={status.return_time():.2f} s: {status.message()}"
+            interrupted = status.message() == INTERRUPTED
+            reason = (
+                f"interrupted at t={status.return_time():.2f} s"
+                if interrupted
+                else f"stopped at t={status.return_time():.2f} s: {status.message()}"
+            )
     except (RuntimeError, ArithmeticError) as error:
         reason = f"simulation failed at t={context.get_time():.2f} s: {error}"
     wall_time = time.perf_counter() - wall_start
     if progress is not None:
-        progress(context.get_time() - t_start, t_final)
+        progress(context.get_time(), t_start, t_start + t_final)
 
     times, logs = collect_logs(diagram, context)
     metrics: dict[str, float | None] = {}
@@ -125,7 +146,7 @@ def simulate(
     return SimulationResult(
         scenario=scenario.name,
         seed=scenario.seed,
-        status="stopped" if reason else "completed",
+        status=INTERRUPTED if interrupted else "stopped" if reason else "completed",
         reason=reason,
         sim_time_s=float(context.get_time()),
         wall_time_s=round(wall_time, 3),

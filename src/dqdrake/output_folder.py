@@ -1,0 +1,170 @@
+"""The output folder of a run: checked before the run, written whole, replaced atomically.
+
+A run writes into a staging folder beside ``--out`` and, when it is complete, swaps it with
+``--out`` in one ``renameat2(RENAME_EXCHANGE)`` call: a crash at any instant leaves either the
+earlier run or the new one in ``--out``, never a mix. ``--out`` must be new, empty, or hold an
+earlier run of the same scenario (another scenario's run is replaced only with ``force``);
+a lock file beside it refuses a second run on the same folder while the first is writing.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import errno
+import fcntl
+import json
+import os
+import shutil
+from pathlib import Path
+
+from dqdrake.scenario.fields import ScenarioError
+
+_RENAME_EXCHANGE = 2
+_AT_FDCWD = -100
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Atomically swap two existing paths (Linux renameat2); False where unsupported."""
+    try:
+        renameat2 = ctypes.CDLL(None, use_errno=True).renameat2
+    except AttributeError:
+        return False
+    result = renameat2(
+        _AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), ctypes.c_uint(_RENAME_EXCHANGE)
+    )
+    if result == 0:
+        return True
+    if ctypes.get_errno() in (errno.ENOSYS, errno.EINVAL):
+        return False
+    raise OSError(ctypes.get_errno(), os.strerror(ctypes.get_errno()), str(b))
+
+
+def scenario_of_run(folder: Path) -> str | None:
+    """The scenario whose run ``folder`` holds (its summary.json), or None."""
+    try:
+        return json.loads((folder / "summary.json").read_text())["scenario"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+class OutputFolder:
+    """``--out`` of a run of ``scenario``: :meth:`open` checks and locks it before the run,
+    the outputs go to :attr:`staging`, :meth:`commit` puts them in place, :meth:`close`
+    releases the lock (and drops an uncommitted staging folder).
+
+    Usable as a context manager around the run and the writing of its outputs.
+    """
+
+    def __init__(self, path: Path, scenario: str, force: bool = False) -> None:
+        self.path = Path(path)
+        self.scenario = scenario
+        self.force = force
+        self.staging = self.path.parent / f".{self.path.name}.staging-{os.getpid()}"
+        self._lock_path = self.path.parent / f".{self.path.name}.lock"
+        self._lock_fd: int | None = None
+
+    def __enter__(self) -> OutputFolder:
+        self.open()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def open(self) -> None:
+        """Check ``--out`` (a folder, or nothing yet, whose parent can be written), lock it,
+        refuse a folder of another kind, and create the staging folder."""
+        where = f"--out {self.path}"
+        if self.path.exists() and not self.path.is_dir():
+            raise ScenarioError(f"{where} is a file, not a folder")
+        for parent in self.path.parents:
+            if parent.exists():
+                if not parent.is_dir():
+                    raise ScenarioError(f"{where} lies under {parent}, which is a file")
+                break
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise ScenarioError(
+                f"{where}: cannot create {self.path.parent}: {error.strerror}"
+            ) from None
+        if not os.access(self.path.parent, os.W_OK | os.X_OK):
+            raise ScenarioError(f"{where}: {self.path.parent} is not writable")
+        self._lock()
+        self._check_contents(where)
+        self._remove_stale_staging()
+        try:
+            self.staging.mkdir()
+        except OSError as error:
+            self.close()
+            raise ScenarioError(
+                f"{where}: cannot create {self.staging}: {error.strerror}"
+            ) from None
+
+    def _lock(self) -> None:
+        while True:
+            try:
+                fd = os.open(self._lock_path, os.O_RDWR | os.O_CREAT, 0o644)
+            except OSError as error:
+                raise ScenarioError(f"--out {self.path}: cannot lock: {error.strerror}") from None
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+                os.close(fd)
+                raise ScenarioError(
+                    f"--out {self.path} is being written by another run (pid {holder}); "
+                    "wait for it or choose another --out"
+                ) from None
+            # The lock file may have been removed by its last holder after we opened it.
+            try:
+                if os.stat(self._lock_path).st_ino == os.fstat(fd).st_ino:
+                    break
+            except FileNotFoundError:
+                pass
+            os.close(fd)
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        self._lock_fd = fd
+
+    def _check_contents(self, where: str) -> None:
+        if not self.path.is_dir() or not any(self.path.iterdir()):
+            return
+        held = scenario_of_run(self.path)
+        if held is None:
+            self.close()
+            raise ScenarioError(
+                f"{where} holds files that are not a dqdrake run (no summary.json); "
+                "choose a new or empty folder"
+            )
+        if held != self.scenario and not self.force:
+            self.close()
+            raise ScenarioError(
+                f"{where} holds a run of another scenario ({held}); "
+                "choose another --out, or give --force to replace it"
+            )
+
+    def _remove_stale_staging(self) -> None:
+        """Staging folders of runs that died (we hold the lock, so none is in use)."""
+        for stale in self.path.parent.glob(f".{self.path.name}.staging-*"):
+            shutil.rmtree(stale, ignore_errors=True)
+
+    def commit(self) -> None:
+        """Put the staging folder in place of ``--out`` (atomically) and drop the old run."""
+        if self.path.is_dir():
+            if not _exchange(self.staging, self.path):
+                old = self.path.parent / f".{self.path.name}.old-{os.getpid()}"
+                self.path.rename(old)
+                self.staging.rename(self.path)
+                self.staging = old
+            shutil.rmtree(self.staging)
+        else:
+            self.staging.rename(self.path)
+
+    def close(self) -> None:
+        """Release the lock; remove what is left of the staging folder."""
+        if self.staging.exists():
+            shutil.rmtree(self.staging, ignore_errors=True)
+        if self._lock_fd is not None:
+            self._lock_path.unlink(missing_ok=True)
+            os.close(self._lock_fd)
+            self._lock_fd = None
