@@ -203,6 +203,7 @@ def cmd_diagram(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
+    from dqdrake.analysis.comparison import common_signals, plot_common_signals
     from dqdrake.analysis.plots import plot_comparison
     from dqdrake.output_folder import scenario_of_run
 
@@ -219,7 +220,16 @@ def cmd_compare(args: argparse.Namespace) -> int:
                 runs.append((name, dict(log)))
         except (OSError, ValueError) as error:
             raise ScenarioError(f"{run / 'log.npz'} cannot be read: {error}") from None
-    for path in plot_comparison(runs, Path(args.out)):
+    closed_loop = ("error_q_BD", "error_r_BD_B", "error_omega_BD_B", "error_v_BD_B", "dual_force")
+    if all(k in log for _, log in runs for k in closed_loop):
+        written = plot_comparison(runs, Path(args.out))
+    else:
+        if not common_signals(runs):
+            raise ScenarioError(
+                f"the runs {', '.join(args.runs)} have no logged signal in common to overlay"
+            )
+        written = plot_common_signals(runs, Path(args.out))
+    for path in written:
         print(path)
     return 0
 

@@ -24,7 +24,7 @@ from pydrake.systems.framework import Diagram, EventStatus
 from dqdrake.scenario.fields import ScenarioError
 from dqdrake.scenario.kinds import kind_of
 from dqdrake.scenario.simulation import simulator_config
-from dqdrake.systems.logs import collect_logs
+from dqdrake.systems.logs import collect_logs, log_final_sample
 
 ProgressCallback = Callable[[float, float, float], None]
 INTERRUPTED = "interrupted"
@@ -118,7 +118,9 @@ def simulate(
     interrupted = False
     wall_start = time.perf_counter()
     try:
-        status = simulator.AdvanceTo(t_start + t_final)
+        # Overflow is reported by the run monitor, which names the non-finite signal.
+        with np.errstate(over="ignore", invalid="ignore"):
+            status = simulator.AdvanceTo(t_start + t_final)
         if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
             interrupted = status.message() == INTERRUPTED
             reason = (
@@ -128,6 +130,12 @@ def simulate(
             )
     except (RuntimeError, ArithmeticError) as error:
         reason = f"simulation failed at t={context.get_time():.2f} s: {error}"
+    if reason is not None:
+        # The loggers' last period ended before the stop: add the state where it stopped.
+        try:
+            log_final_sample(diagram, context)
+        except (RuntimeError, ArithmeticError):
+            pass
     wall_time = time.perf_counter() - wall_start
     if progress is not None:
         progress(context.get_time(), t_start, t_start + t_final)

@@ -17,13 +17,31 @@ def add_logs(builder: DiagramBuilder, signals: Mapping[str, OutputPort], period:
         LogVectorOutput(port, builder, period).set_name(LOG_PREFIX + name)
 
 
+def _loggers(diagram: Diagram):
+    for system in diagram.GetSystems():
+        if isinstance(system, VectorLogSink) and system.get_name().startswith(LOG_PREFIX):
+            yield system
+
+
+def log_final_sample(diagram: Diagram, context: Context) -> None:
+    """Add to every ``log_*`` logger a sample at the context's time (where a run stopped
+    between two log periods), unless it already ends there."""
+    t = context.get_time()
+    for system in _loggers(diagram):
+        sub = system.GetMyContextFromRoot(context)
+        log = system.FindMutableLog(context)
+        times = log.sample_times()
+        if len(times) and times[-1] >= t:
+            continue
+        log.AddData(t, system.get_input_port().Eval(sub))
+
+
 def collect_logs(diagram: Diagram, context: Context) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """(times (N,), {signal: data (N, n)}) from every ``log_*`` logger of ``diagram``."""
     times = np.zeros(0)
     logs: dict[str, np.ndarray] = {}
-    for system in diagram.GetSystems():
-        if isinstance(system, VectorLogSink) and system.get_name().startswith(LOG_PREFIX):
-            log = system.FindLog(context)
-            times = log.sample_times().copy()
-            logs[system.get_name()[len(LOG_PREFIX) :]] = log.data().T.copy()
+    for system in _loggers(diagram):
+        log = system.FindLog(context)
+        times = log.sample_times().copy()
+        logs[system.get_name()[len(LOG_PREFIX) :]] = log.data().T.copy()
     return times, logs
