@@ -13,12 +13,7 @@ from dqdrake.analysis.estimation_metrics import (
     estimation_errors,
     update_rows,
 )
-
-
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
+from dqdrake.analysis.plots import save_figure
 
 
 def plot_estimation_errors(result, bench, out_dir: Path) -> Path:
@@ -51,7 +46,7 @@ def plot_estimation_errors(result, bench, out_dir: Path) -> Path:
     axes[0].legend(fontsize=8, ncol=len(bench.filters))
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"{result.scenario}: estimation errors (dotted: settle time)")
-    return _save(fig, out_dir / "estimation_errors.png")
+    return save_figure(fig, out_dir / "estimation_errors.png")
 
 
 def plot_consistency(result, f, out_dir: Path) -> Path:
@@ -67,10 +62,11 @@ def plot_consistency(result, f, out_dir: Path) -> Path:
     rows = update_rows(nu)
     fig = Figure(figsize=(11, 12))
     axes = fig.subplots(6, 2, sharex=True)
+    # vec(dq_r) is about half the attitude error in rad, vec(dq_d) half the position error.
     state_labels = (
-        ["dq_r1", "dq_r2", "dq_r3", "dq_d1", "dq_d2", "dq_d3"]
+        [f"vec(dq_r) {c} [-]" for c in "xyz"] + [f"vec(dq_d) {c} [m]" for c in "xyz"]
         if f.kind.startswith("dq_mekf")
-        else ["dq_1", "dq_2", "dq_3", "r^B_1 [m]", "r^B_2 [m]", "r^B_3 [m]"]
+        else [f"vec(dq_r) {c} [-]" for c in "xyz"] + [f"r^B {c} [m]" for c in "xyz"]
     )
     for k in range(6):
         ax = axes[k, 0]
@@ -92,7 +88,7 @@ def plot_consistency(result, f, out_dir: Path) -> Path:
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     fig.suptitle(f"{result.scenario}: {f.name} consistency")
-    return _save(fig, out_dir / f"consistency_{f.name}.png")
+    return save_figure(fig, out_dir / f"consistency_{f.name}.png")
 
 
 def plot_imu_biases(result, bench, f, out_dir: Path) -> Path:
@@ -113,7 +109,7 @@ def plot_imu_biases(result, bench, f, out_dir: Path) -> Path:
         ax.legend(fontsize=8, ncol=3)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"{result.scenario}: {f.name} bias estimates (dashed: truth)")
-    return _save(fig, out_dir / f"biases_{f.name}.png")
+    return save_figure(fig, out_dir / f"biases_{f.name}.png")
 
 
 def plot_filter_bench(result, bench, out_dir: Path) -> list[Path]:

@@ -1,12 +1,49 @@
 """Plots of a pose-tracking run, laid out like the seed's Figures 7-9 (matplotlib Figure objects,
-no pyplot: importing this module selects no backend)."""
+no pyplot: importing this module selects no backend), and what every kind's plots share: saving
+a figure with its title as the PNG's caption, and the samples a plot can use."""
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+
+
+def figure_title(fig: Figure) -> str:
+    """The figure's title (its suptitle, else its first axes title), "" without one."""
+    suptitle = fig.get_suptitle() if hasattr(fig, "get_suptitle") else ""
+    if suptitle:
+        return suptitle
+    return next((ax.get_title() for ax in fig.axes if ax.get_title()), "")
+
+
+def save_figure(fig: Figure, path: Path) -> Path:
+    """Lay out and write ``fig`` to ``path`` (PNG), its title stored as the PNG's Title text
+    (the caption of the run's report)."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, metadata={"Title": figure_title(fig)})
+    return path
+
+
+def finite_prefix(result):
+    """``result`` cut to its leading samples at which every log holds finite values (a shallow
+    copy when cut). A run that logged nothing, or whose first sample is not finite (it failed
+    at its start), keeps no sample: its plots and replay are then skipped."""
+    logs = {k: np.asarray(v) for k, v in result.logs.items()}
+    n = min((len(v) for v in logs.values()), default=0)
+    n = min(n, len(result.times))
+    if n:
+        rows = [v[:n].reshape(n, -1) for v in logs.values()]
+        finite = np.all(np.isfinite(np.hstack(rows).astype(float)), axis=1)
+        n = n if finite.all() else int(np.argmin(finite))
+    if n == len(result.times) and all(len(v) == n for v in logs.values()):
+        return result
+    cut = copy.copy(result)
+    cut.times = np.asarray(result.times)[:n]
+    cut.logs = {k: v[:n] for k, v in logs.items()}
+    return cut
 
 
 def _panel(ax, t, data, labels, ylabel) -> None:
@@ -28,9 +65,7 @@ def _figure(title: str, t, panels, path: Path, guides: dict | None = None) -> Pa
             ax.axhline(y, color="k", linestyle="--", linewidth=0.8)
     np.atleast_1d(axes)[-1].set_xlabel("t [s]")
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
+    return save_figure(fig, path)
 
 
 def plot_estimates(
@@ -66,10 +101,7 @@ def plot_estimates(
         ax.set_xlabel("t [s]")
         ax.xaxis.set_tick_params(labelbottom=True)
     fig.suptitle(f"{result.scenario}: mass, inertia and disturbance estimates")
-    fig.tight_layout()
-    path = out_dir / f"{name}.png"
-    fig.savefig(path, dpi=110)
-    return path
+    return save_figure(fig, out_dir / f"{name}.png")
 
 
 def plot_pose_tracking(result, out_dir: Path) -> list[Path]:
@@ -189,7 +221,5 @@ def plot_comparison(runs: list[tuple[str, dict]], out_dir: Path) -> list[Path]:
             axes[len(labels) - 1, j].set_xlabel("t [s]")
         axes[0, 0].legend(loc="upper right", fontsize=7)
         fig.suptitle(title)
-        fig.tight_layout()
-        fig.savefig(out_dir / filename, dpi=110)
-        written.append(out_dir / filename)
+        written.append(save_figure(fig, out_dir / filename))
     return written

@@ -2,7 +2,9 @@
 
 The chaser is drawn as the uniform box with its mass and inertia, with its body axes; the
 desired frame D as a triad. Frames of the animation are the logged samples, decimated to
-``frames_per_second`` of simulated time.
+``frames_per_second`` of simulated time; frame 0 is the first sample, so playback moves at once
+whatever the run's start time. The camera looks at the centre of the box bounding everything
+the animation shows, from where all of it is in view.
 """
 
 from __future__ import annotations
@@ -48,6 +50,30 @@ def set_triad(meshcat, path: str, length: float, radius: float) -> None:
 
 
 MAX_FRAMES = 3000
+CAMERA_FOV_DEG = 75.0  # Meshcat's default vertical field of view
+CAMERA_DIRECTION = np.array([1.0, -0.8, 0.6])  # from the target towards the camera
+
+
+def frame_camera(meshcat, points: np.ndarray, pad: float = 0.0) -> tuple:
+    """Point Meshcat's camera at the centre of the box bounding ``points`` (n x 3, Meshcat's
+    z-up world) grown by ``pad`` on every side, from a distance at which the sphere around
+    that box fills the vertical field of view with a 10% margin; near and far planes scale
+    with the distance. Returns (camera position, target, camera) in the world."""
+    from pydrake.geometry import Meshcat
+
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    lo, hi = points.min(axis=0) - pad, points.max(axis=0) + pad
+    target = 0.5 * (lo + hi)
+    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 1e-3)
+    distance = 1.1 * radius / np.sin(np.radians(CAMERA_FOV_DEG) / 2.0)
+    position = target + distance * CAMERA_DIRECTION / np.linalg.norm(CAMERA_DIRECTION)
+    camera = Meshcat.PerspectiveCamera()
+    camera.fov = CAMERA_FOV_DEG
+    camera.near = 1e-3 * distance
+    camera.far = 20.0 * distance
+    meshcat.SetCamera(camera)
+    meshcat.SetCameraPose(position, target)
+    return position, target, camera
 
 
 def local_meshcat():
@@ -95,7 +121,8 @@ def replay_frames(result, frames_per_second: float = 10.0) -> tuple[float, list[
 
 
 def make_replay(result, scenario, frames_per_second: float = 10.0):
-    """A Meshcat holding the scene and the animation of the chaser pose q_BI and of q_DI.
+    """A Meshcat holding the scene and the animation of the chaser pose q_BI and of q_DI, the
+    camera framed on both paths (see :func:`frame_camera`).
 
     Orbital runs are drawn in the target frame T (``target_pose`` log), where the relative
     motion is visible; long runs are sampled at fewer frames per simulated second so that at
@@ -117,6 +144,8 @@ def make_replay(result, scenario, frames_per_second: float = 10.0):
         for name, X in zip(("/chaser", "/desired"), poses, strict=True):
             animation.SetTransform(frame, name, X)
     meshcat.SetAnimation(animation)
+    origins = np.array([X.translation() for poses in frames for X in poses])
+    frame_camera(meshcat, origins, pad=1.2 * size.max())
     return meshcat
 
 

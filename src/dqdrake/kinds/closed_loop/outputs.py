@@ -21,8 +21,11 @@ def branch_logs(scenario: Scenario, result) -> list[tuple[str, dict]]:
 
 
 def write_outputs(result, scenario: Scenario, out: Path, plots: bool, replay: bool) -> None:
-    """The plots (one set per loop, or the branches overlaid) and replay.html (single loops)."""
+    """The plots (one set per loop, or the branches overlaid) and replay.html (single loops),
+    from the run's finite samples (nothing for a run without one, e.g. one that failed at its
+    start)."""
     from dqdrake.analysis.plots import (
+        finite_prefix,
         plot_comparison,
         plot_estimates,
         plot_pose_tracking,
@@ -30,9 +33,12 @@ def write_outputs(result, scenario: Scenario, out: Path, plots: bool, replay: bo
     )
     from dqdrake.analysis.replay import write_replay
 
+    result = finite_prefix(result)
+    if not result.times.size:
+        return
     if scenario.branches:
         # Figures 31-34: the branches overlaid (the replay shows single loops only).
-        if plots and result.times.size:
+        if plots:
             plot_comparison(branch_logs(scenario, result), out)
         return
     if plots:

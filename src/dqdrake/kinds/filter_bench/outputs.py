@@ -16,9 +16,12 @@ BENCH_ROWS = (
 
 
 def write_outputs(result, bench: FilterBench, out: Path, plots: bool, replay: bool) -> None:
-    """The bench's plots (a bench has no replay)."""
+    """The bench's plots from its finite samples (a bench has no replay; nothing for a run
+    without a finite sample)."""
     from dqdrake.analysis.bench_plots import plot_filter_bench
+    from dqdrake.analysis.plots import finite_prefix
 
+    result = finite_prefix(result)
     if plots and result.times.size:
         plot_filter_bench(result, bench, out)
 

@@ -15,22 +15,18 @@ from matplotlib.figure import Figure
 from scipy.ndimage import maximum_filter1d
 
 from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321
-from dqdrake.analysis.plots import _figure, plot_estimates
-from dqdrake.analysis.replay import frame_indices, local_meshcat
+from dqdrake.analysis.plots import _figure, finite_prefix, plot_estimates, save_figure
+from dqdrake.analysis.replay import frame_camera, frame_indices, local_meshcat
 from dqdrake.units import RPM
 
 EULER = ("psi (yaw)", "theta (pitch)", "phi (roll)")
 XYZ = ("x", "y", "z")
+RATES = ("omega_x", "omega_y", "omega_z")  # body-axis components
+HELD = 1e-3  # a reference path spanning less than this [m] is drawn as one point
 
 
 def _euler_deg(q: np.ndarray) -> np.ndarray:
     return np.degrees(np.array([quat_to_euler321(row[:4]) for row in q]))
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
 
 
 def _subplots(rows: int, columns: int, figsize, **kw):
@@ -55,14 +51,14 @@ def plot_attitude(result, out_dir: Path) -> Path:
             axes[i, 1].plot(t, rates[:, i], style, linewidth=1.0, label=label)
     for i in range(3):
         axes[i, 0].set_ylabel(f"{EULER[i]} [deg]")
-        axes[i, 1].set_ylabel(f"omega_{i + 1} [deg/s]")
+        axes[i, 1].set_ylabel(f"{RATES[i]} [deg/s]")
     for ax in axes.flat:
         ax.grid(True, alpha=0.3)
     axes[0, 0].legend(fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     fig.suptitle(f"{result.scenario}: attitude and angular velocity")
-    return _save(fig, out_dir / "attitude.png")
+    return save_figure(fig, out_dir / "attitude.png")
 
 
 def plot_tracking_errors(result, scenario, out_dir: Path) -> Path:
@@ -71,7 +67,7 @@ def plot_tracking_errors(result, scenario, out_dir: Path) -> Path:
     t, logs = result.times, result.logs
     panels = [
         (np.degrees(logs["error_euler_error"]), EULER, "attitude error [deg]"),
-        (np.degrees(logs["error_rate_error"]), ("1", "2", "3"), "rate error [deg/s]"),
+        (np.degrees(logs["error_rate_error"]), RATES, "rate error omega^S_S/D [deg/s]"),
     ]
     if scenario.configuration != "3dof":
         panels.append((100.0 * logs["error_position_error"], XYZ[:2], "position error [cm]"))
@@ -96,7 +92,8 @@ def plot_estimation(result, out_dir: Path) -> Path:
     sigma = maximum_filter1d(sigma, size=window, axis=0)
     w_error = logs["dual_velocity_estimate"] - logs["truth_dual_velocity"]
     fig, axes = _subplots(4, 3, (12, 10), sharex=True)
-    names = ("vec(dq_r)", "vec(dq_d) [m]", "omega error [deg/s]", "v error [mm/s]")
+    # vec(dq_r) is about half the attitude error in rad, vec(dq_d) half the position error.
+    names = (("vec(dq_r)", "-"), ("vec(dq_d)", "m"), ("omega error", "deg/s"), ("v error", "mm/s"))
     for j in range(3):
         for row, (values, bound) in enumerate(((x[:, j], sigma[:, j]),
                                                (x[:, 3 + j], sigma[:, 3 + j]))):  # fmt: skip
@@ -109,11 +106,11 @@ def plot_estimation(result, out_dir: Path) -> Path:
         axes[2, j].plot(t, np.degrees(w_error[:, j]), linewidth=0.8)
         axes[3, j].plot(t, 1e3 * w_error[:, 3 + j], linewidth=0.8)
         for row in range(4):
-            axes[row, j].set_ylabel(f"{names[row]} {j + 1}")
+            axes[row, j].set_ylabel(f"{names[row][0]} {XYZ[j]} [{names[row][1]}]")
             axes[row, j].grid(True, alpha=0.3)
         axes[-1, j].set_xlabel("t [s]")
     fig.suptitle(f"{result.scenario}: estimation errors (dotted: a priori 3 sigma)")
-    return _save(fig, out_dir / "estimation_errors.png")
+    return save_figure(fig, out_dir / "estimation_errors.png")
 
 
 def plot_path(result, out_dir: Path) -> Path:
@@ -122,7 +119,12 @@ def plot_path(result, out_dir: Path) -> Path:
     r = np.array([dq_translation_in_parent(q) for q in logs["truth_pose"]])
     r_D = np.array([dq_translation_in_parent(q) for q in logs["reference_pose"]])
     fig, ax = _subplots(1, 1, (7, 7))
-    ax.plot(r_D[:, 0], r_D[:, 1], "k--", label="reference")
+    if np.ptp(r_D[:, :2], axis=0).max() < HELD:
+        # A held reference (e.g. a run shorter than the hold phases) is a point, not a line.
+        ax.plot(r_D[:1, 0], r_D[:1, 1], "k+", markersize=14, markeredgewidth=2.0, zorder=3,
+                label="reference (held)")  # fmt: skip
+    else:
+        ax.plot(r_D[:, 0], r_D[:, 1], "k--", label="reference")
     ax.plot(r[:, 0], r[:, 1], "C0-", linewidth=1.0, label="true")
     if "pose_estimate" in logs:
         r_hat = np.array([dq_translation_in_parent(q) for q in logs["pose_estimate"]])
@@ -133,7 +135,7 @@ def plot_path(result, out_dir: Path) -> Path:
     ax.grid(True, alpha=0.3)
     ax.legend()
     ax.set_title(f"{result.scenario}: path of CR")
-    return _save(fig, out_dir / "path.png")
+    return save_figure(fig, out_dir / "path.png")
 
 
 def plot_thrusters(result, scenario, out_dir: Path) -> list[Path]:
@@ -143,23 +145,29 @@ def plot_thrusters(result, scenario, out_dir: Path) -> list[Path]:
     T_max = np.asarray(scenario.platform.T_max, float)
     margin = scenario.actuators.lp_margin
     paths = []
+    lp_bound = f"T_max,LP = {margin:g} T_max"
     figures = (
-        ("thrust_command", "lp_solution", T_max, "T_i / T_max"),
-        ("duty_cycle", "duty_cycle", np.ones(12), "duty"),
-    )
-    for key, name, scale, ylabel in figures:
+        ("thrust_command", "lp_solution", T_max, "T_i / T_max",
+         {"T_max": (1.0, "r", "--"), lp_bound: (margin, "k", ":")},
+         f"LP thrusts (dashed: T_max; dotted: the LP bound {lp_bound})"),
+        ("duty_cycle", "duty_cycle", np.ones(12), "duty",
+         {"duty 1 (valve open all period)": (1.0, "r", "--")},
+         "PWM duty cycles (dashed: duty 1, the valve open all period)"),
+    )  # fmt: skip
+    for key, name, scale, ylabel, guides, title in figures:
         fig, axes = _subplots(4, 3, (12, 9), sharex=True)
         for i, ax in enumerate(axes.flat):
-            ax.plot(t, logs[key][:, i] / scale[i], linewidth=0.7)
-            ax.axhline(1.0, color="r", linestyle="--", linewidth=0.7)
-            if key == "thrust_command":
-                ax.axhline(margin, color="k", linestyle=":", linewidth=0.7)
+            ax.plot(t, logs[key][:, i] / scale[i], linewidth=0.7, label=f"thruster {i + 1}")
+            for label, (y, colour, style) in guides.items():
+                ax.axhline(y, color=colour, linestyle=style, linewidth=0.7, label=label)
             ax.set_ylabel(f"{ylabel} {i + 1}", fontsize=8)
             ax.grid(True, alpha=0.3)
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        axes[0, 0].legend(handles[1:], labels[1:], fontsize=7, loc="upper right")
         for ax in axes[-1]:
             ax.set_xlabel("t [s]")
-        fig.suptitle(f"{result.scenario}: {name.replace('_', ' ')} (dashed: T_max)")
-        paths.append(_save(fig, out_dir / f"{name}.png"))
+        fig.suptitle(f"{result.scenario}: {title}")
+        paths.append(save_figure(fig, out_dir / f"{name}.png"))
     return paths
 
 
@@ -168,7 +176,7 @@ def plot_vscmgs(result, scenario, out_dir: Path) -> list[Path]:
     deadzone), and the condition numbers of C and D (Figures 52-54, 66-68)."""
     t, logs = result.times, result.logs
     rpm = 1.0 / RPM
-    units = ("1", "2", "3", "4")
+    units = ("unit 1", "unit 2", "unit 3", "unit 4")
     panels = [
         (logs["Omega"] * rpm, units, "Omega [rpm]"),
         (logs["wheel_acceleration_command"], units, "Omega_dot cmd [rad/s2]"),
@@ -197,7 +205,12 @@ def plot_mass_inertia(result, scenario, out_dir: Path) -> Path:
 
 
 def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay: bool) -> None:
-    if plots and result.times.size:
+    """The plots and replay.html of a platform run, from its finite samples (nothing for a
+    run without one, e.g. one that failed at its start)."""
+    result = finite_prefix(result)
+    if not result.times.size:
+        return
+    if plots:
         plot_attitude(result, out_dir)
         plot_tracking_errors(result, scenario, out_dir)
         plot_mass_inertia(result, scenario, out_dir)
@@ -209,50 +222,81 @@ def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay:
             plot_thrusters(result, scenario, out_dir)
         if "allocation_diagnostics" in result.logs:
             plot_vscmgs(result, scenario, out_dir)
-    if replay and result.times.size:
+    if replay:
         write_platform_replay(result, scenario, out_dir / "replay.html")
+
+
+VIEW_ROOT = "/testbed"  # the Meshcat path holding the platform, its path and the reference
+LINE_HEIGHT = 0.01  # the paths are drawn this far above the floor [m]
 
 
 def make_platform_replay(result, scenario, frames_per_second: float = 10.0):
     """A Meshcat holding the platform's geometry animated from ``result.logs["state"]``, the
-    path of CR (blue) and the reference path (black)."""
+    path of CR (blue) and the reference path (black; 5-DOF and (2+1)-DOF), under
+    ``VIEW_ROOT``.
+
+    Drake's world is I with K_I down; Meshcat's z is up. The transform of ``VIEW_ROOT``,
+    X_MI = (R_x(pi), -R_x(pi) c), turns the scene upright and puts c, the centre of the paths
+    on the floor under the drawn base, at Meshcat's origin (the grid is the floor). Frame 0 is
+    the first logged sample, so playback moves at once although a run's clock starts at the
+    levitation instant (17.5 s in §6.7.4); the camera is framed on the paths and the platform.
+    """
     from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Rgba
+    from pydrake.math import RigidTransform, RotationMatrix
     from pydrake.systems.framework import DiagramBuilder
 
     from dqdrake.platform import make_platform_plant
+    from dqdrake.platform.plant import CR_AT_REST
 
+    times, state = result.times, result.logs["state"]
+    frames_per_second, indices = frame_indices(times, frames_per_second)
     meshcat = local_meshcat()
     builder = DiagramBuilder()
     model = make_platform_plant(scenario.platform, scenario.configuration, 0.0, builder,
                                 r_CR_OI_I=scenario.initial_state.r_CR_OI_I)  # fmt: skip
     params = MeshcatVisualizerParams()
     params.publish_period = 1.0 / frames_per_second
+    params.prefix = f"{VIEW_ROOT}/platform"
     visualizer = MeshcatVisualizer.AddToBuilder(
         builder, builder.GetSubsystemByName("scene_graph"), meshcat, params
     )
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    plant_context = model.plant.GetMyMutableContextFromRoot(context)
+    plant, plant_context = model.plant, model.plant.GetMyMutableContextFromRoot(context)
     vis_context = visualizer.GetMyContextFromRoot(context)
 
-    times, state = result.times, result.logs["state"]
-    nq = model.plant.num_positions()
-    _, indices = frame_indices(times, frames_per_second)
+    nq = plant.num_positions()
+    r_CR = np.empty((len(indices), 3))
     visualizer.StartRecording(set_transforms_while_recording=False)
-    for k in indices:
-        context.SetTime(times[k])
-        model.plant.SetPositions(plant_context, state[k, :nq])
+    for frame, k in enumerate(indices):
+        # The recording keys a publish at time t on frame floor(t fps): the middle of the
+        # frame's interval keys it on ``frame``, from 0 whatever the run's start time.
+        context.SetTime((frame + 0.5) / frames_per_second)
+        plant.SetPositions(plant_context, state[k, :nq])
+        r_CR[frame] = plant.EvalBodyPoseInWorld(plant_context, model.upper_stage).translation()
         visualizer.ForcedPublish(vis_context)
     visualizer.StopRecording()
+    plant.SetPositions(plant_context, state[indices[0], :nq])
+    visualizer.ForcedPublish(vis_context)  # the still scene shows the first frame
     visualizer.PublishRecording()
 
-    for name, log, colour in (("reference_path", "reference_pose", (0.0, 0.0, 0.0, 1.0)),
-                              ("path", "truth_pose", (0.1, 0.3, 1.0, 1.0))):  # fmt: skip
-        if scenario.configuration == "3dof" and name == "reference_path":
-            continue
-        r = np.array([dq_translation_in_parent(q) for q in result.logs[log]])
-        r[:, 2] = -0.01  # just above the floor (K_I down)
-        meshcat.SetLine(f"/{name}", r.T, 3.0, Rgba(*colour))
+    # The floor under the drawn base: CR_AT_REST below CR (K_I down).
+    floor = r_CR[0, 2] - CR_AT_REST[2]
+    paths = {"path": (r_CR, (0.1, 0.3, 1.0, 1.0))}
+    if scenario.configuration != "3dof":
+        r_D = [dq_translation_in_parent(q) for q in result.logs["reference_pose"][indices]]
+        paths["reference_path"] = (np.array(r_D), (0.0, 0.0, 0.0, 1.0))
+    xy = np.vstack([r[:, :2] for r, _ in paths.values()])
+    c = np.array([*(0.5 * (xy.min(axis=0) + xy.max(axis=0))), floor])
+    R_MI = RotationMatrix.MakeXRotation(np.pi)
+    meshcat.SetTransform(VIEW_ROOT, RigidTransform(R_MI, -(R_MI @ c)))
+    seen = [r_CR]  # the camera sees CR's path, the paths on the floor and the platform
+    for name, (r, colour) in paths.items():
+        on_floor = np.column_stack((r[:, :2], np.full(len(r), floor - LINE_HEIGHT)))
+        meshcat.SetLine(f"{VIEW_ROOT}/{name}", on_floor.T, 3.0, Rgba(*colour))
+        seen.append(on_floor)
+    seen = (R_MI.matrix() @ (np.vstack(seen) - c).T).T
+    frame_camera(meshcat, seen, pad=0.7)
     return meshcat
 
 

@@ -24,17 +24,12 @@ from pydrake.geometry import Box, Cylinder, MeshcatAnimation, Rgba, Sphere
 from pydrake.math import RigidTransform
 
 from dqdrake.algebra import quat_to_euler321
+from dqdrake.analysis.plots import finite_prefix, save_figure
 from dqdrake.analysis.replay import frame_indices, local_meshcat, set_triad
 from dqdrake.kinds.quadrotor.metrics import axis_deviation, eigenaxis_errors
 from dqdrake.kinds.quadrotor.schema import PositionSteps, prefix
 from dqdrake.quadrotor.motor_bench import measured_time_constant, motor_step_response
 from dqdrake.quadrotor.parameters import SPIN_DIRECTIONS
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
 
 
 def _runs(result, scenario) -> list[tuple[str, dict]]:
@@ -63,7 +58,7 @@ def plot_position_steps(result, scenario, out: Path) -> list[Path]:
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle("Position steps")
-    paths = [_save(fig, out / "position.png")]
+    paths = [save_figure(fig, out / "position.png")]
     paths.append(_plot_attitude(result, scenario, out))
     return paths
 
@@ -85,7 +80,7 @@ def _plot_attitude(result, scenario, out: Path) -> Path:
         ax.legend(fontsize=8, ncol=3)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle("Attitude (error angle of Eq. 32, shortest path)")
-    return _save(fig, out / "attitude.png")
+    return save_figure(fig, out / "attitude.png")
 
 
 def plot_reorientation(result, scenario, out: Path) -> list[Path]:
@@ -119,7 +114,7 @@ def plot_reorientation(result, scenario, out: Path) -> list[Path]:
         ax.legend(fontsize=8)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle("Large reorientation: eigenaxis vs Euler-angle error")
-    return [_save(fig, out / "reorientation.png"), _plot_attitude(result, scenario, out)]
+    return [save_figure(fig, out / "reorientation.png"), _plot_attitude(result, scenario, out)]
 
 
 def plot_rotors(result, scenario, out: Path) -> Path:
@@ -142,7 +137,8 @@ def plot_rotors(result, scenario, out: Path) -> Path:
         for ax in axes[:, col]:
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8, ncol=4)
-    return _save(fig, out / "rotors.png")
+    fig.suptitle("Rotor speeds and thrusts")
+    return save_figure(fig, out / "rotors.png")
 
 
 def plot_motor_step(scenario, out: Path) -> Path:
@@ -163,7 +159,7 @@ def plot_motor_step(scenario, out: Path) -> Path:
     ax.set_title(
         f"Motor step response (tau_up = {p.tau_up * 1e3:g} ms, tau_down = {p.tau_down * 1e3:g} ms)"
     )
-    return _save(fig, out / "motor_step_response.png")
+    return save_figure(fig, out / "motor_step_response.png")
 
 
 def plot_run(result, scenario, out: Path) -> list[Path]:
@@ -226,8 +222,12 @@ def write_replay(result, scenario, path: Path, frames_per_second: float = 20.0) 
 
 
 def write_outputs(result, s, out: Path, plots: bool, replay: bool) -> None:
-    """The kind's plots and replay under ``out`` (nothing for a run without samples)."""
-    if plots and result.times.size:
+    """The kind's plots and replay under ``out``, from the run's finite samples (nothing for a
+    run without one, e.g. one that failed at its start)."""
+    result = finite_prefix(result)
+    if not result.times.size:
+        return
+    if plots:
         plot_run(result, s, out)
-    if replay and result.times.size:
+    if replay:
         write_replay(result, s, out / "replay.html")
