@@ -1,4 +1,4 @@
-# Filter consistency (issue 9, item 3): the DQ-MEKF's pose NEES, e^T P^-1 e with e = vec(dq)
+# Filter consistency: the DQ-MEKF's pose NEES, e^T P^-1 e with e = vec(dq)
 # of the pose error (Eq. 151) and P its 6x6 block, averaged over 50 runs of the first 10 s of
 # the §6.7.4 experiment (17.5 s to 27.5 s), against the 95% band of chi-square(6 M)/M.
 # The filter keeps the seed's Table 16 tuning: R = 1e-9 on the attitude part, while the

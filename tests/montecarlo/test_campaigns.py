@@ -1,7 +1,8 @@
 """Campaigns through Drake: one short campaign (20 runs of the first 2 s of §6.7.4, dispersed)
 run serially, on the local pool, on a Dask LocalCluster by its scheduler address, killed and
 resumed; every way gives the serial per-run metrics exactly, and each run can be reproduced
-alone. The NEES probe gives simulate()'s results plus the pose covariance."""
+alone. The NEES probe gives simulate()'s results plus the pose covariance. (The pool's speed-up
+is measured in benchmarks/, never asserted.)"""
 
 import dataclasses as dc
 import json
@@ -18,6 +19,7 @@ import pytest
 from dqdrake.montecarlo import load_campaign
 from dqdrake.montecarlo.runner import run_campaign
 from dqdrake.montecarlo.worker import dispersed_scenario, run_one
+from dqdrake.scenario import simulate
 
 ROOT = Path(__file__).parents[2]
 SCENARIO = ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml"
@@ -61,11 +63,11 @@ def serial(campaign_file, tmp_path_factory):
     """The uninterrupted reference: every run in this process, one after the other."""
     out = tmp_path_factory.mktemp("serial")
     summary = run_campaign(load_campaign(campaign_file), out, workers=1)
-    return out, summary["wall_time_s"], summary
+    return out, summary
 
 
 def test_serial_campaign_writes_every_report(serial):
-    out, _, summary = serial
+    out, summary = serial
     assert summary["complete"] and summary["finished_runs"] == RUNS
     assert summary["statuses"] == {"completed": RUNS}
     for name in ("runs.jsonl", "runs.csv", "percentiles.json", "summary.json", "campaign.json"):
@@ -82,35 +84,33 @@ def test_serial_campaign_writes_every_report(serial):
 
 
 def test_a_run_is_reproduced_alone(serial, campaign_file):
-    out, _, _ = serial
+    out, _ = serial
     campaign = load_campaign(campaign_file)
     row = run_one(campaign, 13)
     assert (row["seed"], row["status"], row["dispersion"], row["metrics"]) == _metrics(out)[13]
     scenario, values = dispersed_scenario(campaign, 13)
-    assert scenario.seed == row["seed"]
+    assert scenario.seed == row["seed"] and values == row["dispersion"]
     assert list(scenario.initial_state.euler_deg) == values["initial_state.euler_deg"]
+    # the scenario alone is the run (the campaign's duration included): what --reproduce runs
+    assert scenario.simulation.duration == campaign.duration == 2.0
+    assert simulate(scenario).metrics == row["metrics"]
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the speed-up needs two cores")
-def test_local_pool_uses_both_cores_and_gives_the_serial_metrics(serial, campaign_file, tmp_path):
-    out, serial_wall, _ = serial
+def test_local_pool_gives_the_serial_rows(serial, campaign_file, tmp_path):
+    """Two worker processes give every run's row as the serial campaign does (the speed-up
+    is measured in benchmarks/montecarlo_pool_speedup.py, not asserted here)."""
+    out, _ = serial
     summary = run_campaign(load_campaign(campaign_file), tmp_path, workers=2)
-    pool_wall = summary["wall_time_s"]  # from the first submission to the last row
-    busy = summary["sum_of_run_wall_times_s"] / pool_wall
-    print(f"serial {serial_wall:.1f} s, pool of 2 {pool_wall:.1f} s, {busy:.2f} runs at once")
-    assert summary["complete"]
+    assert summary["complete"] and summary["executed_on"] == "2 local process(es)"
+    assert summary["status"] == "completed" and summary["failed_runs"] == []
     assert _metrics(tmp_path) == _metrics(out)
-    assert busy > 1.6  # two runs in flight nearly all the time
-    # Two processes on two cores: about half the serial time; 0.75 leaves room for the
-    # pool's start. (It cannot hold while another job occupies one of the two cores.)
-    assert pool_wall < 0.75 * serial_wall
 
 
 def test_dask_cluster_by_address_gives_the_serial_metrics(serial, campaign_file, tmp_path):
     distributed = pytest.importorskip(
         "distributed", reason="dask.distributed is not installed (pip install 'dqdrake[cluster]')"
     )
-    out, _, _ = serial
+    out, _ = serial
     with distributed.LocalCluster(
         n_workers=2,
         threads_per_worker=1,
@@ -126,7 +126,7 @@ def test_dask_cluster_by_address_gives_the_serial_metrics(serial, campaign_file,
 
 
 def test_killed_campaign_resumes_without_redoing_or_losing_runs(serial, campaign_file, tmp_path):
-    out, _, _ = serial
+    out, _ = serial
     command = [sys.executable, "-m", "dqdrake.cli", "montecarlo", str(campaign_file),
                "--out", str(tmp_path), "--workers", "2"]  # fmt: skip
     # its own session, so that the kill reaches the pool's workers too
@@ -169,7 +169,6 @@ class _Stream:
 
 def test_nees_probe_gives_simulate_results_and_the_pose_covariance(campaign_file):
     from dqdrake.montecarlo.probe import simulate_with_pose_covariance
-    from dqdrake.scenario import simulate
 
     scenario, _ = dispersed_scenario(load_campaign(campaign_file), 3)
     reference = simulate(dispersed_scenario(load_campaign(campaign_file), 3)[0], duration=1.0)
@@ -198,13 +197,13 @@ def _nees():
 
 
 def test_cli_errors_and_a_scenario_as_a_seeds_only_campaign(tmp_path, capsys):
-    from dqdrake.cli import main
+    from dqdrake.cli import EXIT_BAD_INPUT, main
 
-    assert main(["montecarlo", str(SCENARIO), "--runs", "0"]) == 1
+    assert main(["montecarlo", str(SCENARIO), "--runs", "0"]) == EXIT_BAD_INPUT
     assert "--runs must be a positive integer" in capsys.readouterr().err
     bad = tmp_path / "bad.yaml"
     bad.write_text(CAMPAIGN + "  - path: platform.T_maximum\n    normal_sigma: 0.1\n")
-    assert main(["montecarlo", str(bad), "--out", str(tmp_path / "o")]) == 1
+    assert main(["montecarlo", str(bad), "--out", str(tmp_path / "o")]) == EXIT_BAD_INPUT
     assert "platform.T_maximum" in capsys.readouterr().err
     code = main(["montecarlo", str(SCENARIO), "--runs", "2", "--duration", "0.2",
                  "--workers", "1", "--out", str(tmp_path / "seeds")])  # fmt: skip

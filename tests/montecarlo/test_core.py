@@ -17,6 +17,7 @@ from dqdrake.montecarlo.dispersion import (
     apply_values,
     draw_dispersions,
     run_seed,
+    support_values,
 )
 from dqdrake.montecarlo.results import RunStore, write_csv
 from dqdrake.montecarlo.stats import (
@@ -152,6 +153,29 @@ def test_bad_dispersions_name_the_field(entry, message):
         draw_dispersions(Toy(), [entry], 0, 0)
 
 
+def test_support_values_are_each_failure_choice_and_the_ends_of_each_range():
+    """What a campaign validates before any run: each choice of a failure, every element at
+    -w and +w of a uniform draw, at -3 and +3 sigma of a normal one (through the entry's
+    operation)."""
+    failure = Dispersion(("inner.flags",), failure=Failure(0.01, 0.0, (0, 3)))
+    support = support_values(Toy(), failure)
+    assert [label for label, _ in support] == ["failure.choices[0] = 0", "failure.choices[1] = 3"]
+    assert [v["inner.flags"] for _, v in support] == [[0.0, 1.0, 1.0, 1.0], [1.0, 1.0, 1.0, 0.0]]
+    uniform = Dispersion(("inner.euler_deg",), uniform_half_width=[0.5, 0.0, 2.0])
+    ends = [v["inner.euler_deg"] for _, v in support_values(Toy(), uniform)]
+    assert ends == [[0.5, 2.0, 1.0], [1.5, 2.0, 5.0]]
+    normal = Dispersion(("sigma_a", "sigma_b"), normal_sigma=0.25, operation="multiply")
+    ends = [(v["sigma_a"], v["sigma_b"]) for _, v in support_values(Toy(), normal)]
+    assert ends == [
+        pytest.approx((0.1 * 0.25, 0.2 * 0.25)),
+        pytest.approx((0.1 * 1.75, 0.2 * 1.75)),
+    ]
+    # a choice outside the field is named with its place in the entry
+    bad = Dispersion(("inner.flags",), failure=Failure(0.01, 0.0, (0, 7)))
+    with pytest.raises(DispersionError, match=r"failure.choices\[1\] = 7: .*not an element"):
+        support_values(Toy(), bad)
+
+
 def test_dispersion_entry_checks():
     with pytest.raises(DispersionError, match="exactly one of"):
         Dispersion(("a",), normal_sigma=1.0, uniform_half_width=1.0)
@@ -175,7 +199,9 @@ def test_campaign_file_errors_name_the_key(tmp_path):
         ({"runz": 3}, "unknown key"),
         ({"runs": 0}, "runs must be a positive integer"),
         ({"scenario": "missing.yaml"}, "scenario: no file at"),
-        ({"duration": -1.0}, "duration must be a positive number"),
+        ({"duration": -1.0}, "duration must be a positive finite number"),
+        ({"duration": float("inf")}, "duration must be a positive finite number"),
+        ({"duration": float("nan")}, "duration must be a positive finite number"),
         ({"dispersions": [{"path": "a"}]}, r"dispersions\[0\]: .*exactly one of"),
         ({"dispersions": [{"path": "a", "sigma": 1}]}, r"dispersions\[0\]: unknown key"),
         ({"dispersions": [{"path": "a", "paths": ["b"], "normal_sigma": 1}]}, "not both"),

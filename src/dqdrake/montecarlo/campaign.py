@@ -1,4 +1,5 @@
-"""Campaign files: what a Monte Carlo campaign runs (no Drake).
+"""Campaign files: what a Monte Carlo campaign runs (parsing needs no Drake; the checks
+import the scenario kinds on first use).
 
 A campaign YAML (see ``campaigns/``) has the keys
 
@@ -20,19 +21,33 @@ only in their seeds.
 Output: a frozen :class:`Campaign` holding the scenario's text (so that workers elsewhere need
 no file), and its :meth:`Campaign.fingerprint`, which names everything a run's result
 depends on (not ``runs``: a campaign can be extended).
+
+:func:`parse_campaign` checks the campaign's own keys without Drake; :func:`load_campaign`
+also reads the file as Drake does (YAML 1.2 numbers, no duplicate keys) and runs
+:func:`check_campaign`: the scenario with the overrides and the duration, and with every value
+each dispersion can draw (each failure choice, the ends of each range), passes the scenario's
+validation, or the error names the campaign field and the value before any run starts.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses as dc
 import hashlib
 import json
+import math
 import os
 from pathlib import Path
 
-import yaml
-
-from dqdrake.montecarlo.dispersion import Dispersion, DispersionError, Failure
+from dqdrake.montecarlo.dispersion import (
+    Dispersion,
+    DispersionError,
+    Failure,
+    apply_override,
+    apply_values,
+    draw_dispersions,
+    support_values,
+)
 
 CAMPAIGN_KEYS = ("name", "description", "scenario", "runs", "base_seed", "duration",
                  "overrides", "dispersions", "nees")  # fmt: skip
@@ -62,6 +77,7 @@ class Campaign:
     dispersions: tuple[Dispersion, ...] = ()
     nees: NeesStudy | None = None
     description: str = ""
+    source: str = ""  # the campaign file, named in errors
 
     def fingerprint(self) -> str:
         """A hash of everything the runs' results depend on (the scenario text, overrides,
@@ -177,9 +193,13 @@ def parse_campaign(raw, source: str, folder: Path) -> Campaign:
         )
     duration = raw.get("duration")
     if duration is not None and (
-        isinstance(duration, bool) or not isinstance(duration, (int, float)) or not duration > 0
+        isinstance(duration, bool)
+        or not isinstance(duration, (int, float))
+        or not 0.0 < duration < math.inf
     ):
-        raise CampaignError(f"{source}: duration must be a positive number of seconds")
+        raise CampaignError(
+            f"{source}: duration must be a positive finite number of seconds, got {duration!r}"
+        )
     overrides = raw.get("overrides") or {}
     if not isinstance(overrides, dict) or not all(isinstance(k, str) for k in overrides):
         raise CampaignError(f"{source}: overrides must map dotted field paths to values")
@@ -212,41 +232,112 @@ def parse_campaign(raw, source: str, folder: Path) -> Campaign:
         overrides=tuple(overrides.items()),
         dispersions=dispersions,
         nees=nees,
+        source=source,
     )
+
+
+def _where(campaign: Campaign) -> str:
+    return campaign.source or campaign.name
+
+
+def nominal_scenario(campaign: Campaign):
+    """The campaign's scenario before the draws: its text parsed, the ``overrides`` and the
+    ``duration`` (as ``simulation.duration``) applied, validated; errors name the campaign
+    field."""
+    from dqdrake.scenario import ScenarioError, parse_scenario
+    from dqdrake.scenario.kinds import kind_of
+
+    where = _where(campaign)
+    try:
+        scenario = parse_scenario(campaign.scenario_text, campaign.scenario_path)
+    except ScenarioError as error:
+        raise CampaignError(f"{where}: scenario: {error}") from None
+    kind = kind_of(scenario)
+    if campaign.overrides:
+        try:
+            for path, value in campaign.overrides:
+                apply_override(scenario, path, value)
+            kind.validate(scenario)
+        except (ScenarioError, DispersionError) as error:
+            raise CampaignError(f"{where}: overrides: {error}") from None
+    if campaign.duration is not None:
+        scenario.simulation.duration = campaign.duration
+        try:
+            kind.validate(scenario)
+        except ScenarioError as error:
+            raise CampaignError(f"{where}: duration {campaign.duration:g}: {error}") from None
+    return scenario
+
+
+def check_campaign(campaign: Campaign) -> None:
+    """Refuses a campaign a run of which could fail on its input: the nominal scenario
+    (:func:`nominal_scenario`), then each dispersion entry alone at every value it can draw
+    (:func:`~dqdrake.montecarlo.dispersion.support_values`) applied to it and validated, then
+    all entries together (run 0's draws). The error names ``dispersions[j]`` and the value."""
+    from dqdrake.scenario import ScenarioError
+    from dqdrake.scenario.kinds import kind_of
+
+    where = _where(campaign)
+    nominal = nominal_scenario(campaign)
+    kind = kind_of(nominal)
+    for j, d in enumerate(campaign.dispersions):
+        entry = f"{where}: dispersions[{j}] ({', '.join(d.paths)})"
+        try:
+            support = support_values(nominal, d)
+        except DispersionError as error:
+            raise CampaignError(f"{entry}: {error}") from None
+        for drawn, values in support:
+            scenario = copy.deepcopy(nominal)
+            try:
+                kind.validate(apply_values(scenario, values))
+            except (ScenarioError, DispersionError) as error:
+                raise CampaignError(f"{entry}, {drawn}: {error}") from None
+    try:
+        values = draw_dispersions(nominal, list(campaign.dispersions), campaign.base_seed, 0)
+        kind.validate(apply_values(copy.deepcopy(nominal), values))
+    except (ScenarioError, DispersionError) as error:
+        raise CampaignError(f"{where}: dispersions (run 0's draws together): {error}") from None
+
+
+def _read_yaml(path: Path):
+    """The file's YAML as Drake reads it (YAML 1.2 numbers, ``!Tag`` mappings kept); a
+    syntax error or a duplicate key names the file and the line."""
+    from dqdrake.scenario import ScenarioError
+    from dqdrake.scenario.yaml_text import load_yaml
+
+    try:
+        return load_yaml(path.read_text(), str(path))
+    except ScenarioError as error:
+        raise CampaignError(str(error)) from None
 
 
 def is_campaign_file(path: str | Path) -> bool:
     """A campaign file has a top-level ``scenario:`` key (scenario files never do)."""
-    raw = yaml.load(Path(path).read_text(), Loader=_AnyTagLoader)
+    raw = _read_yaml(Path(path))
     return isinstance(raw, dict) and "scenario" in raw
 
 
-class _AnyTagLoader(yaml.SafeLoader):
-    pass
-
-
-_AnyTagLoader.add_multi_constructor("!", lambda loader, suffix, node: None)
-
-
 def load_campaign(path: str | Path) -> Campaign:
-    """A campaign file, or a scenario file as a seeds-only campaign of one run."""
+    """A campaign file, or a scenario file as a seeds-only campaign of one run; checked
+    (:func:`check_campaign`)."""
     path = Path(path)
     if not path.is_file():
         raise CampaignError(f"no campaign or scenario file at {path}")
-    if not is_campaign_file(path):
+    raw = _read_yaml(path)
+    if not (isinstance(raw, dict) and "scenario" in raw):
         return campaign_from_scenario(path, runs=1)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as error:
-        raise CampaignError(f"{path}: not valid YAML: {error}") from None
-    return parse_campaign(raw, str(path), path.parent)
+    campaign = parse_campaign(raw, str(path), path.parent)
+    check_campaign(campaign)
+    return campaign
 
 
 def campaign_from_scenario(path: str | Path, runs: int, base_seed: int = 0) -> Campaign:
-    """Runs of a scenario file that differ only in their seeds."""
+    """Runs of a scenario file that differ only in their seeds; checked."""
     path = Path(path)
-    return parse_campaign(
+    campaign = parse_campaign(
         {"scenario": str(path.resolve()), "runs": runs, "base_seed": base_seed},
         str(path),
         path.parent,
     )
+    check_campaign(campaign)
+    return campaign

@@ -4,8 +4,10 @@ Drake).
 Inputs: a loaded scenario dataclass (any kind), a list of :class:`Dispersion` entries, the
 campaign's ``base_seed`` and the run index.
 Outputs: the per-run scenario seed (:func:`run_seed`), the drawn values
-(:func:`draw_dispersions`, ``{path: value}``), and the scenario with them applied
-(:func:`apply_values`, in place).
+(:func:`draw_dispersions`, ``{path: value}``), the scenario with them applied
+(:func:`apply_values`, in place), and the values at the edges of what an entry can draw
+(:func:`support_values`: each failure choice, the ends of a range, +-3 sigma), which a
+campaign validates before any run.
 
 An entry names one field (``path``) or several sharing one draw (``paths``), e.g.
 ``initial_state.euler_deg`` or ``platform.thrust_factor``, and exactly one of:
@@ -37,6 +39,7 @@ import numpy as np
 from dqdrake.algebra import quat_mul
 
 OPERATIONS = ("add", "multiply", "rotate")
+SUPPORT_SIGMAS = 3.0  # how far out a normal draw is checked before a campaign runs
 
 
 class DispersionError(ValueError):
@@ -150,6 +153,17 @@ def _numeric(value, path: str) -> np.ndarray:
     return a
 
 
+def _draw_size(d: Dispersion, shape: tuple[int, ...]) -> tuple[int, ...]:
+    """The shape of a normal or uniform entry's draw for a field of ``shape``."""
+    try:
+        return np.broadcast_shapes(np.shape(d.scale), shape)
+    except ValueError:
+        raise DispersionError(
+            f"dispersion {', '.join(d.paths)}: {np.size(d.scale)} sigma/half-width values for a "
+            f"field of shape {shape}"
+        ) from None
+
+
 def draw(d: Dispersion, rng: np.random.Generator, shape: tuple[int, ...]):
     """The entry's draw for a field of ``shape``: an array (normal, uniform), or
     ``(failed, index)`` for a failure. The generator is consumed the same way whatever the
@@ -159,16 +173,59 @@ def draw(d: Dispersion, rng: np.random.Generator, shape: tuple[int, ...]):
         pick = rng.integers(len(d.failure.choices)) if d.failure.choices else 0
         index = d.failure.choices[pick] if d.failure.choices else None
         return bool(u < d.failure.probability), index
-    scale = np.asarray(d.scale, dtype=float)
-    try:
-        size = np.broadcast_shapes(scale.shape, shape)
-    except ValueError:
-        raise DispersionError(
-            f"dispersion {', '.join(d.paths)}: {scale.size} sigma/half-width values for a "
-            f"field of shape {shape}"
-        ) from None
+    size = _draw_size(d, shape)
     unit = rng.standard_normal(size) if d.normal_sigma is not None else rng.uniform(-1, 1, size)
-    return unit * scale
+    return unit * np.asarray(d.scale, dtype=float)
+
+
+def _nominal(scenario, d: Dispersion) -> dict[str, np.ndarray]:
+    return {p: _numeric(get_path(scenario, p), p) for p in d.paths}
+
+
+def _draw_shape(d: Dispersion, nominal: dict[str, np.ndarray]) -> tuple[int, ...]:
+    if d.failure is not None:
+        return ()
+    if d.operation == "rotate":
+        return (3,)
+    return max({a.shape for a in nominal.values()}, key=len)
+
+
+def entry_values(d: Dispersion, nominal: dict[str, np.ndarray], drawn) -> dict[str, Any]:
+    """The values the entry's fields take for one draw (of :func:`draw`'s form), from their
+    nominal values ({path: array})."""
+    values: dict[str, Any] = {}
+    for path, a in nominal.items():
+        if d.failure is not None:
+            failed, index = drawn
+            new = a.copy()
+            if failed:
+                if index is None and a.ndim:
+                    raise DispersionError(
+                        f"{path}: failure on an array field needs choices (element indices)"
+                    )
+                if index is not None and (a.ndim != 1 or index >= a.size):
+                    raise DispersionError(
+                        f"{path}: failure choice {index} is not an element of a field of "
+                        f"shape {a.shape}"
+                    )
+                new[() if index is None else index] = d.failure.value
+        elif d.operation == "rotate":
+            new = _rotated(a, np.asarray(drawn, dtype=float), path)
+        else:
+            try:
+                step = np.broadcast_to(drawn, a.shape) if a.ndim else drawn
+            except ValueError:
+                raise DispersionError(
+                    f"{path}: a draw of shape {np.shape(drawn)} does not fit the field's "
+                    f"shape {a.shape}"
+                ) from None
+            if a.ndim == 0 and np.ndim(step) != 0:
+                raise DispersionError(
+                    f"{path}: a scalar field, but the entry gives {np.size(step)} values"
+                )
+            new = a + step if d.operation == "add" else a * (1.0 + step)
+        values[path] = new.tolist() if new.ndim else float(new)
+    return values
 
 
 def draw_dispersions(
@@ -178,47 +235,46 @@ def draw_dispersions(
     the scenario's current (nominal) values; the scenario is not changed."""
     values: dict[str, Any] = {}
     for j, d in enumerate(dispersions):
-        rng = entry_rng(base_seed, run, j)
-        nominal = {p: _numeric(get_path(scenario, p), p) for p in d.paths}
-        shapes = {a.shape for a in nominal.values()}
-        shape = max(shapes, key=len) if d.failure is None else ()
-        if d.operation == "rotate":
-            shape = (3,)
-        drawn = draw(d, rng, shape)
-        for path, a in nominal.items():
+        nominal = _nominal(scenario, d)
+        drawn = draw(d, entry_rng(base_seed, run, j), _draw_shape(d, nominal))
+        for path, value in entry_values(d, nominal, drawn).items():
             if path in values:
                 raise DispersionError(f"{path}: dispersed by more than one entry")
-            if d.failure is not None:
-                failed, index = drawn
-                new = a.copy()
-                if failed:
-                    if index is None and a.ndim:
-                        raise DispersionError(
-                            f"{path}: failure on an array field needs choices (element indices)"
-                        )
-                    if index is not None and (a.ndim != 1 or index >= a.size):
-                        raise DispersionError(
-                            f"{path}: failure choice {index} is not an element of a field of "
-                            f"shape {a.shape}"
-                        )
-                    new[() if index is None else index] = d.failure.value
-            elif d.operation == "rotate":
-                new = _rotated(a, np.asarray(drawn, dtype=float), path)
-            else:
-                try:
-                    step = np.broadcast_to(drawn, a.shape) if a.ndim else drawn
-                except ValueError:
-                    raise DispersionError(
-                        f"{path}: a draw of shape {np.shape(drawn)} does not fit the field's "
-                        f"shape {a.shape}"
-                    ) from None
-                if a.ndim == 0 and np.ndim(step) != 0:
-                    raise DispersionError(
-                        f"{path}: a scalar field, but the entry gives {np.size(step)} values"
-                    )
-                new = a + step if d.operation == "add" else a * (1.0 + step)
-            values[path] = new.tolist() if new.ndim else float(new)
+            values[path] = value
     return values
+
+
+def support_values(scenario, d: Dispersion) -> list[tuple[str, dict[str, Any]]]:
+    """The values the entry's draws reach at the edges of what it can draw, as (what was
+    drawn, {path: value}) pairs: each failure choice (or the failure of a scalar field);
+    every element at -w and at +w of a uniform draw; every element at -SUPPORT_SIGMAS and
+    +SUPPORT_SIGMAS sigma of a normal draw (a draw outside has probability 0.27% per element).
+    A campaign checks each against the scenario's validation before any run."""
+    nominal = _nominal(scenario, d)
+    if d.failure is not None:
+        f = d.failure
+        if f.choices:
+            draws = [(f"failure.choices[{k}] = {c}", (True, c)) for k, c in enumerate(f.choices)]
+        else:
+            draws = [(f"failure.value {f.value:g}", (True, None))]
+    else:
+        size = _draw_size(d, _draw_shape(d, nominal))
+        scale = np.broadcast_to(np.asarray(d.scale, dtype=float), size)
+        if d.normal_sigma is not None:
+            name, k, unit = "normal_sigma", SUPPORT_SIGMAS, " sigma"
+        else:
+            name, k, unit = "uniform_half_width", 1.0, " half-width"
+        draws = [
+            (f"{name}: every element drawn at {sign * k:+g}{unit}", sign * k * scale)
+            for sign in (-1.0, 1.0)
+        ]
+    support = []
+    for label, drawn in draws:
+        try:
+            support.append((label, entry_values(d, nominal, drawn)))
+        except DispersionError as error:
+            raise DispersionError(f"{label}: {error}") from None
+    return support
 
 
 def _rotated(q: np.ndarray, theta: np.ndarray, path: str) -> np.ndarray:

@@ -7,12 +7,20 @@ Inputs: a :class:`~dqdrake.montecarlo.campaign.Campaign`, the output folder, and
 the ``cluster`` extra, ``dask[distributed]``, and dqdrake importable on the workers).
 Outputs: the files of :mod:`dqdrake.montecarlo.results`, the histograms, and for a NEES study
 ``nees.png`` and ``nees.npz``; ``summary.json`` (status counts, wall time, the NEES band
-fraction); progress lines on stderr. Returns the summary.
+fraction); progress lines on stderr. Returns the summary, whose ``status`` is the campaign's:
 
+- "completed": every run finished, none failed ("stopped" runs, e.g. a wheel over speed, are
+  ordinary outcomes of a campaign);
+- "failed": every run finished, and ``failed_runs`` (their indices) is not empty: a run's
+  input was invalid or the run raised (the rows' ``reason`` says why; one line on stderr too).
+
+The campaign is checked (:func:`~dqdrake.montecarlo.campaign.check_campaign`) before the
+output folder is touched: a bad input raises :class:`~dqdrake.montecarlo.campaign.CampaignError`.
 Each finished run is appended to ``runs.jsonl`` at once, so an interrupted campaign loses at
 most the runs in flight; running it again with the same folder runs only the missing ones.
-A run's own failure is a row (status "failed"); a lost worker or cluster stops the campaign
-(the rows written stay; run it again to finish).
+An interruption (KeyboardInterrupt) or a lost worker or cluster propagates out of
+:func:`run_campaign` after the reports of the rows written so far (``summary.json`` with
+status "incomplete"); run it again to finish.
 """
 
 from __future__ import annotations
@@ -26,9 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
-from dqdrake.montecarlo.campaign import Campaign
+from dqdrake.montecarlo.campaign import Campaign, check_campaign
 from dqdrake.montecarlo.results import RunStore, write_csv, write_percentiles
-from dqdrake.montecarlo.worker import dispersed_scenario, run_one
+from dqdrake.montecarlo.worker import run_one
 
 POSE_DOF = 6
 
@@ -99,7 +107,7 @@ def run_campaign(
     if workers is not None and workers < 1:
         raise ValueError(f"workers must be a positive integer, got {workers}")
     out = Path(out)
-    dispersed_scenario(campaign, 0)  # a bad path or value fails here, before any run
+    check_campaign(campaign)  # a bad path or value fails here, before any run
     store = RunStore(out, campaign)
     pending = [i for i in range(campaign.runs) if i not in store.rows]
     n_workers = workers or os.cpu_count() or 1
@@ -124,12 +132,20 @@ def run_campaign(
         store.close()
         runs_wall = time.perf_counter() - wall
         summary = write_reports(campaign, store, out, runs_wall, where)
+    if summary["failed_runs"]:
+        failed = summary["failed_runs"]
+        first = store.rows[failed[0]]
+        stream.write(
+            f"montecarlo: {len(failed)} of {campaign.runs} runs failed (run {failed[0]}: "
+            f"{first['reason']}); their rows are in {store.path}\n"
+        )
     return summary
 
 
 def write_reports(campaign: Campaign, store: RunStore, out: Path, wall: float, where: str) -> dict:
     """runs.csv, percentiles.json, the histograms, the NEES study and summary.json from the
-    rows in the store (also after an interruption: then ``complete`` is false)."""
+    rows in the store (also after an interruption: then ``complete`` is false and ``status``
+    "incomplete")."""
     from dqdrake.montecarlo.plots import plot_histograms
 
     rows = store.ordered(campaign.runs)
@@ -139,14 +155,18 @@ def write_reports(campaign: Campaign, store: RunStore, out: Path, wall: float, w
     statuses: dict[str, int] = {}
     for row in rows:
         statuses[row["status"]] = statuses.get(row["status"], 0) + 1
+    failed = [row["run"] for row in rows if row["status"] == "failed"]
+    complete = len(rows) == campaign.runs
     summary = {
         "campaign": campaign.name,
+        "status": "failed" if complete and failed else "completed" if complete else "incomplete",
         "scenario": campaign.scenario_path,
         "fingerprint": campaign.fingerprint(),
         "runs": campaign.runs,
         "finished_runs": len(rows),
-        "complete": len(rows) == campaign.runs,
+        "complete": complete,
         "statuses": statuses,
+        "failed_runs": failed,
         "executed_on": where,
         "wall_time_s": round(wall, 3),  # of this invocation's runs, the reports not counted
         "sum_of_run_wall_times_s": round(sum(r["wall_time_s"] for r in rows), 3),

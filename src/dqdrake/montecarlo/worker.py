@@ -8,6 +8,9 @@ NEES study also ``nees`` ({"t": times from the start [s], "nees": e^T P^-1 e of 
 pose error}). The logs stay in the worker (only the NEES series is reduced from them).
 
 :func:`dispersed_scenario` gives the scenario of one run alone (to reproduce or inspect it).
+A campaign that passed :func:`~dqdrake.montecarlo.campaign.check_campaign` has "failed" rows
+only when a normal draw lands beyond the checked sigmas, when entries that pass alone combine
+into an invalid scenario, or when a run raises.
 """
 
 from __future__ import annotations
@@ -17,10 +20,9 @@ import time
 
 import numpy as np
 
-from dqdrake.montecarlo.campaign import Campaign
+from dqdrake.montecarlo.campaign import Campaign, nominal_scenario
 from dqdrake.montecarlo.dispersion import (
     DispersionError,
-    apply_override,
     apply_values,
     draw_dispersions,
     run_seed,
@@ -28,21 +30,17 @@ from dqdrake.montecarlo.dispersion import (
 
 
 def dispersed_scenario(campaign: Campaign, run: int):
-    """(scenario, drawn values) of run ``run``: the scenario text parsed, the overrides and
-    the draws applied, the seed set, and validated again."""
-    from dqdrake.scenario import parse_scenario
+    """(scenario, drawn values) of run ``run``: the campaign's nominal scenario (the overrides,
+    and its ``duration`` as ``simulation.duration``), the draws applied, the seed set, and
+    validated again. The one way to get a run's scenario: ``simulate(scenario)`` gives the
+    run's row, and ``dqdrake run`` on it the run's full outputs."""
     from dqdrake.scenario.kinds import kind_of
 
-    scenario = parse_scenario(campaign.scenario_text, campaign.scenario_path)
-    kind = kind_of(scenario)
-    for path, value in campaign.overrides:
-        apply_override(scenario, path, value)
-    if campaign.overrides:
-        kind.validate(scenario)
+    scenario = nominal_scenario(campaign)
     values = draw_dispersions(scenario, list(campaign.dispersions), campaign.base_seed, run)
     apply_values(scenario, values)
     scenario.seed = run_seed(campaign.base_seed, run)
-    kind.validate(scenario)
+    kind_of(scenario).validate(scenario)
     return scenario, values
 
 
@@ -86,9 +84,9 @@ def run_one(campaign: Campaign, run: int) -> dict:
         if campaign.nees is not None:
             from dqdrake.montecarlo.probe import simulate_with_pose_covariance
 
-            result, P = simulate_with_pose_covariance(scenario, campaign.duration)
+            result, P = simulate_with_pose_covariance(scenario)
         else:
-            result = simulate(scenario, duration=campaign.duration)
+            result = simulate(scenario)
     except Exception as error:  # a run's own failure, recorded in its row
         row.update(status="failed", reason=f"{type(error).__name__}: {error}")
         row.update(sim_time_s=0.0, wall_time_s=round(time.perf_counter() - wall, 3), metrics={})
