@@ -45,6 +45,9 @@ def test_run_writes_summary_log_plots_and_diagram(tmp_path, capsys):
     for name in ("relative_pose.png", "relative_velocity.png", "control.png", "diagram.dot"):
         assert (tmp_path / name).stat().st_size > 0
     assert (tmp_path / "replay.html").read_text().startswith("<!DOCTYPE html>")
+    report = (tmp_path / "report.html").read_text()
+    for name in ("relative_pose.png", "control.png", "replay.html", "final_position_error_m"):
+        assert name in report
     out = capsys.readouterr().out
     assert "final_position_error_m" in out
 

@@ -147,12 +147,15 @@ def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: b
     """Every output of a run into the folder ``out``: the diagram graph, summary.json,
     log.npz, the kind's plots and replay, and report.html."""
     from dqdrake.analysis.diagram_graph import write_diagram_graph
+    from dqdrake.analysis.report import write_report
     from dqdrake.scenario.kinds import kind_of
 
     write_diagram_graph(result.diagram, out, "diagram")
-    (out / "summary.json").write_text(json.dumps(result.summary(), indent=2) + "\n")
+    summary = result.summary()
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
     kind_of(scenario).write_outputs(result, scenario, out, plots, replay)
+    write_report(out, summary)
 
 
 def run_and_write(scenario, out: Path, args: argparse.Namespace) -> int:

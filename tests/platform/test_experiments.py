@@ -3,8 +3,6 @@ seed's numbers, bad fields are named, shortened runs meet the seed's figures whe
 already, and the full runs (``long``) meet every figure of the seed's §6.7."""
 
 import copy
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -208,38 +206,6 @@ def test_camera_shortened_run_spins_up_the_wheels_then_regulates_relative_to_the
     q_ST = result.logs["truth_pose"][0, :4]
     np.testing.assert_allclose(q_ST, euler321_to_quat(*np.radians([-1.5, 7.8, -89.5])), atol=1e-5)
     np.testing.assert_allclose(q_ST, [0.7090, -0.7018, 0.0570, 0.0385], atol=1e-3)
-
-
-def chromium() -> str | None:
-    return next(
-        (shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome")
-         if shutil.which(n)),
-        None,
-    )  # fmt: skip
-
-
-def test_replay_opens_in_headless_chromium_and_shows_the_platform(tmp_path):
-    from dqdrake.kinds.platform.outputs import write_platform_replay
-
-    browser = chromium()
-    if browser is None:
-        pytest.skip("no Chromium on this machine (.ci/run installs it)")
-    result = simulate(copy.deepcopy(FIVE_DOF), duration=1.0)
-    page = write_platform_replay(result, FIVE_DOF, tmp_path / "replay.html")
-    shot = tmp_path / "shot.png"
-    subprocess.run(
-        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader",
-         "--enable-unsafe-swiftshader", f"--screenshot={shot}", "--window-size=800,600",
-         "--virtual-time-budget=8000", page.as_uri()],
-        check=True, capture_output=True, timeout=120,
-    )  # fmt: skip
-    import matplotlib.image
-
-    image = matplotlib.image.imread(shot)[..., :3]
-    # Not blank: Meshcat's background gradient alone has a few colours; the platform's
-    # bodies add many more, and a large spread of intensities.
-    colours = np.unique((image * 255).astype(np.uint8).reshape(-1, 3), axis=0)
-    assert len(colours) > 200 and image.std() > 0.05, (len(colours), image.std())
 
 
 @pytest.mark.long

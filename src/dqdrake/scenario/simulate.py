@@ -147,9 +147,9 @@ def simulate(
     finite = np.all(np.isfinite(np.hstack([v[:n] for v in logs.values()])), axis=1)
     if not np.all(finite):
         n = int(np.argmin(finite))
+    logs = {k: v[:n] for k, v in logs.items()}
+    times = times[:n]
     if n > 0:
-        logs = {k: v[:n] for k, v in logs.items()}
-        times = times[:n]
         metrics = kind.metrics(scenario, logs, times)
     return SimulationResult(
         scenario=scenario.name,
