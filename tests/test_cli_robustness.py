@@ -255,3 +255,14 @@ def test_signal_stops_the_run_and_keeps_it(tmp_path, signum):
     with np.load(out / "log.npz") as log:
         assert log["t"][-1] == pytest.approx(summary["sim_time_s"])
     assert summary["metrics"]["final_position_error_m"] is not None
+
+
+@pytest.mark.parametrize(
+    ("status", "code"), [("completed", EXIT_COMPLETED), ("failed", EXIT_BAD_INPUT)]
+)
+def test_campaign_with_failed_runs_exits_non_zero(tmp_path, monkeypatch, status, code):
+    import dqdrake.montecarlo.runner as runner
+
+    monkeypatch.setattr(runner, "run_campaign", lambda *a, **k: {"status": status})
+    campaign = str(ROOT / "campaigns" / "platform_3dof_vscmg_failure.yaml")
+    assert main(["montecarlo", campaign, "--out", str(tmp_path)]) == code

@@ -279,7 +279,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         return EXIT_INTERRUPTED
     print(f"{campaign.name}: outputs in {out}/")
     print(json.dumps(summary, indent=2))
-    return 0
+    # Failed runs are runs whose dispersed input was refused (or that raised).
+    return EXIT_COMPLETED if summary["status"] == "completed" else EXIT_BAD_INPUT
 
 
 def _add_output_flags(parser: argparse.ArgumentParser, prefix: str = "") -> None:
