@@ -1,6 +1,7 @@
 """Scenario files are read as Drake reads them (YAML 1.2 numbers), with no duplicate keys, no
 non-finite numbers, names that are file names, and runs that can finish."""
 
+import re
 from pathlib import Path
 
 import pytest
@@ -80,3 +81,16 @@ def test_plant_step_too_small_for_the_duration_names_the_step():
 def test_rate_too_high_names_the_rate():
     message = _error(BASE + "control_rate_hz: 1.0e+12\n")
     assert "control_rate_hz = 1e+12" in message and "could not finish" in message
+
+
+def test_frequency_in_an_array_too_high_names_its_element():
+    bench = (Path(__file__).parents[2] / "scenarios" / "filter_bench_case2_imu.yaml").read_text()
+    text = re.sub(r"omega_frequency_hz: \[([^,\]]+)", "omega_frequency_hz: [1.0e+300", bench)
+    assert text != bench
+    assert "truth.omega_frequency_hz[0] = 1e+300" in _error(text)
+
+
+def test_absurd_platform_rate_is_refused_before_drake_aborts_on_it():
+    # 1e300 deg/s makes the plant's joint angle infinite in a step: Drake aborts the process.
+    text = PLATFORM.replace("omega_deg_s: [0.3462,", "omega_deg_s: [1.0e+300,")
+    assert "initial_state.omega_deg_s must be within" in _error(text)

@@ -40,6 +40,14 @@ SIZES = {
 }
 
 
+# Far beyond any air-bearing experiment, and small enough that the plant's step stays finite.
+BOUNDS = (
+    ("omega_deg_s", 360.0, "deg/s"),
+    ("r_CR_OI_I", 100.0, "m"),
+    ("v_CR_I_I", 10.0, "m/s"),
+)
+
+
 def check_initial_state(
     state: PlatformInitialState, configuration: str, where: str = "initial_state"
 ) -> PlatformInitialState:
@@ -52,6 +60,13 @@ def check_initial_state(
                 f"{where}.{name} must be a list of {size} finite numbers, got {value.tolist()}"
             )
         setattr(state, name, value)
+    for name, limit, unit in BOUNDS:
+        value = getattr(state, name)
+        if np.any(np.abs(value) > limit):
+            raise ValueError(
+                f"{where}.{name} must be within ±{limit:g} {unit} (an air-bearing testbed), "
+                f"got {value.tolist()}"
+            )
     moving = {
         # The lower stage is fixed: CR cannot move.
         "3dof": (("v_CR_I_I", slice(0, 3), "the 3-DOF platform's CR is fixed"),),

@@ -1,9 +1,10 @@
 """Runs that could never finish: a scenario whose duration, rates and steps ask for more events
 than any machine can simulate is refused before its diagram is built.
 
-Every field of the scenario (nested sections included) whose name ends in ``_hz`` is a rate of
-events, and every one ending in ``time_step``, ``period`` or ``max_step`` is a step between
-events; with the duration they give the number of events the run needs.
+Every field of the scenario (nested sections and arrays included) whose name ends in ``_hz`` is
+a rate of events (a sample rate, or a frequency the integrator must resolve), and every one
+ending in ``time_step``, ``period`` or ``max_step`` is a step between events; with the duration
+they give the number of events the run needs.
 """
 
 from __future__ import annotations
@@ -29,12 +30,15 @@ def _scalar_fields(obj, path: str = ""):
     elif isinstance(obj, list):
         for i, item in enumerate(obj):
             yield from _scalar_fields(item, f"{path}[{i}]")
+    elif isinstance(obj, np.ndarray) and obj.dtype.kind in "fi":
+        for index, value in np.ndenumerate(obj):
+            yield f"{path}[{', '.join(map(str, index))}]", float(value)
     elif isinstance(obj, (int, float, np.floating)) and not isinstance(obj, bool):
         yield path, float(obj)
 
 
 def _events(name: str, value: float, duration: float) -> float | None:
-    leaf = name.rsplit(".", 1)[-1]
+    leaf = name.rsplit(".", 1)[-1].split("[", 1)[0]
     if leaf.endswith("_hz") and value > 0.0:
         return duration * value
     if leaf.endswith(_STEP_SUFFIXES) and value > 0.0:
