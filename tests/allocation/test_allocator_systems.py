@@ -3,6 +3,8 @@ configuration variants."""
 
 import numpy as np
 import pytest
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RollPitchYaw, RotationMatrix
 
 from dqdrake.allocation.allocator_systems import ThrusterAllocator, VscmgAllocator
 from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
@@ -11,6 +13,18 @@ from dqdrake.platform.parameters import PlatformParameters
 
 P0 = PlatformParameters()
 CLUSTER = Cluster.from_parameters(P0)
+
+
+def two_plus_one(tau_S, q_SI):
+    """§6.3.4, §6.4.3 by hand: tau^S with its inertial x, y components zeroed (R_IS by Drake)."""
+    R_IS = RotationMatrix(Quaternion(q_SI)).matrix()
+    tau_I = R_IS @ tau_S
+    return R_IS.T @ np.array([0.0, 0.0, tau_I[2]])
+
+
+# The upper stage tilted (roll 0.1 rad, pitch -0.08 rad, yaw 0.4 rad), so that a body torque
+# has inertial x-y components for the 2+1 rule to remove.
+Q_TILTED = RollPitchYaw(0.1, -0.08, 0.4).ToQuaternion().wxyz()
 
 
 def step(system, context):
@@ -83,6 +97,33 @@ def test_deadzone_compensation_issues_pulses_whose_mean_is_the_core_command():
     np.testing.assert_array_less(np.abs(issued.sum(0) - 500 * core) * 0.01, deadzone * 0.01)
 
 
+def test_two_plus_one_vscmg_allocator_steers_the_vertical_inertial_torque():
+    # §6.3.4: with the stage tilted, only the inertial-vertical part of tau^S_c is allocated.
+    config = VscmgAllocation(operational=np.array([1.0, 1.0, 1.0, 0.0]))
+    system = VscmgAllocator(CLUSTER, config, two_plus_one=True)
+    context = system.CreateDefaultContext()
+    tau = np.array([0.01, -0.02, 0.03])
+    gamma, Omega = np.radians([183.25, 359.37, 124.90, 0.0]), np.array([188.2, 185.9, 187.6, 0.0])
+    for name, value in [
+        ("torque_command", tau),
+        ("gamma", gamma),
+        ("Omega", Omega),
+        ("omega_SI_S", np.zeros(3)),
+        ("q_SI", Q_TILTED),
+    ]:
+        system.GetInputPort(name).FixValue(context, value)
+    step(system, context)
+    want = allocate(CLUSTER, config, gamma, Omega, np.zeros(3), two_plus_one(tau, Q_TILTED))
+    given = allocate(CLUSTER, config, gamma, Omega, np.zeros(3), tau)
+    assert np.linalg.norm(want.gamma_dot - given.gamma_dot) > 0.1 * np.linalg.norm(want.gamma_dot)
+    np.testing.assert_allclose(
+        system.GetOutputPort("gimbal_rate_command").Eval(context), want.gamma_dot, rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        system.GetOutputPort("wheel_acceleration_command").Eval(context), want.Omega_dot, rtol=1e-12
+    )
+
+
 def make_lp(policy="stop"):
     return ThrusterLp(P0.thruster_directions, P0.thruster_positions, 1.5 * P0.T_max, policy=policy)
 
@@ -91,8 +132,8 @@ def make_lp(policy="stop"):
 def test_thruster_allocator_produces_the_variant_of_the_command(configuration):
     system = ThrusterAllocator(make_lp(), configuration=configuration)
     context = system.CreateDefaultContext()
-    q = np.array([np.cos(0.2), 0.0, 0.0, np.sin(0.2)])
-    u = np.array([0.5, -0.3, 0.0, 0.0, 0.2])
+    q = Q_TILTED
+    u = np.array([0.5, -0.3, 0.05, -0.04, 0.2])
     system.GetInputPort("force_torque_command").FixValue(context, u)
     system.GetInputPort("q_SI").FixValue(context, q)
     step(system, context)
@@ -101,6 +142,10 @@ def test_thruster_allocator_produces_the_variant_of_the_command(configuration):
     want = u.copy()
     if configuration == "3dof":
         want[:2] = 0.0
+    elif configuration == "2+1dof":
+        want[2:] = two_plus_one(u[2:], q)
+        # The rule changes this command's torque by 0.07 N m (of 0.21 N m).
+        assert np.linalg.norm(want[2:] - u[2:]) > 0.05, want - u
     np.testing.assert_allclose(produced, want, atol=1e-9)
     assert system.GetOutputPort("lp_status").Eval(context)[0] == 1.0
 

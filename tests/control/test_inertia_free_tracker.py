@@ -1,6 +1,7 @@
 """The InertiaFreePoseTracker system against its functional core (Eqs. 158-161)."""
 
 import numpy as np
+from pydrake.systems.analysis import Simulator
 
 from dqdrake.algebra import DualQuaternion, Quaternion, dual_inertia_from_vector
 from dqdrake.control.inertia_free import (
@@ -66,3 +67,76 @@ def test_nonadaptive_and_frozen_trackers_hold_their_estimates():
     tracker, context = _tracker(freeze_until=10.0)
     context.SetTime(10.0)
     assert np.any(tracker.EvalTimeDerivatives(context).CopyToVector() != 0.0)
+
+
+def _rates():
+    """d/dt [v(M_hat), f_d_hat] of Eqs. (160)-(161) from the core, for the fixed inputs."""
+    args = (error_dual_quaternion(Q_BI, Q_DI), W_BI, W_DI, WDOT_DI, Q_BI[:4], r_I)
+    dv, df = adaptation_rates(GAINS, EnvironmentModel(), *args)
+    return np.concatenate((dv, df))
+
+
+def test_discrete_tracker_advances_the_estimates_by_one_period_of_the_rates():
+    # period > 0: the estimates are discrete state and each tick adds period x the rates of the
+    # held inputs (the exact integral over the cycle, the rates not depending on the estimates).
+    tracker, context = _tracker(period=0.01)
+    assert context.num_continuous_states() == 0 and context.num_discrete_state_groups() == 1
+    x0 = np.concatenate((V_M_0, F_D_0))
+    rates = _rates()
+    assert np.all(rates != 0.0)  # every estimate moves
+    update = tracker.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector()
+    np.testing.assert_allclose(update, x0 + 0.01 * rates, rtol=1e-14)
+    context.SetDiscreteState(update)
+    np.testing.assert_array_equal(
+        tracker.GetOutputPort("mass_inertia_estimate").Eval(context), update[:7]
+    )
+    np.testing.assert_array_equal(
+        tracker.GetOutputPort("disturbance_estimate").Eval(context), update[7:]
+    )
+    args = (error_dual_quaternion(Q_BI, Q_DI), W_BI, W_DI, WDOT_DI, Q_BI[:4], r_I)
+    np.testing.assert_allclose(
+        tracker.GetOutputPort("dual_force").Eval(context),
+        inertia_free_dual_force(
+            dual_inertia_from_vector(update[:7]), update[7:], GAINS, EnvironmentModel(), *args
+        ),
+        rtol=1e-12,
+    )
+
+
+def test_discrete_tracker_holds_what_the_continuous_one_holds():
+    # A known disturbance is not adapted; before freeze_until nothing is.
+    tracker, context = _tracker(period=0.01, adapt_disturbance=False)
+    update = tracker.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector()
+    np.testing.assert_allclose(update[:7], V_M_0 + 0.01 * _rates()[:7], rtol=1e-14)
+    np.testing.assert_array_equal(update[7:], F_D_0)
+    tracker, context = _tracker(period=0.01, freeze_until=10.0)
+    update = tracker.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector()
+    np.testing.assert_array_equal(update, np.concatenate((V_M_0, F_D_0)))
+
+
+def test_discrete_tracker_leads_the_continuous_one_by_the_rest_of_the_cycle():
+    # Inputs held: the continuous estimates are x0 + t rates; the discrete ones, ticked at
+    # 0, 0.01, ..., are x0 + (k + 1) 0.01 rates on [k 0.01, (k + 1) 0.01): equal at the ticks
+    # (AdvanceTo(0.05) runs the ticks before 0.05), one cycle's remainder ahead between them.
+    rates = _rates()
+    x0 = np.concatenate((V_M_0, F_D_0))
+    for t, lead in ((0.05, 0.0), (0.045, 0.005)):
+        estimates = []
+        for period in (0.0, 0.01):
+            tracker, context = _tracker(period=period)
+            simulator = Simulator(tracker, context)
+            simulator.AdvanceTo(t)
+            estimates.append(
+                np.concatenate(
+                    [
+                        tracker.GetOutputPort(p).Eval(context)
+                        for p in ("mass_inertia_estimate", "disturbance_estimate")
+                    ]
+                )
+            )
+        continuous, discrete = estimates
+        np.testing.assert_allclose(continuous, x0 + t * rates, rtol=1e-12)
+        scale = np.abs(continuous).max()  # the mass estimate, 2.4e5 (its rate is 4.8e6 /s)
+        np.testing.assert_allclose(
+            discrete - continuous, lead * rates, rtol=1e-6, atol=1e-12 * scale
+        )

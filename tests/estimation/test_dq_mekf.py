@@ -1,8 +1,11 @@
 """The DQ-MEKF of seed §4.3-§4.4: Jacobians against finite differences of the nonlinear models,
 unit estimates after every update, and consistency (NEES/NIS) on simulated data."""
 
+import functools
+
 import numpy as np
 import pytest
+from consistency_bar import consistency, passes
 from finite_differences import jacobian
 
 from dqdrake.algebra import (
@@ -126,18 +129,22 @@ class Truth:
         return w
 
 
-def run_filter(duration, pose_every, seed=7):
-    """Table 5-like tuning (§4.6 Case 1) with a dual-velocity measurement, on simulated data."""
+@functools.cache
+def run_filter(duration, pose_every, seed=7, tuning=1.0, q_tuning=1.0):
+    """Table 5-like tuning (§4.6 Case 1) with a dual-velocity measurement, on simulated data;
+    the filter's Q, R and P_0 are the truth's times ``tuning``, its Q also times ``q_tuning``.
+    Returns the normalised errors x / sigma after 20 s (N, 12), the normalised innovations
+    after 20 s (updates, 7), and the unit residuals after every update."""
     rng = np.random.default_rng(seed)
     dt = 0.01
     truth = Truth(rng, dt)
     q_w, q_b = 1e-6, 1e-4
-    Q = np.diag([q_w] * 6 + [q_b] * 6)
-    R = np.diag([1e-6] * 4 + [2.5e-6] * 3)
+    Q = tuning * q_tuning * np.diag([q_w] * 6 + [q_b] * 6)
+    R = tuning * np.diag([1e-6] * 4 + [2.5e-6] * 3)
     q0 = truth.q[:4] + np.array([0.0, 0.01, -0.01, 0.02])
     q_hat = dq_from_pose(q0 / np.linalg.norm(q0), r_I=[0.45, -0.95, 1.35])
     P16 = np.diag([0.0069] * 4 + [0.69] * 4 + [0, 1e-4, 1e-4, 1e-4, 0, 1e-4, 1e-4, 1e-4])
-    est = DqMekfEstimate(q_hat, np.zeros(6), initial_covariance(q_hat, P16))
+    est = DqMekfEstimate(q_hat, np.zeros(6), tuning * initial_covariance(q_hat, P16))
     nees, nis, units = [], [], []
     for k in range(int(duration / dt)):
         w = truth.step(rng, q_b)
@@ -148,10 +155,11 @@ def run_filter(duration, pose_every, seed=7):
             r_m = dq_translation_in_parent(truth.q) + rng.normal(scale=np.sqrt(2.5e-6), size=3)
             est, innovation = update_pose_position(est, q_m, r_m, R)
             units.append(dq_unit_residual(est.q_hat))
-            nis.append(np.abs(innovation.nu) / np.sqrt(np.diag(innovation.S)))
+            if truth.t > 20.0:
+                nis.append(innovation.nu / np.sqrt(np.diag(innovation.S)))
         if truth.t > 20.0:
             e = error_state(est.q_hat, est.b_hat, truth.q, truth.b)
-            nees.append(np.abs(e) / np.sqrt(np.diag(est.P)))
+            nees.append(e / np.sqrt(np.diag(est.P)))
     return np.array(nees), np.array(nis), np.array(units)
 
 
@@ -161,13 +169,37 @@ def test_estimates_are_unit_after_every_update():
 
 
 def test_filter_is_consistent_on_simulated_data():
-    # Seed §4.6 Case 1: >= 95% of each dq component within 3 sigma after 20 s, and of each
-    # innovation component (the seed measured 96.7% and 98.8%).
+    # Seed §4.6 Case 1 (the seed measured 96.7% and 98.8% inside 3 sigma on real data): every
+    # error-state and innovation component inside 3 sigma after 20 s at least as often as the
+    # binomial lower limit for its effective sample count (consistency_bar). Measured: NEES
+    # >= 99.5% (bars 98.1-98.6%; 4001 samples, N_eff 95-189), NIS >= 99.25% (bars 98.9%; 401
+    # updates, white).
     nees, nis, _ = run_filter(60.0, 10)
-    inside_state = (nees[:, :6] < 3.0).mean(axis=0)
-    inside_innovation = (nis < 3.0).mean(axis=0)
-    assert np.all(inside_state >= 0.95), inside_state
-    assert np.all(inside_innovation >= 0.95), inside_innovation
+    for name, z in (("NEES", nees), ("NIS", nis)):
+        inside, bars, n_eff = consistency(z)
+        assert np.all(inside >= bars), (name, inside, bars, n_eff)
+
+
+@pytest.mark.parametrize(
+    "tuning, q_tuning",
+    [
+        # Q, R and P_0 all 2.25x too small: the gains, hence the estimates, are those of the
+        # consistent filter and every sigma is 1.5x too small. Measured: NEES 92.7-98.7% (11 of
+        # 12 components below their bars of 98.1-98.6%), NIS 93.5-96.0% (bars 98.9%).
+        (1.0 / 2.25, 1.0),
+        # Q alone 10x too small: NEES 66-94% (all below their bars of 97.5-98.5%), NIS
+        # 97.3-100% (4 of 7 below their bars of 97.9-98.6%).
+        (1.0, 0.1),
+    ],
+    ids=["sigma_1.5x_too_small", "Q_10x_too_small"],
+)
+def test_overconfident_filter_fails_the_bar(tuning, q_tuning):
+    nees, nis, _ = run_filter(60.0, 10, tuning=tuning, q_tuning=q_tuning)
+    assert not np.all(passes(nees)), consistency(nees)
+    assert not np.all(passes(nis)), consistency(nis)
+    if tuning != 1.0:
+        consistent, _, _ = run_filter(60.0, 10)
+        np.testing.assert_allclose(nees, 1.5 * consistent, rtol=1e-6)
 
 
 def test_velocity_free_filter_estimates_the_dual_velocity_from_poses():

@@ -4,7 +4,13 @@ first, then the propagation), and each pose measurement used exactly once."""
 import numpy as np
 import pytest
 
-from dqdrake.algebra import dq_exp, dq_from_pose, dq_mul, dq_translation_in_body
+from dqdrake.algebra import (
+    dq_exp,
+    dq_from_pose,
+    dq_mul,
+    dq_translation_in_body,
+    dq_translation_in_parent,
+)
 from dqdrake.estimation import (
     DqMekf,
     DqMekfEstimate,
@@ -78,7 +84,19 @@ def test_velocity_free_without_a_velocity_input():
         system.GetOutputPort("dual_velocity_estimate").Eval(context), np.full(6, -0.1)
     )
     step(system, context)
-    assert system.GetOutputPort("pose_estimate").Eval(context)[0] < 1.0  # it turned
+    # One 10 ms step of the screw w_hat = -0.1 [1, 1, 1 | 1, 1, 1] (v parallel to omega): a
+    # turn by 0.01 x 0.1 sqrt(3) rad about -[1, 1, 1] / sqrt(3) and a shift of 0.01 x -0.1
+    # along each axis, from the identity at r^I = [0, 0, -1.4].
+    pose = system.GetOutputPort("pose_estimate").Eval(context)
+    half = 0.5 * 0.01 * 0.1 * np.sqrt(3.0)
+    np.testing.assert_allclose(pose[:4], [np.cos(half), *np.full(3, -np.sin(half) / np.sqrt(3))])
+    np.testing.assert_allclose(dq_translation_in_parent(pose), [-0.001, -0.001, -1.401])
+    expected = propagate(DqMekfEstimate(Q_HAT_0, np.full(6, 0.1), P_0), np.zeros(6), 0.01, Q)
+    np.testing.assert_allclose(pose, expected.q_hat, atol=1e-15)
+    np.testing.assert_array_equal(system.GetOutputPort("bias_estimate").Eval(context), 0.1)
+    np.testing.assert_allclose(
+        system.GetOutputPort("covariance_diagonal").Eval(context), np.diag(expected.P)
+    )
 
 
 def test_outputs_other_than_velocity_depend_on_state_only():
@@ -128,20 +146,27 @@ def test_imu_filter_steps_equal_the_core_functions():
 
 @pytest.mark.parametrize("name", ["dq_mekf", "qv_aekf", "sqv_aekf"])
 def test_attitude_position_filters_step_as_their_cores(name):
+    # Every output slice against the core's estimate; distinct biases and variances, so that
+    # two slices swapped (position and bias, attitude and position blocks) differ.
     R7 = np.diag([1e-6] * 4 + [2.5e-6] * 3)
     q0 = np.array([0.7071, 0.0, 0.0, 0.7071]) / np.linalg.norm([0.7071, 0.0, 0.0, 0.7071])
     r0_I = np.array([0.1, 0.2, -1.4])
     r0_B = dq_translation_in_body(dq_from_pose(q0, r_I=r0_I))
-    P12 = 1e-3 * np.eye(12)
-    b0 = np.full(6, 0.01)
+    P12 = np.diag(1e-3 * np.arange(1.0, 13.0))
+    b0 = np.array([0.01, 0.02, 0.03, -0.01, -0.02, -0.03])
     if name == "dq_mekf":
         system = DqMekf(dq_from_pose(q0, r_I=r0_I), b0, P12, Q, R7, measurement="attitude_position")
         expected = DqMekfEstimate(dq_from_pose(q0, r_I=r0_I), b0, P12)
-        core = (propagate, lambda e, q, r: update_pose_position(e, q, r, R7)[0])
+
+        def update(e, q, r):
+            e, innovation = update_pose_position(e, q, r, R7)
+            return e, innovation.nu, innovation.S
+
+        core = (propagate, update)
     elif name == "qv_aekf":
         system = QvAekf(q0, r0_B, b0, P12, Q, R7)
         expected = qv_aekf.QvAekfEstimate(q0, r0_B, b0, P12)
-        core = (qv_aekf.propagate, lambda e, q, r: qv_aekf.update(e, q, r, R7)[0])
+        core = (qv_aekf.propagate, lambda e, q, r: qv_aekf.update(e, q, r, R7))
     else:
         system = SqvAekf(q0, r0_B, b0, P12, Q, R7)
         a, p = [0, 1, 2, 6, 7, 8], [3, 4, 5, 9, 10, 11]
@@ -149,7 +174,7 @@ def test_attitude_position_filters_step_as_their_cores(name):
             q_mekf.QMekfEstimate(q0, b0[:3], P12[np.ix_(a, a)]),
             sqv_aekf.PositionEstimate(r0_B, b0[3:], P12[np.ix_(p, p)]),
         )
-        core = (sqv_aekf.propagate, lambda e, q, r: sqv_aekf.update(e, q, r, R7)[0])
+        core = (sqv_aekf.propagate, lambda e, q, r: sqv_aekf.update(e, q, r, R7))
     context = system.CreateDefaultContext()
     system.GetInputPort("dual_velocity_measurement").FixValue(context, W_M)
     q_m, r_m = np.array([0.70, 0.01, 0.0, 0.714]), r0_I + 0.01
@@ -157,14 +182,34 @@ def test_attitude_position_filters_step_as_their_cores(name):
     for k in range(3):
         step(system, context)
         if k == 0:
-            expected = core[1](expected, q_m, r_m)
+            expected, nu, S = core[1](expected, q_m, r_m)
         expected = core[0](expected, W_M, 0.01, Q)
     assert system.last_measurement_count(context) == 1
-    pose = system.GetOutputPort("pose_estimate").Eval(context)
-    q_hat = expected.q_hat if name != "sqv_aekf" else expected.attitude.q_hat
-    np.testing.assert_allclose(pose[:4], q_hat[:4], atol=1e-15)
-    assert system.GetOutputPort("innovation").size() == 7
-    assert system.GetOutputPort("innovation_covariance").size() == 49
+    out = {p.get_name(): p.Eval(context) for p in map(system.get_output_port, range(6))}
+    if name == "dq_mekf":
+        q_hat, b_hat, P_diagonal = expected.q_hat, expected.b_hat, np.diag(expected.P)
+        np.testing.assert_allclose(out["pose_estimate"], q_hat, atol=1e-15)
+    else:
+        if name == "qv_aekf":
+            q_hat, r_hat, b_hat, P_diagonal = (
+                expected.q_hat,
+                expected.r_hat,
+                expected.b_hat,
+                np.diag(expected.P),
+            )
+        else:
+            attitude, position = expected.attitude, expected.position
+            q_hat, r_hat = attitude.q_hat, position.r_hat
+            b_hat = np.concatenate((attitude.b_hat, position.b_hat))  # [b_omega, b_v]
+            # [vec(dq_r), b_omega | r^B, b_v]
+            P_diagonal = np.concatenate((np.diag(attitude.P), np.diag(position.P)))
+        np.testing.assert_allclose(out["pose_estimate"][:4], q_hat, atol=1e-15)
+        np.testing.assert_allclose(dq_translation_in_body(out["pose_estimate"]), r_hat, atol=1e-14)
+    np.testing.assert_allclose(out["bias_estimate"], b_hat, atol=1e-15)
+    np.testing.assert_allclose(out["covariance_diagonal"], P_diagonal, rtol=1e-14)
+    np.testing.assert_allclose(out["innovation"], nu, rtol=1e-14)
+    np.testing.assert_allclose(out["innovation_covariance"], np.ravel(S), rtol=1e-14)
+    np.testing.assert_allclose(out["dual_velocity_estimate"], W_M - b_hat, atol=1e-15)
 
 
 def test_measurement_kind_must_be_known():

@@ -3,6 +3,7 @@ and consistency on a simulated tumbling body."""
 
 import numpy as np
 import pytest
+from consistency_bar import consistency, passes
 from finite_differences import jacobian
 
 from dqdrake.algebra import quat_exp, quat_mul
@@ -54,7 +55,11 @@ def test_reset_is_unit(norm):
     assert abs(np.linalg.norm(reset_quaternion(dx)) - 1.0) < 1e-15
 
 
-def test_consistent_on_a_simulated_tumbling_body():
+def tumbling_body(tuning=1.0, q_tuning=1.0):
+    """The filter on a simulated tumbling body with attitude measurements at 10 Hz; its Q, R
+    and P_0 are the truth's times ``tuning``, its Q also times ``q_tuning``. Returns the
+    normalised errors x / sigma after 10 s (N, 6), the normalised innovations (updates, 4) and
+    the unit residuals after every update."""
     rng = np.random.default_rng(5)
     dt, q_w, q_b, r = 0.01, 1e-6, 1e-8, 1e-6
     Q, R = np.diag([q_w] * 3 + [q_b] * 3), r * np.eye(4)
@@ -62,9 +67,10 @@ def test_consistent_on_a_simulated_tumbling_body():
     est = QMekfEstimate(
         np.array([0.999, 0.03, 0.0, 0.0]) / np.linalg.norm([0.999, 0.03, 0, 0]),
         np.zeros(3),
-        1e-3 * np.eye(6),
+        tuning * 1e-3 * np.eye(6),
     )
-    inside, innovations, units = [], [], []
+    Q, R = tuning * q_tuning * Q, tuning * R
+    nees, nis, units = [], [], []
     for k in range(4000):
         t = k * dt
         omega = np.array([0.2 * np.sin(0.5 * t), 0.1, -0.15 * np.cos(0.3 * t)])
@@ -75,12 +81,39 @@ def test_consistent_on_a_simulated_tumbling_body():
         if k % 10 == 9:
             est, nu, S = update_attitude(est, q + rng.normal(scale=np.sqrt(r), size=4), R)
             units.append(np.linalg.norm(est.q_hat) - 1.0)
-            innovations.append(np.abs(nu) < 3 * np.sqrt(np.diag(S)))
+            nis.append(nu / np.sqrt(np.diag(S)))
         if t > 10.0:
-            inside.append(
-                np.abs(error_state(est.q_hat, est.b_hat, q, b)) < 3 * np.sqrt(np.diag(est.P))
-            )
+            nees.append(error_state(est.q_hat, est.b_hat, q, b) / np.sqrt(np.diag(est.P)))
+    return np.array(nees), np.array(nis), np.array(units)
+
+
+def test_consistent_on_a_simulated_tumbling_body():
+    nees, nis, units = tumbling_body()
     assert np.abs(units).max() < 1e-15
-    # >= 95% inside 3 sigma, as for the DQ-MEKF (our bar).
-    assert np.all(np.mean(inside, axis=0)[:3] >= 0.95), np.mean(inside, axis=0)
-    assert np.all(np.mean(innovations, axis=0) >= 0.95), np.mean(innovations, axis=0)
+    # Every error-state and innovation component inside 3 sigma at least as often as the
+    # binomial lower limit for its effective sample count (consistency_bar). Measured: the
+    # attitude >= 98.6% (bars 96.8-97.5%; 2999 samples, N_eff 28-48), the biases 100% (bars
+    # 94-96%, N_eff 8-15), the innovations >= 99.25% (bar 98.95%; 400 updates, white).
+    for name, z in (("NEES", nees), ("NIS", nis)):
+        inside, bars, n_eff = consistency(z)
+        assert np.all(inside >= bars), (name, inside, bars, n_eff)
+
+
+@pytest.mark.parametrize(
+    "tuning, q_tuning, detected_by",
+    [
+        # Q, R and P_0 all 2.25x too small: the same gains and estimates, sigma 1.5x too small.
+        # Measured: attitude 98.1, 96.3, 94.2% against bars 97.1, 96.8, 97.5%; innovations
+        # 93-98% against 98.95%.
+        (1.0 / 2.25, 1.0, ("NEES", "NIS")),
+        # Q alone 10x too small: NEES 67-88% against bars 94-97%. The innovations (S dominated
+        # by R) pass; only the error state shows it.
+        (1.0, 0.1, ("NEES",)),
+    ],
+    ids=["sigma_1.5x_too_small", "Q_10x_too_small"],
+)
+def test_overconfident_filter_fails_the_bar(tuning, q_tuning, detected_by):
+    nees, nis, _ = tumbling_body(tuning, q_tuning)
+    for name, z in (("NEES", nees), ("NIS", nis)):
+        if name in detected_by:
+            assert not np.all(passes(z)), (name, consistency(z))

@@ -5,7 +5,9 @@ import copy
 
 import numpy as np
 import pytest
+from consistency_bar import consistency, passes
 
+from dqdrake.analysis.estimation_metrics import POSE_COVARIANCE_ENTRIES, update_rows
 from dqdrake.kinds.filter_bench import FilterBench
 from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
 
@@ -21,8 +23,28 @@ QUANTITIES = (
 
 
 @pytest.fixture(scope="module")
-def case_1():
-    return {rate: simulate(copy.deepcopy(bench)).metrics for rate, bench in CASE_1.items()}
+def case_1_runs():
+    return {rate: simulate(copy.deepcopy(bench)) for rate, bench in CASE_1.items()}
+
+
+@pytest.fixture(scope="module")
+def case_1(case_1_runs):
+    return {rate: result.metrics for rate, result in case_1_runs.items()}
+
+
+def normalised_errors(bench, result, name):
+    """One filter's pose errors over their sigma from P (N, 6) and innovations over their
+    sigma from S (updates, m) at or after ``settle_time``: what the bench's consistency
+    fractions count (§4.6, Figs 21-22)."""
+    kind = next(f.kind for f in bench.filters if f.name == name)
+    keep = result.times >= bench.settle_time
+    x = result.logs[f"{name}_pose_error_state"][keep]
+    variances = result.logs[f"{name}_covariance_diagonal"][keep][:, POSE_COVARIANCE_ENTRIES[kind]]
+    nu, S = result.logs[f"{name}_innovation"], result.logs[f"{name}_innovation_covariance"]
+    rows = update_rows(nu)
+    rows = rows[result.times[rows] >= bench.settle_time]
+    S_ii = S[rows][:, :: nu.shape[1] + 1]
+    return x / np.sqrt(variances), nu[rows] / np.sqrt(S_ii)
 
 
 def table(metrics, quantity):
@@ -74,12 +96,42 @@ def test_imu_filter_needs_the_imu():
         build_diagram(bench)
 
 
-def test_case_1_at_10_hz_is_consistent(case_1):
-    # Seed §4.6.1: >= 95% of each dq component inside 3 sigma after 20 s (seed 96.7%)
-    # and of each innovation component (seed 98.8%). Measured over seeds 1-6: >= 99.5%, >= 99.4%.
-    m = case_1["10hz"]
-    assert m["dq_mekf_nees_3sigma_min_fraction"] >= 0.95
-    assert m["dq_mekf_nis_3sigma_min_fraction"] >= 0.95
+def test_case_1_at_10_hz_is_consistent(case_1_runs):
+    # Seed §4.6.1 (on real data the seed has 96.7% of each dq component and 98.8% of each
+    # innovation component inside 3 sigma after 20 s): each component at least as often as the
+    # binomial lower limit for its effective sample count (consistency_bar). Measured (seed
+    # 1): NEES >= 99.5% (bars 96.7-99.0%: 10001 samples at 100 Hz, N_eff 27-444), NIS >= 99.8%
+    # (bars 97.5-99.2%: 1000 updates, N_eff 47-1000), both filters; the bench's
+    # *_3sigma_min_fraction metrics are the smallest fractions.
+    bench, result = CASE_1["10hz"], case_1_runs["10hz"]
+    for name in ("dq_mekf", "qv_aekf"):
+        nees, nis = normalised_errors(bench, result, name)
+        for quantity, z in (("nees", nees), ("nis", nis)):
+            inside, bars, n_eff = consistency(z)
+            assert np.all(inside >= bars), (name, quantity, inside, bars, n_eff)
+            metric = result.metrics[f"{name}_{quantity}_3sigma_min_fraction"]
+            assert metric == pytest.approx(inside.min(), abs=1e-12)
+
+
+def test_case_1_overconfident_filter_fails_the_consistency_bar():
+    # The DQ-MEKF beside a copy with Q, R and P_tilde_0 2.25x too small: the same gains and
+    # estimates, every sigma 1.5x too small. Measured (60 s, 40 s after the settle time): NEES
+    # 93.6-97.7% (5 of 6 components below their bars), NIS 95.25-99.25% (5 of 7 below their
+    # bars of 95.9-98.95%; the former 95% bar let all seven pass).
+    bench = copy.deepcopy(CASE_1["10hz"])
+    overconfident = copy.deepcopy(bench.filters[0])
+    overconfident.name = "overconfident"
+    for field in ("Q", "R", "P_tilde_0"):
+        setattr(overconfident, field, np.asarray(getattr(overconfident, field)) / 2.25)
+    bench.filters = [bench.filters[0], overconfident]
+    bench.simulation.duration = 60.0
+    result = simulate(bench)
+    np.testing.assert_allclose(
+        result.logs["overconfident_pose_estimate"], result.logs["dq_mekf_pose_estimate"], atol=1e-9
+    )
+    for name, consistent in (("dq_mekf", True), ("overconfident", False)):
+        for z in normalised_errors(bench, result, name):
+            assert np.all(passes(z)) == consistent, (name, consistency(z))
 
 
 def test_case_1_attitude_is_the_same_in_the_three_filters(case_1):
@@ -108,7 +160,8 @@ def test_case_2_gyro_and_accelerometer_filter_converges_and_estimates_the_biases
     # Measured (seed 1): after 80 s 0.020 deg, 4.9 mm, 0.049 deg/s, 7.3 mm/s; final bias
     # errors 0.012 deg/s (from 0.33) and 0.56 mg (from 30). The seed's experiment: 0.20 deg,
     # 1.6 cm, 0.70 deg/s, 3.3 cm/s with real model errors.
-    result = simulate(load_scenario("scenarios/filter_bench_case2_imu.yaml"))
+    bench = load_scenario("scenarios/filter_bench_case2_imu.yaml")
+    result = simulate(copy.deepcopy(bench))
     m = result.metrics
     assert result.status == "completed"
     assert m["dq_mekf_imu_rms_attitude_error_deg"] < 0.1
@@ -117,7 +170,11 @@ def test_case_2_gyro_and_accelerometer_filter_converges_and_estimates_the_biases
     assert m["dq_mekf_imu_rms_linear_velocity_error_mm_s"] < 33.0
     assert m["dq_mekf_imu_final_gyro_bias_error_deg_s"] < 0.05
     assert m["dq_mekf_imu_final_accelerometer_bias_error_mg"] < 3.0
-    assert m["dq_mekf_imu_nees_3sigma_min_fraction"] >= 0.95
+    # Consistent (the binomial bar of consistency_bar; measured >= 99.97% inside, NIS 100%),
+    # and conservative: sigma of the pose error 3 to 4 times its RMS.
+    for z in normalised_errors(bench, result, "dq_mekf_imu"):
+        inside, bars, n_eff = consistency(z)
+        assert np.all(inside >= bars), (inside, bars, n_eff)
 
 
 def test_same_seed_same_numbers_other_seed_other_numbers():

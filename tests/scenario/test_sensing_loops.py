@@ -63,10 +63,16 @@ def test_branches_need_no_top_level_controller():
 
 
 def test_control_is_saturated_per_component(short_run):
-    for branch in ("velocity_free", "dq_mekf"):
-        assert np.abs(short_run.logs[f"{branch}_dual_force"]).max() <= 5.0
-    # Peak demand in the first 30 s is about 1.1 N (kp/2 |r| with |r| = 8.7 m); a 0.3 N, 0.3 N m
-    # limit must clip it, and every component must stay within it.
+    # Characterisation (seed 1, measured): in the first 30 s the largest force and torque
+    # components are 0.803 N and 0.655 N m (velocity-free) and 1.087 N and 0.213 N m (DQ-MEKF),
+    # about kp/2 |r| = 0.87 N with |r| = 8.7 m plus the velocity and feedforward terms: the
+    # 5 N, 5 N m limit is never reached, so these are the laws' demands, unclipped. Within 3%.
+    peaks = {"velocity_free": (0.803, 0.655), "dq_mekf": (1.087, 0.213)}
+    for branch, (force, torque) in peaks.items():
+        f = np.abs(short_run.logs[f"{branch}_dual_force"])
+        assert f[:, :3].max() == pytest.approx(force, rel=0.03), (branch, f.max(axis=0))
+        assert f[:, 3:].max() == pytest.approx(torque, rel=0.03), (branch, f.max(axis=0))
+    # A 0.3 N, 0.3 N m limit must clip that demand, and every component must stay within it.
     tight = copy.deepcopy(SCENARIO)
     tight.control_limit = np.full(6, 0.3)
     f = simulate(tight, duration=5.0).logs["dq_mekf_dual_force"]
