@@ -266,3 +266,16 @@ def test_campaign_with_failed_runs_exits_non_zero(tmp_path, monkeypatch, status,
     monkeypatch.setattr(runner, "run_campaign", lambda *a, **k: {"status": status})
     campaign = str(ROOT / "campaigns" / "platform_3dof_vscmg_failure.yaml")
     assert main(["montecarlo", campaign, "--out", str(tmp_path)]) == code
+
+
+def test_exit_statuses_are_distinct_and_those_the_readme_documents():
+    statuses = (EXIT_COMPLETED, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERRUPTED)
+    assert statuses == (0, 2, 3, 130)
+    readme = (ROOT / "README.md").read_text()
+    for status in statuses:
+        assert f"\n| {status} | " in readme
+
+
+def test_file_system_error_of_any_command_is_one_line(capsys):
+    assert main(["diagram", str(RIGID), "--out", "/proc/dqdrake_graphs"]) == EXIT_BAD_INPUT
+    assert "/proc/dqdrake_graphs" in _error_line(capsys)

@@ -356,6 +356,10 @@ def main(argv: list[str] | None = None) -> int:
     except (ScenarioError, ValueError) as error:
         print(f"dqdrake: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except OSError as error:
+        where = error.filename if error.filename is not None else ""
+        print(f"dqdrake: error: {where}: {error.strerror or error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 if __name__ == "__main__":
