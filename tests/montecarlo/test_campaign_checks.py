@@ -4,6 +4,7 @@ campaign file reads numbers as YAML 1.2 and refuses duplicate keys; a campaign w
 run says so in what the runner returns. No simulation runs here."""
 
 import dataclasses as dc
+import io
 import json
 from pathlib import Path
 
@@ -178,17 +179,6 @@ def _fake_rows(statuses):
     return run_one
 
 
-class _Stream:
-    def __init__(self) -> None:
-        self.text = ""
-
-    def write(self, text: str) -> None:
-        self.text += text
-
-    def flush(self) -> None:
-        pass
-
-
 @pytest.mark.parametrize(
     "statuses, status, failed",
     [
@@ -203,12 +193,12 @@ def test_runner_returns_the_campaign_status_and_the_failed_runs(
 
     monkeypatch.setattr(runner, "run_one", _fake_rows(statuses))
     campaign = load_campaign(_campaign(tmp_path, ""))
-    log = _Stream()
+    log = io.StringIO()
     summary = run_campaign(campaign, tmp_path / "out", workers=1, stream=log)
     assert summary["status"] == status and summary["failed_runs"] == failed
     assert summary["complete"]
     assert json.loads((tmp_path / "out" / "summary.json").read_text()) == summary
     if failed:
-        assert "montecarlo: 1 of 3 runs failed (run 1: failed because 1)" in log.text
+        assert "montecarlo: 1 of 3 runs failed (run 1: failed because 1)" in log.getvalue()
     else:
-        assert "failed" not in log.text
+        assert "failed" not in log.getvalue()

@@ -5,6 +5,7 @@ alone. The NEES probe gives simulate()'s results plus the pose covariance. (The 
 is measured in benchmarks/, never asserted.)"""
 
 import dataclasses as dc
+import io
 import json
 import os
 import signal
@@ -145,26 +146,16 @@ def test_killed_campaign_resumes_without_redoing_or_losing_runs(serial, campaign
         process.wait()
     before = _metrics(tmp_path)
     assert 4 <= len(before) < RUNS, "the kill should land in the middle of the campaign"
-    log = _Stream()
+    log = io.StringIO()
     summary = run_campaign(load_campaign(campaign_file), tmp_path, workers=2, stream=log)
-    assert f"{len(before)} already in" in log.text and f"{RUNS - len(before)} to run" in log.text
+    text = log.getvalue()
+    assert f"{len(before)} already in" in text and f"{RUNS - len(before)} to run" in text
     indices = [json.loads(x)["run"] for x in runs.read_text().splitlines()]
     assert sorted(indices) == list(range(RUNS))  # each run exactly once
     assert summary["complete"]
     after = _metrics(tmp_path)
     assert {i: after[i] for i in before} == before  # the runs done before the kill are kept
     assert after == _metrics(out)  # and the whole equals an uninterrupted campaign
-
-
-class _Stream:
-    def __init__(self) -> None:
-        self.text = ""
-
-    def write(self, text: str) -> None:
-        self.text += text
-
-    def flush(self) -> None:
-        pass
 
 
 def test_nees_probe_gives_simulate_results_and_the_pose_covariance(campaign_file):
