@@ -231,8 +231,9 @@ SECTION_6_7_1_BOUNDS = {  # the seed's simulation: +-1 deg, +-0.5 deg/s
 
 
 @pytest.mark.long
-def test_camera_full_run_as_flown_regulates_but_the_deadzone_holds_a_roll_error():
-    # Measured: 1.79 / 0.84 / 3.24 deg, 0.24 deg/s. Commands below the 4 deg/s deadzone are
+def test_characterisation_camera_full_run_as_flown_deadzone_holds_a_roll_error():
+    # A characterisation (bounds fitted to our runs, not the seed's figures). Measured:
+    # 1.79 / 0.84 / 3.24 deg, 0.24 deg/s. Commands below the 4 deg/s deadzone are
     # lost, so the error rests where the law's command reaches the deadzone's smallest torque.
     result = simulate(copy.deepcopy(CAMERA))
     bounds = {**SECTION_6_7_2_BOUNDS, "max_abs_roll_error_deg_after_transient": ("max", 3.5)}
@@ -240,7 +241,8 @@ def test_camera_full_run_as_flown_regulates_but_the_deadzone_holds_a_roll_error(
 
 
 @pytest.mark.long
-def test_imu_full_run_as_flown_completes_but_misses_one_degree():
+def test_characterisation_imu_full_run_as_flown_completes_but_misses_one_degree():
+    # A characterisation (the 2.5 deg bound is fitted to our run; the seed's is 1 deg).
     # Measured: 1.98 deg / 0.20 deg/s after 60 s, 71% of the nonzero gimbal commands inside
     # the deadzone; the compensated variant below meets +-1 deg.
     result = simulate(copy.deepcopy(VSCMG))
