@@ -279,3 +279,20 @@ def test_exit_statuses_are_distinct_and_those_the_readme_documents():
 def test_file_system_error_of_any_command_is_one_line(capsys):
     assert main(["diagram", str(RIGID), "--out", "/proc/dqdrake_graphs"]) == EXIT_BAD_INPUT
     assert "/proc/dqdrake_graphs" in _error_line(capsys)
+
+
+def test_progress_counts_on_the_scenarios_clock_like_its_summary():
+    import io
+
+    from dqdrake.cli import ProgressBar
+    from dqdrake.scenario import load_scenario, simulate
+
+    scenario = load_scenario(PLATFORM)
+    calls = []
+    result = simulate(scenario, duration=0.1, progress=lambda *a: calls.append(a))
+    t_start = scenario.start_time
+    assert t_start > 0.0 and all(call[1:] == (t_start, t_start + 0.1) for call in calls)
+    assert calls[-1][0] == pytest.approx(result.sim_time_s) == pytest.approx(t_start + 0.1)
+    stream = io.StringIO()
+    ProgressBar(stream)(*calls[-1])
+    assert f"t = {t_start + 0.1:8.2f} / {t_start + 0.1:.2f} s" in stream.getvalue()
