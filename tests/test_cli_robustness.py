@@ -296,3 +296,9 @@ def test_progress_counts_on_the_scenarios_clock_like_its_summary():
     stream = io.StringIO()
     ProgressBar(stream)(*calls[-1])
     assert f"t = {t_start + 0.1:8.2f} / {t_start + 0.1:.2f} s" in stream.getvalue()
+
+
+def test_absurd_number_of_runs_is_refused(capsys, tmp_path):
+    campaign = str(ROOT / "campaigns" / "platform_3dof_vscmg_failure.yaml")
+    assert main(["montecarlo", campaign, "--runs", "10000000", "--out", str(tmp_path)]) == 2
+    assert "--runs must be at most 1,000,000" in _error_line(capsys)

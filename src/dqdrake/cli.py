@@ -239,7 +239,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 def cmd_montecarlo(args: argparse.Namespace) -> int:
     from dqdrake.montecarlo import CampaignError, campaign_from_scenario, load_campaign
-    from dqdrake.montecarlo.campaign import is_campaign_file
+    from dqdrake.montecarlo.campaign import MAX_RUNS, is_campaign_file
     from dqdrake.montecarlo.runner import run_campaign
     from dqdrake.montecarlo.worker import dispersed_scenario
 
@@ -248,6 +248,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     for flag, value in (("--runs", args.runs), ("--workers", args.workers)):
         if value is not None and value < 1:
             raise ScenarioError(f"{flag} must be a positive integer, got {value}")
+    if args.runs is not None and args.runs > MAX_RUNS:
+        raise ScenarioError(f"--runs must be at most {MAX_RUNS:,}, got {args.runs}")
     if args.duration is not None and not 0.0 < args.duration < float("inf"):
         raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
     try:

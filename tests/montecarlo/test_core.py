@@ -197,7 +197,8 @@ def test_campaign_file_errors_name_the_key(tmp_path):
     assert parse().runs == 3
     for raw, message in [
         ({"runz": 3}, "unknown key"),
-        ({"runs": 0}, "runs must be a positive integer"),
+        ({"runs": 0}, "runs must be an integer from 1 to"),
+        ({"runs": 10**7}, "runs must be an integer from 1 to 1,000,000"),
         ({"scenario": "missing.yaml"}, "scenario: no file at"),
         ({"duration": -1.0}, "duration must be a positive finite number"),
         ({"duration": float("inf")}, "duration must be a positive finite number"),

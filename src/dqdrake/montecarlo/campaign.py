@@ -108,6 +108,10 @@ class Campaign:
         }
 
 
+# A campaign that could never finish (each run is at least a second of work).
+MAX_RUNS = 1_000_000
+
+
 def _entry_dict(d: Dispersion) -> dict:
     out = {"paths": list(d.paths), "operation": d.operation}
     for name in ("normal_sigma", "uniform_half_width"):
@@ -185,8 +189,10 @@ def parse_campaign(raw, source: str, folder: Path) -> Campaign:
     if not scenario.is_file():
         raise CampaignError(f"{source}: scenario: no file at {scenario}")
     runs, base_seed = raw["runs"], raw.get("base_seed", 0)
-    if not _is_int(runs) or runs < 1:
-        raise CampaignError(f"{source}: runs must be a positive integer, got {runs!r}")
+    if not _is_int(runs) or not 1 <= runs <= MAX_RUNS:
+        raise CampaignError(
+            f"{source}: runs must be an integer from 1 to {MAX_RUNS:,}, got {runs!r}"
+        )
     if not _is_int(base_seed) or base_seed < 0:
         raise CampaignError(
             f"{source}: base_seed must be a non-negative integer, got {base_seed!r}"
