@@ -302,3 +302,16 @@ def test_absurd_number_of_runs_is_refused(capsys, tmp_path):
     campaign = str(ROOT / "campaigns" / "platform_3dof_vscmg_failure.yaml")
     assert main(["montecarlo", campaign, "--runs", "10000000", "--out", str(tmp_path)]) == 2
     assert "--runs must be at most 1,000,000" in _error_line(capsys)
+
+
+def test_out_that_is_the_current_folder_is_refused(tmp_path, monkeypatch, capsys, no_simulation):
+    monkeypatch.chdir(tmp_path)
+    assert _run(RIGID, Path(".")) == EXIT_BAD_INPUT
+    assert "--out . is the current folder" in _error_line(capsys)
+    assert _run(RIGID, tmp_path.parent) == EXIT_BAD_INPUT
+    assert "holds it" in _error_line(capsys)
+
+
+def test_out_at_the_root_is_refused(capsys, no_simulation):
+    assert _run(RIGID, Path("/")) == EXIT_BAD_INPUT
+    assert "root of the file system" in _error_line(capsys)

@@ -56,7 +56,8 @@ class OutputFolder:
     """
 
     def __init__(self, path: Path, scenario: str, force: bool = False) -> None:
-        self.path = Path(path)
+        self.given = Path(path)
+        self.path = Path(os.path.abspath(path))
         self.scenario = scenario
         self.force = force
         self.staging = self.path.parent / f".{self.path.name}.staging-{os.getpid()}"
@@ -73,7 +74,15 @@ class OutputFolder:
     def open(self) -> None:
         """Check ``--out`` (a folder, or nothing yet, whose parent can be written), lock it,
         refuse a folder of another kind, and create the staging folder."""
-        where = f"--out {self.path}"
+        where = f"--out {self.given}"
+        if self.path == self.path.parent:
+            raise ScenarioError(f"{where} is the root of the file system; choose a folder in it")
+        cwd = Path.cwd()
+        if self.path == cwd or self.path in cwd.parents:
+            raise ScenarioError(
+                f"{where} is the current folder or holds it, and a run replaces its folder "
+                "whole; choose a folder beside or below it"
+            )
         if self.path.exists() and not self.path.is_dir():
             raise ScenarioError(f"{where} is a file, not a folder")
         for parent in self.path.parents:
@@ -105,14 +114,14 @@ class OutputFolder:
             try:
                 fd = os.open(self._lock_path, os.O_RDWR | os.O_CREAT, 0o644)
             except OSError as error:
-                raise ScenarioError(f"--out {self.path}: cannot lock: {error.strerror}") from None
+                raise ScenarioError(f"--out {self.given}: cannot lock: {error.strerror}") from None
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
                 holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
                 os.close(fd)
                 raise ScenarioError(
-                    f"--out {self.path} is being written by another run (pid {holder}); "
+                    f"--out {self.given} is being written by another run (pid {holder}); "
                     "wait for it or choose another --out"
                 ) from None
             # The lock file may have been removed by its last holder after we opened it.
