@@ -119,7 +119,7 @@ def test_concurrent_run_on_one_folder_is_refused(tmp_path, capsys, no_simulation
         assert folder.staging.is_dir()
 
 
-def test_crash_while_writing_keeps_the_earlier_run(tmp_path, monkeypatch):
+def test_crash_while_writing_keeps_the_earlier_run(tmp_path, monkeypatch, capsys):
     out = tmp_path / "out"
     assert _run(RIGID, out, "--seed", "3") == EXIT_COMPLETED
     before = {p.name: p.read_bytes() for p in out.iterdir()}
@@ -130,8 +130,8 @@ def test_crash_while_writing_keeps_the_earlier_run(tmp_path, monkeypatch):
         raise OSError("disk full")
 
     monkeypatch.setattr(cli, "write_run_outputs", write_then_crash)
-    with pytest.raises(OSError, match="disk full"):
-        _run(RIGID, out, "--seed", "4")
+    assert _run(RIGID, out, "--seed", "4") == EXIT_BAD_INPUT
+    assert "disk full" in capsys.readouterr().err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
 

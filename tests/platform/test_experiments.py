@@ -309,7 +309,10 @@ def test_an_infeasible_lp_under_the_stop_policy_ends_the_run():
     result = simulate(s, duration=0.5)
     assert result.status == "stopped"
     assert result.reason == "stopped at t=17.61 s: thruster LP infeasible at t=17.60 s"
-    assert result.metrics["lp_least_violation_count"] == 0.0  # logged before that update
+    # The logs end at the stop, the infeasible update included.
+    assert result.times[-1] == pytest.approx(17.61)
+    assert result.logs["lp_status"][-1, 0] == 0.0
+    assert result.metrics["lp_least_violation_count"] == 1.0
 
 
 def test_a_wheel_at_its_speed_limit_ends_the_run_at_once():
