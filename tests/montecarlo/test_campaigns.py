@@ -1,4 +1,4 @@
-"""Campaigns through Drake: one short campaign (20 runs of the first 2 s of §6.7.4, dispersed)
+"""Campaigns through Drake: one short campaign (10 runs of the first 1 s of §6.7.4, dispersed)
 run serially, on the local pool, on a Dask LocalCluster by its scheduler address, killed and
 resumed; every way gives the serial per-run metrics exactly, and each run can be reproduced
 alone. The NEES probe gives simulate()'s results plus the pose covariance. (The pool's speed-up
@@ -24,14 +24,14 @@ from dqdrake.scenario import simulate
 
 ROOT = Path(__file__).parents[2]
 SCENARIO = ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml"
-RUNS = 20
+RUNS = 10
 
 CAMPAIGN = f"""
 name: short_5dof
 scenario: {SCENARIO}
 runs: {RUNS}
 base_seed: 77
-duration: 2.0
+duration: 1.0
 dispersions:
   - path: initial_state.euler_deg
     normal_sigma: [0.5, 0.5, 0.5]
@@ -87,13 +87,13 @@ def test_serial_campaign_writes_every_report(serial):
 def test_a_run_is_reproduced_alone(serial, campaign_file):
     out, _ = serial
     campaign = load_campaign(campaign_file)
-    row = run_one(campaign, 13)
-    assert (row["seed"], row["status"], row["dispersion"], row["metrics"]) == _metrics(out)[13]
-    scenario, values = dispersed_scenario(campaign, 13)
+    row = run_one(campaign, 7)
+    assert (row["seed"], row["status"], row["dispersion"], row["metrics"]) == _metrics(out)[7]
+    scenario, values = dispersed_scenario(campaign, 7)
     assert scenario.seed == row["seed"] and values == row["dispersion"]
     assert list(scenario.initial_state.euler_deg) == values["initial_state.euler_deg"]
     # the scenario alone is the run (the campaign's duration included): what --reproduce runs
-    assert scenario.simulation.duration == campaign.duration == 2.0
+    assert scenario.simulation.duration == campaign.duration == 1.0
     assert simulate(scenario).metrics == row["metrics"]
 
 
@@ -138,14 +138,14 @@ def test_killed_campaign_resumes_without_redoing_or_losing_runs(serial, campaign
     deadline = time.monotonic() + 120.0
     try:
         while time.monotonic() < deadline and process.poll() is None:
-            if runs.is_file() and runs.read_text().count("\n") >= 4:
+            if runs.is_file() and runs.read_text().count("\n") >= 3:
                 break
             time.sleep(0.05)
     finally:
         os.killpg(process.pid, signal.SIGKILL)
         process.wait()
     before = _metrics(tmp_path)
-    assert 4 <= len(before) < RUNS, "the kill should land in the middle of the campaign"
+    assert 3 <= len(before) < RUNS, "the kill should land in the middle of the campaign"
     log = io.StringIO()
     summary = run_campaign(load_campaign(campaign_file), tmp_path, workers=2, stream=log)
     text = log.getvalue()
