@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from dqdrake.systems.logs import finite_prefix_length
+
 
 def figure_title(fig: Figure) -> str:
     """The figure's title (its suptitle, else its first axes title), "" without one."""
@@ -32,12 +34,7 @@ def finite_prefix(result):
     copy when cut). A run that logged nothing, or whose first sample is not finite (it failed
     at its start), keeps no sample: its plots and replay are then skipped."""
     logs = {k: np.asarray(v) for k, v in result.logs.items()}
-    n = min((len(v) for v in logs.values()), default=0)
-    n = min(n, len(result.times))
-    if n:
-        rows = [v[:n].reshape(n, -1) for v in logs.values()]
-        finite = np.all(np.isfinite(np.hstack(rows).astype(float)), axis=1)
-        n = n if finite.all() else int(np.argmin(finite))
+    n = min(finite_prefix_length(logs), len(result.times))
     if n == len(result.times) and all(len(v) == n for v in logs.values()):
         return result
     cut = copy.copy(result)

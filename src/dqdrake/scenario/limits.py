@@ -10,7 +10,6 @@ they give the number of events the run needs.
 from __future__ import annotations
 
 import dataclasses as dc
-import math
 
 import numpy as np
 
@@ -50,8 +49,6 @@ def check_run_length(scenario) -> None:
     """Refuse a scenario whose run needs more than ``MAX_EVENTS`` events of one rate or
     step, or more than ``MAX_LOG_SAMPLES`` logged samples; the error names the field."""
     duration = float(scenario.simulation.duration)
-    if not math.isfinite(duration):
-        raise ScenarioError(f"simulation.duration must be finite, got {duration}")
     log_samples = duration / scenario.simulation.log_period
     if log_samples > MAX_LOG_SAMPLES:
         raise ScenarioError(

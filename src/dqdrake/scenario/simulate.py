@@ -21,10 +21,9 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorStatus
 from pydrake.systems.framework import Diagram, EventStatus
 
-from dqdrake.scenario.fields import ScenarioError
 from dqdrake.scenario.kinds import kind_of
 from dqdrake.scenario.simulation import simulator_config
-from dqdrake.systems.logs import collect_logs, log_final_sample
+from dqdrake.systems.logs import collect_logs, finite_prefix_length, log_final_sample
 
 ProgressCallback = Callable[[float, float, float], None]
 INTERRUPTED = "interrupted"
@@ -100,12 +99,10 @@ def simulate(
     """
     kind = kind_of(scenario)
     if duration is not None:
-        scenario = dc.replace(scenario, simulation=dc.replace(scenario.simulation))
-        scenario.simulation.duration = float(duration)
-    kind.validate(scenario)
+        simulation = dc.replace(scenario.simulation, duration=float(duration))
+        scenario = dc.replace(scenario, simulation=simulation)
+    kind.validate(scenario)  # a duration that is not positive, finite and finishable included
     t_final = float(scenario.simulation.duration)
-    if not math.isfinite(t_final) or not t_final > 0.0:
-        raise ScenarioError(f"duration must be a positive number of seconds, got {t_final}")
     diagram = kind.build_diagram(scenario)
     simulator = Simulator(diagram)
     ApplySimulatorConfig(simulator_config(scenario), simulator)
@@ -142,11 +139,7 @@ def simulate(
 
     times, logs = collect_logs(diagram, context)
     metrics: dict[str, float | None] = {}
-    # A run that fails inside a publish may leave some loggers one sample short.
-    n = min((len(v) for v in logs.values()), default=0)
-    finite = np.all(np.isfinite(np.hstack([v[:n] for v in logs.values()])), axis=1)
-    if not np.all(finite):
-        n = int(np.argmin(finite))
+    n = finite_prefix_length(logs)
     logs = {k: v[:n] for k, v in logs.items()}
     times = times[:n]
     if n > 0:

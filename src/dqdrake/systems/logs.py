@@ -36,6 +36,17 @@ def log_final_sample(diagram: Diagram, context: Context) -> None:
         log.AddData(t, system.get_input_port().Eval(sub))
 
 
+def finite_prefix_length(logs: Mapping[str, np.ndarray]) -> int:
+    """How many leading samples every log holds with every value finite (loggers may end one
+    sample apart when a run fails inside a publish)."""
+    n = min((len(v) for v in logs.values()), default=0)
+    if n == 0:
+        return 0
+    rows = np.hstack([np.asarray(v[:n], dtype=float).reshape(n, -1) for v in logs.values()])
+    finite = np.all(np.isfinite(rows), axis=1)
+    return n if finite.all() else int(np.argmin(finite))
+
+
 def collect_logs(diagram: Diagram, context: Context) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """(times (N,), {signal: data (N, n)}) from every ``log_*`` logger of ``diagram``."""
     times = np.zeros(0)
