@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, simulate
+from dqdrake.scenario.simulate import INTERRUPTED
 
 REPO_SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -20,7 +21,7 @@ EXIT_COMPLETED = 0
 EXIT_BAD_INPUT = 2  # also argparse's status for a usage error
 EXIT_STOPPED = 3
 EXIT_INTERRUPTED = 130
-EXIT_STATUS = {"completed": EXIT_COMPLETED, "stopped": EXIT_STOPPED}
+EXIT_STATUS = {"completed": EXIT_COMPLETED, "stopped": EXIT_STOPPED, INTERRUPTED: EXIT_INTERRUPTED}
 
 
 def scenarios_dir() -> Path:
@@ -120,9 +121,13 @@ def cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_run_flags(args: argparse.Namespace) -> None:
+def _check_duration_flag(args: argparse.Namespace) -> None:
     if args.duration is not None and not 0.0 < args.duration < float("inf"):
         raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
+
+
+def _check_run_flags(args: argparse.Namespace) -> None:
+    _check_duration_flag(args)
     if args.seed is not None and args.seed < 0:
         raise ScenarioError(f"--seed must be a non-negative integer, got {args.seed}")
 
@@ -143,9 +148,9 @@ def _with_overrides(scenario, args: argparse.Namespace):
     return scenario
 
 
-def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: bool = True):
+def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: bool = True) -> dict:
     """Every output of a run into the folder ``out``: the diagram graph, summary.json,
-    log.npz, the kind's plots and replay, and report.html."""
+    log.npz, the kind's plots and replay, and report.html; returns the summary."""
     from dqdrake.analysis.diagram_graph import write_diagram_graph
     from dqdrake.analysis.report import write_report
     from dqdrake.scenario.kinds import kind_of
@@ -156,6 +161,7 @@ def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: b
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
     kind_of(scenario).write_outputs(result, scenario, out, plots, replay)
     write_report(out, summary)
+    return summary
 
 
 def run_and_write(scenario, out: Path, args: argparse.Namespace) -> int:
@@ -170,18 +176,17 @@ def run_and_write(scenario, out: Path, args: argparse.Namespace) -> int:
             result = simulate(scenario, progress=progress, stop_requested=lambda: stop.requested)
             if progress is not None:
                 progress.end()
-            write_run_outputs(
+            summary = write_run_outputs(
                 result, scenario, folder.staging, not args.no_plots, not args.no_replay
             )
             folder.commit()
-    summary = result.summary()
     print(f"{scenario.name}: outputs in {out}/")
     print(_metrics_table(summary))
     kind = kind_of(scenario)
     report = kind.report(scenario, summary["metrics"]) if kind.report else None
     if report:
         print(report)
-    return EXIT_STATUS.get(result.status, EXIT_INTERRUPTED)
+    return EXIT_STATUS[result.status]
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -250,8 +255,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
             raise ScenarioError(f"{flag} must be a positive integer, got {value}")
     if args.runs is not None and args.runs > MAX_RUNS:
         raise ScenarioError(f"--runs must be at most {MAX_RUNS:,}, got {args.runs}")
-    if args.duration is not None and not 0.0 < args.duration < float("inf"):
-        raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
+    _check_duration_flag(args)
     try:
         if is_campaign_file(args.campaign):
             campaign = load_campaign(args.campaign)
@@ -359,8 +363,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"dqdrake: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except OSError as error:
-        where = error.filename if error.filename is not None else ""
-        print(f"dqdrake: error: {where}: {error.strerror or error}", file=sys.stderr)
+        where = "" if error.filename is None else f"{error.filename}: "
+        print(f"dqdrake: error: {where}{error.strerror or error}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
 

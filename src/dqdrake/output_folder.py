@@ -64,6 +64,10 @@ class OutputFolder:
         self._lock_path = self.path.parent / f".{self.path.name}.lock"
         self._lock_fd: int | None = None
 
+    @property
+    def _where(self) -> str:
+        return f"--out {self.given}"
+
     def __enter__(self) -> OutputFolder:
         self.open()
         return self
@@ -74,7 +78,7 @@ class OutputFolder:
     def open(self) -> None:
         """Check ``--out`` (a folder, or nothing yet, whose parent can be written), lock it,
         refuse a folder of another kind, and create the staging folder."""
-        where = f"--out {self.given}"
+        where = self._where
         if self.path == self.path.parent:
             raise ScenarioError(f"{where} is the root of the file system; choose a folder in it")
         cwd = Path.cwd()
@@ -99,29 +103,32 @@ class OutputFolder:
         if not os.access(self.path.parent, os.W_OK | os.X_OK):
             raise ScenarioError(f"{where}: {self.path.parent} is not writable")
         self._lock()
-        self._check_contents(where)
-        self._remove_stale_staging()
         try:
-            self.staging.mkdir()
-        except OSError as error:
+            self._check_contents()
+            self._remove_stale_staging()
+            try:
+                self.staging.mkdir()
+            except OSError as error:
+                raise ScenarioError(
+                    f"{where}: cannot create {self.staging}: {error.strerror}"
+                ) from None
+        except BaseException:
             self.close()
-            raise ScenarioError(
-                f"{where}: cannot create {self.staging}: {error.strerror}"
-            ) from None
+            raise
 
     def _lock(self) -> None:
         while True:
             try:
                 fd = os.open(self._lock_path, os.O_RDWR | os.O_CREAT, 0o644)
             except OSError as error:
-                raise ScenarioError(f"--out {self.given}: cannot lock: {error.strerror}") from None
+                raise ScenarioError(f"{self._where}: cannot lock: {error.strerror}") from None
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
                 holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
                 os.close(fd)
                 raise ScenarioError(
-                    f"--out {self.given} is being written by another run (pid {holder}); "
+                    f"{self._where} is being written by another run (pid {holder}); "
                     "wait for it or choose another --out"
                 ) from None
             # The lock file may have been removed by its last holder after we opened it.
@@ -135,39 +142,39 @@ class OutputFolder:
         os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
         self._lock_fd = fd
 
-    def _check_contents(self, where: str) -> None:
+    def _check_contents(self) -> None:
         if not self.path.is_dir() or not any(self.path.iterdir()):
             return
         held = scenario_of_run(self.path)
         if held is None:
-            self.close()
             raise ScenarioError(
-                f"{where} holds files that are not a dqdrake run (no summary.json); "
+                f"{self._where} holds files that are not a dqdrake run (no summary.json); "
                 "choose a new or empty folder"
             )
         if held != self.scenario and not self.force:
-            self.close()
             raise ScenarioError(
-                f"{where} holds a run of another scenario ({held}); "
+                f"{self._where} holds a run of another scenario ({held}); "
                 "choose another --out, or give --force to replace it"
             )
 
     def _remove_stale_staging(self) -> None:
-        """Staging folders of runs that died (we hold the lock, so none is in use)."""
-        for stale in self.path.parent.glob(f".{self.path.name}.staging-*"):
-            shutil.rmtree(stale, ignore_errors=True)
+        """Staging and old-run folders of runs that died (we hold the lock, so none is in
+        use)."""
+        for pattern in ("staging", "old"):
+            for stale in self.path.parent.glob(f".{self.path.name}.{pattern}-*"):
+                shutil.rmtree(stale, ignore_errors=True)
 
     def commit(self) -> None:
         """Put the staging folder in place of ``--out`` (atomically) and drop the old run."""
-        if self.path.is_dir():
-            if not _exchange(self.staging, self.path):
-                old = self.path.parent / f".{self.path.name}.old-{os.getpid()}"
-                self.path.rename(old)
-                self.staging.rename(self.path)
-                self.staging = old
-            shutil.rmtree(self.staging)
-        else:
+        if not self.path.is_dir():
             self.staging.rename(self.path)
+        elif _exchange(self.staging, self.path):
+            shutil.rmtree(self.staging)  # now the earlier run
+        else:
+            old = self.path.parent / f".{self.path.name}.old-{os.getpid()}"
+            self.path.rename(old)
+            self.staging.rename(self.path)
+            shutil.rmtree(old)
 
     def close(self) -> None:
         """Release the lock; remove what is left of the staging folder."""
