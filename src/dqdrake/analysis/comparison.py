@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from dqdrake.analysis.plots import save_figure
+
 MAX_PANELS = 12
 
 
@@ -28,7 +30,7 @@ def plot_common_signals(runs: list[tuple[str, dict]], out_dir: Path) -> list[Pat
         if any(d.shape[1] != width for d in data) or width == 0:
             continue
         panels = min(width, MAX_PANELS)
-        fig = Figure(figsize=(10, 1.6 * panels + 0.6), layout="constrained")
+        fig = Figure(figsize=(10, 1.6 * panels + 0.6))
         axes = np.atleast_1d(fig.subplots(panels, 1, sharex=True))
         for (name, log), d in zip(runs, data, strict=True):
             for k, ax in enumerate(axes):
@@ -40,7 +42,5 @@ def plot_common_signals(runs: list[tuple[str, dict]], out_dir: Path) -> list[Pat
         axes[-1].set_xlabel("time [s]")
         shown = "" if width <= MAX_PANELS else f" (first {MAX_PANELS} of {width} components)"
         fig.suptitle(f"{key}{shown}")
-        path = out_dir / f"compare_{key}.png"
-        fig.savefig(path, dpi=90)
-        written.append(path)
+        written.append(save_figure(fig, out_dir / f"compare_{key}.png"))
     return written

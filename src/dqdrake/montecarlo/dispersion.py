@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from dqdrake.algebra import quat_mul
+from dqdrake.algebra import quat_exp, quat_mul
 
 OPERATIONS = ("add", "multiply", "rotate")
 SUPPORT_SIGMAS = 3.0  # how far out a normal draw is checked before a campaign runs
@@ -284,10 +284,7 @@ def _rotated(q: np.ndarray, theta: np.ndarray, path: str) -> np.ndarray:
             f"{path}: operation rotate applies to a quaternion [q0, q1, q2, q3], got shape "
             f"{q.shape}"
         )
-    angle = float(np.linalg.norm(theta))
-    axis = theta / angle if angle > 0.0 else np.zeros(3)
-    dq = np.concatenate(([np.cos(angle / 2.0)], np.sin(angle / 2.0) * axis))
-    r = quat_mul(q / np.linalg.norm(q), dq)
+    r = quat_mul(q / np.linalg.norm(q), quat_exp(theta / 2.0))
     return r / np.linalg.norm(r)
 
 
