@@ -21,7 +21,7 @@ from dqdrake.algebra import dq_translation_in_parent, quat_conj, quat_mul
 from dqdrake.control import PlatformReference, pose_error_feedback
 from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
 from dqdrake.flight import PlatformNavigation, ThrusterActuation, connect_by_name
-from dqdrake.platform import PlatformStation
+from dqdrake.platform import PlatformStation, connect_unused_commands
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.systems import add_logs, collect_logs
 
@@ -52,7 +52,8 @@ def build(s, gains):
     builder = DiagramBuilder()
     station = PlatformStation(s.configuration, s.initial_state, s.sensors, s.platform,
                               s.plant_time_step, s.floor, operational=(False,) * 4,
-                              seed=s.seed, start_time=s.start_time)  # fmt: skip
+                              seed=s.seed, start_time=s.start_time,
+                              integration=s.plant_integration)  # fmt: skip
     station = builder.AddNamedSystem("station", station)
     navigation = builder.AddNamedSystem(
         "navigation", PlatformNavigation(s.estimator, s.sensors, s.platform)
@@ -69,6 +70,7 @@ def build(s, gains):
     builder.Connect(controller.GetOutputPort("dual_force"), actuation.GetInputPort("dual_force"))
     connect_by_name(builder, navigation, actuation, ("q_SI",))
     connect_by_name(builder, actuation, station, actuation.commands)
+    connect_unused_commands(builder, station, actuation.commands)
     add_logs(builder, {"truth_pose": station.GetOutputPort("pose"),
                        "reference_pose": reference.GetOutputPort("pose")}, 0.02)  # fmt: skip
     return builder.Build()

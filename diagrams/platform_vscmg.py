@@ -25,7 +25,7 @@ from dqdrake.analysis.diagram_graph import write_diagram_graph
 from dqdrake.control import PlatformReference
 from dqdrake.flight import PlatformFlightComputer, connect_by_name
 from dqdrake.kinds.platform import platform_metrics
-from dqdrake.platform import PlatformStation
+from dqdrake.platform import PlatformStation, connect_unused_commands
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.systems import add_logs, collect_logs
 
@@ -40,7 +40,7 @@ def build(s):
         "station",
         PlatformStation(s.configuration, s.initial_state, s.sensors, s.platform,
                         s.plant_time_step, s.floor, operational=s.actuators.operational > 0,
-                        seed=s.seed, start_time=s.start_time),
+                        seed=s.seed, start_time=s.start_time, integration=s.plant_integration),
     )  # fmt: skip
     computer = builder.AddNamedSystem(
         "flight_computer",
@@ -52,6 +52,7 @@ def build(s):
     for port in ("pose", "dual_velocity", "dual_acceleration"):
         builder.Connect(reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}"))
     connect_by_name(builder, computer, station, computer.commands)
+    connect_unused_commands(builder, station, computer.commands)
     signals = {
         "truth_pose": station.GetOutputPort("pose"),
         "truth_dual_velocity": station.GetOutputPort("dual_velocity"),

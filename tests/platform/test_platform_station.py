@@ -32,8 +32,13 @@ T0 = 17.5
 
 
 def initialised(station):
+    """A simulator at T0 with no command: valves closed, the VSCMG servo holding."""
     simulator = Simulator(station)
-    simulator.get_mutable_context().SetTime(T0)
+    context = simulator.get_mutable_context()
+    for name in ("valve_command", "gimbal_rate_command", "wheel_acceleration_command"):
+        port = station.GetInputPort(name)
+        port.FixValue(context, np.zeros(port.size()))
+    context.SetTime(T0)
     simulator.Initialize()
     return simulator
 

@@ -7,15 +7,22 @@ from dqdrake.platform.initial_state import PlatformInitialState, check_initial_s
 from dqdrake.platform.parameters import PlatformParameters, validate_parameters
 from dqdrake.platform.plant import CONFIGURATIONS, N_VSCMG, PlatformModel, make_platform_plant
 from dqdrake.platform.platform_system import (
+    INTEGRATIONS,
     PlatformKinematics,
     PlatformPlant,
     add_platform_visualizer,
     wheel_over_speed,
 )
-from dqdrake.platform.station import PlatformSensorsConfig, PlatformStation, RelativePose
+from dqdrake.platform.station import (
+    PlatformSensorsConfig,
+    PlatformStation,
+    RelativePose,
+    connect_unused_commands,
+)
 
 __all__ = [
     "CONFIGURATIONS",
+    "INTEGRATIONS",
     "N_VSCMG",
     "FloorConfig",
     "PlatformInitialState",
@@ -30,6 +37,7 @@ __all__ = [
     "ValveFault",
     "add_platform_visualizer",
     "check_initial_state",
+    "connect_unused_commands",
     "make_platform_plant",
     "validate_parameters",
     "wheel_over_speed",

@@ -31,11 +31,11 @@ real types.)
 import dataclasses as dc
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
-from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
-from pydrake.systems.primitives import LinearSystem
+import pydrake.symbolic as sym
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.plant import Propeller, PropellerInfo
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.primitives import LinearSystem, SymbolicVectorSystem
 
 from dqdrake.platform.plant import N_VSCMG, PlatformModel
 
@@ -58,6 +58,29 @@ class ValveFault:
             raise ValueError(f"end must be after start, got [{self.start}, {self.end}]")
 
 
+def make_valve_faults(faults: list[ValveFault]) -> SymbolicVectorSystem:
+    """Valve commands with stuck valves overridden: a SymbolicVectorSystem of the time.
+
+    .. pydrake_system::
+
+        name: valve_faults
+        input_ports:
+        - u0
+        output_ports:
+        - y0
+
+    ``u0``: the valve commands (12); ``y0``: the commands applied, 1 (open) or 0 (closed)
+    for a valve stuck at time t, the command otherwise."""
+    t = sym.Variable("t")
+    u = sym.MakeVectorVariable(12, "valve_command")
+    y = list(u)
+    for f in faults:
+        stuck = 1.0 if f.stuck == "open" else 0.0
+        i = f.thruster - 1
+        y[i] = sym.if_then_else(sym.logical_and(t >= f.start, t < f.end), stuck, y[i])
+    return SymbolicVectorSystem(time=t, input=u, output=_expressions(y))
+
+
 class ValveFaults(LeafSystem):
     """Valve commands with stuck valves overridden.
 
@@ -69,14 +92,20 @@ class ValveFaults(LeafSystem):
         output_ports:
         - valve_command_applied
 
-    ``valve_command`` unconnected: every valve closed.
+    ``valve_command`` unconnected: every valve closed. (For a continuous plant:
+    :func:`make_valve_faults` is the same in a library system, but Drake's SymbolicVectorSystem
+    cannot be part of a diagram with continuous state.)
     """
 
     def __init__(self, faults: list[ValveFault]) -> None:
         super().__init__()
         self._faults = list(faults)
         self._u = self.DeclareVectorInputPort("valve_command", 12)
-        self.DeclareVectorOutputPort("valve_command_applied", 12, self._calc)
+        # Without faults the output is a function of the command only: computed when it changes.
+        depends = {self._u.ticket()} | ({self.time_ticket()} if self._faults else set())
+        self.DeclareVectorOutputPort(
+            "valve_command_applied", 12, self._calc, prerequisites_of_calc=depends
+        )
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         u = self._u.Eval(context).copy() if self._u.HasValue(context) else np.zeros(12)
@@ -87,120 +116,127 @@ class ValveFaults(LeafSystem):
         output.SetFromVector(u)
 
 
-def valve_step(x0, fraction, tau, h) -> tuple[np.ndarray, np.ndarray]:
+def valve_step(x0, fraction, tau, h, exp=np.exp, clip=np.clip) -> tuple:
     """(x(h), mean of x over [0, h]) for x' = (u - x) / tau with u = 1 on [0, fraction h) and
     u = 0 after: x = u + (x_a - u) e^(-s / tau) on each piece, whose integral over a piece of
-    length d is u d + (x_a - u) tau (1 - e^(-d / tau))."""
-    d_open = np.clip(fraction, 0.0, 1.0) * h
+    length d is u d + (x_a - u) tau (1 - e^(-d / tau)). ``exp`` and ``clip`` default to
+    numpy's; :func:`make_valve_lag` passes symbolic ones."""
+    d_open = clip(fraction, 0.0, 1.0) * h
     d_closed = h - d_open
-    e_open, e_closed = np.exp(-d_open / tau), np.exp(-d_closed / tau)
+    e_open, e_closed = exp(-d_open / tau), exp(-d_closed / tau)
     x_mid = 1.0 + (x0 - 1.0) * e_open
     area = d_open + (x0 - 1.0) * tau * (1.0 - e_open) + x_mid * tau * (1.0 - e_closed)
     return x_mid * e_closed, area / h
 
 
-class ValveLag(LeafSystem):
-    """The valves' first-order lag, exact over each step of ``h`` seconds (§6.2 item 1).
+def _expressions(a) -> np.ndarray:
+    """Variables and expressions as an array of symbolic Expressions."""
+    return np.array([e if isinstance(e, sym.Expression) else sym.Expression(e) for e in a])
+
+
+def _symbolic_clip(a, low, high):
+    return sym.min(sym.max(a, low), high)
+
+
+def make_valve_lag(tau: np.ndarray, h: float) -> SymbolicVectorSystem:
+    """The valves' first-order lag, exact over each step of ``h`` seconds (§6.2 item 1), for
+    a discrete plant: a discrete SymbolicVectorSystem of :func:`valve_step`.
 
     .. pydrake_system::
 
-        name: ValveLag
+        name: valve_lag
+        input_ports:
+        - u0
+        output_ports:
+        - y0
+
+    ``u0``: per valve, the fraction of the coming step it is commanded open, opening at the
+    step's start (12); ``y0``: each valve's mean opening over the step that starts at the
+    current step instant (12), from the opening then (the state) and the command, as a
+    discrete plant reads it at that instant. ``tau``: the time constants [s] (12)."""
+    tau = np.array(tau, float)
+    x = sym.MakeVectorVariable(12, "x")
+    fraction = sym.MakeVectorVariable(12, "fraction")
+    x_end, mean = np.array(
+        [valve_step(*v, h, sym.exp, _symbolic_clip) for v in zip(x, fraction, tau, strict=True)]
+    ).T
+    return SymbolicVectorSystem(
+        state=x,
+        input=fraction,
+        dynamics=_expressions(x_end),
+        output=_expressions(mean),
+        time_period=h,
+    )
+
+
+class ValveStepInputs(LeafSystem):
+    """What a step's command adds to the valves' opening: the end opening and the mean
+    opening over the step of a valve that starts it closed (:func:`valve_step` from 0).
+
+    .. pydrake_system::
+
+        name: ValveStepInputs
         input_ports:
         - valve_command
         output_ports:
-        - opening
+        - step_inputs
 
-    ``valve_command``: per valve, the fraction of the coming step it is commanded open, opening
-    at the step's start (12); ``opening``: each valve's mean opening over the step that starts
-    at the current step instant (12), from the opening then (the state) and the command, as a
-    discrete plant reads it at that instant. ``tau``: the time constants [s] (12).
-    """
+    The lag is linear in the opening, so a step from x0 ends at e^(-h/tau) x0 plus the first
+    (12) and has the mean (tau/h)(1 - e^(-h/tau)) x0 plus the second (12)
+    (:func:`make_held_valve_lag`). Computed when the command changes only."""
 
     def __init__(self, tau: np.ndarray, h: float) -> None:
         super().__init__()
         self._tau, self._h = np.array(tau, float), float(h)
         self._u = self.DeclareVectorInputPort("valve_command", 12)
-        self._x = self.DeclareDiscreteState(12)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
-        # The step's end state and mean opening: computed once for the output and the update.
-        self._step = self.DeclareCacheEntry(
-            "step",
-            ValueProducer(
-                allocate=lambda: AbstractValue.Make(None),
-                calc=lambda context, value: value.set_value(
-                    valve_step(
-                        context.get_discrete_state(self._x).get_value(),
-                        self._u.Eval(context),
-                        self._tau,
-                        self._h,
-                    )
-                ),
+        self.DeclareVectorOutputPort(
+            "step_inputs",
+            24,
+            lambda context, out: out.SetFromVector(
+                np.concatenate(valve_step(np.zeros(12), self._u.Eval(context), self._tau, self._h))
             ),
-            prerequisites_of_calc={self.xd_ticket(), self._u.ticket()},
-        )
-        self.DeclareVectorOutputPort(
-            "opening",
-            12,
-            lambda context, out: out.SetFromVector(self._step.Eval(context)[1]),
-            prerequisites_of_calc={self._step.ticket()},
+            prerequisites_of_calc={self._u.ticket()},
         )
 
-    def _update(self, context: Context, state) -> None:
-        state.get_mutable_vector(self._x).SetFromVector(self._step.Eval(context)[0])
+
+def make_held_valve_lag(tau: np.ndarray, h: float) -> LinearSystem:
+    """The valves' lag, exact over each step of ``h`` seconds, for a continuous plant (whose
+    integrator reads the opening anywhere inside the step): a discrete LinearSystem of state
+    [x (12), m (12)], the opening at the step instant and the mean opening over the step that
+    starts there, both computed at the step instant from the :class:`ValveStepInputs` then;
+    its output is m, one value over the whole step. (Drake's SymbolicVectorSystem cannot be
+    part of a diagram with continuous state, so :func:`make_valve_lag` cannot serve here.)"""
+    tau = np.array(tau, float)
+    a = np.exp(-h / tau)
+    c = tau / h * (1.0 - a)
+    zeros = np.zeros((12, 12))
+    A = np.block([[np.diag(a), zeros], [np.diag(c), zeros]])
+    C = np.hstack((zeros, np.eye(12)))
+    return LinearSystem(A, np.eye(24), C, np.zeros((12, 24)), time_period=h)
 
 
-class ThrusterForces(LeafSystem):
-    """The twelve thrusts as one spatial force on the upper stage, applied at CR.
-
-    .. pydrake_system::
-
-        name: ThrusterForces
-        input_ports:
-        - thrust
-        - body_poses
-        output_ports:
-        - spatial_forces
-        - force_torque_S
-
-    ``thrust``: T_i >= 0 [N] (12); ``body_poses``: the plant's body poses. ``force_torque_S`` is
-    [sum f^S_Ti, sum r^S_Ti/CR x f^S_Ti] (6), what the allocation (Eqs. 241-244) commands.
-    """
-
-    def __init__(self, model: PlatformModel) -> None:
-        super().__init__()
-        p = model.parameters
-        self._body = model.upper_stage.index()
-        # [f; tau] = B T with B = [d_i; r_i x d_i] per thruster (Eqs. 241, 243).
-        self._B = np.vstack(
-            (
-                p.thruster_directions.T,
-                np.cross(p.thruster_positions, p.thruster_directions).T,
-            )
+def make_thruster_forces(model: PlatformModel) -> Propeller:
+    """The twelve thrusts as spatial forces on the upper stage: Drake's Propeller, one
+    thruster frame per thruster at r^S_Ti/CR with its z axis along d^S_Ti (Eqs. 241, 243),
+    thrust_ratio 1 (the command is T_i [N]) and no moment."""
+    p = model.parameters
+    infos = [
+        PropellerInfo(
+            model.upper_stage.index(),
+            RigidTransform(RotationMatrix.MakeFromOneVector(d, 2), r),
+            1.0,
+            0.0,
         )
-        self._T = self.DeclareVectorInputPort("thrust", 12)
-        self._poses = self.DeclareAbstractInputPort(
-            "body_poses", model.plant.get_body_poses_output_port().Allocate()
-        )
-        self.DeclareAbstractOutputPort(
-            "spatial_forces",
-            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
-            self._calc_forces,
-        )
-        self.DeclareVectorOutputPort(
-            "force_torque_S",
-            6,
-            lambda context, out: out.SetFromVector(self._B @ self._T.Eval(context)),
-            prerequisites_of_calc={self._T.ticket()},
-        )
+        for r, d in zip(p.thruster_positions, p.thruster_directions, strict=True)
+    ]
+    return Propeller(infos)
 
-    def _calc_forces(self, context: Context, output) -> None:
-        w = self._B @ self._T.Eval(context)
-        R_IS = self._poses.Eval(context)[int(self._body)].rotation().matrix()
-        force = ExternallyAppliedSpatialForce()
-        force.body_index = self._body
-        force.p_BoBq_B = np.zeros(3)
-        force.F_Bq_W = SpatialForce(R_IS @ w[3:], R_IS @ w[:3])
-        output.set_value([force])
+
+def thruster_wrench_matrix(p) -> np.ndarray:
+    """B (6 x 12): [sum f^S_Ti; sum r^S_Ti/CR x f^S_Ti] = B T (Eqs. 241, 243)."""
+    return np.vstack(
+        (p.thruster_directions.T, np.cross(p.thruster_positions, p.thruster_directions).T)
+    )
 
 
 @dc.dataclass(frozen=True)

@@ -8,7 +8,7 @@ import dataclasses as dc
 import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import FirstOrderLowPassFilter, Gain, Multiplexer
+from pydrake.systems.primitives import FirstOrderLowPassFilter, Gain, MatrixGain, Multiplexer
 from pydrake.systems.sensors import Accelerometer, Gyroscope
 
 from dqdrake.algebra import dq_from_pose, rotation_to_quat
@@ -16,12 +16,16 @@ from dqdrake.platform.actuators import (
     FloorConfig,
     FloorSlope,
     ServoGains,
-    ThrusterForces,
     ValveFault,
     ValveFaults,
-    ValveLag,
+    ValveStepInputs,
     VscmgCommandShaper,
+    make_held_valve_lag,
+    make_thruster_forces,
+    make_valve_faults,
+    make_valve_lag,
     make_vscmg_servo,
+    thruster_wrench_matrix,
 )
 from dqdrake.platform.initial_state import (
     PlatformInitialState,
@@ -33,6 +37,8 @@ from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.platform.plant import N_VSCMG, PlatformModel, make_platform_plant
 from dqdrake.systems import set_initial_plant_state
 from dqdrake.units import RPM
+
+INTEGRATIONS = ("discrete", "continuous")
 
 
 class PlatformKinematics(LeafSystem):
@@ -136,7 +142,7 @@ class PlatformPlant(Diagram):
 
         name: PlatformPlant
         input_ports:
-        - valve_command (optional)
+        - valve_command
         - gimbal_rate_command (optional)
         - wheel_acceleration_command (optional)
         output_ports:
@@ -161,21 +167,33 @@ class PlatformPlant(Diagram):
     ``initial_state`` (a :class:`PlatformInitialState`, checked against ``configuration``)
     places CR and is where every run starts: the plant's initial [q; v] and the servo's
     references are the diagram's own (an initialization event and a default state), so a
-    default context simulates from it. ``valve_command``: per thruster, on a discrete plant
-    the fraction of each plant step the valve is commanded open (opening at the step's start:
-    0 closed, 1 open; PwmSchmitt with ``step`` = the plant step gives it), on a continuous
-    plant 0 or 1; unconnected, every valve is closed. ``gimbal_rate_command`` and
-    ``wheel_acceleration_command`` unconnected are zero. ``thrust``: the thrusts [N] after the
-    valves' lag (on a discrete plant their mean over the step); ``thruster_force_torque_S``:
-    their total force and torque about CR in S. ``thruster_health``: per thruster, its actual
-    thrust over the nominal 1.1 T_max (12; 0 a thruster that delivers nothing, as a failure
-    the allocation does not know of). ``gimbal_rate_command_applied`` is the shaped command
-    (deadzone, limits, non-operational units) the servo tracks; ``gamma_dot`` is what the
-    gimbals achieve. ``imu_acceleration`` is the kinematic acceleration a^S_A/I of the IMU
-    point r^S_A/CR in S axes [m/s^2] (Drake's Accelerometer with no gravity; the IMU model adds
-    gravity in the seed's convention); ``imu_angular_velocity`` is omega^S_S/I at the IMU
-    (Drake's Gyroscope). On a discrete plant the acceleration comes from the plant's sampled
-    acceleration output, one plant step behind. ``query_object`` is the SceneGraph's, for a
+    default context simulates from it.
+
+    ``time_step`` h is the plant step, and ``integration`` how the plant moves over it:
+    ``discrete``, Drake's discrete MultibodyPlant stepping at h (first order); ``continuous``,
+    a continuous MultibodyPlant and servo, to be run under a fixed-step Runge-Kutta at h (as
+    the scenarios' ``simulation`` section sets it), with the valves still exact over each step.
+    ``time_step`` 0: everything continuous, the valves Drake's FirstOrderLowPassFilter of 0/1
+    commands (for validation under error control).
+
+    ``valve_command``, per thruster, the fraction of each plant step the valve is commanded
+    open (opening at the step's start: 0 closed, 1 open; PwmSchmitt with ``step`` = h gives
+    it), with ``time_step`` 0 a 0 or 1; connect it or fix it (on a discrete plant the valve
+    chain is Drake library systems, which cannot read an unconnected port; zeros close every
+    valve). ``gimbal_rate_command`` [rad/s] and ``wheel_acceleration_command`` [rad/s^2] (4
+    each) unconnected are zero. No Python runs per plant step on a discrete plant; on a
+    continuous one, only when a valve command changes.
+    ``thrust``: the thrusts [N] after the valves' lag (with h > 0 their mean over the step);
+    ``thruster_force_torque_S``: their total force and torque about CR in S.
+    ``thruster_health``: per thruster, its actual thrust over the nominal 1.1 T_max (12; 0 a
+    thruster that delivers nothing, as a failure the allocation does not know of).
+    ``gimbal_rate_command_applied`` is the shaped command (deadzone, limits, non-operational
+    units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_acceleration``
+    is the kinematic acceleration a^S_A/I of the IMU point r^S_A/CR in S axes [m/s^2] (Drake's
+    Accelerometer with no gravity; the IMU model adds gravity in the seed's convention);
+    ``imu_angular_velocity`` is omega^S_S/I at the IMU (Drake's Gyroscope). On a discrete
+    plant the acceleration comes from the plant's sampled acceleration output, one plant step
+    behind. ``query_object`` is the SceneGraph's, for a
     MeshcatVisualizer (see :func:`add_platform_visualizer`).
     """
 
@@ -190,14 +208,20 @@ class PlatformPlant(Diagram):
         valve_faults: list[ValveFault] = (),
         floor: FloorConfig | None = None,
         thruster_health=None,
+        integration: str = "discrete",
     ) -> None:
         super().__init__()
+        if integration not in INTEGRATIONS:
+            raise ValueError(
+                f"integration must be one of {', '.join(INTEGRATIONS)}, got {integration!r}"
+            )
         initial = check_initial_state(
             dc.replace(initial_state or PlatformInitialState()), configuration
         )
         builder = DiagramBuilder()
+        plant_step = time_step if integration == "discrete" else 0.0
         model = make_platform_plant(
-            parameters, configuration, time_step, builder, r_CR_OI_I=initial.r_CR_OI_I
+            parameters, configuration, plant_step, builder, r_CR_OI_I=initial.r_CR_OI_I
         )
         self.model = model
         scene_graph = builder.GetSubsystemByName("scene_graph")
@@ -205,24 +229,37 @@ class PlatformPlant(Diagram):
         plant.set_name("plant")
         set_initial_plant_state(plant, initial_plant_state(model, initial))
 
-        faults = builder.AddNamedSystem("valve_faults", ValveFaults(list(valve_faults)))
         tau = np.asarray(p.valve_time_constants, float)
-        valves = builder.AddNamedSystem(
-            "valves", ValveLag(tau, time_step) if time_step > 0.0 else FirstOrderLowPassFilter(tau)
-        )
+        continuous = integration == "continuous" and time_step > 0.0
+        if time_step == 0.0:
+            faults = builder.AddNamedSystem("valve_faults", ValveFaults(list(valve_faults)))
+            valves = builder.AddNamedSystem("valves", FirstOrderLowPassFilter(tau))
+            builder.Connect(faults.get_output_port(), valves.get_input_port())
+        elif continuous:
+            faults = builder.AddNamedSystem("valve_faults", ValveFaults(list(valve_faults)))
+            step_inputs = builder.AddNamedSystem("valve_steps", ValveStepInputs(tau, time_step))
+            valves = builder.AddNamedSystem("valves", make_held_valve_lag(tau, time_step))
+            builder.Connect(faults.get_output_port(), step_inputs.get_input_port())
+            builder.Connect(step_inputs.get_output_port(), valves.get_input_port())
+        else:
+            faults = builder.AddNamedSystem("valve_faults", make_valve_faults(list(valve_faults)))
+            valves = builder.AddNamedSystem("valves", make_valve_lag(tau, time_step))
+            builder.Connect(faults.get_output_port(), valves.get_input_port())
         health = np.ones(12) if thruster_health is None else np.asarray(thruster_health, float)
         if health.shape != (12,) or np.any(health < 0.0):
             raise ValueError("thruster_health must be 12 non-negative factors")
         thrust = builder.AddNamedSystem(
             "thrust", Gain(p.thrust_factor * health * np.asarray(p.T_max))
         )
-        thrusters = builder.AddNamedSystem("thrusters", ThrusterForces(model))
-        builder.Connect(faults.get_output_port(), valves.get_input_port())
+        thrusters = builder.AddNamedSystem("thrusters", make_thruster_forces(model))
+        wrench = builder.AddNamedSystem("thruster_wrench", MatrixGain(thruster_wrench_matrix(p)))
         builder.Connect(valves.get_output_port(), thrust.get_input_port())
-        builder.Connect(thrust.get_output_port(), thrusters.GetInputPort("thrust"))
-        builder.Connect(plant.get_body_poses_output_port(), thrusters.GetInputPort("body_poses"))
+        builder.Connect(thrust.get_output_port(), thrusters.get_command_input_port())
+        builder.Connect(thrust.get_output_port(), wrench.get_input_port())
+        builder.Connect(plant.get_body_poses_output_port(), thrusters.get_body_poses_input_port())
         builder.Connect(
-            thrusters.GetOutputPort("spatial_forces"), plant.get_applied_spatial_force_input_port()
+            thrusters.get_spatial_forces_output_port(),
+            plant.get_applied_spatial_force_input_port(),
         )
 
         shaper = builder.AddNamedSystem("vscmg_commands", VscmgCommandShaper(model, operational))
@@ -278,7 +315,7 @@ class PlatformPlant(Diagram):
         builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_acceleration")
         builder.ExportOutput(gyroscope.get_measurement_output_port(), "imu_angular_velocity")
         builder.ExportOutput(thrust.get_output_port(), "thrust")
-        builder.ExportOutput(thrusters.GetOutputPort("force_torque_S"), "thruster_force_torque_S")
+        builder.ExportOutput(wrench.get_output_port(), "thruster_force_torque_S")
         builder.ExportOutput(
             shaper.GetOutputPort("gimbal_rate_command_applied"), "gimbal_rate_command_applied"
         )

@@ -11,6 +11,7 @@ import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import ConstantVectorSource
 
 from dqdrake.algebra import dq_conj, dq_mul
 from dqdrake.control.platform_reference import PlatformReference, SteppedAttitude
@@ -115,7 +116,7 @@ class PlatformStation(Diagram):
 
         name: PlatformStation
         input_ports:
-        - valve_command (optional)
+        - valve_command
         - gimbal_rate_command (optional)
         - wheel_acceleration_command (optional)
         output_ports:
@@ -150,9 +151,10 @@ class PlatformStation(Diagram):
         - relative_dual_velocity
 
     Inputs, what the on-board computer sends: the valve commands (12; the open fraction of
-    each plant step on a discrete plant), the gimbal-rate commands [rad/s] and the wheel
-    acceleration commands [rad/s^2] (4 each); unconnected, the valves stay closed and the
-    VSCMG commands are zero.
+    each plant step; to be connected or fixed), the gimbal-rate commands [rad/s] and the wheel
+    acceleration commands [rad/s^2] (4 each; unconnected, zero); an experiment without
+    thrusters or without VSCMGs can feed zeros (:func:`connect_unused_commands`). ``time_step`` and
+    ``integration``: the plant step and how the plant moves over it (:class:`PlatformPlant`).
 
     Outputs ending in ``_measurement`` are the sensors' raw ``[k, z]`` ports: the IMU's
     filtered angular velocity (3) and attitude (4) and its specific force (3) (the AHRS
@@ -183,6 +185,7 @@ class PlatformStation(Diagram):
         start_time: float = 0.0,
         servo: ServoGains | None = None,
         valve_faults: list[ValveFault] = (),
+        integration: str = "discrete",
     ) -> None:
         super().__init__()
         sensors = sensors or PlatformSensorsConfig()
@@ -200,6 +203,7 @@ class PlatformStation(Diagram):
                 valve_faults=valve_faults,
                 floor=floor,
                 thruster_health=thruster_health,
+                integration=integration,
             ),
         )
         self.plant = plant
@@ -254,3 +258,15 @@ class PlatformStation(Diagram):
         self.ExecuteInitializationEvents(context)
         k_0 = sample_count(start_time, sensors.imu.rate_hz)
         imu.start_filters_at(imu.raw_sample(imu.GetMyContextFromRoot(context), k_0))
+
+
+def connect_unused_commands(builder: DiagramBuilder, station, driven) -> None:
+    """Zeros (a ConstantVectorSource each) into the station's command ports not in ``driven``:
+    the valves of an experiment without thrusters stay closed, the VSCMG servo of one without
+    VSCMGs holds the gimbals and wheels."""
+    for name in COMMANDS:
+        if name not in driven:
+            port = station.GetInputPort(name)
+            zeros = ConstantVectorSource(np.zeros(port.size()))
+            builder.AddNamedSystem(f"no_{name}", zeros)
+            builder.Connect(zeros.get_output_port(), port)

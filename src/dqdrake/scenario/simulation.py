@@ -21,13 +21,15 @@ INTEGRATORS = (
 @dc.dataclass
 class Simulation:
     """How long and how to integrate: duration [s], a Drake integrator, its target accuracy
-    (error-controlled integrators), its step bound [s] (the fixed step of explicit_euler and
-    runge_kutta2) and the loggers' period [s]."""
+    (error-controlled integrators), its step bound [s], whether that bound is a fixed step
+    (no error control; always for explicit_euler and runge_kutta2) and the loggers' period
+    [s]."""
 
     duration: float = 10.0
     integrator: str = "runge_kutta3"
     accuracy: float = 1e-8
     max_step: float = 0.1
+    fixed_step: bool = False
     log_period: float = 0.02
 
 
@@ -56,6 +58,6 @@ def simulator_config(scenario) -> SimulatorConfig:
         integration_scheme=sim.integrator,
         max_step_size=sim.max_step,
         accuracy=sim.accuracy,
-        use_error_control=sim.integrator not in FIXED_STEP_INTEGRATORS,
+        use_error_control=not (sim.fixed_step or sim.integrator in FIXED_STEP_INTEGRATORS),
         start_time=start_time(scenario),
     )

@@ -24,7 +24,7 @@ from dqdrake.flight import (
     connect_by_name,
 )
 from dqdrake.kinds.platform.schema import PlatformScenario, operational_units, validate_platform
-from dqdrake.platform import PlatformStation, wheel_over_speed
+from dqdrake.platform import PlatformStation, connect_unused_commands, wheel_over_speed
 from dqdrake.systems import add_logs, add_run_monitor
 
 TRUTH_LOGS = ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "gamma", "gamma_dot", "Omega",
@@ -49,6 +49,7 @@ def make_station(s: PlatformScenario) -> PlatformStation:
         tuple(operational_units(s) > 0.0),
         s.seed,
         s.start_time,
+        integration=s.plant_integration,
     )
 
 
@@ -85,6 +86,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     for port in ("pose", "dual_velocity", "dual_acceleration"):
         builder.Connect(reference.GetOutputPort(port), flight.GetInputPort(f"reference_{port}"))
     connect_by_name(builder, flight, station, flight.commands)
+    connect_unused_commands(builder, station, flight.commands)
 
     # §6.7.2 works relative to the target: its truth is the pose relative to T.
     relative = "relative_" if isinstance(s.estimator, QMekfEstimator) else ""

@@ -30,6 +30,7 @@ from dqdrake.flight.platform import (
 )
 from dqdrake.platform import (
     CONFIGURATIONS,
+    INTEGRATIONS,
     FloorConfig,
     PlatformInitialState,
     PlatformParameters,
@@ -84,6 +85,10 @@ class PlatformScenario:
     transients: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
     estimation_settle: float = 20.0  # RMS estimation errors from here on [s]
     plant_time_step: float = 1e-3
+    # How the plant moves over each plant step: "continuous" (a continuous MultibodyPlant
+    # under the simulation's integrator, fixed-step at plant_time_step) or "discrete" (Drake's
+    # discrete MultibodyPlant, first order).
+    plant_integration: str = "discrete"
     simulation: Simulation = dc.field(default_factory=Simulation)
     # Unused by the models; a place for the seed's reported figures next to the run's.
     notes: Optional[str] = None  # noqa: UP045
@@ -168,7 +173,13 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
     positive(s.start_time, "start_time", allow_zero=True)
     positive(s.estimation_settle, "estimation_settle", allow_zero=True)
     positive(s.plant_time_step, "plant_time_step")
+    one_of(s.plant_integration, INTEGRATIONS, "plant_integration")
     validate_simulation(s.simulation)
+    if s.plant_integration == "continuous" and not s.simulation.max_step <= s.plant_time_step:
+        raise ScenarioError(
+            f"simulation.max_step must be at most plant_time_step ({s.plant_time_step} s) "
+            f"with plant_integration: continuous, got {s.simulation.max_step}"
+        )
     return s
 
 

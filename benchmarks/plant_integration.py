@@ -1,0 +1,84 @@
+"""Accuracy and cost of the platform plant's integration choices: the cluster's angular
+momentum about CR over a long run with gravity off (3-DOF, the gimbals servoed at a constant
+rate or free), for the discrete plant at several steps and the continuous plant under
+fixed-step Runge-Kutta schemes, against the continuous plant at accuracy 1e-10.
+
+Run: python benchmarks/plant_integration.py [--duration S]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from dqdrake.platform import PlatformInitialState, PlatformParameters, PlatformPlant
+from dqdrake.platform.plant import CR_AT_REST
+
+PARAMS = PlatformParameters(g=0.0)
+INITIAL = PlatformInitialState(
+    omega_deg_s=np.array([1.0, -0.5, 1.5]),
+    gamma_deg=np.array([10.0, -20.0, 30.0, 0.0]),
+    Omega_rpm=np.array([1500.0, 1600.0, 1700.0, 1800.0]),
+)
+GIMBAL_RATE = np.radians([1.0, -0.8, 0.6, -0.4])  # rad/s, above the 0.04 deg/s deadzone
+
+
+def run(time_step: float, config: SimulatorConfig, duration: float, servo: bool):
+    builder = DiagramBuilder()
+    platform = builder.AddSystem(PlatformPlant(PARAMS, "3dof", time_step, initial_state=INITIAL))
+    if servo:
+        rate = builder.AddSystem(ConstantVectorSource(GIMBAL_RATE))
+        builder.Connect(rate.get_output_port(), platform.GetInputPort("gimbal_rate_command"))
+    diagram = builder.Build()
+    plant = platform.model.plant
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(config, simulator)
+    context = simulator.get_mutable_context()
+    if not servo:
+        # Free gimbals and wheels: no motor torque at all.
+        plant.get_actuation_input_port().FixValue(
+            plant.GetMyMutableContextFromRoot(context), np.zeros(plant.num_actuators())
+        )
+    simulator.Initialize()
+    plant_context = plant.GetMyContextFromRoot(context)
+    CR = np.array(CR_AT_REST)
+    h0 = plant.CalcSpatialMomentumInWorldAboutPoint(plant_context, CR).rotational().copy()
+    start = time.process_time()
+    simulator.AdvanceTo(duration)
+    cpu = time.process_time() - start
+    h1 = plant.CalcSpatialMomentumInWorldAboutPoint(plant_context, CR).rotational()
+    x = plant.GetPositionsAndVelocities(plant_context).copy()
+    return np.linalg.norm(h1 - h0) / np.linalg.norm(h0), x, duration / cpu
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=200.0)
+    args = parser.parse_args()
+    reference = SimulatorConfig(integration_scheme="runge_kutta5", accuracy=1e-10,
+                                max_step_size=0.01, use_error_control=True)  # fmt: skip
+    cases = [("continuous, RK5, accuracy 1e-10", 0.0, reference)]
+    for h in (1e-3, 2e-3):
+        cases.append((f"discrete (SAP), {1e3 * h:g} ms", h, SimulatorConfig()))
+    for scheme in ("runge_kutta2", "runge_kutta3", "runge_kutta5"):
+        for h in (1e-3, 2e-3, 4e-3):
+            config = SimulatorConfig(integration_scheme=scheme, max_step_size=h,
+                                     use_error_control=False)  # fmt: skip
+            cases.append((f"continuous, fixed-step {scheme}, {1e3 * h:g} ms", 0.0, config))
+    for servo in (True, False):
+        print(f"\n{'servoed gimbals' if servo else 'free gimbals'}, {args.duration:g} s")
+        print(f"{'plant integration':<44} {'|dH|/|H|':>10} {'|dx|inf':>10} {'RTF':>7}")
+        x_ref = None
+        for name, h, config in cases:
+            drift, x, rtf = run(h, config, args.duration, servo)
+            x_ref = x if x_ref is None else x_ref
+            print(f"{name:<44} {drift:10.2e} {np.abs(x - x_ref).max():10.2e} {rtf:7.1f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,87 @@
+"""The platform plant's integration, scenario by scenario: each platform scenario's metrics
+with the plant discrete or continuous (fixed-step Runge-Kutta at the plant step) at several
+steps, against a converged reference (the continuous plant at a quarter of the shipped step,
+checked by the half step), with the CPU time of each run.
+
+Run: python benchmarks/plant_step_study.py [--only SUBSTRING] [--duration S] [--out FILE]
+Writes a JSON of {scenario: {setting: {"metrics": ..., "cpu_s": ..., "sim_s": ...}}} and
+prints, per scenario, the largest relative difference of any metric from the reference.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses as dc
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from dqdrake.scenario import load_scenario, simulate
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+
+
+def with_plant(s, integration: str, h: float, scheme: str = "runge_kutta3"):
+    """The scenario with its plant integrated as asked (the PWM step follows the plant's)."""
+    sim = s.simulation
+    if integration == "continuous":
+        sim = dc.replace(sim, integrator=scheme, max_step=h, fixed_step=True)
+    else:
+        sim = dc.replace(sim, max_step=max(sim.max_step, h), fixed_step=False)
+    return dc.replace(s, plant_integration=integration, plant_time_step=h, simulation=sim)
+
+
+def settings(s) -> dict:
+    h = s.plant_time_step
+    cases = {"shipped": s}
+    for step in (1e-3, 2e-3):
+        cases[f"discrete {1e3 * step:g} ms"] = with_plant(s, "discrete", step)
+        cases[f"continuous RK3 {1e3 * step:g} ms"] = with_plant(s, "continuous", step)
+    cases[f"reference/2: continuous RK3 {1e3 * h / 2:g} ms"] = with_plant(s, "continuous", h / 2)
+    cases[f"reference: continuous RK3 {1e3 * h / 4:g} ms"] = with_plant(s, "continuous", h / 4)
+    return cases
+
+
+def relative_differences(metrics: dict, reference: dict) -> dict:
+    out = {}
+    for name, value in reference.items():
+        if isinstance(value, (int, float)) and name in metrics and np.isfinite(value):
+            scale = max(abs(value), 1e-12)
+            out[name] = abs(metrics[name] - value) / scale
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", default="")
+    parser.add_argument("--duration", type=float, default=None)
+    parser.add_argument("--out", type=Path, default=Path("plant_step_study.json"))
+    args = parser.parse_args()
+    results = json.loads(args.out.read_text()) if args.out.is_file() else {}
+    for path in sorted(SCENARIOS.glob(f"platform_*{args.only}*.yaml")):
+        s = load_scenario(path)
+        rows = results.setdefault(s.name, {})
+        for name, scenario in settings(s).items():
+            if name in rows:
+                continue
+            start = time.process_time()
+            result = simulate(scenario, duration=args.duration)
+            rows[name] = {
+                "metrics": {k: v for k, v in result.metrics.items() if isinstance(v, (int, float))},
+                "cpu_s": time.process_time() - start,
+                "sim_s": result.sim_time_s - s.start_time,
+                "status": result.status,
+            }
+            args.out.write_text(json.dumps(results, indent=1))
+            print(f"{s.name:<50} {name:<40} {rows[name]['cpu_s']:8.1f} s", flush=True)
+        reference = next(v for k, v in rows.items() if k.startswith("reference:"))["metrics"]
+        for name, row in rows.items():
+            diff = relative_differences(row["metrics"], reference)
+            worst = max(diff, key=diff.get) if diff else None
+            print(f"  {name:<44} worst {diff.get(worst, 0.0):9.2e} ({worst})")
+
+
+if __name__ == "__main__":
+    main()
