@@ -140,3 +140,77 @@ def test_discrete_tracker_leads_the_continuous_one_by_the_rest_of_the_cycle():
         np.testing.assert_allclose(
             discrete - continuous, lead * rates, rtol=1e-6, atol=1e-12 * scale
         )
+
+
+def test_platform_tick_matches_the_product_form_along_a_sequence():
+    # The platform's tracker (§6.7.4 gains, no gravitational terms, f_d held), ticked at 100 Hz
+    # on seeded 5-DOF inputs near the reference; the product form of the law (a verbatim copy
+    # of it) on the same inputs and estimates gives the update and the force to 1e-12.
+    import inertia_free_reference as ref
+    from inertia_free_states import platform_state
+
+    from dqdrake.algebra import dq_translation_in_parent
+    from dqdrake.flight.platform import PlatformController, make_inertia_free_tracker
+
+    tracker = make_inertia_free_tracker(
+        PlatformController(K_r=0.74, K_q=0.2, K_v=84.37, K_omega=15.0, K_i=500.0, on_after=0.5)
+    )
+    g = tracker._gains
+    gains = ref.InertiaFreeGains(g.K_r, g.K_q, g.K_v, g.K_omega, g.K_i, g.K_f, g.K_tau)
+    model = ref.EnvironmentModel(False, False, False)
+    context = tracker.CreateDefaultContext()
+    names = ("pose", "reference_pose", "dual_velocity", "reference_dual_velocity",
+             "reference_dual_acceleration")  # fmt: skip
+    rng = np.random.default_rng(5)
+    x = context.get_discrete_state_vector().CopyToVector()
+    for k in range(300):
+        context.SetTime(0.01 * k)
+        q_BI, q_DI, w_BI, w_DI, wdot_DI, *_ = platform_state(rng)
+        for name, value in zip(names, (q_BI, q_DI, w_BI, w_DI, wdot_DI), strict=True):
+            tracker.GetInputPort(name).FixValue(context, value)
+        args = (error_dual_quaternion(q_BI, q_DI), w_BI, w_DI, wdot_DI, q_BI[:4],
+                dq_translation_in_parent(q_BI))  # fmt: skip
+        terms = ref.tracking_terms(gains, model, *args)
+        expected = x.copy()
+        if 0.01 * k >= 0.5:  # adapting after on_after; f_d_hat held
+            expected[:7] += 0.01 * ref.adaptation_rates_from_terms(gains, model, terms)[0]
+        update = tracker.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector()
+        np.testing.assert_allclose(update, expected, rtol=1e-12, atol=1e-12)
+        context.SetDiscreteState(update)
+        x = update
+        force = ref.dual_force_from_terms(dual_inertia_from_vector(x[:7]), x[7:], gains, model,
+                                          terms)  # fmt: skip
+        np.testing.assert_allclose(
+            tracker.GetOutputPort("dual_force").Eval(context),
+            force,
+            rtol=0,
+            atol=1e-12 * max(1.0, np.abs(force).max()),
+        )
+    assert np.abs(x[:7]).max() > 1.0  # the estimates moved
+
+
+def test_orbit_tracker_matches_the_product_form():
+    # Continuous adaptation with every gravitational term (the orbit scenarios' tracker): the
+    # derivatives and the force against the product form.
+    import inertia_free_reference as ref
+
+    from dqdrake.algebra import dq_translation_in_parent
+
+    tracker, context = _tracker()
+    gains = ref.InertiaFreeGains(*(getattr(GAINS, n) for n in ("K_r", "K_q", "K_v", "K_omega",
+                                                               "K_i", "K_f", "K_tau")))  # fmt: skip
+    model = ref.EnvironmentModel()
+    args = (error_dual_quaternion(Q_BI, Q_DI), W_BI, W_DI, WDOT_DI, Q_BI[:4],
+            dq_translation_in_parent(Q_BI))  # fmt: skip
+    terms = ref.tracking_terms(gains, model, *args)
+    force = ref.dual_force_from_terms(dual_inertia_from_vector(V_M_0), F_D_0, gains, model, terms)
+    np.testing.assert_allclose(
+        tracker.GetOutputPort("dual_force").Eval(context),
+        force,
+        rtol=0,
+        atol=1e-12 * np.abs(force).max(),
+    )
+    dv, df = ref.adaptation_rates_from_terms(gains, model, terms)
+    derivatives = tracker.EvalTimeDerivatives(context).CopyToVector()
+    np.testing.assert_allclose(derivatives[:7], dv, rtol=0, atol=1e-12 * np.abs(dv).max())
+    np.testing.assert_allclose(derivatives[7:], df, rtol=0, atol=1e-12 * np.abs(df).max())

@@ -4,32 +4,33 @@ and its nonadaptive form (Eq. 166), as plain functions on six-vectors.
 Gain matrices act on six-vectors as block diagonals: Kp = (K_r, K_q) on
 vec(q*(q^s - 1^s)) = [1/2 r^B_B/D, vec(q_BD)], Kd = (K_v, K_omega) and Kj = (K_f, K_tau) on
 swapped six-vectors [linear, angular]. v(M) = [I11, I12, I13, I22, I23, I33, m] (Eq. 160).
+
+The law runs once per on-board cycle, so its products are written out on Python floats: the
+dual-quaternion products for the unit error q_BD and for dual vectors, and M_hat of Eq. (63)
+as its mass and inertia blocks (M * a^s = [M_m a_d, M_I a_r] for a dual vector a).
 """
 
 from __future__ import annotations
 
 import dataclasses as dc
+import math
 from typing import NamedTuple
 
 import numpy as np
 
-from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six, h, quat_to_rotation, six_to_dq
-from dqdrake.control.laws import pose_error_feedback
-from dqdrake.dynamics import cross6, desired_velocity_in_body, swap6
-from dqdrake.dynamics.environment import (
-    MU_EARTH,
-    _gravity,
-    _gravity_gradient_dual,
-    _j2,
-    _norm,
-)
-from dqdrake.dynamics.rigid_body import _VECTOR_BLOCK
+from dqdrake.dynamics.environment import J2_EARTH, MU_EARTH, R_EARTH
 
 
 def _block(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     out = np.zeros((6, 6))
     out[:3, :3], out[3:, 3:] = a, b
     return out
+
+
+def _entries(K: np.ndarray) -> tuple[float, ...]:
+    """The diagonal of a diagonal 3x3 K, else its 9 entries row by row (for :func:`_gain`)."""
+    k = tuple(K.ravel().tolist())
+    return k[::4] if not any(k[1:4] + k[5:8]) else k
 
 
 @dc.dataclass(frozen=True)
@@ -53,6 +54,10 @@ class InertiaFreeGains:
             if not np.allclose(K, K.T) or np.linalg.eigvalsh(K)[0] <= 0.0:
                 raise ValueError(f"{field.name} must be symmetric positive definite")
             object.__setattr__(self, field.name, K)
+        for name in ("K_r", "K_q", "K_v", "K_omega", "K_f", "K_tau"):
+            object.__setattr__(self, f"_{name}", _entries(getattr(self, name)))
+        diagonal = not np.any(self.K_i - np.diag(np.diag(self.K_i)))
+        object.__setattr__(self, "_K_i", tuple(np.diag(self.K_i).tolist()) if diagonal else None)
 
     @property
     def Kp(self) -> np.ndarray:
@@ -67,17 +72,54 @@ class InertiaFreeGains:
         return _block(self.K_f, self.K_tau)
 
 
-_ONE_SWAP = np.array([0.0, 0, 0, 0, 1, 0, 0, 0])
+def _gain(k: tuple[float, ...], x0: float, x1: float, x2: float) -> tuple[float, float, float]:
+    """K x for the :func:`_entries` k of a 3x3 gain K."""
+    if len(k) == 3:
+        return k[0] * x0, k[1] * x1, k[2] * x2
+    k0, k1, k2, k3, k4, k5, k6, k7, k8 = k
+    return k0 * x0 + k1 * x1 + k2 * x2, k3 * x0 + k4 * x1 + k5 * x2, k6 * x0 + k7 * x1 + k8 * x2
+
+
+def _mv(K, x0: float, x1: float, x2: float) -> tuple[float, float, float]:
+    """K x for a 3x3 K given row by row (9 floats)."""
+    k0, k1, k2, k3, k4, k5, k6, k7, k8 = K
+    return k0 * x0 + k1 * x1 + k2 * x2, k3 * x0 + k4 * x1 + k5 * x2, k6 * x0 + k7 * x1 + k8 * x2
+
+
+def _cross(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float):
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+def _vec_conj_mul(q0, q1, q2, q3, d0, d1, d2, d3) -> tuple[float, float, float]:
+    """vec(q_r* q_d) (Eqs. 5, 6), 1/2 r^B of Eq. (45) for a unit q."""
+    return (
+        q0 * d1 - d0 * q1 - (q2 * d3 - q3 * d2),
+        q0 * d2 - d0 * q2 - (q3 * d1 - q1 * d3),
+        q0 * d3 - d0 * q3 - (q1 * d2 - q2 * d1),
+    )
+
+
+def _error_rate(q0, q1, q2, q3, a1, a2, a3, wr0, wr1, wr2, wd0, wd1, wd2):
+    """vec(d/dt q*(q^s - 1^s)) from Eq. (55) (q' = 1/2 q w, (q*)' = -1/2 w q*) for the dual
+    vector w = w_r + eps w_d: [vec(a) x w_r + 1/2 |q_r|^2 w_d, 1/2 vec(q_r w_r)],
+    a = q_r* q_d (the other terms of the products are scalars)."""
+    half_n = 0.5 * (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    return (
+        (a2 * wr2 - a3 * wr1) + half_n * wd0,
+        (a3 * wr0 - a1 * wr2) + half_n * wd1,
+        (a1 * wr1 - a2 * wr0) + half_n * wd2,
+        0.5 * (q0 * wr0 + (q2 * wr2 - q3 * wr1)),
+        0.5 * (q0 * wr1 + (q3 * wr0 - q1 * wr2)),
+        0.5 * (q0 * wr2 + (q1 * wr1 - q2 * wr0)),
+    )
 
 
 def pose_error_feedback_rate(q_BD: np.ndarray, w_BD_B: np.ndarray) -> np.ndarray:
     """vec(d/dt q_BD*(q_BD^s - 1^s)) from Eq. (55): q' = 1/2 q w, (q*)' = -1/2 w q*."""
-    w = six_to_dq(w_BD_B)
-    q_dot = 0.5 * dq_mul(q_BD, w)
-    q_conj_dot = -0.5 * dq_mul(w, dq_conj(q_BD))
-    return dq_to_six(
-        dq_mul(q_conj_dot, dq_swap(q_BD) - _ONE_SWAP) + dq_mul(dq_conj(q_BD), dq_swap(q_dot))
-    )
+    q0, q1, q2, q3, d0, d1, d2, d3 = np.asarray(q_BD, dtype=float).tolist()
+    a1, a2, a3 = _vec_conj_mul(q0, q1, q2, q3, d0, d1, d2, d3)
+    w = np.asarray(w_BD_B, dtype=float).tolist()
+    return np.array(_error_rate(q0, q1, q2, q3, a1, a2, a3, *w))
 
 
 @dc.dataclass(frozen=True)
@@ -89,20 +131,38 @@ class EnvironmentModel:
     gravity_gradient: bool = True
 
 
-def _gravity_acceleration(
-    model: EnvironmentModel, q_BI: np.ndarray, r_I: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, float]:
-    """(a_g + a_J2 as the dual vector [a, 0] in body axes, r^B_B/I, |r|) for the modelled
-    terms."""
-    R_BI = quat_to_rotation(q_BI / np.linalg.norm(q_BI)).T
-    r_B = R_BI @ r_I
-    norm = _norm(r_I)
-    a = np.zeros(6)
+def _gravity_acceleration(model: EnvironmentModel, q_BI, r_I) -> tuple[tuple, tuple, float]:
+    """(a_g + a_J2 (Eqs. 73, 75) as the dual vector [a, 0] in body axes, r^B_B/I, |r|) for the
+    modelled terms; q_BI (4 floats) is normalised first, r_I is 3 floats."""
+    b0, b1, b2, b3 = q_BI
+    n = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2 + b3 * b3)
+    b0, b1, b2, b3 = b0 / n, b1 / n, b2 / n, b3 / n
+    R_BI = (  # R_IB^T of Eq. (20), row by row
+        1 - 2 * (b2 * b2 + b3 * b3),
+        2 * (b1 * b2 + b0 * b3),
+        2 * (b1 * b3 - b0 * b2),
+        2 * (b1 * b2 - b0 * b3),
+        1 - 2 * (b1 * b1 + b3 * b3),
+        2 * (b2 * b3 + b0 * b1),
+        2 * (b1 * b3 + b0 * b2),
+        2 * (b2 * b3 - b0 * b1),
+        1 - 2 * (b1 * b1 + b2 * b2),
+    )
+    x, y, z = r_I
+    norm = math.sqrt(x * x + y * y + z * z)
+    r_B = _mv(R_BI, x, y, z)
+    a0 = a1 = a2 = 0.0
     if model.gravity:
-        a[:3] += _gravity(r_B, norm)
+        k = -MU_EARTH / norm**3  # Eq. (73)
+        a0, a1, a2 = k * r_B[0], k * r_B[1], k * r_B[2]
     if model.j2:
-        a[:3] += R_BI @ _j2(r_I, norm)
-    return a, r_B, norm
+        ux, uy, uz = x / norm, y / norm, z / norm  # Eq. (75)
+        zz = 5.0 * uz * uz
+        factor = -1.5 * MU_EARTH * J2_EARTH * R_EARTH**2 / norm**4
+        j = (factor * (1.0 - zz) * ux, factor * (1.0 - zz) * uy, factor * (3.0 - zz) * uz)
+        j0, j1, j2 = _mv(R_BI, *j)
+        a0, a1, a2 = a0 + j0, a1 + j1, a2 + j2
+    return (a0, a1, a2, 0.0, 0.0, 0.0), r_B, norm
 
 
 class TrackingTerms(NamedTuple):
@@ -120,6 +180,95 @@ class TrackingTerms(NamedTuple):
     r: float  # |r^B_B/I|
 
 
+class TrackingFloats(NamedTuple):
+    """:class:`TrackingTerms` as tuples of floats (what one control cycle carries from the
+    terms to the force and to the adaptation), with the dual vector both apply M_hat to.
+    From :func:`tracking_floats`, ``a_B`` is None when neither gravity nor J2 is modelled and
+    ``r_B``, ``r`` are None when no gravitational term is."""
+
+    w_BI_B: tuple
+    w_DI_B: tuple
+    w_BD_B: tuple
+    s: tuple
+    wdot_DI_B: tuple
+    rate: tuple
+    pose_feedback: tuple
+    a_B: tuple | None
+    r_B: tuple | None
+    r: float | None
+    # (q_BD* w_dot^D_D/I q_BD)^s + (w^B_D/I x w^B_B/D)^s - Kp vec(d/dt q*(q^s - 1^s)): what
+    # M_hat multiplies in Eq. (158); Eq. (160)'s driving term is a_B minus it.
+    feedforward: tuple
+
+
+def _feedforward(gains: InertiaFreeGains, w_DI, w_BD, wdot_DI, rate) -> tuple:
+    """:attr:`TrackingFloats.feedforward` (the cross product by Eq. 32 via Eq. 39)."""
+    f0, f1, f2, f3, f4, f5 = w_DI
+    g0, g1, g2, g3, g4, g5 = w_BD
+    k0, k1, k2 = _gain(gains._K_r, rate[0], rate[1], rate[2])
+    k3, k4, k5 = _gain(gains._K_q, rate[3], rate[4], rate[5])
+    return (
+        wdot_DI[3] + ((f4 * g2 - f5 * g1) + (f1 * g5 - f2 * g4)) - k0,
+        wdot_DI[4] + ((f5 * g0 - f3 * g2) + (f2 * g3 - f0 * g5)) - k1,
+        wdot_DI[5] + ((f3 * g1 - f4 * g0) + (f0 * g4 - f1 * g3)) - k2,
+        wdot_DI[0] + (f1 * g2 - f2 * g1) - k3,
+        wdot_DI[1] + (f2 * g0 - f0 * g2) - k4,
+        wdot_DI[2] + (f0 * g1 - f1 * g0) - k5,
+    )
+
+
+def _floats(gains, model, q_BD, w_BI, w_DI_D, wdot_DI_D, q_BI, r_I, every_term: bool):
+    """The terms of Eqs. (158)-(160) on floats: ``q_BD`` 8, ``w_BI``, ``w_DI_D``, ``wdot_DI_D``
+    6, ``q_BI`` 4 and ``r_I`` 3 floats; with ``every_term`` False, no gravitational term that
+    ``model`` leaves out."""
+    q0, q1, q2, q3, d0, d1, d2, d3 = q_BD
+    # q_BD* v^D q_BD by Lemma 59: v_r' = C v_r, v_d' = C v_d + v_r' x r^B_B/D, C = R_BD^T.
+    s00, s11, s22, s33 = q0 * q0, q1 * q1, q2 * q2, q3 * q3
+    c00, c11, c22 = s00 + s11 - s22 - s33, s00 - s11 + s22 - s33, s00 - s11 - s22 + s33
+    c01, c10 = 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q2 - q0 * q3)
+    c02, c20 = 2 * (q1 * q3 - q0 * q2), 2 * (q1 * q3 + q0 * q2)
+    c12, c21 = 2 * (q2 * q3 + q0 * q1), 2 * (q2 * q3 - q0 * q1)
+    a1, a2, a3 = _vec_conj_mul(q0, q1, q2, q3, d0, d1, d2, d3)
+    t0, t1, t2 = 2 * a1, 2 * a2, 2 * a3  # r^B_B/D, Eq. (45)
+    moved = []
+    for x0, x1, x2, y0, y1, y2 in (w_DI_D, wdot_DI_D):
+        u0 = c00 * x0 + c01 * x1 + c02 * x2
+        u1 = c10 * x0 + c11 * x1 + c12 * x2
+        u2 = c20 * x0 + c21 * x1 + c22 * x2
+        moved.append((u0, u1, u2,
+                      c00 * y0 + c01 * y1 + c02 * y2 + (u1 * t2 - u2 * t1),
+                      c10 * y0 + c11 * y1 + c12 * y2 + (u2 * t0 - u0 * t2),
+                      c20 * y0 + c21 * y1 + c22 * y2 + (u0 * t1 - u1 * t0)))  # fmt: skip
+    w_DI, wdot_DI = moved  # w^B_D/I (§2.2.2, after Eq. 55) and q_BD* w_dot^D_D/I q_BD
+    w0, w1, w2, w3, w4, w5 = w_BI
+    e0, e1, e2, e3, e4, e5 = w_DI
+    w_BD = (w0 - e0, w1 - e1, w2 - e2, w3 - e3, w4 - e4, w5 - e5)  # Eq. (55)
+    # vec(q*(q^s - 1^s)) = [vec(q_r* q_d), vec(q_r* (q_r - 1) + q_d* q_d)] = [a, vec(q_r)]
+    # (Eqs. 79, 82): q_r* q_r and q_d* q_d are scalars.
+    p0, p1, p2 = _gain(gains._K_q, q1, q2, q3)
+    p3, p4, p5 = _gain(gains._K_r, a1, a2, a3)
+    rate = _error_rate(q0, q1, q2, q3, a1, a2, a3, *w_BD)
+    a_B = r_B = r = None
+    if every_term or model.gravity or model.j2 or model.gravity_gradient:
+        a_B, r_B, r = _gravity_acceleration(model, q_BI, r_I)
+        if not (every_term or model.gravity or model.j2):
+            a_B = None
+    return TrackingFloats(
+        w_BI,
+        w_DI,
+        w_BD,
+        # Eq. (159): s = w_BD + (Kp vec(q*(q^s - 1^s)))^s
+        (w_BD[0] + p0, w_BD[1] + p1, w_BD[2] + p2, w_BD[3] + p3, w_BD[4] + p4, w_BD[5] + p5),
+        wdot_DI,
+        rate,
+        (a1, a2, a3, q1, q2, q3),
+        a_B,
+        r_B,
+        r,
+        _feedforward(gains, w_DI, w_BD, wdot_DI, rate),
+    )
+
+
 def tracking_terms(
     gains: InertiaFreeGains,
     model: EnvironmentModel,
@@ -132,22 +281,106 @@ def tracking_terms(
 ) -> TrackingTerms:
     """The terms of Eqs. (158)-(160) at one instant. ``q_BI`` is the 4-element attitude and
     ``r_I`` the position of B in ECI (for the gravitational terms)."""
-    w_DI_B = desired_velocity_in_body(q_BD, w_DI_D)
-    w_BD_B = w_BI_B - w_DI_B
-    feedback = pose_error_feedback(q_BD)
-    a_B, r_B, r = _gravity_acceleration(model, q_BI, r_I)
-    return TrackingTerms(
-        w_BI_B=w_BI_B,
-        w_DI_B=w_DI_B,
-        w_BD_B=w_BD_B,
-        s=w_BD_B + swap6(gains.Kp @ feedback),
-        wdot_DI_B=desired_velocity_in_body(q_BD, wdot_DI_D),
-        rate=pose_error_feedback_rate(q_BD, w_BD_B),
-        pose_feedback=feedback,
-        a_B=a_B,
-        r_B=r_B,
-        r=r,
+    w_BI_B = np.asarray(w_BI_B, dtype=float)
+    t = _floats(
+        gains,
+        model,
+        np.asarray(q_BD, dtype=float).tolist(),
+        w_BI_B.tolist(),
+        np.asarray(w_DI_D, dtype=float).tolist(),
+        np.asarray(wdot_DI_D, dtype=float).tolist(),
+        np.asarray(q_BI, dtype=float).tolist(),
+        np.asarray(r_I, dtype=float).tolist(),
+        every_term=True,
     )
+    return TrackingTerms(w_BI_B, *(np.array(x) for x in t[1:9]), t.r)
+
+
+def _floats_of(gains: InertiaFreeGains, t: TrackingTerms) -> TrackingFloats:
+    v = [x.tolist() for x in t[:9]]
+    return TrackingFloats(*v, t.r, _feedforward(gains, v[1], v[2], v[4], v[5]))
+
+
+def _conj_mul(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, float]:
+    """a* b (Eqs. 5, 6)."""
+    return (
+        a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3,
+        a0 * b1 - a1 * b0 - a2 * b3 + a3 * b2,
+        a0 * b2 + a1 * b3 - a2 * b0 - a3 * b1,
+        a0 * b3 - a1 * b2 + a2 * b1 - a3 * b0,
+    )
+
+
+def tracking_floats(
+    gains: InertiaFreeGains,
+    model: EnvironmentModel,
+    q_BI: np.ndarray,
+    q_DI: np.ndarray,
+    w_BI_B: np.ndarray,
+    w_DI_D: np.ndarray,
+    wdot_DI_D: np.ndarray,
+) -> TrackingFloats:
+    """The terms of :func:`tracking_terms` as :class:`TrackingFloats`, from the pose q_BI (8,
+    I = ECI) and the reference pose q_DI (8): q_BD = q_DI* q_BI (Eq. 54), the attitude q_BI[:4]
+    and r_I = 2 vec(q_d q_r*) (Eq. 45)."""
+    b0, b1, b2, b3, c0, c1, c2, c3 = np.asarray(q_BI, dtype=float).tolist()
+    p0, p1, p2, p3, e0, e1, e2, e3 = np.asarray(q_DI, dtype=float).tolist()
+    r_I = (
+        2 * (c1 * b0 - c0 * b1 - (c2 * b3 - c3 * b2)),
+        2 * (c2 * b0 - c0 * b2 - (c3 * b1 - c1 * b3)),
+        2 * (c3 * b0 - c0 * b3 - (c1 * b2 - c2 * b1)),
+    )
+    g0, g1, g2, g3 = _conj_mul(p0, p1, p2, p3, c0, c1, c2, c3)
+    h0, h1, h2, h3 = _conj_mul(e0, e1, e2, e3, b0, b1, b2, b3)
+    q_BD = (*_conj_mul(p0, p1, p2, p3, b0, b1, b2, b3), g0 + h0, g1 + h1, g2 + h2, g3 + h3)
+    return _floats(
+        gains, model, q_BD, np.asarray(w_BI_B, dtype=float).tolist(),
+        np.asarray(w_DI_D, dtype=float).tolist(), np.asarray(wdot_DI_D, dtype=float).tolist(),
+        (b0, b1, b2, b3), r_I, every_term=False,
+    )  # fmt: skip
+
+
+def _dual_force(m: float, M_I, f_d_hat, gains, model, t: TrackingFloats) -> np.ndarray:
+    """f^B_c of Eq. (158) for M_hat = diag(1, m I3, 1, I^B) (Eq. 63), ``M_I`` = I^B (9 floats
+    row by row): M_hat * a^s = [m a_d, I^B a_r] for a dual vector a."""
+    w0, w1, w2, v0, v1, v2 = t.w_BI_B
+    y0, y1, y2, y3, y4, y5 = t.feedforward
+    s0, s1, s2, s3, s4, s5 = t.s
+    p0, p1, p2, p3, p4, p5 = t.pose_feedback
+    f0, f1, f2, f3, f4, f5 = f_d_hat
+    k0, k1, k2 = _gain(gains._K_v, s3, s4, s5)  # Kd s^s
+    k3, k4, k5 = _gain(gains._K_omega, s0, s1, s2)
+    # w^B_B/I x (M_hat * (w^B_B/I)^s) = [omega x m v, v x m v + omega x I^B omega]; v x m v
+    # vanishes but for rounding, which at orbital speeds exceeds 1e-12 of the force: it is
+    # kept, summed in the order of Eq. (32) via Eq. (39) so that it rounds the same.
+    m0, m1, m2 = m * v0, m * v1, m * v2
+    h0, h1, h2 = _mv(M_I, w0, w1, w2)
+    g3, g4, g5 = _mv(M_I, y3, y4, y5)  # M_hat * feedforward
+    if model.gravity or model.j2:
+        a = t.a_B
+        n3, n4, n5 = _mv(M_I, a[3], a[4], a[5])
+        f0, f1, f2 = m * a[0] + f0, m * a[1] + f1, m * a[2] + f2
+        f3, f4, f5 = n3 + f3, n4 + f4, n5 + f5
+    if model.gravity_gradient:
+        # Eq. (77): (3 mu / |r|^5 r) x (M_hat * (r)^s), r = r^B_B/I + eps 0.
+        x0, x1, x2 = t.r_B
+        e0, e1, e2 = _mv(M_I, x0, x1, x2)
+        k = 3.0 * MU_EARTH / t.r**5
+        x0, x1, x2 = k * x0, k * x1, k * x2
+        f3, f4, f5 = f3 + (x1 * e2 - x2 * e1), f4 + (x2 * e0 - x0 * e2), f5 + (x0 * e1 - x1 * e0)
+    return np.array(
+        (
+            -f0 - p0 - k0 + (w1 * m2 - w2 * m1) + m * y0,
+            -f1 - p1 - k1 + (w2 * m0 - w0 * m2) + m * y1,
+            -f2 - p2 - k2 + (w0 * m1 - w1 * m0) + m * y2,
+            -f3 - p3 - k3 + (v1 * m2 - v2 * m1 + w1 * h2 - w2 * h1) + g3,
+            -f4 - p4 - k4 + (v2 * m0 - v0 * m2 + w2 * h0 - w0 * h2) + g4,
+            -f5 - p5 - k5 + (v0 * m1 - v1 * m0 + w0 * h1 - w1 * h0) + g5,
+        )
+    )
+
+
+_INERTIA_BLOCK = np.array([45, 46, 47, 53, 54, 55, 61, 62, 63])  # M[5:8, 5:8] of M raveled
 
 
 def dual_force_from_terms(
@@ -157,20 +390,81 @@ def dual_force_from_terms(
     model: EnvironmentModel,
     t: TrackingTerms,
 ) -> np.ndarray:
-    """f^B_c of Eq. (158) from precomputed :class:`TrackingTerms`."""
-    M6 = M_hat[_VECTOR_BLOCK]  # star6(M_hat, .) as one 6x6 product
-    gravity_force = M6 @ t.a_B
-    if model.gravity_gradient:
-        gravity_force = gravity_force + _gravity_gradient_dual(M_hat, t.r_B, t.r)
-    feedforward = M6 @ (swap6(t.wdot_DI_B) + swap6(cross6(t.w_DI_B, t.w_BD_B)) - gains.Kp @ t.rate)
-    return (
-        -gravity_force
-        - f_d_hat
-        - t.pose_feedback
-        - gains.Kd @ swap6(t.s)
-        + cross6(t.w_BI_B, M6 @ swap6(t.w_BI_B))
-        + feedforward
+    """f^B_c of Eq. (158) from precomputed :class:`TrackingTerms`, for M_hat of the form of
+    Eq. (63): diag(1, m I3, 1, I^B)."""
+    M = np.asarray(M_hat, dtype=float).ravel()
+    return _dual_force(
+        float(M[9]),
+        M[_INERTIA_BLOCK].tolist(),
+        np.asarray(f_d_hat, dtype=float).tolist(),
+        gains,
+        model,
+        _floats_of(gains, t),
     )
+
+
+def dual_force_from_floats(
+    v_M_hat: np.ndarray,
+    f_d_hat: np.ndarray,
+    gains: InertiaFreeGains,
+    model: EnvironmentModel,
+    t: TrackingFloats,
+) -> np.ndarray:
+    """:func:`dual_force_from_terms` of M_hat given as v(M_hat) (Eq. 160), from
+    :class:`TrackingFloats`."""
+    I11, I12, I13, I22, I23, I33, m = np.asarray(v_M_hat, dtype=float).tolist()
+    return _dual_force(
+        m,
+        (I11, I12, I13, I12, I22, I23, I13, I23, I33),
+        np.asarray(f_d_hat, dtype=float).tolist(),
+        gains,
+        model,
+        t,
+    )
+
+
+def mass_inertia_rate_from_floats(
+    gains: InertiaFreeGains, model: EnvironmentModel, t: TrackingFloats
+) -> np.ndarray:
+    """d v(M_hat)/dt of Eq. (160) from :class:`TrackingFloats`."""
+    s0, s1, s2, s3, s4, s5 = t.s
+    w0, w1, w2, v0, v1, v2 = t.w_BI_B
+    y0, y1, y2, y3, y4, y5 = t.feedforward
+    # h(s^s, driving), driving = a_B - feedforward: its dual part meets s_r, its real part s_d.
+    b0, b1, b2, b3, b4, b5 = -y3, -y4, -y5, -y0, -y1, -y2
+    if t.a_B is not None:
+        a = t.a_B
+        b0, b1, b2, b3, b4, b5 = a[3] + b0, a[4] + b1, a[5] + b2, a[0] + b3, a[1] + b4, a[2] + b5
+    # -h(x^s, (w^B_B/I)^s), x = s x w^B_B/I (Eq. 32 via Eq. 39)
+    e0, e1, e2 = s1 * w2 - s2 * w1, s2 * w0 - s0 * w2, s0 * w1 - s1 * w0
+    x0 = (s4 * w2 - s5 * w1) + (s1 * v2 - s2 * v1)
+    x1 = (s5 * w0 - s3 * w2) + (s2 * v0 - s0 * v2)
+    x2 = (s3 * w1 - s4 * w0) + (s0 * v1 - s1 * v0)
+    h0 = s0 * b0 - e0 * w0
+    h1 = s1 * b0 + s0 * b1 - (e1 * w0 + e0 * w1)
+    h2 = s2 * b0 + s0 * b2 - (e2 * w0 + e0 * w2)
+    h3 = s1 * b1 - e1 * w1
+    h4 = s2 * b1 + s1 * b2 - (e2 * w1 + e1 * w2)
+    h5 = s2 * b2 - e2 * w2
+    h6 = s3 * b3 + s4 * b4 + s5 * b5 - (x0 * v0 + x1 * v1 + x2 * v2)
+    if model.gravity_gradient:
+        # +h((s x c)^s, (r)^s), c = 3 mu r / |r|^5 + eps 0: (s x c)_r = s_r x c, and (r)^s has
+        # no dual part
+        r0, r1, r2 = t.r_B
+        k = 3.0 * MU_EARTH / t.r**5
+        g0, g1, g2 = _cross(s0, s1, s2, k * r0, k * r1, k * r2)
+        h0, h1, h2 = h0 + g0 * r0, h1 + (g1 * r0 + g0 * r1), h2 + (g2 * r0 + g0 * r2)
+        h3, h4, h5 = h3 + g1 * r1, h4 + (g2 * r1 + g1 * r2), h5 + g2 * r2
+    if gains._K_i is None:
+        return gains.K_i @ np.array((h0, h1, h2, h3, h4, h5, h6))
+    k0, k1, k2, k3, k4, k5, k6 = gains._K_i
+    return np.array((k0 * h0, k1 * h1, k2 * h2, k3 * h3, k4 * h4, k5 * h5, k6 * h6))
+
+
+def disturbance_rate_from_floats(gains: InertiaFreeGains, t: TrackingFloats) -> np.ndarray:
+    """d f_d_hat/dt = Kj s^s of Eq. (161) from :class:`TrackingFloats`."""
+    s0, s1, s2, s3, s4, s5 = t.s
+    return np.array((*_gain(gains._K_f, s3, s4, s5), *_gain(gains._K_tau, s0, s1, s2)))
 
 
 def adaptation_rates_from_terms(
@@ -178,19 +472,12 @@ def adaptation_rates_from_terms(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(d v(M_hat)/dt, d f_d_hat/dt) of Eqs. (160) and (161) from :class:`TrackingTerms`.
 
+    h(a, b) of Eq. (160) is written out for a = x^s and b = y^s or y of dual vectors x, y.
     The gravity-gradient term is h((s x 3 mu r / |r|^5)^s, (r)^s), re-derived from Eq. (158)
     with Lemmas 37, 39 and 55 (the extracted text of Eq. 160 lost the factor and the power).
     """
-    s_dq, w_dq = six_to_dq(t.s), six_to_dq(t.w_BI_B)
-    driving = -swap6(t.wdot_DI_B) - swap6(cross6(t.w_DI_B, t.w_BD_B)) + gains.Kp @ t.rate + t.a_B
-    rate = -h(dq_swap(six_to_dq(cross6(t.s, t.w_BI_B))), dq_swap(w_dq)) + h(
-        dq_swap(s_dq), six_to_dq(driving)
-    )
-    if model.gravity_gradient:
-        c = np.concatenate((3.0 * MU_EARTH * t.r_B / t.r**5, np.zeros(3)))
-        r_dual = np.concatenate((t.r_B, np.zeros(3)))
-        rate = rate + h(dq_swap(six_to_dq(cross6(t.s, c))), dq_swap(six_to_dq(r_dual)))
-    return gains.K_i @ rate, gains.Kj @ swap6(t.s)
+    t = _floats_of(gains, t)
+    return mass_inertia_rate_from_floats(gains, model, t), disturbance_rate_from_floats(gains, t)
 
 
 def inertia_free_dual_force(

@@ -10,21 +10,16 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from dqdrake.algebra import (
-    dq_translation_in_parent,
-    dual_inertia_from_vector,
-    dual_inertia_matrix,
-    vectorize_dual_inertia,
-)
+from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
 from dqdrake.control.inertia_free import (
     EnvironmentModel,
     InertiaFreeGains,
-    TrackingTerms,
-    adaptation_rates_from_terms,
-    dual_force_from_terms,
-    tracking_terms,
+    TrackingFloats,
+    disturbance_rate_from_floats,
+    dual_force_from_floats,
+    mass_inertia_rate_from_floats,
+    tracking_floats,
 )
-from dqdrake.dynamics import error_dual_quaternion
 from dqdrake.scenario.fields import ScenarioError, positive, vector
 
 
@@ -170,18 +165,12 @@ class InertiaFreePoseTracker(LeafSystem):
             ),
             prerequisites_of_calc={self.all_input_ports_ticket()},
         )
-        # The adaptation rates depend on the terms only, not on the estimates being integrated.
-        self._rates = self.DeclareCacheEntry(
-            "adaptation_rates",
-            ValueProducer(
-                allocate=lambda: AbstractValue.Make(None),
-                calc=lambda context, value: value.set_value(
-                    adaptation_rates_from_terms(self._gains, self._model, self._terms.Eval(context))
-                ),
-            ),
-            prerequisites_of_calc={self._terms.ticket()},
+        self.DeclareVectorOutputPort(
+            "dual_force",
+            6,
+            self._calc_force,
+            prerequisites_of_calc={estimates, self._terms.ticket()},
         )
-        self.DeclareVectorOutputPort("dual_force", 6, self._calc_force)
         self.DeclareVectorOutputPort(
             "mass_inertia_estimate",
             7,
@@ -229,38 +218,48 @@ class InertiaFreePoseTracker(LeafSystem):
             x = context.get_continuous_state_vector().CopyToVector()
         return x[:7], x[7:]
 
-    def _calc_terms(self, context: Context) -> TrackingTerms:
-        q_BI = self._pose.Eval(context)
-        return tracking_terms(
+    def _calc_terms(self, context: Context) -> TrackingFloats:
+        return tracking_floats(
             self._gains,
             self._model,
-            error_dual_quaternion(q_BI, self._q_DI.Eval(context)),
+            self._pose.Eval(context),
+            self._q_DI.Eval(context),
             self._w.Eval(context),
             self._w_DI.Eval(context),
             self._wdot_DI.Eval(context),
-            q_BI[:4],
-            dq_translation_in_parent(q_BI),
         )
 
     def _calc_force(self, context: Context, output: BasicVector) -> None:
         v_M, f_d = self._estimates(context)
         terms = self._terms.Eval(context)
-        output.SetFromVector(
-            dual_force_from_terms(
-                dual_inertia_from_vector(v_M), f_d, self._gains, self._model, terms
-            )
-        )
+        output.SetFromVector(dual_force_from_floats(v_M, f_d, self._gains, self._model, terms))
 
-    def _adaptation(self, context: Context) -> np.ndarray:
-        """d/dt [v(M_hat), f_d_hat] (13)."""
+    def _rates(self, context: Context) -> tuple[np.ndarray, np.ndarray | None] | None:
+        """(d v(M_hat)/dt, d f_d_hat/dt or None when f_d_hat is held), or None when nothing
+        adapts; they depend on the tracking terms only, not on the estimates being integrated."""
         if not self._adaptive or context.get_time() < self._freeze_until:
-            return np.zeros(13)
-        dv, df = self._rates.Eval(context)
-        return np.concatenate((dv, df if self._adapt_disturbance else np.zeros(6)))
+            return None
+        terms = self._terms.Eval(context)
+        dv = mass_inertia_rate_from_floats(self._gains, self._model, terms)
+        if not self._adapt_disturbance:
+            return dv, None
+        return dv, disturbance_rate_from_floats(self._gains, terms)
 
     def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
-        derivatives.get_mutable_vector().SetFromVector(self._adaptation(context))
+        x_dot = np.zeros(13)
+        rates = self._rates(context)
+        if rates is not None:
+            x_dot[:7] = rates[0]
+            if rates[1] is not None:
+                x_dot[7:] = rates[1]
+        derivatives.get_mutable_vector().SetFromVector(x_dot)
 
     def _tick(self, context: Context, state) -> None:
-        x = context.get_discrete_state_vector().get_value()
-        state.get_mutable_vector().SetFromVector(x + self._period * self._adaptation(context))
+        rates = self._rates(context)
+        if rates is None:
+            return
+        # Drake starts ``state`` from the estimates before the tick.
+        x = state.get_mutable_vector().get_mutable_value()
+        x[:7] += self._period * rates[0]
+        if rates[1] is not None:
+            x[7:] += self._period * rates[1]
