@@ -1,14 +1,26 @@
-"""Median time of one thruster LP solve (Clp and Clarabel) and one VSCMG allocation (our
-targets: LP <= 200 us, VSCMG <= 100 us).
+"""Median time of one thruster LP solve and one VSCMG allocation (our targets: LP <= 60 us,
+VSCMG <= 100 us).
 
-Run: python benchmarks/allocation_step.py [--repeat N]
+The LP: today's solve (the dual simplex from the last optimal basis, the LP solver when that
+fails) against the previous one (Clp from scratch every solve, kept in
+tests/allocation/today_thruster_lp.py), interleaved in this process: on the recorded §6.7.4
+sequence (tests/allocation/data/thruster_lp_sequence.npz, 100 Hz, warm from the previous
+update's basis) and on random feasible instances (warm from the previous, unrelated, one).
+
+Both are timed in alternating blocks of instances (as a loop of solves finds its caches) and
+one call each in turn (each call after the other's, as in a closed loop where other systems
+run between two updates).
+
+Run: python benchmarks/allocation_step.py [--repeat N] [--passes N] [--block N]
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -16,6 +28,10 @@ from dqdrake.algebra import quat_exp
 from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
 from dqdrake.allocation.vscmg import Cluster, VscmgAllocation, allocate
 from dqdrake.platform.parameters import PlatformParameters
+
+TESTS = Path(__file__).resolve().parents[1] / "tests" / "allocation"
+sys.path.insert(0, str(TESTS))
+from today_thruster_lp import TodayThrusterLp  # noqa: E402
 
 
 def median_us(step, repeat: int, *args) -> float:
@@ -27,19 +43,66 @@ def median_us(step, repeat: int, *args) -> float:
     return 1e6 * statistics.median(times)
 
 
+def interleaved(lp: ThrusterLp, today: TodayThrusterLp, instances, passes: int, block: int):
+    """Medians [us] of today's and the previous solve of each instance, in alternating blocks
+    of ``block`` instances (which goes first alternates too; block = 1: one call each in
+    turn, so that each call finds the caches as the other left them), and the pivots each
+    solve took (-1: the LP solver)."""
+    programs = lp.programs()
+    new, old, pivots = [], [], []
+    for k in range(passes):
+        basis = None
+        for i in range(0, len(instances), block):
+            part = instances[i : i + block]
+            for first in ((i // block + k) % 2, 1 - (i // block + k) % 2):
+                for u, q in part:
+                    start = time.perf_counter()
+                    if first:
+                        result = lp.solve(u, q, programs, basis)
+                        new.append(time.perf_counter() - start)
+                        basis = result.basis
+                        pivots.append(result.pivots)
+                    else:
+                        today.solve(u, q)
+                        old.append(time.perf_counter() - start)
+    new, pivots = 1e6 * np.array(new), np.array(pivots)
+    return np.median(new), 1e6 * statistics.median(old), pivots, np.median(new[pivots == 0])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=2000)
+    parser.add_argument("--passes", type=int, default=2)
+    parser.add_argument("--block", type=int, default=25)
     args = parser.parse_args()
     p = PlatformParameters()
+    T_lp = 1.5 * p.T_max
+    lp = ThrusterLp(p.thruster_directions, p.thruster_positions, T_lp, policy="least_violation")
+    today = TodayThrusterLp(p.thruster_directions, p.thruster_positions, T_lp, None, lp.policy)
+    recorded = np.load(TESTS / "data" / "thruster_lp_sequence.npz")
     rng = np.random.default_rng(0)
-    q = quat_exp(np.array([0.1, -0.1, 0.5]))
-    P = allocation_matrix(p.thruster_directions, p.thruster_positions, q)
-    u = P @ (rng.uniform(0, 1, 12) * 1.5 * p.T_max)
-    for solver in ("clp", "clarabel"):
-        lp = ThrusterLp(p.thruster_directions, p.thruster_positions, 1.5 * p.T_max, solver=solver)
-        t = median_us(lp.solve, args.repeat, u, q, lp.programs())
-        print(f"thruster LP ({solver:>8}): median {t:6.1f} us")
+    random = []
+    for _ in range(1000):
+        q = quat_exp(np.array([*rng.uniform(-0.25, 0.25, 2), rng.uniform(-np.pi / 2, np.pi / 2)]))
+        P = allocation_matrix(p.thruster_directions, p.thruster_positions, q)
+        random.append((P @ (rng.uniform(0, 1, 12) * T_lp), q))
+    for name, instances in (
+        ("recorded §6.7.4 sequence", list(zip(recorded["u"], recorded["q_SI"], strict=True))),
+        ("random feasible instances", random),
+    ):
+        print(f"thruster LP, {name} ({len(instances)} x {args.passes}):")
+        for block in (args.block, 1):
+            new, old, pivots, new_0 = interleaved(lp, today, instances, args.passes, block)
+            print(f"  blocks of {block:3d}: warm dual simplex median {new:6.1f} us "
+                  f"(0 pivots: {new_0:6.1f}), Clp from scratch {old:6.1f} us, "
+                  f"ratio {new / old:.3f}")  # fmt: skip
+        counts = ", ".join(f"{k}: {np.mean(pivots == k):.1%}" for k in np.unique(pivots))
+        print(f"  pivots per solve (-1: Clp): {counts}")
+    u, q = random[0]
+    matrix = (median_us(lp.bordered, args.repeat, u, q),
+              median_us(allocation_matrix, args.repeat, p.thruster_directions,
+                        p.thruster_positions, q))  # fmt: skip
+    print(f"  A = [[P, u, 0], [w, 0, -1]] {matrix[0]:.1f} us, allocation_matrix {matrix[1]:.1f} us")
     cluster = Cluster.from_parameters(p)
     state = (np.radians([183.25, 359.37, 124.90, 0]), np.array([188.2, 185.9, 187.6, 0.0]),
              np.array([0.01, -0.002, 0.05]), np.array([0.01, 0.02, -0.03]))  # fmt: skip

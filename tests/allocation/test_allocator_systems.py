@@ -1,10 +1,16 @@
 """The allocators as 100 Hz systems: held outputs equal the cores; the LP's policies and
-configuration variants."""
+configuration variants; the LP's warm basis as context state."""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RollPitchYaw, RotationMatrix
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
 
 from dqdrake.allocation.allocator_systems import ThrusterAllocator, VscmgAllocator
 from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
@@ -29,7 +35,8 @@ Q_TILTED = RollPitchYaw(0.1, -0.08, 0.4).ToQuaternion().wxyz()
 
 def step(system, context):
     update = system.EvalUniquePeriodicDiscreteUpdate(context)
-    context.SetDiscreteState(update.get_vector(0).CopyToVector())
+    for group in range(update.num_groups()):
+        context.SetDiscreteState(group, update.get_vector(group).CopyToVector())
 
 
 def test_vscmg_allocator_holds_the_core_commands():
@@ -171,8 +178,9 @@ def test_infeasible_command_under_each_policy():
 
 
 def test_each_context_solves_in_its_own_lp_workspace():
-    # The LP's programs are scratch held per context (a cache entry), not by the system: a
-    # cloned context, or another one stepped in between, solves exactly as a fresh one.
+    # The LP's programs are scratch held per context (a cache entry), not by the system, and
+    # its basis is the context's state (an infeasible update keeps it): a cloned context, or
+    # another one stepped in between, solves exactly as a fresh one.
     system = ThrusterAllocator(make_lp("least_violation"))
     q = np.array([np.cos(0.2), 0.0, 0.0, np.sin(0.2)])
 
@@ -189,3 +197,79 @@ def test_each_context_solves_in_its_own_lp_workspace():
     stepped(first, np.array([50.0, 0.0, 0.0, 0.0, 0.0]))  # infeasible: the slack program
     np.testing.assert_array_equal(stepped(clone, u), fresh)
     np.testing.assert_array_equal(stepped(first, u), fresh)
+
+
+RECORDED = np.load(Path(__file__).parent / "data" / "thruster_lp_sequence.npz")
+
+
+class SpyLp(ThrusterLp):
+    """The LP, noting the basis each solve is given (test only)."""
+
+    def __init__(self):
+        super().__init__(P0.thruster_directions, P0.thruster_positions, 1.5 * P0.T_max)
+        self.given, self.returned = [], []
+
+    def solve(self, u, q_SI, programs=None, basis=None):
+        result = super().solve(u, q_SI, programs, basis)
+        self.given.append(np.array(basis))
+        self.returned.append(result)
+        return result
+
+
+def test_each_update_starts_from_the_basis_of_the_last_one_of_its_context():
+    # Two contexts stepped in turn, along the recording's first and second thirds: each
+    # update starts from its own context's last basis (the default one at first).
+    lp = SpyLp()
+    system = ThrusterAllocator(lp)
+    contexts = [system.CreateDefaultContext(), system.CreateDefaultContext()]
+    last = [lp.default_basis, lp.default_basis]
+    for k in range(300):
+        for i, context in enumerate(contexts):
+            u, q = RECORDED["u"][k + 800 * i], RECORDED["q_SI"][k + 800 * i]
+            system.GetInputPort("force_torque_command").FixValue(context, u)
+            system.GetInputPort("q_SI").FixValue(context, q)
+            step(system, context)
+            np.testing.assert_array_equal(lp.given[-1], last[i])
+            last[i] = lp.returned[-1].basis
+            np.testing.assert_array_equal(context.get_discrete_state(1).get_value(), last[i])
+    # Warm: most updates keep the basis (measured: 72% of the whole recording).
+    assert np.mean([r.pivots == 0 for r in lp.returned]) > 0.6
+
+
+def recorded_loop():
+    """The allocator fed the recorded u and q_SI (sample k held from (k - 1/2) 10 ms to
+    (k + 1/2) 10 ms, so that the update at k 10 ms reads it), its thrusts logged every 10 ms."""
+    builder = DiagramBuilder()
+    t = 0.01 * (np.arange(len(RECORDED["t"])) - 0.5)
+    sources = {}
+    for name in ("u", "q_SI"):
+        signal = PiecewisePolynomial.ZeroOrderHold(t, RECORDED[name].T)
+        sources[name] = builder.AddSystem(TrajectorySource(signal))
+    allocator = builder.AddSystem(ThrusterAllocator(make_lp("least_violation")))
+    builder.Connect(sources["u"].get_output_port(), allocator.GetInputPort("force_torque_command"))
+    builder.Connect(sources["q_SI"].get_output_port(), allocator.GetInputPort("q_SI"))
+    logger = LogVectorOutput(allocator.GetOutputPort("thrust_command"), builder, 0.01)
+    return builder.Build(), logger
+
+
+def test_a_fresh_default_context_reproduces_a_run_bit_for_bit():
+    # The warm basis lives in the context: two simulators of one diagram, one advanced in the
+    # middle of the other's run, log the same thrusts as a run alone, and as the core solved
+    # along the sequence from the default basis.
+    diagram, logger = recorded_loop()
+    runs = [Simulator(diagram) for _ in range(3)]
+    runs[0].AdvanceTo(4.005)
+    runs[1].AdvanceTo(1.505)
+    runs[2].AdvanceTo(4.005)
+    runs[1].AdvanceTo(4.005)
+    logs = [logger.FindLog(run.get_context()).data() for run in runs]
+    np.testing.assert_array_equal(logs[0], logs[1])
+    np.testing.assert_array_equal(logs[0], logs[2])
+    lp, basis, core = make_lp("least_violation"), None, []
+    for u, q in zip(RECORDED["u"][:400], RECORDED["q_SI"][:400], strict=True):
+        result = lp.solve(u, q, None, basis)
+        basis = result.basis
+        core.append(result.T)
+    # The log at t_k holds the update at t_(k-1) (a step's publish precedes the next step's
+    # update); at 0, the default state.
+    np.testing.assert_array_equal(logs[0][:, 1:].T, np.array(core))

@@ -128,8 +128,10 @@ class ThrusterAllocator(LeafSystem):
     torque coordinates (§6.4.3). ``lp_status``: [1 if u was produced exactly, |u - P T|_1,
     the number of infeasible updates so far]; ``first_infeasible_time``: when the first
     infeasible update was [s] (-1: none yet). With the ``stop`` policy an infeasible update
-    commands no thrust and :func:`lp_stop_reason` says why the run must end. The LP's
-    programs are a per-context workspace (a cache entry), not the system's.
+    commands no thrust and :func:`lp_stop_reason` says why the run must end. Each update
+    starts the LP from the basis of the last one (discrete state: 12 statuses, see
+    :meth:`ThrusterLp.dual_simplex`; at first ``lp.default_basis``); the LP solver's programs
+    are a per-context workspace (a cache entry), not the system's.
     """
 
     def __init__(self, lp: ThrusterLp, period: float = 0.01, configuration: str = "5dof") -> None:
@@ -152,6 +154,7 @@ class ThrusterAllocator(LeafSystem):
         # [T (12), feasible, violation, infeasible count, time of the first infeasible update]
         x0 = np.concatenate((np.zeros(12), [1.0, 0.0, 0.0, -1.0]))
         self._x = self.DeclareDiscreteState(BasicVector(x0))
+        self._basis = self.DeclareDiscreteState(BasicVector(lp.default_basis))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         state = {self.discrete_state_ticket(self._x)}
         self.DeclareVectorOutputPort(
@@ -187,7 +190,8 @@ class ThrusterAllocator(LeafSystem):
             u[:2] = 0.0
         elif self._configuration == "2+1dof":
             u[2:] = torque_for_two_plus_one(u[2:], quat_to_rotation(q))
-        result = self._lp.solve(u, q, self._programs.Eval(context))
+        basis = context.get_discrete_state(self._basis).get_value()
+        result = self._lp.solve(u, q, self._programs.Eval(context), basis)
         x = self._state(context).copy()
         x[:12], x[12], x[13] = result.T, float(result.feasible), result.violation
         if not result.feasible:
@@ -195,6 +199,7 @@ class ThrusterAllocator(LeafSystem):
             if x[15] < 0.0:
                 x[15] = context.get_time()
         state.get_mutable_vector(self._x).SetFromVector(x)
+        state.get_mutable_vector(self._basis).SetFromVector(result.basis)
 
     def stop_reason(self, context: Context) -> str | None:
         """Why the run must end (an infeasible LP under the ``stop`` policy), or None."""

@@ -4,25 +4,37 @@
 
 with u = [f^I_c,1, f^I_c,2, tau^S_c] (5), P = [P_f; P_tau]: P_f the first two rows of R_I<-S
 times the thrusters' unit directions (Eqs. 241-242), P_tau their moments r_i x d_i about CR
-(Eqs. 243-244). The program is built once with Drake's MathematicalProgram; each solve updates
-the equality coefficients and calls the LP solver directly (Clp by default).
+(Eqs. 243-244).
+
+Each solve starts from a basis (:meth:`ThrusterLp.dual_simplex`): five basic thrusters, the
+others at 0 or at T_max,LP, a status per thruster (``AT_LOWER``, ``AT_UPPER``, ``BASIC``), e.g.
+the last optimal one. Nonbasic thrusters whose reduced costs have the wrong sign move to their
+other bound (dual feasibility), then dual simplex pivots run until the basic solution is within
+the bounds: primal and dual feasible, hence optimal. When that fails (no entering thruster: u is
+out of reach; too many pivots; a singular basis), the LP is solved by the LP solver (Clp by
+default) on a program built once with Drake's MathematicalProgram, and the basis of its vertex
+is recovered for the next solve.
 
 When u cannot be produced, the policy decides: ``stop`` commands no thrust and reports it (the
 run ends with the reason), ``least_violation`` solves a second LP with slacks, minimising
 |u - P T|_1 (then w^T T), and reports the violation.
 
 The programs are a workspace: :meth:`ThrusterLp.programs` builds a fresh pair, each solve
-overwrites their coefficients, and nothing carries from one solve to the next. A Drake system
-keeps one pair per context (:class:`dqdrake.allocation.ThrusterAllocator`). (No
+overwrites their coefficients, and nothing carries from one solve to the next but the basis the
+caller passes. A Drake system keeps one pair per context (a cache entry) and the basis as
+discrete state (:class:`dqdrake.allocation.ThrusterAllocator`). (No
 ``from __future__ import annotations`` here: ``yaml_load_typed`` reads ThrusterAllocation's
 real types.)
 """
 
 import dataclasses as dc
 from collections.abc import Callable
+from operator import sub
 
 import numpy as np
 from pydrake.solvers import ClarabelSolver, ClpSolver, MathematicalProgram
+from scipy.linalg import qr
+from scipy.linalg.lapack import dgesv
 
 from dqdrake.algebra import quat_to_rotation
 
@@ -31,6 +43,20 @@ SOLVERS = {"clp": ClpSolver, "clarabel": ClarabelSolver}
 # The slack LP's thrust cost is scaled down so that it only breaks ties between equally small
 # violations.
 _TIE_BREAK = 1e-6
+# A thruster's status in a basis.
+AT_LOWER, AT_UPPER, BASIC = 0.0, 1.0, 2.0
+_STATUSES = {AT_LOWER, AT_UPPER, BASIC}
+# A basic solution is accepted within _PRIMAL_TOL [N] of the bounds (then clipped to them) and
+# reduced costs within _DUAL_TOL of their sign: its cost is then within 12 _DUAL_TOL max(T_max)
+# + 5 _PRIMAL_TOL (1e-10 N) of the optimum. The rounding errors are ~1e-15.
+_PRIMAL_TOL = 1e-11
+_DUAL_TOL = 1e-12
+_PIVOT_TOL = 1e-9
+# A basis whose LU pivots span more than 1/_SINGULAR is too near singular to certify a solution.
+_SINGULAR = 1e-9
+# |u - P T|_1 accepted of a solution [N, N m].
+_RESIDUAL_TOL = 1e-9
+MAX_PIVOTS = 25
 
 
 @dc.dataclass
@@ -52,11 +78,15 @@ class ThrusterAllocation:
 
 @dc.dataclass(frozen=True)
 class LpResult:
-    """Thrusts T (12), whether u is produced exactly (feasible), and |u - P T|_1."""
+    """Thrusts T (12), whether u is produced exactly (feasible), |u - P T|_1, the basis of T
+    (12 statuses; the given one when u is infeasible) to start the next solve from, and the
+    dual simplex pivots taken from the given basis (-1: solved by the LP solver)."""
 
     T: np.ndarray
     feasible: bool
     violation: float
+    basis: np.ndarray
+    pivots: int
 
 
 def allocation_matrix(directions: np.ndarray, positions: np.ndarray, q_SI: np.ndarray):
@@ -67,9 +97,31 @@ def allocation_matrix(directions: np.ndarray, positions: np.ndarray, q_SI: np.nd
     return np.vstack((P_f, P_tau))
 
 
+def vertex_basis(P: np.ndarray, T: np.ndarray, T_max: np.ndarray, tol: float = 1e-9):
+    """A basis of the vertex T of {P T = u, 0 <= T <= T_max}: the thrusters strictly within
+    their bounds, completed to five by the at-bound ones that keep B's rank (pivoted QR of what
+    the within ones do not span); None when T is not a vertex."""
+    within = np.flatnonzero((T > tol) & (T < T_max - tol))
+    if len(within) > 5:
+        return None
+    rest = np.setdiff1d(np.arange(12), within)
+    C = P[:, rest]
+    if len(within):
+        Q = np.linalg.qr(P[:, within])[0]
+        C = C - Q @ (Q.T @ C)
+    pivoted = qr(C, pivoting=True, mode="r")[1]
+    basic = np.concatenate((within, rest[pivoted[: 5 - len(within)]]))
+    if np.linalg.cond(P[:, basic]) > 1e8:
+        return None
+    basis = np.where(T > 0.5 * T_max, AT_UPPER, AT_LOWER)
+    basis[basic] = BASIC
+    return basis
+
+
 class ThrusterLp:
     """The LP of Eqs. (238)-(240), built once. ``T_max_lp`` (12): upper bounds; ``weights``:
-    w (the seed used ones)."""
+    w (the seed used ones); ``max_pivots``: the dual simplex pivots a solve takes before the
+    LP solver takes over. ``default_basis``: the basis a solve without one starts from."""
 
     def __init__(
         self,
@@ -79,6 +131,7 @@ class ThrusterLp:
         weights: np.ndarray | None = None,
         policy: str = "stop",
         solver: str = "clp",
+        max_pivots: int = MAX_PIVOTS,
     ) -> None:
         if policy not in POLICIES:
             raise ValueError(f"policy must be one of {', '.join(POLICIES)}, got {policy!r}")
@@ -89,6 +142,98 @@ class ThrusterLp:
         self._w = np.ones(12) if weights is None else np.array(weights, float)
         self.policy = policy
         self._solver = SOLVERS[solver]()
+        self.max_pivots = max_pivots
+        # What every solve reuses: the bordered matrix (below) with P_tau (Eqs. 243-244) and w
+        # in place, and the bounds and their negatives as lists.
+        self._A = np.zeros((6, 14))
+        self._A[2:5, :12] = np.cross(self._r, self._d).T
+        self._A[5, :12], self._A[5, 13] = self._w, -1.0
+        self._bound = self._T_max.tolist()
+        self._minus_bound = [-b for b in self._bound]
+        P = allocation_matrix(self._d, self._r, [1.0, 0.0, 0.0, 0.0])
+        self.default_basis = np.full(12, AT_LOWER)
+        self.default_basis[qr(P, pivoting=True, mode="r")[1][:5]] = BASIC
+
+    def bordered(self, u: np.ndarray, q_SI: np.ndarray) -> np.ndarray:
+        """A = [[P, u, 0], [w^T, 0, -1]] (6 x 14) at the attitude q_SI: P_f, the first two rows
+        of R_I<-S times the directions (Eqs. 241-242), over the constant P_tau. A basis B of P
+        borders to [[B, 0], [w_B^T, -1]], and A solved by it gives B^-1 [P, u] over the
+        reduced costs' negatives (see :meth:`dual_simplex`)."""
+        q0, q1, q2, q3 = np.asarray(q_SI, float).tolist()
+        s = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        R_IS_12 = np.array(
+            [
+                [1.0 - s * (q2 * q2 + q3 * q3), s * (q1 * q2 - q0 * q3), s * (q1 * q3 + q0 * q2)],
+                [s * (q1 * q2 + q0 * q3), 1.0 - s * (q1 * q1 + q3 * q3), s * (q2 * q3 - q0 * q1)],
+            ]
+        )
+        A = self._A.copy()
+        A[:2, :12] = R_IS_12 @ self._d.T
+        A[:5, 12] = u
+        return A
+
+    def dual_simplex(self, A: np.ndarray, basis: np.ndarray):
+        """The LP with the bordered matrix A (:meth:`bordered`) from ``basis`` (12 statuses,
+        five ``BASIC``): (T, its basis, pivots), or None when no thruster can enter (u is out
+        of reach), after ``max_pivots`` pivots, or for a (near) singular final basis.
+
+        A nonbasic T_j is dual feasible when its reduced cost d_j = w_j - y^T P_j, y = B^-T w_B,
+        is >= 0 at 0 and <= 0 at T_max; every T being bounded, the ones that are not move to
+        their other bound. The dual simplex keeps that, and pivots out the basic thruster
+        farthest out of its bounds until the basic solution x_B = B^-1 (u - N x_N) is within
+        them: primal and dual feasible, hence optimal by LP duality. (Python lists for the
+        12-element logic: numpy's cost per call dominates at this size.)"""
+        status = basis.tolist()
+        basic = [j for j, s in enumerate(status) if s == BASIC]
+        if len(basic) != 5 or not set(status) <= _STATUSES:
+            raise ValueError(f"basis must be 12 statuses, five of them BASIC, got {basis}")
+        bound, minus_bound = self._bound, self._minus_bound
+        for pivots in range(self.max_pivots + 1):
+            # [[B, 0], [w_B^T, -1]] Z = A: Z = [[B^-1 P, B^-1 u, 0], [-d^T, w_B^T B^-1 u, 1]].
+            lu, _, Z, info = dgesv(A.take([*basic, 13], axis=1), A)
+            if info != 0:
+                return None
+            *alpha, minus_d = Z.tolist()
+            for j, s in enumerate(status):
+                if s == AT_LOWER:
+                    if minus_d[j] > _DUAL_TOL:
+                        status[j] = AT_UPPER
+                elif s == AT_UPPER and minus_d[j] < -_DUAL_TOL:
+                    status[j] = AT_LOWER
+            minus_x_N = [
+                m if s == AT_UPPER else 0.0 for m, s in zip(minus_bound, status, strict=True)
+            ]
+            x_B = (Z[:5] @ [*minus_x_N, 1.0, 0.0]).tolist()  # B^-1 (u - N x_N)
+            bound_B = [bound[j] for j in basic]
+            if min(x_B) >= -_PRIMAL_TOL and max(map(sub, x_B, bound_B)) <= _PRIMAL_TOL:
+                U_ii = list(map(abs, lu.diagonal().tolist()))
+                if min(U_ii) < _SINGULAR * max(U_ii):
+                    return None
+                T = [-m for m in minus_x_N]
+                for x, j, b in zip(x_B, basic, bound_B, strict=True):
+                    T[j] = min(max(x, 0.0), b)
+                return np.array(T), np.array(status), pivots
+            if pivots == self.max_pivots:
+                return None
+            # Ratio test: the entering T_q moves x_B[r] towards its violated bound and keeps
+            # every reduced cost's sign (min |d_j| / g_j); ties go to the largest pivot g_q.
+            infeasibility = [max(-x, x - b) for x, b in zip(x_B, bound_B, strict=True)]
+            r = infeasibility.index(max(infeasibility))
+            below = x_B[r] < 0.0
+            ratio, q, pivot = np.inf, -1, 0.0
+            for j, (a, s) in enumerate(zip(alpha[r], status, strict=False)):
+                g = -a if (s == AT_UPPER) != below else a
+                if s == BASIC or g <= _PIVOT_TOL:
+                    continue
+                ratio_j = max(minus_d[j] if s == AT_UPPER else -minus_d[j], 0.0) / g
+                if ratio_j < ratio - _DUAL_TOL or (ratio_j <= ratio + _DUAL_TOL and g > pivot):
+                    ratio, q, pivot = min(ratio, ratio_j), j, g
+            if q < 0:
+                return None
+            status[basic[r]] = AT_LOWER if below else AT_UPPER
+            status[q] = BASIC
+            basic[r] = q
+        return None
 
     def programs(self) -> "LpPrograms":
         """A fresh workspace: the LP and its slack form, with placeholder coefficients."""
@@ -111,27 +256,46 @@ class ThrusterLp:
         )
         return LpPrograms(prog, T, equality, slack, Ts, slack_equality, self.programs)
 
-    def solve(self, u: np.ndarray, q_SI: np.ndarray, programs: "LpPrograms | None" = None):
-        """Thrusts for u = [f^I_c,1, f^I_c,2, tau^S_c] at the attitude q_SI, solved in
-        ``programs`` (default: a fresh workspace). Under ``stop`` an infeasible u gets no
+    def solve(
+        self,
+        u: np.ndarray,
+        q_SI: np.ndarray,
+        programs: "LpPrograms | None" = None,
+        basis: np.ndarray | None = None,
+    ) -> LpResult:
+        """Thrusts for u = [f^I_c,1, f^I_c,2, tau^S_c] at the attitude q_SI, by
+        :meth:`dual_simplex` from ``basis`` (default: ``default_basis``), else by the LP solver
+        in ``programs`` (default: a fresh workspace). Under ``stop`` an infeasible u gets no
         thrust, and the violation is then |u|_1."""
-        w = programs or self.programs()
         u = np.asarray(u, float)
-        P = allocation_matrix(self._d, self._r, q_SI)
+        basis = self.default_basis if basis is None else np.asarray(basis, float)
+        A = self.bordered(u, q_SI)
+        P = A[:5, :12]
+        simplex = self.dual_simplex(A, basis)
+        if simplex is not None:
+            T, optimal, pivots = simplex
+            violation = sum(map(abs, (P @ T - u).tolist()))
+            if violation <= _RESIDUAL_TOL:
+                return LpResult(T, True, violation, optimal, pivots)
+        return self._solve_by_solver(u, P, programs or self.programs(), basis)
+
+    def _solve_by_solver(self, u, P, w: "LpPrograms", basis: np.ndarray) -> LpResult:
         w.equality.evaluator().UpdateCoefficients(P, u)
         result = self._solver.Solve(w.prog)
         if result.is_success():
             T = np.clip(result.GetSolution(w.T), 0.0, self._T_max)
-            return LpResult(T, True, float(np.abs(u - P @ T).sum()))
+            vertex = vertex_basis(P, T, self._T_max)
+            basis = basis if vertex is None else vertex
+            return LpResult(T, True, float(np.abs(u - P @ T).sum()), basis, -1)
         if self.policy == "stop":
-            return LpResult(np.zeros(12), False, float(np.abs(u).sum()))
+            return LpResult(np.zeros(12), False, float(np.abs(u).sum()), basis, -1)
         A = np.hstack((P, np.eye(5), -np.eye(5)))
         w.slack_equality.evaluator().UpdateCoefficients(A, u)
         result = self._solver.Solve(w.slack)
         if not result.is_success():
             raise RuntimeError(f"the least-violation LP failed: {result.get_solution_result()}")
         T = np.clip(result.GetSolution(w.Ts), 0.0, self._T_max)
-        return LpResult(T, False, float(np.abs(u - P @ T).sum()))
+        return LpResult(T, False, float(np.abs(u - P @ T).sum()), basis, -1)
 
 
 @dc.dataclass(frozen=True)
