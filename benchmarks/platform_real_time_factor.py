@@ -1,52 +1,88 @@
-"""Real-time factor of the platform plant with its servos and valves alone (no controller),
-for each configuration and plant step: the reference the full platform scenarios are compared
-with (our target: >= 10x real time for 5dof at 1 ms).
+"""Real-time factors of the platform's truth side, the references the closed loops are
+measured against, each under a scenario's own plant step and integration:
 
-The VSCMGs hold the §6.7.1 initial state with gimbals 1-3 commanded at +-10 deg/s and two
-valves open, so every part of the plant is working.
+- the bare plant: the MultibodyPlant (with its SceneGraph) alone, actuation fixed, no
+  actuator, sensor or controller;
+- the station: the PlatformStation (plant, valves, thrusters, VSCMG servo, every sensor) fed
+  as in the loop: fixed valve fractions (two valves cycling open, one closing inside each
+  step) and gimbal-rate commands.
 
-Run: python benchmarks/platform_real_time_factor.py [--duration S]
+Run: python benchmarks/platform_real_time_factor.py [--duration S] [--only SUBSTRING]
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import DiagramBuilder
 
-from dqdrake.platform import PlatformInitialState, PlatformPlant
+from dqdrake.platform import PlatformStation, make_platform_plant
+from dqdrake.platform.initial_state import initial_plant_state
+from dqdrake.scenario import load_scenario
+from dqdrake.scenario.simulation import simulator_config
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
 
-def real_time_factor(configuration: str, time_step: float, duration: float) -> float:
-    initial = PlatformInitialState(
-        gamma_deg=np.array([183.25, 359.37, 124.90, 0.0]),
-        Omega_rpm=np.array([1797.0, 1775.0, 1791.0, 0.0]),
-    )
-    platform = PlatformPlant(configuration=configuration, time_step=time_step,
-                             initial_state=initial)  # fmt: skip
-    context = platform.CreateDefaultContext()
-    platform.GetInputPort("gimbal_rate_command").FixValue(context, np.radians([10, -10, 10, 0]))
-    platform.GetInputPort("wheel_acceleration_command").FixValue(context, np.zeros(4))
-    valves = np.zeros(12)
-    valves[[0, 6]] = 1.0
-    platform.GetInputPort("valve_command").FixValue(context, valves)
-    simulator = Simulator(platform, context)
+def _rtf(system, context, scenario, duration: float) -> float:
+    simulator = Simulator(system, context)
+    ApplySimulatorConfig(simulator_config(scenario), simulator)
     simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration)
-    return duration / (time.perf_counter() - start)
+    t0 = simulator.get_context().get_time()
+    start = time.process_time()
+    simulator.AdvanceTo(t0 + duration)
+    return duration / (time.process_time() - start)
+
+
+def bare_plant_rtf(scenario, duration: float = 10.0) -> float:
+    """The scenario's MultibodyPlant alone at its initial state, integrated as the scenario
+    integrates it, motor torques and forces zero."""
+    builder = DiagramBuilder()
+    h = scenario.plant_time_step if scenario.plant_integration == "discrete" else 0.0
+    model = make_platform_plant(scenario.platform, scenario.configuration, h, builder,
+                                r_CR_OI_I=scenario.initial_state.r_CR_OI_I)  # fmt: skip
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant = model.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositionsAndVelocities(
+        plant_context, initial_plant_state(model, scenario.initial_state)
+    )
+    plant.get_actuation_input_port().FixValue(plant_context, np.zeros(plant.num_actuators()))
+    context.SetTime(scenario.start_time)
+    return _rtf(diagram, context, scenario, duration)
+
+
+def station_rtf(scenario, duration: float = 10.0) -> float:
+    """The scenario's station fed fixed commands as the on-board computer sends them."""
+    s = scenario
+    station = PlatformStation(s.configuration, s.initial_state, s.sensors, s.platform,
+                              s.plant_time_step, s.floor, s.thruster_health, seed=s.seed,
+                              start_time=s.start_time, integration=s.plant_integration)  # fmt: skip
+    context = station.CreateDefaultContext()
+    valves = np.zeros(12)
+    valves[[0, 6, 9]] = [1.0, 1.0, 0.4]
+    station.GetInputPort("valve_command").FixValue(context, valves)
+    station.GetInputPort("gimbal_rate_command").FixValue(context, np.radians([10, -10, 10, 0]))
+    station.GetInputPort("wheel_acceleration_command").FixValue(context, np.zeros(4))
+    context.SetTime(s.start_time)
+    return _rtf(station, context, scenario, duration)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=20.0)
+    parser.add_argument("--duration", type=float, default=10.0)
+    parser.add_argument("--only", default="", help="only scenarios whose name contains this")
     args = parser.parse_args()
-    for configuration in ("3dof", "5dof", "2+1dof"):
-        for step in (1e-3, 2e-3):
-            rtf = real_time_factor(configuration, step, args.duration)
-            print(f"{configuration:>7} step {1e3 * step:.0f} ms: {rtf:6.1f}x real time")
+    print(f"{'scenario':<58} {'bare plant':>10} {'station':>8} {'ratio':>6}")
+    for path in sorted(SCENARIOS.glob(f"platform_*{args.only}*.yaml")):
+        s = load_scenario(path)
+        bare, station = bare_plant_rtf(s, args.duration), station_rtf(s, args.duration)
+        print(f"{s.name:<58} {bare:10.1f} {station:8.1f} {station / bare:6.2f}")
 
 
 if __name__ == "__main__":

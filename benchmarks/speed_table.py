@@ -1,11 +1,13 @@
 """Speed of every shipped scenario against the limit of its plant, and the per-step cost of
 the platform's on-board components.
 
-For each scenario: simulated time, wall time, real-time factor, and the share of the wall
-time spent in Python (profiled with cProfile: everything outside the C++ of
-``Simulator.AdvanceTo`` itself); for platform scenarios, next to it the real-time factor of
-the same plant (configuration and step) with constant commands and no controller, estimator
-or allocation. Then the median cost of one call of each on-board component's core.
+For each scenario: simulated time, CPU time, real-time factor, and the share of the time
+spent in Python (profiled with cProfile: everything outside the C++ of
+``Simulator.AdvanceTo`` itself); for platform scenarios, measured in the same process, the
+real-time factors of the bare plant (the MultibodyPlant alone, integrated as the scenario
+integrates it) and of the station (plant, actuators, sensors) fed fixed commands, and the
+ratios of the loop's and the station's to the bare plant's. Then the median cost of one
+call of each on-board component's core.
 
 Run: python benchmarks/speed_table.py [--duration S] [--only SUBSTRING] [--repeat N]
 """
@@ -25,7 +27,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 from allocation_step import median_us  # noqa: E402
-from platform_real_time_factor import real_time_factor  # noqa: E402
+from platform_real_time_factor import bare_plant_rtf, station_rtf  # noqa: E402
 
 from dqdrake.scenario import load_scenario, simulate  # noqa: E402
 
@@ -43,19 +45,19 @@ def python_share(stats: pstats.Stats) -> float:
 
 def scenario_row(path: Path, duration: float | None) -> tuple:
     scenario = load_scenario(path)
-    start = time.perf_counter()
+    start = time.process_time()
     result = simulate(scenario, duration=duration)
-    wall = time.perf_counter() - start
+    wall = time.process_time() - start
     simulated = result.sim_time_s - getattr(scenario, "start_time", 0.0)
     profiler = cProfile.Profile()
     profiler.enable()
     simulate(load_scenario(path), duration=duration)
     profiler.disable()
     share = python_share(pstats.Stats(profiler))
-    plant = None
+    plant = station = None
     if getattr(scenario, "kind", None) == "platform":
-        plant = real_time_factor(scenario.configuration, scenario.plant_time_step, 10.0)
-    return scenario.name, simulated, wall, simulated / wall, share, plant
+        plant, station = bare_plant_rtf(scenario), station_rtf(scenario)
+    return scenario.name, simulated, wall, simulated / wall, share, plant, station
 
 
 def component_medians(repeat: int) -> dict[str, float]:
@@ -144,14 +146,15 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2000, help="calls per component median")
     args = parser.parse_args()
     duration = args.duration or None
-    columns = ("sim [s]", 8), ("wall [s]", 9), ("RTF", 6), ("Python", 7), ("plant RTF", 10)
+    columns = (("sim [s]", 8), ("CPU [s]", 8), ("RTF", 6), ("Python", 7), ("bare RTF", 9),
+               ("ratio", 6), ("station", 8), ("ratio", 6))  # fmt: skip
     print(f"{'scenario':<52}" + "".join(f" {name:>{width}}" for name, width in columns))
     for path in sorted(SCENARIOS.glob(f"*{args.only}*.yaml" if args.only else "*.yaml")):
-        name, simulated, wall, rtf, share, plant = scenario_row(path, duration)
-        plant_cell = "" if plant is None else f"{plant:10.1f}"
-        print(
-            f"{name:<52} {simulated:8.1f} {wall:9.2f} {rtf:6.1f} {100 * share:6.0f}% {plant_cell}"
-        )
+        name, simulated, cpu, rtf, share, plant, station = scenario_row(path, duration)
+        row = f"{name:<52} {simulated:8.1f} {cpu:8.2f} {rtf:6.1f} {100 * share:6.0f}%"
+        if plant is not None:
+            row += f" {plant:9.1f} {rtf / plant:6.2f} {station:8.1f} {station / plant:6.2f}"
+        print(row, flush=True)
     print("\nmedian cost of one call [us]")
     for name, us in component_medians(args.repeat).items():
         print(f"  {name:<62} {us:8.1f}")

@@ -45,7 +45,7 @@ def build(s):
     computer = builder.AddNamedSystem(
         "flight_computer",
         PlatformFlightComputer(s.estimator, s.controller, s.actuators, s.configuration,
-                               s.sensors, s.platform, s.plant_time_step),
+                               s.sensors, s.platform, s.plant_time_step, s.plant_integration),
     )  # fmt: skip
     reference = builder.AddNamedSystem("reference", PlatformReference(s.reference))
     connect_by_name(builder, station, computer, computer.measurements)

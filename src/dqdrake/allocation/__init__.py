@@ -1,7 +1,7 @@
 """Actuator allocation (seed §6.3-§6.5): VSCMG steering, the thruster LP, PWM + Schmitt."""
 
 from dqdrake.allocation.allocator_systems import ThrusterAllocator, VscmgAllocator, lp_stop_reason
-from dqdrake.allocation.pwm import PwmSchmitt
+from dqdrake.allocation.pwm import N_THRUSTERS, PwmSchmitt, make_pwm_step_fractions
 from dqdrake.allocation.thruster_lp import (
     POLICIES,
     SOLVERS,
@@ -21,6 +21,7 @@ from dqdrake.allocation.vscmg import (
 
 __all__ = [
     "MODES",
+    "N_THRUSTERS",
     "POLICIES",
     "SOLVERS",
     "Allocation",
@@ -36,4 +37,5 @@ __all__ = [
     "allocation_matrix",
     "check_vscmg_allocation",
     "lp_stop_reason",
+    "make_pwm_step_fractions",
 ]

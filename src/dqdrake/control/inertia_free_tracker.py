@@ -246,6 +246,8 @@ class InertiaFreePoseTracker(LeafSystem):
         return dv, disturbance_rate_from_floats(self._gains, terms)
 
     def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
+        if self._period > 0.0:
+            return  # discrete: Drake still asks a diagram's every system (a continuous plant)
         x_dot = np.zeros(13)
         rates = self._rates(context)
         if rates is not None:

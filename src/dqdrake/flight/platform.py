@@ -26,10 +26,11 @@ from pydrake.systems.framework import (
     LeafSystem,
     OutputPort,
 )
-from pydrake.systems.primitives import Demultiplexer, ZeroOrderHold
+from pydrake.systems.primitives import Demultiplexer, Multiplexer, ZeroOrderHold
 
 from dqdrake.algebra import dq_from_pose
 from dqdrake.allocation import (
+    N_THRUSTERS,
     Cluster,
     PwmSchmitt,
     ThrusterAllocation,
@@ -37,6 +38,7 @@ from dqdrake.allocation import (
     ThrusterLp,
     VscmgAllocation,
     VscmgAllocator,
+    make_pwm_step_fractions,
 )
 from dqdrake.control import (
     AllocationCommand,
@@ -373,7 +375,9 @@ class ThrusterActuation(Diagram):
 
     ``dual_force``: f^S_c = [f, tau] (6); ``q_SI``: the on-board attitude (4). The command is
     zero before ``on_after`` [s]; ``plant_time_step``: the valves' sampling step (the open
-    fraction of each step is commanded; 0: a continuous plant, 0/1 commands).
+    fraction of each step is commanded; 0: a continuous plant, 0/1 commands). For a discrete
+    plant (``plant_integration``) the fractions come from a library system
+    (:func:`make_pwm_step_fractions`), so no Python runs per plant step.
     """
 
     def __init__(
@@ -383,6 +387,7 @@ class ThrusterActuation(Diagram):
         configuration: str = "5dof",
         on_after: float = 0.0,
         plant_time_step: float = 1e-3,
+        plant_integration: str = "discrete",
     ) -> None:
         super().__init__()
         a = actuators or ThrusterAllocation()
@@ -408,7 +413,20 @@ class ThrusterActuation(Diagram):
         builder.Connect(command.GetOutputPort("force_torque_command"),
                         allocator.GetInputPort("force_torque_command"))  # fmt: skip
         builder.Connect(allocator.GetOutputPort("thrust_command"), pwm.get_input_port())
-        builder.ExportOutput(pwm.GetOutputPort("valve_command"), "valve_command")
+        valve_command = pwm.GetOutputPort("valve_command")
+        if plant_integration == "discrete" and plant_time_step > 0.0:
+            fractions = builder.AddNamedSystem(
+                "pwm_step_fractions",
+                make_pwm_step_fractions(T_max, a.T_on, a.T_off, a.carrier_hz, plant_time_step),
+            )
+            period = builder.AddNamedSystem(
+                "pwm_period", Multiplexer([N_THRUSTERS, 2 * N_THRUSTERS + 1])
+            )
+            builder.Connect(allocator.GetOutputPort("thrust_command"), period.get_input_port(0))
+            builder.Connect(pwm.GetOutputPort("period_state"), period.get_input_port(1))
+            builder.Connect(period.get_output_port(), fractions.get_input_port())
+            valve_command = fractions.get_output_port()
+        builder.ExportOutput(valve_command, "valve_command")
         builder.ExportOutput(command.GetOutputPort("force_torque_command"), "force_torque_command")
         for port in ("thrust_command", "lp_status", "first_infeasible_time"):
             builder.ExportOutput(allocator.GetOutputPort(port), port)
@@ -497,10 +515,12 @@ def make_actuation(
     configuration: str,
     on_after: float,
     plant_time_step: float,
+    plant_integration: str = "discrete",
 ) -> Diagram:
     """:class:`ThrusterActuation` or :class:`VscmgActuation`, by the type of ``actuators``."""
     if isinstance(actuators, ThrusterAllocation):
-        return ThrusterActuation(actuators, parameters, configuration, on_after, plant_time_step)
+        return ThrusterActuation(actuators, parameters, configuration, on_after, plant_time_step,
+                                 plant_integration)  # fmt: skip
     if isinstance(actuators, VscmgAllocation):
         return VscmgActuation(actuators, parameters, configuration, on_after)
     raise TypeError(f"unknown actuators {type(actuators).__name__}")
@@ -547,6 +567,7 @@ class PlatformFlightComputer(Diagram):
         sensors: PlatformSensorsConfig | None = None,
         parameters: PlatformParameters | None = None,
         plant_time_step: float = 1e-3,
+        plant_integration: str = "discrete",
     ) -> None:
         super().__init__()
         parameters = parameters or PlatformParameters()
@@ -558,7 +579,7 @@ class PlatformFlightComputer(Diagram):
         actuation = builder.AddNamedSystem(
             "actuation",
             make_actuation(actuators, parameters, configuration, controller.on_after,
-                           plant_time_step),
+                           plant_time_step, plant_integration),
         )  # fmt: skip
         for port in ("pose", "dual_velocity"):
             builder.Connect(navigation.GetOutputPort(port), law.GetInputPort(port))

@@ -11,7 +11,6 @@ import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import ConstantVectorSource
 
 from dqdrake.algebra import dq_conj, dq_mul
 from dqdrake.control.platform_reference import PlatformReference, SteppedAttitude
@@ -33,6 +32,7 @@ from dqdrake.sensors.platform_sensors import (
     vision,
 )
 from dqdrake.sensors.sampling import sample_count
+from dqdrake.systems import ConstantSource
 from dqdrake.units import DEG, RPM
 
 COMMANDS = ("valve_command", "gimbal_rate_command", "wheel_acceleration_command")
@@ -261,12 +261,12 @@ class PlatformStation(Diagram):
 
 
 def connect_unused_commands(builder: DiagramBuilder, station, driven) -> None:
-    """Zeros (a ConstantVectorSource each) into the station's command ports not in ``driven``:
+    """Zeros (a :class:`ConstantSource` each) into the station's command ports not in ``driven``:
     the valves of an experiment without thrusters stay closed, the VSCMG servo of one without
     VSCMGs holds the gimbals and wheels."""
     for name in COMMANDS:
         if name not in driven:
             port = station.GetInputPort(name)
-            zeros = ConstantVectorSource(np.zeros(port.size()))
+            zeros = ConstantSource(np.zeros(port.size()))
             builder.AddNamedSystem(f"no_{name}", zeros)
             builder.Connect(zeros.get_output_port(), port)

@@ -1,11 +1,14 @@
 """Drake framework helpers shared by every station and scenario kind: initial conditions held
-by the diagram itself, a run monitor that stops a run from inside the diagram, and loggers."""
+by the diagram itself, a constant source its consumers compute once, a run monitor that stops
+a run from inside the diagram, and loggers."""
 
+from dqdrake.systems.constant_source import ConstantSource
 from dqdrake.systems.initial_conditions import hold_first_sample, set_initial_plant_state
 from dqdrake.systems.logs import add_logs, collect_logs
 from dqdrake.systems.run_monitor import RunMonitor, add_run_monitor
 
 __all__ = [
+    "ConstantSource",
     "RunMonitor",
     "add_logs",
     "add_run_monitor",

@@ -56,7 +56,8 @@ def make_station(s: PlatformScenario) -> PlatformStation:
 def make_flight_computer(s: PlatformScenario) -> PlatformFlightComputer:
     """The scenario's on-board computer."""
     return PlatformFlightComputer(s.estimator, s.controller, s.actuators, s.configuration,
-                                  s.sensors, s.platform, s.plant_time_step)  # fmt: skip
+                                  s.sensors, s.platform, s.plant_time_step,
+                                  s.plant_integration)  # fmt: skip
 
 
 def stop_condition(s: PlatformScenario):
