@@ -1,6 +1,8 @@
 """The gyro + accelerometer DQ-MEKF of seed §4.5: F, G, H against finite differences of the
-nonlinear error dynamics written from the physics, P15 from P20~, and a §4.6.2-like run."""
+nonlinear error dynamics written from the physics, P15 from P20~, a §4.6.2-like run, and the
+propagation and update against today's implementation (a frozen copy) step by step."""
 
+import dq_mekf_imu_reference as reference
 import numpy as np
 import pytest
 from finite_differences import jacobian
@@ -11,6 +13,7 @@ from dqdrake.algebra import (
     dq_from_pose,
     dq_from_vector_parts,
     dq_mul,
+    dq_normalize,
     dq_translation_in_parent,
     dq_unit_residual,
     quat_conj,
@@ -219,3 +222,163 @@ def test_imu_model_rejects_bad_parameters():
         ImuModel(c=0.0)
     with pytest.raises(ValueError, match="r_AB_B"):
         ImuModel(r_AB_B=np.zeros(2))
+
+
+def side_by_side(start, update_every, steps=2000, seed=4):
+    """Today's implementation (dq_mekf_imu_reference) and the current one on the same
+    seeded §4.6.2-like inputs: gyro and accelerometer at 100 Hz, a pose every ``update_every``
+    steps, from the Table 8 guess or from near the truth (the filter's running regime). Each
+    filter keeps its own estimate; returns both estimate histories and the innovations."""
+    rng = np.random.default_rng(seed)
+    dt = 0.01
+    truth = Platform()
+    b_omega = np.radians([-0.7583, 1.044, 0.6717])
+    b_n = np.array([0.0251, 0.0160, 0.0005])
+    if start == "table_8_guess":
+        q0, r0 = np.array([0.6947, -0.0004, 0.0247, 0.7189]), np.zeros(3)
+        b_hat_0 = np.concatenate((np.radians([-1.0, 1.0, 1.0]), np.zeros(6)))
+    else:
+        q0, r0 = truth.q + 1e-3 * rng.normal(size=4), truth.position(0.0)[0] + 0.01
+        b_hat_0 = np.concatenate((b_omega + 1e-4, np.zeros(3), b_n + 1e-3))
+    q_hat_0 = dq_from_pose(q0 / np.linalg.norm(q0), r_I=r0)
+    P20 = np.diag(
+        [0.0069] * 4 + [0.69] * 4 + [0, 2e-6, 2e-6, 2e-6, 0, 1e-9, 1e-9, 1e-9, 0] + [1.6e-5] * 3
+    )
+    Q = np.diag([7e-7] * 3 + [0.0] * 3 + [2e-6] * 3 + [1.9e-5] * 3 + [1.6e-5] * 3)
+    R = np.diag([1e-9] * 4 + [2.5e-7] * 4)
+    start_estimate = DqMekfImuEstimate(
+        q_hat_0, b_hat_0, imu_filter.initial_covariance(q_hat_0, P20)
+    )
+    estimates = {"today": start_estimate, "now": start_estimate}
+    modules = {"today": reference, "now": imu_filter}
+    history = {"today": [], "now": []}
+    innovations = {"today": [], "now": []}
+    for k in range(steps):
+        t = k * dt
+        omega_m = truth.omega(t) + b_omega + rng.normal(scale=np.radians(0.027), size=3)
+        n_m = truth.specific_force(t) + b_n + rng.normal(scale=1.5e-3, size=3)
+        truth.advance(t, dt)
+        z = None
+        if (k + 1) % update_every == 0:
+            q_m = truth.q + rng.normal(scale=7e-5, size=4)
+            r_m = truth.position(t + dt)[0] + rng.normal(scale=1e-3, size=3)
+            z = dq_from_pose(q_m / np.linalg.norm(q_m), r_I=r_m)
+        for name, module in modules.items():
+            e = module.propagate(estimates[name], omega_m, n_m, dt, Q, IMU)
+            if z is not None:
+                e, innovation = module.update_pose(e, z, R)
+                innovations[name].append(innovation)
+            estimates[name] = e
+            history[name].append(e)
+    return history, innovations
+
+
+def covariance_difference(P, P_today):
+    """max |P - P_today|_ij / sqrt(P_today_ii P_today_jj): relative to the scale of each
+    entry (|P_ij| <= sqrt(P_ii P_jj)), so that near-zero correlations do not count as
+    large relative errors."""
+    d = np.diag(P_today)
+    return (np.abs(P - P_today) / np.sqrt(np.outer(d, d))).max()
+
+
+def estimate_differences(history):
+    """Per step: max |q_hat - q_hat_today|, max |b_hat - b_hat_today| and the covariance
+    difference."""
+    return np.array(
+        [
+            [
+                np.abs(b.q_hat - a.q_hat).max(),
+                np.abs(b.b_hat - a.b_hat).max(),
+                covariance_difference(b.P, a.P),
+            ]
+            for a, b in zip(history["today"], history["now"], strict=True)
+        ]
+    )
+
+
+@pytest.mark.parametrize("update_every", [10, 1], ids=["pose_10_hz", "pose_100_hz"])
+def test_filter_matches_todays_implementation_over_2000_steps(update_every):
+    # From near the truth (the filter's running regime) the two differ by round-off only:
+    # measured <= 7e-16 (q), 2e-14 (b), 2e-12 (P, in the first updates) and 7e-16 (nu).
+    history, innovations = side_by_side("near_truth", update_every)
+    d = estimate_differences(history)
+    assert d.max() < 1e-10, d.max(axis=0)
+    for a, b in zip(innovations["today"], innovations["now"], strict=True):
+        assert np.abs(b.nu - a.nu).max() < 1e-10
+        assert covariance_difference(b.S, a.S) < 1e-10
+    for e in history["now"]:
+        assert np.array_equal(e.P, e.P.T)  # symmetrised, as today's
+
+
+@pytest.mark.parametrize("update_every", [10, 1], ids=["pose_10_hz", "pose_100_hz"])
+def test_filter_matches_todays_implementation_from_the_table_8_guess(update_every):
+    # The first updates from ~17 deg and ~2.3 m off (P0 dual block 0.69 against R = 2.5e-7)
+    # amplify round-off. Measured here: <= 7e-12 in the first second, 8e-13 after it; on
+    # seed 3, 1.2e-10 (b_v, at the third 10 Hz update), where today's own run moves b_hat by
+    # 7e-11 when P0 is scaled by 1 + 1e-15. Hence 1e-9 in the first second.
+    history, _ = side_by_side("table_8_guess", update_every)
+    d = estimate_differences(history)
+    assert d[:100].max() < 1e-9, d[:100].max(axis=0)
+    assert d[100:].max() < 1e-10, d[100:].max(axis=0)
+
+
+def test_update_matches_todays_implementation_at_random_states():
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q_hat, b_hat = random_estimate(rng)
+        q_m, _ = random_estimate(rng)
+        X = rng.normal(size=(15, 15))
+        e = DqMekfImuEstimate(q_hat, b_hat, X @ X.T)
+        R = np.diag(rng.uniform(0.1, 1.0, 8))  # S well conditioned: round-off ~1e-15
+        a, ia = reference.update_pose(e, q_m, R)
+        b, ib = imu_filter.update_pose(e, q_m, R)
+        np.testing.assert_allclose(ib.nu, ia.nu, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(ib.S, ia.S, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(b.q_hat, a.q_hat, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(b.b_hat, a.b_hat, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(b.P, a.P, rtol=0, atol=1e-12 * np.abs(a.P).max())
+
+
+def test_an_indefinite_innovation_covariance_is_solved_like_today():
+    # A broken (indefinite) P: the Cholesky solve fails and the update falls back to LU.
+    q_hat, b_hat = random_estimate(np.random.default_rng(8))
+    e = DqMekfImuEstimate(q_hat, b_hat, np.diag(np.linspace(-1.0, 1.0, 15)))
+    R = 1e-3 * np.eye(8)
+    q_m = dq_mul(q_hat, dq_from_vector_parts(np.full(6, 0.01)))
+    a, ia = reference.update_pose(e, q_m, R)
+    b, ib = imu_filter.update_pose(e, q_m, R)
+    assert np.linalg.eigvalsh(ia.S).min() < 0.0
+    np.testing.assert_allclose(ib.S, ia.S, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(b.q_hat, a.q_hat, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b.b_hat, a.b_hat, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b.P, a.P, rtol=0, atol=1e-12 * np.abs(a.P).max())
+
+
+@pytest.mark.parametrize("size", [0.5, 1.5], ids=["eq_135", "eq_136"])
+def test_the_reset_is_todays_on_both_branches(size):
+    # |dx_r| > 1 (Eq. 136) takes a correction larger than the updates above make.
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        q_hat, _ = random_estimate(rng)
+        v = rng.normal(size=3)
+        dx = np.concatenate((size * v / np.linalg.norm(v), rng.normal(size=3)))
+        expected = dq_normalize(dq_mul(q_hat, reference.reset_dual_quaternion(dx)))
+        np.testing.assert_allclose(
+            imu_filter._reset(q_hat.tolist(), dx.tolist()), expected, rtol=0, atol=1e-15
+        )
+
+
+@pytest.mark.parametrize("substeps", [1, 3])
+def test_propagate_matches_todays_implementation_at_random_states(substeps):
+    rng = np.random.default_rng(6)
+    for _ in range(20):
+        q_hat, b_hat = random_estimate(rng)
+        X = rng.normal(size=(15, 15))
+        e = DqMekfImuEstimate(q_hat, b_hat, X @ X.T)
+        omega_m, n_m = rng.normal(size=3), rng.normal(size=3)
+        Q = np.diag(rng.uniform(0.0, 1e-3, 15))
+        a = reference.propagate(e, omega_m, n_m, 0.05, Q, IMU, substeps)
+        b = imu_filter.propagate(e, omega_m, n_m, 0.05, Q, IMU, substeps)
+        np.testing.assert_allclose(b.q_hat, a.q_hat, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(b.b_hat, a.b_hat, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(b.P, a.P, rtol=0, atol=1e-12 * np.abs(a.P).max())
