@@ -106,6 +106,30 @@ def test_outputs_other_than_velocity_depend_on_state_only():
             assert not system.HasDirectFeedthrough(k, system.GetOutputPort(port).get_index())
 
 
+@pytest.mark.parametrize(
+    "make_system, reads",
+    [
+        (lambda: make()[0], {"dual_velocity_measurement"}),
+        (
+            lambda: DqMekfImu(Q_HAT_0, np.zeros(9), 1e-3 * np.eye(15), np.eye(15), R, ImuModel()),
+            {"gyro_measurement"},
+        ),
+        (
+            lambda: QMekf([1.0, 0, 0, 0], np.zeros(3), np.eye(6), np.eye(6), np.eye(4)),
+            {"gyro_measurement"},
+        ),
+    ],
+)
+def test_the_velocity_estimate_depends_on_the_inputs_it_reads_only(make_system, reads):
+    # w_hat = [omega_m - b_omega, ...] depends on the gyro or dual velocity input at the same
+    # instant; the specific force and the pose measurement enter through the state only.
+    system = make_system()
+    velocity = system.GetOutputPort("dual_velocity_estimate").get_index()
+    for k in range(system.num_input_ports()):
+        name = system.get_input_port(k).get_name()
+        assert system.HasDirectFeedthrough(k, velocity) == (name in reads), name
+
+
 def test_period_must_be_positive():
     with pytest.raises(ValueError, match="period"):
         DqMekf(Q_HAT_0, np.zeros(6), P_0, Q, R, period=0.0)

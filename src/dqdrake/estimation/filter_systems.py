@@ -38,8 +38,11 @@ class _PoseFilter(LeafSystem):
 
     Subclasses give the core through ``_unpack``, ``_propagate`` and ``_update``; ``_pack`` and
     the output maps ``_pose``, ``_bias``, ``_covariance_diagonal``, ``_velocity`` default to an
-    estimate with q_hat (8), b_hat and P measured with a dual velocity.
+    estimate with q_hat (8), b_hat and P measured with a dual velocity; ``_velocity`` reads the
+    inputs named in ``velocity_from`` only (its output depends on no other input).
     """
+
+    velocity_from = ("dual_velocity_measurement",)
 
     def __init__(self, estimate_0, measurement: str, period: float, velocity_inputs) -> None:
         super().__init__()
@@ -84,13 +87,16 @@ class _PoseFilter(LeafSystem):
         )
         output("innovation", m, lambda x: x[n_x + 1 : n_x + 1 + m])
         output("innovation_covariance", m * m, lambda x: x[n_x + 1 + m :])
+        velocity_ports = {name: self._inputs[name] for name in self.velocity_from}
         self.DeclareVectorOutputPort(
             "dual_velocity_estimate",
             6,
             lambda context, out: out.SetFromVector(
-                self._velocity(self._unpack(self._state(context)[:n_x]), self._read(context))
+                self._velocity(
+                    self._unpack(self._state(context)[:n_x]), self._read(context, velocity_ports)
+                )
             ),
-            prerequisites_of_calc=state | {p.ticket() for p in self._inputs.values()},
+            prerequisites_of_calc=state | {p.ticket() for p in velocity_ports.values()},
         )
 
     def declare_pose_covariance_output(self) -> None:
@@ -126,11 +132,12 @@ class _PoseFilter(LeafSystem):
     def _velocity(self, e, inputs) -> np.ndarray:
         return inputs["dual_velocity_measurement"] - self._bias(e)
 
-    def _read(self, context: Context) -> dict[str, np.ndarray]:
-        """The velocity/IMU inputs; an unconnected one reads as zero (§4.4)."""
+    def _read(self, context: Context, ports=None) -> dict[str, np.ndarray]:
+        """The velocity/IMU inputs (or those of ``ports``); an unconnected one reads as zero
+        (§4.4)."""
         return {
             name: port.Eval(context) if port.HasValue(context) else np.zeros(port.size())
-            for name, port in self._inputs.items()
+            for name, port in (self._inputs if ports is None else ports).items()
         }
 
     def _step(self, context: Context, discrete_state) -> None:
@@ -228,6 +235,8 @@ class DqMekfImu(_PoseFilter):
     Outputs: q_hat (8), b_hat = [b_omega, b_v, b_n] (9), diag(P15) (15), nu (8) and S (64) of
     the last update, [omega_m - b_omega, -b_v] (6), and the pose block of P (36).
     """
+
+    velocity_from = ("gyro_measurement",)
 
     def __init__(self, q_hat_0, b_hat_0, P_0, Q, R, imu: ImuModel, period: float = 0.01) -> None:
         self._Q, self._R, self._imu = np.asarray(Q, float), np.asarray(R, float), imu
@@ -385,6 +394,8 @@ class QMekf(_PoseFilter):
     as a pose with zero translation (8), b_omega (3), diag(P6) (6), nu (4) and S (16), and
     [omega_m - b_omega, 0] (6; no linear velocity is estimated).
     """
+
+    velocity_from = ("gyro_measurement",)
 
     def __init__(self, q_hat_0, b_hat_0, P_0, Q, R, period: float = 0.01) -> None:
         self._Q, self._R = np.asarray(Q, float), np.asarray(R, float)

@@ -5,7 +5,8 @@ and dual acceleration (a reference or a truth trajectory), for the filter test b
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import Context, LeafSystem
+from pydrake.common.value import Value
+from pydrake.systems.framework import Context, LeafSystem, ValueProducer
 
 from dqdrake.algebra import cross3, quat_to_rotation
 from dqdrake.sensors.imu_model import ImuModel
@@ -31,7 +32,8 @@ class RigidBodyImu(LeafSystem):
     Inputs: q_BI (8), w^B_B/I = [omega, v] (6, body axes) and its derivative d/dt w^B (6, of the
     body-axis components). The specific force at the accelerometer A is
     n = (d/dt v^B + omega x v^B - R^T g_I + alpha x r_A + omega x (omega x r_A)) / c.
-    Outputs hold the sample of the current instant (see :mod:`dqdrake.sensors.sampling`).
+    Outputs hold the sample of the current instant (see :mod:`dqdrake.sensors.sampling`), both
+    from one evaluation (and one draw) per time and input.
     """
 
     def __init__(
@@ -54,18 +56,22 @@ class RigidBodyImu(LeafSystem):
         self._pose = self.DeclareVectorInputPort("pose", 8)
         self._w = self.DeclareVectorInputPort("dual_velocity", 6)
         self._w_dot = self.DeclareVectorInputPort("dual_acceleration", 6)
-        self.DeclareVectorOutputPort(
-            "gyro_measurement",
-            3,
-            lambda context, out: out.SetFromVector(self._sample(context)[:3]),
-            prerequisites_of_calc={self.time_ticket(), self.all_input_ports_ticket()},
+        sample = self.DeclareCacheEntry(
+            "[omega_m, n_m]",
+            ValueProducer(
+                allocate=lambda: Value[object](np.zeros(6)),
+                calc=lambda context, value: value.set_value(self._sample(context)),
+            ),
+            {self.time_ticket(), self.all_input_ports_ticket()},
         )
-        self.DeclareVectorOutputPort(
-            "specific_force_measurement",
-            3,
-            lambda context, out: out.SetFromVector(self._sample(context)[3:]),
-            prerequisites_of_calc={self.time_ticket(), self.all_input_ports_ticket()},
-        )
+        parts = {"gyro_measurement": slice(0, 3), "specific_force_measurement": slice(3, 6)}
+        for name, part in parts.items():
+            self.DeclareVectorOutputPort(
+                name,
+                3,
+                lambda context, out, part=part: out.SetFromVector(sample.Eval(context)[part]),
+                prerequisites_of_calc={sample.ticket()},
+            )
 
     def specific_force(self, q: np.ndarray, w: np.ndarray, w_dot: np.ndarray) -> np.ndarray:
         """The true n^B_A/I (Eq. 148 solved for n, with the angular acceleration kept)."""

@@ -19,7 +19,6 @@ from pydrake.systems.primitives import Demultiplexer, LinearSystem, Multiplexer
 from dqdrake.algebra import euler321_to_quat, quat_to_rotation
 from dqdrake.sensors.pose_sensor import PoseSensor
 from dqdrake.sensors.sampled_sensor import SampledSensor
-from dqdrake.sensors.sampling import sample_noise
 from dqdrake.units import DEG, RPM
 
 
@@ -107,18 +106,17 @@ class BiasedSensor(SampledSensor):
 
     def __init__(self, size, rate_hz, sigma, bias, drift, seed, stream, **sampling) -> None:
         super().__init__(rate_hz, seed, stream, **sampling)
-        self._sigma = np.broadcast_to(np.asarray(sigma, float), size).copy()
+        sigma = np.broadcast_to(np.asarray(sigma, float), size).copy()
         self._bias = np.broadcast_to(np.asarray(bias, float), size).copy()
         self._drift = np.broadcast_to(np.asarray(drift, float), size).copy()
-        if np.any(self._sigma < 0.0):
-            raise ValueError(f"sigma must be non-negative, got {self._sigma}")
+        if np.any(sigma < 0.0):
+            raise ValueError(f"sigma must be non-negative, got {sigma}")
         self._truth = self.DeclareVectorInputPort("truth", size)
-        self.declare_measurement(size)
+        self.declare_measurement(sigma)
         self.declare_output("measurement", size)
 
-    def measure(self, context: Context, k: int) -> np.ndarray:
-        noise = sample_noise(self._seed, self._stream, k, self._sigma)
-        return self._truth.Eval(context) + self._bias + self._drift * self.sample_time(k) + noise
+    def measure_with(self, context: Context, k: int, eta: np.ndarray) -> np.ndarray:
+        return self._truth.Eval(context) + self._bias + self._drift * self.sample_time(k) + eta
 
 
 def rate_gyros(
@@ -199,7 +197,7 @@ class ImuSamples(SampledSensor):
         self._gyro_bias = np.asarray(config.gyro_bias_deg_s, float) * DEG
         self._gyro_drift = np.asarray(config.gyro_drift_deg_s2, float) * DEG
         self._accel_bias = np.array(config.accel_bias, float)
-        self._scale = np.concatenate(
+        sigma = np.concatenate(
             (
                 np.broadcast_to(config.gyro_sigma_deg_s * DEG, 3),
                 np.broadcast_to(config.attitude_sigma, 4),
@@ -213,17 +211,16 @@ class ImuSamples(SampledSensor):
         self._q = self.DeclareVectorInputPort("q_SI", 4)
         self._w = self.DeclareVectorInputPort("omega_SI_S", 3)
         self._a = self.DeclareVectorInputPort("acceleration_A_S", 3)
-        self.declare_measurement(10, z_0=np.array([0, 0, 0, 1.0, 0, 0, 0, 0, 0, 0]))
+        self.declare_measurement(sigma, z_0=np.array([0, 0, 0, 1.0, 0, 0, 0, 0, 0, 0]))
         self.declare_output("measurement", 10)
 
-    def measure(self, context: Context, k: int) -> np.ndarray:
-        noise = sample_noise(self._seed, self._stream, k, self._scale)
+    def measure_with(self, context: Context, k: int, eta: np.ndarray) -> np.ndarray:
         q = self._q.Eval(context)
         omega = self._w.Eval(context) + self._gyro_bias + self._gyro_drift * self.sample_time(k)
-        q_m = q + noise[3:7]
+        q_m = q + eta[3:7]
         n = (self._a.Eval(context) + quat_to_rotation(q).T @ self._gravity_I) / self._c
         return np.concatenate(
-            (omega + noise[:3], q_m / np.linalg.norm(q_m), n + self._accel_bias + noise[7:])
+            (omega + eta[:3], q_m / np.linalg.norm(q_m), n + self._accel_bias + eta[7:])
         )
 
 

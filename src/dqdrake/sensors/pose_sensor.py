@@ -20,7 +20,6 @@ from dqdrake.algebra import (
 )
 from dqdrake.scenario.fields import one_of, positive
 from dqdrake.sensors.sampled_sensor import SampledSensor
-from dqdrake.sensors.sampling import sample_noise
 
 POSITION_FRAMES = ("parent", "body")
 
@@ -88,20 +87,19 @@ class PoseSensor(SampledSensor):
                 f"position_frame must be one of {', '.join(POSITION_FRAMES)}, "
                 f"got {position_frame!r}"
             )
-        scale = np.concatenate(
+        sigma = np.concatenate(
             (
                 np.broadcast_to(np.asarray(sigma_q, float), 4),
                 np.broadcast_to(np.asarray(sigma_r, float), 3),
             )
         )
-        for name, value in (("sigma_q", scale[:4]), ("sigma_r", scale[4:])):
+        for name, value in (("sigma_q", sigma[:4]), ("sigma_r", sigma[4:])):
             if not (np.all(np.isfinite(value)) and np.all(value >= 0.0)):
                 raise ValueError(f"{name} must be non-negative, got {value}")
-        self._scale = scale
         self._body = position_frame == "body"
         self._target_conj = None if target is None else dq_conj(np.asarray(target, float))
         self._pose = self.DeclareVectorInputPort("pose", 8)
-        self.declare_measurement(7, z_0=np.array([1.0, 0, 0, 0, 0, 0, 0]))
+        self.declare_measurement(sigma, z_0=np.array([1.0, 0, 0, 0, 0, 0, 0]))
         self.declare_output("pose_measurement", 8, self._to_dual_quaternion)
         self.declare_output("attitude_position_measurement", 7, self._to_parent_position)
 
@@ -118,13 +116,13 @@ class PoseSensor(SampledSensor):
             config.position_frame,
         )
 
-    def measure(self, context: Context, k: int) -> np.ndarray:
+    def measure_with(self, context: Context, k: int, eta: np.ndarray) -> np.ndarray:
         """[q_m (4), r_m (3) in the noise frame]."""
         q = self._pose.Eval(context)
         if self._target_conj is not None:
             q = dq_mul(self._target_conj, q)
         r = dq_translation_in_body(q) if self._body else dq_translation_in_parent(q)
-        noisy = np.concatenate((q[:4], r)) + sample_noise(self._seed, self._stream, k, self._scale)
+        noisy = np.concatenate((q[:4], r)) + eta
         noisy[:4] /= np.linalg.norm(noisy[:4])
         return noisy
 

@@ -7,16 +7,22 @@ sample (a dropout window, or at random with a given probability) is not produced
 keeps the last valid [k, z], so the consumer sees no new k. With a latency the sample taken at
 t_k is delivered at t_k + latency (latency < 1 / rate).
 
-Noise: sample k's noise comes from a generator seeded by (seed, stream, k); streams keep the
-sensors of one scenario independent. The same seed gives bit-identical streams.
+Noise: sample k's noise eta_k comes from a generator seeded by (seed, stream, k); streams keep
+the sensors of one scenario independent. The same seed gives bit-identical streams. Each
+sample's draws (its random dropout, then eta_k) are made once, ahead of the sample: by an
+initialization event for the first sample of a run, then at each sample's event for the next
+one, and kept in the discrete state beside those of the sample just taken (which the output at
+its instant still needs after the instant's updates). A sample that has no draws in the state
+(a context that skipped initialization) draws them on the spot, with the same values.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.common.value import Value
+from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from dqdrake.sensors.sampling import check_rate, sample_count
+from dqdrake.sensors.sampling import check_rate, sample_count, sample_noise
 
 _INSTANT = 1e-9  # |t rate - round(t rate)| below this: t is a sample instant
 _DROPOUT_STREAM = 7919  # offset of the stream deciding random dropouts
@@ -24,7 +30,8 @@ _DROPOUT_STREAM = 7919  # offset of the stream deciding random dropouts
 
 class SampledSensor(LeafSystem):
     """Subclasses declare their input ports, then call :meth:`declare_measurement` with the
-    measurement size, and implement ``measure(context, k) -> z``."""
+    noise standard deviations (one per measurement entry), and implement
+    ``measure_with(context, k, eta) -> z``: sample k from the inputs with the noise eta."""
 
     def __init__(
         self,
@@ -51,13 +58,20 @@ class SampledSensor(LeafSystem):
             )
         self._latency = float(latency)
 
-    def declare_measurement(self, size: int, z_0: np.ndarray | None = None) -> None:
-        """The discrete state [k, z] delivered (and, with latency, [k, z] pending) and the
-        sampling events; ``z_0`` is what the output holds before the first sample."""
-        self._n = size
-        z_0 = np.zeros(size) if z_0 is None else np.asarray(z_0, float)
+    def declare_measurement(self, sigma: np.ndarray, z_0: np.ndarray | None = None) -> None:
+        """The discrete state [k, z, draws of the sample just taken, draws of the next one]
+        (draws: [k, valid, eta]; with latency, also [k, z] pending), the sampling events and
+        the current [k, z] (a cache entry: one evaluation per time, input and state, shared by
+        the outputs and the instant's event); ``sigma``: the noise standard deviation of each
+        entry of z; ``z_0``: what the output holds before the first sample."""
+        self._sigma = np.asarray(sigma, dtype=float)
+        self._n = n = len(self._sigma)
+        z_0 = np.zeros(n) if z_0 is None else np.asarray(z_0, float)
         held = np.concatenate(([0.0], z_0))
-        self._held = self.DeclareDiscreteState(BasicVector(held))
+        self._x = self.DeclareDiscreteState(
+            BasicVector(np.concatenate((held, np.zeros(4 + 2 * n))))
+        )
+        self.DeclareInitializationDiscreteUpdateEvent(self._draw_first)
         period = 1.0 / self._rate
         if self._latency > 0.0:
             self._pending = self.DeclareDiscreteState(BasicVector(held))
@@ -65,9 +79,24 @@ class SampledSensor(LeafSystem):
             self.DeclarePeriodicDiscreteUpdateEvent(period, self._latency, self._deliver)
         else:
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._store)
+        self._current = self.DeclareCacheEntry(
+            "current [k, z]",
+            ValueProducer(
+                allocate=lambda: Value[object](held), calc=lambda c, v: v.set_value(self.current(c))
+            ),
+            {self.time_ticket(), self.all_input_ports_ticket(), self.xd_ticket()},
+        )
+
+    def measure_with(self, context: Context, k: int, eta: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
 
     def measure(self, context: Context, k: int) -> np.ndarray:
-        raise NotImplementedError
+        """Sample k from the inputs in ``context``, with its own noise eta_k."""
+        return self.measure_with(context, k, self.noise(k))
+
+    def noise(self, k: int) -> np.ndarray:
+        """eta_k: N(0, sigma^2) per entry, from the generator of (seed, stream, k)."""
+        return sample_noise(self._seed, self._stream, k, self._sigma)
 
     def sample_time(self, k: int) -> float:
         return (k - 1) / self._rate
@@ -82,44 +111,80 @@ class SampledSensor(LeafSystem):
             return u >= self._p_drop
         return True
 
+    def _draw(self, k: int) -> np.ndarray:
+        """The draws [k, valid, eta_k] of sample k (eta of a dropped sample: zeros, undrawn)."""
+        if not self.valid(k):
+            return np.concatenate(([float(k), 0.0], np.zeros(self._n)))
+        return np.concatenate(([float(k), 1.0], self.noise(k)))
+
+    def _draws_of(self, x: np.ndarray, k: int) -> np.ndarray:
+        """Sample k's draws: from the state x (the next sample's or the last one's), else new."""
+        w = 2 + self._n
+        for d in (x[-w:], x[-2 * w : -w]):
+            if d[0] == k:
+                return d
+        return self._draw(k)
+
+    def _draw_first(self, context: Context, state) -> None:
+        """The draws of the first sample at or after the start time."""
+        k = sample_count(context.get_time(), self._rate) + (self._sample_here(context) is None)
+        x = state.get_mutable_vector(self._x).get_mutable_value()
+        x[-2 * (2 + self._n) :] = np.concatenate((np.zeros(2 + self._n), self._draw(k)))
+
     def _sample_here(self, context: Context) -> int | None:
         """k if the context's time is a sample instant, else None."""
-        x = context.get_time() * self._rate
-        return (
-            sample_count(context.get_time(), self._rate) if abs(x - round(x)) < _INSTANT else None
-        )
+        t = context.get_time()
+        x = t * self._rate
+        return sample_count(t, self._rate) if abs(x - round(x)) < _INSTANT else None
+
+    def _sample(self, context: Context, k: int, d: np.ndarray) -> np.ndarray:
+        """[k, z] of sample k from the inputs in ``context`` and its draws d."""
+        return np.concatenate(([float(k)], self.measure_with(context, k, d[2:])))
 
     def current(self, context: Context) -> np.ndarray:
         """[k, z] as the output delivers it now."""
+        x = context.get_discrete_state(self._x).get_value()
         if self._latency == 0.0:
             k = self._sample_here(context)
-            if k is not None and self.valid(k):
-                return np.concatenate(([float(k)], self.measure(context, k)))
-        return context.get_discrete_state(self._held).get_value()
-
-    def _new_sample(self, context: Context, previous: np.ndarray) -> np.ndarray:
-        k = sample_count(context.get_time(), self._rate)
-        if not self.valid(k):
-            return previous
-        return np.concatenate(([float(k)], self.measure(context, k)))
+            if k is not None:
+                d = self._draws_of(x, k)
+                if d[1]:
+                    return self._sample(context, k, d)
+        return x[: 1 + self._n].copy()
 
     def _store(self, context: Context, state) -> None:
-        previous = context.get_discrete_state(self._held).get_value()
-        state.get_mutable_vector(self._held).SetFromVector(self._new_sample(context, previous))
+        """Sample k (unless dropped; at its instant, the current one a consumer may already
+        have evaluated) into [k, z]; the draws of k and k + 1."""
+        x = context.get_discrete_state(self._x).get_value()
+        k = sample_count(context.get_time(), self._rate)
+        d = self._draws_of(x, k)
+        if not d[1]:
+            s = x[: 1 + self._n]
+        elif self._sample_here(context) == k:
+            s = self._current.Eval(context)
+        else:
+            s = self._sample(context, k, d)
+        state.get_mutable_vector(self._x).SetFromVector(np.concatenate((s, d, self._draw(k + 1))))
 
     def _store_pending(self, context: Context, state) -> None:
-        previous = context.get_discrete_state(self._pending).get_value()
-        state.get_mutable_vector(self._pending).SetFromVector(self._new_sample(context, previous))
+        """Sample k (unless dropped) into the pending [k, z]; the draws of k and k + 1."""
+        x = context.get_discrete_state(self._x).get_value()
+        k = sample_count(context.get_time(), self._rate)
+        d = self._draws_of(x, k)
+        if d[1]:
+            state.get_mutable_vector(self._pending).SetFromVector(self._sample(context, k, d))
+        draws = np.concatenate((d, self._draw(k + 1)))
+        state.get_mutable_vector(self._x).get_mutable_value()[1 + self._n :] = draws
 
     def _deliver(self, context: Context, state) -> None:
         pending = context.get_discrete_state(self._pending).get_value()
-        state.get_mutable_vector(self._held).SetFromVector(pending)
+        state.get_mutable_vector(self._x).get_mutable_value()[: 1 + self._n] = pending
 
     def declare_output(self, name: str, size: int, transform=None) -> None:
         """An output [k, transform(z)] (size 1 + ``size``) of the current measurement."""
 
         def calc(context: Context, out: BasicVector) -> None:
-            s = self.current(context)
+            s = self._current.Eval(context)
             out.SetFromVector(s if transform is None else np.concatenate((s[:1], transform(s[1:]))))
 
-        self.DeclareVectorOutputPort(name, 1 + size, calc)
+        self.DeclareVectorOutputPort(name, 1 + size, calc, {self._current.ticket()})

@@ -1,0 +1,143 @@
+"""Each sample's random draws are made once per run, and the outputs are those of commit 5ddfc47
+(which drew them again at each evaluation): the bench of tests/sensors/sensor_bench.py, run
+with the code of 5ddfc47, recorded its outputs in tests/sensors/data/."""
+
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sensor_bench
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, ZeroOrderHold
+
+from dqdrake.algebra import dq_from_pose
+from dqdrake.estimation import ImuModel
+from dqdrake.sensors import RigidBodyImu, rate_gyros, vicon
+from dqdrake.sensors.platform_sensors import ViconConfig
+from dqdrake.sensors.sampling import sample_count
+
+RECORDED = Path(__file__).parent / "data" / "sensor_outputs_5ddfc47.npz"
+
+
+@pytest.fixture
+def draws(monkeypatch):
+    """The seeds (seed, stream, k) of every generator made while it is in use."""
+    seeds = []
+    default_rng = np.random.default_rng
+
+    def recording(seed=None):
+        seeds.append(tuple(seed))
+        return default_rng(seed)
+
+    monkeypatch.setattr(np.random, "default_rng", recording)
+    return seeds
+
+
+def test_outputs_are_bit_identical_to_those_of_5ddfc47():
+    # Three runs from fresh default contexts of one diagram (at t = 0, between instants, at an
+    # instant): read before and after the instants' updates and in between, by holds, loggers
+    # and integrators.
+    recorded = np.load(RECORDED)
+    now = sensor_bench.record()
+    assert sorted(now) == sorted(recorded.files)
+    differ = [name for name in recorded.files if not np.array_equal(now[name], recorded[name])]
+    assert not differ, differ
+
+
+def test_each_sample_is_drawn_once_and_ahead_of_its_instant(draws):
+    diagram, logs = sensor_bench.build()
+    t_0 = 0.1237
+    sensor_bench.run(diagram, logs, t_0)
+    counts = Counter(draws)
+    sampled = {
+        name: diagram.GetSubsystemByName(name)
+        for name in ("gyros", "imu", "vicon", "vision", "body")
+    }
+    seen = {(s._seed, s._stream + d) for s in sampled.values() for d in (0, 7919)}
+    once = {seed: n for seed, n in counts.items() if seed[:2] in seen}
+    assert once and max(once.values()) == 1
+    drawn = set(once)
+    draws.clear()
+    for sensor in sampled.values():
+        rate = sensor._rate
+        first = sample_count(t_0, rate) + 1  # t_0 is no sample instant of these rates
+        last = sample_count(t_0 + sensor_bench.DURATION - 1e-12, rate)
+        taken = range(first, last + 2)  # the run's samples and the one after the end
+        noise = {(sensor._seed, sensor._stream, k) for k in taken if sensor.valid(k)}
+        assert {s for s in drawn if s[:2] == (sensor._seed, sensor._stream)} == noise
+        dropouts = {s for s in drawn if s[:2] == (sensor._seed, sensor._stream + 7919)}
+        # A sample in a dropout window is dropped without a draw.
+        windowed = {k for k in taken for a, b in sensor._windows if a <= sensor.sample_time(k) < b}
+        decided = {(sensor._seed, sensor._stream + 7919, k) for k in set(taken) - windowed}
+        assert dropouts == (decided if sensor._p_drop > 0.0 else set())
+
+
+def test_a_context_without_initialization_draws_on_the_spot_with_the_same_values(draws):
+    sensor = rate_gyros(seed=2, dropout_probability=0.3)
+    context = sensor.CreateDefaultContext()
+    sensor.get_input_port().FixValue(context, [0.1, 0.2, 0.3])
+    for k in range(1, 40):
+        context.SetTime((k - 1) / 100.0)
+        z = sensor.get_output_port().Eval(context)
+        if sensor.valid(k):
+            assert z[0] == k
+            np.testing.assert_array_equal(z[1:], sensor.measure(context, k))
+        else:
+            assert z[0] < k
+    assert len(draws) > 39
+
+
+def test_a_run_again_from_a_fresh_default_context_draws_the_same_samples_again(draws):
+    sensor = vicon(4, ViconConfig(rate_hz=50.0, dropout_probability=0.2))
+    builder = DiagramBuilder()
+    builder.AddSystem(sensor)
+    pose = builder.AddSystem(ConstantVectorSource(dq_from_pose([1.0, 0, 0, 0], r_I=[1, 2, 3])))
+    builder.Connect(pose.get_output_port(), sensor.get_input_port())
+    log = LogVectorOutput(sensor.GetOutputPort("pose_measurement"), builder, 0.01)
+    diagram = builder.Build()
+
+    def run():
+        simulator = Simulator(diagram)
+        simulator.AdvanceTo(1.0)
+        return log.FindLog(simulator.get_context()).data()
+
+    first = run()
+    first_draws = list(draws)
+    draws.clear()
+    assert np.array_equal(run(), first)
+    assert draws == first_draws
+
+
+def test_the_rigid_body_imu_draws_once_for_both_outputs(draws):
+    sensor = RigidBodyImu(ImuModel(), 100.0, 1e-3, np.zeros(3), 1e-3, np.zeros(3), seed=1)
+    context = sensor.CreateDefaultContext()
+    pose = dq_from_pose([1.0, 0, 0, 0], r_I=[0, 0, 0])
+    sensor.GetInputPort("pose").FixValue(context, pose)
+    sensor.GetInputPort("dual_velocity").FixValue(context, np.zeros(6))
+    sensor.GetInputPort("dual_acceleration").FixValue(context, np.zeros(6))
+    context.SetTime(0.105)
+    omega = sensor.GetOutputPort("gyro_measurement").Eval(context)
+    n = sensor.GetOutputPort("specific_force_measurement").Eval(context)
+    assert draws == [(1, 1, 11)]
+    eta = np.random.default_rng((1, 1, 11)).normal(size=6) * 1e-3
+    np.testing.assert_array_equal(omega, eta[:3])
+    n_true = sensor.specific_force(pose, np.zeros(6), np.zeros(6))
+    np.testing.assert_array_equal(n, n_true + eta[3:])
+
+
+def test_a_sample_read_at_its_instant_is_formed_once_for_the_reader_and_the_event(monkeypatch):
+    sensor = rate_gyros(seed=1)
+    formed = []
+    measure_with = sensor.measure_with
+    monkeypatch.setattr(sensor, "measure_with", lambda *a: formed.append(a[1]) or measure_with(*a))
+    builder = DiagramBuilder()
+    builder.AddSystem(sensor)
+    truth = builder.AddSystem(ConstantVectorSource([0.1, 0.2, 0.3]))
+    builder.Connect(truth.get_output_port(), sensor.get_input_port())
+    hold = builder.AddSystem(ZeroOrderHold(0.01, 4))  # a 100 Hz consumer
+    builder.Connect(sensor.get_output_port(), hold.get_input_port())
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(0.5)
+    assert formed == list(range(1, 51))
