@@ -14,10 +14,10 @@ import time
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
 
 from dqdrake.platform import PlatformInitialState, PlatformParameters, PlatformPlant
 from dqdrake.platform.plant import CR_AT_REST
+from dqdrake.systems import ConstantSource
 
 PARAMS = PlatformParameters(g=0.0)
 INITIAL = PlatformInitialState(
@@ -28,11 +28,16 @@ INITIAL = PlatformInitialState(
 GIMBAL_RATE = np.radians([1.0, -0.8, 0.6, -0.4])  # rad/s, above the 0.04 deg/s deadzone
 
 
-def run(time_step: float, config: SimulatorConfig, duration: float, servo: bool):
+def run(time_step: float, integration: str, config: SimulatorConfig, duration: float,
+        servo: bool):  # fmt: skip
     builder = DiagramBuilder()
-    platform = builder.AddSystem(PlatformPlant(PARAMS, "3dof", time_step, initial_state=INITIAL))
+    platform = builder.AddSystem(
+        PlatformPlant(PARAMS, "3dof", time_step, initial_state=INITIAL, integration=integration)
+    )
+    closed = builder.AddSystem(ConstantSource(np.zeros(12)))
+    builder.Connect(closed.get_output_port(), platform.GetInputPort("valve_command"))
     if servo:
-        rate = builder.AddSystem(ConstantVectorSource(GIMBAL_RATE))
+        rate = builder.AddSystem(ConstantSource(GIMBAL_RATE))
         builder.Connect(rate.get_output_port(), platform.GetInputPort("gimbal_rate_command"))
     diagram = builder.Build()
     plant = platform.model.plant
@@ -62,20 +67,21 @@ def main() -> None:
     args = parser.parse_args()
     reference = SimulatorConfig(integration_scheme="runge_kutta5", accuracy=1e-10,
                                 max_step_size=0.01, use_error_control=True)  # fmt: skip
-    cases = [("continuous, RK5, accuracy 1e-10", 0.0, reference)]
+    cases = [("continuous, RK5, accuracy 1e-10", 0.0, "continuous", reference)]
     for h in (1e-3, 2e-3):
-        cases.append((f"discrete (SAP), {1e3 * h:g} ms", h, SimulatorConfig()))
-    for scheme in ("runge_kutta2", "runge_kutta3", "runge_kutta5"):
-        for h in (1e-3, 2e-3, 4e-3):
+        cases.append((f"discrete (SAP), {1e3 * h:g} ms", h, "discrete", SimulatorConfig()))
+    for scheme in ("runge_kutta2", "runge_kutta3"):
+        for h in (1e-3, 2e-3, 5e-3):
             config = SimulatorConfig(integration_scheme=scheme, max_step_size=h,
                                      use_error_control=False)  # fmt: skip
-            cases.append((f"continuous, fixed-step {scheme}, {1e3 * h:g} ms", 0.0, config))
+            name = f"continuous, fixed-step {scheme}, {1e3 * h:g} ms"
+            cases.append((name, h, "continuous", config))
     for servo in (True, False):
         print(f"\n{'servoed gimbals' if servo else 'free gimbals'}, {args.duration:g} s")
         print(f"{'plant integration':<44} {'|dH|/|H|':>10} {'|dx|inf':>10} {'RTF':>7}")
         x_ref = None
-        for name, h, config in cases:
-            drift, x, rtf = run(h, config, args.duration, servo)
+        for name, h, integration, config in cases:
+            drift, x, rtf = run(h, integration, config, args.duration, servo)
             x_ref = x if x_ref is None else x_ref
             print(f"{name:<44} {drift:10.2e} {np.abs(x - x_ref).max():10.2e} {rtf:7.1f}")
 

@@ -34,13 +34,23 @@ def with_plant(s, integration: str, h: float, scheme: str = "runge_kutta3"):
 
 
 def settings(s) -> dict:
-    h = s.plant_time_step
+    """The scenario as shipped, the plant steps and integrations it could ship with, and the
+    reference: the continuous plant under RK3 at 0.5 ms (converged: 1 ms gives the same
+    metrics to well under the 1% asked, and RK3's error falls eightfold per halving)."""
     cases = {"shipped": s}
-    for step in (1e-3, 2e-3):
-        cases[f"discrete {1e3 * step:g} ms"] = with_plant(s, "discrete", step)
-        cases[f"continuous RK3 {1e3 * step:g} ms"] = with_plant(s, "continuous", step)
-    cases[f"reference/2: continuous RK3 {1e3 * h / 2:g} ms"] = with_plant(s, "continuous", h / 2)
-    cases[f"reference: continuous RK3 {1e3 * h / 4:g} ms"] = with_plant(s, "continuous", h / 4)
+    candidates = {
+        "discrete 1 ms": with_plant(s, "discrete", 1e-3),
+        "discrete 2 ms": with_plant(s, "discrete", 2e-3),
+        "continuous RK2 2 ms": with_plant(s, "continuous", 2e-3, "runge_kutta2"),
+        "continuous RK3 2 ms": with_plant(s, "continuous", 2e-3),
+        "reference/2: continuous RK3 1 ms": with_plant(s, "continuous", 1e-3),
+        "reference: continuous RK3 0.5 ms": with_plant(s, "continuous", 5e-4),
+    }
+    for name, candidate in candidates.items():
+        same = (candidate.plant_integration, candidate.plant_time_step, candidate.simulation) == (
+            s.plant_integration, s.plant_time_step, s.simulation)  # fmt: skip
+        if not same:
+            cases[name] = candidate
     return cases
 
 
@@ -58,13 +68,14 @@ def main() -> None:
     parser.add_argument("--only", default="")
     parser.add_argument("--duration", type=float, default=None)
     parser.add_argument("--out", type=Path, default=Path("plant_step_study.json"))
+    parser.add_argument("--skip", default="", help="comma-separated settings not to run")
     args = parser.parse_args()
     results = json.loads(args.out.read_text()) if args.out.is_file() else {}
     for path in sorted(SCENARIOS.glob(f"platform_*{args.only}*.yaml")):
         s = load_scenario(path)
         rows = results.setdefault(s.name, {})
         for name, scenario in settings(s).items():
-            if name in rows:
+            if name in rows or name in args.skip.split(","):
                 continue
             start = time.process_time()
             result = simulate(scenario, duration=args.duration)
@@ -76,7 +87,10 @@ def main() -> None:
             }
             args.out.write_text(json.dumps(results, indent=1))
             print(f"{s.name:<50} {name:<40} {rows[name]['cpu_s']:8.1f} s", flush=True)
-        reference = next(v for k, v in rows.items() if k.startswith("reference:"))["metrics"]
+        reference = next((v for k, v in rows.items() if k.startswith("reference:")), None)
+        if reference is None:
+            continue
+        reference = reference["metrics"]
         for name, row in rows.items():
             diff = relative_differences(row["metrics"], reference)
             worst = max(diff, key=diff.get) if diff else None

@@ -42,7 +42,8 @@ def bare_plant_rtf(scenario, duration: float = 10.0) -> float:
     """The scenario's MultibodyPlant alone at its initial state, integrated as the scenario
     integrates it, motor torques and forces zero."""
     builder = DiagramBuilder()
-    h = scenario.plant_time_step if scenario.plant_integration == "discrete" else 0.0
+    integration = getattr(scenario, "plant_integration", "discrete")
+    h = scenario.plant_time_step if integration == "discrete" else 0.0
     model = make_platform_plant(scenario.platform, scenario.configuration, h, builder,
                                 r_CR_OI_I=scenario.initial_state.r_CR_OI_I)  # fmt: skip
     diagram = builder.Build()
@@ -60,9 +61,11 @@ def bare_plant_rtf(scenario, duration: float = 10.0) -> float:
 def station_rtf(scenario, duration: float = 10.0) -> float:
     """The scenario's station fed fixed commands as the on-board computer sends them."""
     s = scenario
+    # (An older checkout, timed for comparison, has no plant_integration: its plant is discrete.)
+    integration = {"integration": s.plant_integration} if hasattr(s, "plant_integration") else {}
     station = PlatformStation(s.configuration, s.initial_state, s.sensors, s.platform,
                               s.plant_time_step, s.floor, s.thruster_health, seed=s.seed,
-                              start_time=s.start_time, integration=s.plant_integration)  # fmt: skip
+                              start_time=s.start_time, **integration)  # fmt: skip
     context = station.CreateDefaultContext()
     valves = np.zeros(12)
     valves[[0, 6, 9]] = [1.0, 1.0, 0.4]

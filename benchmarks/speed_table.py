@@ -10,6 +10,7 @@ ratios of the loop's and the station's to the bare plant's. Then the median cost
 call of each on-board component's core.
 
 Run: python benchmarks/speed_table.py [--duration S] [--only SUBSTRING] [--repeat N]
+[--scenarios DIR]
 """
 
 from __future__ import annotations
@@ -112,6 +113,20 @@ def component_medians(repeat: int) -> dict[str, float]:
     u = P @ (rng.uniform(0, 1, 12) * 1.5 * p.T_max)
     lp = ThrusterLp(p.thruster_directions, p.thruster_positions, 1.5 * p.T_max)
     programs = lp.programs()
+    clp_only = ThrusterLp(p.thruster_directions, p.thruster_positions, 1.5 * p.T_max,
+                          **({"max_pivots": 0} if hasattr(lp, "max_pivots") else {}))  # fmt: skip
+    recorded = np.load(HERE.parent / "tests/allocation/data/thruster_lp_sequence.npz")
+    sequence = list(zip(recorded["u"], recorded["q_SI"], strict=True))
+    warm = {"k": 0, "basis": getattr(lp, "default_basis", None)}
+
+    def warm_lp_step():
+        u_k, q_k = sequence[warm["k"] % len(sequence)]
+        warm["k"] += 1
+        if warm["basis"] is None:  # an older checkout, timed for comparison: Clp every time
+            lp.solve(u_k, q_k, programs)
+        else:
+            warm["basis"] = lp.solve(u_k, q_k, programs, warm["basis"]).basis
+
     cluster = Cluster.from_parameters(p)
     config = VscmgAllocation(operational=np.array([1.0, 1.0, 1.0, 0.0]))
     vscmg_state = (np.radians([183.25, 359.37, 124.90, 0]), np.array([188.2, 185.9, 187.6, 0.0]),
@@ -130,7 +145,12 @@ def component_medians(repeat: int) -> dict[str, float]:
         "inertia-free controller: terms, force, adaptation (100 Hz)": median_us(
             controller_step, repeat
         ),
-        "thruster LP solve, Clp (100 Hz)": median_us(lambda: lp.solve(u, q_SI, programs), repeat),
+        "thruster LP, warm, recorded 6.7.4 sequence (100 Hz)": median_us(
+            lambda: warm_lp_step(), repeat
+        ),
+        "thruster LP solve, Clp from scratch (100 Hz)": median_us(
+            lambda: clp_only.solve(u, q_SI, programs), repeat
+        ),
         "VSCMG allocation, VSCMG mode (100 Hz)": median_us(
             lambda: allocate(cluster, config, *vscmg_state), repeat
         ),
@@ -144,12 +164,14 @@ def main() -> None:
                         help="simulated seconds per scenario (0: the full runs)")  # fmt: skip
     parser.add_argument("--only", default="", help="only scenarios whose name contains this")
     parser.add_argument("--repeat", type=int, default=2000, help="calls per component median")
+    parser.add_argument("--scenarios", type=Path, default=SCENARIOS,
+                        help="the scenario folder (an older checkout's, to time it)")  # fmt: skip
     args = parser.parse_args()
     duration = args.duration or None
     columns = (("sim [s]", 8), ("CPU [s]", 8), ("RTF", 6), ("Python", 7), ("bare RTF", 9),
                ("ratio", 6), ("station", 8), ("ratio", 6))  # fmt: skip
     print(f"{'scenario':<52}" + "".join(f" {name:>{width}}" for name, width in columns))
-    for path in sorted(SCENARIOS.glob(f"*{args.only}*.yaml" if args.only else "*.yaml")):
+    for path in sorted(args.scenarios.glob(f"*{args.only}*.yaml" if args.only else "*.yaml")):
         name, simulated, cpu, rtf, share, plant, station = scenario_row(path, duration)
         row = f"{name:<52} {simulated:8.1f} {cpu:8.2f} {rtf:6.1f} {100 * share:6.0f}%"
         if plant is not None:

@@ -230,21 +230,27 @@ class PlatformPlant(Diagram):
         set_initial_plant_state(plant, initial_plant_state(model, initial))
 
         tau = np.asarray(p.valve_time_constants, float)
-        continuous = integration == "continuous" and time_step > 0.0
         if time_step == 0.0:
-            faults = builder.AddNamedSystem("valve_faults", ValveFaults(list(valve_faults)))
             valves = builder.AddNamedSystem("valves", FirstOrderLowPassFilter(tau))
-            builder.Connect(faults.get_output_port(), valves.get_input_port())
-        elif continuous:
-            faults = builder.AddNamedSystem("valve_faults", ValveFaults(list(valve_faults)))
-            step_inputs = builder.AddNamedSystem("valve_steps", ValveStepInputs(tau, time_step))
+            valves_in = valves.get_input_port()
+        elif integration == "continuous":
+            steps = builder.AddNamedSystem("valve_steps", ValveStepInputs(tau, time_step))
             valves = builder.AddNamedSystem("valves", make_held_valve_lag(tau, time_step))
-            builder.Connect(faults.get_output_port(), step_inputs.get_input_port())
-            builder.Connect(step_inputs.get_output_port(), valves.get_input_port())
+            builder.Connect(steps.get_output_port(), valves.get_input_port())
+            valves_in = steps.get_input_port()
         else:
-            faults = builder.AddNamedSystem("valve_faults", make_valve_faults(list(valve_faults)))
             valves = builder.AddNamedSystem("valves", make_valve_lag(tau, time_step))
-            builder.Connect(faults.get_output_port(), valves.get_input_port())
+            valves_in = valves.get_input_port()
+        # Stuck valves, if any (a library system needs a discrete plant: see ValveFaults).
+        valve_command = valves_in
+        if valve_faults:
+            library = integration == "discrete" and time_step > 0.0
+            faults = builder.AddNamedSystem(
+                "valve_faults",
+                make_valve_faults(list(valve_faults)) if library else ValveFaults(valve_faults),
+            )
+            builder.Connect(faults.get_output_port(), valves_in)
+            valve_command = faults.get_input_port()
         health = np.ones(12) if thruster_health is None else np.asarray(thruster_health, float)
         if health.shape != (12,) or np.any(health < 0.0):
             raise ValueError("thruster_health must be 12 non-negative factors")
@@ -304,7 +310,7 @@ class PlatformPlant(Diagram):
             accelerometer.get_body_accelerations_input_port(),
         )
 
-        builder.ExportInput(faults.get_input_port(), "valve_command")
+        builder.ExportInput(valve_command, "valve_command")
         builder.ExportInput(shaper.GetInputPort("gimbal_rate_command"), "gimbal_rate_command")
         builder.ExportInput(
             shaper.GetInputPort("wheel_acceleration_command"), "wheel_acceleration_command"
