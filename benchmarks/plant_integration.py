@@ -25,7 +25,7 @@ INITIAL = PlatformInitialState(
     gamma_deg=np.array([10.0, -20.0, 30.0, 0.0]),
     Omega_rpm=np.array([1500.0, 1600.0, 1700.0, 1800.0]),
 )
-GIMBAL_RATE = np.radians([1.0, -0.8, 0.6, -0.4])  # rad/s, above the 0.04 deg/s deadzone
+GIMBAL_RATE = np.radians([5.0, -6.0, 7.0, 0.0])  # rad/s, above the 4 deg/s deadzone
 
 
 def run(time_step: float, integration: str, config: SimulatorConfig, duration: float,
@@ -58,7 +58,9 @@ def run(time_step: float, integration: str, config: SimulatorConfig, duration: f
     cpu = time.process_time() - start
     h1 = plant.CalcSpatialMomentumInWorldAboutPoint(plant_context, CR).rotational()
     x = plant.GetPositionsAndVelocities(plant_context).copy()
-    return np.linalg.norm(h1 - h0) / np.linalg.norm(h0), x, duration / cpu
+    gamma = platform.GetOutputPort("gamma").Eval(platform.GetMyContextFromRoot(context))
+    turned = np.degrees(np.abs(gamma - np.radians(INITIAL.gamma_deg))).max()
+    return np.linalg.norm(h1 - h0) / np.linalg.norm(h0), x, duration / cpu, turned
 
 
 def main() -> None:
@@ -70,20 +72,22 @@ def main() -> None:
     cases = [("continuous, RK5, accuracy 1e-10", 0.0, "continuous", reference)]
     for h in (1e-3, 2e-3):
         cases.append((f"discrete (SAP), {1e3 * h:g} ms", h, "discrete", SimulatorConfig()))
-    for scheme in ("runge_kutta2", "runge_kutta3"):
-        for h in (1e-3, 2e-3, 5e-3):
+    for scheme, steps in (("runge_kutta2", (2e-3, 5e-3)), ("runge_kutta3", (2e-3,))):
+        for h in steps:
             config = SimulatorConfig(integration_scheme=scheme, max_step_size=h,
                                      use_error_control=False)  # fmt: skip
             name = f"continuous, fixed-step {scheme}, {1e3 * h:g} ms"
             cases.append((name, h, "continuous", config))
     for servo in (True, False):
         print(f"\n{'servoed gimbals' if servo else 'free gimbals'}, {args.duration:g} s")
-        print(f"{'plant integration':<44} {'|dH|/|H|':>10} {'|dx|inf':>10} {'RTF':>7}")
+        print(f"{'plant integration':<44} {'|dH|/|H|':>10} {'|dx|inf':>10} {'RTF':>7} "
+              f"{'gimbal turn [deg]':>17}")  # fmt: skip
         x_ref = None
         for name, h, integration, config in cases:
-            drift, x, rtf = run(h, integration, config, args.duration, servo)
+            drift, x, rtf, turned = run(h, integration, config, args.duration, servo)
             x_ref = x if x_ref is None else x_ref
-            print(f"{name:<44} {drift:10.2e} {np.abs(x - x_ref).max():10.2e} {rtf:7.1f}")
+            print(f"{name:<44} {drift:10.2e} {np.abs(x - x_ref).max():10.2e} {rtf:7.1f} "
+                  f"{turned:17.1f}", flush=True)  # fmt: skip
 
 
 if __name__ == "__main__":
