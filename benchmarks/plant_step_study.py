@@ -63,6 +63,25 @@ def relative_differences(metrics: dict, reference: dict) -> dict:
     return out
 
 
+def markdown(results: dict, shipped: dict) -> str:
+    """Per scenario: the largest relative difference of any metric from the reference, at the
+    setting it ships with and at the others run (``shipped``: scenario -> setting name)."""
+    lines = ["| scenario | setting | worst metric difference from the reference | metric |",
+             "|---|---|---|---|"]  # fmt: skip
+    for scenario, rows in results.items():
+        reference = next((v for k, v in rows.items() if k.startswith("reference:")), None)
+        if reference is None:
+            continue
+        for name, row in rows.items():
+            if name.startswith("reference:"):
+                continue
+            diff = relative_differences(row["metrics"], reference["metrics"])
+            worst = max(diff, key=diff.get)
+            label = f"**{name}** (shipped)" if name == shipped.get(scenario) else name
+            lines.append(f"| `{scenario}` | {label} | {100 * diff[worst]:.3f}% | `{worst}` |")
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="")

@@ -74,6 +74,17 @@ def test_the_scenarios_carry_the_seeds_numbers():
         ),
         # CR's height is the initial state's, not a parameter of its own.
         ("seed: 1\n", "seed: 1\nplatform: {cr_height: -1.2}\n", "unknown key 'platform.cr_height'"),
+        (
+            "plant_time_step: 0.002",
+            "plant_time_step: 0.002\nplant_integration: implicit",
+            "plant_integration must be one of discrete, continuous",
+        ),
+        # A continuous plant is integrated at most one plant step at a time.
+        (
+            "plant_time_step: 0.002",
+            "plant_time_step: 0.002\nplant_integration: continuous",
+            r"simulation\.max_step must be at most plant_time_step \(0\.002 s\)",
+        ),
     ],
 )
 def test_bad_fields_are_named(old, new, message):
