@@ -129,9 +129,7 @@ def test_the_library_step_fractions_are_the_pwm_systems_on_a_recorded_sequence()
     rows = 0.7 * (1 + np.sin(2 * np.pi * 1.7 * t + rng.uniform(0, 6, 12))) * T_MAX
     rows = np.clip(rows + rng.normal(0.0, 0.05, rows.shape), 0.0, None)
     builder = DiagramBuilder()
-    source = builder.AddSystem(
-        TrajectorySource(PiecewisePolynomial.ZeroOrderHold(t[:, 0], rows.T))
-    )
+    source = builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(t[:, 0], rows.T)))
     pwm = builder.AddSystem(PwmSchmitt(T_MAX, step=h))
     fractions = builder.AddSystem(make_pwm_step_fractions(T_MAX, 0.1, 0.075, 10.0, h))
     inputs = builder.AddSystem(Multiplexer([12, 25]))
