@@ -67,14 +67,14 @@ actuators: !VscmgAllocation
   spin_up_acceleration: 9.42       # 1800 rpm in 20 s
 transients: [[20.0, 35.0], [42.0, 56.0], [68.0, 82.0], [92.0, 106.0]]
 estimation_settle: 20.0
-# The plant continuous under a fixed-step RK2 at 2 ms: the cluster's momentum drifts
-# 1e-10 over 200 s, where the 1 ms discrete plant's drifts 4.5e-5 (benchmarks/
+# The plant continuous under a fixed-step RK3 at 2 ms: the cluster's momentum drifts
+# 1.3e-10 over 200 s, where the 1 ms discrete plant's drifts 1.1e-3 (benchmarks/
 # plant_integration.py); the metrics against a converged run: README, "The plant's step".
 plant_integration: continuous
 plant_time_step: 0.002
 simulation:
   duration: 104.0                  # to 120 s
-  integrator: runge_kutta2
+  integrator: runge_kutta3
   max_step: 0.002
   fixed_step: true
   log_period: 0.02

@@ -45,14 +45,14 @@ actuators: !VscmgAllocation
   operational: [1, 1, 1, 0]
   deadzone_compensation_deg_s: 4.0
 transients: [[0.0, 60.0]]        # the 8.7 deg initial yaw error falls by e in about 20 s
-# The plant continuous under a fixed-step RK2 at 2 ms: the cluster's momentum drifts
-# 1e-10 over 200 s, where the 1 ms discrete plant's drifts 4.5e-5 (benchmarks/
+# The plant continuous under a fixed-step RK3 at 2 ms: the cluster's momentum drifts
+# 1.3e-10 over 200 s, where the 1 ms discrete plant's drifts 1.1e-3 (benchmarks/
 # plant_integration.py); the metrics against a converged run: README, "The plant's step".
 plant_integration: continuous
 plant_time_step: 0.002
 simulation:
   duration: 200.0
-  integrator: runge_kutta2
+  integrator: runge_kutta3
   max_step: 0.002
   fixed_step: true
   log_period: 0.02
