@@ -84,13 +84,14 @@ def markdown(results: dict, shipped: dict) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", default="")
+    parser.add_argument("--only", default="", help="a scenario file name, or a substring")
     parser.add_argument("--duration", type=float, default=None)
     parser.add_argument("--out", type=Path, default=Path("plant_step_study.json"))
     parser.add_argument("--skip", default="", help="comma-separated settings not to run")
     args = parser.parse_args()
     results = json.loads(args.out.read_text()) if args.out.is_file() else {}
-    for path in sorted(SCENARIOS.glob(f"platform_*{args.only}*.yaml")):
+    pattern = args.only if args.only.endswith(".yaml") else f"platform_*{args.only}*.yaml"
+    for path in sorted(SCENARIOS.glob(pattern)):
         s = load_scenario(path)
         rows = results.setdefault(s.name, {})
         for name, scenario in settings(s).items():
