@@ -131,9 +131,7 @@ class PwmSchmitt(LeafSystem):
         self.DeclareVectorOutputPort(
             "period_state",
             2 * N_THRUSTERS + 1,
-            lambda context, out: out.SetFromVector(
-                np.append(self._state(context)[: 2 * N_THRUSTERS], self._state(context)[-1])
-            ),
+            self._calc_period_state,
             prerequisites_of_calc=state,
         )
 
@@ -147,6 +145,10 @@ class PwmSchmitt(LeafSystem):
 
     def _state(self, context: Context) -> np.ndarray:
         return context.get_discrete_state(self._x).get_value()
+
+    def _calc_period_state(self, context: Context, output: BasicVector) -> None:
+        x = self._state(context)
+        output.SetFromVector(np.append(x[: 2 * N_THRUSTERS], x[-1]))
 
     def _close_times(self, x: np.ndarray) -> np.ndarray:
         return x[-1] + x[N_THRUSTERS : 2 * N_THRUSTERS] * self._P
