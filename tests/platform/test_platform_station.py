@@ -136,9 +136,6 @@ def test_kinematics_outputs_that_rotate_velocities_into_S_depend_on_the_poses(ou
     velocities[S] = SpatialVelocity(np.array([0.1, -0.2, 0.3]), np.array([1.0, 2.0, 3.0]))
     port = kinematics.GetInputPort("body_spatial_velocities")
     port.FixValue(context, AbstractValue.Make(velocities))
-    kinematics.GetInputPort("state").FixValue(
-        context, np.zeros(model.plant.num_positions() + model.plant.num_velocities())
-    )
 
     def with_yaw(yaw: float) -> np.ndarray:
         poses = [RigidTransform() for _ in range(n_bodies)]

@@ -186,6 +186,21 @@ def test_butterworth_gain_at_dc_and_at_the_cutoff(frequency, gain):
         assert gain * np.cos(np.pi / 10) - 0.01 < amplitude < gain + 0.01, amplitude
 
 
+@pytest.mark.parametrize(
+    "order, cutoff_hz, rate_hz",
+    [(4, 10.0, 100.0), (1, 1.0, 10.0), (3, 40.0, 100.0), (6, 20.0, 250.0)],
+)
+def test_butterworth_design_is_scipy_signals(order, cutoff_hz, rate_hz):
+    # The reference: scipy.signal's design and its controllable canonical form, bit for bit
+    # (the IMU's filtered outputs stay those of the runs before).
+    scipy_signal = pytest.importorskip("scipy.signal")
+    b, a = scipy_signal.butter(order, cutoff_hz, fs=rate_hz)
+    A, B, C, D = scipy_signal.tf2ss(b, a)
+    lowpass = butterworth(order, cutoff_hz, rate_hz, 1)
+    for ours, theirs in ((lowpass.A(), A), (lowpass.B(), B), (lowpass.C(), C), (lowpass.D(), D)):
+        np.testing.assert_array_equal(ours, theirs)
+
+
 def test_imu_filters_start_in_steady_state_and_pass_dc():
     imu = CrossbowImu(ImuConfig(gyro_sigma_deg_s=0.0, accel_sigma=0.0), seed=1)
     q = quat_exp(np.array([0.1, 0.0, 0.2]))

@@ -1,6 +1,7 @@
 """Each sample's random draws are made once per run, and the outputs are those of commit 5ddfc47
-(which drew them again at each evaluation): the bench of tests/sensors/sensor_bench.py, run
-with the code of 5ddfc47, recorded its outputs in tests/sensors/data/."""
+(which drew them again at each evaluation), to the last bits in which numpy releases differ:
+the bench of tests/sensors/sensor_bench.py, run with the code of 5ddfc47, recorded its outputs
+in tests/sensors/data/."""
 
 from collections import Counter
 from pathlib import Path
@@ -35,14 +36,21 @@ def draws(monkeypatch):
     return seeds
 
 
-def test_outputs_are_bit_identical_to_those_of_5ddfc47():
+def test_outputs_are_those_of_5ddfc47():
     # Three runs from fresh default contexts of one diagram (at t = 0, between instants, at an
     # instant): read before and after the instants' updates and in between, by holds, loggers
-    # and integrators.
+    # and integrators. To 1e-12, relative and absolute (a sample index k differs by 1 or more,
+    # a redrawn or misplaced sample by the noise's sigma): numpy releases differ in the last
+    # bits of their arithmetic (numpy 2.4.6 by up to 2e-15).
     recorded = np.load(RECORDED)
     now = sensor_bench.record()
     assert sorted(now) == sorted(recorded.files)
-    differ = [name for name in recorded.files if not np.array_equal(now[name], recorded[name])]
+    differ = [
+        name
+        for name in recorded.files
+        if now[name].shape != recorded[name].shape
+        or not np.allclose(now[name], recorded[name], rtol=1e-12, atol=1e-12, equal_nan=True)
+    ]
     assert not differ, differ
 
 

@@ -6,8 +6,9 @@ from __future__ import annotations
 import dataclasses as dc
 
 import numpy as np
+from pydrake.common.value import Value
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem, ValueProducer
 from pydrake.systems.primitives import FirstOrderLowPassFilter, Gain, MatrixGain, Multiplexer
 from pydrake.systems.sensors import Accelerometer, Gyroscope
 
@@ -42,13 +43,12 @@ INTEGRATIONS = ("discrete", "continuous")
 
 
 class PlatformKinematics(LeafSystem):
-    """The platform's state in the seed's variables.
+    """The upper stage's attitude and the platform's translation in the seed's variables.
 
     .. pydrake_system::
 
         name: PlatformKinematics
         input_ports:
-        - state
         - body_poses
         - body_spatial_velocities
         output_ports:
@@ -56,82 +56,80 @@ class PlatformKinematics(LeafSystem):
         - omega_SI_S
         - r_CR_OI_I
         - v_CR_I_I
-        - psi_L
-        - gamma
-        - gamma_dot
-        - Omega
         - pose
         - dual_velocity
 
     q_SI (4, scalar first: the quaternion of R_I<-S), omega^S_S/I (3), r^I_CR/OI and v^I_CR/I (3
-    each), the lower stage's yaw psi_L (1, Eq. 207), gimbal angles and rates and wheel speeds (4
-    each, rad and rad/s); ``pose`` q_SI as a dual quaternion with r^I_CR/OI (8) and
-    ``dual_velocity`` w^S_S/I = [omega^S_S/I, R_S<-I v^I_CR/I] (6), the filters' truth.
+    each); ``pose`` q_SI as a dual quaternion with r^I_CR/OI (8) and ``dual_velocity``
+    w^S_S/I = [omega^S_S/I, R_S<-I v^I_CR/I] (6), the filters' truth. All six are slices of
+    one cache entry, evaluated once per time and plant state whichever output is asked first.
     """
 
     def __init__(self, model: PlatformModel) -> None:
         super().__init__()
         plant = model.plant
-        n = plant.num_positions() + plant.num_velocities()
-        self._nq = plant.num_positions()
         self._S, self._L = int(model.upper_stage.index()), int(model.lower_stage.index())
-        self._x = self.DeclareVectorInputPort("state", n)
         self._poses = self.DeclareAbstractInputPort(
             "body_poses", plant.get_body_poses_output_port().Allocate()
         )
         self._velocities = self.DeclareAbstractInputPort(
             "body_spatial_velocities", plant.get_body_spatial_velocities_output_port().Allocate()
         )
-        self._gq = [j.position_start() for j in model.gimbal_joints]
-        self._gv = [self._nq + j.velocity_start() for j in model.gimbal_joints]
-        self._wv = [self._nq + j.velocity_start() for j in model.wheel_joints]
-        floor = plant.GetJointByName("floor")
-        self._psi = floor.position_start() + 2 if model.has_floor else None
-
-        def out(name, size, calc, *ports):
+        # omega^S and w^S are the world-frame velocities rotated into S: poses and velocities.
+        self._all = self.DeclareCacheEntry(
+            "q_SI, omega_SI_S, r_CR_OI_I, v_CR_I_I, pose, dual_velocity",
+            ValueProducer(
+                allocate=lambda: Value[object](np.zeros(_SIZE)),
+                calc=lambda c, v: v.set_value(self._calc_all(c)),
+            ),
+            {self._poses.ticket(), self._velocities.ticket()},
+        )
+        for name, size in _SIZES.items():
+            cut = slice(_START[name], _START[name] + size)
             self.DeclareVectorOutputPort(
                 name,
                 size,
-                lambda context, o: o.SetFromVector(calc(context)),
-                prerequisites_of_calc={port.ticket() for port in ports},
+                lambda context, out, cut=cut: out.SetFromVector(self._all.Eval(context)[cut]),
+                prerequisites_of_calc={self._all.ticket()},
             )
 
-        poses, velocities = self._poses, self._velocities
-        out("q_SI", 4, lambda c: rotation_to_quat(self._R_IS(c)), poses)
-        # omega^S and w^S are the world-frame velocities rotated into S: poses and velocities.
-        out(
-            "omega_SI_S",
-            3,
-            lambda c: self._R_IS(c).T @ self._velocities.Eval(c)[self._S].rotational(),
-            poses,
-            velocities,
-        )
-        out("r_CR_OI_I", 3, lambda c: self._poses.Eval(c)[self._L].translation(), poses)
-        out("v_CR_I_I", 3, lambda c: velocities.Eval(c)[self._L].translational(), velocities)
-        out("psi_L", 1, lambda c: self._psi_L(c), self._x)
-        out("gamma", N_VSCMG, lambda c: self._x.Eval(c)[self._gq], self._x)
-        out("gamma_dot", N_VSCMG, lambda c: self._x.Eval(c)[self._gv], self._x)
-        out("Omega", N_VSCMG, lambda c: self._x.Eval(c)[self._wv], self._x)
-        out("pose", 8, self._pose, poses)
-        out("dual_velocity", 6, self._dual_velocity, poses, velocities)
+    def _calc_all(self, context: Context) -> np.ndarray:
+        poses, V = self._poses.Eval(context), self._velocities.Eval(context)
+        R_IS = poses[self._S].rotation().matrix()
+        q_SI = rotation_to_quat(R_IS)
+        r_I = poses[self._L].translation()
+        omega_S = R_IS.T @ V[self._S].rotational()
+        v_I = V[self._L].translational()
+        pose = dq_from_pose(q_SI, r_I=r_I)
+        return np.concatenate((q_SI, omega_S, r_I, v_I, pose, omega_S, R_IS.T @ v_I))
 
-    def _pose(self, context: Context) -> np.ndarray:
-        X_IS = self._poses.Eval(context)[self._S]
-        q_SI = rotation_to_quat(X_IS.rotation().matrix())
-        return dq_from_pose(q_SI, r_I=self._poses.Eval(context)[self._L].translation())
 
-    def _dual_velocity(self, context: Context) -> np.ndarray:
-        R_IS = self._R_IS(context)
-        V = self._velocities.Eval(context)
-        return np.concatenate(
-            (R_IS.T @ V[self._S].rotational(), R_IS.T @ V[self._L].translational())
-        )
+_SIZES = {"q_SI": 4, "omega_SI_S": 3, "r_CR_OI_I": 3, "v_CR_I_I": 3, "pose": 8,
+          "dual_velocity": 6}  # fmt: skip
+_START = dict(zip(_SIZES, np.cumsum([0, *_SIZES.values()])[:-1].tolist(), strict=True))
+_SIZE = sum(_SIZES.values())
 
-    def _R_IS(self, context: Context) -> np.ndarray:
-        return self._poses.Eval(context)[self._S].rotation().matrix()
 
-    def _psi_L(self, context: Context) -> np.ndarray:
-        return np.array([self._x.Eval(context)[self._psi] if self._psi is not None else 0.0])
+def state_selectors(model: PlatformModel) -> dict[str, MatrixGain]:
+    """MatrixGains picking the lower stage's yaw psi_L (1, Eq. 207; 0 without a floor joint),
+    the gimbal angles gamma, their rates gamma_dot and the wheel speeds Omega (4 each, rad and
+    rad/s) out of the plant's state [q; v]."""
+    plant = model.plant
+    nq = plant.num_positions()
+    n = nq + plant.num_velocities()
+    rows = {
+        "psi_L": [plant.GetJointByName("floor").position_start() + 2] if model.has_floor else [],
+        "gamma": [j.position_start() for j in model.gimbal_joints],
+        "gamma_dot": [nq + j.velocity_start() for j in model.gimbal_joints],
+        "Omega": [nq + j.velocity_start() for j in model.wheel_joints],
+    }
+    selectors = {}
+    for name, picked in rows.items():
+        D = np.zeros((1 if name == "psi_L" else N_VSCMG, n))
+        for row, column in enumerate(picked):
+            D[row, column] = 1.0
+        selectors[name] = MatrixGain(D)
+    return selectors
 
 
 class PlatformPlant(Diagram):
@@ -288,7 +286,6 @@ class PlatformPlant(Diagram):
             )
 
         kinematics = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
-        builder.Connect(plant.get_state_output_port(), kinematics.GetInputPort("state"))
         builder.Connect(plant.get_body_poses_output_port(), kinematics.GetInputPort("body_poses"))
         builder.Connect(
             plant.get_body_spatial_velocities_output_port(),
@@ -315,8 +312,13 @@ class PlatformPlant(Diagram):
         builder.ExportInput(
             shaper.GetInputPort("wheel_acceleration_command"), "wheel_acceleration_command"
         )
-        for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "psi_L", "gamma",
-                     "gamma_dot", "Omega", "pose", "dual_velocity"):  # fmt: skip
+        for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I"):
+            builder.ExportOutput(kinematics.GetOutputPort(name), name)
+        for name, selector in state_selectors(model).items():
+            builder.AddNamedSystem(name, selector)
+            builder.Connect(plant.get_state_output_port(), selector.get_input_port())
+            builder.ExportOutput(selector.get_output_port(), name)
+        for name in ("pose", "dual_velocity"):
             builder.ExportOutput(kinematics.GetOutputPort(name), name)
         builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_acceleration")
         builder.ExportOutput(gyroscope.get_measurement_output_port(), "imu_angular_velocity")

@@ -39,6 +39,27 @@ COMMANDS = ("valve_command", "gimbal_rate_command", "wheel_acceleration_command"
 TRUTH = ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "psi_L", "gamma", "gamma_dot", "Omega",
          "pose", "dual_velocity", "thrust", "thruster_force_torque_S",
          "gimbal_rate_command_applied", "state", "query_object")  # fmt: skip
+# Each sensor of the station and the measurement ports it gives.
+SENSOR_PORTS = {
+    "imu": ("imu_angular_velocity_measurement", "imu_attitude_measurement",
+            "imu_specific_force_measurement"),
+    "rate_gyros": ("gyro_measurement",),
+    "vicon": ("vicon_pose_measurement", "vicon_attitude_position_measurement"),
+    "vision": ("vision_pose_measurement", "vision_attitude_position_measurement"),
+    "gamma_sensor": ("gamma_measurement",),
+    "Omega_sensor": ("Omega_measurement",),
+}  # fmt: skip
+MEASUREMENTS = tuple(port for ports in SENSOR_PORTS.values() for port in ports)
+
+
+def sensors_for(measurements) -> set[str]:
+    """The sensors giving ``measurements`` (port names; None: every sensor)."""
+    if measurements is None:
+        return set(SENSOR_PORTS)
+    unknown = sorted(set(measurements) - set(MEASUREMENTS))
+    if unknown:
+        raise ValueError(f"unknown measurement ports {unknown}; the station has {MEASUREMENTS}")
+    return {name for name, ports in SENSOR_PORTS.items() if set(ports) & set(measurements)}
 
 
 @dc.dataclass
@@ -168,7 +189,9 @@ class PlatformStation(Diagram):
     the plant and the servo hold it (:class:`PlatformPlant`), and the IMU's filters start in
     the steady state of the sample taken then. ``operational``: the VSCMG units that take
     commands (the others are held by their servo, and their encoders and Hall sensors read
-    exactly).
+    exactly). ``measurements``: the measurement ports to give (None: every sensor's); a sensor
+    none of whose ports is asked for is not built, so it costs nothing (its noise stream is
+    its own: the others' noise does not change).
     """
 
     def __init__(
@@ -186,8 +209,10 @@ class PlatformStation(Diagram):
         servo: ServoGains | None = None,
         valve_faults: list[ValveFault] = (),
         integration: str = "discrete",
+        measurements=None,
     ) -> None:
         super().__init__()
+        built = sensors_for(measurements)
         sensors = sensors or PlatformSensorsConfig()
         parameters = parameters or PlatformParameters()
         builder = DiagramBuilder()
@@ -212,18 +237,21 @@ class PlatformStation(Diagram):
         for name in TRUTH:
             builder.ExportOutput(plant.GetOutputPort(name), name)
 
-        imu = builder.AddNamedSystem("imu", CrossbowImu(sensors.imu, parameters.g, seed=seed))
-        for port, source in (("q_SI", "q_SI"), ("omega_SI_S", "omega_SI_S"),
-                             ("acceleration_A_S", "imu_acceleration")):  # fmt: skip
-            builder.Connect(plant.GetOutputPort(source), imu.GetInputPort(port))
-        for port in ("angular_velocity", "attitude", "specific_force"):
-            builder.ExportOutput(
-                imu.GetOutputPort(f"{port}_measurement"), f"imu_{port}_measurement"
-            )
+        imu = None
+        if "imu" in built:
+            imu = builder.AddNamedSystem("imu", CrossbowImu(sensors.imu, parameters.g, seed=seed))
+            for port, source in (("q_SI", "q_SI"), ("omega_SI_S", "omega_SI_S"),
+                                 ("acceleration_A_S", "imu_acceleration")):  # fmt: skip
+                builder.Connect(plant.GetOutputPort(source), imu.GetInputPort(port))
+            for port in ("angular_velocity", "attitude", "specific_force"):
+                builder.ExportOutput(
+                    imu.GetOutputPort(f"{port}_measurement"), f"imu_{port}_measurement"
+                )
 
-        gyros = builder.AddNamedSystem("rate_gyros", rate_gyros(seed, sensors.rate_gyros))
-        builder.Connect(plant.GetOutputPort("omega_SI_S"), gyros.get_input_port())
-        builder.ExportOutput(gyros.get_output_port(), "gyro_measurement")
+        if "rate_gyros" in built:
+            gyros = builder.AddNamedSystem("rate_gyros", rate_gyros(seed, sensors.rate_gyros))
+            builder.Connect(plant.GetOutputPort("omega_SI_S"), gyros.get_input_port())
+            builder.ExportOutput(gyros.get_output_port(), "gyro_measurement")
 
         target = builder.AddNamedSystem("target", PlatformReference(target_profile(sensors.vision)))
         relative = builder.AddNamedSystem("relative_pose", RelativePose())
@@ -236,6 +264,8 @@ class PlatformStation(Diagram):
             ("vicon", vicon(seed, sensors.vicon), plant.GetOutputPort("pose")),
             ("vision", vision(seed, sensors.vision), relative.GetOutputPort("pose")),
         ):
+            if name not in built:
+                continue
             builder.AddNamedSystem(name, camera)
             builder.Connect(truth, camera.get_input_port())
             for port in ("pose", "attitude_position"):
@@ -246,6 +276,8 @@ class PlatformStation(Diagram):
         encoders = ("gamma", gimbal_encoders, DEG * sensors.encoder_sigma_deg)
         hall = ("Omega", hall_sensors, RPM * sensors.hall_sigma_rpm)
         for port, make, sigma in (encoders, hall):
+            if f"{port}_sensor" not in built:
+                continue
             sensor = builder.AddNamedSystem(f"{port}_sensor", make(seed=seed, sigma=sigma * on))
             builder.Connect(plant.GetOutputPort(port), sensor.get_input_port())
             builder.ExportOutput(sensor.get_output_port(), f"{port}_measurement")
@@ -253,6 +285,8 @@ class PlatformStation(Diagram):
 
         # The IMU's filters start in the steady state of the sample taken at the start: that
         # sample, from the station initialised at start_time, made their default state.
+        if imu is None:
+            return
         context = self.CreateDefaultContext()
         context.SetTime(start_time)
         self.ExecuteInitializationEvents(context)

@@ -12,7 +12,6 @@ what a platform scenario's ``sensors`` section holds: angles in degrees, as in t
 import dataclasses as dc
 
 import numpy as np
-import scipy.signal
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, LinearSystem, Multiplexer
 
@@ -224,13 +223,31 @@ class ImuSamples(SampledSensor):
         )
 
 
-def butterworth(order: int, cutoff_hz: float, rate_hz: float, channels: int) -> LinearSystem:
-    """A discrete Butterworth low-pass filter on each of ``channels`` signals, designed with
-    scipy.signal and run as a Drake LinearSystem at ``rate_hz`` (y = C x + D u)."""
+def butterworth_coefficients(order: int, cutoff_hz: float, rate_hz: float):
+    """(b, a): the digital Butterworth low-pass filter of ``order`` with its -3 dB point at
+    ``cutoff_hz``, by the bilinear transform of the analog prototype with the cutoff
+    prewarped (DC gain 1), as ``scipy.signal.butter(order, cutoff_hz, fs=rate_hz)`` designs it
+    (the test checks that it does)."""
     if not 0.0 < cutoff_hz < rate_hz / 2.0:
         raise ValueError(f"cutoff_hz must be in (0, {rate_hz / 2}) (Nyquist), got {cutoff_hz}")
-    b, a = scipy.signal.butter(order, cutoff_hz, fs=rate_hz)  # digital, normalised to DC gain 1
-    A, B, C, D = scipy.signal.tf2ss(b, a)
+    m = np.arange(1 - order, order, 2)
+    p = -np.exp(1j * np.pi * m / (2 * order))  # the analog prototype's poles
+    warped = 4.0 * np.tan(np.pi * (2.0 * cutoff_hz / rate_hz) / 2.0)  # prewarped, sample rate 2
+    p = warped * p
+    p_d = (4.0 + p) / (4.0 - p)  # the bilinear transform; every zero at z = -1
+    gain = warped**order * np.real(1.0 / np.prod(4.0 - p))
+    return gain * np.poly(-np.ones(order)), np.real(np.poly(p_d))
+
+
+def butterworth(order: int, cutoff_hz: float, rate_hz: float, channels: int) -> LinearSystem:
+    """A discrete Butterworth low-pass filter (:func:`butterworth_coefficients`) on each of
+    ``channels`` signals, in controllable canonical form, run as a Drake LinearSystem at
+    ``rate_hz`` (y = C x + D u)."""
+    b, a = butterworth_coefficients(order, cutoff_hz, rate_hz)
+    A = np.vstack((-a[1:], np.eye(order - 1, order)))
+    B = np.eye(order, 1)
+    C = (b[1:] - a[1:] * b[0]).reshape(1, order)
+    D = np.array([[b[0]]])
     I = np.eye(channels)
     return LinearSystem(
         np.kron(I, A), np.kron(I, B), np.kron(I, C), np.kron(I, D), time_period=1.0 / rate_hz

@@ -42,9 +42,9 @@ class RunMonitor(LeafSystem):
 
     def _check(self, context: Context) -> EventStatus:
         values = {name: port.Eval(context) for name, port in self._ports.items()}
-        for name, value in values.items():
-            if not np.all(np.isfinite(value)):
-                return EventStatus.ReachedTermination(self, f"non-finite {name}")
+        if values and not np.isfinite(np.concatenate(list(values.values()))).all():
+            name = next(n for n, value in values.items() if not np.isfinite(value).all())
+            return EventStatus.ReachedTermination(self, f"non-finite {name}")
         if self._stop is not None:
             reason = self._stop(values, context.get_time())
             if reason is not None:

@@ -36,8 +36,9 @@ FLIGHT_LOGS = ("pose_covariance", "pose_estimate", "dual_velocity_estimate",
                "thrust_command", "lp_status", "duty_cycle")  # fmt: skip
 
 
-def make_station(s: PlatformScenario) -> PlatformStation:
-    """The scenario's station, starting at its initial state at its start time."""
+def make_station(s: PlatformScenario, measurements=None) -> PlatformStation:
+    """The scenario's station, starting at its initial state at its start time, with the
+    sensors giving ``measurements`` (None: every sensor)."""
     return PlatformStation(
         s.configuration,
         s.initial_state,
@@ -50,6 +51,7 @@ def make_station(s: PlatformScenario) -> PlatformStation:
         s.seed,
         s.start_time,
         integration=s.plant_integration,
+        measurements=measurements,
     )
 
 
@@ -80,8 +82,9 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     default context starts the run at the scenario's initial state."""
     validate_platform(s)
     builder = DiagramBuilder()
-    station = builder.AddNamedSystem("station", make_station(s))
-    flight = builder.AddNamedSystem("flight_computer", make_flight_computer(s))
+    flight = make_flight_computer(s)
+    station = builder.AddNamedSystem("station", make_station(s, flight.measurements))
+    builder.AddNamedSystem("flight_computer", flight)
     reference = builder.AddNamedSystem("reference", PlatformReference(s.reference))
     connect_by_name(builder, station, flight, flight.measurements)
     for port in ("pose", "dual_velocity", "dual_acceleration"):
