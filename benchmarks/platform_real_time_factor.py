@@ -3,9 +3,9 @@ measured against, each under a scenario's own plant step and integration:
 
 - the bare plant: the MultibodyPlant (with its SceneGraph) alone, actuation fixed, no
   actuator, sensor or controller;
-- the station: the PlatformStation (plant, valves, thrusters, VSCMG servo, every sensor) fed
-  as in the loop: fixed valve fractions (two valves cycling open, one closing inside each
-  step) and gimbal-rate commands.
+- the station: the PlatformStation (plant, valves, thrusters, VSCMG servo, the sensors the
+  scenario's flight computer reads) fed as in the loop: fixed valve fractions (two valves
+  cycling open, one closing inside each step) and gimbal-rate commands.
 
 Run: python benchmarks/platform_real_time_factor.py [--duration S] [--only SUBSTRING]
 """
@@ -13,6 +13,7 @@ Run: python benchmarks/platform_real_time_factor.py [--duration S] [--only SUBST
 from __future__ import annotations
 
 import argparse
+import inspect
 import time
 from pathlib import Path
 
@@ -20,6 +21,7 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
+from dqdrake.kinds.platform.build import make_flight_computer
 from dqdrake.platform import PlatformStation, make_platform_plant
 from dqdrake.platform.initial_state import initial_plant_state
 from dqdrake.scenario import load_scenario
@@ -63,6 +65,9 @@ def station_rtf(scenario, duration: float = 10.0) -> float:
     s = scenario
     # (An older checkout, timed for comparison, has no plant_integration: its plant is discrete.)
     integration = {"integration": s.plant_integration} if hasattr(s, "plant_integration") else {}
+    # The sensors the scenario's flight computer reads (an older station builds every sensor).
+    if "measurements" in inspect.signature(PlatformStation).parameters:
+        integration["measurements"] = make_flight_computer(s).measurements
     station = PlatformStation(s.configuration, s.initial_state, s.sensors, s.platform,
                               s.plant_time_step, s.floor, s.thruster_health, seed=s.seed,
                               start_time=s.start_time, **integration)  # fmt: skip

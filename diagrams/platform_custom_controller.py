@@ -50,14 +50,14 @@ class DualQuaternionPd(LeafSystem):
 
 def build(s, gains):
     builder = DiagramBuilder()
+    navigation = PlatformNavigation(s.estimator, s.sensors, s.platform)
     station = PlatformStation(s.configuration, s.initial_state, s.sensors, s.platform,
                               s.plant_time_step, s.floor, operational=(False,) * 4,
                               seed=s.seed, start_time=s.start_time,
-                              integration=s.plant_integration)  # fmt: skip
+                              integration=s.plant_integration,
+                              measurements=navigation.measurements)  # fmt: skip
     station = builder.AddNamedSystem("station", station)
-    navigation = builder.AddNamedSystem(
-        "navigation", PlatformNavigation(s.estimator, s.sensors, s.platform)
-    )
+    navigation = builder.AddNamedSystem("navigation", navigation)
     controller = builder.AddNamedSystem("controller", DualQuaternionPd(*gains))
     actuation = ThrusterActuation(s.actuators, s.platform, s.configuration, s.controller.on_after,
                                   s.plant_time_step, s.plant_integration)  # fmt: skip

@@ -36,17 +36,18 @@ SCENARIO = HERE.parent / "scenarios" / "platform_3dof_vscmg_imu_attitude_trackin
 def build(s):
     """Station, flight computer, reference and loggers, wired."""
     builder = DiagramBuilder()
+    # The flight computer first: the station carries the sensors it reads.
+    computer = PlatformFlightComputer(s.estimator, s.controller, s.actuators, s.configuration,
+                                      s.sensors, s.platform, s.plant_time_step,
+                                      s.plant_integration)  # fmt: skip
     station = builder.AddNamedSystem(
         "station",
         PlatformStation(s.configuration, s.initial_state, s.sensors, s.platform,
                         s.plant_time_step, s.floor, operational=s.actuators.operational > 0,
-                        seed=s.seed, start_time=s.start_time, integration=s.plant_integration),
+                        seed=s.seed, start_time=s.start_time, integration=s.plant_integration,
+                        measurements=computer.measurements),
     )  # fmt: skip
-    computer = builder.AddNamedSystem(
-        "flight_computer",
-        PlatformFlightComputer(s.estimator, s.controller, s.actuators, s.configuration,
-                               s.sensors, s.platform, s.plant_time_step, s.plant_integration),
-    )  # fmt: skip
+    builder.AddNamedSystem("flight_computer", computer)
     reference = builder.AddNamedSystem("reference", PlatformReference(s.reference))
     connect_by_name(builder, station, computer, computer.measurements)
     for port in ("pose", "dual_velocity", "dual_acceleration"):

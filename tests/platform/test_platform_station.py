@@ -16,6 +16,7 @@ from dqdrake.platform import (
     PlatformStation,
     make_platform_plant,
 )
+from dqdrake.platform.station import SENSOR_PORTS
 from dqdrake.sensors.platform_sensors import steady_state
 from dqdrake.sensors.sampling import sample_count
 from dqdrake.units import DEG, RPM
@@ -146,3 +147,49 @@ def test_kinematics_outputs_that_rotate_velocities_into_S_depend_on_the_poses(ou
     level, turned = with_yaw(0.0), with_yaw(np.pi / 2)
     np.testing.assert_allclose(level[:3], [0.1, -0.2, 0.3])
     np.testing.assert_allclose(turned[:3], [-0.2, -0.1, 0.3], atol=1e-15)  # R_z(90)^T omega
+
+
+def test_the_station_builds_the_sensors_of_the_measurements_asked_for_with_their_own_noise():
+    every = PlatformStation("5dof", START, start_time=T0)
+    gyros_only = PlatformStation("5dof", START, start_time=T0, measurements=["gyro_measurement"])
+    names = {gyros_only.get_output_port(i).get_name() for i in range(gyros_only.num_output_ports())}
+    assert {n for n in names if n.endswith("_measurement")} == {"gyro_measurement"}
+    sensors = {"imu", "rate_gyros", "vicon", "vision", "gamma_sensor", "Omega_sensor"}
+    assert {s.get_name() for s in gyros_only.GetSystems()} & sensors == {"rate_gyros"}
+    assert {s.get_name() for s in every.GetSystems()} >= sensors
+    # The gyros' samples do not depend on which other sensors exist (streams of their own).
+    readings = []
+    for station in (every, gyros_only):
+        simulator = initialised(station)
+        simulator.AdvanceTo(T0 + 0.5)
+        readings.append(station.GetOutputPort("gyro_measurement").Eval(simulator.get_context()))
+    assert readings[0][0] == sample_count(T0 + 0.5, 100.0)
+    np.testing.assert_array_equal(readings[0], readings[1])
+
+
+def test_an_unknown_measurement_port_is_named():
+    with pytest.raises(ValueError, match=r"unknown measurement ports \['lidar_measurement'\]"):
+        PlatformStation("5dof", START, start_time=T0, measurements=["lidar_measurement"])
+
+
+def test_a_scenario_station_carries_the_sensors_its_flight_computer_reads():
+    from pathlib import Path
+
+    from dqdrake.scenario import build_diagram, load_scenario
+
+    scenarios = Path(__file__).resolve().parents[2] / "scenarios"
+    built = {}
+    for name in (
+        "platform_5dof_thrusters_pose_tracking",
+        "platform_3dof_vscmg_imu_attitude_tracking",
+    ):
+        diagram = build_diagram(load_scenario(scenarios / f"{name}.yaml"))
+        station = diagram.GetSubsystemByName("station")
+        flight = diagram.GetSubsystemByName("flight_computer")
+        ports = {station.get_output_port(i).get_name() for i in range(station.num_output_ports())}
+        built[name] = {s.get_name() for s in station.GetSystems()} & set(SENSOR_PORTS)
+        assert set(flight.measurements) <= ports
+        for sensor in built[name]:  # each one read by the flight computer
+            assert set(SENSOR_PORTS[sensor]) & set(flight.measurements), sensor
+    assert built["platform_5dof_thrusters_pose_tracking"] == {"imu", "rate_gyros", "vicon"}
+    assert "gamma_sensor" in built["platform_3dof_vscmg_imu_attitude_tracking"]
