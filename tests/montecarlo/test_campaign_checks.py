@@ -202,3 +202,20 @@ def test_runner_returns_the_campaign_status_and_the_failed_runs(
         assert "montecarlo: 1 of 3 runs failed (run 1: failed because 1)" in log.getvalue()
     else:
         assert "failed" not in log.getvalue()
+
+
+def test_the_nominal_scenario_is_parsed_once_and_each_run_gets_its_own_copy(tmp_path):
+    import numpy as np
+
+    from dqdrake.montecarlo.campaign import nominal_scenario
+
+    campaign = load_campaign(_campaign(tmp_path, "duration: 1.0\n"))
+    first = nominal_scenario(campaign)
+    nominal = first.initial_state.euler_deg.copy()
+    first.initial_state.euler_deg += 10.0  # a run's dispersion applied in place
+    second = nominal_scenario(campaign)
+    np.testing.assert_array_equal(second.initial_state.euler_deg, nominal)
+    assert second.simulation.duration == 1.0
+    # Another campaign (another duration) is not served the first one's scenario.
+    other = load_campaign(_campaign(tmp_path, "duration: 2.0\n"))
+    assert nominal_scenario(other).simulation.duration == 2.0

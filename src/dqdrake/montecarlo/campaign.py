@@ -246,10 +246,22 @@ def _where(campaign: Campaign) -> str:
     return campaign.source or campaign.name
 
 
+_NOMINAL: dict = {}  # the last campaign's nominal scenario, by fingerprint and source
+
+
 def nominal_scenario(campaign: Campaign):
     """The campaign's scenario before the draws: its text parsed, the ``overrides`` and the
     ``duration`` (as ``simulation.duration``) applied, validated; errors name the campaign
-    field."""
+    field. A fresh copy each call: the worker parses a campaign once, not once per run."""
+    key = (campaign.fingerprint(), campaign.scenario_path)
+    if key not in _NOMINAL:
+        scenario = _parse_nominal(campaign)
+        _NOMINAL.clear()
+        _NOMINAL[key] = scenario
+    return copy.deepcopy(_NOMINAL[key])
+
+
+def _parse_nominal(campaign: Campaign):
     from dqdrake.scenario import ScenarioError, parse_scenario
     from dqdrake.scenario.kinds import kind_of
 

@@ -18,7 +18,6 @@ Parameters: ``percentiles`` (default 5, 50, 95), ``confidence`` (default 0.95).
 from __future__ import annotations
 
 import numpy as np
-from scipy.stats import chi2
 
 PERCENTILES = (5, 50, 95)
 
@@ -79,6 +78,8 @@ def average_nees(series: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
 def chi2_band(dof: int, runs, confidence: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
     """(lower, upper) bounds of the average NEES of ``runs`` (a number or an array per sample)
     independent runs, each chi-square with ``dof`` degrees of freedom."""
+    from scipy.stats import chi2  # scipy.stats takes most of a second to import
+
     if not 0.0 < confidence < 1.0:
         raise ValueError(f"confidence must be in (0, 1), got {confidence}")
     m = np.asarray(runs, dtype=float)

@@ -3,9 +3,16 @@ its flight computer, against a reference."""
 
 from dqdrake.kinds.platform.build import build_platform_diagram
 from dqdrake.kinds.platform.metrics import platform_metrics
-from dqdrake.kinds.platform.outputs import write_platform_outputs
 from dqdrake.kinds.platform.schema import REQUIRED_KEYS, PlatformScenario, validate_platform
 from dqdrake.scenario.kinds import ScenarioKind, register_kind
+
+
+# The outputs (plots, replay) import matplotlib and Meshcat helpers: only when they are written.
+def write_platform_outputs(*args, **kwargs):
+    from dqdrake.kinds.platform.outputs import write_platform_outputs as outputs
+
+    return outputs(*args, **kwargs)
+
 
 PLATFORM = register_kind(
     ScenarioKind(

@@ -4,9 +4,16 @@
 
 from dqdrake.kinds.quadrotor.build import build_diagram
 from dqdrake.kinds.quadrotor.metrics import metrics
-from dqdrake.kinds.quadrotor.outputs import write_outputs
 from dqdrake.kinds.quadrotor.schema import REQUIRED_KEYS, QuadrotorScenario, validate
 from dqdrake.scenario.kinds import ScenarioKind, register_kind
+
+
+# The outputs (plots, replay) import matplotlib and Meshcat helpers: only when they are written.
+def write_outputs(*args, **kwargs):
+    from dqdrake.kinds.quadrotor.outputs import write_outputs as outputs
+
+    return outputs(*args, **kwargs)
+
 
 QUADROTOR = register_kind(
     ScenarioKind(
