@@ -10,7 +10,8 @@ makes per simulated second.
 2. The scenario's closed loop profiled (cProfile): the calls per simulated second of every
    Python function the Simulator calls directly (events and output calculations).
 3. The floor: the bare plant's time plus each callback at the no-op cost (a callback that is
-   a lambda or has "calc" in its name counts as an output, the others as events); against
+   a lambda, has "calc" in its name or returns the witness functions counts at the output's
+   cost, the others as events); against
    it, the loop's own time. No component's math is in the floor.
 
 Run: python benchmarks/callback_floor.py [--only SUBSTRING] [--duration S]
@@ -51,10 +52,13 @@ class NoOp(LeafSystem):
         elif kind == "unrestricted":
             self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._unrestricted)
         elif kind == "publish":
-            self.DeclarePeriodicPublishEvent(PERIOD, 0.0, lambda c: self._u.Eval(c))
+            self.DeclarePeriodicPublishEvent(PERIOD, 0.0, self._publish)
         self.DeclareVectorOutputPort(
             "y", 3, lambda c, y: y.SetFromVector(self._u.Eval(c)[:3]), {self._u.ticket()}
         )
+
+    def _publish(self, context) -> None:
+        self._u.Eval(context)
 
     def _discrete(self, context, xd) -> None:
         xd.get_mutable_vector(self._x).SetFromVector(self._u.Eval(context)[:3])
@@ -119,6 +123,11 @@ def loop_callbacks(s, duration: float) -> tuple[float, dict[str, float]]:
     return cpu, calls
 
 
+def _is_query(name: str) -> bool:
+    """An output calculation or a framework query (the witness functions), not an event."""
+    return "lambda" in name or "calc" in name or "DoGetWitnessFunctions" in name
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="5dof_thrusters")
@@ -133,7 +142,7 @@ def main() -> None:
             added = bare_plant_with(s, kind, args.systems, args.duration) - bare
             cost[kind] = added / (args.systems / PERIOD)
         cpu, calls = loop_callbacks(s, args.duration)
-        events = sum(n for name, n in calls.items() if "lambda" not in name and "calc" not in name)
+        events = sum(n for name, n in calls.items() if not _is_query(name))
         outputs = sum(calls.values()) - events
         floor = bare + events * cost["discrete"] + outputs * cost["output"]
         print(f"{s.name}: bare plant {1e3 * bare:.1f} ms per simulated s (RTF {1 / bare:.1f})")

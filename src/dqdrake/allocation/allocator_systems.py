@@ -8,7 +8,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from dqdrake.algebra import quat_to_rotation
+from dqdrake.algebra import dq_translation_in_parent, quat_to_rotation
+from dqdrake.allocation.plume import PlumeKeepOut, plume_hits
 from dqdrake.allocation.thruster_lp import ThrusterLp
 from dqdrake.allocation.vscmg import (
     MODES,
@@ -118,10 +119,12 @@ class ThrusterAllocator(LeafSystem):
         input_ports:
         - force_torque_command
         - q_SI
+        - pose (with a keep-out)
         output_ports:
         - thrust_command
         - lp_status
         - first_infeasible_time
+        - plume_hits (with a keep-out)
 
     ``force_torque_command``: u = [f^I_c,1, f^I_c,2, tau^S_c] (5). ``configuration``: "5dof"
     uses u as given; "3dof" zeroes the force (§6.4.4); "2+1dof" zeroes the first two inertial
@@ -132,9 +135,19 @@ class ThrusterAllocator(LeafSystem):
     starts the LP from the basis of the last one (discrete state: 12 statuses, see
     :meth:`ThrusterLp.dual_simplex`; at first ``lp.default_basis``); the LP solver's programs
     are a per-context workspace (a cache entry), not the system's.
+
+    ``keep_out`` (:class:`PlumeKeepOut`): each update, the thrusters whose plume would hit the
+    target at the on-board ``pose`` (8, q_SI with r^I_CR/OI) get an upper bound of zero;
+    ``plume_hits`` holds them (12 flags, 1 blocked).
     """
 
-    def __init__(self, lp: ThrusterLp, period: float = 0.01, configuration: str = "5dof") -> None:
+    def __init__(
+        self,
+        lp: ThrusterLp,
+        period: float = 0.01,
+        configuration: str = "5dof",
+        keep_out: PlumeKeepOut | None = None,
+    ) -> None:
         super().__init__()
         if configuration not in CONFIGURATIONS:
             raise ValueError(
@@ -155,6 +168,12 @@ class ThrusterAllocator(LeafSystem):
         x0 = np.concatenate((np.zeros(12), [1.0, 0.0, 0.0, -1.0]))
         self._x = self.DeclareDiscreteState(BasicVector(x0))
         self._basis = self.DeclareDiscreteState(BasicVector(lp.default_basis))
+        self._keep_out = keep_out
+        self._geometry, self._T_max_lp = lp.geometry, lp.T_max_lp
+        if keep_out is not None:
+            self._pose = self.DeclareVectorInputPort("pose", 8)
+            self._hits = self.DeclareDiscreteState(12)
+            self.DeclareStateOutputPort("plume_hits", self._hits)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         state = {self.discrete_state_ticket(self._x)}
         self.DeclareVectorOutputPort(
@@ -191,7 +210,14 @@ class ThrusterAllocator(LeafSystem):
         elif self._configuration == "2+1dof":
             u[2:] = torque_for_two_plus_one(u[2:], quat_to_rotation(q))
         basis = context.get_discrete_state(self._basis).get_value()
-        result = self._lp.solve(u, q, self._programs.Eval(context), basis)
+        T_upper = None
+        if self._keep_out is not None:
+            directions, positions = self._geometry
+            r_I = dq_translation_in_parent(self._pose.Eval(context))
+            hits = plume_hits(r_I, q, positions, directions, self._keep_out)
+            T_upper = np.where(hits, 0.0, self._T_max_lp)
+            state.get_mutable_vector(self._hits).SetFromVector(hits.astype(float))
+        result = self._lp.solve(u, q, self._programs.Eval(context), basis, T_upper)
         x = self._state(context).copy()
         x[:12], x[12], x[13] = result.T, float(result.feasible), result.violation
         if not result.feasible:

@@ -37,6 +37,7 @@ from scipy.linalg import qr
 from scipy.linalg.lapack import dgesv
 
 from dqdrake.algebra import quat_to_rotation
+from dqdrake.allocation.plume import PlumeKeepOut
 
 POLICIES = ("stop", "least_violation")
 SOLVERS = {"clp": ClpSolver, "clarabel": ClarabelSolver}
@@ -64,7 +65,8 @@ class ThrusterAllocation:
     """The thrusters' chain on the on-board computer (§6.4-§6.5): the LP's weights w (12; the
     seed used ones), its bounds T_max,LP = ``lp_margin`` T_max, the infeasible-LP policy
     (``POLICIES``), the solver (``SOLVERS``) and the rate [Hz]; the PWM carrier [Hz] and the
-    Schmitt trigger's thresholds T_on, T_off [N]."""
+    Schmitt trigger's thresholds T_on, T_off [N]; ``keep_out``: a target no plume may hit
+    (:class:`dqdrake.allocation.plume.PlumeKeepOut`; None, the seed's LP: off)."""
 
     weights: np.ndarray = dc.field(default_factory=lambda: np.ones(12))
     lp_margin: float = 1.5
@@ -74,6 +76,7 @@ class ThrusterAllocation:
     carrier_hz: float = 10.0
     T_on: float = 0.1
     T_off: float = 0.075
+    keep_out: PlumeKeepOut | None = None
 
 
 @dc.dataclass(frozen=True)
@@ -154,6 +157,17 @@ class ThrusterLp:
         self.default_basis = np.full(12, AT_LOWER)
         self.default_basis[qr(P, pivoting=True, mode="r")[1][:5]] = BASIC
 
+    @property
+    def T_max_lp(self) -> np.ndarray:
+        """The LP's upper bounds T_max,LP (12) [N]."""
+        return self._T_max.copy()
+
+    @property
+    def geometry(self) -> tuple[np.ndarray, np.ndarray]:
+        """(directions, positions): the thrusters' unit directions and their positions from CR
+        in S (12 x 3 each)."""
+        return self._d.copy(), self._r.copy()
+
     def bordered(self, u: np.ndarray, q_SI: np.ndarray) -> np.ndarray:
         """A = [[P, u, 0], [w^T, 0, -1]] (6 x 14) at the attitude q_SI: P_f, the first two rows
         of R_I<-S times the directions (Eqs. 241-242), over the constant P_tau. A basis B of P
@@ -172,9 +186,10 @@ class ThrusterLp:
         A[:5, 12] = u
         return A
 
-    def dual_simplex(self, A: np.ndarray, basis: np.ndarray):
+    def dual_simplex(self, A: np.ndarray, basis: np.ndarray, T_upper: np.ndarray | None = None):
         """The LP with the bordered matrix A (:meth:`bordered`) from ``basis`` (12 statuses,
-        five ``BASIC``): (T, its basis, pivots), or None when no thruster can enter (u is out
+        five ``BASIC``) and the upper bounds ``T_upper`` (default T_max,LP; a 0 keeps a
+        thruster off): (T, its basis, pivots), or None when no thruster can enter (u is out
         of reach), after ``max_pivots`` pivots, or for a (near) singular final basis.
 
         A nonbasic T_j is dual feasible when its reduced cost d_j = w_j - y^T P_j, y = B^-T w_B,
@@ -187,7 +202,11 @@ class ThrusterLp:
         basic = [j for j, s in enumerate(status) if s == BASIC]
         if len(basic) != 5 or not set(status) <= _STATUSES:
             raise ValueError(f"basis must be 12 statuses, five of them BASIC, got {basis}")
-        bound, minus_bound = self._bound, self._minus_bound
+        if T_upper is None:
+            bound, minus_bound = self._bound, self._minus_bound
+        else:
+            bound = np.asarray(T_upper, float).tolist()
+            minus_bound = [-b for b in bound]
         for pivots in range(self.max_pivots + 1):
             # [[B, 0], [w_B^T, -1]] Z = A: Z = [[B^-1 P, B^-1 u, 0], [-d^T, w_B^T B^-1 u, 1]].
             lu, _, Z, info = dgesv(A.take([*basic, 13], axis=1), A)
@@ -239,14 +258,14 @@ class ThrusterLp:
         """A fresh workspace: the LP and its slack form, with placeholder coefficients."""
         prog = MathematicalProgram()
         T = prog.NewContinuousVariables(12, "T")
-        prog.AddBoundingBoxConstraint(np.zeros(12), self._T_max, T)
+        bounds = prog.AddBoundingBoxConstraint(np.zeros(12), self._T_max, T)
         equality = prog.AddLinearEqualityConstraint(np.zeros((5, 12)), np.zeros(5), T)
         prog.AddLinearCost(self._w, 0.0, T)
         # The slack program: P T + s_plus - s_minus = u, s >= 0.
         slack = MathematicalProgram()
         Ts = slack.NewContinuousVariables(12, "T")
         s = slack.NewContinuousVariables(10, "s")
-        slack.AddBoundingBoxConstraint(np.zeros(12), self._T_max, Ts)
+        slack_bounds = slack.AddBoundingBoxConstraint(np.zeros(12), self._T_max, Ts)
         slack.AddBoundingBoxConstraint(np.zeros(10), np.full(10, np.inf), s)
         slack_equality = slack.AddLinearEqualityConstraint(
             np.zeros((5, 22)), np.zeros(5), np.concatenate((Ts, s))
@@ -254,7 +273,9 @@ class ThrusterLp:
         slack.AddLinearCost(
             np.concatenate((_TIE_BREAK * self._w, np.ones(10))), 0.0, np.concatenate((Ts, s))
         )
-        return LpPrograms(prog, T, equality, slack, Ts, slack_equality, self.programs)
+        return LpPrograms(
+            prog, T, equality, bounds, slack, Ts, slack_equality, slack_bounds, self.programs
+        )
 
     def solve(
         self,
@@ -262,29 +283,35 @@ class ThrusterLp:
         q_SI: np.ndarray,
         programs: "LpPrograms | None" = None,
         basis: np.ndarray | None = None,
+        T_upper: np.ndarray | None = None,
     ) -> LpResult:
         """Thrusts for u = [f^I_c,1, f^I_c,2, tau^S_c] at the attitude q_SI, by
         :meth:`dual_simplex` from ``basis`` (default: ``default_basis``), else by the LP solver
-        in ``programs`` (default: a fresh workspace). Under ``stop`` an infeasible u gets no
-        thrust, and the violation is then |u|_1."""
+        in ``programs`` (default: a fresh workspace). ``T_upper``: this solve's upper bounds
+        (default T_max,LP; e.g. 0 for a thruster whose plume must not fire, see
+        :mod:`dqdrake.allocation.plume`). Under ``stop`` an infeasible u gets no thrust, and
+        the violation is then |u|_1."""
         u = np.asarray(u, float)
         basis = self.default_basis if basis is None else np.asarray(basis, float)
         A = self.bordered(u, q_SI)
         P = A[:5, :12]
-        simplex = self.dual_simplex(A, basis)
+        simplex = self.dual_simplex(A, basis, T_upper)
         if simplex is not None:
             T, optimal, pivots = simplex
             violation = sum(map(abs, (P @ T - u).tolist()))
             if violation <= _RESIDUAL_TOL:
                 return LpResult(T, True, violation, optimal, pivots)
-        return self._solve_by_solver(u, P, programs or self.programs(), basis)
+        upper = self._T_max if T_upper is None else np.asarray(T_upper, float)
+        return self._solve_by_solver(u, P, programs or self.programs(), basis, upper)
 
-    def _solve_by_solver(self, u, P, w: "LpPrograms", basis: np.ndarray) -> LpResult:
+    def _solve_by_solver(self, u, P, w: "LpPrograms", basis, upper: np.ndarray) -> LpResult:
         w.equality.evaluator().UpdateCoefficients(P, u)
+        w.bounds.evaluator().set_bounds(np.zeros(12), upper)
+        w.slack_bounds.evaluator().set_bounds(np.zeros(12), upper)
         result = self._solver.Solve(w.prog)
         if result.is_success():
-            T = np.clip(result.GetSolution(w.T), 0.0, self._T_max)
-            vertex = vertex_basis(P, T, self._T_max)
+            T = np.clip(result.GetSolution(w.T), 0.0, upper)
+            vertex = vertex_basis(P, T, upper)
             basis = basis if vertex is None else vertex
             return LpResult(T, True, float(np.abs(u - P @ T).sum()), basis, -1)
         if self.policy == "stop":
@@ -294,7 +321,7 @@ class ThrusterLp:
         result = self._solver.Solve(w.slack)
         if not result.is_success():
             raise RuntimeError(f"the least-violation LP failed: {result.get_solution_result()}")
-        T = np.clip(result.GetSolution(w.Ts), 0.0, self._T_max)
+        T = np.clip(result.GetSolution(w.Ts), 0.0, upper)
         return LpResult(T, False, float(np.abs(u - P @ T).sum()), basis, -1)
 
 
@@ -306,9 +333,11 @@ class LpPrograms:
     prog: MathematicalProgram
     T: np.ndarray
     equality: object
+    bounds: object
     slack: MathematicalProgram
     Ts: np.ndarray
     slack_equality: object
+    slack_bounds: object
     make: Callable[[], "LpPrograms"]
 
     def __copy__(self) -> "LpPrograms":

@@ -373,8 +373,10 @@ class ThrusterActuation(Diagram):
         - first_infeasible_time
         - duty_cycle
 
-    ``dual_force``: f^S_c = [f, tau] (6); ``q_SI``: the on-board attitude (4). The command is
-    zero before ``on_after`` [s]; ``plant_time_step``: the valves' sampling step (the open
+    ``dual_force``: f^S_c = [f, tau] (6); ``q_SI``: the on-board attitude (4); with a plume
+    ``keep_out`` also ``pose``, the estimated pose (8, CR's height included), and the output
+    ``plume_hits`` (:class:`ThrusterAllocator`). The command is zero before ``on_after`` [s];
+    ``plant_time_step``: the valves' sampling step (the open
     fraction of each step is commanded; 0: a continuous plant, 0/1 commands). For a discrete
     plant (``plant_integration``) the fractions come from a library system
     (:func:`make_pwm_step_fractions`), so no Python runs per plant step.
@@ -397,10 +399,12 @@ class ThrusterActuation(Diagram):
             "allocation_command", AllocationCommand(configuration, on_after)
         )
         T_max = np.asarray(p.T_max, float)
+        keep_out = a.keep_out if a.keep_out is not None and a.keep_out.enforce else None
         lp = ThrusterLp(p.thruster_directions, p.thruster_positions, a.lp_margin * T_max,
                         weights=a.weights, policy=a.policy, solver=a.solver)  # fmt: skip
         allocator = builder.AddNamedSystem(
-            "thruster_allocator", ThrusterAllocator(lp, 1.0 / a.rate_hz, configuration)
+            "thruster_allocator",
+            ThrusterAllocator(lp, 1.0 / a.rate_hz, configuration, keep_out),
         )
         pwm = builder.AddNamedSystem(
             "pwm_schmitt",
@@ -410,6 +414,9 @@ class ThrusterActuation(Diagram):
         builder.ExportInput(command.GetInputPort("dual_force"), "dual_force")
         builder.ExportInput(command.GetInputPort("q_SI"), "q_SI")
         builder.ConnectInput("q_SI", allocator.GetInputPort("q_SI"))
+        if keep_out is not None:
+            builder.ExportInput(allocator.GetInputPort("pose"), "pose")
+            builder.ExportOutput(allocator.GetOutputPort("plume_hits"), "plume_hits")
         builder.Connect(command.GetOutputPort("force_torque_command"),
                         allocator.GetInputPort("force_torque_command"))  # fmt: skip
         builder.Connect(allocator.GetOutputPort("thrust_command"), pwm.get_input_port())
@@ -587,6 +594,9 @@ class PlatformFlightComputer(Diagram):
         for port in ("q_SI", "omega_SI_S"):
             if actuation.HasInputPort(port):
                 builder.Connect(navigation.GetOutputPort(port), actuation.GetInputPort(port))
+        if actuation.HasInputPort("pose"):  # the plume keep-out: the estimate, height included
+            estimate = "pose_estimate" if navigation.HasOutputPort("pose_estimate") else "pose"
+            builder.Connect(navigation.GetOutputPort(estimate), actuation.GetInputPort("pose"))
         # The station's measurements (the actuation's encoder and Hall ports too) and the
         # reference are the computer's inputs.
         self.measurements = navigation.measurements + actuation.measurements

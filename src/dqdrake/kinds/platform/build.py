@@ -33,7 +33,7 @@ FLIGHT_LOGS = ("pose_covariance", "pose_estimate", "dual_velocity_estimate",
                "covariance_diagonal", "bias_estimate", "innovation", "dual_force",
                "mass_inertia_estimate", "disturbance_estimate", "force_torque_command",
                "gimbal_rate_command", "wheel_acceleration_command", "allocation_diagnostics",
-               "thrust_command", "lp_status", "duty_cycle")  # fmt: skip
+               "thrust_command", "lp_status", "duty_cycle", "plume_hits")  # fmt: skip
 
 
 def make_station(s: PlatformScenario, measurements=None) -> PlatformStation:

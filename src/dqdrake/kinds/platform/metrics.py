@@ -18,6 +18,7 @@ from dqdrake.algebra import (
     quat_to_euler321,
     quat_to_rotation,
 )
+from dqdrake.allocation.plume import plume_hits
 from dqdrake.analysis.estimation_metrics import estimation_errors, rms_table
 from dqdrake.units import RPM
 
@@ -99,6 +100,9 @@ def platform_metrics(scenario, logs: dict, times: np.ndarray) -> dict[str, float
         m["fraction_of_time_any_lp_thrust_over_T_max"] = float(np.mean(np.any(ratio > 1.0, 1)))
         m["lp_least_violation_count"] = float(logs["lp_status"][-1, 2])
         m["mean_total_duty_cycle"] = float(np.mean(np.sum(logs["duty_cycle"], axis=1)))
+    keep_out = getattr(scenario.actuators, "keep_out", None)
+    if keep_out is not None and "thrust" in logs:
+        m.update(plume_metrics(scenario, keep_out, logs, times))
     if "allocation_diagnostics" in logs:
         d = logs["allocation_diagnostics"]
         m["max_condition_number_C"] = float(np.max(d[:, 0]))
@@ -118,4 +122,27 @@ def platform_metrics(scenario, logs: dict, times: np.ndarray) -> dict[str, float
     m["final_mass_estimate_kg"] = float(v_M[6])
     for name, value in zip(("I11", "I12", "I13", "I22", "I23", "I33"), v_M[:6], strict=True):
         m[f"final_{name}_estimate_kg_m2"] = float(value)
+    return m
+
+
+def plume_metrics(scenario, keep_out, logs: dict, times: np.ndarray) -> dict[str, float]:
+    """With a plume keep-out: the fraction of the logged instants at which a firing thruster
+    (its thrust, after the valves, above 1% of its T_max) has the target in its plume, from
+    the true pose; the total impulse of all thrusters [N s] (the thrust log's samples times
+    the log period); and, when the allocation enforces the keep-out, the largest thrust it
+    commanded to a thruster it had blocked (0 if it never did)."""
+    p = scenario.platform
+    pose = logs["truth_pose"]
+    geometry = (p.thruster_positions, p.thruster_directions, keep_out)
+    hits = np.array([plume_hits(dq_translation_in_parent(q), q[:4], *geometry) for q in pose])
+    firing = logs["thrust"] > 0.01 * np.asarray(p.T_max, float)
+    m = {
+        "fraction_of_time_plume_on_target": float(np.mean(np.any(hits & firing, axis=1))),
+        "total_impulse_n_s": float(np.sum(logs["thrust"]) * scenario.simulation.log_period),
+    }
+    if "plume_hits" in logs:
+        blocked = logs["plume_hits"] > 0.5
+        m["max_thrust_command_of_blocked_thrusters_n"] = float(
+            np.max(np.where(blocked, logs["thrust_command"], 0.0), initial=0.0)
+        )
     return m

@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from scipy.ndimage import maximum_filter1d
 
 from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321
+from dqdrake.allocation.plume import plume_hits
 from dqdrake.analysis.plots import _figure, finite_prefix, plot_estimates, save_figure
 from dqdrake.analysis.replay import frame_camera, frame_indices, local_meshcat
 from dqdrake.units import RPM
@@ -204,6 +205,45 @@ def plot_mass_inertia(result, scenario, out_dir: Path) -> Path:
     return plot_estimates(result, v_M, np.zeros(6), out_dir, name="mass_inertia")
 
 
+def plot_plume(result, scenario, out_dir: Path) -> Path:
+    """plume.png (with a plume keep-out): per thruster, when the target is in its plume from
+    the true pose (grey), when it fires then (red: the exhaust hits the target) and, with the
+    keep-out enforced, when the allocation blocks it (blue ticks); the path of CR with the
+    target beneath."""
+    t, logs, p = result.times, result.logs, scenario.platform
+    keep_out = scenario.actuators.keep_out
+    geometry = (p.thruster_positions, p.thruster_directions, keep_out)
+    hits = np.array(
+        [plume_hits(dq_translation_in_parent(q), q[:4], *geometry) for q in logs["truth_pose"]]
+    )
+    firing = logs["thrust"] > 0.01 * np.asarray(p.T_max, float)
+    fig, (ax, floor) = _subplots(1, 2, (13, 5))
+    for i in range(12):
+        ax.fill_between(t, i + 0.6, i + 1.4, where=hits[:, i], color="0.8", step="mid")
+        ax.fill_between(t, i + 0.6, i + 1.4, where=hits[:, i] & firing[:, i], color="C3",
+                        step="mid")  # fmt: skip
+        if "plume_hits" in logs:
+            blocked = logs["plume_hits"][:, i] > 0.5
+            ax.plot(t[blocked], np.full(blocked.sum(), i + 1.0), "|", color="C0", markersize=4)
+    ax.set_yticks(range(1, 13))
+    ax.set_xlim(t[0], t[-1])
+    ax.set_ylim(0.5, 12.5)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("thruster")
+    share = 100.0 * np.mean(np.any(hits & firing, axis=1))
+    ax.set_title(f"target in the plume (grey), fired into (red: {share:.1f}% of the time)")
+    r = np.array([dq_translation_in_parent(q) for q in logs["truth_pose"]])
+    floor.plot(r[:, 0], r[:, 1], "C0-", linewidth=1.0, label="CR")
+    floor.plot(*keep_out.target_r_I[:2], "r*", markersize=14, label="target")
+    floor.set_aspect("equal")
+    floor.set_xlabel("x_I [m]")
+    floor.set_ylabel("y_I [m]")
+    floor.grid(True, alpha=0.3)
+    floor.legend()
+    fig.suptitle(f"{result.scenario}: plume keep-out")
+    return save_figure(fig, out_dir / "plume.png")
+
+
 def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay: bool) -> None:
     """The plots and replay.html of a platform run, from its finite samples (nothing for a
     run without one, e.g. one that failed at its start)."""
@@ -220,6 +260,8 @@ def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay:
             plot_path(result, out_dir)
         if "thrust_command" in result.logs:
             plot_thrusters(result, scenario, out_dir)
+        if getattr(scenario.actuators, "keep_out", None) is not None and "thrust" in result.logs:
+            plot_plume(result, scenario, out_dir)
         if "allocation_diagnostics" in result.logs:
             plot_vscmgs(result, scenario, out_dir)
     if replay:

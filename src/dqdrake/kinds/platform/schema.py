@@ -21,6 +21,7 @@ from dqdrake.allocation import (
     VscmgAllocation,
     check_vscmg_allocation,
 )
+from dqdrake.allocation.plume import validate_keep_out
 from dqdrake.control import EulerSinusoidReference, FivePhasePoseReference
 from dqdrake.flight.platform import (
     DqMekfImuEstimator,
@@ -158,6 +159,11 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
             positive(getattr(a, name), f"actuators.{name}")
         if not 0.0 <= a.T_off <= a.T_on:
             raise ScenarioError("actuators: need 0 <= T_off <= T_on")
+        if a.keep_out is not None:
+            try:
+                validate_keep_out(a.keep_out, "actuators.keep_out")
+            except ValueError as error:
+                raise ScenarioError(str(error)) from None
     f = s.floor
     f.slope = vector(f.slope, 2, "floor.slope")
     if np.size(f.map_x):
