@@ -209,8 +209,8 @@ class SpyLp(ThrusterLp):
         super().__init__(P0.thruster_directions, P0.thruster_positions, 1.5 * P0.T_max)
         self.given, self.returned = [], []
 
-    def solve(self, u, q_SI, programs=None, basis=None):
-        result = super().solve(u, q_SI, programs, basis)
+    def solve(self, u, q_SI, programs=None, basis=None, T_upper=None):
+        result = super().solve(u, q_SI, programs, basis, T_upper)
         self.given.append(np.array(basis))
         self.returned.append(result)
         return result
