@@ -130,9 +130,9 @@ def _is_query(name: str) -> bool:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", default="5dof_thrusters")
+    parser.add_argument("--only", default="5dof_thrusters_pose")
     parser.add_argument("--duration", type=float, default=10.0)
-    parser.add_argument("--systems", type=int, default=5)
+    parser.add_argument("--systems", type=int, default=10)
     args = parser.parse_args()
     for path in sorted(SCENARIOS.glob(f"platform_*{args.only}*.yaml")):
         s = load_scenario(path)
