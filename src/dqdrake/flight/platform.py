@@ -105,7 +105,10 @@ class PlatformController:
     """The inertia-free pose tracker on the platform (Eq. 158 without gravity terms, §6.6):
     gains (scalars times identity), the initial v(M_hat) = [I11, I12, I13, I22, I23, I33, m],
     the time the controller is switched on [s] (zero commands and frozen adaptation before),
-    an extra adaptation freeze [s], and whether it adapts."""
+    an extra adaptation freeze [s], and whether it adapts. ``adapt_disturbance`` (beyond the
+    seed's platform code, its §7.1 item 10.3): also adapt f_d_hat = [f_d, tau_d] in S by
+    Eq. (161) with K_f, K_tau (scalars times identity) from ``f_d_0``, e.g. against the
+    floor's slope; off, f_d_hat stays at ``f_d_0``."""
 
     K_r: float = 0.1
     K_q: float = 0.1
@@ -116,6 +119,10 @@ class PlatformController:
     on_after: float = 0.0
     freeze_adaptation_until: float = 0.0
     adaptive: bool = True
+    adapt_disturbance: bool = False
+    K_f: float = 1.0
+    K_tau: float = 1.0
+    f_d_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
 
 
 def _input_names(system) -> tuple[str, ...]:
@@ -292,22 +299,23 @@ class PlatformNavigation(Diagram):
 
 
 def make_inertia_free_tracker(c: PlatformController) -> InertiaFreePoseTracker:
-    """Eq. (158) on the platform (§6.6): no gravity, J2 or gravity-gradient terms, no
-    disturbance adaptation, the adaptation advanced once per 100 Hz cycle."""
+    """Eq. (158) on the platform (§6.6): no gravity, J2 or gravity-gradient terms, the
+    disturbance adapted only with ``adapt_disturbance``, the adaptation advanced once per
+    100 Hz cycle."""
     gains = InertiaFreeGains(
         *(x * np.eye(3) for x in (c.K_r, c.K_q, c.K_v, c.K_omega)),
         c.K_i * np.eye(7),
-        np.eye(3),
-        np.eye(3),
+        c.K_f * np.eye(3),
+        c.K_tau * np.eye(3),
     )
     return InertiaFreePoseTracker(
         gains,
         EnvironmentModel(False, False, False),
         c.v_M_0,
-        np.zeros(6),
+        np.asarray(c.f_d_0, float),
         adaptive=c.adaptive,
         freeze_until=max(c.on_after, c.freeze_adaptation_until),
-        adapt_disturbance=False,
+        adapt_disturbance=c.adapt_disturbance,
         period=CONTROL_PERIOD,
     )
 

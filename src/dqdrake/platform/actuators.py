@@ -351,6 +351,38 @@ class FloorConfig:
     map_f_y: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
 
 
+def _bilinear(grid, x: float, y: float) -> np.ndarray:
+    """(f_x, f_y) interpolated bilinearly on ``grid`` = (map_x, map_y, map_f_x, map_f_y), held
+    at the edge values outside it."""
+    xs, ys, fx, fy = grid
+    i = np.clip(np.searchsorted(xs, x) - 1, 0, len(xs) - 2)
+    j = np.clip(np.searchsorted(ys, y) - 1, 0, len(ys) - 2)
+    a = np.clip((x - xs[i]) / (xs[i + 1] - xs[i]), 0.0, 1.0)
+    b = np.clip((y - ys[j]) / (ys[j + 1] - ys[j]), 0.0, 1.0)
+
+    def bilinear(f):
+        return (
+            (1 - a) * (1 - b) * f[j, i]
+            + a * (1 - b) * f[j, i + 1]
+            + (1 - a) * b * f[j + 1, i]
+            + a * b * f[j + 1, i + 1]
+        )
+
+    return np.array([bilinear(fx), bilinear(fy)])
+
+
+def floor_force_I(floor: FloorConfig, m_t: float, g: float, x: float, y: float) -> np.ndarray:
+    """The in-plane gravity force on the platform [N] in I at CR's (x, y): m_t g f_x / n_x and
+    m_t g f_y / n_y (see :class:`FloorSlope`), and 0 along K_I."""
+    if np.size(floor.map_x):
+        grid = tuple(np.asarray(a, float) for a in (floor.map_x, floor.map_y))
+        slope = _bilinear((*(g_.reshape(-1) for g_ in grid), np.asarray(floor.map_f_x, float),
+                           np.asarray(floor.map_f_y, float)), x, y)  # fmt: skip
+    else:
+        slope = np.asarray(floor.slope, float)
+    return np.array([*(m_t * g * slope / np.sqrt(1.0 + slope**2)), 0.0])
+
+
 class FloorSlope(LeafSystem):
     """The gravity component along a sloped floor (§6.1.7.1), as generalized forces on the
     floor joint's x and y.
@@ -399,23 +431,7 @@ class FloorSlope(LeafSystem):
         )
 
     def slope_at(self, x: float, y: float) -> np.ndarray:
-        if self._map is None:
-            return self._slope
-        xs, ys, fx, fy = self._map
-        i = np.clip(np.searchsorted(xs, x) - 1, 0, len(xs) - 2)
-        j = np.clip(np.searchsorted(ys, y) - 1, 0, len(ys) - 2)
-        a = np.clip((x - xs[i]) / (xs[i + 1] - xs[i]), 0.0, 1.0)
-        b = np.clip((y - ys[j]) / (ys[j + 1] - ys[j]), 0.0, 1.0)
-
-        def bilinear(f):
-            return (
-                (1 - a) * (1 - b) * f[j, i]
-                + a * (1 - b) * f[j, i + 1]
-                + (1 - a) * b * f[j + 1, i]
-                + a * b * f[j + 1, i + 1]
-            )
-
-        return np.array([bilinear(fx), bilinear(fy)])
+        return self._slope if self._map is None else _bilinear(self._map, x, y)
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         if self._map is None:

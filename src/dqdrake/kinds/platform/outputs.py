@@ -14,10 +14,11 @@ import numpy as np
 from matplotlib.figure import Figure
 from scipy.ndimage import maximum_filter1d
 
-from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321
+from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321, quat_to_rotation
 from dqdrake.allocation.plume import plume_hits
 from dqdrake.analysis.plots import _figure, finite_prefix, plot_estimates, save_figure
 from dqdrake.analysis.replay import frame_camera, frame_indices, local_meshcat
+from dqdrake.platform.actuators import floor_force_I
 from dqdrake.units import RPM
 
 EULER = ("psi (yaw)", "theta (pitch)", "phi (roll)")
@@ -244,6 +245,31 @@ def plot_plume(result, scenario, out_dir: Path) -> Path:
     return save_figure(fig, out_dir / "plume.png")
 
 
+def plot_disturbance(result, scenario, out_dir: Path) -> Path:
+    """disturbance.png (with the disturbance estimate adapted): the estimate's force f_d_hat,
+    turned from S into I with the true attitude, against the floor's true in-plane gravity
+    force at CR along the path (x and y in I), with the transients shaded."""
+    t, logs, p = result.times, result.logs, scenario.platform
+    pose = logs["truth_pose"]
+    true_I = np.array(
+        [floor_force_I(scenario.floor, p.m_t, p.g, *dq_translation_in_parent(q)[:2]) for q in pose]
+    )
+    f_hat = logs["disturbance_estimate"][:, :3]
+    estimate_I = np.array([quat_to_rotation(q[:4]) @ f for q, f in zip(pose, f_hat, strict=True)])
+    fig, axes = _subplots(2, 1, (10, 6), sharex=True)
+    for i, (ax, axis) in enumerate(zip(axes, ("x", "y"), strict=True)):
+        ax.plot(t, true_I[:, i], "k-", label="floor slope (true)")
+        ax.plot(t, estimate_I[:, i], "C0-", label="f_d_hat (estimate)")
+        for start, end in scenario.transients:
+            ax.axvspan(start, end, color="0.9")
+        ax.set_ylabel(f"force along {axis}_I [N]")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend()
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle(f"{result.scenario}: disturbance estimate against the floor's gravity force")
+    return save_figure(fig, out_dir / "disturbance.png")
+
+
 def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay: bool) -> None:
     """The plots and replay.html of a platform run, from its finite samples (nothing for a
     run without one, e.g. one that failed at its start)."""
@@ -262,6 +288,8 @@ def write_platform_outputs(result, scenario, out_dir: Path, plots: bool, replay:
             plot_thrusters(result, scenario, out_dir)
         if getattr(scenario.actuators, "keep_out", None) is not None and "thrust" in result.logs:
             plot_plume(result, scenario, out_dir)
+        if scenario.controller.adapt_disturbance and scenario.configuration != "3dof":
+            plot_disturbance(result, scenario, out_dir)
         if "allocation_diagnostics" in result.logs:
             plot_vscmgs(result, scenario, out_dir)
     if replay:

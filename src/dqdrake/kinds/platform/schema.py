@@ -130,9 +130,10 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
     _validate_sensors(s.sensors)
     _validate_estimator(s.estimator)
     c = s.controller
-    for name in ("K_r", "K_q", "K_v", "K_omega", "K_i"):
+    for name in ("K_r", "K_q", "K_v", "K_omega", "K_i", "K_f", "K_tau"):
         positive(getattr(c, name), f"controller.{name}")
     c.v_M_0 = vector(c.v_M_0, 7, "controller.v_M_0")
+    c.f_d_0 = vector(c.f_d_0, 6, "controller.f_d_0")
     positive(c.on_after, "controller.on_after", allow_zero=True)
     positive(c.freeze_adaptation_until, "controller.freeze_adaptation_until", allow_zero=True)
     a = s.actuators
