@@ -115,6 +115,15 @@ def plot_estimation(result, out_dir: Path) -> Path:
     return save_figure(fig, out_dir / "estimation_errors.png")
 
 
+def _floor_axes(ax) -> None:
+    """An x-y view of the floor: equal axes in I, a grid, the legend."""
+    ax.set_xlabel("x_I [m]")
+    ax.set_ylabel("y_I [m]")
+    ax.set_aspect("equal")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+
+
 def plot_path(result, out_dir: Path) -> Path:
     """path.png: the x-y path of CR against the reference on the floor (Figure 94)."""
     logs = result.logs
@@ -131,11 +140,7 @@ def plot_path(result, out_dir: Path) -> Path:
     if "pose_estimate" in logs:
         r_hat = np.array([dq_translation_in_parent(q) for q in logs["pose_estimate"]])
         ax.plot(r_hat[:, 0], r_hat[:, 1], "C1:", linewidth=1.0, label="estimated")
-    ax.set_xlabel("x_I [m]")
-    ax.set_ylabel("y_I [m]")
-    ax.set_aspect("equal")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
+    _floor_axes(ax)
     ax.set_title(f"{result.scenario}: path of CR")
     return save_figure(fig, out_dir / "path.png")
 
@@ -236,11 +241,7 @@ def plot_plume(result, scenario, out_dir: Path) -> Path:
     r = np.array([dq_translation_in_parent(q) for q in logs["truth_pose"]])
     floor.plot(r[:, 0], r[:, 1], "C0-", linewidth=1.0, label="CR")
     floor.plot(*keep_out.target_r_I[:2], "r*", markersize=14, label="target")
-    floor.set_aspect("equal")
-    floor.set_xlabel("x_I [m]")
-    floor.set_ylabel("y_I [m]")
-    floor.grid(True, alpha=0.3)
-    floor.legend()
+    _floor_axes(floor)
     fig.suptitle(f"{result.scenario}: plume keep-out")
     return save_figure(fig, out_dir / "plume.png")
 
