@@ -1,6 +1,7 @@
 """The ASTROS platform as a hardware station (seed §6.1-§6.2): the plant with its actuators,
-every sensor on or around it, and the vision target; inputs are what the on-board computer
-sends, outputs the raw measurements it reads and the truth.
+its sensors (every one on or around it, or those giving the measurements asked for) and the
+vision target; inputs are what the on-board computer sends, outputs the raw measurements it
+reads and the truth.
 
 The sensor noise streams are fixed per sensor (rate gyros 10, encoders 11, Hall 12, VICON 13,
 vision 14, IMU 15), each seeded from the station's ``seed``. (No
