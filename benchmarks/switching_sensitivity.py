@@ -1,29 +1,33 @@
-"""How sensitive the thruster experiments' metrics are to a tiny perturbation: each thruster
-scenario run N times at a fixed plant step with its initial attitude turned by k * 1e-7 deg
-on one Euler angle (k = 0 .. N-1; k = 0 is the scenario as given), at the shipped discrete
-2 ms plant, the discrete 1 ms plant and the continuous plant under fixed-step RK3 at 1 ms,
-and N times at the shipped setting with seeds seed .. seed + N-1 (the noise realisations).
-For every metric: mean, std (ddof 1), min, max, std/|mean| and the largest move of a
-perturbed run from the unperturbed one; then each setting's mean against the finest
-setting's (continuous RK3 1 ms): |mean - mean_ref| / std_ref and the relative difference.
+"""The thruster experiments' metrics under a tiny perturbation, the noise seed and the plant.
 
-The PWM + Schmitt trigger decides each valve's on/off at 100 Hz from the LP's thrusts, so
-a perturbation far below any sensor's noise can flip one decision and the loop's path
-(its peaks, not its averages) then differs by a finite amount: the spread measured here
-is the size of that effect, the bar below which a peak cannot be compared with a reference.
+Each thruster scenario is run N times with its initial attitude turned by k * 1e-7 deg on one
+Euler angle (k = 0 .. N-1; k = 0 is the scenario as given) at the shipped discrete 2 ms
+plant, the discrete 1 ms plant and the continuous plant under fixed-step RK3 at 1 ms (the
+finest, the reference), and N times with seeds seed .. seed + N-1 (the noise realisations;
+at the shipped setting, or at every setting with ``--seeds-at all``).
 
-With ``--zero-step DURATION``, it also runs the plant's time_step-0 path (a continuous plant,
-the valves Drake's FirstOrderLowPassFilter of 0/1 commands, the PWM edges located by
-witness functions) under an error-controlled integrator (``--zero-step-integrator``,
-accuracy 1e-6, max_step 0.01) for DURATION seconds (0: the full run), and, for a shorter
-duration, the 1 ms settings over that same time to compare with.
+For every metric and setting: mean, std (ddof 1), min, max, std/|mean| and the largest move
+of a perturbed run from the unperturbed one; each setting's mean against the reference's
+(|mean - mean_ref| / std_ref, relative difference); with seeds at every setting, the seed by
+seed relative differences from the reference. The PWM + Schmitt trigger decides each valve
+at 100 Hz, so a perturbation could flip a decision and move a peak by a finite amount: the
+spreads show whether it does (a metric that moves in proportion to k does not).
+
+``--scan DEG,...``: one run per perturbation size at the shipped and the finest setting,
+(x - x_0) / |x_0| per metric (where the response stops being linear). ``--zero-step
+DURATION``: the plant's time_step-0 path (a continuous plant, the valves Drake's
+FirstOrderLowPassFilter of 0/1 commands, the PWM edges located by witness functions) under
+an error-controlled integrator (``--zero-step-integrator``, ``--zero-step-accuracy``, default
+1e-6, max_step 0.01) for DURATION s (0: the full run; for a shorter one, the 1 ms settings
+are run over the same time to compare with).
 
 Run: python benchmarks/switching_sensitivity.py [--only SUBSTRING] [--runs N] [--out FILE]
-     [--scenarios DIR] [--angle 0|1|2] [--delta DEG] [--zero-step DURATION]
+     [--scenarios DIR] [--angle 0|1|2] [--delta DEG] [--seeds-at none|shipped|all]
+     [--scan DEG,...] [--zero-step DURATION]
 Writes a JSON of {scenario: {"runs": {setting: {run: {"metrics", "cpu_s", "wall_s", ...}}},
-"statistics": ..., "against_reference": ...}}, resumes from it (runs already in it are not
-run again), and prints the tables in markdown. Run one at a time (each run is one process's
-single simulation): ``nice -n 10`` on a shared machine.
+"statistics", "against_reference", "paired_seeds", "scan", "zero_step"}}, resumes from it
+(runs already in it are not run again) and prints the tables in markdown. Each run is one
+simulation in this process; on a shared machine run it alone, under ``nice -n 10``.
 """
 
 from __future__ import annotations
@@ -87,12 +91,12 @@ def perturbed(s, k: int, angle: int, delta_deg: float):
     return p
 
 
-def zero_step(s, integrator: str):
+def zero_step(s, integrator: str, accuracy: float = ZERO_STEP_ACCURACY):
     """``s`` on the plant's time_step-0 path under an error-controlled ``integrator``."""
     sim = dc.replace(
         s.simulation,
         integrator=integrator,
-        accuracy=ZERO_STEP_ACCURACY,
+        accuracy=accuracy,
         max_step=ZERO_STEP_MAX_STEP,
         fixed_step=False,
     )
@@ -430,6 +434,7 @@ def main() -> None:
         metavar="DURATION",
         help="also the time_step-0 path for DURATION s (0: full run)",
     )
+    parser.add_argument("--zero-step-accuracy", type=float, default=ZERO_STEP_ACCURACY)
     parser.add_argument(
         "--zero-step-integrator", default="runge_kutta3", choices=("runge_kutta3", "runge_kutta5")
     )
@@ -477,8 +482,9 @@ def main() -> None:
         if args.zero_step is not None:
             duration = args.zero_step or None
             label = "full" if duration is None else f"{duration:g} s"
-            zero = f"time_step 0, {args.zero_step_integrator} {ZERO_STEP_ACCURACY:g} ({label})"
-            jobs.append((zero, "k=0", zero_step(s, args.zero_step_integrator), duration, None))
+            zero = f"time_step 0, {args.zero_step_integrator} {args.zero_step_accuracy:g} ({label})"
+            p = zero_step(s, args.zero_step_integrator, args.zero_step_accuracy)
+            jobs.append((zero, "k=0", p, duration, None))
             if duration is not None:
                 for setting, base in plant_settings(s).items():
                     if setting == SHIPPED:
