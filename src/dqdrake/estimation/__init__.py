@@ -1,4 +1,5 @@
-"""Pose estimators (seed Chapter 4): the DQ-MEKF family as plain functions."""
+"""Pose estimators (seed Chapter 4): the DQ-MEKF family, and the DQ-UKF on its error state,
+as plain functions."""
 
 from dqdrake.estimation.covariance import initial_covariance
 from dqdrake.estimation.dq_mekf import (
@@ -14,10 +15,12 @@ from dqdrake.estimation.dq_mekf import (
     update_pose_position,
 )
 from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
+from dqdrake.estimation.dq_ukf import UnscentedTransform
 from dqdrake.estimation.filter_systems import (
     POSE_MEASUREMENT_SIZE,
     DqMekf,
     DqMekfImu,
+    DqUkf,
     QMekf,
     QvAekf,
     SqvAekf,
@@ -29,11 +32,13 @@ __all__ = [
     "DqMekfEstimate",
     "DqMekfImu",
     "DqMekfImuEstimate",
+    "DqUkf",
     "ImuModel",
     "Innovation",
     "QMekf",
     "QvAekf",
     "SqvAekf",
+    "UnscentedTransform",
     "error_state",
     "initial_covariance",
     "pose_measurement_jacobian",

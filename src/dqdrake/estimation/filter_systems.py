@@ -1,11 +1,11 @@
 """The Chapter 4 filters as discrete Drake systems at the filter rate (default 100 Hz).
 
-Every filter is the same shell around a core (``dq_mekf``, ``dq_mekf_imu``, ``qv_aekf``,
-``sqv_aekf``): at each step t_j it first applies a pose measurement if one arrived since the last
-step (sample counter k changed), then propagates over the period with the velocity or IMU inputs
-read at t_j. The discrete state after the step is the a priori estimate for t_j + period, so the
-outputs at any time t are the estimate for the last step time at or before t, never one from the
-future or a stale one: the seed's real-time arrangement of §4.1.
+Every filter is the same shell around a core (``dq_mekf``, ``dq_mekf_imu``, ``dq_ukf``,
+``qv_aekf``, ``sqv_aekf``): at each step t_j it first applies a pose measurement if one arrived
+since the last step (sample counter k changed), then propagates over the period with the
+velocity or IMU inputs read at t_j. The discrete state after the step is the a priori estimate
+for t_j + period, so the outputs at any time t are the estimate for the last step time at or
+before t, never one from the future or a stale one: the seed's real-time arrangement of §4.1.
 
 Measurement ports carry ``[k, z]`` (DESIGN.md, measurement ports); ``z`` is either a pose dual
 quaternion (8; Eq. 130), an attitude quaternion and a position in I (4 + 3; Eq. 137), or an
@@ -19,6 +19,7 @@ from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 import dqdrake.estimation.dq_mekf as dq_mekf
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
+import dqdrake.estimation.dq_ukf as dq_ukf
 import dqdrake.estimation.q_mekf as q_mekf
 import dqdrake.estimation.qv_aekf as qv_aekf
 import dqdrake.estimation.sqv_aekf as sqv_aekf
@@ -206,6 +207,64 @@ class DqMekf(_PoseFilter):
             e, innovation = dq_mekf.update_pose(e, q_m, self._R)
         else:
             e, innovation = dq_mekf.update_pose_position(e, q_m, r_m, self._R)
+        return e, innovation.nu, innovation.S
+
+
+class DqUkf(_PoseFilter):
+    """The dual quaternion unscented filter (:mod:`dqdrake.estimation.dq_ukf`): the DQ-MEKF's
+    state, models and tuning, the mean and covariance carried by the scaled unscented
+    transform.
+
+    .. pydrake_system::
+
+        name: DqUkf
+        input_ports:
+        - dual_velocity_measurement (optional)
+        - pose_measurement
+        output_ports:
+        - pose_estimate
+        - bias_estimate
+        - covariance_diagonal
+        - innovation
+        - innovation_covariance
+        - dual_velocity_estimate
+        - pose_covariance
+
+    Inputs, outputs and state as :class:`DqMekf` (velocity-free with the velocity input
+    unconnected and a zero Q_omega block, §4.4), plus the pose block of P (36).
+    ``alpha``, ``beta``, ``kappa``: the unscented transform's parameters (defaults 1, 2, 0).
+    """
+
+    def __init__(
+        self,
+        q_hat_0,
+        b_hat_0,
+        P_0,
+        Q,
+        R,
+        period: float = 0.01,
+        measurement: str = "pose",
+        alpha: float = 1.0,
+        beta: float = 2.0,
+        kappa: float = 0.0,
+    ) -> None:
+        self._Q, self._R = np.asarray(Q, float), np.asarray(R, float)
+        self._ut = dq_ukf.UnscentedTransform(alpha, beta, kappa)
+        estimate = DqMekfEstimate(np.asarray(q_hat_0, float), np.asarray(b_hat_0, float), P_0)
+        super().__init__(estimate, measurement, period, [("dual_velocity_measurement", 6)])
+        self.declare_pose_covariance_output()
+
+    def _unpack(self, x: np.ndarray) -> DqMekfEstimate:
+        return DqMekfEstimate(x[0:8], x[8:14], x[14:158].reshape(12, 12))
+
+    def _propagate(self, e, inputs, dt):
+        return dq_ukf.propagate(e, inputs["dual_velocity_measurement"], dt, self._Q, self._ut)
+
+    def _update(self, e, q_m, r_m):
+        if r_m is None:
+            e, innovation = dq_ukf.update_pose(e, q_m, self._R, self._ut)
+        else:
+            e, innovation = dq_ukf.update_pose_position(e, q_m, r_m, self._R, self._ut)
         return e, innovation.nu, innovation.S
 
 

@@ -2,7 +2,7 @@
 filters fed identical measurements.
 
 truth ─┬─► pose_sensor ─┬─► filter 1 (pose_estimate, dual_velocity_estimate, P, nu, S) ─► logs
-       │                └─► filter 2 ...
+       │                └─► filter 2 ... (dq_ukf filters also log their pose covariance)
        └─► imu ─────────────► (dq_mekf_imu filters)
 """
 
@@ -13,7 +13,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 
 from dqdrake.algebra import dq_from_pose, dq_translation_in_body
 from dqdrake.control.reference import DualVelocityReference
-from dqdrake.estimation import DqMekf, DqMekfImu, QvAekf, SqvAekf, initial_covariance
+from dqdrake.estimation import DqMekf, DqMekfImu, DqUkf, QvAekf, SqvAekf, initial_covariance
 from dqdrake.kinds.filter_bench.schema import FilterBench, FilterConfig, validate_bench
 from dqdrake.sensors import RigidBodyImu
 from dqdrake.sensors.pose_sensor import PoseSensor
@@ -45,6 +45,11 @@ def make_filter(bench: FilterBench, f: FilterConfig) -> LeafSystem:
         P_0 = initial_covariance(q_hat_0, np.diag(f.P_tilde_0))
         b_0 = np.concatenate((b_omega, e.b_v))
         return DqMekf(q_hat_0, b_0, P_0, Q, R, period, measurement=f.measurement)
+    if f.kind == "dq_ukf":
+        P_0 = initial_covariance(q_hat_0, np.diag(f.P_tilde_0))
+        b_0 = np.concatenate((b_omega, e.b_v))
+        given = {p: getattr(f, p) for p in ("alpha", "beta", "kappa") if getattr(f, p) is not None}
+        return DqUkf(q_hat_0, b_0, P_0, Q, R, period, measurement=f.measurement, **given)
     if f.kind == "dq_mekf_imu":
         P_0 = initial_covariance(q_hat_0, np.diag(f.P_tilde_0))
         b_0 = np.concatenate((b_omega, e.b_v, e.b_n))
@@ -95,6 +100,8 @@ def build_bench_diagram(bench: FilterBench) -> Diagram:
             for port in ("gyro_measurement", "specific_force_measurement"):
                 builder.Connect(imu.GetOutputPort(port), system.GetInputPort(port))
         signals |= {f"{f.name}_{port}": system.GetOutputPort(port) for port in FILTER_LOGS}
+        if f.kind == "dq_ukf":  # its full pose covariance, for the NEES
+            signals[f"{f.name}_pose_covariance"] = system.GetOutputPort("pose_covariance")
     add_logs(builder, signals, bench.simulation.log_period)
     add_run_monitor(builder, signals, bench.simulation.log_period)
     diagram = builder.Build()

@@ -63,12 +63,16 @@ class InitialEstimate:
 @dc.dataclass
 class FilterConfig:
     """One filter of the bench. ``kind``: dq_mekf (§4.3-4.4, velocity-free), dq_mekf_imu
-    (§4.5), qv_aekf (Appendix A) or sqv_aekf (Appendix B, both velocity-free). ``measurement``:
-    attitude_position (Eq. 137, R 7x7) or pose (Eq. 130, R 8x8; the dq_mekf kinds only).
+    (§4.5), dq_ukf (the unscented filter on the DQ-MEKF's error state, velocity-free),
+    qv_aekf (Appendix A) or sqv_aekf (Appendix B, both velocity-free). ``measurement``:
+    attitude_position (Eq. 137, R 7x7) or pose (Eq. 130, R 8x8; the dq_mekf kinds and
+    dq_ukf only).
 
     Covariances are given by their diagonals: ``P_tilde_0`` of [q, b] (16, Eq. 128; 20 for
-    dq_mekf_imu, Eq. 154) for the DQ-MEKF kinds, ``P_0`` of the error state (12) for the
-    others; ``Q`` (12, Eq. 127; 15, Eq. 153) and ``R``. ``name`` prefixes its metrics.
+    dq_mekf_imu, Eq. 154) for the DQ-MEKF kinds and dq_ukf, ``P_0`` of the error state (12)
+    for the others; ``Q`` (12, Eq. 127; 15, Eq. 153) and ``R``. ``name`` prefixes its
+    metrics. ``alpha``, ``beta``, ``kappa``: the unscented transform's parameters (dq_ukf
+    only; unset: 1, 2, 0, see :mod:`dqdrake.estimation.dq_ukf`).
     """
 
     name: str = ""
@@ -79,6 +83,19 @@ class FilterConfig:
     Q: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
     R: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
     rate_hz: float = 100.0
+    alpha: Optional[float] = None  # noqa: UP045
+    beta: Optional[float] = None  # noqa: UP045
+    kappa: Optional[float] = None  # noqa: UP045
+
+
+@dc.dataclass
+class Convergence:
+    """When a filter has converged: from the first time after which its attitude error stays
+    below ``attitude_deg`` and its position error below ``position_mm`` to the end of the
+    run (the ``<filter>_convergence_time_s`` metric; NaN if it never does)."""
+
+    attitude_deg: float = 1.0
+    position_mm: float = 10.0
 
 
 @dc.dataclass
@@ -86,7 +103,7 @@ class FilterBench:
     """A measurement-only scenario (``kind: filter_bench``): a truth trajectory (a body whose
     dual velocity w^B_B/I(t) is the sinusoidal profile, from q_DI_0, r_DI_I_0), its simulated
     sensors, and several filters fed identical measurements; errors are reported side by side
-    after ``settle_time`` [s] (§4.6)."""
+    after ``settle_time`` [s] (§4.6), and, with ``convergence``, when each has converged."""
 
     kind: str = "filter_bench"
     name: str = ""
@@ -98,6 +115,7 @@ class FilterBench:
     initial_estimate: InitialEstimate = dc.field(default_factory=InitialEstimate)
     filters: list[FilterConfig] = dc.field(default_factory=list)
     settle_time: float = 20.0
+    convergence: Optional[Convergence] = None  # noqa: UP045
     simulation: Simulation = dc.field(default_factory=Simulation)
 
 
@@ -105,6 +123,7 @@ REQUIRED_KEYS = ("kind", "name", "truth", "pose_sensor", "filters", "simulation"
 FILTER_KINDS = {  # kind: (P_tilde_0 or P_0, its size, Q size, measurements)
     "dq_mekf": ("P_tilde_0", 16, 12, ("attitude_position", "pose")),
     "dq_mekf_imu": ("P_tilde_0", 20, 15, ("pose",)),
+    "dq_ukf": ("P_tilde_0", 16, 12, ("attitude_position", "pose")),
     "qv_aekf": ("P_0", 12, 12, ("attitude_position",)),
     "sqv_aekf": ("P_0", 12, 12, ("attitude_position",)),
 }
@@ -136,7 +155,23 @@ def validate_filter(f: FilterConfig, where: str) -> FilterConfig:
     f.Q = covariance_diagonal(f.Q, q_size, f"{where}.Q")
     f.R = covariance_diagonal(f.R, MEASUREMENT_SIZES[f.measurement], f"{where}.R")
     positive(f.rate_hz, f"{where}.rate_hz")
+    validate_unscented(f, where)
     return f
+
+
+def validate_unscented(f: FilterConfig, where: str) -> None:
+    """alpha, beta, kappa: given for a dq_ukf only; alpha > 0, n + kappa > 0 (n = 12)."""
+    given = [p for p in ("alpha", "beta", "kappa") if getattr(f, p) is not None]
+    if f.kind != "dq_ukf":
+        if given:
+            raise ScenarioError(f"{where}: a {f.kind} takes no {', '.join(given)} (dq_ukf only)")
+        return
+    if f.alpha is not None:
+        positive(f.alpha, f"{where}.alpha")
+    if f.kappa is not None and not f.kappa > -12.0:
+        raise ScenarioError(
+            f"{where}.kappa must be greater than -12 (n + kappa > 0), got {f.kappa}"
+        )
 
 
 def validate_bench(bench: FilterBench) -> FilterBench:
@@ -164,5 +199,8 @@ def validate_bench(bench: FilterBench) -> FilterBench:
         if f.kind == "dq_mekf_imu" and bench.imu is None:
             raise ScenarioError(f"{where}: a dq_mekf_imu needs the bench's imu")
     positive(bench.settle_time, "settle_time", allow_zero=True)
+    if bench.convergence is not None:
+        positive(bench.convergence.attitude_deg, "convergence.attitude_deg")
+        positive(bench.convergence.position_mm, "convergence.position_mm")
     validate_simulation(bench.simulation)
     return bench

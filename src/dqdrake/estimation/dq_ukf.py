@@ -1,0 +1,310 @@
+"""A dual quaternion unscented Kalman filter (DQ-UKF) on the error state of the DQ-MEKF (seed
+§4.3-§4.4), as plain functions on numpy arrays. Beyond the seed: its future work lists an
+unscented filter (§7.1).
+
+The state, the models and the tuning are the DQ-MEKF's (:mod:`dqdrake.estimation.dq_mekf`):
+the pose estimate q_hat (8, unit), the dual bias estimate b_hat (6), and the covariance P
+(12x12) of the error state x12 = [vec(dq), b - b_hat] with dq = q_hat* q (Eqs. 114, 123); the
+dual velocity w_hat = w_m - b_hat (Eq. 116), the biases constant (Eq. 117), the same Q (12,
+Eq. 127) and R, and the pose (Eq. 130) or attitude + position (Eq. 137) measurements. Only the
+way the mean and covariance pass through the models differs: by the scaled unscented
+transform instead of the Jacobians F, H of Eqs. (124), (131), (138).
+
+Each sigma point chi_i of x12 (about zero, the error after the last reset) is mapped to a pose
+through the unit dual quaternion of the DQ-MEKF's reset (Eqs. 135-136) composed with the mean,
+q_i = q_hat reset(chi_i[:6]) (as Eq. 133), and to a bias b_i = b_hat + chi_i[6:].
+
+- Time update: every q_i follows the exact solution of Eq. (115) with w_i = w_m - b_i held,
+  q_i exp(dt/2 w_i), renormalised (Eq. 125). The propagated mean is the propagated centre,
+  then re-averaged in the error space: e_i = vec(q_bar* q_i) (in q_bar's hemisphere), and
+  q_bar <- q_bar reset(sum W_m e_i) until the weighted mean error is below ``mean_tolerance``
+  (at most ``mean_iterations`` times; one iteration brings it to 1e-17 in the §4.6 cases).
+  P- = sum W_c (x_i - x_bar)(x_i - x_bar)^T + Q_d, with Q_d the covariance the process noise
+  alone adds over the step: Eq. (92) integrated from P = 0 by the DQ-MEKF's RK4 step
+  (additive noise; the noise is not augmented into the sigma points).
+- Measurement update: sigma points of P- about q_hat-, their predicted measurements z_i,
+  z_bar = sum W_m z_i, S = P_zz + R, P_xz, K = P_xz S^-1, dx = K (z - z_bar),
+  P+ = P- - K S K^T, and the DQ-MEKF's multiplicative reset of q_hat with dx[:6] (Eq. 133)
+  and additive update of b_hat.
+
+Weights of the scaled unscented transform (Julier 2002; van der Merwe and Wan 2001) for n = 12:
+lambda = alpha^2 (n + kappa) - n, sigma points 0 and +-sqrt(n + lambda) times the columns of
+the Cholesky factor of P, W_m0 = lambda / (n + lambda), W_c0 = W_m0 + 1 - alpha^2 + beta,
+W_i = 1 / (2 (n + lambda)). Defaults alpha = 1, beta = 2, kappa = 0: no weight is negative
+(W_m0 = 0, W_c0 = 2), so P- and S are positive semidefinite sums; the points lie at
+sqrt(12) = 3.46 sigma, spanning the 3-sigma region the filter bench checks, where a small
+alpha (1e-3) would shrink them to a central-difference linearisation of the DQ-MEKF's; and
+beta = 2 is the best value for a Gaussian prior.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+
+import numpy as np
+
+from dqdrake.algebra import dq_conj, dq_left_matrix, dq_mul, dq_normalize
+from dqdrake.estimation.dq_mekf import (
+    DqMekfEstimate,
+    Innovation,
+    aligned,
+    process_jacobians,
+    reset_dual_quaternion,
+)
+from dqdrake.estimation.kalman import covariance_step
+
+N_ERROR = 12  # x12 = [vec(dq) (6), b - b_hat (6)], Eq. (123)
+_SERIES_ANGLE = 1e-2  # below it, the sin/cos ratios of the exponential by their series
+
+
+@dc.dataclass(frozen=True)
+class UnscentedTransform:
+    """The scaled unscented transform's parameters (alpha, beta, kappa) and the mean
+    iteration of the time update (see the module docstring for the defaults)."""
+
+    alpha: float = 1.0
+    beta: float = 2.0
+    kappa: float = 0.0
+    mean_iterations: int = 5
+    mean_tolerance: float = 1e-12
+
+    def __post_init__(self) -> None:
+        if not self.alpha > 0.0:
+            raise ValueError(f"alpha must be positive, got {self.alpha}")
+        if not N_ERROR + self.kappa > 0.0:
+            raise ValueError(f"kappa must be greater than -{N_ERROR}, got {self.kappa}")
+        if self.mean_iterations < 1:
+            raise ValueError(f"mean_iterations must be at least 1, got {self.mean_iterations}")
+        if not self.mean_tolerance > 0.0:
+            raise ValueError(f"mean_tolerance must be positive, got {self.mean_tolerance}")
+
+    def weights(self, n: int = N_ERROR) -> tuple[np.ndarray, np.ndarray, float]:
+        """(W_m (2n + 1), W_c (2n + 1), gamma = sqrt(n + lambda)) for an n-dimensional state."""
+        lam = self.alpha**2 * (n + self.kappa) - n
+        W_m = np.full(2 * n + 1, 0.5 / (n + lam))
+        W_c = W_m.copy()
+        W_m[0] = lam / (n + lam)
+        W_c[0] = W_m[0] + 1.0 - self.alpha**2 + self.beta
+        return W_m, W_c, math.sqrt(n + lam)
+
+
+def sigma_points(P: np.ndarray, gamma: float) -> np.ndarray:
+    """The 2n + 1 sigma points (rows) of a zero-mean error of covariance P: 0 and
+    +-gamma times the columns of its Cholesky factor (FloatingPointError if P is not
+    positive definite)."""
+    n = P.shape[0]
+    try:
+        L = np.linalg.cholesky(P)
+    except np.linalg.LinAlgError as error:
+        # An arithmetic failure, so that a run ends with this reason (the filter diverged).
+        raise FloatingPointError(
+            f"the DQ-UKF's covariance is not positive definite: {error}"
+        ) from error
+    chi = np.zeros((2 * n + 1, n))
+    chi[1 : n + 1] = gamma * L.T
+    chi[n + 1 :] = -gamma * L.T
+    return chi
+
+
+# Batched dual quaternion algebra on (N, 8) arrays (the array functions of dqdrake.algebra,
+# one sigma point per row).
+def _quat_mul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    a0, a1, a2, a3 = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
+    b0, b1, b2, b3 = b[:, 0], b[:, 1], b[:, 2], b[:, 3]
+    out[:, 0] = a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3
+    out[:, 1] = a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2
+    out[:, 2] = a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1
+    out[:, 3] = a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0
+
+
+def dq_mul_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise products a_i b_i of two (N, 8) arrays of dual quaternions (Eq. 37)."""
+    out = np.empty_like(a)
+    _quat_mul(a[:, :4], b[:, :4], out[:, :4])
+    _quat_mul(a[:, :4], b[:, 4:], out[:, 4:])
+    d = np.empty((len(a), 4))
+    _quat_mul(a[:, 4:], b[:, :4], d)
+    out[:, 4:] += d
+    return out
+
+
+def dq_left_mul_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The products a b_i of one dual quaternion a (8) and the rows b_i of b (N, 8), as
+    b [a]^L^T (Eq. 38)."""
+    return b @ dq_left_matrix(a).T
+
+
+def dq_normalize_rows(a: np.ndarray) -> np.ndarray:
+    """Row-wise Eq. (125)."""
+    q_r = a[:, :4]
+    n2 = np.einsum("ij,ij->i", q_r, q_r)[:, None]
+    return np.hstack(
+        (q_r / np.sqrt(n2), a[:, 4:] - q_r * (np.sum(q_r * a[:, 4:], 1)[:, None] / n2))
+    )
+
+
+def dq_exp_rows(v: np.ndarray) -> np.ndarray:
+    """Row-wise exp of the dual vector quaternions of six-vectors v = [a, b] (N, 6):
+    [cos phi, sinc(phi) a] + eps [-sinc(phi) a.b, sinc(phi) b + c(phi) (a.b) a], phi = |a|,
+    c = (phi cos phi - sin phi) / phi^3 (the derivative of the real part along b; as
+    :func:`dqdrake.algebra.dq_exp`)."""
+    a, b = v[:, :3], v[:, 3:]
+    phi2 = np.sum(a * a, axis=1)
+    phi = np.sqrt(phi2)
+    small = phi < _SERIES_ANGLE
+    safe = np.where(small, 1.0, phi)
+    sinc = np.where(small, 1.0 - phi2 / 6.0 + phi2**2 / 120.0, np.sin(safe) / safe)
+    c = np.where(
+        small,
+        -1.0 / 3.0 + phi2 / 30.0 - phi2**2 / 840.0,
+        (safe * np.cos(safe) - np.sin(safe)) / safe**3,
+    )
+    ab = np.sum(a * b, axis=1)
+    out = np.empty((len(v), 8))
+    out[:, 0] = np.cos(phi)
+    out[:, 1:4] = sinc[:, None] * a
+    out[:, 4] = -sinc * ab
+    out[:, 5:8] = sinc[:, None] * b + (c * ab)[:, None] * a
+    return out
+
+
+def reset_dual_quaternion_rows(dx: np.ndarray) -> np.ndarray:
+    """Row-wise :func:`dqdrake.estimation.dq_mekf.reset_dual_quaternion` of six-vectors
+    (N, 6): Eq. (135), or Eq. (136) for a row with |dx_r| > 1."""
+    r, d = dx[:, :3], dx[:, 3:]
+    s2 = np.sum(r * r, axis=1)
+    inside = s2 <= 1.0
+    scale = np.where(inside, 1.0, 1.0 / np.sqrt(1.0 + s2))
+    q0 = np.where(inside, np.sqrt(np.maximum(1.0 - s2, 0.0)), scale)
+    r = r * scale[:, None]
+    # The dual scalar part enforces q_r . q_d = 0 (Eq. 46).
+    return np.hstack((q0[:, None], r, (-np.sum(r * d, axis=1) / q0)[:, None], d))
+
+
+def pose_errors(q_bar: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """vec(q_bar* q_i) (N, 6) for the rows q_i of q, each in the hemisphere of q_bar (the
+    error of :func:`dqdrake.estimation.dq_mekf.pose_error`)."""
+    dq = dq_left_mul_rows(dq_conj(q_bar), q)
+    dq = np.where(dq[:, :1] < 0.0, -dq, dq)
+    return dq[:, [1, 2, 3, 5, 6, 7]]
+
+
+def sigma_poses(
+    estimate: DqMekfEstimate, ut: UnscentedTransform
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(chi (25, 12), q_i (25, 8), b_i (25, 6)): the sigma points of P and their poses
+    q_hat reset(chi_i[:6]) (Eqs. 133-136) and biases b_hat + chi_i[6:]."""
+    _, _, gamma = ut.weights()
+    chi = sigma_points(estimate.P, gamma)
+    q = dq_normalize_rows(dq_left_mul_rows(estimate.q_hat, reset_dual_quaternion_rows(chi[:, :6])))
+    return chi, q, estimate.b_hat + chi[:, 6:]
+
+
+def mean_pose(
+    q: np.ndarray, W_m: np.ndarray, q_0: np.ndarray, ut: UnscentedTransform
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """The weighted mean of the poses q (rows) in the error space, from the guess q_0:
+    q_bar <- q_bar reset(sum W_m vec(q_bar* q_i)) until that mean error is below
+    ``ut.mean_tolerance``. Returns (q_bar, the errors vec(q_bar* q_i), the iterations)."""
+    q_bar = q_0
+    for k in range(1, ut.mean_iterations + 1):
+        e = pose_errors(q_bar, q)
+        e_bar = W_m @ e
+        if float(np.max(np.abs(e_bar))) < ut.mean_tolerance:
+            return q_bar, e, k - 1
+        q_bar = dq_normalize(dq_mul(q_bar, reset_dual_quaternion(e_bar)))
+    return q_bar, pose_errors(q_bar, q), ut.mean_iterations
+
+
+def process_noise(w_hat: np.ndarray, dt: float, Q: np.ndarray, substeps: int = 1) -> np.ndarray:
+    """Q_d: the covariance the process noise adds over dt, Eq. (92) from P = 0 with the
+    DQ-MEKF's RK4 step (``substeps`` of them) at the mean dual velocity w_hat."""
+    F, G = process_jacobians(w_hat)
+    GQG = G @ Q @ G.T
+    h = dt / substeps
+    Q_d = np.zeros((N_ERROR, N_ERROR))
+    for _ in range(substeps):
+        Q_d = covariance_step(Q_d, F, GQG, h)
+    return Q_d
+
+
+def propagate(
+    estimate: DqMekfEstimate,
+    w_m: np.ndarray,
+    dt: float,
+    Q: np.ndarray,
+    ut: UnscentedTransform = UnscentedTransform(),
+    substeps: int = 1,
+) -> DqMekfEstimate:
+    """Time update over dt with w_m held (the inputs and result of
+    :func:`dqdrake.estimation.dq_mekf.propagate`; velocity-free with w_m = 0 and a zero
+    Q_omega block, §4.4)."""
+    W_m, W_c, _ = ut.weights()
+    _, q, b = sigma_poses(estimate, ut)
+    q = dq_normalize_rows(dq_mul_rows(q, dq_exp_rows(0.5 * dt * (w_m - b))))  # Eq. (115)
+    q_bar, e, _ = mean_pose(q, W_m, q[0], ut)
+    b_bar = W_m @ b
+    x = np.hstack((e, b - b_bar))
+    dx = x - W_m @ x
+    P = (dx.T * W_c) @ dx + process_noise(w_m - estimate.b_hat, dt, Q, substeps)
+    return DqMekfEstimate(q_bar, b_bar, 0.5 * (P + P.T))
+
+
+def _pose_measurement(q: np.ndarray) -> np.ndarray:
+    return q  # z = q (Eq. 130)
+
+
+def _pose_position_measurement(q: np.ndarray) -> np.ndarray:
+    """z7 = [q_r (4), r^I_B/I = 2 q_d q_r* (3)] (Eqs. 45, 137) per row."""
+    z = np.empty((len(q), 8))
+    z[:, :4] = q[:, :4]
+    _quat_mul(2.0 * q[:, 4:], q[:, :4] * np.array([1.0, -1.0, -1.0, -1.0]), z[:, 4:])
+    return np.delete(z, 4, axis=1)  # the scalar part of 2 q_d q_r* is q_r . q_d = 0
+
+
+def apply_update(
+    estimate: DqMekfEstimate, z: np.ndarray, h, R: np.ndarray, ut: UnscentedTransform
+) -> tuple[DqMekfEstimate, Innovation]:
+    """The unscented measurement update for a measurement z of model h (rows of poses to
+    rows of predicted measurements) and noise covariance R, then the DQ-MEKF's reset of q_hat
+    (Eq. 133) and additive update of b_hat."""
+    W_m, W_c, _ = ut.weights()
+    chi, q, _ = sigma_poses(estimate, ut)
+    Z = h(q)
+    dz = Z - W_m @ Z
+    S = (dz.T * W_c) @ dz + R
+    P_xz = ((chi - W_m @ chi).T * W_c) @ dz
+    K = np.linalg.solve(S, P_xz.T).T  # S symmetric
+    nu = z - W_m @ Z
+    dx = K @ nu
+    P = estimate.P - K @ S @ K.T
+    q_plus = dq_normalize(dq_mul(estimate.q_hat, reset_dual_quaternion(dx[:6])))  # Eq. (133)
+    return (
+        DqMekfEstimate(q_plus, estimate.b_hat + dx[6:], 0.5 * (P + P.T)),
+        Innovation(nu, 0.5 * (S + S.T)),
+    )
+
+
+def update_pose(
+    estimate: DqMekfEstimate,
+    q_m: np.ndarray,
+    R: np.ndarray,
+    ut: UnscentedTransform = UnscentedTransform(),
+) -> tuple[DqMekfEstimate, Innovation]:
+    """Measurement update with a measured pose q_m (8) of covariance R (8x8), Eq. (130); q_m
+    is taken in the sign closest to q_hat."""
+    return apply_update(estimate, aligned(q_m, estimate.q_hat), _pose_measurement, R, ut)
+
+
+def update_pose_position(
+    estimate: DqMekfEstimate,
+    q_m: np.ndarray,
+    r_m_I: np.ndarray,
+    R: np.ndarray,
+    ut: UnscentedTransform = UnscentedTransform(),
+) -> tuple[DqMekfEstimate, Innovation]:
+    """Measurement update with a measured attitude q_m (4) and position r^I_B/I (3) of
+    covariance R (7x7), Eq. (137); q_m is taken in the sign closest to q_hat."""
+    z = np.concatenate((aligned(q_m, estimate.q_hat), r_m_I))
+    return apply_update(estimate, z, _pose_position_measurement, R, ut)
