@@ -1,0 +1,90 @@
+"""Median cost of one 100 Hz step of the DQ-MEKF (§4.3-4.4) and of the DQ-UKF on its error
+state: propagation alone and propagation + attitude and position update (Eq. 137), as plain
+functions and as the Drake systems' discrete update, timed call by call in turn in this process
+(microseconds; the ratio UKF / MEKF is the number to compare across machines).
+
+Run: python benchmarks/filter_step_cost.py [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+import dqdrake.estimation.dq_mekf as dq_mekf
+import dqdrake.estimation.dq_ukf as dq_ukf
+from dqdrake.algebra import dq_from_pose, dq_translation_in_parent
+from dqdrake.estimation import DqMekf, DqMekfEstimate, DqUkf
+
+
+def interleaved_medians_us(steps: dict, repeat: int) -> dict[str, float]:
+    """The median time of each step, the steps timed one call each in turn."""
+    times = {name: [] for name in steps}
+    for _ in range(repeat):
+        for name, step in steps.items():
+            start = time.perf_counter()
+            step()
+            times[name].append(time.perf_counter() - start)
+    return {name: 1e6 * statistics.median(t) for name, t in times.items()}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3000)
+    args = parser.parse_args()
+    q = dq_from_pose(np.array([0.7071, 0.0, 0.0, 0.7071]) / np.sqrt(2 * 0.7071**2), [0, 0, -1.4])
+    Q = np.diag([0.0] * 6 + [1e-4] * 6)  # Table 5, velocity-free
+    R = np.diag([1e-6] * 4 + [2.5e-6] * 3)
+    rng = np.random.default_rng(1)
+    X = rng.normal(scale=1e-2, size=(12, 12))
+    running = DqMekfEstimate(q, np.array([0.01, -0.02, 0.01, 1e-3, 2e-3, -1e-3]), X @ X.T)
+    w_m = np.zeros(6)
+    q_m, r_m = q[:4] + 1e-4 * rng.normal(size=4), dq_translation_in_parent(q) + 1e-3
+
+    def core(module, with_update: bool):
+        def step():
+            e = running
+            if with_update:
+                e, _ = module.update_pose_position(e, q_m, r_m, R)
+            module.propagate(e, w_m, 0.01, Q)
+
+        return step
+
+    def system(kind, with_update: bool):
+        s = kind(q, running.b_hat, running.P, Q, R, measurement="attitude_position")
+        context = s.CreateDefaultContext()
+        port = s.GetInputPort("pose_measurement")
+        k = [1.0 if with_update else 0.0]  # k = 0: no sample yet
+        port.FixValue(context, np.concatenate((k, q_m, r_m)))
+        x0 = context.get_discrete_state_vector().CopyToVector()
+
+        def step():
+            if with_update:  # a new sample every step
+                k[0] += 1.0
+                port.FixValue(context, np.concatenate((k, q_m, r_m)))
+            context.SetDiscreteState(x0)
+            s.EvalUniquePeriodicDiscreteUpdate(context)
+
+        return step
+
+    steps = {}
+    for label, module, kind in (("DQ-MEKF", dq_mekf, DqMekf), ("DQ-UKF", dq_ukf, DqUkf)):
+        for with_update in (False, True):
+            what = "propagation + update" if with_update else "propagation"
+            steps[f"{label} core {what}"] = core(module, with_update)
+            steps[f"{label} system {what}"] = system(kind, with_update)
+    medians = interleaved_medians_us(steps, args.repeat)
+    for where in ("core", "system"):
+        for what in ("propagation", "propagation + update"):
+            a, b = medians[f"DQ-MEKF {where} {what}"], medians[f"DQ-UKF {where} {what}"]
+            print(
+                f"{where:>6} {what:>21}: DQ-MEKF {a:7.1f} us, DQ-UKF {b:7.1f} us, "
+                f"UKF/MEKF {b / a:4.1f}"
+            )
+
+
+if __name__ == "__main__":
+    main()
