@@ -62,7 +62,7 @@ def test_bench_files_load_as_filter_benches():
 @pytest.mark.parametrize(
     "edit, message",
     [
-        ("kind: bench", "kind must be one of filter_bench"),
+        ("kind: bench", "kind must be one of balancing, filter_bench"),
         ("filters: [{name: a, kind: ukf}]", "filters\\[0\\].kind must be one of"),
         ("filters: [{name: a, kind: dq_mekf, P_tilde_0: [1, 2], Q: [0], R: [0]}]", "P_tilde_0"),
         ("filters: [{name: a, kind: qv_aekf, P_tilde_0: [1]}]", "takes P_0, not P_tilde_0"),

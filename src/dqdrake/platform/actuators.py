@@ -34,8 +34,21 @@ import numpy as np
 import pydrake.symbolic as sym
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import Propeller, PropellerInfo
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
-from pydrake.systems.primitives import LinearSystem, SymbolicVectorSystem
+from pydrake.systems.framework import (
+    BasicVector,
+    Context,
+    DiagramBuilder,
+    InputPort,
+    LeafSystem,
+    OutputPort,
+)
+from pydrake.systems.primitives import (
+    LinearSystem,
+    MatrixGain,
+    Multiplexer,
+    Saturation,
+    SymbolicVectorSystem,
+)
 
 from dqdrake.platform.plant import N_VSCMG, PlatformModel
 
@@ -335,6 +348,88 @@ def make_vscmg_servo(model: PlatformModel, gains: ServoGains | None = None) -> L
     if h > 0.0:
         return LinearSystem(np.eye(m), h * B, C, D, time_period=h)
     return LinearSystem(np.zeros((m, m)), B, C, D)
+
+
+@dc.dataclass(frozen=True)
+class BalanceDriveGains:
+    """The balance slides' drive: the commanded position is approached at
+    k_approach (d_cmd - d_ref) [1/s], limited to the slide's speed, and each slide is a PID
+    position loop on the reference d_ref with poles at -a and omega_n, zeta (not in the seed;
+    a lead-screw drive is stiff: the integral holds the load of gravity along the slide)."""
+
+    k_approach: float = 2.0
+    bandwidth_hz: float = 10.0
+    damping: float = 0.7
+    integral_pole: float = 10.0
+
+
+def add_balance_drive(
+    builder: DiagramBuilder,
+    model: PlatformModel,
+    plant_state: OutputPort,
+    d_0=(0.0, 0.0, 0.0),
+    g_S_0=(0.0, 0.0, 0.0),
+    gains: BalanceDriveGains | None = None,
+) -> tuple[InputPort, OutputPort]:
+    """The balance slides' drive as Drake library systems in ``builder``: (the command input,
+    d_cmd (3) [m] from home; the actuation output, the plant's actuation vector with the
+    slides' forces in their actuators' rows and zeros elsewhere).
+
+    d_ref' = sat(k_approach (d_cmd - d_ref), +-balance_speed_limit) (a LinearSystem
+    integrator behind a Saturation), and per slide, with e' = d_ref - d,
+    F = m_b (k_p (d_ref - d) + k_i e + k_d (d_ref' - d')), the PID whose closed loop has the
+    poles -a and omega_n, zeta. Discrete at the plant's step, or continuous. The default
+    state starts the slides at rest at ``d_0`` under the gravity ``g_S_0`` (in S): d_ref =
+    d_0 and each integral e = -(g_S_0 . axis) / k_i, what holds a slide's load still."""
+    plant, p = model.plant, model.parameters
+    gains = gains or BalanceDriveGains()
+    n_q, n_x, n_u = (
+        plant.num_positions(),
+        plant.num_positions() + plant.num_velocities(),
+        (plant.num_actuators()),
+    )
+    w, z, a = 2.0 * np.pi * gains.bandwidth_hz, gains.damping, gains.integral_pole
+    k_p, k_i, k_d = w**2 + 2.0 * z * w * a, a * w**2, 2.0 * z * w + a
+    h = plant.time_step()
+    I3, O3 = np.eye(3), np.zeros((3, 3))
+
+    def linear(A, B, C, D):
+        if h > 0.0:
+            return LinearSystem(np.eye(len(A)) + h * A, h * B, C, D, time_period=h)
+        return LinearSystem(A, B, C, D)
+
+    d_ref = builder.AddNamedSystem("balance_reference", linear(O3, I3, I3, O3))
+    d_ref.configure_default_state(np.asarray(d_0, float))
+    command = builder.AddNamedSystem("balance_command", Multiplexer([3, 3]))
+    approach = builder.AddNamedSystem(
+        "balance_approach", MatrixGain(gains.k_approach * np.hstack((I3, -I3)))
+    )
+    v_max = p.balance_speed_limit * np.ones(3)
+    speed = builder.AddNamedSystem("balance_speed_limit", Saturation(-v_max, v_max))
+    builder.Connect(d_ref.get_output_port(), command.get_input_port(1))
+    builder.Connect(command.get_output_port(), approach.get_input_port())
+    builder.Connect(approach.get_output_port(), speed.get_input_port())
+    builder.Connect(speed.get_output_port(), d_ref.get_input_port())
+
+    # The PID: input [d_ref (3), d_ref' (3), x], state e (3), output the actuation vector.
+    S_q = np.zeros((3, n_x))
+    S_v = np.zeros((3, n_x))
+    rows = np.zeros((n_u, 3))
+    for i, joint in enumerate(model.balance_joints):
+        S_q[i, joint.position_start()] = 1.0
+        S_v[i, n_q + joint.velocity_start()] = 1.0
+        rows[plant.GetJointActuatorByName(joint.name()).input_start(), i] = p.balance_mass
+    B = np.hstack((I3, O3, -S_q))
+    C = rows @ (k_i * I3)
+    D = rows @ np.hstack((k_p * I3, k_d * I3, -k_p * S_q - k_d * S_v))
+    pid = builder.AddNamedSystem("balance_pid", linear(O3, B, C, D))
+    pid.configure_default_state(-np.asarray(g_S_0, float) / k_i)
+    pid_inputs = builder.AddNamedSystem("balance_pid_inputs", Multiplexer([3, 3, n_x]))
+    builder.Connect(d_ref.get_output_port(), pid_inputs.get_input_port(0))
+    builder.Connect(speed.get_output_port(), pid_inputs.get_input_port(1))
+    builder.Connect(plant_state, pid_inputs.get_input_port(2))
+    builder.Connect(pid_inputs.get_output_port(), pid.get_input_port())
+    return command.get_input_port(0), pid.get_output_port()
 
 
 @dc.dataclass

@@ -20,7 +20,8 @@ from dqdrake.units import DEG, RPM
 class PlatformInitialState:
     """The platform at the start: 3-2-1 angles [psi, theta, phi] of S relative to I [deg],
     omega^S_S/I [deg/s], r^I_CR/OI (its z is the height of CR: K_I is down) and v^I_CR/I [m,
-    m/s], gimbal angles [deg] and wheel speeds [rpm] (units 1-4)."""
+    m/s], gimbal angles [deg] and wheel speeds [rpm] (units 1-4), and the balance slides'
+    displacements from home [m] (x, y, z; zero on a platform without them)."""
 
     euler_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     omega_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
@@ -28,6 +29,7 @@ class PlatformInitialState:
     v_CR_I_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     gamma_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(N_VSCMG))
     Omega_rpm: np.ndarray = dc.field(default_factory=lambda: np.zeros(N_VSCMG))
+    balance_mass_position_m: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
 
 
 SIZES = {
@@ -37,6 +39,7 @@ SIZES = {
     "v_CR_I_I": 3,
     "gamma_deg": N_VSCMG,
     "Omega_rpm": N_VSCMG,
+    "balance_mass_position_m": 3,
 }
 
 
@@ -118,6 +121,19 @@ def initial_plant_state(model: PlatformModel, state: PlatformInitialState) -> np
         q[g.position_start()] = gamma[i]
         v[g.velocity_start()] = 0.0
         v[w.velocity_start()] = Omega[i]
+    if np.any(state.balance_mass_position_m != 0.0) and not model.balance_joints:
+        raise ValueError(
+            "initial_state.balance_mass_position_m must be zero on a platform without balance "
+            "masses (platform.balance_mass 0)"
+        )
+    travel = model.parameters.balance_travel
+    if np.any(np.abs(state.balance_mass_position_m) > travel):
+        raise ValueError(
+            f"initial_state.balance_mass_position_m must be within the slides' travel "
+            f"±{travel:g} m, got {state.balance_mass_position_m.tolist()}"
+        )
+    for joint, d in zip(model.balance_joints, state.balance_mass_position_m, strict=False):
+        q[joint.position_start()] = d
     return np.concatenate((q, v))
 
 

@@ -73,6 +73,9 @@ THRUSTER_POSITIONS = np.array(
 )
 
 
+BALANCE_MASS_RADIUS = 0.02  # [m], the balance masses' size (not in the seed)
+
+
 @dc.dataclass
 class PlatformParameters:
     """The platform's physical parameters, SI units (the seed's §6.7.1 values by default)."""
@@ -123,10 +126,29 @@ class PlatformParameters:
     gimbal_rate_limit: float = np.radians(25.0)  # §6.3.2 [rad/s]
     wheel_acceleration_limit: float = 74.0  # §6.3.2 [rad/s^2]
     wheel_speed_limit: float = 3500.0 * RPM  # §6.3.2: the run stops here [rad/s]
+    # Automatic-balancing hardware, not in the seed (0 kg: none, the seed's platform): three
+    # masses on lead-screw slides along I_S, J_S, K_S, homed at the rows of
+    # balance_mass_positions (in S from CR [m]), each within +-balance_travel of home and
+    # driven at up to balance_speed_limit [m/s].
+    balance_mass: float = 0.0
+    balance_mass_positions: np.ndarray = dc.field(
+        default_factory=lambda: np.array([[0.0, 0.2, -0.25], [-0.2, 0.0, -0.25], [0.2, 0.2, 0.0]])
+    )
+    balance_travel: float = 0.05
+    balance_speed_limit: float = 0.005
 
     @property
     def m_l(self) -> float:
         return self.m_t - self.m_s
+
+    @property
+    def has_balance_masses(self) -> bool:
+        return self.balance_mass > 0.0
+
+    def balance_mass_inertia(self) -> float:
+        """Each balance mass's moment about its own centre [kg m^2]: a solid sphere of
+        BALANCE_MASS_RADIUS."""
+        return 0.4 * self.balance_mass * BALANCE_MASS_RADIUS**2
 
     def unit_directions(self) -> np.ndarray:
         """u_i (4x3): the sides +I_S, +J_S, -I_S, -J_S the units sit on."""
@@ -167,15 +189,23 @@ class PlatformParameters:
         )
 
     def bus_mass_properties(self) -> tuple[float, np.ndarray, np.ndarray]:
-        """(m_f, r^S_{f/CR}, inertia of the bus about its own centre of mass in S)."""
-        m_c = self.wheel_mass + self.gimbal_mass
-        r_c = self.vscmg_positions()
-        m_f = self.m_s - 4 * m_c
-        r_f = (self.m_s * self.r_s_CR_S - m_c * r_c.sum(axis=0)) / m_f
+        """(m_f, r^S_{f/CR}, inertia of the bus about its own centre of mass in S). The
+        balance masses at home are point masses taken out of the bus like the VSCMG units, so
+        the upper stage's totals do not depend on whether it has them."""
+        m_c, m_b = self.wheel_mass + self.gimbal_mass, self.balance_mass
+        r_c, r_b = self.vscmg_positions(), np.asarray(self.balance_mass_positions, float)
+        m_f = self.m_s - 4 * m_c - 3 * m_b
+        r_f = (self.m_s * self.r_s_CR_S - m_c * r_c.sum(axis=0) - m_b * r_b.sum(axis=0)) / m_f
         # CR_I_{f+mci} = CR_I_f + sum m_ci (-[r_ci]^2): the bus about CR, then about its CoM.
         I_f_CR = self.I_f_mci_CR_S + sum(m_c * skew(r) @ skew(r) for r in r_c)
+        I_f_CR = I_f_CR + sum(m_b * skew(r) @ skew(r) for r in r_b)
+        I_f_CR = I_f_CR - 3 * self.balance_mass_inertia() * np.eye(3)
         I_f = I_f_CR + m_f * skew(r_f) @ skew(r_f)
         return m_f, r_f, I_f
+
+    def centre_of_mass_offset(self, d) -> np.ndarray:
+        """r^S_{s/CR} with the balance masses moved by ``d`` (3) from home along I_S, J_S, K_S."""
+        return self.r_s_CR_S + self.balance_mass * np.asarray(d, float) / self.m_s
 
 
 def vscmg_axes_at(axes_0, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -199,6 +229,7 @@ _VECTOR_SIZES = {
     "thruster_positions": (12, 3),
     "T_max": (12,),
     "valve_time_constants": (12,),
+    "balance_mass_positions": (3, 3),
 }
 
 
@@ -223,6 +254,13 @@ def validate_parameters(p: PlatformParameters, where: str = "platform") -> Platf
             f"{where}.vscmg_elevation_deg must be within (-90, 90) deg (at +-90 every gimbal "
             f"axis is K_S), got {p.vscmg_elevation_deg}"
         )
+    if not p.balance_mass >= 0.0:
+        raise ValueError(
+            f"{where}.balance_mass must be non-negative (0: none), got {p.balance_mass}"
+        )
+    for name in ("balance_travel", "balance_speed_limit"):
+        if not getattr(p, name) > 0.0:
+            raise ValueError(f"{where}.{name} must be positive, got {getattr(p, name)}")
     if np.any(p.T_max <= 0.0) or np.any(p.valve_time_constants <= 0.0):
         raise ValueError(f"{where}.T_max and {where}.valve_time_constants must be positive")
     if not np.allclose(np.linalg.norm(p.thruster_directions, axis=1), 1.0):
@@ -234,8 +272,8 @@ def validate_parameters(p: PlatformParameters, where: str = "platform") -> Platf
     m_f, _, I_f = p.bus_mass_properties()
     if not m_f > 0.0:
         raise ValueError(
-            f"{where}: the VSCMG units ({4 * (p.wheel_mass + p.gimbal_mass)} kg) outweigh the "
-            f"upper stage (m_s = {p.m_s} kg)"
+            f"{where}: the VSCMG units ({4 * (p.wheel_mass + p.gimbal_mass)} kg) and balance "
+            f"masses ({3 * p.balance_mass} kg) outweigh the upper stage (m_s = {p.m_s} kg)"
         )
     check_mass_properties(m_f, I_f, name=f"{where}: the bus inertia implied by I_f_mci_CR_S")
     check_mass_properties(

@@ -6,7 +6,9 @@ Bodies ``lower_stage``, ``upper_stage`` (the bus, frame S at CR), ``gimbal_i`` (
 unit's centre of mass) and ``wheel_i`` (frame Wi, same origin); joints ``floor`` (planar, in the
 horizontal plane through CR), ``air_bearing`` (ball at CR), ``gimbal_i_joint`` (revolute about
 I_Gi), ``wheel_i_joint`` (revolute about J_Gi), each revolute joint with an actuator of the same
-name. Configurations:
+name. With ``balance_mass`` > 0, also ``balance_mass_x|y|z`` (point masses) on
+``balance_x|y|z_joint`` (prismatic along I_S, J_S, K_S from their home positions, each with an
+actuator). Configurations:
 
 - ``3dof``: the lower stage welded to the world (attitude only, §6.1.6);
 - ``5dof``: planar floor joint + ball (§6.1.7);
@@ -27,6 +29,7 @@ from pydrake.multibody.tree import (
     BallRpyJoint,
     FixedOffsetFrame,
     PlanarJoint,
+    PrismaticJoint,
     RevoluteJoint,
     RigidBody,
     RotationalInertia,
@@ -35,11 +38,16 @@ from pydrake.multibody.tree import (
 )
 from pydrake.systems.framework import DiagramBuilder
 
-from dqdrake.platform.parameters import PlatformParameters, validate_parameters
+from dqdrake.platform.parameters import (
+    BALANCE_MASS_RADIUS,
+    PlatformParameters,
+    validate_parameters,
+)
 
 CONFIGURATIONS = ("3dof", "5dof", "2+1dof")
 N_VSCMG = 4
 CR_AT_REST = (0.0, 0.0, -1.2)  # r^I_CR/OI of the platform at rest [m] (K_I down: 1.2 m up)
+BALANCE_AXES = ("x", "y", "z")
 
 
 @dc.dataclass(frozen=True)
@@ -55,6 +63,7 @@ class PlatformModel:
     wheels: tuple
     gimbal_joints: tuple
     wheel_joints: tuple
+    balance_joints: tuple = ()
 
     @property
     def has_ball(self) -> bool:
@@ -69,6 +78,13 @@ class PlatformModel:
 
     def wheel_velocity_indices(self) -> list[int]:
         return [j.velocity_start() for j in self.wheel_joints]
+
+    def balance_position_indices(self) -> list[int]:
+        """The balance slides' displacements d in [q; v] (empty without balance masses)."""
+        return [j.position_start() for j in self.balance_joints]
+
+    def balance_velocity_indices(self) -> list[int]:
+        return [j.velocity_start() for j in self.balance_joints]
 
     def joint_velocity_indices(self, name: str) -> list[int]:
         joint = self.plant.GetJointByName(name)
@@ -153,10 +169,38 @@ def add_platform_bodies(
         wheels.append(wheel)
         gimbal_joints.append(gimbal_joint)
         wheel_joints.append(wheel_joint)
+    balance = _add_balance_masses(plant, p, upper) if p.has_balance_masses else ()
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, p.g])
     if plant.geometry_source_is_registered():
         _add_visuals(plant, p, lower, upper, gimbals, wheels)
-    return lower, upper, tuple(gimbals), tuple(wheels), tuple(gimbal_joints), tuple(wheel_joints)
+    return (lower, upper, tuple(gimbals), tuple(wheels), tuple(gimbal_joints),
+            tuple(wheel_joints), balance)  # fmt: skip
+
+
+def _add_balance_masses(plant: MultibodyPlant, p: PlatformParameters, upper) -> tuple:
+    """The three balance slides: a small solid sphere each, prismatic along its S axis,
+    actuated."""
+    joints = []
+    inertia = RotationalInertia(*(3 * [p.balance_mass_inertia()]))
+    for axis, (name, home) in enumerate(zip(BALANCE_AXES, p.balance_mass_positions, strict=True)):
+        body = plant.AddRigidBody(
+            f"balance_mass_{name}",
+            SpatialInertia.MakeFromCentralInertia(p.balance_mass, np.zeros(3), inertia),
+        )
+        mount = plant.AddFrame(
+            FixedOffsetFrame(f"balance_{name}_home", upper.body_frame(), RigidTransform(home))
+        )
+        joint = plant.AddJoint(
+            PrismaticJoint(f"balance_{name}_joint", mount, body.body_frame(), np.eye(3)[axis])
+        )
+        plant.AddJointActuator(joint.name(), joint)
+        if plant.geometry_source_is_registered():
+            plant.RegisterVisualGeometry(
+                body, RigidTransform(), Sphere(BALANCE_MASS_RADIUS), f"balance_mass_{name}",
+                np.array([0.8, 0.2, 0.2, 1.0]),
+            )  # fmt: skip
+        joints.append(joint)
+    return tuple(joints)
 
 
 def _add_visuals(plant, p: PlatformParameters, lower, upper, gimbals, wheels) -> None:

@@ -9,10 +9,16 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem, ValueProducer
-from pydrake.systems.primitives import FirstOrderLowPassFilter, Gain, MatrixGain, Multiplexer
+from pydrake.systems.primitives import (
+    Adder,
+    FirstOrderLowPassFilter,
+    Gain,
+    MatrixGain,
+    Multiplexer,
+)
 from pydrake.systems.sensors import Accelerometer, Gyroscope
 
-from dqdrake.algebra import dq_from_pose, rotation_to_quat
+from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_to_rotation, rotation_to_quat
 from dqdrake.platform.actuators import (
     FloorConfig,
     FloorSlope,
@@ -21,6 +27,7 @@ from dqdrake.platform.actuators import (
     ValveFaults,
     ValveStepInputs,
     VscmgCommandShaper,
+    add_balance_drive,
     make_held_valve_lag,
     make_thruster_forces,
     make_valve_faults,
@@ -113,7 +120,8 @@ _SIZE = sum(_SIZES.values())
 def state_selectors(model: PlatformModel) -> dict[str, MatrixGain]:
     """MatrixGains picking the lower stage's yaw psi_L (1, Eq. 207; 0 without a floor joint),
     the gimbal angles gamma, their rates gamma_dot and the wheel speeds Omega (4 each, rad and
-    rad/s) out of the plant's state [q; v]."""
+    rad/s), and with balance masses their displacements from home (3, m), out of the plant's
+    state [q; v]."""
     plant = model.plant
     nq = plant.num_positions()
     n = nq + plant.num_velocities()
@@ -123,9 +131,11 @@ def state_selectors(model: PlatformModel) -> dict[str, MatrixGain]:
         "gamma_dot": [nq + j.velocity_start() for j in model.gimbal_joints],
         "Omega": [nq + j.velocity_start() for j in model.wheel_joints],
     }
+    if model.balance_joints:
+        rows["balance_mass_position"] = model.balance_position_indices()
     selectors = {}
     for name, picked in rows.items():
-        D = np.zeros((1 if name == "psi_L" else N_VSCMG, n))
+        D = np.zeros((len(picked) if name != "psi_L" else 1, n))
         for row, column in enumerate(picked):
             D[row, column] = 1.0
         selectors[name] = MatrixGain(D)
@@ -143,6 +153,7 @@ class PlatformPlant(Diagram):
         - valve_command
         - gimbal_rate_command (optional)
         - wheel_acceleration_command (optional)
+        - balance_mass_command (with balance masses)
         output_ports:
         - q_SI
         - omega_SI_S
@@ -152,6 +163,7 @@ class PlatformPlant(Diagram):
         - gamma
         - gamma_dot
         - Omega
+        - balance_mass_position (with balance masses)
         - pose
         - dual_velocity
         - imu_acceleration
@@ -181,6 +193,10 @@ class PlatformPlant(Diagram):
     valve). ``gimbal_rate_command`` [rad/s] and ``wheel_acceleration_command`` [rad/s^2] (4
     each) unconnected are zero. No Python runs per plant step on a discrete plant; on a
     continuous one, only when a valve command changes.
+    ``balance_mass_command`` [m] (3, with ``parameters.balance_mass`` > 0): where the balance
+    slides are to go, as displacements from home along I_S, J_S, K_S; the drive
+    (:func:`~dqdrake.platform.actuators.add_balance_drive`) goes there at the slides' speed
+    limit; ``balance_mass_position`` is where they are. To be connected or fixed.
     ``thrust``: the thrusts [N] after the valves' lag (with h > 0 their mean over the step);
     ``thruster_force_torque_S``: their total force and torque about CR in S.
     ``thruster_health``: per thruster, its actual thrust over the nominal 1.1 T_max (12; 0 a
@@ -276,7 +292,23 @@ class PlatformPlant(Diagram):
         builder.Connect(shaper.GetOutputPort("shaped_command"), mux.get_input_port(0))
         builder.Connect(plant.get_state_output_port(), mux.get_input_port(1))
         builder.Connect(mux.get_output_port(), servo_system.get_input_port())
-        builder.Connect(servo_system.get_output_port(), plant.get_actuation_input_port())
+        balance_command = None
+        if model.balance_joints:
+            g_S_0 = quat_to_rotation(euler321_to_quat(*np.radians(initial.euler_deg))).T @ [
+                0.0,
+                0.0,
+                p.g,
+            ]
+            balance_command, balance_force = add_balance_drive(
+                builder, model, plant.get_state_output_port(),
+                initial.balance_mass_position_m, g_S_0,
+            )  # fmt: skip
+            actuation = builder.AddNamedSystem("actuation", Adder(2, plant.num_actuators()))
+            builder.Connect(servo_system.get_output_port(), actuation.get_input_port(0))
+            builder.Connect(balance_force, actuation.get_input_port(1))
+            builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port())
+        else:
+            builder.Connect(servo_system.get_output_port(), plant.get_actuation_input_port())
 
         if model.has_floor:
             slope = builder.AddNamedSystem("floor_slope", FloorSlope(model, floor))
@@ -312,6 +344,8 @@ class PlatformPlant(Diagram):
         builder.ExportInput(
             shaper.GetInputPort("wheel_acceleration_command"), "wheel_acceleration_command"
         )
+        if balance_command is not None:
+            builder.ExportInput(balance_command, "balance_mass_command")
         for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I"):
             builder.ExportOutput(kinematics.GetOutputPort(name), name)
         for name, selector in state_selectors(model).items():

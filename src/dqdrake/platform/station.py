@@ -190,9 +190,11 @@ class PlatformStation(Diagram):
     the plant and the servo hold it (:class:`PlatformPlant`), and the IMU's filters start in
     the steady state of the sample taken then. ``operational``: the VSCMG units that take
     commands (the others are held by their servo, and their encoders and Hall sensors read
-    exactly). ``measurements``: the measurement ports to give (None: every sensor's); a sensor
-    none of whose ports is asked for is not built, so it costs nothing (its noise stream is
-    its own: the others' noise does not change).
+    exactly). With ``parameters.balance_mass`` > 0 the station also has the balance slides'
+    command ``balance_mass_command`` (3, displacements from home [m]; connect it) and their
+    truth ``balance_mass_position`` (3). ``measurements``: the measurement ports to give
+    (None: every sensor's); a sensor none of whose ports is asked for is not built, so it
+    costs nothing (its noise stream is its own: the others' noise does not change).
     """
 
     def __init__(
@@ -237,6 +239,11 @@ class PlatformStation(Diagram):
             builder.ExportInput(plant.GetInputPort(name), name)
         for name in TRUTH:
             builder.ExportOutput(plant.GetOutputPort(name), name)
+        if plant.HasInputPort("balance_mass_command"):
+            builder.ExportInput(plant.GetInputPort("balance_mass_command"), "balance_mass_command")
+            builder.ExportOutput(
+                plant.GetOutputPort("balance_mass_position"), "balance_mass_position"
+            )
 
         imu = None
         if "imu" in built:
