@@ -18,7 +18,10 @@ q_i = q_hat reset(chi_i[:6]) (as Eq. 133), and to a bias b_i = b_hat + chi_i[6:]
   q_i exp(dt/2 w_i), renormalised (Eq. 125). The propagated mean is the propagated centre,
   then re-averaged in the error space: e_i = vec(q_bar* q_i) (in q_bar's hemisphere), and
   q_bar <- q_bar reset(sum W_m e_i) until the weighted mean error is below ``mean_tolerance``
-  (at most ``mean_iterations`` times; one iteration brings it to 1e-17 in the §4.6 cases).
+  (at most ``mean_iterations`` times). Over a 10 ms step the propagated centre is already the
+  mean to 3e-13 or better in the §4.6 benches, so the loop seldom runs; over long steps it does
+  (over 1 s, with the covariance of the Monte Carlo test, the centre is 8 standard errors off
+  the sample mean).
   P- = sum W_c (x_i - x_bar)(x_i - x_bar)^T + Q_d, with Q_d the covariance the process noise
   alone adds over the step: Eq. (92) integrated from P = 0 by the DQ-MEKF's RK4 step
   (additive noise; the noise is not augmented into the sigma points).
