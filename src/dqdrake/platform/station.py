@@ -297,6 +297,10 @@ class PlatformStation(Diagram):
             return
         context = self.CreateDefaultContext()
         context.SetTime(start_time)
+        if self.HasInputPort("balance_mass_command"):  # a continuous plant's IMU reads them
+            self.GetInputPort("balance_mass_command").FixValue(
+                context, (initial_state or PlatformInitialState()).balance_mass_position_m
+            )
         self.ExecuteInitializationEvents(context)
         k_0 = sample_count(start_time, sensors.imu.rate_hz)
         imu.start_filters_at(imu.raw_sample(imu.GetMyContextFromRoot(context), k_0))

@@ -100,4 +100,14 @@ def load_yaml(text: str, source: str = "<string>"):
     except ScenarioError as error:
         raise ScenarioError(f"{source}: {error}") from None
     except yaml.YAMLError as error:
-        raise ScenarioError(f"{source}: not valid YAML: {error}") from None
+        raise ScenarioError(f"{source}: not valid YAML{_one_line(error)}") from None
+
+
+def _one_line(error: yaml.YAMLError) -> str:
+    """PyYAML's message on one line: where (line, column), the context and the problem (its
+    own text quotes the offending lines under each other)."""
+    mark = getattr(error, "problem_mark", None)
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    parts = [getattr(error, "context", None), getattr(error, "problem", None)]
+    what = ", ".join(p for p in parts if p) or " ".join(str(error).split())
+    return f"{where}: {what}"
