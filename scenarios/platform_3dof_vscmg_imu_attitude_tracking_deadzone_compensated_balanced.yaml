@@ -1,0 +1,49 @@
+# §6.7.1 after automatic mass balancing (platform_3dof_vscmg_imu_attitude_tracking_balanced.yaml:
+# the balance masses where platform_3dof_balancing.yaml leaves them, r_s/CR = [-0.26, -0.20,
+# 0.16] um) with the gimbal-rate deadzone compensated as in
+# platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated.yaml (4 deg/s pulses).
+kind: platform
+name: platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated_balanced
+description: "deadzone-compensated gimbals; §6.7.1 after automatic mass balancing"
+seed: 1
+configuration: 3dof
+platform:
+  vscmg_elevation_deg: -35.26      # the pyramid of Wie (beta = 54.74 deg); see parameters.py
+  r_s_CR_S: [20.0e-6, -15.0e-6, 10.0e-6]
+  balance_mass: 1.0
+initial_state:                     # §6.7.1
+  euler_deg: [-6.1477, 0.3568, 1.4642]
+  omega_deg_s: [0.9225, -0.1146, -0.2578]          # [0.0161, -0.0020, -0.0045] rad/s
+  r_CR_OI_I: [0.0, 0.0, -1.2]
+  gamma_deg: [183.25, 359.37, 124.90, 0.0]
+  Omega_rpm: [1797.0, 1775.0, 1791.0, 0.0]
+  balance_mass_position_m: [-2.714574425245e-03, 1.983763158799e-03, -1.318623971778e-03]
+reference: !EulerSinusoidReference
+  amplitude_deg: [30.0, 0.0, 5.0]
+  period: [100.0, 0.0, 50.0]
+  start: 0.0
+estimator: !ImuDirect {}
+controller:                        # §6.7.1
+  K_r: 0.1
+  K_q: 0.1
+  K_v: 15.0
+  K_omega: 15.0
+  K_i: 1.0e+4
+  v_M_0: [12.0534, 0.5348, 2.1950, 13.0253, 1.5343, 25.5473, 525.6481]
+  on_after: 0.0
+actuators: !VscmgAllocation
+  mode: vscmg
+  w1: 0.01
+  w2: 0.01
+  k2: 0.0
+  operational: [1, 1, 1, 0]
+  deadzone_compensation_deg_s: 4.0
+transients: [[0.0, 60.0]]
+plant_integration: continuous
+plant_time_step: 0.002
+simulation:
+  duration: 200.0
+  integrator: runge_kutta3
+  max_step: 0.002
+  fixed_step: true
+  log_period: 0.02
