@@ -98,16 +98,18 @@ def pose_tracker(
     body: RigidBody,
     environment: OrbitalEnvironmentConfig | None = None,
     initial_pose_error: np.ndarray | None = None,
+    filter_period: float | None = None,
 ) -> System:
     """The tracking controller of a configuration for ``body``: Eq. (79), Eq. (82) (its
-    filter at q_BD(0) = ``initial_pose_error`` for ``filter_initial_state: pose_error``) or
-    Eq. (158)/(166) (the nonadaptive law handed the true f_d of ``environment``)."""
+    filter at q_BD(0) = ``initial_pose_error`` for ``filter_initial_state: pose_error``, and
+    sampled every ``filter_period`` for ``filter: zoh``) or Eq. (158)/(166) (the nonadaptive
+    law handed the true f_d of ``environment``)."""
     validate_rigid_body(body)
     if isinstance(controller, VelocityFeedback):
         return VelocityFeedbackPoseTracker.from_config(controller, body.mass, body.inertia)
     if isinstance(controller, VelocityFree):
         return VelocityFreePoseTracker.from_config(
-            controller, body.mass, body.inertia, initial_pose_error
+            controller, body.mass, body.inertia, initial_pose_error, filter_period
         )
     if isinstance(controller, InertiaFree):
         f_d = environment.f_d if environment is not None else None
@@ -248,6 +250,9 @@ class HeldPoseFlightComputer(_ChaserFlightComputer):
     ``pose_measurement`` is the station's [k, q_BD (8)]; a ZeroOrderHold at the sensor's rate
     ``measurement_rate_hz`` (starting with the sample taken at the start) holds it, and
     q_BI = q_DI q_BD (Eq. 54) of the held q_BD (``measured_relative_pose``) feeds the law.
+    With ``filter: zoh`` the law's filter is sampled at the sensor's rate and takes q_BI of
+    the measurement itself, which shows sample k at its instant (the hold still shows k - 1
+    there), so it steps with sample k when the hold takes it.
     """
 
     __doc__ += _ACTUATION_DOC
@@ -270,13 +275,13 @@ class HeldPoseFlightComputer(_ChaserFlightComputer):
                 "measurements alone use !VelocityFree (or a DqMekfFlightComputer)"
             )
         positive(measurement_rate_hz, "measurement_rate_hz")
+        period = 1.0 / measurement_rate_hz
         builder = DiagramBuilder()
         tracker = builder.AddNamedSystem(
-            "controller", pose_tracker(controller, body, environment, initial_pose_error)
+            "controller",
+            pose_tracker(controller, body, environment, initial_pose_error, filter_period=period),
         )
-        hold = builder.AddNamedSystem(
-            "pose_hold", hold_first_sample(ZeroOrderHold(1.0 / measurement_rate_hz, 9))
-        )
+        hold = builder.AddNamedSystem("pose_hold", hold_first_sample(ZeroOrderHold(period, 9)))
         measured = builder.AddNamedSystem("measured_pose", Demultiplexer([1, 8]))
         inertial = builder.AddNamedSystem("inertial_from_relative", InertialFromRelative())
         builder.ExportInput(hold.get_input_port(), "pose_measurement")
@@ -284,6 +289,14 @@ class HeldPoseFlightComputer(_ChaserFlightComputer):
         builder.Connect(measured.get_output_port(1), inertial.GetInputPort("relative_pose"))
         builder.Connect(inertial.GetOutputPort("pose"), tracker.GetInputPort("pose"))
         builder.ExportOutput(measured.get_output_port(1), "measured_relative_pose")
+        referenced: tuple[System, ...] = (inertial,)
+        if tracker.HasInputPort("sampled_pose"):
+            sample = builder.AddNamedSystem("sampled_pose", Demultiplexer([1, 8]))
+            sampled = builder.AddNamedSystem("inertial_from_sample", InertialFromRelative())
+            builder.ConnectInput("pose_measurement", sample.get_input_port())
+            builder.Connect(sample.get_output_port(1), sampled.GetInputPort("relative_pose"))
+            builder.Connect(sampled.GetOutputPort("pose"), tracker.GetInputPort("sampled_pose"))
+            referenced += (sampled,)
         self._finish(
             builder,
             tracker,
@@ -292,7 +305,7 @@ class HeldPoseFlightComputer(_ChaserFlightComputer):
             control_rate_hz,
             control_limit,
             name,
-            also_referenced=(inertial,),
+            also_referenced=referenced,
         )
 
 

@@ -123,6 +123,15 @@ def validate(scenario: Scenario) -> Scenario:
                 f"{where}controller !{type(loop.controller).__name__} needs the dual velocity: "
                 "with a pose_sensor, give it an estimator (or use !VelocityFree)"
             )
+        if (
+            isinstance(loop.controller, VelocityFree)
+            and loop.controller.filter == "zoh"
+            and scenario.pose_sensor is None
+        ):
+            raise ScenarioError(
+                f"{where}controller.filter zoh samples the pose measurements at their rate: "
+                "give a pose_sensor (or use filter: continuous)"
+            )
     positive(scenario.control_rate_hz, "control_rate_hz", allow_zero=True)
     if scenario.control_limit is not None:
         limit = vector(scenario.control_limit, 6, "control_limit")
