@@ -3,6 +3,8 @@
 A dual quaternion q = q_r + eps q_d is an 8-array ``[q_r, q_d]``; a dual vector quaternion is
 also carried as its six-vector ``[vec(q_r), vec(q_d)]`` (the bar map of Eq. 39). Array-level
 functions (``dq_*``) are for hot loops; :class:`DualQuaternion` is the immutable value type.
+All but the exponential, logarithm and interpolation also take object arrays of Drake's scalars
+(AutoDiffXd), for systems that convert their scalar type.
 
 Pose (Eq. 44): q_BI = q_BI + eps 1/2 r^I_{B/I} q_BI = q_BI + eps 1/2 q_BI r^B_{B/I}.
 """
@@ -14,6 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dqdrake.algebra._scalar import as_array, empty, scalar, sqrt, value, zeros
 from dqdrake.algebra._value import ArrayValue
 from dqdrake.algebra.quaternion import (
     ArrayLike,
@@ -58,7 +61,7 @@ def dq_swap(a: np.ndarray) -> np.ndarray:
 
 def dq_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Dot product a . b = a_r . b_r + eps (a_d . b_r + a_r . b_d), Eq. (31), a dual scalar."""
-    out = np.zeros(8)
+    out = zeros(8, a, b)
     out[0] = a[:4] @ b[:4]
     out[4] = a[4:] @ b[:4] + a[:4] @ b[4:]
     return out
@@ -66,7 +69,7 @@ def dq_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def dq_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Cross product a x b = a_r x b_r + eps (a_d x b_r + a_r x b_d), Eq. (32)."""
-    out = np.empty(8)
+    out = empty(8, a, b)
     out[:4] = quat_cross(a[:4], b[:4])
     out[4:] = quat_cross(a[4:], b[:4]) + quat_cross(a[:4], b[4:])
     return out
@@ -74,12 +77,12 @@ def dq_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def dq_circle(a: np.ndarray, b: np.ndarray) -> float:
     """Circle product a o b = a_r . b_r + a_d . b_d, Eq. (37) (the inner product on R^8)."""
-    return float(a @ b)
+    return scalar(a @ b)
 
 
 def dq_norm(a: np.ndarray) -> float:
     """Norm ||a|| with ||a||^2 = a o a, Eq. (36)."""
-    return float(math.sqrt(a @ a))
+    return scalar(sqrt(a @ a))
 
 
 def dq_dual_norm_squared(a: np.ndarray) -> np.ndarray:
@@ -89,21 +92,21 @@ def dq_dual_norm_squared(a: np.ndarray) -> np.ndarray:
 
 def dq_sc(a: np.ndarray) -> np.ndarray:
     """Scalar part sc(a) = sc(a_r) + eps sc(a_d), Eq. (34)."""
-    out = np.zeros(8)
+    out = zeros(8, a)
     out[0], out[4] = a[0], a[4]
     return out
 
 
 def dq_vec(a: np.ndarray) -> np.ndarray:
     """Vector part vec(a) = vec(a_r) + eps vec(a_d), Eq. (35)."""
-    out = np.array(a, dtype=float)
+    out = np.array(as_array(a))
     out[0] = out[4] = 0.0
     return out
 
 
 def dq_left_matrix(a: np.ndarray) -> np.ndarray:
     """[a]^L (8x8) with [ab] = [a]^L [b], Eq. (38)."""
-    out = np.zeros((8, 8))
+    out = zeros((8, 8), a)
     Lr = quat_left_matrix(a[:4])
     out[:4, :4] = Lr
     out[4:, 4:] = Lr
@@ -118,7 +121,7 @@ def dq_left_matrix_8x6(a: np.ndarray) -> np.ndarray:
 
 def dq_cross_matrix(a: np.ndarray) -> np.ndarray:
     """[a]^x (6x6) of Eq. (39): (a x b)_bar = [a]^x b_bar for dual vector quaternions."""
-    out = np.zeros((6, 6))
+    out = zeros((6, 6), a)
     Sr = skew(a[1:4])
     out[:3, :3] = Sr
     out[3:, 3:] = Sr
@@ -128,7 +131,7 @@ def dq_cross_matrix(a: np.ndarray) -> np.ndarray:
 
 def six_to_dq(v: ArrayLike) -> np.ndarray:
     """The dual vector quaternion (0, v_r) + eps (0, v_d) of the six-vector [v_r, v_d]."""
-    out = np.zeros(8)
+    out = zeros(8, v)
     out[1:4] = v[0:3]
     out[5:8] = v[3:6]
     return out
@@ -141,17 +144,17 @@ def dq_to_six(a: np.ndarray) -> np.ndarray:
 
 def dq_from_vector_parts(v: ArrayLike) -> np.ndarray:
     """Unit dual quaternion from its six vector parts, scalar parts by Eq. (47)."""
-    v = np.asarray(v, dtype=float)
-    s = float(v[:3] @ v[:3])
+    v = as_array(v)
+    s = scalar(v[:3] @ v[:3])
     if s > 1.0:
         raise ValueError(
-            f"vector part of the real quaternion has norm {math.sqrt(s):.6g} > 1; "
+            f"vector part of the real quaternion has norm {math.sqrt(value(s)):.6g} > 1; "
             "no unit dual quaternion has it (Eq. 47)"
         )
-    qr0 = math.sqrt(1.0 - s)
+    qr0 = sqrt(1.0 - s)
     if qr0 == 0.0:
         raise ValueError("scalar part of the real quaternion is 0: Eq. (47) is singular at 180 deg")
-    qd0 = -float(v[:3] @ v[3:]) / qr0
+    qd0 = -scalar(v[:3] @ v[3:]) / qr0
     return np.array([qr0, v[0], v[1], v[2], qd0, v[3], v[4], v[5]])
 
 
@@ -161,13 +164,14 @@ def dq_from_pose(
     """q_BI of Eq. (44) from q_BI and either r^I_{B/I} or r^B_{B/I}."""
     if (r_I is None) == (r_B is None):
         raise ValueError("give exactly one of r_I (parent-frame) or r_B (body-frame) position")
-    q = np.asarray(q, dtype=float)
-    out = np.empty(8)
+    q = as_array(q)
+    r = as_array(r_I if r_I is not None else r_B)
+    out = empty(8, q, r)
     out[:4] = q
     if r_I is not None:
-        out[4:] = 0.5 * quat_mul(np.concatenate(([0.0], np.asarray(r_I, dtype=float))), q)
+        out[4:] = 0.5 * quat_mul(np.concatenate(([0.0], r)), q)
     else:
-        out[4:] = 0.5 * quat_mul(q, np.concatenate(([0.0], np.asarray(r_B, dtype=float))))
+        out[4:] = 0.5 * quat_mul(q, np.concatenate(([0.0], r)))
     return out
 
 
@@ -183,16 +187,16 @@ def dq_translation_in_body(a: np.ndarray) -> np.ndarray:
 
 def dq_unit_residual(a: np.ndarray) -> tuple[float, float]:
     """(q_r . q_r - 1, q_r . q_d): both zero for a unit dual quaternion, Eq. (46)."""
-    return float(a[:4] @ a[:4] - 1.0), float(a[:4] @ a[4:])
+    return scalar(a[:4] @ a[:4] - 1.0), scalar(a[:4] @ a[4:])
 
 
 def dq_normalize(a: np.ndarray) -> np.ndarray:
     """Enforce the unit constraints (46) by Eq. (125)."""
     qr = a[:4]
-    n2 = float(qr @ qr)
-    out = np.empty(8)
-    out[:4] = qr / math.sqrt(n2)
-    out[4:] = a[4:] - qr * (float(qr @ a[4:]) / n2)
+    n2 = scalar(qr @ qr)
+    out = empty(8, a)
+    out[:4] = qr / sqrt(n2)
+    out[4:] = a[4:] - qr * (scalar(qr @ a[4:]) / n2)
     return out
 
 

@@ -1,7 +1,9 @@
 """Quaternion algebra of seed §2.1 (Hamilton, scalar first).
 
 Array-level functions (``quat_*``) act on length-4 numpy arrays ``[q0, q1, q2, q3]`` and are the
-ones hot loops call; :class:`Quaternion` is the immutable value type built on them.
+ones hot loops call; :class:`Quaternion` is the immutable value type built on them. Those a
+Drake system calls (products, conjugate, dot and cross products, norm, parts, matrices,
+rotation matrix) also take object arrays of Drake's scalars (AutoDiffXd): see ``_scalar``.
 
 Convention (DESIGN.md): ``q_BI`` rotates I onto B; vectors transform as v^B = q_BI* v^I q_BI
 (Eq. 20), so ``quat_to_rotation(q_BI)`` is R_IB (B coordinates to I coordinates).
@@ -15,6 +17,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dqdrake.algebra._scalar import as_array, scalar, sqrt, zeros
 from dqdrake.algebra._value import ArrayValue
 
 if TYPE_CHECKING:
@@ -34,8 +37,8 @@ def skew(v: ArrayLike) -> np.ndarray:
 
 def cross3(a: ArrayLike, b: ArrayLike) -> np.ndarray:
     """The 3-vector cross product a x b (numpy's np.cross costs ~10x more for one pair)."""
-    a0, a1, a2 = np.asarray(a, dtype=float).tolist()
-    b0, b1, b2 = np.asarray(b, dtype=float).tolist()
+    a0, a1, a2 = as_array(a).tolist()
+    b0, b1, b2 = as_array(b).tolist()
     return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
 
 
@@ -62,7 +65,7 @@ def quat_conj(a: np.ndarray) -> np.ndarray:
 
 def quat_dot(a: np.ndarray, b: np.ndarray) -> float:
     """Scalar value of the dot product a . b, Eq. (7) (a scalar quaternion (a0 b0 + a.b, 0))."""
-    return float(a @ b)
+    return scalar(a @ b)
 
 
 def quat_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -81,7 +84,7 @@ def quat_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def quat_norm(a: np.ndarray) -> float:
     """Norm ||a||, Eq. (9)."""
-    return float(math.sqrt(a @ a))
+    return scalar(sqrt(a @ a))
 
 
 def quat_sc(a: np.ndarray) -> np.ndarray:
@@ -114,7 +117,7 @@ def quat_left_matrix_4x3(a: np.ndarray) -> np.ndarray:
 
 def quat_cross_matrix(a: np.ndarray) -> np.ndarray:
     """[a]^x of Eq. (12) for a vector quaternion: [a x b] = [a]^x [b] for a, b in H^v."""
-    out = np.zeros((4, 4))
+    out = zeros((4, 4), a)
     out[1:, 1:] = skew(a[1:])
     return out
 

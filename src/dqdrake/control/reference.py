@@ -10,7 +10,9 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.systems.framework import BasicVector_, ContinuousStateIndex, LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.algebra import dq_from_pose
 from dqdrake.dynamics import pose_derivative
@@ -105,47 +107,66 @@ def validate_sinusoidal_reference(
     return r
 
 
-class DualVelocityReference(LeafSystem):
-    """Integrates dq_DI/dt = 1/2 q_DI w^D_{D/I}(t) (Eq. 51) for a given dual velocity profile.
+@TemplateSystem.define("DualVelocityReference_", T_list=(float, AutoDiffXd))
+def DualVelocityReference_(T):
+    class Impl(LeafSystem_[T]):
+        """Integrates dq_DI/dt = 1/2 q_DI w^D_{D/I}(t) (Eq. 51) for a given dual velocity
+        profile.
 
-    .. pydrake_system::
+        .. pydrake_system::
 
-        name: DualVelocityReference
-        output_ports:
-        - pose
-        - dual_velocity
-        - dual_acceleration
+            name: DualVelocityReference
+            output_ports:
+            - pose
+            - dual_velocity
+            - dual_acceleration
 
-    ``pose`` is q_DI (8, continuous state), ``dual_velocity`` is w^D_{D/I} (6) and
-    ``dual_acceleration`` its time derivative (6); the last two depend on time only. ``profile``
-    is any :class:`DualVelocityProfile`.
-    """
+        ``pose`` is q_DI (8, continuous state), ``dual_velocity`` is w^D_{D/I} (6) and
+        ``dual_acceleration`` its time derivative (6); the last two depend on time only.
+        ``profile`` is any :class:`DualVelocityProfile`; scalar types float and AutoDiffXd
+        (the profile is then evaluated at an AutoDiffXd time, which
+        :class:`SinusoidalDualVelocity` takes).
+        """
 
-    def __init__(self, profile: DualVelocityProfile, q_DI_0: np.ndarray) -> None:
-        super().__init__()
-        self._profile = profile
-        self.DeclareContinuousState(BasicVector(np.asarray(q_DI_0, dtype=float)))
-        self.DeclareStateOutputPort("pose", ContinuousStateIndex(0))
-        self.DeclareVectorOutputPort(
-            "dual_velocity",
-            6,
-            lambda context, out: out.SetFromVector(profile.dual_velocity(context.get_time())),
-            prerequisites_of_calc={self.time_ticket()},
-        )
-        self.DeclareVectorOutputPort(
-            "dual_acceleration",
-            6,
-            lambda context, out: out.SetFromVector(profile.dual_acceleration(context.get_time())),
-            prerequisites_of_calc={self.time_ticket()},
-        )
+        def _construct(
+            self, profile: DualVelocityProfile, q_DI_0: np.ndarray, converter=None
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self._profile = profile
+            self._q_DI_0 = np.asarray(q_DI_0, dtype=float)
+            self.DeclareContinuousState(BasicVector_[T](self._q_DI_0))
+            self.DeclareStateOutputPort("pose", ContinuousStateIndex(0))
+            self.DeclareVectorOutputPort(
+                "dual_velocity",
+                6,
+                lambda context, out: out.SetFromVector(profile.dual_velocity(context.get_time())),
+                prerequisites_of_calc={self.time_ticket()},
+            )
+            self.DeclareVectorOutputPort(
+                "dual_acceleration",
+                6,
+                lambda context, out: out.SetFromVector(
+                    profile.dual_acceleration(context.get_time())
+                ),
+                prerequisites_of_calc={self.time_ticket()},
+            )
 
-    def DoCalcTimeDerivatives(self, context, derivatives) -> None:
-        q_DI = context.get_continuous_state_vector().CopyToVector()
-        w_DI_D = self._profile.dual_velocity(context.get_time())
-        derivatives.get_mutable_vector().SetFromVector(pose_derivative(q_DI, w_DI_D))
+        def _construct_copy(self, other, converter=None) -> None:
+            Impl._construct(self, other._profile, other._q_DI_0, converter=converter)
 
-    @classmethod
-    def from_config(cls, config: SinusoidalReference) -> "DualVelocityReference":
-        """The sinusoidal reference of a (validated) :class:`SinusoidalReference`."""
-        validate_sinusoidal_reference(config)
-        return cls(config.profile(), config.initial_pose())
+        def DoCalcTimeDerivatives(self, context, derivatives) -> None:
+            q_DI = context.get_continuous_state_vector().CopyToVector()
+            w_DI_D = self._profile.dual_velocity(context.get_time())
+            derivatives.get_mutable_vector().SetFromVector(pose_derivative(q_DI, w_DI_D))
+
+        @classmethod
+        def from_config(cls, config: SinusoidalReference):
+            """The sinusoidal reference of a (validated) :class:`SinusoidalReference`."""
+            validate_sinusoidal_reference(config)
+            return cls(config.profile(), config.initial_pose())
+
+    return Impl
+
+
+DualVelocityReference = DualVelocityReference_[None]
+DualVelocityReference.__qualname__ = "DualVelocityReference"  # as graphs show it

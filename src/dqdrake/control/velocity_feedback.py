@@ -7,11 +7,19 @@ module is loaded by ``yaml_load_typed``, so its annotations are real types.
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
-from dqdrake.algebra import dual_inertia_matrix
-from dqdrake.control.laws import velocity_feedback_dual_force
-from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
+from dqdrake.algebra import dq_to_six, dual_inertia_matrix, dual_vector_in_child, six_to_dq
+from dqdrake.control.laws import pose_error_feedback, velocity_feedback_dual_force
+from dqdrake.dynamics import (
+    cross6,
+    error_dual_quaternion,
+    relative_dual_velocity,
+    star6,
+    swap6,
+)
 from dqdrake.scenario.fields import positive
 
 
@@ -29,54 +37,116 @@ def validate_velocity_feedback(c: VelocityFeedback, where: str = "controller") -
     return c
 
 
-class VelocityFeedbackPoseTracker(LeafSystem):
-    """f^B of Eq. (79) from the measured pose and dual velocity and the reference.
+def velocity_feedback_dual_force_any_scalar(
+    M: np.ndarray,
+    kp: float,
+    kd: float,
+    q_BI: np.ndarray,
+    w_BI_B: np.ndarray,
+    q_DI: np.ndarray,
+    w_DI_D: np.ndarray,
+    wdot_DI_D: np.ndarray,
+) -> np.ndarray:
+    """f^B of Theorem 1, Eq. (79), from the measured pose and dual velocity and the reference,
+    on arrays of any scalar type (AutoDiffXd included).
 
-    .. pydrake_system::
-
-        name: VelocityFeedbackPoseTracker
-        input_ports:
-        - pose
-        - dual_velocity
-        - reference_pose
-        - reference_dual_velocity
-        - reference_dual_acceleration
-        output_ports:
-        - dual_force
-
-    ``pose`` q_BI (8), ``dual_velocity`` w^B_{B/I} (6), ``reference_pose`` q_DI (8),
-    ``reference_dual_velocity`` w^D_{D/I} (6) and its derivative (6); ``dual_force`` is
-    f^B = [f, tau] (6) in body coordinates. Parameters: mass, inertia, kp > 0, kd > 0.
+    The float law (:func:`dqdrake.control.laws.velocity_feedback_dual_force` after Eqs. (54)
+    and (55)) moves dual vectors between frames on Python floats; here the same
+    q_BD* w q_BD (Eq. 48) is the algebra's dual quaternion product, which takes any scalar.
+    On floats both agree to rounding (tested).
     """
+    q_BD = error_dual_quaternion(q_BI, q_DI)  # Eq. (54)
+    w_DI_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(w_DI_D)))
+    wdot_DI_in_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(wdot_DI_D)))
+    w_BD_B = w_BI_B - w_DI_B  # Eq. (55)
+    return (
+        -kp * pose_error_feedback(q_BD)
+        - kd * swap6(w_BD_B)
+        + star6(M, swap6(wdot_DI_in_B))
+        + cross6(w_DI_B, star6(M, swap6(w_DI_B)))
+    )
 
-    def __init__(self, mass: float, inertia: np.ndarray, kp: float, kd: float) -> None:
-        super().__init__()
-        if kp <= 0.0 or kd <= 0.0:
-            raise ValueError(f"kp and kd must be positive, got kp={kp}, kd={kd}")
-        self._M = dual_inertia_matrix(mass, inertia)
-        self._kp, self._kd = float(kp), float(kd)
-        self._pose = self.DeclareVectorInputPort("pose", 8)
-        self._w = self.DeclareVectorInputPort("dual_velocity", 6)
-        self._q_DI = self.DeclareVectorInputPort("reference_pose", 8)
-        self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
-        self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
-        self.DeclareVectorOutputPort("dual_force", 6, self._calc)
 
-    @classmethod
-    def from_config(
-        cls, config: VelocityFeedback, mass: float, inertia: np.ndarray
-    ) -> "VelocityFeedbackPoseTracker":
-        """The tracker of a :class:`VelocityFeedback` configuration for a body of this mass
-        and inertia (the law's feedforward uses them, Eq. 79)."""
-        validate_velocity_feedback(config)
-        return cls(mass, inertia, config.kp, config.kd)
+@TemplateSystem.define("VelocityFeedbackPoseTracker_", T_list=(float, AutoDiffXd))
+def VelocityFeedbackPoseTracker_(T):
+    class Impl(LeafSystem_[T]):
+        """f^B of Eq. (79) from the measured pose and dual velocity and the reference.
 
-    def _calc(self, context, output: BasicVector) -> None:
-        q_BD = error_dual_quaternion(self._pose.Eval(context), self._q_DI.Eval(context))
-        w_DI_D = self._w_DI.Eval(context)
-        w_BD_B = relative_dual_velocity(q_BD, self._w.Eval(context), w_DI_D)
-        output.SetFromVector(
-            velocity_feedback_dual_force(
-                self._M, self._kp, self._kd, q_BD, w_BD_B, w_DI_D, self._wdot_DI.Eval(context)
+        .. pydrake_system::
+
+            name: VelocityFeedbackPoseTracker
+            input_ports:
+            - pose
+            - dual_velocity
+            - reference_pose
+            - reference_dual_velocity
+            - reference_dual_acceleration
+            output_ports:
+            - dual_force
+
+        ``pose`` q_BI (8), ``dual_velocity`` w^B_{B/I} (6), ``reference_pose`` q_DI (8),
+        ``reference_dual_velocity`` w^D_{D/I} (6) and its derivative (6); ``dual_force`` is
+        f^B = [f, tau] (6) in body coordinates. Parameters: mass, inertia, kp > 0, kd > 0.
+        Scalar types: float (the law of :mod:`dqdrake.control.laws`) and AutoDiffXd
+        (:func:`velocity_feedback_dual_force_any_scalar`).
+        """
+
+        def _construct(
+            self, mass: float, inertia: np.ndarray, kp: float, kd: float, converter=None
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            if kp <= 0.0 or kd <= 0.0:
+                raise ValueError(f"kp and kd must be positive, got kp={kp}, kd={kd}")
+            self._mass, self._inertia = mass, inertia
+            self._M = dual_inertia_matrix(mass, inertia)
+            self._kp, self._kd = float(kp), float(kd)
+            self._pose = self.DeclareVectorInputPort("pose", 8)
+            self._w = self.DeclareVectorInputPort("dual_velocity", 6)
+            self._q_DI = self.DeclareVectorInputPort("reference_pose", 8)
+            self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
+            self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
+            self.DeclareVectorOutputPort(
+                "dual_force", 6, self._calc if T is float else self._calc_any_scalar
             )
-        )
+
+        def _construct_copy(self, other, converter=None) -> None:
+            Impl._construct(
+                self, other._mass, other._inertia, other._kp, other._kd, converter=converter
+            )
+
+        @classmethod
+        def from_config(cls, config: VelocityFeedback, mass: float, inertia: np.ndarray):
+            """The tracker of a :class:`VelocityFeedback` configuration for a body of this
+            mass and inertia (the law's feedforward uses them, Eq. 79)."""
+            validate_velocity_feedback(config)
+            return cls(mass, inertia, config.kp, config.kd)
+
+        def _calc(self, context, output) -> None:
+            q_BD = error_dual_quaternion(self._pose.Eval(context), self._q_DI.Eval(context))
+            w_DI_D = self._w_DI.Eval(context)
+            w_BD_B = relative_dual_velocity(q_BD, self._w.Eval(context), w_DI_D)
+            output.SetFromVector(
+                velocity_feedback_dual_force(
+                    self._M, self._kp, self._kd, q_BD, w_BD_B, w_DI_D, self._wdot_DI.Eval(context)
+                )
+            )
+
+        def _calc_any_scalar(self, context, output) -> None:
+            output.SetFromVector(
+                velocity_feedback_dual_force_any_scalar(
+                    self._M,
+                    self._kp,
+                    self._kd,
+                    self._pose.Eval(context),
+                    self._w.Eval(context),
+                    self._q_DI.Eval(context),
+                    self._w_DI.Eval(context),
+                    self._wdot_DI.Eval(context),
+                )
+            )
+
+    return Impl
+
+
+VelocityFeedbackPoseTracker = VelocityFeedbackPoseTracker_[None]
+VelocityFeedbackPoseTracker.__qualname__ = "VelocityFeedbackPoseTracker"  # as graphs show it

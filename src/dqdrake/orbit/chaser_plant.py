@@ -4,6 +4,10 @@ The plant integrates the Newton-Euler equations of a free body in Drake's world 
 the inertial frame I; the body frame B has its origin at the centre of mass. Uniform gravity is
 off: orbital gravity, J2 and gravity gradient enter as applied dual forces.
 
+The two leaf systems of the plant's diagram are templates on the scalar type (float and
+AutoDiffXd; the MultibodyPlant converts itself), so ``ToAutoDiffXd()`` of a loop around the
+plant works and Drake's ``Linearize`` can differentiate it.
+
 :class:`RigidBody` is the body's configuration (a scenario's ``body:`` section); this module is
 loaded by ``yaml_load_typed``, so its annotations are real types.
 """
@@ -11,12 +15,18 @@ loaded by ``yaml_load_typed``, so its annotations are real types.
 import dataclasses as dc
 
 import numpy as np
+from pydrake.autodiffutils import AutoDiffXd
 from pydrake.common.value import AbstractValue
 from pydrake.math import RotationMatrix
-from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
+from pydrake.multibody.math import SpatialForce, SpatialForce_
+from pydrake.multibody.plant import (
+    ExternallyAppliedSpatialForce,
+    ExternallyAppliedSpatialForce_,
+    MultibodyPlant,
+)
 from pydrake.multibody.tree import BodyIndex, RotationalInertia, SpatialInertia
-from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.algebra import (
     check_mass_properties,
@@ -26,6 +36,8 @@ from dqdrake.algebra import (
 )
 from dqdrake.scenario.fields import ScenarioError, positive
 from dqdrake.systems import set_initial_plant_state
+
+SCALARS = (float, AutoDiffXd)  # the scalar types of this module's systems
 
 
 @dc.dataclass
@@ -51,14 +63,22 @@ def validate_rigid_body(body: RigidBody, where: str = "body") -> RigidBody:
     return body
 
 
+def _unit_quaternion(x: np.ndarray) -> np.ndarray:
+    """x[0:4] / |x[0:4]| (on AutoDiffXd arrays without np.linalg)."""
+    q = x[0:4]
+    if q.dtype == object:
+        return q / np.sqrt(q @ q)
+    return q / np.linalg.norm(q)
+
+
 def free_body_pose(x: np.ndarray) -> np.ndarray:
     """q_BI (Eq. 44) from a free body's MultibodyPlant state [q_WB, p_WB, w_WB_W, v_WB_W]."""
-    return dq_from_pose(x[0:4] / np.linalg.norm(x[0:4]), r_I=x[4:7])
+    return dq_from_pose(_unit_quaternion(x), r_I=x[4:7])
 
 
 def free_body_dual_velocity(x: np.ndarray) -> np.ndarray:
     """w^B_{B/I} = [R_IB^T w_WB_W, R_IB^T v_WB_W] (Eq. 52) from a free body's state."""
-    R_BI = quat_to_rotation(x[0:4] / np.linalg.norm(x[0:4])).T
+    R_BI = quat_to_rotation(_unit_quaternion(x)).T
     return np.concatenate((R_BI @ x[7:10], R_BI @ x[10:13]))
 
 
@@ -76,75 +96,110 @@ def dq_to_free_body_state(q_BI: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
     )
 
 
-class FreeBodyDualQuaternionState(LeafSystem):
-    """Pose and dual velocity of a free body from its MultibodyPlant state.
+@TemplateSystem.define("FreeBodyDualQuaternionState_", T_list=SCALARS)
+def FreeBodyDualQuaternionState_(T):
+    class Impl(LeafSystem_[T]):
+        """Pose and dual velocity of a free body from its MultibodyPlant state.
 
-    .. pydrake_system::
+        .. pydrake_system::
 
-        name: FreeBodyDualQuaternionState
-        input_ports:
-        - state
-        output_ports:
-        - pose
-        - dual_velocity
+            name: FreeBodyDualQuaternionState
+            input_ports:
+            - state
+            output_ports:
+            - pose
+            - dual_velocity
 
-    ``state`` is [q_WB (4), p_WB (3), w_WB_W (3), v_WB_W (3)]; ``pose`` is q_BI (8, Eq. 44) and
-    ``dual_velocity`` is w^B_{B/I} = [omega^B_{B/I}, v^B_{B/I}] (Eq. 52).
-    """
+        ``state`` is [q_WB (4), p_WB (3), w_WB_W (3), v_WB_W (3)]; ``pose`` is q_BI (8,
+        Eq. 44) and ``dual_velocity`` is w^B_{B/I} = [omega^B_{B/I}, v^B_{B/I}] (Eq. 52).
+        Scalar types: float and AutoDiffXd.
+        """
 
-    def __init__(self) -> None:
-        super().__init__()
-        self._state = self.DeclareVectorInputPort("state", 13)
-        prerequisites = {self.input_port_ticket(self._state.get_index())}
+        def _construct(self, converter=None) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self._state = self.DeclareVectorInputPort("state", 13)
+            prerequisites = {self.input_port_ticket(self._state.get_index())}
 
-        def pose(context, output: BasicVector) -> None:
-            output.SetFromVector(free_body_pose(self._state.Eval(context)))
+            def pose(context, output) -> None:
+                output.SetFromVector(free_body_pose(self._state.Eval(context)))
 
-        def dual_velocity(context, output: BasicVector) -> None:
-            output.SetFromVector(free_body_dual_velocity(self._state.Eval(context)))
+            def dual_velocity(context, output) -> None:
+                output.SetFromVector(free_body_dual_velocity(self._state.Eval(context)))
 
-        self.DeclareVectorOutputPort("pose", 8, pose, prerequisites_of_calc=prerequisites)
-        self.DeclareVectorOutputPort(
-            "dual_velocity", 6, dual_velocity, prerequisites_of_calc=prerequisites
-        )
+            self.DeclareVectorOutputPort("pose", 8, pose, prerequisites_of_calc=prerequisites)
+            self.DeclareVectorOutputPort(
+                "dual_velocity", 6, dual_velocity, prerequisites_of_calc=prerequisites
+            )
+
+        def _construct_copy(self, other, converter=None) -> None:
+            Impl._construct(self, converter=converter)
+
+    return Impl
 
 
-class BodyDualForceToSpatialForce(LeafSystem):
-    """Turns a body-frame dual force into an ExternallyAppliedSpatialForce at the centre of mass.
+FreeBodyDualQuaternionState = FreeBodyDualQuaternionState_[None]
+FreeBodyDualQuaternionState.__qualname__ = "FreeBodyDualQuaternionState"  # as graphs show it
 
-    .. pydrake_system::
 
-        name: BodyDualForceToSpatialForce
-        input_ports:
-        - dual_force
-        - pose
-        output_ports:
-        - spatial_forces
+@TemplateSystem.define("BodyDualForceToSpatialForce_", T_list=SCALARS)
+def BodyDualForceToSpatialForce_(T):
+    class Impl(LeafSystem_[T]):
+        """Turns a body-frame dual force into an ExternallyAppliedSpatialForce at the centre
+        of mass.
 
-    ``dual_force`` is f^B = f^B + eps tau^B as the six-vector [f, tau] (Eq. 58), body
-    coordinates; ``pose`` is q_BI, used for R_IB.
-    """
+        .. pydrake_system::
 
-    def __init__(self, body_index: BodyIndex) -> None:
-        super().__init__()
-        self._body_index = body_index
-        self._f = self.DeclareVectorInputPort("dual_force", 6)
-        self._pose = self.DeclareVectorInputPort("pose", 8)
-        self.DeclareAbstractOutputPort(
-            "spatial_forces",
-            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
-            self._calc,
-        )
+            name: BodyDualForceToSpatialForce
+            input_ports:
+            - dual_force
+            - pose
+            output_ports:
+            - spatial_forces
 
-    def _calc(self, context, output) -> None:
-        f_B = self._f.Eval(context)
-        q_BI = self._pose.Eval(context)[:4]
-        R_IB = RotationMatrix(quat_to_rotation(q_BI / np.linalg.norm(q_BI)))
-        force = ExternallyAppliedSpatialForce()
-        force.body_index = self._body_index
-        force.p_BoBq_B = np.zeros(3)
-        force.F_Bq_W = SpatialForce(R_IB @ f_B[3:], R_IB @ f_B[:3])
-        output.set_value([force])
+        ``dual_force`` is f^B = f^B + eps tau^B as the six-vector [f, tau] (Eq. 58), body
+        coordinates; ``pose`` is q_BI, used for R_IB. Scalar types: float and AutoDiffXd.
+        """
+
+        def _construct(self, body_index: BodyIndex, converter=None) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self._body_index = body_index
+            self._f = self.DeclareVectorInputPort("dual_force", 6)
+            self._pose = self.DeclareVectorInputPort("pose", 8)
+            self.DeclareAbstractOutputPort(
+                "spatial_forces",
+                lambda: AbstractValue.Make([ExternallyAppliedSpatialForce_[T]()]),
+                self._calc if T is float else self._calc_any_scalar,
+            )
+
+        def _construct_copy(self, other, converter=None) -> None:
+            Impl._construct(self, other._body_index, converter=converter)
+
+        def _calc(self, context, output) -> None:
+            f_B = self._f.Eval(context)
+            q_BI = self._pose.Eval(context)[:4]
+            R_IB = RotationMatrix(quat_to_rotation(q_BI / np.linalg.norm(q_BI)))
+            force = ExternallyAppliedSpatialForce()
+            force.body_index = self._body_index
+            force.p_BoBq_B = np.zeros(3)
+            force.F_Bq_W = SpatialForce(R_IB @ f_B[3:], R_IB @ f_B[:3])
+            output.set_value([force])
+
+        def _calc_any_scalar(self, context, output) -> None:
+            """:meth:`_calc` on object arrays: R_IB as a numpy matrix of scalars."""
+            f_B = self._f.Eval(context)
+            q_BI = self._pose.Eval(context)[:4]
+            R_IB = quat_to_rotation(q_BI / np.sqrt(q_BI @ q_BI))
+            force = ExternallyAppliedSpatialForce_[T]()
+            force.body_index = self._body_index
+            force.p_BoBq_B = np.zeros(3)
+            force.F_Bq_W = SpatialForce_[T](R_IB @ f_B[3:], R_IB @ f_B[:3])
+            output.set_value([force])
+
+    return Impl
+
+
+BodyDualForceToSpatialForce = BodyDualForceToSpatialForce_[None]
+BodyDualForceToSpatialForce.__qualname__ = "BodyDualForceToSpatialForce"  # as graphs show it
 
 
 class ChaserPlant(Diagram):
