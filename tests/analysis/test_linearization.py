@@ -40,6 +40,7 @@ the block on the 12 directions orthogonal to e, which are the other 12 eigenvalu
 (the block is triangular in the basis [e, Q]).
 """
 
+import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -435,3 +436,21 @@ def test_a_converted_loop_is_independent_of_the_original():
     before = diagram.EvalTimeDerivatives(context).CopyToVector()
     diagram.ToAutoDiffXd()
     np.testing.assert_array_equal(diagram.EvalTimeDerivatives(context).CopyToVector(), before)
+
+
+def test_the_diagram_script_linearises_the_converged_loop(capsys):
+    """diagrams/linearize_closed_loop.py, shortened to 120 s (the slowest pole decays as
+    exp(-0.2 t): the simulated state is ~1e-9 from the equilibrium)."""
+    spec = importlib.util.spec_from_file_location(
+        "linearize_closed_loop", ROOT / "diagrams" / "linearize_closed_loop.py"
+    )
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    poles = script.main(["--duration", "120"])
+    out = capsys.readouterr().out
+    assert "rotation y (I = 0.63 kg m^2)" in out and "translation z (m = 1 kg)" in out
+    expected = hand_derived_poles(MASS, np.diag(INERTIA), 0.2, 0.4)
+    assert match(poles["hand"], expected) <= 1e-15
+    assert match(poles["linearize"], expected) <= 1e-9
+    # A first-order Taylor expansion ~1e-9 away from the equilibrium: poles within ~1e-8.
+    assert match(poles["taylor"], expected) <= 1e-6

@@ -162,3 +162,21 @@ def tangent_poles(A_chaser: np.ndarray, e: np.ndarray) -> np.ndarray:
     basis = np.linalg.svd(e.reshape(1, -1))[2]  # rows: e (up to sign), then 12 orthogonal
     Q = basis[1:].T
     return np.linalg.eigvals(Q.T @ A_chaser @ Q)
+
+
+def velocity_feedback_poles(
+    mass: float, inertia: np.ndarray, kp: float, kd: float
+) -> dict[str, np.ndarray]:
+    """The 12 poles of Eq. (79) linearised about zero error with a constant reference, by
+    hand, per mode: I_i s^2 + kd s + kp/2 = 0 about each principal axis i and
+    m s^2 + kd s + kp/2 = 0 along each axis (the 1/2 is the vector part's half angle and
+    Eq. 44's 1/2 r; no coupling to first order). Requires principal body axes."""
+    inertia = np.asarray(inertia, dtype=float)
+    if np.any(inertia != np.diag(np.diag(inertia))):
+        raise ValueError("velocity_feedback_poles: the body axes must be principal")
+    poles = {}
+    for axis, moment in zip("xyz", np.diag(inertia), strict=True):
+        poles[f"rotation {axis} (I = {moment:g} kg m^2)"] = np.roots([moment, kd, kp / 2.0])
+    for axis in "xyz":
+        poles[f"translation {axis} (m = {mass:g} kg)"] = np.roots([mass, kd, kp / 2.0])
+    return poles
