@@ -5,7 +5,12 @@ a closed-loop scenario as the scenario's own diagram does, without the loggers, 
 monitor and the delta-v integrator (they observe the loop and are not part of it). Its
 systems convert to AutoDiffXd when the loop is a velocity-feedback law (Theorem 1) on the
 truth around the chaser plant, tracking a sinusoidal reference, with no orbital environment:
-the §3.3.1 loop. Drake's ``Linearize`` then differentiates it exactly at any state.
+the §3.3.1 loop. Drake's ``Linearize`` then differentiates it exactly at any state. (The
+velocity-free law of Theorem 2, the inertia-free law, the DQ-MEKF, the orbital environment
+and the orbital reference are float-only for now: the builder refuses them by name.) It uses
+the factories the closed-loop kind's build uses (``DualVelocityReference.from_config``,
+``ChaserStation``, ``TruthFlightComputer``) rather than that module, which sits above this
+package (it imports the delta-v system from here).
 
 :func:`equilibrium_context` puts the chaser at the reference's pose at rest (the converged
 state of a loop whose reference is constant: omega and v amplitudes zero), and

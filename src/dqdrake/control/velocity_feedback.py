@@ -53,7 +53,9 @@ def velocity_feedback_dual_force_any_scalar(
     The float law (:func:`dqdrake.control.laws.velocity_feedback_dual_force` after Eqs. (54)
     and (55)) moves dual vectors between frames on Python floats; here the same
     q_BD* w q_BD (Eq. 48) is the algebra's dual quaternion product, which takes any scalar.
-    On floats both agree to rounding (tested).
+    On floats and unit poses both agree to rounding (tested); off the unit dual quaternions
+    the two are different polynomial extensions, so their derivatives agree along unit
+    poses (all a plant's normalised pose output can take), not in every direction of R^8.
     """
     q_BD = error_dual_quaternion(q_BI, q_DI)  # Eq. (54)
     w_DI_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(w_DI_D)))
