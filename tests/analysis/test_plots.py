@@ -261,7 +261,9 @@ ONE_SAMPLE_OUTPUTS = {
         "estimation_errors.png",
         "consistency_dq_mekf_imu.png",
         "biases_dq_mekf_imu.png",
+        "nees.png",
     },
+    "platform_3dof_balancing": {"balancing.png"},
 }
 
 
