@@ -210,7 +210,7 @@ class DqMekf(_PoseFilter):
         return e, innovation.nu, innovation.S
 
 
-class DqUkf(_PoseFilter):
+class DqUkf(DqMekf):
     """The dual quaternion unscented filter (:mod:`dqdrake.estimation.dq_ukf`): the DQ-MEKF's
     state, models and tuning, the mean and covariance carried by the scaled unscented
     transform.
@@ -248,14 +248,9 @@ class DqUkf(_PoseFilter):
         beta: float = 2.0,
         kappa: float = 0.0,
     ) -> None:
-        self._Q, self._R = np.asarray(Q, float), np.asarray(R, float)
         self._ut = dq_ukf.UnscentedTransform(alpha, beta, kappa)
-        estimate = DqMekfEstimate(np.asarray(q_hat_0, float), np.asarray(b_hat_0, float), P_0)
-        super().__init__(estimate, measurement, period, [("dual_velocity_measurement", 6)])
+        super().__init__(q_hat_0, b_hat_0, P_0, Q, R, period, measurement)
         self.declare_pose_covariance_output()
-
-    def _unpack(self, x: np.ndarray) -> DqMekfEstimate:
-        return DqMekfEstimate(x[0:8], x[8:14], x[14:158].reshape(12, 12))
 
     def _propagate(self, e, inputs, dt):
         return dq_ukf.propagate(e, inputs["dual_velocity_measurement"], dt, self._Q, self._ut)
