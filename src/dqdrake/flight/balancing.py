@@ -206,11 +206,6 @@ class MassBalancer(LeafSystem):
         windows = OffsetNormalEquations(x[_AT["normal"]]).windows
         out.SetFromVector([x[_AT["phase"]][0], x[_AT["iteration"]][0], windows])
 
-    def _inertia_and_momentum(self, gamma: np.ndarray, Omega: np.ndarray):
-        p = self._p
-        _, A_s, _ = vscmg_axes_at(self._axes, gamma)
-        return p.upper_stage_inertia(gamma), A_s, A_s @ (p.I_ws * Omega)
-
     def _hold(self, x, q_SI, omega, q_hold, A_s) -> np.ndarray:
         """Wheel accelerations for the PID torque toward q_hold (tau = -A_s I_ws Omega_dot);
         advances the integral of the attitude error 2 q_e (vector part) by one cycle."""
@@ -229,8 +224,8 @@ class MassBalancer(LeafSystem):
         q_SI = self._q.Eval(context)[1:]
         q_SI = q_SI / np.linalg.norm(q_SI)
         omega_m = self._w.Eval(context)[1:]
-        gamma, Omega = self._gamma.Eval(context)[1:], self._Omega.Eval(context)[1:]
-        inertia, A_s, h_S = self._inertia_and_momentum(gamma, Omega)
+        gamma = self._gamma.Eval(context)[1:]
+        _, A_s, _ = vscmg_axes_at(self._axes, gamma)
         phase, elapsed = x[_AT["phase"]][0], t - x[_AT["phase_start"]][0]
         omega = omega_m - x[_AT["bias"]]
         omega_imu = self._w_imu.Eval(context)[1:]
@@ -254,8 +249,9 @@ class MassBalancer(LeafSystem):
                 self._start(x, RELEASE, t)
         elif phase == RELEASE:
             k = int(x[_AT["sample"]][0])
-            dA, dy = window_terms(self._phi[k], self._phi_dot[k], q_SI, omega, h_S, inertia,
-                                  p.m_s, p.g)  # fmt: skip
+            h_S = A_s @ (p.I_ws * self._Omega.Eval(context)[1:])
+            dA, dy = window_terms(self._phi[k], self._phi_dot[k], q_SI, omega, h_S,
+                                  p.upper_stage_inertia(gamma), p.m_s, p.g)  # fmt: skip
             x[_AT["A"]] += dA.reshape(-1) * PERIOD
             x[_AT["y"]] += dy * PERIOD
             x[_AT["sample"]] = k + 1
@@ -276,9 +272,9 @@ class MassBalancer(LeafSystem):
 
     def _next_hold(self, hold: int, q_SI: np.ndarray) -> int:
         """The hold attitude other than ``hold`` nearest to q_SI."""
-        turns = [abs(quat_mul(quat_conj(q), q_SI)[0]) for q in self._holds]
-        turns[hold] = -1.0
-        return int(np.argmax(turns))
+        turns = [_angle(q, q_SI) for q in self._holds]
+        turns[hold] = np.inf
+        return int(np.argmin(turns))
 
     def _start(self, x: np.ndarray, phase: float, t: float) -> None:
         x[_AT["phase"]], x[_AT["phase_start"]] = phase, t

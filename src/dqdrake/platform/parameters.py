@@ -204,7 +204,8 @@ class PlatformParameters:
         return m_f, r_f, I_f
 
     def centre_of_mass_offset(self, d) -> np.ndarray:
-        """r^S_{s/CR} with the balance masses moved by ``d`` (3) from home along I_S, J_S, K_S."""
+        """r^S_{s/CR} with the balance masses moved by ``d`` (3, or N x 3 for N samples) from
+        home along I_S, J_S, K_S."""
         return self.r_s_CR_S + self.balance_mass * np.asarray(d, float) / self.m_s
 
 

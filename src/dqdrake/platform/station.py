@@ -191,10 +191,11 @@ class PlatformStation(Diagram):
     the steady state of the sample taken then. ``operational``: the VSCMG units that take
     commands (the others are held by their servo, and their encoders and Hall sensors read
     exactly). With ``parameters.balance_mass`` > 0 the station also has the balance slides'
-    command ``balance_mass_command`` (3, displacements from home [m]; connect it) and their
-    truth ``balance_mass_position`` (3). ``measurements``: the measurement ports to give
-    (None: every sensor's); a sensor none of whose ports is asked for is not built, so it
-    costs nothing (its noise stream is its own: the others' noise does not change).
+    command ``balance_mass_command`` (3, displacements from home [m]; connect it, or hold it
+    with :func:`connect_unused_commands`) and their truth ``balance_mass_position`` (3).
+    ``measurements``: the measurement ports to give (None: every sensor's); a sensor none of
+    whose ports is asked for is not built, so it costs nothing (its noise stream is its own:
+    the others' noise does not change).
     """
 
     def __init__(
@@ -239,6 +240,10 @@ class PlatformStation(Diagram):
             builder.ExportInput(plant.GetInputPort(name), name)
         for name in TRUTH:
             builder.ExportOutput(plant.GetOutputPort(name), name)
+        # Where the slides start, and stay unless commanded (:func:`connect_unused_commands`).
+        self.balance_mass_position_0 = np.asarray(
+            (initial_state or PlatformInitialState()).balance_mass_position_m, float
+        )
         if plant.HasInputPort("balance_mass_command"):
             builder.ExportInput(plant.GetInputPort("balance_mass_command"), "balance_mass_command")
             builder.ExportOutput(
@@ -299,7 +304,7 @@ class PlatformStation(Diagram):
         context.SetTime(start_time)
         if self.HasInputPort("balance_mass_command"):  # a continuous plant's IMU reads them
             self.GetInputPort("balance_mass_command").FixValue(
-                context, (initial_state or PlatformInitialState()).balance_mass_position_m
+                context, self.balance_mass_position_0
             )
         self.ExecuteInitializationEvents(context)
         k_0 = sample_count(start_time, sensors.imu.rate_hz)
@@ -309,10 +314,16 @@ class PlatformStation(Diagram):
 def connect_unused_commands(builder: DiagramBuilder, station, driven) -> None:
     """Zeros (a :class:`ConstantSource` each) into the station's command ports not in ``driven``:
     the valves of an experiment without thrusters stay closed, the VSCMG servo of one without
-    VSCMGs holds the gimbals and wheels."""
+    VSCMGs holds the gimbals and wheels. Balance slides not driven are held where they start
+    (``balance_mass_hold``)."""
     for name in COMMANDS:
         if name not in driven:
             port = station.GetInputPort(name)
             zeros = ConstantSource(np.zeros(port.size()))
             builder.AddNamedSystem(f"no_{name}", zeros)
             builder.Connect(zeros.get_output_port(), port)
+    if station.HasInputPort("balance_mass_command") and "balance_mass_command" not in driven:
+        hold = builder.AddNamedSystem(
+            "balance_mass_hold", ConstantSource(station.balance_mass_position_0)
+        )
+        builder.Connect(hold.get_output_port(), station.GetInputPort("balance_mass_command"))

@@ -19,8 +19,7 @@ UM = 1e6
 
 def true_offsets(scenario, logs: dict) -> np.ndarray:
     """The true r^S_s/CR (N, 3) [m] at each logged sample."""
-    p = scenario.platform
-    return np.array([p.centre_of_mass_offset(d) for d in logs["balance_mass_position"]])
+    return scenario.platform.centre_of_mass_offset(logs["balance_mass_position"])
 
 
 def iteration_samples(status: np.ndarray) -> list[tuple[int, int]]:
@@ -28,7 +27,7 @@ def iteration_samples(status: np.ndarray) -> list[tuple[int, int]]:
     sample of the next release or the last sample), the residual's sample."""
     iteration, phase = status[:, 1], status[:, 0]
     out = []
-    for k in range(1, int(iteration.max()) + 1 if len(iteration) else 1):
+    for k in range(1, int(iteration.max(initial=0)) + 1):
         estimated = int(np.argmax(iteration >= k))
         later = np.flatnonzero((np.arange(len(phase)) > estimated) & (phase == RELEASE))
         out.append((estimated, int(later[0]) if later.size else len(phase) - 1))

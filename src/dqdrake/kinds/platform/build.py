@@ -25,7 +25,7 @@ from dqdrake.flight import (
 )
 from dqdrake.kinds.platform.schema import PlatformScenario, operational_units, validate_platform
 from dqdrake.platform import PlatformStation, connect_unused_commands, wheel_over_speed
-from dqdrake.systems import ConstantSource, add_logs, add_run_monitor
+from dqdrake.systems import add_logs, add_run_monitor
 
 TRUTH_LOGS = ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "gamma", "gamma_dot", "Omega",
               "state")  # fmt: skip
@@ -91,11 +91,6 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
         builder.Connect(reference.GetOutputPort(port), flight.GetInputPort(f"reference_{port}"))
     connect_by_name(builder, flight, station, flight.commands)
     connect_unused_commands(builder, station, flight.commands)
-    if station.HasInputPort("balance_mass_command"):  # the slides stay where they start
-        hold = builder.AddNamedSystem(
-            "balance_mass_hold", ConstantSource(s.initial_state.balance_mass_position_m)
-        )
-        builder.Connect(hold.get_output_port(), station.GetInputPort("balance_mass_command"))
 
     # §6.7.2 works relative to the target: its truth is the pose relative to T.
     relative = "relative_" if isinstance(s.estimator, QMekfEstimator) else ""
