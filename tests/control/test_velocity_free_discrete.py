@@ -27,7 +27,7 @@ from dqdrake.control.velocity_free import (
     validate_velocity_free,
 )
 from dqdrake.dynamics import pose_derivative, swap6
-from dqdrake.flight import HeldPoseFlightComputer, TruthFlightComputer
+from dqdrake.flight import HeldPoseFlightComputer, TruthFlightComputer, connect_chaser_loop
 from dqdrake.kinds.closed_loop import validate
 from dqdrake.orbit import ChaserStation, RelativeInitialState, RigidBody
 from dqdrake.scenario import load_scenario
@@ -106,14 +106,7 @@ def _loop(computer_for, sensor=None):
         "station", ChaserStation(BODY, INITIAL, reference, pose_sensor=sensor, seed=3)
     )
     computer = builder.AddNamedSystem("flight_computer", computer_for(station))
-    for port in ("pose", "dual_velocity", "pose_measurement"):
-        if computer.HasInputPort(port):
-            builder.Connect(station.GetOutputPort(port), computer.GetInputPort(port))
-    for port in ("pose", "dual_velocity", "dual_acceleration"):
-        builder.Connect(reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}"))
-    if station.HasInputPort("reference_pose"):
-        builder.Connect(reference.GetOutputPort("pose"), station.GetInputPort("reference_pose"))
-    builder.Connect(computer.GetOutputPort("dual_force"), station.GetInputPort("dual_force"))
+    connect_chaser_loop(builder, reference, station, computer)
     simulator = Simulator(builder.Build())
     ApplySimulatorConfig(
         SimulatorConfig(integration_scheme="runge_kutta5", accuracy=1e-11, max_step_size=0.01),

@@ -16,6 +16,7 @@ from dqdrake.flight import (
     DqMekfFlightComputer,
     HeldPoseFlightComputer,
     TruthFlightComputer,
+    connect_chaser_loop,
 )
 from dqdrake.orbit import ChaserStation, RelativeInitialState, RigidBody
 from dqdrake.sensors.pose_sensor import PoseSensorConfig
@@ -36,14 +37,7 @@ def _loop(computer_for, sensor=None):
         "station", ChaserStation(BODY, INITIAL, reference, pose_sensor=sensor, seed=2)
     )
     computer = builder.AddNamedSystem("flight_computer", computer_for(station))
-    for port in ("pose", "dual_velocity", "pose_measurement"):
-        if computer.HasInputPort(port):
-            builder.Connect(station.GetOutputPort(port), computer.GetInputPort(port))
-    for port in ("pose", "dual_velocity", "dual_acceleration"):
-        builder.Connect(reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}"))
-    if station.HasInputPort("reference_pose"):
-        builder.Connect(reference.GetOutputPort("pose"), station.GetInputPort("reference_pose"))
-    builder.Connect(computer.GetOutputPort("dual_force"), station.GetInputPort("dual_force"))
+    connect_chaser_loop(builder, reference, station, computer)
     diagram = builder.Build()
     simulator = Simulator(diagram)
     simulator.Initialize()

@@ -30,14 +30,11 @@ from pydrake.systems.primitives import Linearize, LinearSystem
 from dqdrake.algebra import dq_translation_in_parent
 from dqdrake.control.reference import DualVelocityReference, SinusoidalReference
 from dqdrake.control.velocity_feedback import VelocityFeedback
-from dqdrake.flight.chaser import TruthFlightComputer
+from dqdrake.flight.chaser import TruthFlightComputer, connect_chaser_loop
 from dqdrake.orbit.station import ChaserStation
 
 if TYPE_CHECKING:
     from dqdrake.kinds.closed_loop.schema import Scenario
-
-STATION_TO_COMPUTER = ("pose", "dual_velocity", "environment_dual_force")
-REFERENCE_PORTS = ("pose", "dual_velocity", "dual_acceleration")
 
 
 def _check_convertible(s: Scenario) -> None:
@@ -88,14 +85,7 @@ def build_linear_analysis_loop(s: Scenario) -> Diagram:
                 initial_pose_error=station.initial_relative_pose(),
             ),
         )
-        for port in STATION_TO_COMPUTER:
-            if computer.HasInputPort(port):
-                builder.Connect(station.GetOutputPort(port), computer.GetInputPort(port))
-        for port in REFERENCE_PORTS:
-            builder.Connect(
-                reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}")
-            )
-        builder.Connect(computer.GetOutputPort("dual_force"), station.GetInputPort("dual_force"))
+        connect_chaser_loop(builder, reference, station, computer)
     diagram = builder.Build()
     diagram.set_name(f"{s.name}_linear_analysis")
     return diagram

@@ -7,6 +7,7 @@ from dqdrake.flight.chaser import (
     DqMekfFlightComputer,
     HeldPoseFlightComputer,
     TruthFlightComputer,
+    connect_chaser_loop,
 )
 from dqdrake.flight.platform import (
     CONTROL_PERIOD,
@@ -40,4 +41,5 @@ __all__ = [
     "TruthFlightComputer",
     "VscmgActuation",
     "connect_by_name",
+    "connect_chaser_loop",
 ]

@@ -375,3 +375,20 @@ class DqMekfFlightComputer(_ChaserFlightComputer):
             name,
             also_referenced=(inertial,),
         )
+
+
+def connect_chaser_loop(builder: DiagramBuilder, reference: System, station: System, computer):
+    """Wire a chaser flight computer between its station and the reference: the station's
+    ``pose``, ``dual_velocity``, ``pose_measurement`` and ``environment_dual_force`` into the
+    computer's inputs of those names (those it has), the reference's pose, dual velocity and
+    dual acceleration into its ``reference_*`` inputs, the reference pose into the station's
+    pose sensor (``reference_pose``, when it has one), and the computer's ``dual_force`` into
+    the station."""
+    for port in ("pose", "dual_velocity", "pose_measurement", "environment_dual_force"):
+        if computer.HasInputPort(port):
+            builder.Connect(station.GetOutputPort(port), computer.GetInputPort(port))
+    for port in ("pose", "dual_velocity", "dual_acceleration"):
+        builder.Connect(reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}"))
+    if station.HasInputPort("reference_pose"):
+        builder.Connect(reference.GetOutputPort("pose"), station.GetInputPort("reference_pose"))
+    builder.Connect(computer.GetOutputPort("dual_force"), station.GetInputPort("dual_force"))

@@ -21,13 +21,17 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem, Outpu
 
 from dqdrake.analysis.delta_v import DeltaV
 from dqdrake.control.reference import DualVelocityReference, SinusoidalReference
-from dqdrake.flight.chaser import DqMekfFlightComputer, HeldPoseFlightComputer, TruthFlightComputer
+from dqdrake.flight.chaser import (
+    DqMekfFlightComputer,
+    HeldPoseFlightComputer,
+    TruthFlightComputer,
+    connect_chaser_loop,
+)
 from dqdrake.kinds.closed_loop.schema import Branch, Scenario, validate
 from dqdrake.orbit.station import ChaserStation
 from dqdrake.orbit.target_reference import OrbitalReference, TargetReference
 from dqdrake.systems import add_logs, add_run_monitor
 
-STATION_TO_COMPUTER = ("pose", "dual_velocity", "pose_measurement", "environment_dual_force")
 COMPUTER_LOGS = (
     "measured_relative_pose",
     "estimated_relative_pose",
@@ -86,15 +90,8 @@ def add_loop(
         prefix + "flight_computer", make_flight_computer(s, loop, station)
     )
     delta_v = builder.AddNamedSystem(prefix + "delta_v", DeltaV(s.body.mass))
-    for port in STATION_TO_COMPUTER:
-        if computer.HasInputPort(port):
-            builder.Connect(station.GetOutputPort(port), computer.GetInputPort(port))
-    for port in ("pose", "dual_velocity", "dual_acceleration"):
-        builder.Connect(reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}"))
-    if station.HasInputPort("reference_pose"):
-        builder.Connect(reference.GetOutputPort("pose"), station.GetInputPort("reference_pose"))
+    connect_chaser_loop(builder, reference, station, computer)
     f_c = computer.GetOutputPort("dual_force")
-    builder.Connect(f_c, station.GetInputPort("dual_force"))
     builder.Connect(f_c, delta_v.get_input_port())
     signals = {p: computer.GetOutputPort(p) for p in COMPUTER_LOGS if computer.HasOutputPort(p)}
     signals |= {
