@@ -1,15 +1,18 @@
-"""Linear analysis of the §3.3.1 loop: the velocity-feedback law of Eq. (79) around a free
-rigid body, with the scenario's gains, mass and inertia and its reference held still (omega
-and v amplitudes zero), so that the loop converges to an equilibrium.
+"""Linear analysis of a §3.3.1 loop: the velocity-feedback law of Eq. (79) (by default) or the
+velocity-free law of Eq. (82) with its filter around a free rigid body, with the scenario's
+gains, mass and inertia and its reference held still (omega and v amplitudes zero), so that
+the loop converges to an equilibrium.
 
 The loop (reference, station, flight computer; no loggers) is built from the scenario file by
 ``build_linear_analysis_loop``, simulated from the scenario's initial state, and linearised
 through AutoDiffXd twice: Drake's ``FirstOrderTaylorApproximation`` at the simulated state,
 and ``Linearize`` at the exact equilibrium (the chaser at rest at the reference's pose). The
-script prints the poles of each (the chaser's 12; the reference's 8 states and the norm of the
-plant's quaternion give eigenvalues 0, left out) beside the hand-derived ones.
+script prints the poles of each (the chaser's 12, and the filter's 8 more for Eq. 82; the
+reference's 8 states and the norm of the plant's quaternion give eigenvalues 0, left out)
+beside the hand-derived ones.
 
     python diagrams/linearize_closed_loop.py [--duration 300]
+        [--scenario scenarios/rigid_body_sinusoidal_tracking_velocity_free_kf10.yaml]
 """
 
 import argparse
@@ -21,21 +24,14 @@ from pydrake.systems.primitives import FirstOrderTaylorApproximation
 
 from dqdrake.analysis.linearization import (
     build_linear_analysis_loop,
-    chaser_block,
     equilibrium_context,
+    hand_derived_poles,
     linearize_loop,
-    quaternion_norm_direction,
-    tangent_poles,
-    velocity_feedback_poles,
+    loop_poles,
 )
 from dqdrake.scenario import load_scenario, simulator_config
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "rigid_body_sinusoidal_tracking.yaml"
-
-
-def chaser_poles(diagram, context, A) -> np.ndarray:
-    block = chaser_block(diagram)
-    return tangent_poles(A[block, block], quaternion_norm_direction(context, diagram))
 
 
 def take_nearest(remaining: list[complex], value: complex) -> complex:
@@ -46,8 +42,11 @@ def take_nearest(remaining: list[complex], value: complex) -> complex:
 def main(argv=None) -> dict[str, np.ndarray]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=300.0, help="simulated seconds")
+    parser.add_argument(
+        "--scenario", type=Path, default=SCENARIO, help="a §3.3.1 scenario (Eq. 79 or 82)"
+    )
     args = parser.parse_args(argv)
-    s = load_scenario(SCENARIO)
+    s = load_scenario(args.scenario)
     s.reference.omega_amplitude = np.zeros(3)
     s.reference.v_amplitude = np.zeros(3)
     diagram = build_linear_analysis_loop(s)
@@ -63,13 +62,16 @@ def main(argv=None) -> dict[str, np.ndarray]:
     )
     taylor = FirstOrderTaylorApproximation(diagram, simulated)
     poles = {
-        "taylor": chaser_poles(diagram, simulated, taylor.A()),
-        "linearize": chaser_poles(diagram, equilibrium, linearize_loop(diagram, equilibrium).A()),
+        "taylor": loop_poles(diagram, simulated, taylor.A()),
+        "linearize": loop_poles(diagram, equilibrium, linearize_loop(diagram, equilibrium).A()),
     }
-    hand = velocity_feedback_poles(s.body.mass, s.body.inertia, s.controller.kp, s.controller.kd)
+    hand = hand_derived_poles(s)
     poles["hand"] = np.concatenate(list(hand.values()))
 
-    print(f"{s.name} with a constant reference (kp = {s.controller.kp}, kd = {s.controller.kd})")
+    gains = ", ".join(
+        f"{k} = {getattr(s.controller, k)}" for k in ("kp", "kd", "kf") if hasattr(s.controller, k)
+    )
+    print(f"{s.name} with a constant reference ({gains})")
     print(f"state after {args.duration:g} s: max |x - x_eq| = {np.abs(offset).max():.3g}")
     print(f"{'mode':<34} {'hand-derived':>22} {'Linearize (x_eq)':>22} {'Taylor (simulated)':>22}")
     worst = {"linearize": 0.0, "taylor": 0.0}

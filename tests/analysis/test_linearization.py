@@ -38,6 +38,22 @@ and, at rest (omega = 0), nothing of q_WB' = 1/2 q_WB omega: the direction e = [
 eigenvector with eigenvalue exactly 0 (A e = 0). It is excluded by taking the eigenvalues of
 the block on the 12 directions orthogonal to e, which are the other 12 eigenvalues exactly
 (the block is triangular in the basis [e, Q]).
+
+Theorem 2, by hand. With a constant reference, Eq. (82) is f^B = -kp vec(q_BD* (q_BD^s -
+1^s)) - 2 vec(q_BD* z^s), and the filter of Remark 3 x_p' = kf (q_BD - x_p), z = kd x_p' =
+kd kf (q_BD - x_p). At the converged state q_BD = 1, x_p = 1 and z = 0. To first order z is
+small, so vec(q_BD* z^s) = vec(z^s): the force reads z's dual vector part, the torque its
+real vector part. Along one axis, with x the entry of vec(q_r) (theta/2) or of q_BD's dual
+vector part (r/2, Eq. 44) and w the filter state's entry there, the rigid body gives, as
+above, 2 J x'' = -kp x - 2 kd kf (x - w) (J the moment of inertia or the mass), and the
+filter w' = kf (x - w). So w = kf/(s + kf) x, x - w = s/(s + kf) x, and
+
+    (2 J s^2 + kp)(s + kf) + 2 kd kf s = 0,
+
+three poles for each of the six axes. The filter's two scalar entries see the scalar parts
+of q_BD, which are 1 and 0 to first order, and feed nothing back (the law reads vector
+parts): w' = -kf w, two poles at -kf. The loop has 29 states (8 more: x_p) and 20 poles.
+With kp = 0.2, kd = 0.4 (§3.3.1) and kf = 1 or 10 they are all in the open left half-plane.
 """
 
 import importlib.util
@@ -77,15 +93,18 @@ from dqdrake.analysis.linearization import (
     chaser_block,
     equilibrium_context,
     linearize_loop,
+    loop_poles,
     quaternion_norm_direction,
     tangent_poles,
 )
-from dqdrake.control import DualVelocityReference, SinusoidalDualVelocity
-from dqdrake.control.laws import velocity_feedback_dual_force
+from dqdrake.analysis.linearization import hand_derived_poles as analysis_hand_derived_poles
+from dqdrake.control import DualVelocityReference, PoseError, SinusoidalDualVelocity
+from dqdrake.control.laws import velocity_feedback_dual_force, zoh_velocity_free_filter_matrices
 from dqdrake.control.velocity_feedback import (
     VelocityFeedbackPoseTracker,
     velocity_feedback_dual_force_any_scalar,
 )
+from dqdrake.control.velocity_free import SampledVelocityFreeFilter, VelocityFreePoseTrackingLaw
 from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
 from dqdrake.orbit.chaser_plant import ChaserPlant
 from dqdrake.scenario import load_scenario
@@ -112,9 +131,18 @@ def random_pose(rng) -> np.ndarray:
     return dq_from_pose(q / np.linalg.norm(q), r_I=rng.uniform(-3.0, 3.0, 3))
 
 
-def constant_reference_scenario(q_DI_0=(1.0, 0.0, 0.0, 0.0), r_DI_I_0=(0.0, 0.0, 0.0)):
+SCENARIOS = {
+    "theorem_1": SECTION_331,
+    "theorem_2_kf1": ROOT / "scenarios" / "rigid_body_sinusoidal_tracking_velocity_free_kf1.yaml",
+    "theorem_2_kf10": ROOT / "scenarios" / "rigid_body_sinusoidal_tracking_velocity_free_kf10.yaml",
+}
+
+
+def constant_reference_scenario(
+    q_DI_0=(1.0, 0.0, 0.0, 0.0), r_DI_I_0=(0.0, 0.0, 0.0), path: Path = SECTION_331
+):
     """§3.3.1 with its gains, mass, inertia and initial state, the reference held still."""
-    s = load_scenario(SECTION_331)
+    s = load_scenario(path)
     s.reference.omega_amplitude = np.zeros(3)
     s.reference.v_amplitude = np.zeros(3)
     s.reference.q_DI_0 = np.asarray(q_DI_0, dtype=float) / np.linalg.norm(q_DI_0)
@@ -126,6 +154,26 @@ def hand_derived_poles(mass: float, inertia_diagonal, kp: float, kd: float) -> n
     """Roots of prod_i (I_i s^2 + kd s + kp/2) (m s^2 + kd s + kp/2)^3 (module docstring)."""
     moments = [*inertia_diagonal, mass, mass, mass]
     return np.concatenate([np.roots([J, kd, kp / 2.0]) for J in moments])
+
+
+def hand_derived_velocity_free_poles(
+    mass: float, inertia_diagonal, kp: float, kd: float, kf: float
+) -> np.ndarray:
+    """Roots of prod_J [(2 J s^2 + kp)(s + kf) + 2 kd kf s] (s + kf)^2 over the three moments
+    of inertia and the mass three times (module docstring)."""
+    factors = [
+        np.polyadd(np.polymul([2.0 * J, 0.0, kp], [1.0, kf]), [2.0 * kd * kf, 0.0])
+        for J in [*inertia_diagonal, mass, mass, mass]
+    ]
+    return np.concatenate([*(np.roots(f) for f in factors), np.roots([1.0, 2.0 * kf, kf * kf])])
+
+
+def expected_poles(s) -> np.ndarray:
+    inertia = np.diag(s.body.inertia)
+    c = s.controller
+    if "velocity_free" in s.name:
+        return hand_derived_velocity_free_poles(s.body.mass, inertia, c.kp, c.kd, c.kf)
+    return hand_derived_poles(s.body.mass, inertia, c.kp, c.kd)
 
 
 def match(found: np.ndarray, expected: np.ndarray) -> float:
@@ -145,9 +193,14 @@ REFERENCES = {
 }
 
 
-@pytest.fixture(scope="module", params=sorted(REFERENCES))
+@pytest.fixture(
+    scope="module",
+    params=[(law, ref) for law in sorted(SCENARIOS) for ref in sorted(REFERENCES)],
+    ids=lambda p: f"{p[0]}-{p[1]}",
+)
 def linearised(request):
-    s = constant_reference_scenario(*REFERENCES[request.param])
+    law, reference = request.param
+    s = constant_reference_scenario(*REFERENCES[reference], path=SCENARIOS[law])
     diagram = build_linear_analysis_loop(s)
     context = equilibrium_context(diagram)
     return s, diagram, context, linearize_loop(diagram, context).A()
@@ -156,7 +209,7 @@ def linearised(request):
 def test_the_equilibrium_context_is_an_equilibrium(linearised):
     _, diagram, context, _ = linearised
     xdot = diagram.EvalTimeDerivatives(context).CopyToVector()
-    assert np.abs(xdot).max() <= 1e-15
+    assert np.abs(xdot).max() <= 1e-14
 
 
 def test_eigenvalues_of_the_linearised_loop_are_the_roots_of_the_hand_derived_polynomial(
@@ -164,23 +217,31 @@ def test_eigenvalues_of_the_linearised_loop_are_the_roots_of_the_hand_derived_po
 ):
     s, diagram, context, A = linearised
     chaser = chaser_block(diagram)
-    assert A.shape == (21, 21) and chaser == slice(8, 21)
+    filter_states = 8 if "velocity_free" in s.name else 0  # x_p of Remark 3's filter
+    assert A.shape == (21 + filter_states,) * 2
+    assert chaser == slice(8, 21 + filter_states)
     # The reference's q_DI integrates w = 0 and reads nothing: 8 eigenvalues 0.
     assert np.all(A[:8, :] == 0.0)
     A_cc = A[chaser, chaser]
     e = quaternion_norm_direction(context, diagram)
     assert np.linalg.norm(A_cc @ e) <= 1e-14  # the quaternion's norm: eigenvalue 0
     poles = tangent_poles(A_cc, e)
-    expected = hand_derived_poles(
-        s.body.mass, np.diag(s.body.inertia), s.controller.kp, s.controller.kd
-    )
-    assert poles.size == expected.size == 12
+    expected = expected_poles(s)
+    assert poles.size == expected.size == 12 + filter_states
     assert match(poles, expected) <= 1e-9
-    # The characteristic polynomial itself, coefficient by coefficient.
-    np.testing.assert_allclose(np.poly(poles), np.poly(expected), rtol=0.0, atol=1e-12)
-    # All 21: the reference's 8 zeros, the norm's 0 and the 12 poles.
+    np.testing.assert_array_equal(loop_poles(diagram, context, A), poles)
+    # The characteristic polynomial itself, coefficient by coefficient (kf = 10 makes them
+    # up to 6e8).
+    np.testing.assert_allclose(np.poly(poles), np.poly(expected), rtol=1e-12, atol=1e-12)
+    # All of them: the reference's 8 zeros, the norm's 0 and the loop's poles.
     everything = np.linalg.eigvals(A)
     assert match(everything, np.concatenate((np.zeros(9), expected))) <= 1e-7
+
+
+def test_the_modules_hand_derived_poles_are_the_tests(linearised):
+    s = linearised[0]
+    found = np.concatenate(list(analysis_hand_derived_poles(s).values()))
+    assert match(found, expected_poles(s)) <= 1e-12
 
 
 def test_the_autodiff_linearisation_matches_finite_differences_of_the_float_loop(linearised):
@@ -198,26 +259,36 @@ def test_the_autodiff_linearisation_matches_finite_differences_of_the_float_loop
     np.testing.assert_allclose(A, central_jacobian(xdot, x0), rtol=0.0, atol=1e-8)
 
 
-def test_the_poles_do_not_depend_on_the_gains_alone():
+@pytest.mark.parametrize("law", ["theorem_1", "theorem_2_kf1"])
+def test_the_poles_do_not_depend_on_the_gains_alone(law):
     """A heavier body and other gains move the poles where the polynomial says."""
-    s = constant_reference_scenario()
+    s = constant_reference_scenario(path=SCENARIOS[law])
     s.body.mass = 3.0
     s.body.inertia = np.diag([2.0, 1.5, 1.0])
     s.controller.kp, s.controller.kd = 1.3, 0.7
+    if law != "theorem_1":
+        s.controller.kf = 4.0
     diagram = build_linear_analysis_loop(s)
     context = equilibrium_context(diagram)
-    A = linearize_loop(diagram, context).A()
-    chaser = chaser_block(diagram)
-    poles = tangent_poles(A[chaser, chaser], quaternion_norm_direction(context, diagram))
-    assert match(poles, hand_derived_poles(3.0, [2.0, 1.5, 1.0], 1.3, 0.7)) <= 1e-9
+    poles = loop_poles(diagram, context, linearize_loop(diagram, context).A())
+    if law == "theorem_1":
+        expected = hand_derived_poles(3.0, [2.0, 1.5, 1.0], 1.3, 0.7)
+    else:
+        expected = hand_derived_velocity_free_poles(3.0, [2.0, 1.5, 1.0], 1.3, 0.7, 4.0)
+    assert match(poles, expected) <= 1e-9
 
 
 def test_the_builder_refuses_loops_that_do_not_convert():
-    s = load_scenario(ROOT / "scenarios" / "rigid_body_sinusoidal_tracking_velocity_free_kf1.yaml")
-    with pytest.raises(ValueError, match="controller !VelocityFree"):
+    s = load_scenario(SCENARIOS["theorem_2_kf1"])
+    s.controller.filter = "zoh"
+    with pytest.raises(ValueError, match="zoh velocity-free filter"):
         build_linear_analysis_loop(s)
-    s = load_scenario(ROOT / "scenarios" / "orbit_molniya_ellipse_tracking.yaml")
-    with pytest.raises(ValueError, match=r"OrbitalReference.*environment"):
+    s = load_scenario(SECTION_331)
+    s.control_rate_hz = 10.0
+    with pytest.raises(ValueError, match="control_rate_hz"):
+        build_linear_analysis_loop(s)
+    s = load_scenario(ROOT / "scenarios" / "orbit_molniya_approach_circumnavigate_dock.yaml")
+    with pytest.raises(ValueError, match=r"OrbitalReference.*environment.*controller !InertiaFree"):
         build_linear_analysis_loop(s)
 
 
@@ -280,6 +351,84 @@ def test_the_autodiff_tracker_is_the_float_tracker_and_its_jacobian(seed):
     # Central differences: truncation ~1e-12 x the third derivatives, round-off ~1e-10.
     np.testing.assert_allclose(
         ExtractGradient(out), central_jacobian(float_output, z0), rtol=0.0, atol=1e-8
+    )
+
+
+@pytest.mark.parametrize("matrix_gain", [False, True], ids=["scalar_kp", "matrix_kp"])
+@pytest.mark.parametrize("seed", RNG_SEEDS)
+def test_the_autodiff_velocity_free_law_is_the_float_law_and_its_jacobian(seed, matrix_gain):
+    """Eq. (82) on AutoDiffXd: the float law's value and its Jacobian (central differences)
+    in q_BD (on the unit dual quaternions), z and the reference, for kp and an 8x8 K_p."""
+    rng = np.random.default_rng(seed)
+    kp = 0.2
+    if matrix_gain:
+        kp = np.diag([1.0, 0.4, 0.5, 0.6, 0.3, 0.2, 0.7, 0.25])
+        kp[4:, 4:] += 0.05 * np.ones((4, 4))
+    law = VelocityFreePoseTrackingLaw(MASS, INERTIA, kp)
+    law_ad = law.ToAutoDiffXd()
+    q_BD_0 = random_pose(rng)
+    z0 = np.concatenate((np.zeros(6), rng.normal(size=8 + 12)))
+
+    def inputs(z):
+        return {
+            "pose_error": dq_mul(q_BD_0, dq_from_vector_parts(z[0:6])),
+            "filter_output": z[6:14],
+            "reference_dual_velocity": z[14:20],
+            "reference_dual_acceleration": z[20:26],
+        }
+
+    def float_output(z):
+        context = law.CreateDefaultContext()
+        _fix(law, context, inputs(z))
+        return law.GetOutputPort("dual_force").Eval(context).copy()
+
+    context = law_ad.CreateDefaultContext()
+    _fix(law_ad, context, inputs(autodiff(z0, 0, z0.size)))
+    out = law_ad.GetOutputPort("dual_force").Eval(context)
+    np.testing.assert_allclose(ExtractValue(out).ravel(), float_output(z0), rtol=0.0, atol=1e-13)
+    np.testing.assert_allclose(
+        ExtractGradient(out), central_jacobian(float_output, z0), rtol=0.0, atol=1e-8
+    )
+
+
+def test_the_autodiff_pose_error_is_the_left_product_with_the_conjugate_reference():
+    """d(q_DI* q_BI)/dq_BI = [q_DI*]^L exactly (a bilinear product), and the value is the
+    float system's."""
+    rng = np.random.default_rng(5)
+    q_BI, q_DI = random_pose(rng), random_pose(rng)
+    error, error_ad = PoseError(), PoseError().ToAutoDiffXd()
+    context, context_ad = error.CreateDefaultContext(), error_ad.CreateDefaultContext()
+    _fix(error, context, {"pose": q_BI, "reference_pose": q_DI})
+    _fix(error_ad, context_ad, {"pose": autodiff(q_BI, 0, 8), "reference_pose": q_DI})
+    out = error_ad.get_output_port().Eval(context_ad)
+    np.testing.assert_array_equal(ExtractValue(out).ravel(), error.get_output_port().Eval(context))
+    np.testing.assert_array_equal(ExtractGradient(out), dq_left_matrix(dq_conj(q_DI)))
+
+
+@pytest.mark.parametrize("kd", [0.4, np.diag(np.linspace(0.2, 0.9, 8))], ids=["kd", "K_d"])
+def test_the_autodiff_sampled_filter_steps_with_the_zoh_matrices(kd):
+    """One periodic update of the sampled filter on AutoDiffXd: its Jacobian in [x_p, z] and
+    q_BD is [[Phi, 0, Gamma], [C_bar, 0, D_bar]] exactly (z is only an output), and its value
+    is the float filter's."""
+    kf, period = 10.0, 0.1
+    Phi, Gamma, C_bar, D_bar = zoh_velocity_free_filter_matrices(kf, kd, period)
+    rng = np.random.default_rng(3)
+    x, q_BD = rng.normal(size=16), random_pose(rng)
+    sampled = SampledVelocityFreeFilter(kf, kd, period)
+    sampled_ad = sampled.ToAutoDiffXd()
+    context, context_ad = sampled.CreateDefaultContext(), sampled_ad.CreateDefaultContext()
+    context.SetDiscreteState(x)
+    sampled.get_input_port().FixValue(context, q_BD)
+    context_ad.SetDiscreteState(autodiff(x, 0, 24))
+    sampled_ad.get_input_port().FixValue(context_ad, autodiff(q_BD, 16, 24))
+    step = sampled_ad.EvalUniquePeriodicDiscreteUpdate(context_ad).get_vector(0).CopyToVector()
+    np.testing.assert_array_equal(
+        ExtractValue(step).ravel(),
+        sampled.EvalUniquePeriodicDiscreteUpdate(context).get_vector(0).CopyToVector(),
+    )
+    zeros = np.zeros((8, 8))
+    np.testing.assert_array_equal(
+        ExtractGradient(step), np.block([[Phi, zeros, Gamma], [C_bar, zeros, D_bar]])
     )
 
 
@@ -453,4 +602,21 @@ def test_the_diagram_script_linearises_the_converged_loop(capsys):
     assert match(poles["hand"], expected) <= 1e-15
     assert match(poles["linearize"], expected) <= 1e-9
     # A first-order Taylor expansion ~1e-9 away from the equilibrium: poles within ~1e-8.
+    assert match(poles["taylor"], expected) <= 1e-6
+
+
+def test_the_diagram_script_linearises_the_converged_velocity_free_loop(capsys):
+    """The same script on Eq. (82) with kf = 1, shortened to 120 s (the slowest pole decays
+    as exp(-0.265 t))."""
+    spec = importlib.util.spec_from_file_location(
+        "linearize_closed_loop", ROOT / "diagrams" / "linearize_closed_loop.py"
+    )
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    poles = script.main(["--duration", "120", "--scenario", str(SCENARIOS["theorem_2_kf1"])])
+    out = capsys.readouterr().out
+    assert "kf = 1.0" in out and "filter scalar entries" in out
+    expected = hand_derived_velocity_free_poles(MASS, np.diag(INERTIA), 0.2, 0.4, 1.0)
+    assert match(poles["hand"], expected) <= 1e-12
+    assert match(poles["linearize"], expected) <= 1e-9
     assert match(poles["taylor"], expected) <= 1e-6

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six
+from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six, dual_vector_in_child, six_to_dq
 from dqdrake.dynamics import cross6, desired_velocity_in_body, star6, swap6
 
 _ONE = np.array([1.0, 0, 0, 0, 0, 0, 0, 0])
@@ -38,6 +38,22 @@ def tracking_feedforward(
     return star6(M, swap6(wdot_DI_in_B)) + cross6(w_DI_B, star6(M, swap6(w_DI_B)))
 
 
+def tracking_feedforward_any_scalar(
+    M: np.ndarray, q_BD: np.ndarray, w_DI_D: np.ndarray, wdot_DI_D: np.ndarray
+) -> np.ndarray:
+    """:func:`tracking_feedforward` on arrays of any scalar type (AutoDiffXd included).
+
+    The float feedforward moves dual vectors between frames on Python floats (Lemma 59 on
+    the rotation matrix); here the same q_BD* w q_BD (Eq. 48) is the algebra's dual
+    quaternion product, which takes any scalar. On floats and unit poses both agree to
+    rounding; off the unit dual quaternions they are different polynomial extensions, so
+    their derivatives agree along unit poses (all a plant's normalised pose output can take),
+    not in every direction of R^8."""
+    w_DI_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(w_DI_D)))
+    wdot_DI_in_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(wdot_DI_D)))
+    return star6(M, swap6(wdot_DI_in_B)) + cross6(w_DI_B, star6(M, swap6(w_DI_B)))
+
+
 def velocity_feedback_dual_force(
     M: np.ndarray,
     kp: float,
@@ -55,6 +71,16 @@ def velocity_feedback_dual_force(
     )
 
 
+def velocity_free_feedback(kp: float | np.ndarray, q_BD: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The feedback of Eq. (82), kp vec(q*(q^s - 1^s)) + 2 vec(q* z^s) (with an 8x8 ``kp``,
+    K_p, the first term is vec(q* (K_p * (q - 1))^s)), on any scalar type."""
+    if np.ndim(kp) == 0:
+        proportional = kp * pose_error_feedback(q_BD)
+    else:
+        proportional = matrix_pose_error_feedback(kp, q_BD)
+    return proportional + 2.0 * dq_to_six(dq_mul(dq_conj(q_BD), dq_swap(z)))
+
+
 def velocity_free_dual_force(
     M: np.ndarray,
     kp: float | np.ndarray,
@@ -63,16 +89,22 @@ def velocity_free_dual_force(
     w_DI_D: np.ndarray,
     wdot_DI_D: np.ndarray,
 ) -> np.ndarray:
-    """f^B of Theorem 2, Eq. (82): -kp vec(q*(q^s - 1^s)) - 2 vec(q* z^s) + feedforward; with
-    an 8x8 ``kp`` (K_p) the first term is -vec(q* (K_p * (q - 1))^s)."""
-    if np.ndim(kp) == 0:
-        proportional = kp * pose_error_feedback(q_BD)
-    else:
-        proportional = matrix_pose_error_feedback(kp, q_BD)
-    return (
-        -proportional
-        - 2.0 * dq_to_six(dq_mul(dq_conj(q_BD), dq_swap(z)))
-        + tracking_feedforward(M, q_BD, w_DI_D, wdot_DI_D)
+    """f^B of Theorem 2, Eq. (82): -kp vec(q*(q^s - 1^s)) - 2 vec(q* z^s) + feedforward."""
+    return -velocity_free_feedback(kp, q_BD, z) + tracking_feedforward(M, q_BD, w_DI_D, wdot_DI_D)
+
+
+def velocity_free_dual_force_any_scalar(
+    M: np.ndarray,
+    kp: float | np.ndarray,
+    q_BD: np.ndarray,
+    z: np.ndarray,
+    w_DI_D: np.ndarray,
+    wdot_DI_D: np.ndarray,
+) -> np.ndarray:
+    """:func:`velocity_free_dual_force` on arrays of any scalar type, with
+    :func:`tracking_feedforward_any_scalar`."""
+    return -velocity_free_feedback(kp, q_BD, z) + tracking_feedforward_any_scalar(
+        M, q_BD, w_DI_D, wdot_DI_D
     )
 
 

@@ -2,32 +2,45 @@
 
 from __future__ import annotations
 
-from pydrake.systems.framework import LeafSystem
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.dynamics import error_dual_quaternion
 
 
-class PoseError(LeafSystem):
-    """q_BD = q_DI* q_BI, Eq. (54).
+@TemplateSystem.define("PoseError_", T_list=(float, AutoDiffXd))
+def PoseError_(T):
+    class Impl(LeafSystem_[T]):
+        """q_BD = q_DI* q_BI, Eq. (54), on floats and AutoDiffXd.
 
-    .. pydrake_system::
+        .. pydrake_system::
 
-        name: PoseError
-        input_ports:
-        - pose
-        - reference_pose
-        output_ports:
-        - pose_error
-    """
+            name: PoseError
+            input_ports:
+            - pose
+            - reference_pose
+            output_ports:
+            - pose_error
+        """
 
-    def __init__(self) -> None:
-        super().__init__()
-        q_BI = self.DeclareVectorInputPort("pose", 8)
-        q_DI = self.DeclareVectorInputPort("reference_pose", 8)
-        self.DeclareVectorOutputPort(
-            "pose_error",
-            8,
-            lambda context, out: out.SetFromVector(
-                error_dual_quaternion(q_BI.Eval(context), q_DI.Eval(context))
-            ),
-        )
+        def _construct(self, converter=None) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            q_BI = self.DeclareVectorInputPort("pose", 8)
+            q_DI = self.DeclareVectorInputPort("reference_pose", 8)
+            self.DeclareVectorOutputPort(
+                "pose_error",
+                8,
+                lambda context, out: out.SetFromVector(
+                    error_dual_quaternion(q_BI.Eval(context), q_DI.Eval(context))
+                ),
+            )
+
+        def _construct_copy(self, other, converter=None) -> None:
+            Impl._construct(self, converter=converter)
+
+    return Impl
+
+
+PoseError = PoseError_[None]
+PoseError.__qualname__ = "PoseError"  # as graphs show it

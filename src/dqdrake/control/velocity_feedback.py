@@ -12,12 +12,14 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.algebra import dq_to_six, dual_inertia_matrix, dual_vector_in_child, six_to_dq
-from dqdrake.control.laws import pose_error_feedback, velocity_feedback_dual_force
+from dqdrake.control.laws import (
+    pose_error_feedback,
+    tracking_feedforward_any_scalar,
+    velocity_feedback_dual_force,
+)
 from dqdrake.dynamics import (
-    cross6,
     error_dual_quaternion,
     relative_dual_velocity,
-    star6,
     swap6,
 )
 from dqdrake.scenario.fields import positive
@@ -48,24 +50,14 @@ def velocity_feedback_dual_force_any_scalar(
     wdot_DI_D: np.ndarray,
 ) -> np.ndarray:
     """f^B of Theorem 1, Eq. (79), from the measured pose and dual velocity and the reference,
-    on arrays of any scalar type (AutoDiffXd included).
-
-    The float law (:func:`dqdrake.control.laws.velocity_feedback_dual_force` after Eqs. (54)
-    and (55)) moves dual vectors between frames on Python floats; here the same
-    q_BD* w q_BD (Eq. 48) is the algebra's dual quaternion product, which takes any scalar.
-    On floats and unit poses both agree to rounding (tested); off the unit dual quaternions
-    the two are different polynomial extensions, so their derivatives agree along unit
-    poses (all a plant's normalised pose output can take), not in every direction of R^8.
-    """
+    on arrays of any scalar type (AutoDiffXd included), with the feedforward of
+    :func:`dqdrake.control.laws.tracking_feedforward_any_scalar`."""
     q_BD = error_dual_quaternion(q_BI, q_DI)  # Eq. (54)
     w_DI_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(w_DI_D)))
-    wdot_DI_in_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(wdot_DI_D)))
-    w_BD_B = w_BI_B - w_DI_B  # Eq. (55)
     return (
         -kp * pose_error_feedback(q_BD)
-        - kd * swap6(w_BD_B)
-        + star6(M, swap6(wdot_DI_in_B))
-        + cross6(w_DI_B, star6(M, swap6(w_DI_B)))
+        - kd * swap6(w_BI_B - w_DI_B)  # Eq. (55)
+        + tracking_feedforward_any_scalar(M, q_BD, w_DI_D, wdot_DI_D)
     )
 
 

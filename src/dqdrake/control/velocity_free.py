@@ -31,12 +31,15 @@ import dataclasses as dc
 from typing import Union
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem_
 from pydrake.systems.primitives import LinearSystem
+from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.algebra import dual_inertia_matrix
 from dqdrake.control.laws import (
     velocity_free_dual_force,
+    velocity_free_dual_force_any_scalar,
     velocity_free_filter_matrices,
     zoh_velocity_free_filter_matrices,
 )
@@ -138,100 +141,140 @@ def validate_velocity_free(c: VelocityFree, where: str = "controller") -> Veloci
     return c
 
 
-class VelocityFreePoseTrackingLaw(LeafSystem):
-    """f^B of Eq. (82) from the pose error and the filter output z.
+@TemplateSystem.define("VelocityFreePoseTrackingLaw_", T_list=(float, AutoDiffXd))
+def VelocityFreePoseTrackingLaw_(T):
+    class Impl(LeafSystem_[T]):
+        """f^B of Eq. (82) from the pose error and the filter output z.
 
-    .. pydrake_system::
+        .. pydrake_system::
 
-        name: VelocityFreePoseTrackingLaw
-        input_ports:
-        - pose_error
-        - filter_output
-        - reference_dual_velocity
-        - reference_dual_acceleration
-        output_ports:
-        - dual_force
+            name: VelocityFreePoseTrackingLaw
+            input_ports:
+            - pose_error
+            - filter_output
+            - reference_dual_velocity
+            - reference_dual_acceleration
+            output_ports:
+            - dual_force
 
-    ``pose_error`` q_BD (8), ``filter_output`` z (8), reference w^D_{D/I} and its derivative
-    (6 each); ``dual_force`` f^B = [f, tau] (6). Parameters: mass, inertia, kp > 0 or an 8x8
-    K_p (checked as :func:`validate_velocity_free` does).
-    """
+        ``pose_error`` q_BD (8), ``filter_output`` z (8), reference w^D_{D/I} and its
+        derivative (6 each); ``dual_force`` f^B = [f, tau] (6). Parameters: mass, inertia,
+        kp > 0 or an 8x8 K_p (checked as :func:`validate_velocity_free` does). Scalar types:
+        float (:func:`velocity_free_dual_force`) and AutoDiffXd
+        (:func:`velocity_free_dual_force_any_scalar`).
+        """
 
-    def __init__(self, mass: float, inertia: np.ndarray, kp: float | np.ndarray) -> None:
-        super().__init__()
-        self._M = dual_inertia_matrix(mass, inertia)
-        self._kp = _validated_kp(kp, "kp")
-        self._q_BD = self.DeclareVectorInputPort("pose_error", 8)
-        self._z = self.DeclareVectorInputPort("filter_output", 8)
-        self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
-        self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
-        self.DeclareVectorOutputPort("dual_force", 6, self._calc)
-
-    def _calc(self, context, output: BasicVector) -> None:
-        output.SetFromVector(
-            velocity_free_dual_force(
-                self._M,
-                self._kp,
-                self._q_BD.Eval(context),
-                self._z.Eval(context),
-                self._w_DI.Eval(context),
-                self._wdot_DI.Eval(context),
+        def _construct(
+            self, mass: float, inertia: np.ndarray, kp: float | np.ndarray, converter=None
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self._mass, self._inertia = mass, inertia
+            self._M = dual_inertia_matrix(mass, inertia)
+            self._kp = _validated_kp(kp, "kp")
+            self._law = (
+                velocity_free_dual_force if T is float else velocity_free_dual_force_any_scalar
             )
-        )
+            self._q_BD = self.DeclareVectorInputPort("pose_error", 8)
+            self._z = self.DeclareVectorInputPort("filter_output", 8)
+            self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
+            self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
+            self.DeclareVectorOutputPort("dual_force", 6, self._calc)
+
+        def _construct_copy(self, other, converter=None) -> None:
+            Impl._construct(self, other._mass, other._inertia, other._kp, converter=converter)
+
+        def _calc(self, context, output) -> None:
+            output.SetFromVector(
+                self._law(
+                    self._M,
+                    self._kp,
+                    self._q_BD.Eval(context),
+                    self._z.Eval(context),
+                    self._w_DI.Eval(context),
+                    self._wdot_DI.Eval(context),
+                )
+            )
+
+    return Impl
 
 
-class SampledVelocityFreeFilter(LeafSystem):
-    """The filter of Theorem 2 (Remark 3) sampled every ``period`` with its input held: the
-    exact zero-order-hold discretisation of :func:`zoh_velocity_free_filter_matrices`.
+VelocityFreePoseTrackingLaw = VelocityFreePoseTrackingLaw_[None]
+VelocityFreePoseTrackingLaw.__qualname__ = "VelocityFreePoseTrackingLaw"  # as graphs show it
 
-    .. pydrake_system::
 
-        name: SampledVelocityFreeFilter
-        input_ports:
-        - pose_error
-        output_ports:
-        - filter_output
+@TemplateSystem.define("SampledVelocityFreeFilter_", T_list=(float, AutoDiffXd))
+def SampledVelocityFreeFilter_(T):
+    class Impl(LeafSystem_[T]):
+        """The filter of Theorem 2 (Remark 3) sampled every ``period`` with its input held:
+        the exact zero-order-hold discretisation of :func:`zoh_velocity_free_filter_matrices`.
 
-    At each instant t_k = k ``period`` (from t = 0) the filter samples ``pose_error``
-    q_BD[k] (8), outputs z[k] = C_bar x_p[k] + D_bar q_BD[k] (the mean of the continuous
-    filter's output over [t_k, t_k + period) under the held q_BD[k]) until the next instant,
-    and steps x_p[k+1] = Phi x_p[k] + Gamma q_BD[k]. Its input must show sample k at t_k (a
-    sensor's output, not a hold of it, which still shows sample k - 1 at the instant).
-    Discrete state [x_p (8), z (8)]: x_p starts at ``x_p_0`` (default 0) and z is set from it
-    and the input by an initialization event, so the output is z[0] before the t = 0 update.
-    """
+        .. pydrake_system::
 
-    def __init__(
-        self, kf: float, kd: float | np.ndarray, period: float, x_p_0: np.ndarray | None = None
-    ) -> None:
-        super().__init__()
-        self._Phi, self._Gamma, self._C_bar, self._D_bar = zoh_velocity_free_filter_matrices(
-            kf, kd, period
-        )
-        x_p_0 = np.zeros(8) if x_p_0 is None else np.asarray(x_p_0, dtype=float)
-        self._q_BD = self.DeclareVectorInputPort("pose_error", 8)
-        self._x = self.DeclareDiscreteState(BasicVector(np.concatenate((x_p_0, np.zeros(8)))))
-        self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._step)
-        self.DeclareVectorOutputPort(
-            "filter_output",
-            8,
-            lambda context, out: out.SetFromVector(
-                context.get_discrete_state(self._x).get_value()[8:]
-            ),
-            {self.discrete_state_ticket(self._x)},
-        )
+            name: SampledVelocityFreeFilter
+            input_ports:
+            - pose_error
+            output_ports:
+            - filter_output
 
-    def _initialize(self, context, state) -> None:
-        x = context.get_discrete_state(self._x).get_value()
-        z = self._C_bar @ x[:8] + self._D_bar @ self._q_BD.Eval(context)
-        state.get_mutable_vector(self._x).SetFromVector(np.concatenate((x[:8], z)))
+        At each instant t_k = k ``period`` (from t = 0) the filter samples ``pose_error``
+        q_BD[k] (8), outputs z[k] = C_bar x_p[k] + D_bar q_BD[k] (the mean of the continuous
+        filter's output over [t_k, t_k + period) under the held q_BD[k]) until the next
+        instant, and steps x_p[k+1] = Phi x_p[k] + Gamma q_BD[k]. Its input must show sample
+        k at t_k (a sensor's output, not a hold of it, which still shows sample k - 1 at the
+        instant). Discrete state [x_p (8), z (8)]: x_p starts at ``x_p_0`` (default 0) and z
+        is set from it and the input by an initialization event, so the output is z[0]
+        before the t = 0 update. Scalar types: float and AutoDiffXd (the same matrices).
+        """
 
-    def _step(self, context, state) -> None:
-        x_p, q_BD = context.get_discrete_state(self._x).get_value()[:8], self._q_BD.Eval(context)
-        z = self._C_bar @ x_p + self._D_bar @ q_BD
-        x_next = self._Phi @ x_p + self._Gamma @ q_BD
-        state.get_mutable_vector(self._x).SetFromVector(np.concatenate((x_next, z)))
+        def _construct(
+            self,
+            kf: float,
+            kd: float | np.ndarray,
+            period: float,
+            x_p_0: np.ndarray | None = None,
+            converter=None,
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self._kf, self._kd, self._period = kf, kd, period
+            self._Phi, self._Gamma, self._C_bar, self._D_bar = zoh_velocity_free_filter_matrices(
+                kf, kd, period
+            )
+            self._x_p_0 = np.zeros(8) if x_p_0 is None else np.asarray(x_p_0, dtype=float)
+            self._q_BD = self.DeclareVectorInputPort("pose_error", 8)
+            self._x = self.DeclareDiscreteState(np.concatenate((self._x_p_0, np.zeros(8))))
+            self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._step)
+            self.DeclareVectorOutputPort(
+                "filter_output",
+                8,
+                lambda context, out: out.SetFromVector(
+                    context.get_discrete_state(self._x).CopyToVector()[8:]
+                ),
+                {self.discrete_state_ticket(self._x)},
+            )
+
+        def _construct_copy(self, other, converter=None) -> None:
+            Impl._construct(
+                self, other._kf, other._kd, other._period, other._x_p_0, converter=converter
+            )
+
+        def _initialize(self, context, state) -> None:
+            x = context.get_discrete_state(self._x).CopyToVector()
+            z = self._C_bar @ x[:8] + self._D_bar @ self._q_BD.Eval(context)
+            state.get_mutable_vector(self._x).SetFromVector(np.concatenate((x[:8], z)))
+
+        def _step(self, context, state) -> None:
+            x_p = context.get_discrete_state(self._x).CopyToVector()[:8]
+            q_BD = self._q_BD.Eval(context)
+            z = self._C_bar @ x_p + self._D_bar @ q_BD
+            x_next = self._Phi @ x_p + self._Gamma @ q_BD
+            state.get_mutable_vector(self._x).SetFromVector(np.concatenate((x_next, z)))
+
+    return Impl
+
+
+SampledVelocityFreeFilter = SampledVelocityFreeFilter_[None]
+SampledVelocityFreeFilter.__qualname__ = "SampledVelocityFreeFilter"  # as graphs show it
 
 
 class VelocityFreePoseTracker(Diagram):
