@@ -62,6 +62,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
+from section_3_3_1 import PROFILE
 
 from dqdrake.algebra import (
     DualQuaternion,
@@ -98,7 +99,7 @@ from dqdrake.analysis.linearization import (
     tangent_poles,
 )
 from dqdrake.analysis.linearization import hand_derived_poles as analysis_hand_derived_poles
-from dqdrake.control import DualVelocityReference, PoseError, SinusoidalDualVelocity
+from dqdrake.control import DualVelocityReference, PoseError
 from dqdrake.control.laws import velocity_feedback_dual_force, zoh_velocity_free_filter_matrices
 from dqdrake.control.velocity_feedback import (
     VelocityFeedbackPoseTracker,
@@ -433,16 +434,8 @@ def test_the_autodiff_sampled_filter_steps_with_the_zoh_matrices(kd):
 
 
 def test_the_autodiff_reference_is_the_float_reference():
-    profile = SinusoidalDualVelocity(
-        omega_amplitude=np.array([0.1, 0.2, 0.3]),
-        omega_frequency=np.full(3, 0.1),
-        omega_phase=np.radians([0.0, 45.0, 90.0]),
-        v_amplitude=-np.array([0.1, 0.2, 0.3]),
-        v_frequency=np.full(3, 0.1),
-        v_phase=np.radians([30.0, 60.0, 90.0]),
-    )
     q0 = DualQuaternion.from_pose(Quaternion.from_euler321(0.3, -0.2, 0.1), r_I=[1, 2, 3])
-    reference = DualVelocityReference(profile, q0.as_array())
+    reference = DualVelocityReference(PROFILE, q0.as_array())
     reference_ad = reference.ToAutoDiffXd()
     q = random_pose(np.random.default_rng(7))
     t = 3.7
@@ -464,7 +457,7 @@ def test_the_autodiff_reference_is_the_float_reference():
     # d(dual velocity)/dt is the dual acceleration output.
     np.testing.assert_allclose(
         ExtractGradient(reference_ad.GetOutputPort("dual_velocity").Eval(context_ad))[:, 0],
-        profile.dual_acceleration(t),
+        PROFILE.dual_acceleration(t),
         rtol=0.0,
         atol=1e-15,
     )
@@ -473,7 +466,7 @@ def test_the_autodiff_reference_is_the_float_reference():
         ExtractValue(xdot).ravel(), reference.EvalTimeDerivatives(context).CopyToVector()
     )
     # dq'/dq = 1/2 [.]^R of the dual velocity: the Jacobian of the bilinear Eq. (51).
-    w = profile.dual_velocity(t)
+    w = PROFILE.dual_velocity(t)
     np.testing.assert_allclose(
         ExtractGradient(xdot)[:, 1:],
         central_jacobian(lambda x: 0.5 * dq_mul(x, six_to_dq(w)), q),

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from section_3_3_1 import INERTIA, MASS, PROFILE
 
 from dqdrake.algebra import (
     DualQuaternion,
@@ -11,7 +12,6 @@ from dqdrake.algebra import (
     dual_inertia_matrix,
 )
 from dqdrake.control import (
-    SinusoidalDualVelocity,
     pose_error_feedback,
     velocity_feedback_dual_force,
     velocity_free_dual_force,
@@ -19,15 +19,7 @@ from dqdrake.control import (
 )
 from dqdrake.dynamics import pose_derivative, relative_dual_velocity_derivative, star6, swap6
 
-M = dual_inertia_matrix(1.0, np.diag([1.0, 0.63, 0.85]))
-PROFILE = SinusoidalDualVelocity(
-    omega_amplitude=np.array([0.1, 0.2, 0.3]),
-    omega_frequency=np.full(3, 0.1),
-    omega_phase=np.radians([0.0, 45.0, 90.0]),
-    v_amplitude=-np.array([0.1, 0.2, 0.3]),
-    v_frequency=np.full(3, 0.1),
-    v_phase=np.radians([30.0, 60.0, 90.0]),
-)
+M = dual_inertia_matrix(MASS, INERTIA)
 Q_BD_0 = DualQuaternion.from_pose(
     Quaternion([0.3320, 0.4618, 0.1917, 0.7999]).normalized(), r_B=[20.0, 20.0, 10.0]
 ).as_array()

@@ -3,12 +3,12 @@
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from scipy.integrate import solve_ivp
+from section_3_3_1 import INERTIA, MASS, PROFILE
 
 from dqdrake.algebra import DualQuaternion, Quaternion, dual_inertia_matrix
 from dqdrake.control import (
     DualVelocityReference,
     PoseError,
-    SinusoidalDualVelocity,
     VelocityFeedbackPoseTracker,
     VelocityFreePoseTracker,
     velocity_feedback_dual_force,
@@ -16,15 +16,6 @@ from dqdrake.control import (
 )
 from dqdrake.dynamics import error_dual_quaternion, pose_derivative, relative_dual_velocity
 
-MASS, INERTIA = 1.0, np.diag([1.0, 0.63, 0.85])
-PROFILE = SinusoidalDualVelocity(
-    omega_amplitude=np.array([0.1, 0.2, 0.3]),
-    omega_frequency=np.full(3, 0.1),
-    omega_phase=np.radians([0.0, 45.0, 90.0]),
-    v_amplitude=-np.array([0.1, 0.2, 0.3]),
-    v_frequency=np.full(3, 0.1),
-    v_phase=np.radians([30.0, 60.0, 90.0]),
-)
 Q_BI = DualQuaternion.from_pose(Quaternion.from_euler321(0.2, 0.3, -0.4), r_I=[1, 2, 3]).as_array()
 Q_DI = DualQuaternion.from_pose(Quaternion.from_euler321(-0.5, 0.1, 0.2), r_I=[0, -1, 2]).as_array()
 W_BI = np.array([0.1, -0.2, 0.05, 0.3, 0.0, -0.1])
