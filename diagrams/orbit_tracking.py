@@ -22,7 +22,7 @@ from pydrake.systems.framework import DiagramBuilder
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.analysis.delta_v import DeltaV
 from dqdrake.analysis.diagram_graph import write_diagram_graph
-from dqdrake.flight import TruthFlightComputer
+from dqdrake.flight import TruthFlightComputer, connect_chaser_loop
 from dqdrake.orbit import ChaserStation, TargetReference
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.systems import add_logs, collect_logs
@@ -42,12 +42,8 @@ def build(s):
         "flight_computer", TruthFlightComputer(s.controller, s.body, s.environment)
     )
     delta_v = builder.AddNamedSystem("delta_v", DeltaV(s.body.mass))
-    for port in ("pose", "dual_velocity", "environment_dual_force"):
-        builder.Connect(station.GetOutputPort(port), computer.GetInputPort(port))
-    for port in ("pose", "dual_velocity", "dual_acceleration"):
-        builder.Connect(reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}"))
+    connect_chaser_loop(builder, reference, station, computer)
     f_c = computer.GetOutputPort("dual_force")
-    builder.Connect(f_c, station.GetInputPort("dual_force"))
     builder.Connect(f_c, delta_v.get_input_port())
     signals = {
         "pose": station.GetOutputPort("pose"),

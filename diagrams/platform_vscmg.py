@@ -23,9 +23,9 @@ from pydrake.systems.framework import DiagramBuilder
 
 from dqdrake.analysis.diagram_graph import write_diagram_graph
 from dqdrake.control import PlatformReference
-from dqdrake.flight import PlatformFlightComputer, connect_by_name
+from dqdrake.flight import PlatformFlightComputer, connect_platform_loop
 from dqdrake.kinds.platform import platform_metrics
-from dqdrake.platform import PlatformStation, connect_unused_commands
+from dqdrake.platform import PlatformStation
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.systems import add_logs, collect_logs
 
@@ -49,11 +49,7 @@ def build(s):
     )  # fmt: skip
     builder.AddNamedSystem("flight_computer", computer)
     reference = builder.AddNamedSystem("reference", PlatformReference(s.reference))
-    connect_by_name(builder, station, computer, computer.measurements)
-    for port in ("pose", "dual_velocity", "dual_acceleration"):
-        builder.Connect(reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}"))
-    connect_by_name(builder, computer, station, computer.commands)
-    connect_unused_commands(builder, station, computer.commands)
+    connect_platform_loop(builder, reference, station, computer)
     signals = {
         "truth_pose": station.GetOutputPort("pose"),
         "truth_dual_velocity": station.GetOutputPort("dual_velocity"),

@@ -21,6 +21,7 @@ from dqdrake.flight.platform import (
     ThrusterActuation,
     VscmgActuation,
     connect_by_name,
+    connect_platform_loop,
 )
 from dqdrake.flight.quadrotor import QuadrotorFlightComputer
 
@@ -42,4 +43,5 @@ __all__ = [
     "VscmgActuation",
     "connect_by_name",
     "connect_chaser_loop",
+    "connect_platform_loop",
 ]

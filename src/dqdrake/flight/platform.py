@@ -52,7 +52,7 @@ from dqdrake.estimation import DqMekfImu, QMekf
 from dqdrake.estimation import dq_mekf_imu as dq_mekf_imu_core
 from dqdrake.estimation.dq_mekf_imu import ImuModel
 from dqdrake.platform.parameters import PlatformParameters
-from dqdrake.platform.station import PlatformSensorsConfig
+from dqdrake.platform.station import PlatformSensorsConfig, connect_unused_commands
 from dqdrake.sensors.platform_sensors import butterworth
 from dqdrake.systems import hold_first_sample
 from dqdrake.units import DEG, RPM
@@ -547,6 +547,18 @@ def connect_by_name(builder: DiagramBuilder, source, sink, names) -> None:
     to the station)."""
     for name in names:
         builder.Connect(source.GetOutputPort(name), sink.GetInputPort(name))
+
+
+def connect_platform_loop(builder: DiagramBuilder, reference, station, computer) -> None:
+    """Wire a :class:`PlatformFlightComputer` between its station and the reference: the
+    station's ``measurements`` into the computer, the reference's pose, dual velocity and
+    dual acceleration into its ``reference_*`` inputs, its ``commands`` into the station, and
+    the station's other commands held (:func:`connect_unused_commands`)."""
+    connect_by_name(builder, station, computer, computer.measurements)
+    for port in ("pose", "dual_velocity", "dual_acceleration"):
+        builder.Connect(reference.GetOutputPort(port), computer.GetInputPort(f"reference_{port}"))
+    connect_by_name(builder, computer, station, computer.commands)
+    connect_unused_commands(builder, station, computer.commands)
 
 
 class PlatformFlightComputer(Diagram):

@@ -21,10 +21,10 @@ from dqdrake.flight import (
     CONTROL_PERIOD,
     PlatformFlightComputer,
     QMekfEstimator,
-    connect_by_name,
+    connect_platform_loop,
 )
 from dqdrake.kinds.platform.schema import PlatformScenario, operational_units, validate_platform
-from dqdrake.platform import PlatformStation, connect_unused_commands, wheel_over_speed
+from dqdrake.platform import PlatformStation, wheel_over_speed
 from dqdrake.systems import add_logs, add_run_monitor
 
 TRUTH_LOGS = ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "gamma", "gamma_dot", "Omega",
@@ -86,11 +86,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
     station = builder.AddNamedSystem("station", make_station(s, flight.measurements))
     builder.AddNamedSystem("flight_computer", flight)
     reference = builder.AddNamedSystem("reference", PlatformReference(s.reference))
-    connect_by_name(builder, station, flight, flight.measurements)
-    for port in ("pose", "dual_velocity", "dual_acceleration"):
-        builder.Connect(reference.GetOutputPort(port), flight.GetInputPort(f"reference_{port}"))
-    connect_by_name(builder, flight, station, flight.commands)
-    connect_unused_commands(builder, station, flight.commands)
+    connect_platform_loop(builder, reference, station, flight)
 
     # §6.7.2 works relative to the target: its truth is the pose relative to T.
     relative = "relative_" if isinstance(s.estimator, QMekfEstimator) else ""
