@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from dqdrake.kinds.balancing.outputs import balancing_report
 from dqdrake.scenario import ScenarioError, load_scenario, simulate
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
@@ -64,3 +65,26 @@ def test_bad_fields_are_named(tmp_path, change, message):
     path.write_text(text.replace(change[0], change[1]))
     with pytest.raises(ScenarioError, match=message):
         load_scenario(path)
+
+
+def test_no_correction_of_the_shipped_run_reaches_the_slides_travel(run):
+    assert [run.metrics[f"iteration_{k}_slides_at_travel"] for k in range(1, 5)] == [0.0] * 4
+
+
+def test_a_correction_beyond_the_slides_travel_is_reported():
+    """With a 0.1 mm travel the 1 kg masses move the centre of mass by at most 0.75 um per
+    axis, far from the 27 um offset: the first correction leaves all three slides at their
+    end stop, and the status and the report say so."""
+    s = load_scenario(SCENARIOS / "platform_3dof_balancing.yaml")
+    s.platform.balance_travel = 1e-4
+    s.balancing.iterations = 1
+    s.simulation.duration = 29.5
+    result = simulate(s)
+    assert result.metrics["iteration_1_slides_at_travel"] == 3.0
+    np.testing.assert_allclose(
+        np.abs([result.metrics[f"final_balance_mass_command_{a}_mm"] for a in AXES]), 0.1
+    )
+    assert result.metrics["final_residual_offset_um"] > 0.9 * result.metrics["initial_offset_um"]
+    assert "iteration 1: 3 slide(s) at their travel (±0.1 mm)" in balancing_report(
+        s, result.metrics
+    )

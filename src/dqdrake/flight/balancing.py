@@ -20,7 +20,9 @@ The procedure, on the on-board computer at 100 Hz, per iteration:
 3. the offset r_hat is solved for from every release's windows so far (the earlier ones
    shifted by the slides' moves since: :meth:`OffsetNormalEquations.shift`), with the prior
    r ~ N(0, prior_offset_um^2) on the initial offset, and the slides are commanded to cancel
-   it: d <- d - (m_s / m_b) r_hat (clipped to the travel).
+   it: d <- d - (m_s / m_b) r_hat, clipped to the travel (the status output counts the
+   slides a correction left at their end stop: the offset they leave is beyond the masses'
+   reach).
 
 Every second the stage is held, the wheels take up the offset's gravity torque (m_s g |r|,
 0.035 N m at 27 um): the first iterations must be short, and the initial offset is bounded
@@ -109,7 +111,7 @@ def _angle(q_a: np.ndarray, q_b: np.ndarray) -> float:
 _PARTS = {"phase": 1, "iteration": 1, "phase_start": 1, "sample": 1,
           "A": 9, "y": 3, "normal": OffsetNormalEquations.SIZE, "d_cmd": 3, "r_hat": 3,
           "three_sigma": 3, "Omega_dot_cmd": 4, "bias": 3, "bias_sum": 3, "bias_count": 1,
-          "arrive": 1, "integral": 3, "hold": 1, "prior_mean": 3}  # fmt: skip
+          "arrive": 1, "integral": 3, "hold": 1, "prior_mean": 3, "clipped": 1}  # fmt: skip
 _AT = {}
 _next = 0
 for _name, _size in _PARTS.items():
@@ -145,7 +147,8 @@ class MassBalancer(LeafSystem):
     (updated once per 100 Hz cycle): the wheel accelerations [rad/s^2] (4), the slides'
     commanded displacements [m] (3), the latest r_hat^S_s/CR [m] and its 3 sigma [m] (3
     each), the gyro bias [rad/s] (3), and [phase (0 capture, 1 release, 2 done), iterations
-    done, windows of the current release] (3).
+    done, windows of the current release, slides the last correction left at their travel]
+    (4).
     """
 
     def __init__(
@@ -193,7 +196,7 @@ class MassBalancer(LeafSystem):
                 prerequisites_of_calc={self.discrete_state_ticket(state)},
             )  # fmt: skip
         self.DeclareVectorOutputPort(
-            "balancing_status", 3, self._calc_status,
+            "balancing_status", 4, self._calc_status,
             prerequisites_of_calc={self.discrete_state_ticket(state)},
         )  # fmt: skip
 
@@ -204,7 +207,9 @@ class MassBalancer(LeafSystem):
     def _calc_status(self, context: Context, out: BasicVector) -> None:
         x = context.get_discrete_state_vector().value()
         windows = OffsetNormalEquations(x[_AT["normal"]]).windows
-        out.SetFromVector([x[_AT["phase"]][0], x[_AT["iteration"]][0], windows])
+        out.SetFromVector(
+            [x[_AT["phase"]][0], x[_AT["iteration"]][0], windows, x[_AT["clipped"]][0]]
+        )
 
     def _hold(self, x, q_SI, omega, q_hold, A_s) -> np.ndarray:
         """Wheel accelerations for the PID torque toward q_hold (tau = -A_s I_ws Omega_dot);
@@ -291,8 +296,9 @@ class MassBalancer(LeafSystem):
         if estimate is not None:
             x[_AT["r_hat"]], x[_AT["three_sigma"]] = estimate.r_hat, estimate.three_sigma
             d_old = x[_AT["d_cmd"]].copy()
-            d_new = np.clip(d_old - p.m_s / p.balance_mass * estimate.r_hat,
-                            -p.balance_travel, p.balance_travel)  # fmt: skip
+            d_wanted = d_old - p.m_s / p.balance_mass * estimate.r_hat
+            d_new = np.clip(d_wanted, -p.balance_travel, p.balance_travel)
+            x[_AT["clipped"]] = np.count_nonzero(d_new != d_wanted)
             x[_AT["d_cmd"]] = d_new
             x[_AT["arrive"]] = t + np.max(np.abs(d_new - d_old)) / p.balance_speed_limit + 1.0
             delta = p.balance_mass * (d_new - d_old) / p.m_s

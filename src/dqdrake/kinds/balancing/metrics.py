@@ -1,6 +1,7 @@
 """A balancing run's metrics from its logs (no Drake): per iteration the estimated offset,
-its 3 sigma and the true offset when it was estimated, and the true offset once the slides
-had moved (the residual); the time the procedure took and the stage's excursions.
+its 3 sigma and the true offset when it was estimated, the true offset once the slides had
+moved (the residual) and how many slides the correction left at their travel; the time the
+procedure took and the stage's excursions.
 
 The true offset is r^S_s/CR = r_s_CR_S + m_b d / m_s, d the slides' logged displacements
 (:meth:`~dqdrake.platform.PlatformParameters.centre_of_mass_offset`)."""
@@ -53,6 +54,7 @@ def balancing_metrics(scenario, logs: dict, times: np.ndarray) -> dict[str, floa
         m[f"iteration_{k}_estimate_error_um"] = float(UM * np.linalg.norm(r_hat - r_then))
         m[f"iteration_{k}_residual_offset_um"] = float(UM * np.linalg.norm(r_true[residual]))
         m[f"iteration_{k}_end_time_s"] = float(times[estimated])
+        m[f"iteration_{k}_slides_at_travel"] = float(status[estimated, 3])
     done = np.flatnonzero(status[:, 0] == DONE)
     m["balancing_time_s"] = float(times[done[0]] - times[0]) if done.size else None
     final = r_true[-1]

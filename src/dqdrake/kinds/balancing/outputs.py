@@ -99,4 +99,12 @@ def balancing_report(scenario, metrics: dict) -> str:
             cells.append(" ".join(f"{metrics[f'iteration_{k}_{what}_{a}_um']:8.3f}" for a in AXES))
         lines.append(f"  {k:9d}   " + "   ".join(cells)
                      + f"   {metrics[f'iteration_{k}_residual_offset_um']:10.3f}")  # fmt: skip
+    for k in range(1, _iterations(metrics) + 1):
+        clipped = int(metrics.get(f"iteration_{k}_slides_at_travel", 0))
+        if clipped:
+            lines.append(
+                f"  iteration {k}: {clipped} slide(s) at their travel "
+                f"(±{1e3 * scenario.platform.balance_travel:g} mm): the offset is beyond the "
+                "balance masses' reach (heavier masses or a longer travel would cancel it)"
+            )
     return "\n".join(lines)
