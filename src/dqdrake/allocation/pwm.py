@@ -118,7 +118,12 @@ class PwmSchmitt(LeafSystem):
         else:
             # At a period's first instant the fraction comes from the new duty (feedthrough of
             # the thrust command), so a consumer sampling then sees this period, not the last.
-            self.DeclareVectorOutputPort("valve_command", N_THRUSTERS, self._calc_fractions)
+            self.DeclareVectorOutputPort(
+                "valve_command",
+                N_THRUSTERS,
+                self._calc_fractions,
+                prerequisites_of_calc=state | {self.time_ticket(), self._T.ticket()},
+            )
         self.DeclareVectorOutputPort(
             "duty_cycle",
             N_THRUSTERS,

@@ -45,7 +45,12 @@ class InertialFromRelative(LeafSystem):
             ),
             prerequisites_of_calc={self._q_BD.ticket(), self._q_DI.ticket()},
         )
-        self.DeclareVectorOutputPort("dual_velocity", 6, self._calc_velocity)
+        self.DeclareVectorOutputPort(
+            "dual_velocity",
+            6,
+            self._calc_velocity,
+            prerequisites_of_calc={self._q_BD.ticket(), self._w_BD.ticket(), self._w_DI.ticket()},
+        )
 
     def _calc_velocity(self, context: Context, out: BasicVector) -> None:
         q_BD = self._q_BD.Eval(context)

@@ -34,6 +34,7 @@ def PoseError_(T):
                 lambda context, out: out.SetFromVector(
                     error_dual_quaternion(q_BI.Eval(context), q_DI.Eval(context))
                 ),
+                prerequisites_of_calc={q_BI.ticket(), q_DI.ticket()},
             )
 
         def _construct_copy(self, other, converter=None) -> None:

@@ -100,7 +100,10 @@ def VelocityFeedbackPoseTracker_(T):
             self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
             self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
             self.DeclareVectorOutputPort(
-                "dual_force", 6, self._calc if T is float else self._calc_any_scalar
+                "dual_force",
+                6,
+                self._calc if T is float else self._calc_any_scalar,
+                prerequisites_of_calc={self.all_input_ports_ticket()},
             )
 
         def _construct_copy(self, other, converter=None) -> None:

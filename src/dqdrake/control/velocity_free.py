@@ -178,7 +178,9 @@ def VelocityFreePoseTrackingLaw_(T):
             self._z = self.DeclareVectorInputPort("filter_output", 8)
             self._w_DI = self.DeclareVectorInputPort("reference_dual_velocity", 6)
             self._wdot_DI = self.DeclareVectorInputPort("reference_dual_acceleration", 6)
-            self.DeclareVectorOutputPort("dual_force", 6, self._calc)
+            self.DeclareVectorOutputPort(
+                "dual_force", 6, self._calc, prerequisites_of_calc={self.all_input_ports_ticket()}
+            )
 
         def _construct_copy(self, other, converter=None) -> None:
             Impl._construct(self, other._mass, other._inertia, other._kp, converter=converter)

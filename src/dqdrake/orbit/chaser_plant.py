@@ -169,6 +169,7 @@ def BodyDualForceToSpatialForce_(T):
                 "spatial_forces",
                 lambda: AbstractValue.Make([ExternallyAppliedSpatialForce_[T]()]),
                 self._calc if T is float else self._calc_any_scalar,
+                prerequisites_of_calc={self.all_input_ports_ticket()},
             )
 
         def _construct_copy(self, other, converter=None) -> None:

@@ -67,7 +67,7 @@ class OrbitalEnvironment(LeafSystem):
         # Checked once here: the per-step calculation skips the argument checks.
         self._f_d = None if f_d is None else disturbance(f_d)
         self._pose = self.DeclareVectorInputPort("pose", 8)
-        self.DeclareVectorOutputPort("dual_force", 6, self._calc)
+        self.DeclareVectorOutputPort("dual_force", 6, self._calc, {self._pose.ticket()})
 
     @classmethod
     def from_config(

@@ -91,9 +91,11 @@ class AttitudePositionControl(LeafSystem):
         self._state = self.DeclareVectorInputPort("body_state", BODY_STATE_SIZE)
         self._reference = self.DeclareVectorInputPort("reference", REFERENCE_SIZE)
         self._rotor_speed = self.DeclareVectorInputPort("rotor_speed", N_ROTORS)
-        self.DeclareVectorOutputPort("wrench_command", 4, self._calc_wrench)
-        self.DeclareVectorOutputPort("desired_attitude", 4, self._calc_desired)
-        self.DeclareVectorOutputPort("attitude_error", 3, self._calc_error)
+        inputs = {self.all_input_ports_ticket()}
+        target = {self._state.ticket(), self._reference.ticket()}
+        self.DeclareVectorOutputPort("wrench_command", 4, self._calc_wrench, inputs)
+        self.DeclareVectorOutputPort("desired_attitude", 4, self._calc_desired, target)
+        self.DeclareVectorOutputPort("attitude_error", 3, self._calc_error, target)
 
     def _target(self, context) -> tuple[np.ndarray, np.ndarray]:
         """(t, Q_d)."""

@@ -103,7 +103,9 @@ class BldcMotors(LeafSystem):
         self._p = p
         self._u = self.DeclareVectorInputPort("duty", N_ROTORS)
         self._omega = self.DeclareVectorInputPort("rotor_speed", N_ROTORS)
-        self.DeclareVectorOutputPort("motor_torque", N_ROTORS, self._calc_torque)
+        self.DeclareVectorOutputPort(
+            "motor_torque", N_ROTORS, self._calc_torque, {self.all_input_ports_ticket()}
+        )
 
     def _calc_torque(self, context, output) -> None:
         u = self._u.Eval(context)
@@ -142,6 +144,7 @@ class RotorAerodynamics(LeafSystem):
             "spatial_forces",
             lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_forces,
+            {self.all_input_ports_ticket()},
         )
         self.DeclareVectorOutputPort("thrust", N_ROTORS, self._calc_thrust, {self._omega.ticket()})
 
@@ -183,7 +186,7 @@ class AirframeState(LeafSystem):
     def __init__(self) -> None:
         super().__init__()
         self._x = self.DeclareVectorInputPort("airframe_state", BODY_STATE_SIZE)
-        self.DeclareVectorOutputPort("body_state", BODY_STATE_SIZE, self._calc)
+        self.DeclareVectorOutputPort("body_state", BODY_STATE_SIZE, self._calc, {self._x.ticket()})
 
     def _calc(self, context, output) -> None:
         x = self._x.Eval(context)
