@@ -1,11 +1,11 @@
-# Beyond the seed (its future-work item 10.3): the §6.7.4 experiment on a floor whose slope
-# varies over the floor, bilinearly between the corners of the area the path covers (f_x from
-# 0.10 to 0.40 mrad, f_y from -0.35 to -0.05 mrad: a variation of the order of the 0.32 mrad
-# constant stand-in of the shipped §6.7.4 scenario). This run: the law adapts f_d_hat (Eq. 161, K_f = 5, K_tau = 0.01).
+# Beyond the seed (its future-work item 10.3): the §6.7.4 experiment on a floor whose height
+# varies bilinearly between the corners of the area the path covers, so that its slope does too
+# (f_x from 0.10 to 0.37 mrad, f_y from -0.35 to -0.05 mrad: a variation of the order of the
+# 0.32 mrad constant stand-in of the shipped §6.7.4 scenario). This run: the law adapts f_d_hat (Eq. 161, K_f = 5, K_tau = 0.01).
 # Everything else is platform_5dof_thrusters_pose_tracking.yaml.
 kind: platform
 name: platform_5dof_thrusters_floor_map_disturbance_estimate
-description: "§6.7.4 on a bilinear floor slope map, with the disturbance estimate"
+description: "§6.7.4 on a bilinear floor height map, with the disturbance estimate"
 seed: 1
 start_time: 17.5
 configuration: 5dof
@@ -53,13 +53,17 @@ actuators: !ThrusterAllocation     # §6.4-§6.5: w = 1, T_max,LP = 1.5 T_max, T
   solver: clp
   T_on: 0.1
   T_off: 0.075
-floor:                             # bilinear between the corners of the area the path covers
+# The floor's height z [m] (K_I down) at the corners of the area the path covers, bilinear
+# between them; the slope is its gradient. One cell of 3.0 m x 2.7 m with twist
+# d f_x/dy = d f_y/dx = 1.0e-4 /m: f_x = dz/dx varies along y only, from 0.10 mrad at y = 0.8 to
+# 0.37 mrad at y = 3.5; f_y = dz/dy along x only, from -0.35 mrad at x = 0.5 to -0.05 mrad at
+# x = 3.5 (along the path CR takes, x 1.74-3.03 m, y 2.11-3.33 m: f_x 0.23-0.35 mrad, f_y -0.23
+# to -0.10 mrad).
+floor:
   map_x: [0.5, 3.5]                  # [m]
   map_y: [0.8, 3.5]
-  map_f_x: [[0.10e-3, 0.40e-3],      # dz/dx [rad], rows along map_y, columns along map_x
-            [0.15e-3, 0.35e-3]]
-  map_f_y: [[-0.35e-3, -0.20e-3],
-            [-0.15e-3, -0.05e-3]]
+  map_z: [[0.0, 0.300e-3],           # [m], rows along map_y, columns along map_x
+          [-0.945e-3, 0.165e-3]]
 transients: [[20.0, 30.0], [40.0, 60.0], [100.0, 120.0], [160.0, 175.0]]
 estimation_settle: 20.0
 # A 2 ms plant step: the 1 ms step gives the same metrics to 0.1% (§6.7.4 measured), at

@@ -2,6 +2,10 @@
 units, thruster valves and forces, faults, the floor slope, the wheel speed limit, and the
 kinematic and IMU outputs; the plant starts at its initial state from a default context."""
 
+import dataclasses as dc
+import itertools
+from pathlib import Path
+
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
@@ -17,7 +21,11 @@ from dqdrake.platform import (
     ValveFault,
     wheel_over_speed,
 )
+from dqdrake.platform.actuators import floor_force_I, floor_map, floor_slope
+from dqdrake.scenario import ScenarioError, load_scenario, parse_scenario
 from dqdrake.units import RPM
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
 
 OMEGA_0_RPM = np.array([1797.0, 1775.0, 1791.0, 0.0])  # §6.7.1
 OMEGA_0 = OMEGA_0_RPM * RPM
@@ -163,14 +171,168 @@ def test_constant_floor_slope_pushes_the_platform_downhill():
 
 
 def test_slope_map_is_interpolated():
-    x = np.array([-1.0, 1.0])
-    y = np.array([-1.0, 1.0])
-    fx = np.array([[0.0, 2e-3], [0.0, 2e-3]])  # f_x rises from 0 to 2e-3 along x
-    floor = FloorConfig(map_x=x, map_y=y, map_f_x=fx, map_f_y=np.zeros((2, 2)))
+    # Heights on one cell [-1, 1]^2: f_x = dz/dx runs from 1e-3 at y = -1 to 3e-3 at y = 1,
+    # f_y = dz/dy from 0 at x = -1 to 2e-3 at x = 1.
+    z = np.array([[0.0, 2e-3], [0.0, 6e-3]])
+    floor = FloorConfig(map_x=np.array([-1.0, 1.0]), map_y=np.array([-1.0, 1.0]), map_z=z)
     platform, _ = make("2+1dof", floor=floor)
     slope = platform.GetSubsystemByName("floor_slope")
-    np.testing.assert_allclose(slope.slope_at(0.0, 0.3), [1e-3, 0.0])
-    np.testing.assert_allclose(slope.slope_at(5.0, 0.0), [2e-3, 0.0])
+    np.testing.assert_allclose(slope.slope_at(0.0, 0.3), [2.3e-3, 1e-3], rtol=1e-12)
+    # Outside the grid: held at the nearest grid point's, (1, 0).
+    np.testing.assert_allclose(slope.slope_at(5.0, 0.0), [2e-3, 2e-3], rtol=1e-12)
+
+
+def _random_map(rng, n_x=5, n_y=4):
+    """A non-uniform grid over [0, 4] x [0, 3] m and heights of the order of a mm."""
+    xs = np.concatenate(([0.0], np.sort(rng.uniform(0.3, 3.7, n_x - 2)), [4.0]))
+    ys = np.concatenate(([0.0], np.sort(rng.uniform(0.3, 2.7, n_y - 2)), [3.0]))
+    return xs, ys, rng.normal(scale=1e-3, size=(n_y, n_x))
+
+
+def _loop_work(force, xs, ys, centre, radius, sides=720):
+    """The line integral of ``force`` (x, y) -> (F_x, F_y) around the polygon of ``sides``
+    vertices on the circle, and the polygon's length: each side split where it crosses the
+    grid's lines and each piece integrated by 3-point Gauss-Legendre (exact for the gradient
+    of a piecewise bilinear height, linear along a straight piece in one cell)."""
+    theta = 2.0 * np.pi * np.arange(sides) / sides
+    vertices = np.asarray(centre) + radius * np.column_stack((np.cos(theta), np.sin(theta)))
+    u, w = np.polynomial.legendre.leggauss(3)
+    work = length = 0.0
+    for p0, p1 in zip(vertices, np.roll(vertices, -1, axis=0), strict=True):
+        d = p1 - p0
+        cuts = [0.0, 1.0]
+        for k, lines in ((0, xs), (1, ys)):
+            if d[k] != 0.0:
+                cuts += [(line - p0[k]) / d[k] for line in lines]
+        cuts = np.unique(np.clip(cuts, 0.0, 1.0))
+        for s0, s1 in itertools.pairwise(cuts):
+            for u_k, w_k in zip(u, w, strict=True):
+                q = p0 + d * (s0 + (s1 - s0) * (u_k + 1.0) / 2.0)
+                work += w_k * (s1 - s0) / 2.0 * (np.asarray(force(*q)) @ d)
+        length += np.linalg.norm(d)
+    return work, length
+
+
+def test_slope_map_is_the_gradient_of_the_bilinear_height():
+    # Against central differences of the bilinear height (scipy's, an independent
+    # interpolant) at random points inside the cells (away from the cells' edges, where the
+    # gradient jumps).
+    from scipy.interpolate import RegularGridInterpolator
+
+    rng = np.random.default_rng(7)
+    xs, ys, z = _random_map(rng)
+    floor = FloorConfig(map_x=xs, map_y=ys, map_z=z)
+    height = RegularGridInterpolator((ys, xs), z)
+    h = 1e-6
+    for _ in range(200):
+        i, j = rng.integers(len(xs) - 1), rng.integers(len(ys) - 1)
+        x = rng.uniform(xs[i] + 1e-3, xs[i + 1] - 1e-3)
+        y = rng.uniform(ys[j] + 1e-3, ys[j + 1] - 1e-3)
+        f_x = (height([[y, x + h]])[0] - height([[y, x - h]])[0]) / (2 * h)
+        f_y = (height([[y + h, x]])[0] - height([[y - h, x]])[0]) / (2 * h)
+        np.testing.assert_allclose(floor_slope(floor, x, y), [f_x, f_y], rtol=0, atol=1e-11)
+
+
+def _independent_slopes(xs, ys, f_x, f_y):
+    """The old map: f_x and f_y interpolated bilinearly and independently from node values."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    fx, fy = (RegularGridInterpolator((ys, xs), f) for f in (f_x, f_y))
+    return lambda x, y: np.array([fx([[y, x]])[0], fy([[y, x]])[0]])
+
+
+def test_the_floor_force_does_no_work_around_a_closed_loop():
+    # On the shipped map, around the 1.2 m circle of §6.7.4 (inside the grid). m g times the
+    # slope, the height's gradient, does no work to rounding (measured: 2e-19 m g L); the seed's
+    # tangent normalisation m g f / sqrt(1 + f^2) (Eq. 209) leaves a curl of relative order
+    # f^2, about 1.5 twist (f_x^2 - f_y^2) (measured: 6.3e-13 m g L, 19 nJ).
+    s = load_scenario(SCENARIOS / "platform_5dof_thrusters_floor_map.yaml")
+    f, p = s.floor, s.platform
+    mg = p.m_t * p.g
+    centre, radius = [1.803, 2.151], 1.2
+
+    def force(x, y):
+        return floor_force_I(f, p.m_t, p.g, x, y)[:2]
+
+    work, length = _loop_work(force, f.map_x, f.map_y, centre, radius)
+    assert abs(work) < 1e-12 * mg * length
+    work, _ = _loop_work(lambda x, y: mg * floor_slope(f, x, y), f.map_x, f.map_y, centre, radius)
+    assert abs(work) < 1e-15 * mg * length
+    # The test can fail: the old map, f_x and f_y bilinear and independent between corner
+    # values with d f_x/dy != d f_y/dx, does work around the loop (measured: 0.71 J,
+    # 2.4e-5 m g L).
+    old_f_x = np.array([[0.10e-3, 0.40e-3], [0.15e-3, 0.35e-3]])
+    old_f_y = np.array([[-0.35e-3, -0.20e-3], [-0.15e-3, -0.05e-3]])
+    old = _independent_slopes(f.map_x, f.map_y, old_f_x, old_f_y)
+    work_old, _ = _loop_work(lambda x, y: mg * old(x, y), f.map_x, f.map_y, centre, radius)
+    assert abs(work_old) > 1e-6 * mg * length
+    # A map of many cells, a loop crossing their edges: the slope is the height's gradient
+    # (measured: 4e-18).
+    xs, ys, z = _random_map(np.random.default_rng(3))
+    many = FloorConfig(map_x=xs, map_y=ys, map_z=z)
+    work, length = _loop_work(
+        lambda x, y: floor_slope(many, x, y), xs, ys, centre=[2.0, 1.5], radius=1.3
+    )
+    assert abs(work) < 1e-12 * np.max(np.abs(z)) * length
+
+
+def test_one_cell_has_a_constant_twist_and_the_side_height_differences_as_slopes():
+    # The shipped map: one cell, dx = 3.0 m, dy = 2.7 m. f_x on the lower and upper y edges
+    # and f_y on the left and right x edges are the height differences over those sides.
+    f = load_scenario(SCENARIOS / "platform_5dof_thrusters_floor_map.yaml").floor
+    (x0, x1), (y0, y1), z = f.map_x, f.map_y, f.map_z
+    dx, dy = x1 - x0, y1 - y0
+    for x in np.linspace(x0, x1, 7):
+        np.testing.assert_allclose(floor_slope(f, x, y0)[0], (z[0, 1] - z[0, 0]) / dx, rtol=1e-12)
+        np.testing.assert_allclose(floor_slope(f, x, y1)[0], (z[1, 1] - z[1, 0]) / dx, rtol=1e-12)
+    for y in np.linspace(y0, y1, 7):
+        np.testing.assert_allclose(floor_slope(f, x0, y)[1], (z[1, 0] - z[0, 0]) / dy, rtol=1e-12)
+        np.testing.assert_allclose(floor_slope(f, x1, y)[1], (z[1, 1] - z[0, 1]) / dy, rtol=1e-12)
+    # The twist d f_x/dy = d f_y/dx = (z11 - z10 - z01 + z00) / (dx dy), the same everywhere.
+    twist = (z[1, 1] - z[1, 0] - z[0, 1] + z[0, 0]) / (dx * dy)
+    rng = np.random.default_rng(5)
+    for x, y in zip(rng.uniform(x0, x1, 10), rng.uniform(y0, y1, 10), strict=True):
+        f_x, f_y = floor_slope(f, x, y)
+        np.testing.assert_allclose(f_x, (z[0, 1] - z[0, 0]) / dx + twist * (y - y0), rtol=1e-12)
+        np.testing.assert_allclose(f_y, (z[1, 0] - z[0, 0]) / dy + twist * (x - x0), rtol=1e-12)
+    # The ranges the scenario's comments state [mrad], and its twist [1/m].
+    np.testing.assert_allclose(
+        1e3 * np.array([floor_slope(f, x0, y0), floor_slope(f, x1, y1)]),
+        [[0.10, -0.35], [0.37, -0.05]],
+        rtol=1e-9,
+    )
+    assert twist == pytest.approx(1.0e-4, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"map_x": [1.0]}, r"floor\.map_x must have at least 2 nodes"),
+        ({"map_y": []}, r"floor\.map_y must have at least 2 nodes"),
+        ({"map_x": [1.0, 0.5]}, r"floor\.map_x must be finite and strictly increasing"),
+        ({"map_y": [0.0, 0.0]}, r"floor\.map_y must be finite and strictly increasing"),
+        ({"map_z": np.zeros((3, 2))}, r"floor\.map_z must have shape .* = \(2, 2\), got \(3, 2\)"),
+        ({"map_z": [[0.0, np.nan], [0.0, 0.0]]}, r"floor\.map_z must be finite"),
+    ],
+)  # fmt: skip
+def test_a_bad_height_map_is_refused_naming_the_field(change, message):
+    floor = FloorConfig(
+        map_x=np.array([0.0, 1.0]), map_y=np.array([0.0, 1.0]), map_z=np.zeros((2, 2))
+    )
+    floor = dc.replace(floor, **{k: np.asarray(v, float) for k, v in change.items()})
+    with pytest.raises(ValueError, match=message):
+        floor_map(floor)
+    with pytest.raises(ValueError, match=message):
+        make("2+1dof", floor=floor)
+
+
+def test_a_scenario_with_a_bad_height_map_is_refused():
+    text = (SCENARIOS / "platform_5dof_thrusters_floor_map.yaml").read_text()
+    with pytest.raises(ScenarioError, match=r"floor\.map_x must be finite and strictly"):
+        parse_scenario(text.replace("map_x: [0.5, 3.5]", "map_x: [3.5, 0.5]"))
+    # The old slope corner values are no longer a key.
+    with pytest.raises(ScenarioError, match=r"unknown key 'floor\.map_f_x'"):
+        parse_scenario(text.replace("map_z:", "map_f_x:"))
 
 
 def test_kinematic_and_imu_outputs_at_rest():

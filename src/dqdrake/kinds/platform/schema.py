@@ -39,6 +39,7 @@ from dqdrake.platform import (
     check_initial_state,
     validate_parameters,
 )
+from dqdrake.platform.actuators import floor_map
 from dqdrake.scenario.fields import (
     ScenarioError,
     covariance_diagonal,
@@ -167,12 +168,12 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
                 raise ScenarioError(str(error)) from None
     f = s.floor
     f.slope = vector(f.slope, 2, "floor.slope")
-    if np.size(f.map_x):
-        f.map_x, f.map_y = (np.asarray(v, float).reshape(-1) for v in (f.map_x, f.map_y))
-        f.map_f_x, f.map_f_y = (np.asarray(v, float) for v in (f.map_f_x, f.map_f_y))
-        shape = (len(f.map_y), len(f.map_x))
-        if f.map_f_x.shape != shape or f.map_f_y.shape != shape:
-            raise ScenarioError(f"floor.map_f_x and floor.map_f_y must have shape {shape}")
+    try:
+        grid = floor_map(f)
+    except ValueError as error:
+        raise ScenarioError(str(error)) from None
+    if grid is not None:
+        f.map_x, f.map_y, f.map_z = grid
     s.thruster_health = vector(s.thruster_health, 12, "thruster_health")
     if np.any(s.thruster_health < 0.0):
         raise ScenarioError("thruster_health must be non-negative (0: a failed thruster)")
