@@ -230,7 +230,9 @@ def test_eigenvalues_of_the_linearised_loop_are_the_roots_of_the_hand_derived_po
     expected = expected_poles(s)
     assert poles.size == expected.size == 12 + filter_states
     assert match(poles, expected) <= 1e-9
-    np.testing.assert_array_equal(loop_poles(diagram, context, A), poles)
+    # The module's loop_poles (its own block and norm direction) against the hand-derived
+    # poles too, not against tangent_poles of the same block (that would repeat its body).
+    assert match(loop_poles(diagram, context, A), expected) <= 1e-9
     # The characteristic polynomial itself, coefficient by coefficient (kf = 10 makes them
     # up to 6e8).
     np.testing.assert_allclose(np.poly(poles), np.poly(expected), rtol=1e-12, atol=1e-12)

@@ -146,10 +146,17 @@ def _pose_history(station, simulator, times):
 
 
 def test_the_discrete_loop_converges_to_the_continuous_law_at_first_order():
-    # Theorem 2 in continuous time: the law on the true pose, the filter integrated with it.
-    # The discrete law holds the pose sample and the filter's mean output over each period h,
-    # so the force differs from the continuous one by O(h) and the trajectory too: the error
-    # should halve with h (order 1). 20 s of the kf = 1 loop at 20, 40 and 80 Hz.
+    """Theorem 2 in continuous time: the law on the true pose, the filter integrated with it.
+    The discrete law holds the pose sample and the filter's mean output over each period h,
+    so the force differs from the continuous one by O(h) and the trajectory too: the error
+    should halve with h (order 1). 20 s of the kf = 1 loop at 20, 40 and 80 Hz.
+
+    The order alone does not see a wrong O(h) term, so the error constant max|q - q_c| / h is
+    pinned too. Characterisation bound, fitted to this loop's own output (not derived):
+    measured 0.1169, 0.1152, 0.1144 at 20, 40, 80 Hz (5.85e-3, 2.88e-3, 1.43e-3); the band is
+    [0.10, 0.13]. Holding the continuous output at the instant (C_seed A, C_seed B instead of
+    the mean over the period) gives 0.259 and damping scaled by (1 + kf h) 0.49, both order 1.
+    """
     times = np.arange(1.0, 20.0 + 1e-9, 1.0)
     station, _, simulator = _loop(
         lambda station: TruthFlightComputer(
@@ -162,9 +169,10 @@ def test_the_discrete_loop_converges_to_the_continuous_law_at_first_order():
         station, _, simulator = _held_loop(rate_hz)
         errors.append(np.abs(_pose_history(station, simulator, times) - continuous).max())
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-    assert errors[0] < 0.05  # the loops track the same motion (q of unit size)
     # Order 1 within 0.1 (the O(h^2) terms at kf h <= 0.05; integration error ~1e-9).
     np.testing.assert_allclose(orders, 1.0, atol=0.1)
+    constants = np.array(errors) * np.array([20.0, 40.0, 80.0])  # error / h
+    assert np.all((0.10 <= constants) & (constants <= 0.13)), constants
 
 
 def test_the_sampled_filter_steps_with_each_new_sample_in_the_loop():

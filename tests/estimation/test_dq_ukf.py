@@ -20,6 +20,7 @@ from dqdrake.algebra import (
     dq_translation_in_parent,
 )
 from dqdrake.estimation import DqMekfEstimate, DqUkf, UnscentedTransform
+from dqdrake.kinds.filter_bench.metrics import diagonal_nees, nees
 from dqdrake.scenario import ScenarioError, load_scenario, parse_scenario, simulate
 
 RNG = np.random.default_rng(7)
@@ -106,6 +107,92 @@ def test_sigma_points_carry_the_mean_and_covariance(ut):
     assert W_m.sum() == pytest.approx(1.0, abs=1e-14)
     np.testing.assert_allclose(W_m @ chi, 0.0, atol=1e-15)
     np.testing.assert_allclose((chi.T * W_c) @ chi, P, rtol=1e-12, atol=1e-16)
+
+
+# The weights by hand (module docstring of dq_ukf): lambda = alpha^2 (n + kappa) - n,
+# W_m0 = lambda / (n + lambda), W_c0 = W_m0 + 1 - alpha^2 + beta, W_i = 1 / (2 (n + lambda)),
+# gamma = sqrt(n + lambda). (alpha, beta, kappa, n): (W_m0, W_c0, W_i, gamma).
+HAND_WEIGHTS = {
+    # Defaults, n = 12: lambda = 0, W_m0 = 0, W_c0 = 0 + 1 - 1 + 2 = 2, W_i = 1/24.
+    (1.0, 2.0, 0.0, 12): (0.0, 2.0, 1.0 / 24.0, np.sqrt(12.0)),
+    # n = 12: lambda = 0.25 * 13 - 12 = -8.75, n + lambda = 3.25 = 13/4, W_m0 = -35/13,
+    # W_c0 = -35/13 + 1 - 0.25 + 2 = 3/52, W_i = 2/13.
+    (0.5, 2.0, 1.0, 12): (-35.0 / 13.0, 3.0 / 52.0, 2.0 / 13.0, np.sqrt(13.0) / 2.0),
+    # n = 2: lambda = 0.25 * 2 - 2 = -1.5, n + lambda = 0.5, W_m0 = -3,
+    # W_c0 = -3 + 0.75 + 2 = -0.25, W_i = 1.
+    (0.5, 2.0, 0.0, 2): (-3.0, -0.25, 1.0, np.sqrt(0.5)),
+    # n = 3, alpha = 1, beta = 0, kappa = 0.5 (the unscaled transform): lambda = 0.5,
+    # W_m0 = W_c0 = W_i = 1/7.
+    (1.0, 0.0, 0.5, 3): (1.0 / 7.0, 1.0 / 7.0, 1.0 / 7.0, np.sqrt(3.5)),
+}
+
+
+@pytest.mark.parametrize("params", sorted(HAND_WEIGHTS), ids=str)
+def test_weights_equal_the_hand_computed_values(params):
+    alpha, beta, kappa, n = params
+    W_m0, W_c0, W_i, gamma = HAND_WEIGHTS[params]
+    W_m, W_c, found_gamma = UnscentedTransform(alpha=alpha, beta=beta, kappa=kappa).weights(n)
+    np.testing.assert_allclose(W_m, [W_m0] + [W_i] * (2 * n), rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(W_c, [W_c0] + [W_i] * (2 * n), rtol=1e-14, atol=1e-15)
+    assert found_gamma == pytest.approx(gamma, rel=1e-14)
+    if params[:3] == (1.0, 2.0, 0.0):
+        assert UnscentedTransform().weights(n)[1][0] == W_c0  # the shipped defaults
+
+
+def update_by_hand(estimate, z, R, measurement, weights):
+    """The unscented measurement update written out from its definition, sigma point by sigma
+    point, with the scalar functions and the hand-computed weights (W_m0, W_c0, W_i, gamma):
+    chi_i = 0, +-gamma L e_j (P = L L^T), q_i = q_hat reset(chi_i[:6]), z_i = h(q_i),
+    z_bar = sum W_m z_i, S = sum W_c (z_i - z_bar)(z_i - z_bar)^T + R,
+    P_xz = sum W_c chi_i (z_i - z_bar)^T, K = P_xz S^-1, P+ = P - K S K^T. Returns
+    (z_bar, S, dx = K (z - z_bar), P+)."""
+    W_m0, W_c0, W_i, gamma = weights
+    L = np.linalg.cholesky(estimate.P)
+    chi = [np.zeros(12)] + [gamma * c for c in L.T] + [-gamma * c for c in L.T]
+    W_m = np.array([W_m0] + [W_i] * 24)
+    W_c = np.array([W_c0] + [W_i] * 24)
+    Z = []
+    for x in chi:
+        q = dq_normalize(dq_mul(estimate.q_hat, dq_mekf.reset_dual_quaternion(x[:6])))
+        Z.append(
+            q if measurement == "pose" else np.concatenate((q[:4], dq_translation_in_parent(q)))
+        )
+    Z = np.array(Z)
+    z_bar = sum(w * z_i for w, z_i in zip(W_m, Z, strict=True))
+    S = R + sum(w * np.outer(z_i - z_bar, z_i - z_bar) for w, z_i in zip(W_c, Z, strict=True))
+    P_xz = sum(w * np.outer(x, z_i - z_bar) for w, x, z_i in zip(W_c, chi, Z, strict=True))
+    K = P_xz @ np.linalg.inv(S)
+    return z_bar, S, K @ (z - z_bar), estimate.P - K @ S @ K.T
+
+
+@pytest.mark.parametrize("measurement", ["pose", "attitude_position"])
+@pytest.mark.parametrize("params", [(1.0, 2.0, 0.0, 12), (0.5, 2.0, 1.0, 12)], ids=str)
+def test_measurement_update_equals_its_definition_with_w_c(params, measurement):
+    # A wide correlated P (sigma 0.075 on vec(dq_r), 0.15 on the rest), where the centre
+    # point's predicted measurement is off the weighted mean at second order, so S and P_xz
+    # depend on W_c0: with W_m0 in its place S changes by (W_c0 - W_m0) dz_0 dz_0^T, 1e-3 to
+    # 4e-3 of S's largest entry here (the tolerance is 1e-10).
+    alpha, beta, kappa, _ = params
+    ut = UnscentedTransform(alpha=alpha, beta=beta, kappa=kappa)
+    rng = np.random.default_rng(8)
+    P = correlated_covariance(0.5 * np.array([0.15] * 3 + [0.3] * 9), rng)
+    estimate = DqMekfEstimate(Q_HAT, B_HAT, P)
+    q_m = dq_normalize(Q_HAT + 0.02 * rng.normal(size=8))
+    if measurement == "pose":
+        R, z = 1e-4 * np.eye(8), q_m
+        new, innovation = dq_ukf.update_pose(estimate, q_m, R, ut)
+    else:
+        R = 1e-4 * np.eye(7)
+        z = np.concatenate((q_m[:4], dq_translation_in_parent(q_m)))
+        new, innovation = dq_ukf.update_pose_position(estimate, z[:4], z[4:], R, ut)
+    z_bar, S, dx, P_plus = update_by_hand(estimate, z, R, measurement, HAND_WEIGHTS[params])
+    np.testing.assert_allclose(innovation.nu, z - z_bar, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(innovation.S, S, rtol=1e-10, atol=0)
+    np.testing.assert_allclose(new.b_hat, B_HAT + dx[6:], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        new.q_hat, dq_normalize(dq_mul(Q_HAT, dq_mekf.reset_dual_quaternion(dx[:6]))), atol=1e-12
+    )
+    np.testing.assert_allclose(new.P, P_plus, rtol=0, atol=1e-10 * np.abs(P).max())
 
 
 def test_an_indefinite_covariance_is_an_arithmetic_failure():
@@ -199,7 +286,7 @@ def time_update_against_monte_carlo(ut, samples=200_000):
 # the unscented transform misses the variance of products of two error components (it samples
 # along the Cholesky axes only), measured 0.010 sigma_i sigma_j (default weights) and 0.015
 # (alpha 0.5, kappa 1); bound 0.03. The propagated centre as the mean (no re-averaging) is
-# 11-20 standard errors off.
+# up to 7.8 standard errors off (measured, both weight sets: the centre sigma point is the same).
 @pytest.mark.parametrize("ut", TRANSFORMS, ids=["default", "alpha0.5_kappa1"])
 def test_time_update_matches_monte_carlo(ut):
     z, covariance_error = time_update_against_monte_carlo(ut)
@@ -288,6 +375,37 @@ def test_unscented_parameters_belong_to_the_ukf_only():
         parse_scenario(text.replace("kind: dq_ukf\n", "kind: dq_ukf\n    alpha: 0\n", 1))
 
 
+def test_full_nees_of_correlated_gaussian_errors():
+    # By hand: three 2x2 blocks sigma^2 [[1, rho], [rho, 1]], rho = 0.9. Along (1, 1) sigma,
+    # e^T P^-1 e = 2 / (1 + rho) per block, along (1, -1) sigma 2 / (1 - rho); diag(P) gives
+    # 2 per block either way.
+    rho, sigma = 0.9, np.array([0.01, 0.01, 0.3, 0.3, 2.0, 2.0])
+    P = np.outer(sigma, sigma) * np.kron(np.eye(3), [[1.0, rho], [rho, 1.0]])
+    e = sigma * np.array([[1.0, 1.0, 1.0, 1.0, 1.0, 1.0], [1.0, -1.0, 1.0, 1.0, 1.0, 1.0]])
+    covariances = np.tile(P.ravel(), (2, 1))
+    np.testing.assert_allclose(
+        nees(e, covariances), [6.0 / (1.0 + rho), 4.0 / (1.0 + rho) + 2.0 / (1.0 - rho)]
+    )
+    np.testing.assert_allclose(diagonal_nees(e, np.tile(np.diag(P), (2, 1))), [6.0, 6.0])
+    # Samples of N(0, P) for a strongly correlated P, correlations +-0.9 between all six
+    # components (C = s s^T * (0.9 + 0.1 I), s = +-1): the full NEES is chi-square(6), mean 6
+    # and variance 12 (standard errors 0.017 and 0.12 over 40000 samples); the diagonal one
+    # has mean 6 too, but variance 2 tr(C^2) = 60.6, and differs sample by sample.
+    rng = np.random.default_rng(12)
+    s = np.array([1.0, -1.0, 1.0, 1.0, -1.0, 1.0])
+    P = np.outer(sigma * s, sigma * s) * (np.full((6, 6), 0.9) + 0.1 * np.eye(6))
+    x = rng.multivariate_normal(np.zeros(6), P, size=40_000)
+    full = nees(x, np.broadcast_to(P.ravel(), (len(x), 36)))
+    diagonal = diagonal_nees(x, np.broadcast_to(np.diag(P), x.shape))
+    np.testing.assert_allclose(full, np.einsum("ni,ij,nj->n", x, np.linalg.inv(P), x), rtol=1e-9)
+    assert full.mean() == pytest.approx(6.0, abs=0.07)
+    assert full.var() == pytest.approx(12.0, abs=0.5)
+    assert chi2.sf(full, 6).mean() == pytest.approx(0.5, abs=0.01)  # uniform p-values
+    assert diagonal.mean() == pytest.approx(6.0, abs=0.2)
+    assert diagonal.var() > 3.0 * full.var()
+    assert np.median(np.abs(full - diagonal)) > 1.0
+
+
 def test_short_bench_run_converges_and_is_consistent():
     # The §4.6.1 bench at 10 Hz, 30 s, the UKF alone (the DQ-MEKF's run is in the filter-bench
     # tests). Converged: after 10 s the errors are those of the 120 s run (0.16 deg, 2.1 mm).
@@ -307,12 +425,21 @@ def test_short_bench_run_converges_and_is_consistent():
     assert m["dq_ukf_rms_position_error_mm"] < 4.0
     assert m["dq_ukf_convergence_time_s"] < 5.0
     keep = result.times >= bench.settle_time
-    nees = result.logs["dq_ukf_nees"][keep]
-    n_eff = len(nees) / integrated_autocorrelation_time(nees)
+    # The NEES from its definition: the logged error state vec(q_hat* q) (checked against the
+    # logged estimate and truth) and the logged 6x6 pose block of P, solved sample by sample.
+    logs = result.logs
+    x = logs["dq_ukf_pose_error_state"]
+    pairs = zip(logs["dq_ukf_pose_estimate"], logs["truth_pose"], strict=True)
+    np.testing.assert_array_equal(x, [dq_mekf.pose_error(a, b) for a, b in pairs])
+    P = logs["dq_ukf_pose_covariance"].reshape(-1, 6, 6)
+    direct = np.array([e @ np.linalg.solve(P_k, e) for e, P_k in zip(x, P, strict=True)])
+    np.testing.assert_allclose(logs["dq_ukf_nees"], direct, rtol=1e-9)
+    assert m["dq_ukf_mean_nees"] == pytest.approx(direct[keep].mean(), rel=1e-9)
+    series = direct[keep]
+    n_eff = len(series) / integrated_autocorrelation_time(series)
     lower, upper = (chi2.ppf(p, 6 * n_eff) / n_eff for p in (0.005, 0.995))
-    assert lower <= nees.mean() <= upper, (nees.mean(), lower, upper, n_eff)
-    assert m["dq_ukf_mean_nees"] == pytest.approx(nees.mean(), rel=1e-12)
-    x = result.logs["dq_ukf_pose_error_state"][keep]
+    assert lower <= series.mean() <= upper, (series.mean(), lower, upper, n_eff)
+    x = x[keep]
     sigma = np.sqrt(result.logs["dq_ukf_covariance_diagonal"][keep][:, :6])
     inside, bars, n = consistency(x / sigma)
     assert np.all(inside >= bars), (inside, bars, n)
