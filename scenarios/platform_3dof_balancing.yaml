@@ -30,5 +30,5 @@ balancing:
   window_s: 4.0
   capture_min_s: 8.0
 simulation:
-  duration: 200.0
+  duration: 240.0
   log_period: 0.02

@@ -3,7 +3,7 @@
 # balancing instead of the manual balance: the upper stage carries the three 1 kg balance
 # masses, starts from the coarse offset r_s/CR = [20, -15, 10] um of
 # platform_3dof_balancing.yaml, and its slides sit where that run (seed 1) left them:
-# r_s/CR = [-0.26, -0.20, 0.16] um (the manual balance of the dissertation's simulation:
+# r_s/CR = [0.14, 0.04, -0.38] um (the manual balance of the dissertation's simulation:
 # [5, 5, 0] um). A test checks that the balancing run still ends here. Everything else is the
 # as-flown scenario's.
 kind: platform
@@ -21,7 +21,7 @@ initial_state:                     # §6.7.1
   r_CR_OI_I: [0.0, 0.0, -1.2]
   gamma_deg: [183.25, 359.37, 124.90, 0.0]
   Omega_rpm: [1797.0, 1775.0, 1791.0, 0.0]
-  balance_mass_position_m: [-2.714574425245e-03, 1.983763158799e-03, -1.318623971778e-03]
+  balance_mass_position_m: [-2.661206008686e-03, 2.015256397272e-03, -1.390668783377e-03]
 reference: !EulerSinusoidReference
   amplitude_deg: [30.0, 0.0, 5.0]
   period: [100.0, 0.0, 50.0]

@@ -1,6 +1,6 @@
 # §6.7.1 after automatic mass balancing (platform_3dof_vscmg_imu_attitude_tracking_balanced.yaml:
-# the balance masses where platform_3dof_balancing.yaml leaves them, r_s/CR = [-0.26, -0.20,
-# 0.16] um) with the gimbal-rate deadzone compensated as in
+# the balance masses where platform_3dof_balancing.yaml leaves them, r_s/CR = [0.14, 0.04,
+# -0.38] um) with the gimbal-rate deadzone compensated as in
 # platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated.yaml (4 deg/s pulses).
 kind: platform
 name: platform_3dof_vscmg_imu_attitude_tracking_deadzone_compensated_balanced
@@ -17,7 +17,7 @@ initial_state:                     # §6.7.1
   r_CR_OI_I: [0.0, 0.0, -1.2]
   gamma_deg: [183.25, 359.37, 124.90, 0.0]
   Omega_rpm: [1797.0, 1775.0, 1791.0, 0.0]
-  balance_mass_position_m: [-2.714574425245e-03, 1.983763158799e-03, -1.318623971778e-03]
+  balance_mass_position_m: [-2.661206008686e-03, 2.015256397272e-03, -1.390668783377e-03]
 reference: !EulerSinusoidReference
   amplitude_deg: [30.0, 0.0, 5.0]
   period: [100.0, 0.0, 50.0]

@@ -131,3 +131,39 @@ def test_a_constant_gravity_direction_leaves_the_offset_along_it_to_the_prior():
     assert abs((e.r_hat - mean) @ along) < 1e-12
     across = e.r_hat - (e.r_hat @ along) * along
     np.testing.assert_allclose(across, r - (r @ along) * along, atol=5e-8)
+
+
+def test_the_stated_sigma_matches_the_error_under_gyro_noise():
+    """The estimator's sigma, made from the windows' residuals, against the spread of its
+    error when white noise of the rate gyros' size (0.05 deg/s per 100 Hz sample) passes
+    through the regression (-phi' I omega and phi omega x (I omega + h), not the i.i.d.
+    isotropic y noise the model assumes): over 200 noise draws on four 12 s releases, the RMS
+    of the error over sigma per axis. Measured 0.89-0.98 (the band [0.75, 1.15] is fitted to
+    it: a characterisation bound); a "3 sigma" that were 2.5 sigma gives 1.07-1.18 and fails,
+    1.5 sigma 1.8-2.0, 4.5 sigma 0.59-0.66."""
+    r = np.array([3e-6, -2e-6, 1.5e-6])
+    h_S = np.array([0.3, -0.2, 0.5])
+    tilts = ((0.0, 0.17), (0.17, 0.0), (0.0, -0.17), (-0.17, 0.0))
+    dt, window = 0.01, 400
+    phi, phi_dot = modulating_weights(window, dt)
+    releases = []
+    for tilt in tilts:
+        q, w = free_motion(r, euler321_to_quat(0.0, *tilt), h_S, 12.0)
+        for a in range(0, len(q) - window + 1, window):
+            q_w, w_w = q[a : a + window], w[a : a + window]
+            A = sum(window_terms(phi[k], 0.0, q_w[k], np.zeros(3), h_S, INERTIA, M_S, G)[0]
+                    for k in range(window)) * dt  # fmt: skip
+            releases.append((A, w_w))
+    rng = np.random.default_rng(11)
+    z = []
+    for _ in range(200):
+        normal = OffsetNormalEquations()
+        for A, w_w in releases:
+            w_m = w_w + np.radians(0.05) * rng.standard_normal(w_w.shape)
+            I_w = w_m @ INERTIA.T
+            y = (-phi_dot @ I_w + phi @ np.cross(w_m, I_w + h_S)) * dt
+            normal.add(A, y)
+        e = normal.solve()
+        z.append((e.r_hat - r) / (e.three_sigma / 3.0))
+    rms = np.sqrt(np.mean(np.square(z), axis=0))
+    assert np.all((0.75 <= rms) & (rms <= 1.15)), rms

@@ -78,7 +78,7 @@ def test_a_correction_beyond_the_slides_travel_is_reported():
     s = load_scenario(SCENARIOS / "platform_3dof_balancing.yaml")
     s.platform.balance_travel = 1e-4
     s.balancing.iterations = 1
-    s.simulation.duration = 29.5
+    s.simulation.duration = 37.0  # iteration 1 ends at 35.4 s
     result = simulate(s)
     assert result.metrics["iteration_1_slides_at_travel"] == 3.0
     np.testing.assert_allclose(

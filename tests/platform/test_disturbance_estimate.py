@@ -27,11 +27,13 @@ def test_on_a_constant_slope_f_d_hat_converges_to_the_slope_force_over_the_thrus
     s.controller = dc.replace(s.controller, adapt_disturbance=True, K_f=5.0, K_tau=0.01)
     result = simulate(s, duration=120.0)
     p = s.platform
-    q_SI = result.logs["truth_pose"][-1, :4]
-    F_S = quat_to_rotation(q_SI).T @ floor_force_I(s.floor, p.m_t, p.g, 0.0, 0.0)
+    # The LP delivers the law's force in the floor's plane, [f^I_1, f^I_2] (with tau^S_3): the
+    # balance holds for R_IS f_hat in I's plane, whatever the stage's small tilt.
+    R_IS = quat_to_rotation(result.logs["truth_pose"][-1, :4])
+    F_I = floor_force_I(s.floor, p.m_t, p.g, 0.0, 0.0)
     f_hat = result.logs["disturbance_estimate"][-1, :3]
     # Measured after 120 s: within 1.3% in the plane (still creeping up), 0.007 N along K_S.
-    np.testing.assert_allclose(f_hat[:2], F_S[:2] / p.thrust_factor, rtol=0.03)
+    np.testing.assert_allclose((R_IS @ f_hat)[:2], F_I[:2] / p.thrust_factor, rtol=0.03)
     assert abs(f_hat[2]) < 0.02
     assert result.metrics["final_position_error_cm"] < 0.1  # the seed's law: 3.9 cm
 

@@ -8,9 +8,16 @@ The procedure, on the on-board computer at 100 Hz, per iteration:
    accelerations, brings the stage to a hold attitude tilted by ``tilt_deg`` (roll +tilt
    first, then whichever of roll +-tilt, pitch +-tilt other than the last is nearest to where
    the release left the stage: the offset along a gravity direction that does not change is
-   unobservable, so the holds must differ) while the balance slides reach their command; the
-   rate gyros' bias is the mean of their samples over the capture's last ``bias_s`` seconds,
-   when the stage is held still;
+   unobservable, so the holds must differ) while the balance slides reach their command. The
+   rate gyros' bias comes from the stage's hold: over the samples since the stage last came
+   within ``capture_tolerance_deg`` of the hold attitude (at least ``bias_s`` seconds of them),
+   the mean gyro rate less the mean rate of the IMU's attitude over the same span (the
+   rotation between its first and last attitude over the span's length), so that what the
+   stage still turns while held does not pass into the bias. That estimate is the bias at
+   the span's middle; from the second capture on, the change since the last one gives the
+   bias's drift (linear in time), and the release subtracts the bias extrapolated along it.
+   The release starts once the mean turn rate is below ``capture_rate_tolerance_deg_s``.
+   The PID's integral stops while the error is limited (no wind-up during the slews);
 2. *release*: the wheels are held (no acceleration command: their momentum is constant in
    S), the stage turns freely under gravity, and each ``window_s`` of the motion (the IMU's
    attitude, the gyros' rates less their bias, the wheels' momentum from the encoders and
@@ -51,7 +58,8 @@ class BalancingProcedure:
     """The balancing procedure's settings: iterations, the hold tilt [deg], the longest
     release [s], the largest turn from the hold attitude before a release ends [deg], the
     least-squares window [s], the shortest and longest capture [s], the gyro-bias averaging
-    time at the end of a capture [s], the capture's attitude and rate tolerances [deg, deg/s],
+    time of a capture (the shortest hold the bias is averaged over) [s], the capture's attitude
+    tolerance [deg] and the tolerance on the stage's mean turn rate over that hold [deg/s],
     the hold loop's bandwidth omega [rad/s], damping zeta and integral pole a [rad/s] (the
     PID's closed loop has the poles -a and omega, zeta about each axis: the integral holds the
     offset's gravity torque), the largest attitude error it acts on [deg], the prior sigma of
@@ -111,6 +119,7 @@ def _angle(q_a: np.ndarray, q_b: np.ndarray) -> float:
 _PARTS = {"phase": 1, "iteration": 1, "phase_start": 1, "sample": 1,
           "A": 9, "y": 3, "normal": OffsetNormalEquations.SIZE, "d_cmd": 3, "r_hat": 3,
           "three_sigma": 3, "Omega_dot_cmd": 4, "bias": 3, "bias_sum": 3, "bias_count": 1,
+          "bias_q_start": 4, "bias_t_start": 1, "bias_time": 1, "drift": 3, "bias_valid": 1,
           "arrive": 1, "integral": 3, "hold": 1, "prior_mean": 3, "clipped": 1}  # fmt: skip
 _AT = {}
 _next = 0
@@ -216,8 +225,11 @@ class MassBalancer(LeafSystem):
         advances the integral of the attitude error 2 q_e (vector part) by one cycle."""
         q_e = quat_mul(quat_conj(q_hold), q_SI)
         e = 2.0 * np.sign(q_e[0] or 1.0) * q_e[1:]
-        e *= min(1.0, self._b.slew_limit_deg * DEG / max(np.linalg.norm(e), 1e-300))
-        x[_AT["integral"]] += e * PERIOD
+        limit = self._b.slew_limit_deg * DEG
+        if np.linalg.norm(e) > limit:
+            e *= limit / np.linalg.norm(e)
+        else:
+            x[_AT["integral"]] += e * PERIOD
         tau = -self._K_p * e - self._K_i * x[_AT["integral"]] - self._K_d * omega
         W = -(A_s * (self._p.I_ws * self._b.operational))
         return self._b.operational * (W.T @ np.linalg.solve(W @ W.T, tau))
@@ -232,23 +244,19 @@ class MassBalancer(LeafSystem):
         gamma = self._gamma.Eval(context)[1:]
         _, A_s, _ = vscmg_axes_at(self._axes, gamma)
         phase, elapsed = x[_AT["phase"]][0], t - x[_AT["phase_start"]][0]
-        omega = omega_m - x[_AT["bias"]]
+        omega = self._corrected_rate(x, omega_m, t)
         omega_imu = self._w_imu.Eval(context)[1:]
         hold = int(x[_AT["hold"]][0])
 
         if phase == CAPTURE:
             q_hold = self._holds[hold]
             x[_AT["Omega_dot_cmd"]] = self._hold(x, q_SI, omega_imu, q_hold, A_s)
-            if elapsed >= b.capture_min_s - b.bias_s - 1e-9:
-                x[_AT["bias_sum"]] += omega_m
-                x[_AT["bias_count"]] += 1.0
-            rate = np.linalg.norm(omega_imu)
-            still = (_angle(q_hold, q_SI) <= b.capture_tolerance_deg * DEG
-                     and rate <= b.capture_rate_tolerance_deg_s * DEG)  # fmt: skip
+            held_bias = self._accumulate_hold(x, t, q_SI, omega_m, q_hold)
+            still = held_bias is not None and held_bias[1] <= b.capture_rate_tolerance_deg_s * DEG
             ready = elapsed >= b.capture_min_s - 1e-9 and t >= x[_AT["arrive"]][0]
             if (ready and still) or elapsed >= b.capture_max_s - 1e-9:
-                count = max(x[_AT["bias_count"]][0], 1.0)
-                x[_AT["bias"]] = x[_AT["bias_sum"]] / count
+                if held_bias is not None:
+                    self._new_bias(x, held_bias[0], 0.5 * (x[_AT["bias_t_start"]][0] + t))
                 x[_AT["bias_sum"]], x[_AT["bias_count"]] = 0.0, 0.0
                 x[_AT["Omega_dot_cmd"]] = 0.0
                 self._start(x, RELEASE, t)
@@ -274,6 +282,40 @@ class MassBalancer(LeafSystem):
             x[_AT["Omega_dot_cmd"]] = self._hold(x, q_SI, omega_imu, self._level, A_s)
         state.get_mutable_discrete_state().get_mutable_vector().SetFromVector(x)
         return EventStatus.Succeeded()
+
+    @staticmethod
+    def _corrected_rate(x: np.ndarray, omega_m: np.ndarray, t: float) -> np.ndarray:
+        """The gyros' rate less their bias extrapolated along its drift to t."""
+        return omega_m - x[_AT["bias"]] - x[_AT["drift"]] * (t - x[_AT["bias_time"]][0])
+
+    @staticmethod
+    def _new_bias(x: np.ndarray, bias: np.ndarray, t_mid: float) -> None:
+        """The bias at t_mid (the middle of its hold), and from the second one on the drift
+        since the last."""
+        if x[_AT["bias_valid"]][0]:
+            x[_AT["drift"]] = (bias - x[_AT["bias"]]) / (t_mid - x[_AT["bias_time"]][0])
+        x[_AT["bias"]], x[_AT["bias_time"]], x[_AT["bias_valid"]] = bias, t_mid, 1.0
+
+    def _accumulate_hold(self, x, t, q_SI, omega_m, q_hold) -> tuple[np.ndarray, float] | None:
+        """Adds this cycle to the span the stage has been held within the capture tolerance
+        (restarting it when the stage is outside); once the span holds ``bias_s`` seconds,
+        (the gyro bias: mean omega_m less the mean turn rate theta / T from the IMU attitude,
+        that rate's norm)."""
+        if _angle(q_hold, q_SI) > self._b.capture_tolerance_deg * DEG:
+            x[_AT["bias_sum"]], x[_AT["bias_count"]] = 0.0, 0.0
+            return None
+        count = x[_AT["bias_count"]][0]
+        if count == 0.0:
+            x[_AT["bias_q_start"]], x[_AT["bias_t_start"]] = q_SI, t
+        else:
+            x[_AT["bias_sum"]] += omega_m
+        x[_AT["bias_count"]] = count + 1.0
+        if count * PERIOD < self._b.bias_s - 1e-9:
+            return None
+        q_e = quat_mul(quat_conj(x[_AT["bias_q_start"]]), q_SI)
+        theta = 2.0 * np.sign(q_e[0] or 1.0) * q_e[1:]
+        turn_rate = theta / (count * PERIOD)
+        return x[_AT["bias_sum"]] / count - turn_rate, float(np.linalg.norm(turn_rate))
 
     def _next_hold(self, hold: int, q_SI: np.ndarray) -> int:
         """The hold attitude other than ``hold`` nearest to q_SI."""
