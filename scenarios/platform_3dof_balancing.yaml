@@ -3,7 +3,8 @@
 # Three 1 kg balance masses on lead-screw slides along I_S, J_S, K_S (+-50 mm, 5 mm/s; not
 # in the dissertation) start at home with the centre of mass 27 um from CR, as after a coarse
 # manual balance. Each iteration holds the stage at 10 deg of roll (odd iterations) or pitch
-# (even ones) with the wheels (all four units), zeroes the rate gyros there, releases it for
+# (even ones) with the wheels (all four units), takes the rate gyros' bias (and from the
+# second hold on its drift) from the held stage, releases it for
 # up to 30 s (or 10 deg of turn) with the wheels held, estimates the offset by least squares
 # on the free motion (the IMU's attitude, the gyros' rates, the wheels' momentum), and moves
 # the slides against it. After four iterations the stage is held level.
