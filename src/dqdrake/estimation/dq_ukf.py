@@ -36,8 +36,9 @@ the Cholesky factor of P, W_m0 = lambda / (n + lambda), W_c0 = W_m0 + 1 - alpha^
 W_i = 1 / (2 (n + lambda)). Defaults alpha = 1, beta = 2, kappa = 0: no weight is negative
 (W_m0 = 0, W_c0 = 2), so P- and S are positive semidefinite sums; the points lie at
 sqrt(12) = 3.46 sigma, spanning the 3-sigma region the filter bench checks, where a small
-alpha (1e-3) would shrink them to a central-difference linearisation of the DQ-MEKF's; and
-beta = 2 is the best value for a Gaussian prior.
+alpha (1e-3) would shrink them to a central-difference linearisation of the DQ-MEKF's. beta = 2
+is what the scaled transform's derivation gives for a Gaussian prior as alpha -> 0; at alpha = 1
+it is a convention (the tests' Monte Carlo covariances come out slightly closer without it).
 """
 
 from __future__ import annotations
