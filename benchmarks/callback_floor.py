@@ -6,7 +6,10 @@ makes per simulated second.
    Python LeafSystems added, each doing nothing but its callback: a periodic discrete update,
    a periodic unrestricted update or a periodic publish at 100 Hz reading the plant's state,
    or a vector output that a 100 Hz ZeroOrderHold samples. The cost of one callback is the
-   added CPU time over the number of callbacks.
+   added CPU time over the number of callbacks. And the cost of a system that does nothing at
+   all, per plant step: an empty Python LeafSystem and a C++ Gain nobody reads (what each
+   system of a diagram costs the framework at every step: its events' next time, the time's
+   propagation, and for Python systems the witness-function query).
 2. The scenario's closed loop profiled (cProfile): the calls per simulated second of every
    Python function the Simulator calls directly (events and output calculations).
 3. The floor: the bare plant's time plus each callback at the no-op cost (a callback that is
@@ -28,7 +31,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import ZeroOrderHold
+from pydrake.systems.primitives import Gain, ZeroOrderHold
 
 from dqdrake.platform import make_platform_plant
 from dqdrake.platform.initial_state import initial_plant_state
@@ -38,6 +41,7 @@ from dqdrake.scenario.simulation import simulator_config
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PERIOD = 0.01
 KINDS = ("discrete", "unrestricted", "publish", "output")
+IDLE = ("idle Python", "idle C++")
 
 
 class NoOp(LeafSystem):
@@ -75,7 +79,9 @@ def bare_plant_with(s, kind: str | None, n: int, duration: float) -> float:
     model = make_platform_plant(s.platform, s.configuration, h, builder,
                                 r_CR_OI_I=s.initial_state.r_CR_OI_I)  # fmt: skip
     plant = model.plant
-    for _ in range(n if kind else 0):
+    for _ in range(n if kind in IDLE else 0):
+        builder.AddSystem(LeafSystem() if kind == "idle Python" else Gain(1.0, 1))
+    for _ in range(n if kind in KINDS else 0):
         noop = builder.AddSystem(NoOp(kind, plant.num_multibody_states()))
         builder.Connect(plant.get_state_output_port(), noop.get_input_port())
         if kind == "output":
@@ -141,6 +147,10 @@ def main() -> None:
         for kind in KINDS:
             added = bare_plant_with(s, kind, args.systems, args.duration) - bare
             cost[kind] = added / (args.systems / PERIOD)
+        steps = 1.0 / s.plant_time_step if getattr(s, "plant_integration", "discrete") == (
+            "discrete") else None  # fmt: skip
+        idle = {kind: (bare_plant_with(s, kind, 4 * args.systems, args.duration) - bare)
+                / (4 * args.systems * steps) for kind in IDLE if steps}  # fmt: skip
         cpu, calls = loop_callbacks(s, args.duration)
         events = sum(n for name, n in calls.items() if not _is_query(name))
         outputs = sum(calls.values()) - events
@@ -148,6 +158,8 @@ def main() -> None:
         print(f"{s.name}: bare plant {1e3 * bare:.1f} ms per simulated s (RTF {1 / bare:.1f})")
         for kind in KINDS:
             print(f"  one no-op Python {kind:<12} callback: {1e6 * cost[kind]:6.1f} us")
+        for kind, per_step in idle.items():
+            print(f"  one {kind} system that does nothing, per plant step: {1e6 * per_step:.2f} us")
         print(f"  the loop's Python callbacks per simulated s: {events:.0f} events, "
               f"{outputs:.0f} outputs")  # fmt: skip
         print(f"  floor (bare plant + callbacks at no-op cost): {1e3 * floor:.1f} ms/s "
