@@ -147,10 +147,12 @@ def main() -> None:
         for kind in KINDS:
             added = bare_plant_with(s, kind, args.systems, args.duration) - bare
             cost[kind] = added / (args.systems / PERIOD)
-        steps = 1.0 / s.plant_time_step if getattr(s, "plant_integration", "discrete") == (
-            "discrete") else None  # fmt: skip
-        idle = {kind: (bare_plant_with(s, kind, 4 * args.systems, args.duration) - bare)
-                / (4 * args.systems * steps) for kind in IDLE if steps}  # fmt: skip
+        idle = {}
+        if getattr(s, "plant_integration", "discrete") == "discrete":
+            steps = 4 * args.systems * args.duration / s.plant_time_step
+            for kind in IDLE:
+                added = bare_plant_with(s, kind, 4 * args.systems, args.duration) - bare
+                idle[kind] = added * args.duration / steps
         cpu, calls = loop_callbacks(s, args.duration)
         events = sum(n for name, n in calls.items() if not _is_query(name))
         outputs = sum(calls.values()) - events
