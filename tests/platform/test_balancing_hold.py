@@ -48,12 +48,32 @@ def test_the_turn_while_held_does_not_pass_into_the_bias(balancer):
     # 0.15 deg/s across the hold: 0.45 deg in 3 s, the hold's tolerance being 0.3 deg each side.
     omega_true = np.radians([0.12, -0.09, 0.0])
     q_hold = turn(0.225, [0.8, -0.6, 0.0])
-    bias, turn_rate = last_estimate(balancer, held_samples(omega_true, 3.0, rng), q_hold)
+    bias, turn_rate, _ = last_estimate(balancer, held_samples(omega_true, 3.0, rng), q_hold)
     # The noise's mean over 300 samples: sigma / sqrt(300) = 0.003 deg/s per axis.
     assert np.max(np.abs(bias - BIAS)) < 4 * SIGMA / np.sqrt(300)
     assert turn_rate == pytest.approx(np.linalg.norm(omega_true), rel=1e-5)
     # The plain mean of the gyros would carry the turn: 0.15 deg/s, 50 standard errors.
     assert np.max(np.abs(bias + omega_true - BIAS)) > 0.1 * DEG
+
+
+def test_without_noise_the_bias_is_exact_on_a_tilted_hold(balancer):
+    """Held 10 deg from level, turning about a tilted axis, with no noise: the bias comes out
+    to the rectangle rule's error (1e-9 deg/s here). The turn taken in I instead of the start
+    body frame is off by 0.016 deg/s, one sample too many or too few by 0.001-0.004 deg/s."""
+    q_hold = turn(10.0, [1.0, 0.0, 0.0])
+    omega_true = np.radians([0.05, 0.08, -0.06])
+    axis = omega_true / np.linalg.norm(omega_true)
+    q_0 = quat_mul(q_hold, turn(-0.2, axis))  # the 0.4 deg turn passes the hold mid-way
+    x = np.zeros(_SIZE)
+    samples = list(held_samples(omega_true, 4.0, np.random.default_rng(0), q_0=q_0))
+    estimate = None
+    for k, (q_SI, omega_m) in enumerate(samples):
+        omega_m = omega_true + BIAS  # noise-free
+        estimate = balancer._accumulate_hold(x, 7.0 + k * PERIOD, q_SI, omega_m, q_hold)
+    bias, turn_rate, t_mid = estimate
+    assert np.max(np.abs(bias - BIAS)) < 1e-5 * DEG
+    assert turn_rate == pytest.approx(np.linalg.norm(omega_true), rel=1e-5)
+    assert t_mid == pytest.approx(7.0 + 2.0)  # the middle of the 4 s span from t = 7 s
 
 
 def test_the_span_restarts_when_the_stage_leaves_the_tolerance(balancer):

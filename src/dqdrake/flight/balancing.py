@@ -155,7 +155,8 @@ class MassBalancer(LeafSystem):
     less noisy gyros less their bias. Outputs, all read from the state
     (updated once per 100 Hz cycle): the wheel accelerations [rad/s^2] (4), the slides'
     commanded displacements [m] (3), the latest r_hat^S_s/CR [m] and its 3 sigma [m] (3
-    each), the gyro bias [rad/s] (3), and [phase (0 capture, 1 release, 2 done), iterations
+    each), the gyro bias [rad/s] (3) at the middle of the last hold (a release subtracts it
+    extrapolated along the drift), and [phase (0 capture, 1 release, 2 done), iterations
     done, windows of the current release, slides the last correction left at their travel]
     (4).
     """
@@ -256,7 +257,7 @@ class MassBalancer(LeafSystem):
             ready = elapsed >= b.capture_min_s - 1e-9 and t >= x[_AT["arrive"]][0]
             if (ready and still) or elapsed >= b.capture_max_s - 1e-9:
                 if held_bias is not None:
-                    self._new_bias(x, held_bias[0], 0.5 * (x[_AT["bias_t_start"]][0] + t))
+                    self._new_bias(x, held_bias[0], held_bias[2])
                 x[_AT["bias_sum"]], x[_AT["bias_count"]] = 0.0, 0.0
                 x[_AT["Omega_dot_cmd"]] = 0.0
                 self._start(x, RELEASE, t)
@@ -296,11 +297,13 @@ class MassBalancer(LeafSystem):
             x[_AT["drift"]] = (bias - x[_AT["bias"]]) / (t_mid - x[_AT["bias_time"]][0])
         x[_AT["bias"]], x[_AT["bias_time"]], x[_AT["bias_valid"]] = bias, t_mid, 1.0
 
-    def _accumulate_hold(self, x, t, q_SI, omega_m, q_hold) -> tuple[np.ndarray, float] | None:
+    def _accumulate_hold(
+        self, x, t, q_SI, omega_m, q_hold
+    ) -> tuple[np.ndarray, float, float] | None:
         """Adds this cycle to the span the stage has been held within the capture tolerance
         (restarting it when the stage is outside); once the span holds ``bias_s`` seconds,
         (the gyro bias: mean omega_m less the mean turn rate theta / T from the IMU attitude,
-        that rate's norm)."""
+        that rate's norm, the span's middle time)."""
         if _angle(q_hold, q_SI) > self._b.capture_tolerance_deg * DEG:
             x[_AT["bias_sum"]], x[_AT["bias_count"]] = 0.0, 0.0
             return None
@@ -315,7 +318,8 @@ class MassBalancer(LeafSystem):
         q_e = quat_mul(quat_conj(x[_AT["bias_q_start"]]), q_SI)
         theta = 2.0 * np.sign(q_e[0] or 1.0) * q_e[1:]
         turn_rate = theta / (count * PERIOD)
-        return x[_AT["bias_sum"]] / count - turn_rate, float(np.linalg.norm(turn_rate))
+        t_mid = 0.5 * (x[_AT["bias_t_start"]][0] + t)
+        return x[_AT["bias_sum"]] / count - turn_rate, float(np.linalg.norm(turn_rate)), t_mid
 
     def _next_hold(self, hold: int, q_SI: np.ndarray) -> int:
         """The hold attitude other than ``hold`` nearest to q_SI."""
