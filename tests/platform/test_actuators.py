@@ -313,6 +313,7 @@ def test_one_cell_has_a_constant_twist_and_the_side_height_differences_as_slopes
         ({"map_y": [0.0, 0.0]}, r"floor\.map_y must be finite and strictly increasing"),
         ({"map_z": np.zeros((3, 2))}, r"floor\.map_z must have shape .* = \(2, 2\), got \(3, 2\)"),
         ({"map_z": [[0.0, np.nan], [0.0, 0.0]]}, r"floor\.map_z must be finite"),
+        ({"slope": [1e-4, 0.0]}, r"floor: give a constant slope or a height map .*, not both"),
     ],
 )  # fmt: skip
 def test_a_bad_height_map_is_refused_naming_the_field(change, message):

@@ -463,6 +463,10 @@ def floor_map(floor: FloorConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray] |
     ValueError naming the field if it is not a grid of finite heights."""
     if not floor.has_map:
         return None
+    if np.any(np.asarray(floor.slope, float) != 0.0):
+        raise ValueError(
+            "floor: give a constant slope or a height map (map_x, map_y, map_z), not both"
+        )
     xs, ys = (np.array(a, dtype=float).reshape(-1) for a in (floor.map_x, floor.map_y))
     for name, grid in (("map_x", xs), ("map_y", ys)):
         if len(grid) < 2:
