@@ -209,14 +209,22 @@ def velocity_feedback_poles(
     hand, per mode: I_i s^2 + kd s + kp/2 = 0 about each principal axis i and
     m s^2 + kd s + kp/2 = 0 along each axis (the 1/2 is the vector part's half angle and
     Eq. 44's 1/2 r; no coupling to first order). Requires principal body axes."""
+    return _axis_poles(
+        "velocity_feedback_poles", mass, inertia, lambda J: np.roots([J, kd, kp / 2.0])
+    )
+
+
+def _axis_poles(caller: str, mass: float, inertia: np.ndarray, roots) -> dict[str, np.ndarray]:
+    """{mode: roots(J)} about each principal axis (J the moment of inertia) and along each
+    axis (J the mass); ValueError naming ``caller`` unless the body axes are principal."""
     inertia = np.asarray(inertia, dtype=float)
     if np.any(inertia != np.diag(np.diag(inertia))):
-        raise ValueError("velocity_feedback_poles: the body axes must be principal")
+        raise ValueError(f"{caller}: the body axes must be principal")
     poles = {}
     for axis, moment in zip("xyz", np.diag(inertia), strict=True):
-        poles[f"rotation {axis} (I = {moment:g} kg m^2)"] = np.roots([moment, kd, kp / 2.0])
+        poles[f"rotation {axis} (I = {moment:g} kg m^2)"] = roots(moment)
     for axis in "xyz":
-        poles[f"translation {axis} (m = {mass:g} kg)"] = np.roots([mass, kd, kp / 2.0])
+        poles[f"translation {axis} (m = {mass:g} kg)"] = roots(mass)
     return poles
 
 
@@ -234,20 +242,14 @@ def velocity_free_poles(
     three poles per axis. The filter's two scalar entries see the scalar parts of q_BD, which
     are constant to first order (1 and 0): w' = -kf w, two poles at -kf that nothing feeds
     back. Requires scalar gains and principal body axes."""
-    inertia = np.asarray(inertia, dtype=float)
-    if np.any(inertia != np.diag(np.diag(inertia))):
-        raise ValueError("velocity_free_poles: the body axes must be principal")
     if np.ndim(kp) != 0 or np.ndim(kd) != 0:
         raise ValueError("velocity_free_poles: the hand derivation takes scalar kp and kd")
-
-    def cubic(J: float) -> np.ndarray:
-        return np.roots([2.0 * J, 2.0 * J * kf, kp + 2.0 * kd * kf, kp * kf])
-
-    poles = {}
-    for axis, moment in zip("xyz", np.diag(inertia), strict=True):
-        poles[f"rotation {axis} (I = {moment:g} kg m^2)"] = cubic(moment)
-    for axis in "xyz":
-        poles[f"translation {axis} (m = {mass:g} kg)"] = cubic(mass)
+    poles = _axis_poles(
+        "velocity_free_poles",
+        mass,
+        inertia,
+        lambda J: np.roots([2.0 * J, 2.0 * J * kf, kp + 2.0 * kd * kf, kp * kf]),
+    )
     poles["filter scalar entries"] = np.full(2, -float(kf))
     return poles
 
