@@ -322,6 +322,26 @@ def _fix(system, context, values: dict) -> None:
         system.GetInputPort(name).FixValue(context, value)
 
 
+def assert_autodiff_dual_force_is_the_float_one_and_its_jacobian(system, inputs, z0):
+    """``system``'s ``dual_force`` on AutoDiffXd at inputs(z0), seeded with z0: its value is
+    the float system's (1e-13) and its gradient the float output's central differences
+    (truncation ~1e-12 x the third derivatives, round-off ~1e-10)."""
+
+    def float_output(z):
+        context = system.CreateDefaultContext()
+        _fix(system, context, inputs(z))
+        return system.GetOutputPort("dual_force").Eval(context).copy()
+
+    system_ad = system.ToAutoDiffXd()
+    context = system_ad.CreateDefaultContext()
+    _fix(system_ad, context, inputs(autodiff(z0, 0, z0.size)))
+    out = system_ad.GetOutputPort("dual_force").Eval(context)
+    np.testing.assert_allclose(ExtractValue(out).ravel(), float_output(z0), rtol=0.0, atol=1e-13)
+    np.testing.assert_allclose(
+        ExtractGradient(out), central_jacobian(float_output, z0), rtol=0.0, atol=1e-8
+    )
+
+
 @pytest.mark.parametrize("seed", RNG_SEEDS)
 def test_the_autodiff_tracker_is_the_float_tracker_and_its_jacobian(seed):
     """Poses vary on the unit dual quaternions, q = q_0 dq(z) with dq of the six vector parts
@@ -329,7 +349,6 @@ def test_the_autodiff_tracker_is_the_float_tracker_and_its_jacobian(seed):
     the AutoDiffXd path are different extensions, equal on unit poses."""
     rng = np.random.default_rng(seed)
     tracker = VelocityFeedbackPoseTracker(MASS, INERTIA, kp=0.2, kd=0.4)
-    tracker_ad = tracker.ToAutoDiffXd()
     q_BI_0, q_DI_0 = random_pose(rng), random_pose(rng)
     z0 = np.concatenate((np.zeros(6), rng.normal(size=6), np.zeros(6), rng.normal(size=12)))
 
@@ -342,19 +361,7 @@ def test_the_autodiff_tracker_is_the_float_tracker_and_its_jacobian(seed):
             "reference_dual_acceleration": z[24:30],
         }
 
-    def float_output(z):
-        context = tracker.CreateDefaultContext()
-        _fix(tracker, context, inputs(z))
-        return tracker.GetOutputPort("dual_force").Eval(context).copy()
-
-    context = tracker_ad.CreateDefaultContext()
-    _fix(tracker_ad, context, inputs(autodiff(z0, 0, z0.size)))
-    out = tracker_ad.GetOutputPort("dual_force").Eval(context)
-    np.testing.assert_allclose(ExtractValue(out).ravel(), float_output(z0), rtol=0.0, atol=1e-13)
-    # Central differences: truncation ~1e-12 x the third derivatives, round-off ~1e-10.
-    np.testing.assert_allclose(
-        ExtractGradient(out), central_jacobian(float_output, z0), rtol=0.0, atol=1e-8
-    )
+    assert_autodiff_dual_force_is_the_float_one_and_its_jacobian(tracker, inputs, z0)
 
 
 @pytest.mark.parametrize("matrix_gain", [False, True], ids=["scalar_kp", "matrix_kp"])
@@ -368,7 +375,6 @@ def test_the_autodiff_velocity_free_law_is_the_float_law_and_its_jacobian(seed, 
         kp = np.diag([1.0, 0.4, 0.5, 0.6, 0.3, 0.2, 0.7, 0.25])
         kp[4:, 4:] += 0.05 * np.ones((4, 4))
     law = VelocityFreePoseTrackingLaw(MASS, INERTIA, kp)
-    law_ad = law.ToAutoDiffXd()
     q_BD_0 = random_pose(rng)
     z0 = np.concatenate((np.zeros(6), rng.normal(size=8 + 12)))
 
@@ -380,18 +386,7 @@ def test_the_autodiff_velocity_free_law_is_the_float_law_and_its_jacobian(seed, 
             "reference_dual_acceleration": z[20:26],
         }
 
-    def float_output(z):
-        context = law.CreateDefaultContext()
-        _fix(law, context, inputs(z))
-        return law.GetOutputPort("dual_force").Eval(context).copy()
-
-    context = law_ad.CreateDefaultContext()
-    _fix(law_ad, context, inputs(autodiff(z0, 0, z0.size)))
-    out = law_ad.GetOutputPort("dual_force").Eval(context)
-    np.testing.assert_allclose(ExtractValue(out).ravel(), float_output(z0), rtol=0.0, atol=1e-13)
-    np.testing.assert_allclose(
-        ExtractGradient(out), central_jacobian(float_output, z0), rtol=0.0, atol=1e-8
-    )
+    assert_autodiff_dual_force_is_the_float_one_and_its_jacobian(law, inputs, z0)
 
 
 def test_the_autodiff_pose_error_is_the_left_product_with_the_conjugate_reference():
