@@ -115,6 +115,13 @@ def _angle(q_a: np.ndarray, q_b: np.ndarray) -> float:
     return 2.0 * float(np.arcsin(min(np.linalg.norm(quat_mul(quat_conj(q_a), q_b)[1:]), 1.0)))
 
 
+def _turn(q_a: np.ndarray, q_b: np.ndarray) -> np.ndarray:
+    """2 vec(q_a* q_b) on the shorter way round: the rotation vector from attitude q_a to q_b
+    in q_a's body frame, to first order in its angle [rad]."""
+    q_e = quat_mul(quat_conj(q_a), q_b)
+    return 2.0 * np.sign(q_e[0] or 1.0) * q_e[1:]
+
+
 # The state vector's parts.
 _PARTS = {"phase": 1, "iteration": 1, "phase_start": 1, "sample": 1,
           "A": 9, "y": 3, "normal": OffsetNormalEquations.SIZE, "d_cmd": 3, "r_hat": 3,
@@ -224,8 +231,7 @@ class MassBalancer(LeafSystem):
     def _hold(self, x, q_SI, omega, q_hold, A_s) -> np.ndarray:
         """Wheel accelerations for the PID torque toward q_hold (tau = -A_s I_ws Omega_dot);
         advances the integral of the attitude error 2 q_e (vector part) by one cycle."""
-        q_e = quat_mul(quat_conj(q_hold), q_SI)
-        e = 2.0 * np.sign(q_e[0] or 1.0) * q_e[1:]
+        e = _turn(q_hold, q_SI)
         limit = self._b.slew_limit_deg * DEG
         if np.linalg.norm(e) > limit:
             e *= limit / np.linalg.norm(e)
@@ -315,9 +321,7 @@ class MassBalancer(LeafSystem):
         x[_AT["bias_count"]] = count + 1.0
         if count * PERIOD < self._b.bias_s - 1e-9:
             return None
-        q_e = quat_mul(quat_conj(x[_AT["bias_q_start"]]), q_SI)
-        theta = 2.0 * np.sign(q_e[0] or 1.0) * q_e[1:]
-        turn_rate = theta / (count * PERIOD)
+        turn_rate = _turn(x[_AT["bias_q_start"]], q_SI) / (count * PERIOD)
         t_mid = 0.5 * (x[_AT["bias_t_start"]][0] + t)
         return x[_AT["bias_sum"]] / count - turn_rate, float(np.linalg.norm(turn_rate)), t_mid
 
