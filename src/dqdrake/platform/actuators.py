@@ -507,17 +507,27 @@ def _height_gradient(grid, x: float, y: float) -> np.ndarray:
     )
 
 
+def _slope_on(grid, slope: np.ndarray, x: float, y: float) -> np.ndarray:
+    """(f_x, f_y) at (x, y): the constant ``slope`` without a height map (``grid`` None),
+    else the gradient of the map's interpolant."""
+    return slope if grid is None else _height_gradient(grid, x, y)
+
+
+def _downhill_force(mg: float, slope: np.ndarray) -> np.ndarray:
+    """Gravity's components m g f_x / n_x, m g f_y / n_y along the floor's tangents [1, 0,
+    f_x] / n_x and [0, 1, f_y] / n_y (Eq. 209) [N]."""
+    return mg * slope / np.hypot(1.0, slope)
+
+
 def floor_slope(floor: FloorConfig, x: float, y: float) -> np.ndarray:
     """The slope (f_x, f_y) of ``floor`` at CR's (x, y) (see :class:`FloorConfig`)."""
-    grid = floor_map(floor)
-    return np.asarray(floor.slope, float) if grid is None else _height_gradient(grid, x, y)
+    return _slope_on(floor_map(floor), np.asarray(floor.slope, float), x, y)
 
 
 def floor_force_I(floor: FloorConfig, m_t: float, g: float, x: float, y: float) -> np.ndarray:
-    """The in-plane gravity force on the platform [N] in I at CR's (x, y): m_t g f_x / n_x and
-    m_t g f_y / n_y (see :class:`FloorSlope`), and 0 along K_I."""
-    slope = floor_slope(floor, x, y)
-    return np.array([*(m_t * g * slope / np.sqrt(1.0 + slope**2)), 0.0])
+    """The in-plane gravity force on the platform [N] in I at CR's (x, y), as
+    :class:`FloorSlope` applies it, and 0 along K_I."""
+    return np.array([*_downhill_force(m_t * g, floor_slope(floor, x, y)), 0.0])
 
 
 class FloorSlope(LeafSystem):
@@ -562,15 +572,14 @@ class FloorSlope(LeafSystem):
         )
 
     def slope_at(self, x: float, y: float) -> np.ndarray:
-        return self._slope if self._map is None else _height_gradient(self._map, x, y)
+        return _slope_on(self._map, self._slope, x, y)
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         if self._map is None:
-            f_x, f_y = self._slope
+            slope = self._slope
         else:
             q = self._x.Eval(context)
-            f_x, f_y = self.slope_at(q[self._iq], q[self._iq + 1])
+            slope = self.slope_at(q[self._iq], q[self._iq + 1])
         tau = np.zeros(self._nv)
-        tau[self._iv] = self._mg * f_x / np.hypot(1.0, f_x)
-        tau[self._iv + 1] = self._mg * f_y / np.hypot(1.0, f_y)
+        tau[self._iv : self._iv + 2] = _downhill_force(self._mg, slope)
         output.SetFromVector(tau)
