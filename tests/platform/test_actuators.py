@@ -170,6 +170,18 @@ def test_constant_floor_slope_pushes_the_platform_downhill():
     assert abs(v[1]) < 1e-6
 
 
+def test_the_floor_force_is_gravity_along_the_tangents_on_a_steep_slope():
+    """Eq. (209) where the tangents' normalisation shows: f = (0.5, -0.3), m g f / sqrt(1 + f^2)
+    per axis (1/n_x = 0.894, an 11% effect)."""
+    f = np.array([0.5, -0.3])
+    floor = FloorConfig(slope=f)
+    p = PlatformParameters()
+    expected = p.m_t * p.g * f / np.sqrt(1.0 + f**2)
+    np.testing.assert_allclose(floor_force_I(floor, p.m_t, p.g, 0.3, -0.2)[:2], expected,
+                               rtol=1e-15)  # fmt: skip
+    assert floor_force_I(floor, p.m_t, p.g, 0.3, -0.2)[2] == 0.0
+
+
 def test_slope_map_is_interpolated():
     # Heights on one cell [-1, 1]^2: f_x = dz/dx runs from 1e-3 at y = -1 to 3e-3 at y = 1,
     # f_y = dz/dy from 0 at x = -1 to 2e-3 at x = 1.
