@@ -24,22 +24,25 @@ def turn(angle_deg: float, axis) -> np.ndarray:
     return np.concatenate(([np.cos(half)], np.sin(half) * np.asarray(axis, float)))
 
 
-def held_samples(omega_true, seconds, rng, q_0=None):
-    """(q_SI, omega_m) per cycle of a stage turning at the constant body rate omega_true."""
+def held_samples(omega_true, seconds, rng=None, q_0=None):
+    """(q_SI, omega_m) per cycle of a stage turning at the constant body rate omega_true from
+    q_0 (level by default), the gyros with the bias and, given ``rng``, their noise."""
     q = np.array([1.0, 0.0, 0.0, 0.0]) if q_0 is None else q_0
-    angle = np.linalg.norm(omega_true) * PERIOD
-    axis = omega_true / np.linalg.norm(omega_true)
-    dq = np.concatenate(([np.cos(angle / 2)], np.sin(angle / 2) * axis))
+    dq = turn(
+        np.degrees(np.linalg.norm(omega_true) * PERIOD), omega_true / np.linalg.norm(omega_true)
+    )
     for _ in range(round(seconds / PERIOD) + 1):
-        yield q, omega_true + BIAS + SIGMA * rng.standard_normal(3)
+        noise = np.zeros(3) if rng is None else SIGMA * rng.standard_normal(3)
+        yield q, omega_true + BIAS + noise
         q = quat_mul(q, dq)
 
 
-def last_estimate(balancer, samples, q_hold):
+def last_estimate(balancer, samples, q_hold, t_0=0.0):
+    """What the hold gives after the last of ``samples``, taken one cycle apart from t_0."""
     x = np.zeros(_SIZE)
     estimate = None
-    for q_SI, omega_m in samples:
-        estimate = balancer._accumulate_hold(x, 0.0, q_SI, omega_m, q_hold)
+    for k, (q_SI, omega_m) in enumerate(samples):
+        estimate = balancer._accumulate_hold(x, t_0 + k * PERIOD, q_SI, omega_m, q_hold)
     return estimate
 
 
@@ -64,13 +67,8 @@ def test_without_noise_the_bias_is_exact_on_a_tilted_hold(balancer):
     omega_true = np.radians([0.05, 0.08, -0.06])
     axis = omega_true / np.linalg.norm(omega_true)
     q_0 = quat_mul(q_hold, turn(-0.2, axis))  # the 0.4 deg turn passes the hold mid-way
-    x = np.zeros(_SIZE)
-    samples = list(held_samples(omega_true, 4.0, np.random.default_rng(0), q_0=q_0))
-    estimate = None
-    for k, (q_SI, omega_m) in enumerate(samples):
-        omega_m = omega_true + BIAS  # noise-free
-        estimate = balancer._accumulate_hold(x, 7.0 + k * PERIOD, q_SI, omega_m, q_hold)
-    bias, turn_rate, t_mid = estimate
+    samples = held_samples(omega_true, 4.0, q_0=q_0)
+    bias, turn_rate, t_mid = last_estimate(balancer, samples, q_hold, t_0=7.0)
     assert np.max(np.abs(bias - BIAS)) < 1e-5 * DEG
     assert turn_rate == pytest.approx(np.linalg.norm(omega_true), rel=1e-5)
     assert t_mid == pytest.approx(7.0 + 2.0)  # the middle of the 4 s span from t = 7 s
