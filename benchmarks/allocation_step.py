@@ -25,8 +25,8 @@ from pathlib import Path
 import numpy as np
 
 from dqdrake.algebra import quat_exp
-from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
-from dqdrake.allocation.vscmg import Cluster, VscmgAllocation, allocate
+from dqdrake.platform.allocation.thruster_lp import ThrusterLp, allocation_matrix
+from dqdrake.platform.allocation.vscmg import Cluster, VscmgAllocation, allocate
 from dqdrake.platform.parameters import PlatformParameters
 
 TESTS = Path(__file__).resolve().parents[1] / "tests" / "allocation"

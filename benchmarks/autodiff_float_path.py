@@ -27,7 +27,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 import dqdrake
 from dqdrake.orbit.chaser_plant import ChaserPlant
 from dqdrake.scenario import build_diagram, load_scenario
-from dqdrake.scenario.simulation import simulator_config
+from dqdrake.scenario.simulation_config import simulator_config
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "rigid_body_sinusoidal_tracking.yaml"
 

@@ -36,7 +36,7 @@ from pydrake.systems.primitives import Gain, ZeroOrderHold
 from dqdrake.platform import make_platform_plant
 from dqdrake.platform.initial_state import initial_plant_state
 from dqdrake.scenario import build_diagram, load_scenario
-from dqdrake.scenario.simulation import simulator_config
+from dqdrake.scenario.simulation_config import simulator_config
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PERIOD = 0.01

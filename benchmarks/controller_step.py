@@ -30,7 +30,8 @@ from dqdrake.algebra import (
 from dqdrake.control import inertia_free
 from dqdrake.control.inertia_free_tracker import InertiaFreePoseTracker
 from dqdrake.dynamics import error_dual_quaternion
-from dqdrake.flight.platform import PlatformController, make_inertia_free_tracker
+from dqdrake.platform.control_law import make_inertia_free_tracker
+from dqdrake.platform.flight_computer import PlatformController
 
 TODAY = "5ddfc47"
 ROOT = Path(__file__).parents[1]

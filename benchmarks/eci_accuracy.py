@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from dqdrake.kinds.closed_loop.accuracy import compare
+from dqdrake.orbit.scenario.accuracy import compare
 
 DEFAULT = Path(__file__).resolve().parents[1] / "scenarios" / "orbit_molniya_ellipse_tracking.yaml"
 

@@ -16,7 +16,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import DiagramBuilder
 
 from dqdrake.platform import PlatformInitialState, PlatformParameters, PlatformPlant
-from dqdrake.platform.plant import CR_AT_REST
+from dqdrake.platform.multibody import CR_AT_REST
 from dqdrake.systems import ConstantSource
 
 PARAMS = PlatformParameters(g=0.0)

@@ -21,11 +21,11 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from dqdrake.kinds.platform.build import make_flight_computer
 from dqdrake.platform import PlatformStation, make_platform_plant
 from dqdrake.platform.initial_state import initial_plant_state
+from dqdrake.platform.scenario.build import make_flight_computer
 from dqdrake.scenario import load_scenario
-from dqdrake.scenario.simulation import simulator_config
+from dqdrake.scenario.simulation_config import simulator_config
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 

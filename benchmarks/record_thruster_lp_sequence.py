@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dqdrake.allocation import allocator_systems
+from dqdrake.platform.allocation import allocators as allocator_systems
 from dqdrake.scenario import load_scenario, simulate
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -64,9 +64,6 @@ def scenario_row(path: Path, duration: float | None) -> tuple:
 def component_medians(repeat: int) -> dict[str, float]:
     """One call of each on-board component's core at a §6.7.4-like state [us]."""
     from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_exp
-    from dqdrake.allocation.pwm import duty_cycle, schmitt
-    from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
-    from dqdrake.allocation.vscmg import Cluster, VscmgAllocation, allocate
     from dqdrake.control.inertia_free import (
         EnvironmentModel,
         InertiaFreeGains,
@@ -77,6 +74,9 @@ def component_medians(repeat: int) -> dict[str, float]:
     from dqdrake.dynamics import error_dual_quaternion
     from dqdrake.estimation import DqMekfImuEstimate, ImuModel, dq_mekf_imu
     from dqdrake.platform.actuators import valve_step
+    from dqdrake.platform.allocation.pwm import duty_cycle, schmitt
+    from dqdrake.platform.allocation.thruster_lp import ThrusterLp, allocation_matrix
+    from dqdrake.platform.allocation.vscmg import Cluster, VscmgAllocation, allocate
     from dqdrake.platform.parameters import PlatformParameters
 
     p = PlatformParameters()

@@ -44,7 +44,7 @@ from plant_step_study import with_plant
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorStatus
 
 import dqdrake
-import dqdrake.kinds.platform.build as platform_build
+import dqdrake.platform.scenario.build as platform_build
 from dqdrake.scenario import kind_of, load_scenario, simulate, simulator_config
 from dqdrake.systems.logs import collect_logs
 

@@ -23,7 +23,7 @@ from dqdrake.algebra import dq_from_pose, dq_translation_in_body
 from dqdrake.analysis.diagram_graph import write_diagram_graph
 from dqdrake.control import DualVelocityReference
 from dqdrake.estimation import DqMekf, QvAekf, SqvAekf, initial_covariance
-from dqdrake.kinds.filter_bench.metrics import bench_metrics
+from dqdrake.filter_bench.scenario.metrics import bench_metrics
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.sensors import PoseSensor
 from dqdrake.systems import add_logs, collect_logs

@@ -22,7 +22,7 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.primitives import FirstOrderTaylorApproximation
 
-from dqdrake.analysis.linearization import (
+from dqdrake.orbit.linear_analysis import (
     build_linear_analysis_loop,
     equilibrium_context,
     hand_derived_poles,

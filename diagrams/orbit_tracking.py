@@ -22,8 +22,7 @@ from pydrake.systems.framework import DiagramBuilder
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.analysis.delta_v import DeltaV
 from dqdrake.analysis.diagram_graph import write_diagram_graph
-from dqdrake.flight import TruthFlightComputer, connect_chaser_loop
-from dqdrake.orbit import ChaserStation, TargetReference
+from dqdrake.orbit import ChaserStation, TargetReference, TruthFlightComputer, connect_chaser_loop
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.systems import add_logs, collect_logs
 

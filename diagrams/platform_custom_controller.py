@@ -18,10 +18,16 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
 from dqdrake.algebra import dq_translation_in_parent, quat_conj, quat_mul
-from dqdrake.control import PlatformReference, pose_error_feedback
+from dqdrake.control import pose_error_feedback
 from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
-from dqdrake.flight import PlatformNavigation, ThrusterActuation, connect_by_name
-from dqdrake.platform import PlatformStation, connect_unused_commands
+from dqdrake.platform import (
+    PlatformNavigation,
+    PlatformReference,
+    PlatformStation,
+    ThrusterActuation,
+    connect_by_name,
+    connect_unused_commands,
+)
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.systems import add_logs, collect_logs
 

@@ -22,10 +22,13 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from dqdrake.analysis.diagram_graph import write_diagram_graph
-from dqdrake.control import PlatformReference
-from dqdrake.flight import PlatformFlightComputer, connect_platform_loop
-from dqdrake.kinds.platform import platform_metrics
-from dqdrake.platform import PlatformStation
+from dqdrake.platform import (
+    PlatformFlightComputer,
+    PlatformReference,
+    PlatformStation,
+    connect_platform_loop,
+)
+from dqdrake.platform.scenario import platform_metrics
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.systems import add_logs, collect_logs
 

@@ -23,14 +23,14 @@ from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from dqdrake.analysis.diagram_graph import write_diagram_graph
-from dqdrake.flight import QuadrotorFlightComputer
-from dqdrake.kinds.quadrotor.metrics import position_step_metrics, total_rotation_angle
 from dqdrake.quadrotor import (
     ControlLaw,
+    QuadrotorFlightComputer,
     QuadrotorInitialState,
     QuadrotorParameters,
     QuadrotorStation,
 )
+from dqdrake.quadrotor.scenario.metrics import position_step_metrics, total_rotation_angle
 from dqdrake.systems import add_logs, collect_logs
 
 STEP_TIMES = [0.0, 1.0, 8.0]  # [s]: hover at 1 m, then 2 m along x, then 1.5 m along y

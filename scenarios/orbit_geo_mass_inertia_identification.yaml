@@ -3,6 +3,7 @@
 # target orbit); D starts on T and moves along a train of triangle waves designed from the
 # structure of W(t) (Eq. 167): one on v_y (m), then two rounds of waves on omega_y, omega_x,
 # omega_z (the inertia entries); the disturbance is known (zero), as Proposition 4 assumes.
+kind: orbit
 name: orbit_geo_mass_inertia_identification
 description: >-
   Mass and inertia identification in GEO with the inertia-free adaptive controller (Eq. 158)

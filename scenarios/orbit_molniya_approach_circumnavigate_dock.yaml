@@ -2,6 +2,7 @@
 # 20 m in the J_T-K_T plane at the mean motion, docking (-20 m -> contact) around a target in
 # a Molniya orbit, with the inertia-free adaptive controller of Theorem 3 (Eq. 158) starting
 # from zero mass, inertia and disturbance estimates.
+kind: orbit
 name: orbit_molniya_approach_circumnavigate_dock
 description: >-
   Approach, circumnavigate and dock with a target in a Molniya orbit (gravity, J2, gravity

@@ -2,6 +2,7 @@
 # 20 m in the J_T-K_T plane at the mean motion, docking (-20 m -> contact) around a target in
 # a Molniya orbit, with the nonadaptive controller of Eq. (166): the true mass, inertia and
 # disturbance are known.
+kind: orbit
 name: orbit_molniya_approach_circumnavigate_dock_nonadaptive
 description: >-
   Approach, circumnavigate and dock with a target in a Molniya orbit (gravity, J2, gravity

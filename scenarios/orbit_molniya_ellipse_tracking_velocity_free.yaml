@@ -2,6 +2,7 @@
 # (Table 2) while the target frame follows the orbit; velocity-free controller, Eq. (82).
 # Gravity, J2, gravity gradient and a constant disturbance act on the chaser and are known
 # to the controller (Chapter 3, assumption iii).
+kind: orbit
 name: orbit_molniya_ellipse_tracking_velocity_free
 description: >-
   Chaser tracking a 10 m x 20 m ellipse at the mean motion around a target in a Molniya orbit

@@ -8,6 +8,7 @@
 #   the linearisation every axis then has the closed-loop poles the scalar gains give the
 #   rotation (omega_n = 0.068 rad/s, zeta = 0.14; the scalar gains leave the translation at
 #   0.032 rad/s, zeta = 0.063). K_p[0][0] = kp >= lambda_max(K_p[1..3][1..3]) / 2 = 0.107.
+kind: orbit
 name: orbit_velocity_free_discrete_10hz
 description: >-
   Velocity-free control with 10 Hz pose measurements: continuous filter vs its zero-order-hold

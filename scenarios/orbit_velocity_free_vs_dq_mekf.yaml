@@ -4,6 +4,7 @@
 # (Eq. 79) fed by the velocity-free DQ-MEKF of §4.4 (Table 10 covariances, Table 11 guess).
 # Pose measurements of q_BD at 10 Hz with AWGN (1e-4 per component, renormalised; 1.7e-3 m on
 # r^B_B/D); controllers at 100 Hz; each control force and torque component saturated at 5.
+kind: orbit
 name: orbit_velocity_free_vs_dq_mekf
 description: >-
   §4.7: velocity-free control vs velocity feedback + DQ-MEKF on noisy 10 Hz pose measurements,

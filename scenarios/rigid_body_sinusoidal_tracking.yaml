@@ -1,5 +1,6 @@
 # Seed §3.3.1: a free rigid body tracks a demanding sinusoidal pose reference with the
 # velocity-feedback pose-tracking controller of Theorem 1 (Eq. 79). Figures 7-9 of the seed.
+kind: orbit
 name: rigid_body_sinusoidal_tracking
 description: >-
   Rigid body (m = 1 kg, I = diag(1, 0.63, 0.85) kg m^2), no external forces, tracking a

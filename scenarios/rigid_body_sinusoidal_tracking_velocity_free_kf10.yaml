@@ -1,5 +1,6 @@
 # Seed §3.3.1: a free rigid body tracks a demanding sinusoidal pose reference with the
 # velocity-free pose-tracking controller of Theorem 2 (Eq. 82), k_f = 10. Figures 7-9 of the seed.
+kind: orbit
 name: rigid_body_sinusoidal_tracking_velocity_free_kf10
 description: >-
   Rigid body (m = 1 kg, I = diag(1, 0.63, 0.85) kg m^2), no external forces, tracking a

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, simulate
+from dqdrake.config import ConfigError
+from dqdrake.scenario import build_diagram, load_scenario, simulate
 from dqdrake.scenario.simulate import INTERRUPTED
 
 REPO_SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
@@ -123,19 +124,19 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 def _check_duration_flag(args: argparse.Namespace) -> None:
     if args.duration is not None and not 0.0 < args.duration < float("inf"):
-        raise ScenarioError(f"--duration must be a positive number of seconds, got {args.duration}")
+        raise ConfigError(f"--duration must be a positive number of seconds, got {args.duration}")
 
 
 def _check_run_flags(args: argparse.Namespace) -> None:
     _check_duration_flag(args)
     if args.seed is not None and args.seed < 0:
-        raise ScenarioError(f"--seed must be a non-negative integer, got {args.seed}")
+        raise ConfigError(f"--seed must be a non-negative integer, got {args.seed}")
 
 
 def _with_overrides(scenario, args: argparse.Namespace):
     """``scenario`` with ``--seed`` and ``--duration`` applied and validated again (so a
     duration that could never finish is refused here, before the run)."""
-    from dqdrake.scenario.kinds import kind_of
+    from dqdrake.scenario.registry import kind_of
 
     if args.seed is not None:
         scenario.seed = args.seed
@@ -143,8 +144,8 @@ def _with_overrides(scenario, args: argparse.Namespace):
         scenario.simulation = dc.replace(scenario.simulation, duration=args.duration)
         try:
             kind_of(scenario).validate(scenario)
-        except ScenarioError as error:
-            raise ScenarioError(f"--duration {args.duration:g}: {error}") from None
+        except ConfigError as error:
+            raise ConfigError(f"--duration {args.duration:g}: {error}") from None
     return scenario
 
 
@@ -153,7 +154,7 @@ def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: b
     log.npz, the kind's plots and replay, and report.html; returns the summary."""
     from dqdrake.analysis.diagram_graph import write_diagram_graph
     from dqdrake.analysis.report import write_report
-    from dqdrake.scenario.kinds import kind_of
+    from dqdrake.scenario.registry import kind_of
 
     write_diagram_graph(result.diagram, out, "diagram")
     summary = result.summary()
@@ -168,7 +169,7 @@ def run_and_write(scenario, out: Path, args: argparse.Namespace) -> int:
     """Run ``scenario`` into the folder ``out`` (checked and locked before the run, replaced
     whole after it), print the metrics table, and return the exit status."""
     from dqdrake.output_folder import OutputFolder
-    from dqdrake.scenario.kinds import kind_of
+    from dqdrake.scenario.registry import kind_of
 
     with OutputFolder(out, scenario.name, force=args.force) as folder:
         progress = None if args.quiet else ProgressBar()
@@ -200,7 +201,7 @@ def cmd_diagram(args: argparse.Namespace) -> int:
     from dqdrake.analysis.diagram_graph import write_diagram_graph
 
     if args.all == bool(args.scenario):
-        raise ScenarioError("give a scenario file or --all, not both")
+        raise ConfigError("give a scenario file or --all, not both")
     paths = shipped_scenarios() if args.all else [Path(args.scenario)]
     out = Path(args.out)
     for path in paths:
@@ -219,7 +220,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     for run in map(Path, args.runs):
         name = scenario_of_run(run)
         if name is None or not (run / "log.npz").is_file():
-            raise ScenarioError(
+            raise ConfigError(
                 f"{run} is not a folder written by `dqdrake run` (it needs summary.json and "
                 "log.npz)"
             )
@@ -227,13 +228,13 @@ def cmd_compare(args: argparse.Namespace) -> int:
             with np.load(run / "log.npz") as log:
                 runs.append((name, dict(log)))
         except (OSError, ValueError) as error:
-            raise ScenarioError(f"{run / 'log.npz'} cannot be read: {error}") from None
+            raise ConfigError(f"{run / 'log.npz'} cannot be read: {error}") from None
     closed_loop = ("error_q_BD", "error_r_BD_B", "error_omega_BD_B", "error_v_BD_B", "dual_force")
     if all(k in log for _, log in runs for k in closed_loop):
         written = plot_comparison(runs, Path(args.out))
     else:
         if not common_signals(runs):
-            raise ScenarioError(
+            raise ConfigError(
                 f"the runs {', '.join(args.runs)} have no logged signal in common to overlay"
             )
         written = plot_common_signals(runs, Path(args.out))
@@ -249,12 +250,12 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     from dqdrake.montecarlo.worker import dispersed_scenario
 
     if args.workers is not None and args.scheduler is not None:
-        raise ScenarioError("give --workers or --scheduler, not both")
+        raise ConfigError("give --workers or --scheduler, not both")
     for flag, value in (("--runs", args.runs), ("--workers", args.workers)):
         if value is not None and value < 1:
-            raise ScenarioError(f"{flag} must be a positive integer, got {value}")
+            raise ConfigError(f"{flag} must be a positive integer, got {value}")
     if args.runs is not None and args.runs > MAX_RUNS:
-        raise ScenarioError(f"--runs must be at most {MAX_RUNS:,}, got {args.runs}")
+        raise ConfigError(f"--runs must be at most {MAX_RUNS:,}, got {args.runs}")
     _check_duration_flag(args)
     try:
         if is_campaign_file(args.campaign):
@@ -266,7 +267,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         out = Path(args.out) if args.out else Path("results") / "montecarlo" / campaign.name
         if args.reproduce is not None:
             if not 0 <= args.reproduce < campaign.runs:
-                raise ScenarioError(
+                raise ConfigError(
                     f"--reproduce must be a run of the campaign, 0 to {campaign.runs - 1}, "
                     f"got {args.reproduce}"
                 )
@@ -279,7 +280,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
             return run_and_write(scenario, out, args)
         summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler)
     except CampaignError as error:
-        raise ScenarioError(str(error)) from None
+        raise ConfigError(str(error)) from None
     except KeyboardInterrupt:
         print("dqdrake: interrupted; run the same command again to finish", file=sys.stderr)
         return EXIT_INTERRUPTED
@@ -359,7 +360,7 @@ def main(argv: list[str] | None = None) -> int:
     args = make_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ScenarioError, ValueError) as error:
+    except (ConfigError, ValueError) as error:
         print(f"dqdrake: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except OSError as error:

@@ -17,7 +17,7 @@ import os
 import shutil
 from pathlib import Path
 
-from dqdrake.scenario.fields import ScenarioError
+from dqdrake.config import ConfigError
 
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
@@ -80,28 +80,28 @@ class OutputFolder:
         refuse a folder of another kind, and create the staging folder."""
         where = self._where
         if self.path == self.path.parent:
-            raise ScenarioError(f"{where} is the root of the file system; choose a folder in it")
+            raise ConfigError(f"{where} is the root of the file system; choose a folder in it")
         cwd = Path.cwd()
         if self.path == cwd or self.path in cwd.parents:
-            raise ScenarioError(
+            raise ConfigError(
                 f"{where} is the current folder or holds it, and a run replaces its folder "
                 "whole; choose a folder beside or below it"
             )
         if self.path.exists() and not self.path.is_dir():
-            raise ScenarioError(f"{where} is a file, not a folder")
+            raise ConfigError(f"{where} is a file, not a folder")
         for parent in self.path.parents:
             if parent.exists():
                 if not parent.is_dir():
-                    raise ScenarioError(f"{where} lies under {parent}, which is a file")
+                    raise ConfigError(f"{where} lies under {parent}, which is a file")
                 break
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
         except OSError as error:
-            raise ScenarioError(
+            raise ConfigError(
                 f"{where}: cannot create {self.path.parent}: {error.strerror}"
             ) from None
         if not os.access(self.path.parent, os.W_OK | os.X_OK):
-            raise ScenarioError(f"{where}: {self.path.parent} is not writable")
+            raise ConfigError(f"{where}: {self.path.parent} is not writable")
         self._lock()
         try:
             self._check_contents()
@@ -109,7 +109,7 @@ class OutputFolder:
             try:
                 self.staging.mkdir()
             except OSError as error:
-                raise ScenarioError(
+                raise ConfigError(
                     f"{where}: cannot create {self.staging}: {error.strerror}"
                 ) from None
         except BaseException:
@@ -121,13 +121,13 @@ class OutputFolder:
             try:
                 fd = os.open(self._lock_path, os.O_RDWR | os.O_CREAT, 0o644)
             except OSError as error:
-                raise ScenarioError(f"{self._where}: cannot lock: {error.strerror}") from None
+                raise ConfigError(f"{self._where}: cannot lock: {error.strerror}") from None
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
                 holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
                 os.close(fd)
-                raise ScenarioError(
+                raise ConfigError(
                     f"{self._where} is being written by another run (pid {holder}); "
                     "wait for it or choose another --out"
                 ) from None
@@ -147,12 +147,12 @@ class OutputFolder:
             return
         held = scenario_of_run(self.path)
         if held is None:
-            raise ScenarioError(
+            raise ConfigError(
                 f"{self._where} holds files that are not a dqdrake run (no summary.json); "
                 "choose a new or empty folder"
             )
         if held != self.scenario and not self.force:
-            raise ScenarioError(
+            raise ConfigError(
                 f"{self._where} holds a run of another scenario ({held}); "
                 "choose another --out, or give --force to replace it"
             )

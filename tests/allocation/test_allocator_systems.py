@@ -12,9 +12,9 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from dqdrake.allocation.allocator_systems import ThrusterAllocator, VscmgAllocator
-from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
-from dqdrake.allocation.vscmg import Cluster, VscmgAllocation, allocate
+from dqdrake.platform.allocation.allocators import ThrusterAllocator, VscmgAllocator
+from dqdrake.platform.allocation.thruster_lp import ThrusterLp, allocation_matrix
+from dqdrake.platform.allocation.vscmg import Cluster, VscmgAllocation, allocate
 from dqdrake.platform.parameters import PlatformParameters
 
 P0 = PlatformParameters()

@@ -7,8 +7,8 @@ import pytest
 from scipy.optimize import linprog
 
 from dqdrake.algebra import euler321_to_quat, quat_exp
-from dqdrake.allocation.plume import PlumeKeepOut, plume_hits, validate_keep_out
-from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
+from dqdrake.platform.allocation.plume import PlumeKeepOut, plume_hits, validate_keep_out
+from dqdrake.platform.allocation.thruster_lp import ThrusterLp, allocation_matrix
 from dqdrake.platform.parameters import PlatformParameters
 
 P0 = PlatformParameters()

@@ -6,7 +6,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
 
-from dqdrake.allocation.pwm import PwmSchmitt, duty_cycle, schmitt
+from dqdrake.platform.allocation.pwm import PwmSchmitt, duty_cycle, schmitt
 from dqdrake.platform.parameters import PlatformParameters
 
 T_MAX = PlatformParameters().T_max
@@ -122,7 +122,7 @@ def test_the_library_step_fractions_are_the_pwm_systems_on_a_recorded_sequence()
     from pydrake.systems.primitives import Multiplexer, TrajectorySource
     from pydrake.trajectories import PiecewisePolynomial
 
-    from dqdrake.allocation.pwm import make_pwm_step_fractions
+    from dqdrake.platform.allocation.pwm import make_pwm_step_fractions
 
     h, rng = 2e-3, np.random.default_rng(7)
     t = np.arange(101)[:, None] * 0.01

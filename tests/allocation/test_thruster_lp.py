@@ -10,7 +10,7 @@ from scipy.optimize import linprog
 from today_thruster_lp import TodayThrusterLp
 
 from dqdrake.algebra import quat_exp
-from dqdrake.allocation.thruster_lp import (
+from dqdrake.platform.allocation.thruster_lp import (
     AT_LOWER,
     AT_UPPER,
     BASIC,

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dqdrake.allocation.vscmg import (
+from dqdrake.platform.allocation.vscmg import (
     Cluster,
     VscmgAllocation,
     allocate,

@@ -4,7 +4,7 @@ solver, from scratch): the reference of the tests and of benchmarks/allocation_s
 import numpy as np
 from pydrake.solvers import ClpSolver, MathematicalProgram
 
-from dqdrake.allocation.thruster_lp import allocation_matrix
+from dqdrake.platform.allocation.thruster_lp import allocation_matrix
 
 _TIE_BREAK = 1e-6
 

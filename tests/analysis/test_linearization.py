@@ -89,16 +89,6 @@ from dqdrake.algebra import (
     quat_to_rotation,
     six_to_dq,
 )
-from dqdrake.analysis.linearization import (
-    build_linear_analysis_loop,
-    chaser_block,
-    equilibrium_context,
-    linearize_loop,
-    loop_poles,
-    quaternion_norm_direction,
-    tangent_poles,
-)
-from dqdrake.analysis.linearization import hand_derived_poles as analysis_hand_derived_poles
 from dqdrake.control import DualVelocityReference, PoseError
 from dqdrake.control.laws import velocity_feedback_dual_force, zoh_velocity_free_filter_matrices
 from dqdrake.control.velocity_feedback import (
@@ -108,6 +98,16 @@ from dqdrake.control.velocity_feedback import (
 from dqdrake.control.velocity_free import SampledVelocityFreeFilter, VelocityFreePoseTrackingLaw
 from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
 from dqdrake.orbit.chaser_plant import ChaserPlant
+from dqdrake.orbit.linear_analysis import (
+    build_linear_analysis_loop,
+    chaser_block,
+    equilibrium_context,
+    linearize_loop,
+    loop_poles,
+    quaternion_norm_direction,
+    tangent_poles,
+)
+from dqdrake.orbit.linear_analysis import hand_derived_poles as analysis_hand_derived_poles
 from dqdrake.scenario import load_scenario
 
 ROOT = Path(__file__).parents[2]

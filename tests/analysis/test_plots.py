@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from dqdrake.algebra import dq_from_pose, euler321_to_quat
 from dqdrake.analysis.plots import figure_title, finite_prefix, save_figure
 from dqdrake.scenario import load_scenario, parse_scenario, simulate
-from dqdrake.scenario.kinds import kind_of
+from dqdrake.scenario.registry import kind_of
 from dqdrake.systems.logs import LOG_PREFIX
 
 ROOT = Path(__file__).parents[2]
@@ -83,7 +83,7 @@ PLATFORM = types.SimpleNamespace(
 
 
 def test_lp_solution_and_duty_cycle_name_each_dashed_and_dotted_line_truthfully(tmp_path, figures):
-    from dqdrake.kinds.platform.outputs import plot_thrusters
+    from dqdrake.platform.scenario.outputs import plot_thrusters
 
     thrust = 0.4 * np.abs(np.sin(np.outer(T, np.arange(1, 13))))
     plot_thrusters(run({"thrust_command": thrust, "duty_cycle": thrust / 0.5}), PLATFORM, tmp_path)
@@ -101,7 +101,7 @@ def test_lp_solution_and_duty_cycle_name_each_dashed_and_dotted_line_truthfully(
 
 @pytest.mark.parametrize("held", [True, False], ids=["held_reference", "moving_reference"])
 def test_path_draws_every_line_its_legend_lists(tmp_path, figures, held):
-    from dqdrake.kinds.platform.outputs import plot_path
+    from dqdrake.platform.scenario.outputs import plot_path
 
     a = np.zeros(N) if held else np.linspace(0.0, np.pi / 2, N)
     r_D = np.column_stack((2.0 + 1.2 * np.cos(a), 2.0 + 1.2 * np.sin(a), np.zeros(N)))
@@ -149,7 +149,7 @@ def platform_logs(n=N, times=T) -> dict:
 
 
 def test_platform_rate_legends_and_labels_name_the_components(tmp_path, figures):
-    from dqdrake.kinds.platform.outputs import plot_attitude, plot_tracking_errors, plot_vscmgs
+    from dqdrake.platform.scenario.outputs import plot_attitude, plot_tracking_errors, plot_vscmgs
 
     result = run(platform_logs())
     plot_tracking_errors(result, PLATFORM, tmp_path)
@@ -170,8 +170,8 @@ def test_platform_rate_legends_and_labels_name_the_components(tmp_path, figures)
 
 
 def test_estimation_error_axes_carry_units(tmp_path, figures):
-    from dqdrake.analysis.bench_plots import plot_consistency
-    from dqdrake.kinds.platform.outputs import plot_estimation
+    from dqdrake.filter_bench.plots import plot_consistency
+    from dqdrake.platform.scenario.outputs import plot_estimation
 
     plot_estimation(run(platform_logs()), tmp_path)
     labels = [ax.get_ylabel() for ax in figures["estimation_errors.png"].axes]
@@ -269,7 +269,7 @@ ONE_SAMPLE_OUTPUTS = {
 
 @pytest.mark.parametrize("name", list(ONE_SAMPLE_OUTPUTS))
 def test_outputs_cope_with_one_sample_none_and_a_failed_start(tmp_path, figures, monkeypatch, name):
-    import dqdrake.kinds.quadrotor.outputs as quadrotor_outputs
+    import dqdrake.quadrotor.scenario.outputs as quadrotor_outputs
 
     # The motor bench's step response reads no log (and is a simulation of its own).
     monkeypatch.setattr(quadrotor_outputs, "plot_motor_step", lambda scenario, out: None)

@@ -188,7 +188,7 @@ PLATFORM_GEOMETRY = (
 @pytest.fixture(scope="module")
 def platform_page(tmp_path_factory):
     """The replay of the first second of §6.7.4 (whose clock starts at 17.5 s), written."""
-    from dqdrake.kinds.platform.outputs import write_platform_replay
+    from dqdrake.platform.scenario.outputs import write_platform_replay
 
     scenario = load_scenario(ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml")
     assert scenario.start_time == 17.5

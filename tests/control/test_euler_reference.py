@@ -4,7 +4,7 @@ differences of q_DI(t)), and omega_dot the derivative of omega."""
 import numpy as np
 
 from dqdrake.algebra import euler321_to_quat, quat_conj, quat_mul
-from dqdrake.control.euler_reference import EulerAttitudeReference, EulerSinusoid, body_rates
+from dqdrake.platform.euler_reference import EulerAttitudeReference, EulerSinusoid, body_rates
 
 
 def test_rates_match_finite_differences_of_the_attitude():

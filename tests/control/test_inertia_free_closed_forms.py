@@ -28,7 +28,8 @@ from dqdrake.dynamics import (
     error_dual_quaternion,
     pose_derivative,
 )
-from dqdrake.flight.platform import PlatformController, make_inertia_free_tracker
+from dqdrake.platform.control_law import make_inertia_free_tracker
+from dqdrake.platform.flight_computer import PlatformController
 
 TOL = 1e-12
 N = 2000  # states per test; the gains change every 10

@@ -150,7 +150,8 @@ def test_platform_tick_matches_the_product_form_along_a_sequence():
     from inertia_free_states import platform_state
 
     from dqdrake.algebra import dq_translation_in_parent
-    from dqdrake.flight.platform import PlatformController, make_inertia_free_tracker
+    from dqdrake.platform.control_law import make_inertia_free_tracker
+    from dqdrake.platform.flight_computer import PlatformController
 
     tracker = make_inertia_free_tracker(
         PlatformController(K_r=0.74, K_q=0.2, K_v=84.37, K_omega=15.0, K_i=500.0, on_after=0.5)

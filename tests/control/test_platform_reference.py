@@ -12,8 +12,8 @@ from dqdrake.algebra import (
     quat_mul,
     quat_to_rotation,
 )
-from dqdrake.control.platform_control import allocation_command, planar_pose_and_velocity
-from dqdrake.control.platform_reference import (
+from dqdrake.platform.control_interface import allocation_command, planar_pose_and_velocity
+from dqdrake.platform.reference import (
     EulerSinusoidReference,
     FivePhasePoseReference,
     SteppedAttitude,

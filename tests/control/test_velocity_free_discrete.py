@@ -12,6 +12,7 @@ from scipy.integrate import quad_vec, solve_ivp
 from scipy.optimize import least_squares
 
 from dqdrake.algebra import Quaternion, dq_from_pose, dual_inertia_matrix
+from dqdrake.config import ConfigError
 from dqdrake.control import DualVelocityReference
 from dqdrake.control.laws import (
     matrix_pose_error_feedback,
@@ -27,11 +28,16 @@ from dqdrake.control.velocity_free import (
     validate_velocity_free,
 )
 from dqdrake.dynamics import pose_derivative, swap6
-from dqdrake.flight import HeldPoseFlightComputer, TruthFlightComputer, connect_chaser_loop
-from dqdrake.kinds.closed_loop import validate
-from dqdrake.orbit import ChaserStation, RelativeInitialState, RigidBody
+from dqdrake.orbit import (
+    ChaserStation,
+    HeldPoseFlightComputer,
+    RelativeInitialState,
+    RigidBody,
+    TruthFlightComputer,
+    connect_chaser_loop,
+)
+from dqdrake.orbit.scenario import validate
 from dqdrake.scenario import load_scenario
-from dqdrake.scenario.fields import ScenarioError
 from dqdrake.sensors.pose_sensor import PoseSensorConfig
 
 ONE = np.array([1.0, 0, 0, 0, 0, 0, 0, 0])
@@ -305,9 +311,7 @@ def test_a_k_p_with_a_small_scalar_entry_has_another_equilibrium_and_is_refused(
     q = np.concatenate(([-0.5], np.sqrt(3.0) / 2.0 * n, np.zeros(4)))
     np.testing.assert_allclose(matrix_pose_error_feedback(K_p, q), 0.0, atol=1e-15)
     assert np.abs(pose_error_feedback(q)).max() > 0.5  # the scalar law pushes there
-    with pytest.raises(
-        ScenarioError, match=r"controller\.kp\[0\]\[0\] = 0.1 must be at least half"
-    ):
+    with pytest.raises(ConfigError, match=r"controller\.kp\[0\]\[0\] = 0.1 must be at least half"):
         validate_velocity_free(VelocityFree(kp=K_p))
 
 
@@ -342,7 +346,7 @@ def _bad(change):
 def test_bad_gains_are_refused_naming_the_field(field, value, message):
     config = VelocityFree(kp=K_P.tolist(), kd=K_D.tolist())
     setattr(config, field, value)
-    with pytest.raises(ScenarioError, match=message):
+    with pytest.raises(ConfigError, match=message):
         validate_velocity_free(config)
 
 
@@ -350,12 +354,12 @@ def test_a_scenario_names_the_branch_of_a_bad_gain_and_needs_a_sensor_for_zoh():
     scenario = load_scenario("scenarios/orbit_velocity_free_discrete_1hz.yaml")
     bad = copy.deepcopy(scenario)
     bad.branches[2].controller.kd = np.diag([1.0] * 7 + [0.0]).tolist()
-    with pytest.raises(ScenarioError, match=r"branches\[2\]\.controller\.kd must be positive"):
+    with pytest.raises(ConfigError, match=r"branches\[2\]\.controller\.kd must be positive"):
         validate(bad)
     no_sensor = copy.deepcopy(scenario)
     no_sensor.pose_sensor = None
     no_sensor.branches = no_sensor.branches[1:2]
-    with pytest.raises(ScenarioError, match=r"branches\[0\]\.controller\.filter zoh"):
+    with pytest.raises(ConfigError, match=r"branches\[0\]\.controller\.filter zoh"):
         validate(no_sensor)
-    with pytest.raises(ScenarioError, match="filter zoh samples the pose measurements"):
+    with pytest.raises(ConfigError, match="filter zoh samples the pose measurements"):
         TruthFlightComputer(_controller(filter="zoh"), BODY, initial_pose_error=ONE)

@@ -7,7 +7,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from dqdrake.algebra import euler321_to_quat, quat_mul, quat_to_rotation, skew
-from dqdrake.estimation.cm_offset import (
+from dqdrake.platform.balancing.cm_offset import (
     OffsetNormalEquations,
     estimate_offset,
     modulating_weights,

@@ -19,9 +19,10 @@ from dqdrake.algebra import (
     dq_normalize,
     dq_translation_in_parent,
 )
+from dqdrake.config import ConfigError
 from dqdrake.estimation import DqMekfEstimate, DqUkf, UnscentedTransform
-from dqdrake.kinds.filter_bench.metrics import diagonal_nees, nees
-from dqdrake.scenario import ScenarioError, load_scenario, parse_scenario, simulate
+from dqdrake.filter_bench.scenario.metrics import diagonal_nees, nees
+from dqdrake.scenario import load_scenario, parse_scenario, simulate
 
 RNG = np.random.default_rng(7)
 Q_HAT = dq_from_pose(
@@ -367,11 +368,11 @@ def test_system_steps_equal_the_core_functions():
 
 def test_unscented_parameters_belong_to_the_ukf_only():
     text = open("scenarios/filter_bench_case1_10hz_ukf.yaml").read()
-    with pytest.raises(ScenarioError, match="takes no alpha"):
+    with pytest.raises(ConfigError, match="takes no alpha"):
         parse_scenario(text.replace("kind: dq_mekf\n", "kind: dq_mekf\n    alpha: 0.5\n", 1))
-    with pytest.raises(ScenarioError, match="kappa must be greater than -12"):
+    with pytest.raises(ConfigError, match="kappa must be greater than -12"):
         parse_scenario(text.replace("kind: dq_ukf\n", "kind: dq_ukf\n    kappa: -12\n", 1))
-    with pytest.raises(ScenarioError, match="alpha must be positive"):
+    with pytest.raises(ConfigError, match="alpha must be positive"):
         parse_scenario(text.replace("kind: dq_ukf\n", "kind: dq_ukf\n    alpha: 0\n", 1))
 
 

@@ -8,6 +8,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from dqdrake.algebra import DualQuaternion, Quaternion, dq_mul, quat_to_rotation
+from dqdrake.config import ConfigError
 from dqdrake.control import DualVelocityReference
 from dqdrake.control.reference import SinusoidalReference
 from dqdrake.dynamics import error_dual_quaternion, relative_dual_velocity
@@ -20,7 +21,6 @@ from dqdrake.orbit import (
     RigidBody,
     TargetReference,
 )
-from dqdrake.scenario import ScenarioError
 from dqdrake.sensors.pose_sensor import PoseSensorConfig
 
 BODY = RigidBody(mass=2.0, inertia=np.array([1.0, 0.63, 0.85]))
@@ -155,7 +155,7 @@ def test_the_station_exports_the_environment_acting_on_the_chaser():
     ],
 )
 def test_a_configuration_contradicting_the_initial_state_is_refused(make, message):
-    with pytest.raises(ScenarioError, match=message):
+    with pytest.raises(ConfigError, match=message):
         make()
 
 

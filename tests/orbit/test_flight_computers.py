@@ -11,14 +11,16 @@ from dqdrake.control import DualVelocityReference
 from dqdrake.control.reference import SinusoidalReference
 from dqdrake.control.velocity_feedback import VelocityFeedback
 from dqdrake.control.velocity_free import VelocityFree
-from dqdrake.flight import (
+from dqdrake.orbit import (
+    ChaserStation,
     DqMekfEstimator,
     DqMekfFlightComputer,
     HeldPoseFlightComputer,
+    RelativeInitialState,
+    RigidBody,
     TruthFlightComputer,
     connect_chaser_loop,
 )
-from dqdrake.orbit import ChaserStation, RelativeInitialState, RigidBody
 from dqdrake.sensors.pose_sensor import PoseSensorConfig
 
 BODY = RigidBody(mass=1.0, inertia=np.array([1.0, 0.63, 0.85]))

@@ -12,6 +12,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Sine
 
+from dqdrake.config import ConfigError
 from dqdrake.platform import (
     FloorConfig,
     PlatformInitialState,
@@ -21,8 +22,8 @@ from dqdrake.platform import (
     ValveFault,
     wheel_over_speed,
 )
-from dqdrake.platform.actuators import floor_force_I, floor_map, floor_slope
-from dqdrake.scenario import ScenarioError, load_scenario, parse_scenario
+from dqdrake.platform.floor import floor_force_I, floor_map, floor_slope
+from dqdrake.scenario import load_scenario, parse_scenario
 from dqdrake.units import RPM
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
@@ -341,10 +342,10 @@ def test_a_bad_height_map_is_refused_naming_the_field(change, message):
 
 def test_a_scenario_with_a_bad_height_map_is_refused():
     text = (SCENARIOS / "platform_5dof_thrusters_floor_map.yaml").read_text()
-    with pytest.raises(ScenarioError, match=r"floor\.map_x must be finite and strictly"):
+    with pytest.raises(ConfigError, match=r"floor\.map_x must be finite and strictly"):
         parse_scenario(text.replace("map_x: [0.5, 3.5]", "map_x: [3.5, 0.5]"))
     # The old slope corner values are no longer a key.
-    with pytest.raises(ScenarioError, match=r"unknown key 'floor\.map_f_x'"):
+    with pytest.raises(ConfigError, match=r"unknown key 'floor\.map_f_x'"):
         parse_scenario(text.replace("map_z:", "map_f_x:"))
 
 
@@ -430,7 +431,7 @@ def test_valve_step_is_the_exact_lag_over_a_step_with_an_edge_inside():
 def test_pwm_through_the_discrete_valves_delivers_the_commanded_impulse():
     # PWM in step mode -> the 1 ms platform: over whole carrier periods, in periodic steady
     # state, the mean thrust equals 1.1 x the commanded thrust (the lag has unit DC gain).
-    from dqdrake.allocation.pwm import PwmSchmitt
+    from dqdrake.platform.allocation.pwm import PwmSchmitt
 
     p = PlatformParameters(g=0.0)
     builder = DiagramBuilder()

@@ -8,7 +8,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink
 
 from dqdrake.platform import PlatformInitialState, PlatformParameters, PlatformStation
-from dqdrake.platform.plant import make_platform_plant
+from dqdrake.platform.multibody import make_platform_plant
 
 UPPER = ["upper_stage", *(f"{kind}_{i}" for kind in ("gimbal", "wheel") for i in range(1, 5))]
 CR = np.array([0.0, 0.0, -1.2])

@@ -5,7 +5,13 @@ import numpy as np
 import pytest
 
 from dqdrake.algebra import quat_mul
-from dqdrake.flight.balancing import _AT, _SIZE, PERIOD, BalancingProcedure, MassBalancer
+from dqdrake.platform.balancing.procedure import (
+    _AT,
+    _SIZE,
+    PERIOD,
+    BalancingProcedure,
+    MassBalancer,
+)
 from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.units import DEG
 

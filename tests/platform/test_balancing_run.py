@@ -7,8 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dqdrake.kinds.balancing.outputs import balancing_report
-from dqdrake.scenario import ScenarioError, load_scenario, simulate
+from dqdrake.config import ConfigError
+from dqdrake.platform.balancing.scenario.outputs import balancing_report
+from dqdrake.scenario import load_scenario, simulate
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 AXES = ("x", "y", "z")
@@ -63,7 +64,7 @@ def test_bad_fields_are_named(tmp_path, change, message):
     assert change[0] in text
     path = tmp_path / "bad.yaml"
     path.write_text(text.replace(change[0], change[1]))
-    with pytest.raises(ScenarioError, match=message):
+    with pytest.raises(ConfigError, match=message):
         load_scenario(path)
 
 

@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 from dqdrake.algebra import quat_to_rotation
-from dqdrake.platform.actuators import floor_force_I
-from dqdrake.scenario import ScenarioError, load_scenario, simulate
-from dqdrake.scenario.kinds import kind_of
+from dqdrake.config import ConfigError
+from dqdrake.platform.floor import floor_force_I
+from dqdrake.scenario import load_scenario, simulate
+from dqdrake.scenario.registry import kind_of
 
 ROOT = Path(__file__).parents[2]
 BASE = load_scenario(ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml")
@@ -41,5 +42,5 @@ def test_on_a_constant_slope_f_d_hat_converges_to_the_slope_force_over_the_thrus
 def test_the_disturbance_gains_must_be_positive():
     s = copy.deepcopy(BASE)
     s.controller = dc.replace(s.controller, adapt_disturbance=True, K_f=0.0)
-    with pytest.raises(ScenarioError, match=r"controller\.K_f"):
+    with pytest.raises(ConfigError, match=r"controller\.K_f"):
         kind_of(s).validate(s)

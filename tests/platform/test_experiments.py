@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 
 from dqdrake.algebra import euler321_to_quat
-from dqdrake.allocation import ThrusterAllocation
-from dqdrake.flight import DqMekfImuEstimator
-from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
-from dqdrake.scenario.kinds import kind_of
+from dqdrake.config import ConfigError
+from dqdrake.platform import DqMekfImuEstimator
+from dqdrake.platform.allocation import ThrusterAllocation
+from dqdrake.scenario import build_diagram, load_scenario, parse_scenario, simulate
+from dqdrake.scenario.registry import kind_of
 
 ROOT = Path(__file__).parents[2]
 
@@ -90,7 +91,7 @@ def test_the_scenarios_carry_the_seeds_numbers():
 def test_bad_fields_are_named(old, new, message):
     text = (ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml").read_text()
     assert old in text
-    with pytest.raises(ScenarioError, match=message):
+    with pytest.raises(ConfigError, match=message):
         parse_scenario(text.replace(old, new))
 
 
@@ -100,7 +101,7 @@ def test_a_compensation_rate_the_shaper_would_drop_or_clip_is_refused(rate):
     text = (ROOT / "scenarios" / name).read_text()
     old = "deadzone_compensation_deg_s: 4.0"
     assert old in text
-    with pytest.raises(ScenarioError, match=r"deadzone_compensation_deg_s must be 0 \(off\) or"):
+    with pytest.raises(ConfigError, match=r"deadzone_compensation_deg_s must be 0 \(off\) or"):
         parse_scenario(text.replace(old, f"deadzone_compensation_deg_s: {rate}"))
 
 
@@ -335,7 +336,7 @@ def test_a_wheel_at_its_speed_limit_ends_the_run_at_once():
 
 
 def test_the_stop_condition_reads_the_wheel_speeds_and_the_lp_status():
-    from dqdrake.kinds.platform.build import stop_condition
+    from dqdrake.platform.scenario.build import stop_condition
 
     s = copy.deepcopy(FIVE_DOF)
     s.actuators.policy = "stop"

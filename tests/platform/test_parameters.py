@@ -60,7 +60,7 @@ def test_bad_parameters_are_named(field, value, message):
 def test_parameters_load_from_scenario_yaml_with_overrides():
     from pydrake.common.yaml import yaml_load_typed
 
-    from dqdrake.platform.plant import make_platform_plant
+    from dqdrake.platform.multibody import make_platform_plant
 
     text = "m_s: 130.0\nvscmg_radius: 0.25\nT_max: [3, 1, 3, 5, 1, 4.5, 2, 1, 3, 3, 1, 5]\n"
     p = validate_parameters(yaml_load_typed(schema=PlatformParameters, data=text))

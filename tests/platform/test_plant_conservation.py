@@ -9,8 +9,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Sine
 
+from dqdrake.platform.multibody import CR_AT_REST, make_platform_plant
 from dqdrake.platform.parameters import PlatformParameters, vscmg_axes_at
-from dqdrake.platform.plant import CR_AT_REST, make_platform_plant
 
 PARAMS = PlatformParameters(g=0.0)
 ACCURACY = 1e-9  # measured: 8e-10 (3dof), 1e-14 and 6e-10 (5dof) relative drift over 100 s
@@ -121,7 +121,7 @@ def test_the_shipped_vscmg_plant_step_holds_the_clusters_momentum():
 
     from dqdrake.platform import PlatformInitialState, PlatformPlant
     from dqdrake.scenario import load_scenario
-    from dqdrake.scenario.simulation import simulator_config
+    from dqdrake.scenario.simulation_config import simulator_config
     from dqdrake.systems import ConstantSource
 
     root = Path(__file__).parents[2]

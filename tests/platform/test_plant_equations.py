@@ -20,8 +20,8 @@ from seed_equations import (
     two_plus_one_residual,
 )
 
+from dqdrake.platform.multibody import N_VSCMG, make_platform_plant
 from dqdrake.platform.parameters import PlatformParameters, vscmg_axes_at
-from dqdrake.platform.plant import N_VSCMG, make_platform_plant
 
 PARAMS = PlatformParameters()
 N_STATES = 100

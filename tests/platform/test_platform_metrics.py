@@ -13,7 +13,11 @@ from dqdrake.algebra import (
     quat_mul,
     quat_to_rotation,
 )
-from dqdrake.kinds.platform.metrics import after_transient_mask, platform_metrics, tracking_errors
+from dqdrake.platform.scenario.metrics import (
+    after_transient_mask,
+    platform_metrics,
+    tracking_errors,
+)
 from dqdrake.units import RPM
 
 DT = 0.5

@@ -16,8 +16,8 @@ from dqdrake.platform import (
     PlatformStation,
     make_platform_plant,
 )
+from dqdrake.platform.sensors import steady_state
 from dqdrake.platform.station import SENSOR_PORTS
-from dqdrake.sensors.platform_sensors import steady_state
 from dqdrake.sensors.sampling import sample_count
 from dqdrake.units import DEG, RPM
 

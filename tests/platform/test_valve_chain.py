@@ -16,9 +16,9 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
-from dqdrake.allocation.pwm import PwmSchmitt
 from dqdrake.platform import PlatformParameters, PlatformPlant, ValveFault
 from dqdrake.platform.actuators import thruster_wrench_matrix
+from dqdrake.platform.allocation.pwm import PwmSchmitt
 from tests.platform.valve_chain_reference import ValveFaults, ValveLag
 
 P = PlatformParameters(g=0.0)

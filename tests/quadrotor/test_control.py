@@ -10,8 +10,12 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from dqdrake.algebra import quat_exp, quat_mul, quat_to_rotation
-from dqdrake.kinds.quadrotor.metrics import axis_deviation, eigenaxis_errors, total_rotation_angle
-from dqdrake.quadrotor import control
+from dqdrake.quadrotor import control_law as control
+from dqdrake.quadrotor.scenario.metrics import (
+    axis_deviation,
+    eigenaxis_errors,
+    total_rotation_angle,
+)
 
 E_Z = np.array([0.0, 0.0, 1.0])
 vectors = st.tuples(*[st.floats(-5.0, 5.0)] * 3).map(np.array)

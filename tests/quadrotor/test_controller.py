@@ -9,9 +9,9 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from dqdrake.flight.quadrotor import QuadrotorFlightComputer, add_wrench_to_duty
-from dqdrake.quadrotor import control
+from dqdrake.quadrotor import control_law as control
 from dqdrake.quadrotor.controller import AttitudePositionControl, ControlLaw
+from dqdrake.quadrotor.flight_computer import QuadrotorFlightComputer, add_wrench_to_duty
 from dqdrake.quadrotor.motor import duty_for_thrust
 from dqdrake.quadrotor.parameters import QuadrotorParameters
 from dqdrake.quadrotor.station import QuadrotorStation

@@ -7,7 +7,7 @@ import pytest
 
 from dqdrake.algebra import quat_to_rotation
 from dqdrake.quadrotor import motor
-from dqdrake.quadrotor.control import rotor_angular_momentum
+from dqdrake.quadrotor.control_law import rotor_angular_momentum
 from dqdrake.quadrotor.mixing import mixing_matrix
 from dqdrake.quadrotor.parameters import SPIN_DIRECTIONS, QuadrotorParameters
 from dqdrake.quadrotor.station import QuadrotorInitialState, QuadrotorStation

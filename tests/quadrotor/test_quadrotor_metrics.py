@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from dqdrake.algebra import quat_conj, quat_exp, quat_mul
-from dqdrake.kinds.quadrotor.metrics import (
+from dqdrake.quadrotor.scenario.metrics import (
     axis_deviation,
     eigenaxis_errors,
     first_time_below,
@@ -19,7 +19,7 @@ from dqdrake.kinds.quadrotor.metrics import (
     settling_time,
     total_rotation_angle,
 )
-from dqdrake.kinds.quadrotor.schema import (
+from dqdrake.quadrotor.scenario.schema import (
     AccelerationTarget,
     PositionStep,
     PositionSteps,

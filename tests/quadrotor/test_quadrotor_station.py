@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
+from dqdrake.config import ConfigError
 from dqdrake.quadrotor import QuadrotorInitialState, QuadrotorParameters, QuadrotorStation
-from dqdrake.scenario import ScenarioError, build_diagram, load_scenario
+from dqdrake.scenario import build_diagram, load_scenario
 from dqdrake.scenario.loading import parse_scenario
 from dqdrake.systems import collect_logs
 
@@ -94,7 +95,7 @@ def test_scenario_rotor_speeds_are_checked_against_the_vehicle():
     text = HOVER.read_text().replace(
         "  v_BI_I: [0.0, 0.0, 0.0]\n", "  v_BI_I: [0.0, 0.0, 0.0]\n  rotor_speed: [1, 2, 3, 1101]\n"
     )
-    with pytest.raises(ScenarioError, match=r"^x: initial_state.rotor_speed must be 4 speeds"):
+    with pytest.raises(ConfigError, match=r"^x: initial_state.rotor_speed must be 4 speeds"):
         parse_scenario(text, source="x")
 
 

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from dqdrake.cli import main
-from dqdrake.scenario import ScenarioError, load_scenario, simulate
+from dqdrake.config import ConfigError
+from dqdrake.scenario import load_scenario, simulate
 from dqdrake.scenario.loading import parse_scenario
 
 ROOT = Path(__file__).parents[2]
@@ -77,7 +78,7 @@ def test_shipped_scenarios_load():
 def test_bad_fields_are_named(old, new, message):
     text = HOVER.read_text()
     assert old in text
-    with pytest.raises(ScenarioError, match="^bad.yaml: " + _escape(message)):
+    with pytest.raises(ConfigError, match="^bad.yaml: " + _escape(message)):
         parse_scenario(text.replace(old, new, 1), source="bad.yaml")
 
 
@@ -89,11 +90,9 @@ def _escape(text):
 
 def test_comparison_names_must_be_distinct_identifiers():
     text = REORIENTATION.read_text()
-    with pytest.raises(ScenarioError, match=r"controllers\[1\].name 'eigenaxis' is used twice"):
+    with pytest.raises(ConfigError, match=r"controllers\[1\].name 'eigenaxis' is used twice"):
         parse_scenario(text.replace("name: euler", "name: eigenaxis"), source="x")
-    with pytest.raises(
-        ScenarioError, match=r"controllers\[1\].name must be a non-empty identifier"
-    ):
+    with pytest.raises(ConfigError, match=r"controllers\[1\].name must be a non-empty identifier"):
         parse_scenario(text.replace("name: euler", 'name: ""'), source="x")
 
 

@@ -12,7 +12,7 @@ from dqdrake.algebra import dq_from_pose, euler321_to_quat
 from dqdrake.analysis.identification import min_singular_value
 from dqdrake.control.inertia_free_tracker import InertiaFree
 from dqdrake.control.velocity_feedback import VelocityFeedback
-from dqdrake.kinds.closed_loop.metrics import (
+from dqdrake.orbit.scenario.metrics import (
     IDENTIFIED_THRESHOLD,
     closed_loop_metrics,
     identification_metrics,

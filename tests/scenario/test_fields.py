@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dqdrake.scenario.fields import ScenarioError, unit_quaternion
+from dqdrake.config import ConfigError, unit_quaternion
 
 near_unit = (
     st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4)
@@ -26,7 +26,7 @@ def test_unit_quaternion_is_idempotent(q):
 
 
 def test_unit_quaternion_refuses_a_norm_off_by_more_than_the_tolerance():
-    with pytest.raises(ScenarioError, match=r"initial_state.q_BD must be a unit quaternion"):
+    with pytest.raises(ConfigError, match=r"initial_state.q_BD must be a unit quaternion"):
         unit_quaternion([1.0, 0.0, 0.0, 0.02], "initial_state.q_BD")
-    with pytest.raises(ScenarioError, match=r"must be a list of 4 numbers"):
+    with pytest.raises(ConfigError, match=r"must be a list of 4 numbers"):
         unit_quaternion([1.0, 0.0, 0.0], "q")

@@ -8,8 +8,9 @@ import pytest
 from consistency_bar import consistency, passes
 
 from dqdrake.analysis.estimation_metrics import POSE_COVARIANCE_ENTRIES, update_rows
-from dqdrake.kinds.filter_bench import FilterBench
-from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
+from dqdrake.config import ConfigError
+from dqdrake.filter_bench.scenario import FilterBench
+from dqdrake.scenario import build_diagram, load_scenario, parse_scenario, simulate
 
 CASE_1 = {
     rate: load_scenario(f"scenarios/filter_bench_case1_{rate}.yaml") for rate in ("10hz", "0p5hz")
@@ -85,14 +86,14 @@ def test_bad_bench_fields_are_named(edit, message):
             continue
         skipping = False
         lines.append(line)
-    with pytest.raises(ScenarioError, match=message):
+    with pytest.raises(ConfigError, match=message):
         parse_scenario("\n".join(lines))
 
 
 def test_imu_filter_needs_the_imu():
     bench = copy.deepcopy(load_scenario("scenarios/filter_bench_case2_imu.yaml"))
     bench.imu = None
-    with pytest.raises(ScenarioError, match="needs the bench's imu"):
+    with pytest.raises(ConfigError, match="needs the bench's imu"):
         build_diagram(bench)
 
 

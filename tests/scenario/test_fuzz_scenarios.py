@@ -1,6 +1,6 @@
 """Fuzzing the shipped scenario files: random mutations (a number made NaN, infinite, huge,
 negative, zero or a string; a key dropped, duplicated or misspelled) never give a traceback
-or a hang. Each mutant is refused with a one-line ScenarioError, or it runs (shortened) to
+or a hang. Each mutant is refused with a one-line ConfigError, or it runs (shortened) to
 completion or to a stop with a reason."""
 
 import dataclasses as dc
@@ -13,7 +13,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dqdrake.scenario import ScenarioError, parse_scenario, simulate
+from dqdrake.config import ConfigError
+from dqdrake.scenario import parse_scenario, simulate
 from dqdrake.scenario.yaml_text import Tagged, load_yaml
 
 SCENARIOS = sorted((Path(__file__).parents[2] / "scenarios").glob("*.yaml"))
@@ -107,7 +108,7 @@ def test_mutated_scenario_is_a_named_error_or_a_clean_run(path):
         with _no_hang(HANG_SECONDS, what):
             try:
                 scenario = parse_scenario(text, source=path.name)
-            except ScenarioError as error:
+            except ConfigError as error:
                 message = str(error)
                 assert message.startswith(f"{path.name}: ") and "\n" not in message, what
                 assert "Traceback" not in message, what

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dqdrake.kinds.closed_loop.metrics import INERTIA_NAMES
+from dqdrake.orbit.scenario.metrics import INERTIA_NAMES
 from dqdrake.scenario import load_scenario, simulate
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"

@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dqdrake.scenario import ScenarioError, load_scenario, parse_scenario
+from dqdrake.config import ConfigError
+from dqdrake.scenario import load_scenario, parse_scenario
 from dqdrake.scenario.yaml_text import Tagged, load_yaml
 
 SCENARIOS = sorted((Path(__file__).parents[2] / "scenarios").glob("*.yaml"))
@@ -44,7 +45,7 @@ def test_velocity_free_controller_is_a_tagged_union():
 
 
 def _error(text: str) -> str:
-    with pytest.raises(ScenarioError) as info:
+    with pytest.raises(ConfigError) as info:
         parse_scenario(text, source="test.yaml")
     message = str(info.value)
     assert message.startswith("test.yaml: ")
@@ -99,7 +100,7 @@ def test_missing_section():
 
 
 def test_missing_file():
-    with pytest.raises(ScenarioError, match="no scenario file"):
+    with pytest.raises(ConfigError, match="no scenario file"):
         load_scenario("does/not/exist.yaml")
 
 
@@ -138,7 +139,7 @@ def test_scenario_accepts_exponent_numbers():
 
 def test_duplicate_key_names_the_key_and_both_lines():
     message = _error(BASE.replace("  kp: 0.2", "  kp: 0.2\n  kp: 0.3"))
-    assert "duplicate key 'kp'" in message and "first at line 26" in message
+    assert "duplicate key 'kp'" in message and "first at line 27" in message
 
 
 @pytest.mark.parametrize("value", [".nan", ".inf", "-.inf"])

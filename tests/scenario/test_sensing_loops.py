@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from dqdrake.algebra import dq_translation_in_body
-from dqdrake.kinds.closed_loop import validate
-from dqdrake.scenario import ScenarioError, build_diagram, load_scenario, parse_scenario, simulate
+from dqdrake.config import ConfigError
+from dqdrake.orbit.scenario import validate
+from dqdrake.scenario import build_diagram, load_scenario, parse_scenario, simulate
 
 PATH = "scenarios/orbit_velocity_free_vs_dq_mekf.yaml"
 SCENARIO = load_scenario(PATH)
@@ -52,7 +53,7 @@ def test_both_branches_are_wired_with_their_own_sensing():
 def test_bad_sensing_fields_are_named(edit, message):
     scenario = copy.deepcopy(SCENARIO)
     edit(scenario)
-    with pytest.raises(ScenarioError, match=message):
+    with pytest.raises(ConfigError, match=message):
         validate(scenario)
 
 

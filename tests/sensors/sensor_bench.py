@@ -21,8 +21,9 @@ from pydrake.systems.primitives import Integrator, LogVectorOutput, ZeroOrderHol
 
 from dqdrake.algebra import dq_from_pose, quat_exp
 from dqdrake.estimation import ImuModel
-from dqdrake.sensors import PoseSensor, RigidBodyImu, rate_gyros, vicon, vision
-from dqdrake.sensors.platform_sensors import ImuConfig, ImuSamples, ViconConfig, VisionConfig
+from dqdrake.platform import rate_gyros, vicon, vision
+from dqdrake.platform.sensors import ImuConfig, ImuSamples, ViconConfig, VisionConfig
+from dqdrake.sensors import PoseSensor, RigidBodyImu
 
 INPUT_PERIOD = 0.0025
 READ_PERIOD = 0.005

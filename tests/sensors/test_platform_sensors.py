@@ -9,7 +9,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Sine
 
 from dqdrake.algebra import dq_from_pose, quat_exp, quat_to_rotation
-from dqdrake.sensors import (
+from dqdrake.platform import (
     CrossbowImu,
     ImuConfig,
     butterworth,
@@ -19,7 +19,7 @@ from dqdrake.sensors import (
     vicon,
     vision,
 )
-from dqdrake.sensors.platform_sensors import ImuSamples, ViconConfig, VisionConfig
+from dqdrake.platform.sensors import ImuSamples, ViconConfig, VisionConfig
 from dqdrake.units import DEG, RPM
 
 N = 20000

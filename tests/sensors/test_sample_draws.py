@@ -15,8 +15,9 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Ze
 
 from dqdrake.algebra import dq_from_pose
 from dqdrake.estimation import ImuModel
-from dqdrake.sensors import RigidBodyImu, rate_gyros, vicon
-from dqdrake.sensors.platform_sensors import ViconConfig
+from dqdrake.platform import rate_gyros, vicon
+from dqdrake.platform.sensors import ViconConfig
+from dqdrake.sensors import RigidBodyImu
 from dqdrake.sensors.sampling import sample_count
 
 RECORDED = Path(__file__).parent / "data" / "sensor_outputs_5ddfc47.npz"

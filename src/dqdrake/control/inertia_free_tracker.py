@@ -11,6 +11,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
 from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
+from dqdrake.config import ConfigError, positive, vector
 from dqdrake.control.inertia_free import (
     EnvironmentModel,
     InertiaFreeGains,
@@ -20,7 +21,6 @@ from dqdrake.control.inertia_free import (
     mass_inertia_rate_from_floats,
     tracking_floats,
 )
-from dqdrake.scenario.fields import ScenarioError, positive, vector
 
 
 @dc.dataclass
@@ -74,12 +74,12 @@ def _gain_matrix(value, size: int, field: str) -> np.ndarray:
     if K.shape == (size,):
         K = np.diag(K)
     if K.shape != (size, size):
-        raise ScenarioError(
+        raise ConfigError(
             f"{field} must be {size} diagonal entries or a {size}x{size} matrix, "
             f"got shape {K.shape}"
         )
     if not np.allclose(K, K.T) or np.linalg.eigvalsh(K)[0] <= 0.0:
-        raise ScenarioError(f"{field} must be symmetric positive definite")
+        raise ConfigError(f"{field} must be symmetric positive definite")
     return K
 
 

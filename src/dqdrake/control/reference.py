@@ -15,8 +15,8 @@ from pydrake.systems.framework import BasicVector_, ContinuousStateIndex, LeafSy
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.algebra import dq_from_pose
+from dqdrake.config import ConfigError, unit_quaternion, vector
 from dqdrake.dynamics import pose_derivative
-from dqdrake.scenario.fields import ScenarioError, unit_quaternion, vector
 
 
 class DualVelocityProfile(Protocol):
@@ -103,7 +103,7 @@ def validate_sinusoidal_reference(
             setattr(r, field.name, vector(getattr(r, field.name), 3, f"{where}.{field.name}"))
     for field in ("omega_frequency_hz", "v_frequency_hz"):
         if np.any(getattr(r, field) < 0.0):
-            raise ScenarioError(f"{where}.{field} must be non-negative")
+            raise ConfigError(f"{where}.{field} must be non-negative")
     return r
 
 

@@ -12,6 +12,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.algebra import dq_to_six, dual_inertia_matrix, dual_vector_in_child, six_to_dq
+from dqdrake.config import positive
 from dqdrake.control.laws import (
     pose_error_feedback,
     tracking_feedforward_any_scalar,
@@ -22,7 +23,6 @@ from dqdrake.dynamics import (
     relative_dual_velocity,
     swap6,
 )
-from dqdrake.scenario.fields import positive
 
 
 @dc.dataclass

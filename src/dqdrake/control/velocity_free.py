@@ -37,6 +37,7 @@ from pydrake.systems.primitives import LinearSystem
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.algebra import dual_inertia_matrix
+from dqdrake.config import ConfigError, one_of, positive
 from dqdrake.control.laws import (
     velocity_free_dual_force,
     velocity_free_dual_force_any_scalar,
@@ -44,7 +45,6 @@ from dqdrake.control.laws import (
     zoh_velocity_free_filter_matrices,
 )
 from dqdrake.control.pose_error import PoseError
-from dqdrake.scenario.fields import ScenarioError, one_of, positive
 
 FILTER_INITIAL_STATES = ("zero", "pose_error")
 FILTERS = ("continuous", "zoh")
@@ -76,21 +76,21 @@ def _matrix(value, field: str) -> np.ndarray:
     try:
         K = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as error:
-        raise ScenarioError(f"{field} must be a number or an 8x8 matrix (8 rows of 8)") from error
+        raise ConfigError(f"{field} must be a number or an 8x8 matrix (8 rows of 8)") from error
     if K.shape != (8, 8):
-        raise ScenarioError(
+        raise ConfigError(
             f"{field} must be a number or an 8x8 matrix (8 rows of 8), got shape {K.shape}"
         )
     if not np.all(np.isfinite(K)):
-        raise ScenarioError(f"{field} must be finite")
+        raise ConfigError(f"{field} must be finite")
     if not np.array_equal(K, K.T):
         i, j = np.argwhere(K != K.T)[0]
-        raise ScenarioError(
+        raise ConfigError(
             f"{field} must be symmetric: [{i}][{j}] = {K[i, j]} but [{j}][{i}] = {K[j, i]}"
         )
     smallest = float(np.linalg.eigvalsh(K).min())
     if not smallest > 0.0:
-        raise ScenarioError(
+        raise ConfigError(
             f"{field} must be positive definite (Theorem 2), its smallest eigenvalue is "
             f"{smallest:.6g}"
         )
@@ -104,18 +104,18 @@ def _validated_kp(value, field: str) -> float | np.ndarray:
         return positive(value, field)
     K = _matrix(value, field)
     if np.any(K[:4, 4:] != 0.0):
-        raise ScenarioError(
+        raise ConfigError(
             f"{field} must not couple the real and dual parts (rows 0-3, columns 4-7 zero): "
             "Theorem 2 then guarantees q_BD -> +-1"
         )
     if np.any(K[0, 1:4] != 0.0):
-        raise ScenarioError(
+        raise ConfigError(
             f"{field} must not couple the real part's scalar and vector entries ([0][1..3] "
             "zero): Theorem 2 then guarantees q_BD -> +-1"
         )
     a, lambda_max = K[0, 0], float(np.linalg.eigvalsh(K[1:4, 1:4]).max())
     if not 2.0 * a >= lambda_max:
-        raise ScenarioError(
+        raise ConfigError(
             f"{field}[0][0] = {a} must be at least half the largest eigenvalue of "
             f"{field}[1..3][1..3] ({lambda_max:.6g}), else q_BD has other equilibria than +-1"
         )
@@ -365,7 +365,7 @@ class VelocityFreePoseTracker(Diagram):
             x_p_0 = initial_pose_error
         if config.filter == "zoh":
             if filter_period is None:
-                raise ScenarioError(
+                raise ConfigError(
                     "controller.filter zoh samples the pose measurements: it needs their "
                     "period (a pose_sensor)"
                 )

@@ -262,13 +262,14 @@ def nominal_scenario(campaign: Campaign):
 
 
 def _parse_nominal(campaign: Campaign):
-    from dqdrake.scenario import ScenarioError, parse_scenario
-    from dqdrake.scenario.kinds import kind_of
+    from dqdrake.config import ConfigError
+    from dqdrake.scenario import parse_scenario
+    from dqdrake.scenario.registry import kind_of
 
     where = _where(campaign)
     try:
         scenario = parse_scenario(campaign.scenario_text, campaign.scenario_path)
-    except ScenarioError as error:
+    except ConfigError as error:
         raise CampaignError(f"{where}: scenario: {error}") from None
     kind = kind_of(scenario)
     if campaign.overrides:
@@ -276,13 +277,13 @@ def _parse_nominal(campaign: Campaign):
             for path, value in campaign.overrides:
                 apply_override(scenario, path, value)
             kind.validate(scenario)
-        except (ScenarioError, DispersionError) as error:
+        except (ConfigError, DispersionError) as error:
             raise CampaignError(f"{where}: overrides: {error}") from None
     if campaign.duration is not None:
         scenario.simulation.duration = campaign.duration
         try:
             kind.validate(scenario)
-        except ScenarioError as error:
+        except ConfigError as error:
             raise CampaignError(f"{where}: duration {campaign.duration:g}: {error}") from None
     return scenario
 
@@ -292,8 +293,8 @@ def check_campaign(campaign: Campaign) -> None:
     (:func:`nominal_scenario`), then each dispersion entry alone at every value it can draw
     (:func:`~dqdrake.montecarlo.dispersion.support_values`) applied to it and validated, then
     all entries together (run 0's draws). The error names ``dispersions[j]`` and the value."""
-    from dqdrake.scenario import ScenarioError
-    from dqdrake.scenario.kinds import kind_of
+    from dqdrake.config import ConfigError
+    from dqdrake.scenario.registry import kind_of
 
     where = _where(campaign)
     nominal = nominal_scenario(campaign)
@@ -308,24 +309,24 @@ def check_campaign(campaign: Campaign) -> None:
             scenario = copy.deepcopy(nominal)
             try:
                 kind.validate(apply_values(scenario, values))
-            except (ScenarioError, DispersionError) as error:
+            except (ConfigError, DispersionError) as error:
                 raise CampaignError(f"{entry}, {drawn}: {error}") from None
     try:
         values = draw_dispersions(nominal, list(campaign.dispersions), campaign.base_seed, 0)
         kind.validate(apply_values(copy.deepcopy(nominal), values))
-    except (ScenarioError, DispersionError) as error:
+    except (ConfigError, DispersionError) as error:
         raise CampaignError(f"{where}: dispersions (run 0's draws together): {error}") from None
 
 
 def _read_yaml(path: Path):
     """The file's YAML as Drake reads it (YAML 1.2 numbers, ``!Tag`` mappings kept); a
     syntax error or a duplicate key names the file and the line."""
-    from dqdrake.scenario import ScenarioError
+    from dqdrake.config import ConfigError
     from dqdrake.scenario.yaml_text import load_yaml
 
     try:
         return load_yaml(path.read_text(), str(path))
-    except ScenarioError as error:
+    except ConfigError as error:
         raise CampaignError(str(error)) from None
 
 

@@ -34,7 +34,7 @@ def dispersed_scenario(campaign: Campaign, run: int):
     and its ``duration`` as ``simulation.duration``), the draws applied, the seed set, and
     validated again. The one way to get a run's scenario: ``simulate(scenario)`` gives the
     run's row, and ``dqdrake run`` on it the run's full outputs."""
-    from dqdrake.scenario.kinds import kind_of
+    from dqdrake.scenario.registry import kind_of
 
     scenario = nominal_scenario(campaign)
     values = draw_dispersions(scenario, list(campaign.dispersions), campaign.base_seed, run)
@@ -68,13 +68,14 @@ def nees_series(result, covariances: np.ndarray) -> dict:
 def run_one(campaign: Campaign, run: int) -> dict:
     """Runs ``run`` of ``campaign`` and returns its row (never raises for a run's own
     failure: an invalid dispersed scenario or an exception is a "failed" row)."""
-    from dqdrake.scenario import ScenarioError, simulate
+    from dqdrake.config import ConfigError
+    from dqdrake.scenario import simulate
 
     wall = time.perf_counter()
     row: dict = {"run": run, "seed": run_seed(campaign.base_seed, run)}
     try:
         scenario, values = dispersed_scenario(campaign, run)
-    except (ScenarioError, DispersionError, ValueError) as error:
+    except (ConfigError, DispersionError, ValueError) as error:
         row.update(status="failed", reason=f"invalid dispersed scenario: {error}")
         row.update(sim_time_s=0.0, wall_time_s=round(time.perf_counter() - wall, 3))
         row.update(dispersion={}, metrics={})

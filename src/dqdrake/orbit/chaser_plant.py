@@ -34,7 +34,7 @@ from dqdrake.algebra import (
     dq_translation_in_parent,
     quat_to_rotation,
 )
-from dqdrake.scenario.fields import ScenarioError, positive
+from dqdrake.config import ConfigError, positive
 from dqdrake.systems import set_initial_plant_state
 
 SCALARS = (float, AutoDiffXd)  # the scalar types of this module's systems
@@ -59,7 +59,7 @@ def validate_rigid_body(body: RigidBody, where: str = "body") -> RigidBody:
     try:
         body.inertia = check_mass_properties(body.mass, inertia, name=f"{where}.inertia")
     except ValueError as error:
-        raise ScenarioError(str(error)) from None
+        raise ConfigError(str(error)) from None
     return body
 
 

@@ -10,8 +10,8 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from dqdrake.algebra import dq_translation_in_parent, dual_inertia_matrix
+from dqdrake.config import vector
 from dqdrake.dynamics.environment import _environment_dual_force, disturbance
-from dqdrake.scenario.fields import vector
 
 
 @dc.dataclass

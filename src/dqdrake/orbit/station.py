@@ -13,6 +13,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, System
 from pydrake.systems.primitives import Adder
 
 from dqdrake.algebra import dq_from_pose, dq_mul, dq_translation_in_parent
+from dqdrake.config import UNIT_TOLERANCE, ConfigError, unit_quaternion, vector
 from dqdrake.control.pose_error import PoseError
 from dqdrake.dynamics import desired_velocity_in_body, error_dual_quaternion
 from dqdrake.dynamics.environment import R_EARTH
@@ -22,7 +23,6 @@ from dqdrake.orbit.environment_system import (
     OrbitalEnvironmentConfig,
     validate_environment,
 )
-from dqdrake.scenario.fields import UNIT_TOLERANCE, ScenarioError, unit_quaternion, vector
 from dqdrake.sensors.pose_sensor import PoseSensor, PoseSensorConfig, validate_pose_sensor
 
 POSE_SENSOR_STREAM = 0  # every branch of a scenario sees the same measurement noise
@@ -78,9 +78,9 @@ def _check_unit_pose(q: np.ndarray, what: str) -> None:
     real = float(np.linalg.norm(q[:4]))
     orthogonal = float(q[:4] @ q[4:]) / max(1.0, float(np.linalg.norm(q[4:])))
     if not (np.all(np.isfinite(q)) and abs(real - 1.0) <= UNIT_TOLERANCE):
-        raise ScenarioError(f"{what} must be a unit dual quaternion, got |q_r| = {real:.6g}")
+        raise ConfigError(f"{what} must be a unit dual quaternion, got |q_r| = {real:.6g}")
     if abs(orthogonal) > UNIT_TOLERANCE:
-        raise ScenarioError(f"{what} must be a unit dual quaternion, got q_r . q_d = {orthogonal}")
+        raise ConfigError(f"{what} must be a unit dual quaternion, got q_r . q_d = {orthogonal}")
 
 
 class ChaserStation(Diagram):
@@ -142,7 +142,7 @@ class ChaserStation(Diagram):
             r = float(np.linalg.norm(dq_translation_in_parent(q_BI_0)))
             gravitational = environment.gravity or environment.j2 or environment.gravity_gradient
             if gravitational and r <= R_EARTH:
-                raise ScenarioError(
+                raise ConfigError(
                     f"environment: the chaser starts {r:.6g} m from the Earth's centre, inside "
                     f"the Earth (R_E = {R_EARTH:.0f} m); the environment's gravity needs an "
                     "orbital reference"

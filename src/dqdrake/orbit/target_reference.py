@@ -22,6 +22,7 @@ from dqdrake.algebra import (
     quat_mul,
     six_to_dq,
 )
+from dqdrake.config import one_of, positive, unit_quaternion, vector
 from dqdrake.dynamics.environment import gravity_acceleration, j2_acceleration
 from dqdrake.orbit.elements import ORBITS
 from dqdrake.orbit.target_frame import (
@@ -33,7 +34,6 @@ from dqdrake.orbit.target_frame import (
     target_dual_velocity,
     target_frame_pose,
 )
-from dqdrake.scenario.fields import one_of, positive, unit_quaternion, vector
 
 Motion = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 

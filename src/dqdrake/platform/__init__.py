@@ -1,17 +1,53 @@
-"""The ASTROS 5-DOF air-bearing platform (seed §6.1-§6.2): its parameters, the MultibodyPlant
-in three configurations, the actuators around it, and the hardware station (plant, actuators,
-every sensor) an on-board computer (:mod:`dqdrake.flight`) drives."""
+"""The ASTROS 5-DOF air-bearing platform (seed Chapter 6): everything specific to it.
 
-from dqdrake.platform.actuators import FloorConfig, ServoGains, ValveFault
+The truth side: its parameters, the MultibodyPlant in three configurations, the actuators and
+the floor around it, its sensors, and the hardware station (plant, actuators, every sensor).
+The on-board side: navigation, the control law, the actuation (:mod:`~dqdrake.platform.allocation`:
+VSCMG steering, thruster LP, PWM/Schmitt, plume keep-out) and the flight computer that wires
+them. Its references, the mass-balancing procedure (:mod:`~dqdrake.platform.balancing`) and
+its scenario kinds (:mod:`~dqdrake.platform.scenario`, ``kind: platform``; ``kind: balancing``).
+"""
+
+from dqdrake.platform.actuation import ThrusterActuation, VscmgActuation
+from dqdrake.platform.actuators import ServoGains, ValveFault
+from dqdrake.platform.control_interface import AllocationCommand, PlanarPoseEstimate, WheelSpinUp
+from dqdrake.platform.control_law import PlatformControlLaw, PlatformController
+from dqdrake.platform.euler_reference import EulerAttitudeReference, EulerSinusoid
+from dqdrake.platform.flight_computer import PlatformFlightComputer, connect_platform_loop
+from dqdrake.platform.floor import FloorConfig
 from dqdrake.platform.initial_state import PlatformInitialState, check_initial_state
+from dqdrake.platform.multibody import CONFIGURATIONS, N_VSCMG, PlatformModel, make_platform_plant
+from dqdrake.platform.navigation import (
+    DqMekfImuEstimator,
+    ImuDirect,
+    PlatformNavigation,
+    QMekfEstimator,
+)
+from dqdrake.platform.on_board import CONTROL_PERIOD, connect_by_name
 from dqdrake.platform.parameters import PlatformParameters, validate_parameters
-from dqdrake.platform.plant import CONFIGURATIONS, N_VSCMG, PlatformModel, make_platform_plant
-from dqdrake.platform.platform_system import (
+from dqdrake.platform.plant import (
     INTEGRATIONS,
     PlatformKinematics,
     PlatformPlant,
     add_platform_visualizer,
     wheel_over_speed,
+)
+from dqdrake.platform.reference import (
+    EulerSinusoidReference,
+    FivePhasePoseReference,
+    PlatformReference,
+    SteppedAttitude,
+)
+from dqdrake.platform.sensors import (
+    BiasedSensor,
+    CrossbowImu,
+    ImuConfig,
+    butterworth,
+    gimbal_encoders,
+    hall_sensors,
+    rate_gyros,
+    vicon,
+    vision,
 )
 from dqdrake.platform.station import (
     PlatformSensorsConfig,
@@ -22,23 +58,53 @@ from dqdrake.platform.station import (
 
 __all__ = [
     "CONFIGURATIONS",
+    "CONTROL_PERIOD",
     "INTEGRATIONS",
     "N_VSCMG",
+    "AllocationCommand",
+    "BiasedSensor",
+    "CrossbowImu",
+    "DqMekfImuEstimator",
+    "EulerAttitudeReference",
+    "EulerSinusoid",
+    "EulerSinusoidReference",
+    "FivePhasePoseReference",
     "FloorConfig",
+    "ImuConfig",
+    "ImuDirect",
+    "PlanarPoseEstimate",
+    "PlatformControlLaw",
+    "PlatformController",
+    "PlatformFlightComputer",
     "PlatformInitialState",
     "PlatformKinematics",
     "PlatformModel",
+    "PlatformNavigation",
     "PlatformParameters",
     "PlatformPlant",
+    "PlatformReference",
     "PlatformSensorsConfig",
     "PlatformStation",
+    "QMekfEstimator",
     "RelativePose",
     "ServoGains",
+    "SteppedAttitude",
+    "ThrusterActuation",
     "ValveFault",
+    "VscmgActuation",
+    "WheelSpinUp",
     "add_platform_visualizer",
+    "butterworth",
     "check_initial_state",
+    "connect_by_name",
+    "connect_platform_loop",
     "connect_unused_commands",
+    "gimbal_encoders",
+    "hall_sensors",
     "make_platform_plant",
+    "rate_gyros",
     "validate_parameters",
+    "vicon",
+    "vision",
     "wheel_over_speed",
 ]

@@ -12,7 +12,7 @@ import dataclasses as dc
 import numpy as np
 
 from dqdrake.algebra import euler321_to_quat, quat_to_rotation
-from dqdrake.platform.plant import CR_AT_REST, N_VSCMG, PlatformModel
+from dqdrake.platform.multibody import CR_AT_REST, N_VSCMG, PlatformModel
 from dqdrake.units import DEG, RPM
 
 

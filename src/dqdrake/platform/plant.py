@@ -1,259 +1,387 @@
-"""The ASTROS platform as a MultibodyPlant (seed §6.1): lower stage on a frictionless floor,
-upper stage on the hemispherical air bearing at CR, four VSCMGs (gimbal + wheel) on the upper
-stage.
-
-Bodies ``lower_stage``, ``upper_stage`` (the bus, frame S at CR), ``gimbal_i`` (frame Gi at the
-unit's centre of mass) and ``wheel_i`` (frame Wi, same origin); joints ``floor`` (planar, in the
-horizontal plane through CR), ``air_bearing`` (ball at CR), ``gimbal_i_joint`` (revolute about
-I_Gi), ``wheel_i_joint`` (revolute about J_Gi), each revolute joint with an actuator of the same
-name. With ``balance_mass`` > 0, also ``balance_mass_x|y|z`` (point masses) on
-``balance_x|y|z_joint`` (prismatic along I_S, J_S, K_S from their home positions, each with an
-actuator). Configurations:
-
-- ``3dof``: the lower stage welded to the world (attitude only, §6.1.6);
-- ``5dof``: planar floor joint + ball (§6.1.7);
-- ``2+1dof``: planar floor joint, the upper stage welded to the lower stage (§6.1.8).
-
-Drake's world frame is I (K_I down): gravity is [0, 0, +g].
-"""
+"""The ASTROS platform with its actuators as one Diagram starting at an initial state, and
+the kinematics of its plant state in the seed's variables."""
 
 from __future__ import annotations
 
 import dataclasses as dc
 
 import numpy as np
-from pydrake.geometry import Box, Cylinder, Sphere
-from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
-from pydrake.multibody.tree import (
-    BallRpyJoint,
-    FixedOffsetFrame,
-    PlanarJoint,
-    PrismaticJoint,
-    RevoluteJoint,
-    RigidBody,
-    RotationalInertia,
-    SpatialInertia,
-    WeldJoint,
+from pydrake.common.value import Value
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem, ValueProducer
+from pydrake.systems.primitives import (
+    Adder,
+    FirstOrderLowPassFilter,
+    Gain,
+    MatrixGain,
+    Multiplexer,
 )
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.sensors import Accelerometer, Gyroscope
 
-from dqdrake.platform.parameters import (
-    BALANCE_MASS_RADIUS,
-    PlatformParameters,
-    validate_parameters,
+from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_to_rotation, rotation_to_quat
+from dqdrake.platform.actuators import (
+    ServoGains,
+    ValveFault,
+    ValveFaults,
+    ValveStepInputs,
+    VscmgCommandShaper,
+    add_balance_drive,
+    make_held_valve_lag,
+    make_thruster_forces,
+    make_valve_faults,
+    make_valve_lag,
+    make_vscmg_servo,
+    thruster_wrench_matrix,
 )
+from dqdrake.platform.floor import FloorConfig, FloorSlope
+from dqdrake.platform.initial_state import (
+    PlatformInitialState,
+    check_initial_state,
+    initial_plant_state,
+    servo_reference,
+)
+from dqdrake.platform.multibody import N_VSCMG, PlatformModel, make_platform_plant
+from dqdrake.platform.parameters import PlatformParameters
+from dqdrake.systems import set_initial_plant_state
+from dqdrake.units import RPM
 
-CONFIGURATIONS = ("3dof", "5dof", "2+1dof")
-N_VSCMG = 4
-CR_AT_REST = (0.0, 0.0, -1.2)  # r^I_CR/OI of the platform at rest [m] (K_I down: 1.2 m up)
-BALANCE_AXES = ("x", "y", "z")
-
-
-@dc.dataclass(frozen=True)
-class PlatformModel:
-    """Handles on a finalized platform plant."""
-
-    plant: MultibodyPlant
-    configuration: str
-    parameters: PlatformParameters
-    lower_stage: RigidBody
-    upper_stage: RigidBody
-    gimbals: tuple
-    wheels: tuple
-    gimbal_joints: tuple
-    wheel_joints: tuple
-    balance_joints: tuple = ()
-
-    @property
-    def has_ball(self) -> bool:
-        return self.configuration in ("3dof", "5dof")
-
-    @property
-    def has_floor(self) -> bool:
-        return self.configuration in ("5dof", "2+1dof")
-
-    def gimbal_velocity_indices(self) -> list[int]:
-        return [j.velocity_start() for j in self.gimbal_joints]
-
-    def wheel_velocity_indices(self) -> list[int]:
-        return [j.velocity_start() for j in self.wheel_joints]
-
-    def balance_position_indices(self) -> list[int]:
-        """The balance slides' displacements d in [q; v] (empty without balance masses)."""
-        return [j.position_start() for j in self.balance_joints]
-
-    def balance_velocity_indices(self) -> list[int]:
-        return [j.velocity_start() for j in self.balance_joints]
-
-    def joint_velocity_indices(self, name: str) -> list[int]:
-        joint = self.plant.GetJointByName(name)
-        return list(range(joint.velocity_start(), joint.velocity_start() + joint.num_velocities()))
+INTEGRATIONS = ("discrete", "continuous")
 
 
-def add_platform_bodies(
-    plant: MultibodyPlant, p: PlatformParameters, configuration: str, r_CR_OI_I=CR_AT_REST
-):
-    """Adds the bodies, joints, actuators and visual geometry to ``plant`` (not finalized).
-    ``r_CR_OI_I`` places CR: the floor plane passes through its height; on the 3-DOF
-    platform the lower stage is welded there."""
-    if configuration not in CONFIGURATIONS:
-        raise ValueError(
-            f"configuration must be one of {', '.join(CONFIGURATIONS)}, got {configuration!r}"
+class PlatformKinematics(LeafSystem):
+    """The upper stage's attitude and the platform's translation in the seed's variables.
+
+    .. pydrake_system::
+
+        name: PlatformKinematics
+        input_ports:
+        - body_poses
+        - body_spatial_velocities
+        output_ports:
+        - q_SI
+        - omega_SI_S
+        - r_CR_OI_I
+        - v_CR_I_I
+        - pose
+        - dual_velocity
+
+    q_SI (4, scalar first: the quaternion of R_I<-S), omega^S_S/I (3), r^I_CR/OI and v^I_CR/I (3
+    each); ``pose`` q_SI as a dual quaternion with r^I_CR/OI (8) and ``dual_velocity``
+    w^S_S/I = [omega^S_S/I, R_S<-I v^I_CR/I] (6), the filters' truth. All six are slices of
+    one cache entry, evaluated once per time and plant state whichever output is asked first.
+    """
+
+    def __init__(self, model: PlatformModel) -> None:
+        super().__init__()
+        plant = model.plant
+        self._S, self._L = int(model.upper_stage.index()), int(model.lower_stage.index())
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", plant.get_body_poses_output_port().Allocate()
         )
-    I_l = p.lower_stage_inertia_com
-    lower = plant.AddRigidBody(
-        "lower_stage",
-        SpatialInertia.MakeFromCentralInertia(
-            p.m_l, p.r_l_CR_L, RotationalInertia(I_l[0], I_l[1], I_l[2])
-        ),
-    )
-    m_f, r_f, I_f = p.bus_mass_properties()
-    upper = plant.AddRigidBody(
-        "upper_stage",
-        SpatialInertia.MakeFromCentralInertia(
-            m_f,
-            r_f,
-            RotationalInertia(I_f[0, 0], I_f[1, 1], I_f[2, 2], I_f[0, 1], I_f[0, 2], I_f[1, 2]),
-        ),
-    )
-    world = plant.world_frame()
-    r_CR = np.asarray(r_CR_OI_I, dtype=float)
-    if configuration == "3dof":
-        plant.AddJoint(WeldJoint("floor", world, lower.body_frame(), RigidTransform(r_CR)))
-    else:
-        plane = plant.AddFrame(
-            FixedOffsetFrame("floor_plane", world, RigidTransform([0.0, 0.0, r_CR[2]]))
+        self._velocities = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", plant.get_body_spatial_velocities_output_port().Allocate()
         )
-        plant.AddJoint(PlanarJoint("floor", plane, lower.body_frame()))
-    if configuration == "2+1dof":
-        plant.AddJoint(
-            WeldJoint("air_bearing", lower.body_frame(), upper.body_frame(), RigidTransform())
-        )
-    else:
-        plant.AddJoint(BallRpyJoint("air_bearing", lower.body_frame(), upper.body_frame()))
-
-    A_g0, A_s0, A_t0 = p.vscmg_axes()
-    r_c = p.vscmg_positions()
-    gimbals, wheels, gimbal_joints, wheel_joints = [], [], [], []
-    for i in range(N_VSCMG):
-        n = i + 1
-        R_SG = RotationMatrix(np.column_stack((A_g0[:, i], A_s0[:, i], A_t0[:, i])))
-        I_g, I_w = p.gimbal_inertia(i), p.wheel_inertia(i)
-        gimbal = plant.AddRigidBody(
-            f"gimbal_{n}",
-            SpatialInertia.MakeFromCentralInertia(
-                p.gimbal_mass, np.zeros(3), RotationalInertia(*I_g)
+        # omega^S and w^S are the world-frame velocities rotated into S: poses and velocities.
+        self._all = self.DeclareCacheEntry(
+            "q_SI, omega_SI_S, r_CR_OI_I, v_CR_I_I, pose, dual_velocity",
+            ValueProducer(
+                allocate=lambda: Value[object](np.zeros(_SIZE)),
+                calc=lambda c, v: v.set_value(self._calc_all(c)),
             ),
+            {self._poses.ticket(), self._velocities.ticket()},
         )
-        wheel = plant.AddRigidBody(
-            f"wheel_{n}",
-            SpatialInertia.MakeFromCentralInertia(
-                p.wheel_mass, np.zeros(3), RotationalInertia(*I_w)
-            ),
-        )
-        mount = plant.AddFrame(
-            FixedOffsetFrame(f"gimbal_{n}_mount", upper.body_frame(), RigidTransform(R_SG, r_c[i]))
-        )
-        gimbal_joint = plant.AddJoint(
-            RevoluteJoint(f"gimbal_{n}_joint", mount, gimbal.body_frame(), [1.0, 0.0, 0.0])
-        )
-        wheel_joint = plant.AddJoint(
-            RevoluteJoint(
-                f"wheel_{n}_joint", gimbal.body_frame(), wheel.body_frame(), [0.0, 1.0, 0.0]
+        for name, size in _SIZES.items():
+            cut = slice(_START[name], _START[name] + size)
+            self.DeclareVectorOutputPort(
+                name,
+                size,
+                lambda context, out, cut=cut: out.SetFromVector(self._all.Eval(context)[cut]),
+                prerequisites_of_calc={self._all.ticket()},
             )
-        )
-        for joint in (gimbal_joint, wheel_joint):
-            plant.AddJointActuator(joint.name(), joint)
-        gimbals.append(gimbal)
-        wheels.append(wheel)
-        gimbal_joints.append(gimbal_joint)
-        wheel_joints.append(wheel_joint)
-    balance = _add_balance_masses(plant, p, upper) if p.has_balance_masses else ()
-    plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, p.g])
-    if plant.geometry_source_is_registered():
-        _add_visuals(plant, p, lower, upper, gimbals, wheels)
-    return (lower, upper, tuple(gimbals), tuple(wheels), tuple(gimbal_joints),
-            tuple(wheel_joints), balance)  # fmt: skip
+
+    def _calc_all(self, context: Context) -> np.ndarray:
+        poses, V = self._poses.Eval(context), self._velocities.Eval(context)
+        R_IS = poses[self._S].rotation().matrix()
+        q_SI = rotation_to_quat(R_IS)
+        r_I = poses[self._L].translation()
+        omega_S = R_IS.T @ V[self._S].rotational()
+        v_I = V[self._L].translational()
+        pose = dq_from_pose(q_SI, r_I=r_I)
+        return np.concatenate((q_SI, omega_S, r_I, v_I, pose, omega_S, R_IS.T @ v_I))
 
 
-def _add_balance_masses(plant: MultibodyPlant, p: PlatformParameters, upper) -> tuple:
-    """The three balance slides: a small solid sphere each, prismatic along its S axis,
-    actuated."""
-    joints = []
-    inertia = RotationalInertia(*(3 * [p.balance_mass_inertia()]))
-    for axis, (name, home) in enumerate(zip(BALANCE_AXES, p.balance_mass_positions, strict=True)):
-        body = plant.AddRigidBody(
-            f"balance_mass_{name}",
-            SpatialInertia.MakeFromCentralInertia(p.balance_mass, np.zeros(3), inertia),
+_SIZES = {"q_SI": 4, "omega_SI_S": 3, "r_CR_OI_I": 3, "v_CR_I_I": 3, "pose": 8,
+          "dual_velocity": 6}  # fmt: skip
+_START = dict(zip(_SIZES, np.cumsum([0, *_SIZES.values()])[:-1].tolist(), strict=True))
+_SIZE = sum(_SIZES.values())
+
+
+def state_selectors(model: PlatformModel) -> dict[str, MatrixGain]:
+    """MatrixGains picking the lower stage's yaw psi_L (1, Eq. 207; 0 without a floor joint),
+    the gimbal angles gamma, their rates gamma_dot and the wheel speeds Omega (4 each, rad and
+    rad/s), and with balance masses their displacements from home (3, m), out of the plant's
+    state [q; v]."""
+    plant = model.plant
+    nq = plant.num_positions()
+    n = nq + plant.num_velocities()
+    rows = {
+        "psi_L": [plant.GetJointByName("floor").position_start() + 2] if model.has_floor else [],
+        "gamma": [j.position_start() for j in model.gimbal_joints],
+        "gamma_dot": [nq + j.velocity_start() for j in model.gimbal_joints],
+        "Omega": [nq + j.velocity_start() for j in model.wheel_joints],
+    }
+    if model.balance_joints:
+        rows["balance_mass_position"] = model.balance_position_indices()
+    selectors = {}
+    for name, picked in rows.items():
+        D = np.zeros((len(picked) if name != "psi_L" else 1, n))
+        for row, column in enumerate(picked):
+            D[row, column] = 1.0
+        selectors[name] = MatrixGain(D)
+    return selectors
+
+
+class PlatformPlant(Diagram):
+    """The platform MultibodyPlant with thruster valves, the VSCMG servo, the floor slope and
+    the IMU's truth, starting at an initial state.
+
+    .. pydrake_system::
+
+        name: PlatformPlant
+        input_ports:
+        - valve_command
+        - gimbal_rate_command (optional)
+        - wheel_acceleration_command (optional)
+        - balance_mass_command (with balance masses)
+        output_ports:
+        - q_SI
+        - omega_SI_S
+        - r_CR_OI_I
+        - v_CR_I_I
+        - psi_L
+        - gamma
+        - gamma_dot
+        - Omega
+        - balance_mass_position (with balance masses)
+        - pose
+        - dual_velocity
+        - imu_acceleration
+        - imu_angular_velocity
+        - thrust
+        - thruster_force_torque_S
+        - gimbal_rate_command_applied
+        - state
+        - query_object
+
+    ``initial_state`` (a :class:`PlatformInitialState`, checked against ``configuration``)
+    places CR and is where every run starts: the plant's initial [q; v] and the servo's
+    references are the diagram's own (an initialization event and a default state), so a
+    default context simulates from it.
+
+    ``time_step`` h is the plant step, and ``integration`` how the plant moves over it:
+    ``discrete``, Drake's discrete MultibodyPlant stepping at h (first order); ``continuous``,
+    a continuous MultibodyPlant and servo, to be run under a fixed-step Runge-Kutta at h (as
+    the scenarios' ``simulation`` section sets it), with the valves still exact over each step.
+    ``time_step`` 0: everything continuous, the valves Drake's FirstOrderLowPassFilter of 0/1
+    commands (for validation under error control).
+
+    ``valve_command``, per thruster, the fraction of each plant step the valve is commanded
+    open (opening at the step's start: 0 closed, 1 open; PwmSchmitt with ``step`` = h gives
+    it), with ``time_step`` 0 a 0 or 1; connect it or fix it (on a discrete plant the valve
+    chain is Drake library systems, which cannot read an unconnected port; zeros close every
+    valve). ``gimbal_rate_command`` [rad/s] and ``wheel_acceleration_command`` [rad/s^2] (4
+    each) unconnected are zero. No Python runs per plant step on a discrete plant; on a
+    continuous one, only when a valve command changes.
+    ``balance_mass_command`` [m] (3, with ``parameters.balance_mass`` > 0): where the balance
+    slides are to go, as displacements from home along I_S, J_S, K_S; the drive
+    (:func:`~dqdrake.platform.actuators.add_balance_drive`) goes there at the slides' speed
+    limit; ``balance_mass_position`` is where they are. To be connected or fixed.
+    ``thrust``: the thrusts [N] after the valves' lag (with h > 0 their mean over the step);
+    ``thruster_force_torque_S``: their total force and torque about CR in S.
+    ``thruster_health``: per thruster, its actual thrust over the nominal 1.1 T_max (12; 0 a
+    thruster that delivers nothing, as a failure the allocation does not know of).
+    ``gimbal_rate_command_applied`` is the shaped command (deadzone, limits, non-operational
+    units) the servo tracks; ``gamma_dot`` is what the gimbals achieve. ``imu_acceleration``
+    is the kinematic acceleration a^S_A/I of the IMU point r^S_A/CR in S axes [m/s^2] (Drake's
+    Accelerometer with no gravity; the IMU model adds gravity in the seed's convention);
+    ``imu_angular_velocity`` is omega^S_S/I at the IMU (Drake's Gyroscope). On a discrete
+    plant the acceleration comes from the plant's sampled acceleration output, one plant step
+    behind. ``query_object`` is the SceneGraph's, for a
+    MeshcatVisualizer (see :func:`add_platform_visualizer`).
+    """
+
+    def __init__(
+        self,
+        parameters: PlatformParameters | None = None,
+        configuration: str = "5dof",
+        time_step: float = 1e-3,
+        initial_state: PlatformInitialState | None = None,
+        servo: ServoGains | None = None,
+        operational=(True, True, True, True),
+        valve_faults: list[ValveFault] = (),
+        floor: FloorConfig | None = None,
+        thruster_health=None,
+        integration: str = "discrete",
+    ) -> None:
+        super().__init__()
+        if integration not in INTEGRATIONS:
+            raise ValueError(
+                f"integration must be one of {', '.join(INTEGRATIONS)}, got {integration!r}"
+            )
+        initial = check_initial_state(
+            dc.replace(initial_state or PlatformInitialState()), configuration
         )
-        mount = plant.AddFrame(
-            FixedOffsetFrame(f"balance_{name}_home", upper.body_frame(), RigidTransform(home))
+        builder = DiagramBuilder()
+        plant_step = time_step if integration == "discrete" else 0.0
+        model = make_platform_plant(
+            parameters, configuration, plant_step, builder, r_CR_OI_I=initial.r_CR_OI_I
         )
-        joint = plant.AddJoint(
-            PrismaticJoint(f"balance_{name}_joint", mount, body.body_frame(), np.eye(3)[axis])
+        self.model = model
+        scene_graph = builder.GetSubsystemByName("scene_graph")
+        plant, p = model.plant, model.parameters
+        plant.set_name("plant")
+        set_initial_plant_state(plant, initial_plant_state(model, initial))
+
+        tau = np.asarray(p.valve_time_constants, float)
+        if time_step == 0.0:
+            valves = builder.AddNamedSystem("valves", FirstOrderLowPassFilter(tau))
+            valves_in = valves.get_input_port()
+        elif integration == "continuous":
+            steps = builder.AddNamedSystem("valve_steps", ValveStepInputs(tau, time_step))
+            valves = builder.AddNamedSystem("valves", make_held_valve_lag(tau, time_step))
+            builder.Connect(steps.get_output_port(), valves.get_input_port())
+            valves_in = steps.get_input_port()
+        else:
+            valves = builder.AddNamedSystem("valves", make_valve_lag(tau, time_step))
+            valves_in = valves.get_input_port()
+        # Stuck valves, if any (a library system needs a discrete plant: see ValveFaults).
+        valve_command = valves_in
+        if valve_faults:
+            library = integration == "discrete" and time_step > 0.0
+            faults = builder.AddNamedSystem(
+                "valve_faults",
+                make_valve_faults(list(valve_faults)) if library else ValveFaults(valve_faults),
+            )
+            builder.Connect(faults.get_output_port(), valves_in)
+            valve_command = faults.get_input_port()
+        health = np.ones(12) if thruster_health is None else np.asarray(thruster_health, float)
+        if health.shape != (12,) or np.any(health < 0.0):
+            raise ValueError("thruster_health must be 12 non-negative factors")
+        thrust = builder.AddNamedSystem(
+            "thrust", Gain(p.thrust_factor * health * np.asarray(p.T_max))
         )
-        plant.AddJointActuator(joint.name(), joint)
-        if plant.geometry_source_is_registered():
-            plant.RegisterVisualGeometry(
-                body, RigidTransform(), Sphere(BALANCE_MASS_RADIUS), f"balance_mass_{name}",
-                np.array([0.8, 0.2, 0.2, 1.0]),
+        thrusters = builder.AddNamedSystem("thrusters", make_thruster_forces(model))
+        wrench = builder.AddNamedSystem("thruster_wrench", MatrixGain(thruster_wrench_matrix(p)))
+        builder.Connect(valves.get_output_port(), thrust.get_input_port())
+        builder.Connect(thrust.get_output_port(), thrusters.get_command_input_port())
+        builder.Connect(thrust.get_output_port(), wrench.get_input_port())
+        builder.Connect(plant.get_body_poses_output_port(), thrusters.get_body_poses_input_port())
+        builder.Connect(
+            thrusters.get_spatial_forces_output_port(),
+            plant.get_applied_spatial_force_input_port(),
+        )
+
+        shaper = builder.AddNamedSystem("vscmg_commands", VscmgCommandShaper(model, operational))
+        servo_system = builder.AddNamedSystem(
+            "vscmg_servo", make_vscmg_servo(model, servo or ServoGains())
+        )
+        servo_system.configure_default_state(servo_reference(initial))
+        n_x = plant.num_positions() + plant.num_velocities()
+        mux = builder.AddNamedSystem("servo_inputs", Multiplexer([2 * N_VSCMG, n_x]))
+        builder.Connect(shaper.GetOutputPort("shaped_command"), mux.get_input_port(0))
+        builder.Connect(plant.get_state_output_port(), mux.get_input_port(1))
+        builder.Connect(mux.get_output_port(), servo_system.get_input_port())
+        balance_command = None
+        if model.balance_joints:
+            g_S_0 = quat_to_rotation(euler321_to_quat(*np.radians(initial.euler_deg))).T @ [
+                0.0,
+                0.0,
+                p.g,
+            ]
+            balance_command, balance_force = add_balance_drive(
+                builder, model, plant.get_state_output_port(),
+                initial.balance_mass_position_m, g_S_0,
             )  # fmt: skip
-        joints.append(joint)
-    return tuple(joints)
+            actuation = builder.AddNamedSystem("actuation", Adder(2, plant.num_actuators()))
+            builder.Connect(servo_system.get_output_port(), actuation.get_input_port(0))
+            builder.Connect(balance_force, actuation.get_input_port(1))
+            builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port())
+        else:
+            builder.Connect(servo_system.get_output_port(), plant.get_actuation_input_port())
 
+        if model.has_floor:
+            slope = builder.AddNamedSystem("floor_slope", FloorSlope(model, floor))
+            builder.Connect(plant.get_state_output_port(), slope.get_input_port())
+            builder.Connect(
+                slope.get_output_port(), plant.get_applied_generalized_force_input_port()
+            )
 
-def _add_visuals(plant, p: PlatformParameters, lower, upper, gimbals, wheels) -> None:
-    """Illustration geometry: the column and base, the bus, gimbals, wheels, thruster nozzles."""
-    grey, blue = np.array([0.6, 0.6, 0.6, 1.0]), np.array([0.3, 0.4, 0.8, 1.0])
-    gold, dark = np.array([0.8, 0.7, 0.2, 1.0]), np.array([0.2, 0.2, 0.2, 1.0])
-    plant.RegisterVisualGeometry(
-        lower, RigidTransform([0, 0, 0.6]), Cylinder(0.06, 1.1), "column", grey
-    )
-    plant.RegisterVisualGeometry(
-        lower, RigidTransform([0, 0, 1.15]), Cylinder(0.45, 0.1), "base", grey
-    )
-    plant.RegisterVisualGeometry(upper, RigidTransform(), Sphere(0.1), "air_bearing", dark)
-    plant.RegisterVisualGeometry(
-        upper, RigidTransform([0, 0, -0.2]), Box(0.9, 0.9, 0.12), "bus", blue
-    )
-    for k, (r, d) in enumerate(zip(p.thruster_positions, p.thruster_directions, strict=True)):
-        # A nozzle exhausts opposite to the force it produces.
-        R = RotationMatrix.MakeFromOneVector(-d, 2)
-        plant.RegisterVisualGeometry(
-            upper, RigidTransform(R, r - 0.02 * d), Cylinder(0.012, 0.04), f"nozzle_{k + 1}", dark
+        kinematics = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
+        builder.Connect(plant.get_body_poses_output_port(), kinematics.GetInputPort("body_poses"))
+        builder.Connect(
+            plant.get_body_spatial_velocities_output_port(),
+            kinematics.GetInputPort("body_spatial_velocities"),
         )
-    for i, (gimbal, wheel) in enumerate(zip(gimbals, wheels, strict=True)):
-        plant.RegisterVisualGeometry(
-            gimbal, RigidTransform(), Box(0.04, 0.2, 0.2), f"gimbal_{i + 1}_frame", gold
+        X_SA = RigidTransform(p.r_A_CR_S)
+        accelerometer = builder.AddNamedSystem(
+            "accelerometer", Accelerometer(model.upper_stage, X_SA, np.zeros(3))
         )
-        R_WC = RotationMatrix.MakeXRotation(np.pi / 2)  # the cylinder's axis along J_Gi
-        plant.RegisterVisualGeometry(
-            wheel,
-            RigidTransform(R_WC, [0, 0, 0]),
-            Cylinder(0.075, 0.03),
-            f"wheel_{i + 1}_disk",
-            dark,
+        gyroscope = builder.AddNamedSystem("gyroscope", Gyroscope(model.upper_stage, X_SA))
+        for sensor in (accelerometer, gyroscope):
+            builder.Connect(plant.get_body_poses_output_port(), sensor.get_body_poses_input_port())
+            builder.Connect(
+                plant.get_body_spatial_velocities_output_port(),
+                sensor.get_body_velocities_input_port(),
+            )
+        builder.Connect(
+            plant.get_body_spatial_accelerations_output_port(),
+            accelerometer.get_body_accelerations_input_port(),
         )
 
+        builder.ExportInput(valve_command, "valve_command")
+        builder.ExportInput(shaper.GetInputPort("gimbal_rate_command"), "gimbal_rate_command")
+        builder.ExportInput(
+            shaper.GetInputPort("wheel_acceleration_command"), "wheel_acceleration_command"
+        )
+        if balance_command is not None:
+            builder.ExportInput(balance_command, "balance_mass_command")
+        for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I"):
+            builder.ExportOutput(kinematics.GetOutputPort(name), name)
+        for name, selector in state_selectors(model).items():
+            builder.AddNamedSystem(name, selector)
+            builder.Connect(plant.get_state_output_port(), selector.get_input_port())
+            builder.ExportOutput(selector.get_output_port(), name)
+        for name in ("pose", "dual_velocity"):
+            builder.ExportOutput(kinematics.GetOutputPort(name), name)
+        builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_acceleration")
+        builder.ExportOutput(gyroscope.get_measurement_output_port(), "imu_angular_velocity")
+        builder.ExportOutput(thrust.get_output_port(), "thrust")
+        builder.ExportOutput(wrench.get_output_port(), "thruster_force_torque_S")
+        builder.ExportOutput(
+            shaper.GetOutputPort("gimbal_rate_command_applied"), "gimbal_rate_command_applied"
+        )
+        builder.ExportOutput(plant.get_state_output_port(), "state")
+        builder.ExportOutput(scene_graph.get_query_output_port(), "query_object")
+        builder.BuildInto(self)
 
-def make_platform_plant(
-    parameters: PlatformParameters | None = None,
-    configuration: str = "5dof",
-    time_step: float = 1e-3,
-    builder: DiagramBuilder | None = None,
-    r_CR_OI_I=CR_AT_REST,
-) -> PlatformModel:
-    """A finalized platform plant: with ``builder``, added to it with a SceneGraph (for
-    visualisation); otherwise a standalone plant (for unit tests). ``time_step`` 0 gives the
-    continuous plant; ``r_CR_OI_I`` places CR (see :func:`add_platform_bodies`)."""
-    p = validate_parameters(parameters or PlatformParameters())
-    if not time_step >= 0.0:
-        raise ValueError(f"time_step must be non-negative, got {time_step}")
-    if builder is not None:
-        plant, _ = AddMultibodyPlantSceneGraph(builder, time_step)
-    else:
-        plant = MultibodyPlant(time_step)
-    handles = add_platform_bodies(plant, p, configuration, r_CR_OI_I)
-    plant.Finalize()
-    return PlatformModel(plant, configuration, p, *handles)
+
+def wheel_over_speed(Omega: np.ndarray, limit: float, t: float) -> str | None:
+    """Why a run must stop at time t (a wheel at or over its speed limit [rad/s], §6.3.2), or
+    None."""
+    over = np.flatnonzero(np.abs(Omega) >= limit)
+    if over.size:
+        i = int(over[0])
+        return f"wheel {i + 1} over speed at t={t:.2f} s ({abs(Omega[i]) / RPM:.0f} rpm)"
+    return None
+
+
+def add_platform_visualizer(builder: DiagramBuilder, platform: PlatformPlant, meshcat):
+    """A MeshcatVisualizer of the platform's geometry; record a run with
+    ``visualizer.StartRecording()`` and save it with ``meshcat.StaticHtml()``."""
+    from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
+
+    params = MeshcatVisualizerParams()
+    params.publish_period = 0.05
+    return MeshcatVisualizer.AddToBuilder(
+        builder, platform.GetOutputPort("query_object"), meshcat, params
+    )

@@ -14,13 +14,14 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
 
 from dqdrake.algebra import dq_conj, dq_mul
-from dqdrake.control.platform_reference import PlatformReference, SteppedAttitude
 from dqdrake.dynamics import desired_velocity_in_body
-from dqdrake.platform.actuators import FloorConfig, ServoGains, ValveFault
+from dqdrake.platform.actuators import ServoGains, ValveFault
+from dqdrake.platform.floor import FloorConfig
 from dqdrake.platform.initial_state import PlatformInitialState
 from dqdrake.platform.parameters import PlatformParameters
-from dqdrake.platform.platform_system import PlatformPlant
-from dqdrake.sensors.platform_sensors import (
+from dqdrake.platform.plant import PlatformPlant
+from dqdrake.platform.reference import PlatformReference, SteppedAttitude
+from dqdrake.platform.sensors import (
     CrossbowImu,
     ImuConfig,
     RateGyroConfig,

@@ -1,7 +1,7 @@
 """The attitude/position law of §III as a Drake system (a LeafSystem on
-:mod:`dqdrake.quadrotor.control`), with its configuration. The flight computer that adds the
+:mod:`dqdrake.quadrotor.control_law`), with its configuration. The flight computer that adds the
 yaw prefilter, the inverse mixing and the thrust-to-duty map is
-:class:`dqdrake.flight.quadrotor.QuadrotorFlightComputer`.
+:class:`dqdrake.quadrotor.flight_computer.QuadrotorFlightComputer`.
 """
 
 import copy
@@ -10,7 +10,7 @@ import dataclasses as dc
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from dqdrake.quadrotor.control import (
+from dqdrake.quadrotor.control_law import (
     attitude_error,
     axis_pd,
     desired_attitude,
@@ -41,7 +41,7 @@ class ControlLaw:
     kp_attitude [1/s^2], kd_attitude [1/s]: the axis PD (omega'_c = kp a - kd omega).
     gyroscopic_compensation: cancel omega x (J omega + h_r) (Eqs. 2, 12).
     yaw_reaction_compensation: the yaw prefilter of
-        :mod:`dqdrake.flight.quadrotor` (equal motor lag on every axis).
+        :mod:`dqdrake.quadrotor.flight_computer` (equal motor lag on every axis).
     """
 
     name: str = ""

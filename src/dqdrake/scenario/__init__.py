@@ -3,11 +3,11 @@
 The kinds themselves (schemas, diagrams, metrics, outputs) live in :mod:`dqdrake.kinds`.
 """
 
-from dqdrake.scenario.fields import ScenarioError
-from dqdrake.scenario.kinds import ScenarioKind, kind_of, register_kind
+from dqdrake.config import ConfigError
 from dqdrake.scenario.loading import load_scenario, parse_scenario
+from dqdrake.scenario.registry import ScenarioKind, kind_of, register_kind
 from dqdrake.scenario.simulate import SimulationResult, simulate
-from dqdrake.scenario.simulation import Simulation, simulator_config, start_time
+from dqdrake.scenario.simulation_config import Simulation, simulator_config, start_time
 
 
 def build_diagram(scenario):
@@ -17,7 +17,7 @@ def build_diagram(scenario):
 
 
 __all__ = [
-    "ScenarioError",
+    "ConfigError",
     "ScenarioKind",
     "Simulation",
     "SimulationResult",

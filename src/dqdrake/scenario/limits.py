@@ -13,7 +13,7 @@ import dataclasses as dc
 
 import numpy as np
 
-from dqdrake.scenario.fields import ScenarioError
+from dqdrake.config import ConfigError
 
 MAX_EVENTS = 1e9
 MAX_LOG_SAMPLES = 1e8
@@ -51,7 +51,7 @@ def check_run_length(scenario) -> None:
     duration = float(scenario.simulation.duration)
     log_samples = duration / scenario.simulation.log_period
     if log_samples > MAX_LOG_SAMPLES:
-        raise ScenarioError(
+        raise ConfigError(
             f"simulation.log_period {scenario.simulation.log_period:g} s over "
             f"simulation.duration {duration:g} s is {log_samples:.3g} logged samples "
             f"(at most {MAX_LOG_SAMPLES:.0e}): shorten the run or lengthen the period"
@@ -59,7 +59,7 @@ def check_run_length(scenario) -> None:
     for path, value in _scalar_fields(scenario):
         events = _events(path, value, duration)
         if events is not None and events > MAX_EVENTS:
-            raise ScenarioError(
+            raise ConfigError(
                 f"{path} = {value:g} over simulation.duration {duration:g} s is {events:.3g} "
                 f"steps (at most {MAX_EVENTS:.0e}): the run could not finish"
             )

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_load_typed
 
-from dqdrake.scenario.fields import ScenarioError
-from dqdrake.scenario.kinds import kind_named
+from dqdrake.config import ConfigError
+from dqdrake.scenario.registry import kind_named, registered_kinds
 from dqdrake.scenario.yaml_text import Tagged, load_yaml
 
 
@@ -34,13 +34,13 @@ def _optional_of(annotation):
 
 def _check_keys(data, schema: type, path: str) -> None:
     if not isinstance(data, dict):
-        raise ScenarioError(f"{path or 'scenario'} must be a mapping of {schema.__name__} fields")
+        raise ConfigError(f"{path or 'scenario'} must be a mapping of {schema.__name__} fields")
     hints = typing.get_type_hints(schema)
     fields = {f.name for f in dc.fields(schema)}
     unknown = sorted(set(data) - fields)
     if unknown:
         where = path or "the scenario"
-        raise ScenarioError(
+        raise ConfigError(
             f"unknown key {', '.join(repr(f'{path}.{k}' if path else k) for k in unknown)} in "
             f"{where} ({schema.__name__}); expected keys: {', '.join(sorted(fields))}"
         )
@@ -54,7 +54,7 @@ def _check_keys(data, schema: type, path: str) -> None:
             names = [o.__name__ for o in options]
             if not isinstance(value, Tagged) or value.tag not in names:
                 got = f"!{value.tag}" if isinstance(value, Tagged) else "an untagged value"
-                raise ScenarioError(
+                raise ConfigError(
                     f"{sub} must be tagged with one of {', '.join('!' + n for n in names)}, "
                     f"got {got}"
                 )
@@ -64,7 +64,7 @@ def _check_keys(data, schema: type, path: str) -> None:
         elif typing.get_origin(annotation) is list:
             (item,) = typing.get_args(annotation)
             if not isinstance(value, list):
-                raise ScenarioError(f"{sub} must be a list of {item.__name__} mappings")
+                raise ConfigError(f"{sub} must be a list of {item.__name__} mappings")
             for i, element in enumerate(value):
                 _check_keys(element, item, f"{sub}[{i}]")
         elif annotation is np.ndarray:
@@ -86,7 +86,7 @@ def _check_finite(value, path: str) -> None:
         for i, item in enumerate(value):
             _check_finite(item, f"{path}[{i}]")
     elif isinstance(value, float) and not math.isfinite(value):
-        raise ScenarioError(f"{path} must be a finite number, got {value}")
+        raise ConfigError(f"{path} must be a finite number, got {value}")
 
 
 def _check_array(value, path: str) -> None:
@@ -94,17 +94,17 @@ def _check_array(value, path: str) -> None:
     if _is_number(value):
         return
     if not isinstance(value, list) or not value:
-        raise ScenarioError(f"{path} must be a non-empty list of numbers, got {value!r}")
+        raise ConfigError(f"{path} must be a non-empty list of numbers, got {value!r}")
     if all(_is_number(v) for v in value):
         return
     if all(isinstance(v, list) and v and all(_is_number(x) for x in v) for v in value):
         if len({len(v) for v in value}) == 1:
             return
-        raise ScenarioError(
+        raise ConfigError(
             f"{path} must be a rectangular matrix (rows of equal length), "
             f"got row lengths {[len(v) for v in value]}"
         )
-    raise ScenarioError(f"{path} must hold numbers only, got {value!r}")
+    raise ConfigError(f"{path} must hold numbers only, got {value!r}")
 
 
 _SCALARS = {
@@ -119,36 +119,39 @@ def _check_scalar(value, annotation, path: str) -> None:
         return
     types, expected = _SCALARS[annotation]
     if isinstance(value, bool) or not isinstance(value, types):
-        raise ScenarioError(f"{path} must be {expected}, got {value!r}")
+        raise ConfigError(f"{path} must be {expected}, got {value!r}")
 
 
 def parse_scenario(text: str, source: str = "<string>"):
-    """A validated scenario from YAML text: a closed-loop :class:`Scenario` when there is no
-    ``kind:``, else the schema of that kind (see :mod:`dqdrake.scenario.kinds`); errors name
-    ``source`` and the field."""
+    """A validated scenario from YAML text, an instance of the schema its ``kind:`` names (see
+    :mod:`dqdrake.scenario.registry`); errors name ``source`` and the field."""
     raw = load_yaml(text, source)
     try:
         if not isinstance(raw, dict):
-            raise ScenarioError("a scenario file must be a mapping of fields (key: value lines)")
-        kind = kind_named(raw.get("kind"))
+            raise ConfigError("a scenario file must be a mapping of fields (key: value lines)")
+        if "kind" not in raw:
+            raise ConfigError(
+                f"missing required key kind (one of {', '.join(sorted(registered_kinds()))})"
+            )
+        kind = kind_named(raw["kind"])
         _check_keys(raw, kind.schema, "")
         _check_finite(raw, "")
         required = kind.required_keys_of(raw) if kind.required_keys_of else kind.required_keys
         missing = [k for k in required if k not in raw]
         if missing:
-            raise ScenarioError(f"missing required key(s) {', '.join(missing)}")
+            raise ConfigError(f"missing required key(s) {', '.join(missing)}")
         try:
             scenario = yaml_load_typed(schema=kind.schema, data=text)
         except (RuntimeError, ValueError, TypeError) as error:
-            raise ScenarioError(str(error)) from None
+            raise ConfigError(str(error)) from None
         return kind.validate(scenario)
-    except ScenarioError as error:
-        raise ScenarioError(f"{source}: {error}") from None
+    except ConfigError as error:
+        raise ConfigError(f"{source}: {error}") from None
 
 
 def load_scenario(path: str | Path):
     """Load and validate a scenario file (see ``scenarios/`` for examples)."""
     path = Path(path)
     if not path.is_file():
-        raise ScenarioError(f"no scenario file at {path}")
+        raise ConfigError(f"no scenario file at {path}")
     return parse_scenario(path.read_text(), source=str(path))

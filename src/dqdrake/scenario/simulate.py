@@ -21,8 +21,8 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorStatus
 from pydrake.systems.framework import Diagram, EventStatus
 
-from dqdrake.scenario.kinds import kind_of
-from dqdrake.scenario.simulation import simulator_config
+from dqdrake.scenario.registry import kind_of
+from dqdrake.scenario.simulation_config import simulator_config
 from dqdrake.systems.logs import collect_logs, finite_prefix_length, log_final_sample
 
 ProgressCallback = Callable[[float, float, float], None]

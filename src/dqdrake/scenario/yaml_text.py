@@ -13,7 +13,7 @@ import re
 
 import yaml
 
-from dqdrake.scenario.fields import ScenarioError
+from dqdrake.config import ConfigError
 
 
 class Tagged(dict):
@@ -74,7 +74,7 @@ def _construct_mapping(loader, node, deep: bool = True) -> dict:
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=True)
         if key in seen:
-            raise ScenarioError(
+            raise ConfigError(
                 f"duplicate key {key!r} at line {key_node.start_mark.line + 1} "
                 f"(first at line {seen[key]})"
             )
@@ -94,13 +94,13 @@ _Yaml12Loader.add_multi_constructor(
 
 def load_yaml(text: str, source: str = "<string>"):
     """The Python value of YAML ``text`` (see the module docstring); a syntax error or a
-    duplicate key is a :class:`ScenarioError` naming ``source`` and the line."""
+    duplicate key is a :class:`ConfigError` naming ``source`` and the line."""
     try:
         return yaml.load(text, Loader=_Yaml12Loader)
-    except ScenarioError as error:
-        raise ScenarioError(f"{source}: {error}") from None
+    except ConfigError as error:
+        raise ConfigError(f"{source}: {error}") from None
     except yaml.YAMLError as error:
-        raise ScenarioError(f"{source}: not valid YAML{_one_line(error)}") from None
+        raise ConfigError(f"{source}: not valid YAML{_one_line(error)}") from None
 
 
 def _one_line(error: yaml.YAMLError) -> str:

@@ -18,7 +18,7 @@ from dqdrake.algebra import (
     dq_translation_in_body,
     dq_translation_in_parent,
 )
-from dqdrake.scenario.fields import one_of, positive
+from dqdrake.config import one_of, positive
 from dqdrake.sensors.sampled_sensor import SampledSensor
 
 POSITION_FRAMES = ("parent", "body")

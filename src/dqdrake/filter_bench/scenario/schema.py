@@ -1,0 +1,201 @@
+"""The schema of a measurement-only filter bench (``kind: filter_bench``, §4.6): a truth
+trajectory, its sensors and several filters fed identical measurements.
+
+The ``truth`` section is the configuration of the sinusoidal reference
+(:class:`~dqdrake.control.reference.SinusoidalReference`), ``pose_sensor`` that of the pose
+sensor (:class:`~dqdrake.sensors.pose_sensor.PoseSensorConfig`).
+"""
+
+import dataclasses as dc
+from typing import Optional
+
+import numpy as np
+
+from dqdrake.config import (
+    ConfigError,
+    covariance_diagonal,
+    identifier,
+    one_of,
+    positive,
+    unit_quaternion,
+    vector,
+)
+from dqdrake.control.reference import SinusoidalReference, validate_sinusoidal_reference
+from dqdrake.scenario.header import ScenarioHeader
+from dqdrake.scenario.simulation_config import Simulation, validate_simulation
+from dqdrake.sensors.imu_model import ImuModel
+from dqdrake.sensors.pose_sensor import PoseSensorConfig, validate_pose_sensor
+
+
+@dc.dataclass
+class RigidBodyImuConfig:
+    """The bench's rate gyro and accelerometer (§4.6 Table 3; a
+    :class:`~dqdrake.sensors.RigidBodyImu`): constant biases, white noise per sample.
+    c [m/s^2], r_AB_B [m], g_I [m/s^2] (gravitational acceleration in I), the accelerometer's
+    bias and noise in units of c."""
+
+    rate_hz: float = 100.0
+    c: float = 9.8
+    r_AB_B: np.ndarray = dc.field(default_factory=lambda: np.array([0.113, -0.016, -0.089]))
+    g_I: np.ndarray = dc.field(default_factory=lambda: np.array([0.0, 0.0, 9.81]))
+    gyro_sigma_deg_s: float = 0.027
+    gyro_bias_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    accel_sigma: float = 1.5e-3
+    accel_bias: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+    def model(self) -> ImuModel:
+        """The accelerometer model the IMU and the filters share (§4.5)."""
+        return ImuModel(c=self.c, r_AB_B=self.r_AB_B, g_I=self.g_I)
+
+
+@dc.dataclass
+class InitialEstimate:
+    """The filters' common initial estimate (Tables 4 and 8): q_BI, r^I_B/I [m], the gyro bias
+    [deg/s], b_v [m/s] and the accelerometer bias (used by ``dq_mekf_imu`` only)."""
+
+    q_BI: np.ndarray = dc.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    r_BI_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_omega_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_v: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    b_n: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+
+@dc.dataclass
+class FilterConfig:
+    """One filter of the bench. ``kind``: dq_mekf (§4.3-4.4, velocity-free), dq_mekf_imu
+    (§4.5), dq_ukf (the unscented filter on the DQ-MEKF's error state, velocity-free),
+    qv_aekf (Appendix A) or sqv_aekf (Appendix B, both velocity-free). ``measurement``:
+    attitude_position (Eq. 137, R 7x7) or pose (Eq. 130, R 8x8; the dq_mekf kinds and
+    dq_ukf only).
+
+    Covariances are given by their diagonals: ``P_tilde_0`` of [q, b] (16, Eq. 128; 20 for
+    dq_mekf_imu, Eq. 154) for the DQ-MEKF kinds and dq_ukf, ``P_0`` of the error state (12)
+    for the others; ``Q`` (12, Eq. 127; 15, Eq. 153) and ``R``. ``name`` prefixes its
+    metrics. ``alpha``, ``beta``, ``kappa``: the unscented transform's parameters (dq_ukf
+    only; unset: 1, 2, 0, see :mod:`dqdrake.estimation.dq_ukf`).
+    """
+
+    name: str = ""
+    kind: str = "dq_mekf"
+    measurement: str = "attitude_position"
+    P_tilde_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    P_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    Q: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    R: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
+    rate_hz: float = 100.0
+    alpha: Optional[float] = None  # noqa: UP045
+    beta: Optional[float] = None  # noqa: UP045
+    kappa: Optional[float] = None  # noqa: UP045
+
+
+@dc.dataclass
+class Convergence:
+    """When a filter has converged: from the first time after which its attitude error stays
+    below ``attitude_deg`` and its position error below ``position_mm`` to the end of the
+    run (the ``<filter>_convergence_time_s`` metric; NaN if it never does)."""
+
+    attitude_deg: float = 1.0
+    position_mm: float = 10.0
+
+
+@dc.dataclass
+class FilterBench(ScenarioHeader):
+    """A measurement-only scenario (``kind: filter_bench``): a truth trajectory (a body whose
+    dual velocity w^B_B/I(t) is the sinusoidal profile, from q_DI_0, r_DI_I_0), its simulated
+    sensors, and several filters fed identical measurements; errors are reported side by side
+    after ``settle_time`` [s] (§4.6), and, with ``convergence``, when each has converged."""
+
+    kind: str = "filter_bench"
+    truth: SinusoidalReference = dc.field(default_factory=SinusoidalReference)
+    pose_sensor: PoseSensorConfig = dc.field(default_factory=PoseSensorConfig)
+    imu: Optional[RigidBodyImuConfig] = None  # noqa: UP045
+    initial_estimate: InitialEstimate = dc.field(default_factory=InitialEstimate)
+    filters: list[FilterConfig] = dc.field(default_factory=list)
+    settle_time: float = 20.0
+    convergence: Optional[Convergence] = None  # noqa: UP045
+    simulation: Simulation = dc.field(default_factory=Simulation)
+
+
+REQUIRED_KEYS = ("kind", "name", "truth", "pose_sensor", "filters", "simulation")
+FILTER_KINDS = {  # kind: (P_tilde_0 or P_0, its size, Q size, measurements)
+    "dq_mekf": ("P_tilde_0", 16, 12, ("attitude_position", "pose")),
+    "dq_mekf_imu": ("P_tilde_0", 20, 15, ("pose",)),
+    "dq_ukf": ("P_tilde_0", 16, 12, ("attitude_position", "pose")),
+    "qv_aekf": ("P_0", 12, 12, ("attitude_position",)),
+    "sqv_aekf": ("P_0", 12, 12, ("attitude_position",)),
+}
+MEASUREMENT_SIZES = {"attitude_position": 7, "pose": 8}
+
+
+def validate_imu(imu: RigidBodyImuConfig, where: str = "imu") -> RigidBodyImuConfig:
+    positive(imu.rate_hz, f"{where}.rate_hz")
+    positive(imu.c, f"{where}.c")
+    positive(imu.gyro_sigma_deg_s, f"{where}.gyro_sigma_deg_s", allow_zero=True)
+    positive(imu.accel_sigma, f"{where}.accel_sigma", allow_zero=True)
+    for field in ("r_AB_B", "g_I", "gyro_bias_deg_s", "accel_bias"):
+        setattr(imu, field, vector(getattr(imu, field), 3, f"{where}.{field}"))
+    return imu
+
+
+def validate_filter(f: FilterConfig, where: str) -> FilterConfig:
+    one_of(f.kind, FILTER_KINDS, f"{where}.kind")
+    p_field, p_size, q_size, measurements = FILTER_KINDS[f.kind]
+    if f.measurement not in measurements:
+        raise ConfigError(
+            f"{where}.measurement must be one of {', '.join(measurements)} for a {f.kind}, "
+            f"got {f.measurement!r}"
+        )
+    other = "P_0" if p_field == "P_tilde_0" else "P_tilde_0"
+    if np.size(getattr(f, other)):
+        raise ConfigError(f"{where}: a {f.kind} takes {p_field}, not {other}")
+    setattr(f, p_field, covariance_diagonal(getattr(f, p_field), p_size, f"{where}.{p_field}"))
+    f.Q = covariance_diagonal(f.Q, q_size, f"{where}.Q")
+    f.R = covariance_diagonal(f.R, MEASUREMENT_SIZES[f.measurement], f"{where}.R")
+    positive(f.rate_hz, f"{where}.rate_hz")
+    validate_unscented(f, where)
+    return f
+
+
+def validate_unscented(f: FilterConfig, where: str) -> None:
+    """alpha, beta, kappa: given for a dq_ukf only; alpha > 0, n + kappa > 0 (n = 12)."""
+    given = [p for p in ("alpha", "beta", "kappa") if getattr(f, p) is not None]
+    if f.kind != "dq_ukf":
+        if given:
+            raise ConfigError(f"{where}: a {f.kind} takes no {', '.join(given)} (dq_ukf only)")
+        return
+    if f.alpha is not None:
+        positive(f.alpha, f"{where}.alpha")
+    if f.kappa is not None and not f.kappa > -12.0:
+        raise ConfigError(f"{where}.kappa must be greater than -12 (n + kappa > 0), got {f.kappa}")
+
+
+def validate_bench(bench: FilterBench) -> FilterBench:
+    """Check every field of a filter bench; arrays become numpy, quaternions unit."""
+    bench.check_header(start_time_allowed=False)
+    validate_sinusoidal_reference(bench.truth, "truth")
+    validate_pose_sensor(bench.pose_sensor, "pose_sensor")
+    if bench.pose_sensor.position_frame != "parent":
+        raise ConfigError("pose_sensor.position_frame must be parent in a filter bench")
+    if bench.imu is not None:
+        validate_imu(bench.imu)
+    e = bench.initial_estimate
+    e.q_BI = unit_quaternion(e.q_BI, "initial_estimate.q_BI")
+    for field in ("r_BI_I", "b_omega_deg_s", "b_v", "b_n"):
+        setattr(e, field, vector(getattr(e, field), 3, f"initial_estimate.{field}"))
+    if not bench.filters:
+        raise ConfigError("filters must list at least one filter")
+    names = [f.name for f in bench.filters]
+    for i, f in enumerate(bench.filters):
+        where = f"filters[{i}]"
+        identifier(f.name, f"{where}.name")
+        if names.count(f.name) > 1:
+            raise ConfigError(f"{where}.name {f.name!r} is used by more than one filter")
+        validate_filter(f, where)
+        if f.kind == "dq_mekf_imu" and bench.imu is None:
+            raise ConfigError(f"{where}: a dq_mekf_imu needs the bench's imu")
+    positive(bench.settle_time, "settle_time", allow_zero=True)
+    if bench.convergence is not None:
+        positive(bench.convergence.attitude_deg, "convergence.attitude_deg")
+        positive(bench.convergence.position_mm, "convergence.position_mm")
+    validate_simulation(bench.simulation)
+    return bench

@@ -1,0 +1,188 @@
+"""The reference motions of the platform experiments (seed §6.7.1-§6.7.4), with analytic
+rates and accelerations, as one LeafSystem.
+
+A profile gives, at time t, the desired 3-2-1 angles [psi, theta, phi] of D relative to I with
+their first and second derivatives, and the desired position r^I_OD/OI with its velocity and
+acceleration (K_I down; the platform profiles are planar, z = 0, as §6.6 asks of the
+controller's r^I_OD/OI, v^I_D/I and their derivative). The profiles of the experiments,
+:class:`EulerSinusoidReference` and :class:`FivePhasePoseReference`, are what a platform
+scenario's ``reference`` section holds. (No ``from __future__ import annotations`` here:
+``yaml_load_typed`` reads the real types.)
+"""
+
+import copy
+import dataclasses as dc
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
+
+from dqdrake.algebra import cross3, dq_from_pose, euler321_to_quat, quat_to_rotation
+from dqdrake.platform.euler_reference import EulerSinusoid, body_rates
+from dqdrake.units import DEG
+
+ProfileSample = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def _still(angles, r_I) -> ProfileSample:
+    z = np.zeros(3)
+    return np.asarray(angles, float), z, z, np.asarray(r_I, float), z, z
+
+
+@dc.dataclass
+class EulerSinusoidReference:
+    """§6.7.1 and §6.7.3: the 3-2-1 angles ``hold_deg`` until ``start`` [s], then each angle
+    adds amplitude sin(2 pi (t - start) / period) (a zero period: no motion) [deg, s], at the
+    fixed position ``r_I`` [m]."""
+
+    amplitude_deg: np.ndarray = dc.field(default_factory=lambda: np.array([30.0, 0.0, 5.0]))
+    period: np.ndarray = dc.field(default_factory=lambda: np.array([100.0, 0.0, 50.0]))
+    start: float = 0.0
+    hold_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    r_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+    def __call__(self, t: float) -> ProfileSample:
+        hold = np.asarray(self.hold_deg, float) * DEG
+        if t < self.start:
+            return _still(hold, self.r_I)
+        sinusoid = EulerSinusoid(amplitude=np.asarray(self.amplitude_deg, float) * DEG,
+                                 period=np.asarray(self.period, float))  # fmt: skip
+        x, dx, ddx = sinusoid.angles(t - self.start)
+        z = np.zeros(3)
+        return hold + x, dx, ddx, np.asarray(self.r_I, float), z, z
+
+
+@dc.dataclass(frozen=True)
+class SteppedAttitude:
+    """The attitude ``base`` changed by the angle increments ``steps[i]``, each applied at a
+    constant rate over ``duration`` seconds from ``times[i]`` on (cumulative), at a fixed
+    position [rad, s, m]; §6.7.2's target rotations (a zero duration: a jump)."""
+
+    base: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    times: tuple[float, ...] = ()
+    steps: tuple[np.ndarray, ...] = ()
+    duration: float = 0.0
+    r_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+    def __call__(self, t: float) -> ProfileSample:
+        angles, rates = np.asarray(self.base, float).copy(), np.zeros(3)
+        for t_i, step in zip(self.times, self.steps, strict=True):
+            if t >= t_i + self.duration:
+                angles = angles + step
+            elif t >= t_i:
+                angles = angles + step * (t - t_i) / self.duration
+                rates = rates + step / self.duration
+        z = np.zeros(3)
+        return angles, rates, z, np.asarray(self.r_I, float), z, z
+
+
+@dc.dataclass
+class FivePhasePoseReference:
+    """§6.7.4 (Fig. 84), durations [s], the circle's centre and radius [m]. Phase 1
+    (``filter_only``): the filter converges, the reference holds phase 2's pose; phase 2
+    (``hold``): (x, y) = centre + (radius, 0), psi = -90 deg; phase 3 (``arc``): a quarter
+    circle of ``radius`` about ``centre`` at constant speed, psi = -pi/2 + 2 pi t / (4 arc), so
+    -J_S points to the centre; phase 4 (``line``): a straight line along -J_I at constant
+    speed, psi = 0; phase 5 (``final_hold``): hold (x, y) = the line's end."""
+
+    centre: np.ndarray = dc.field(default_factory=lambda: np.array([1.803, 2.151]))
+    radius: float = 1.2
+    filter_only: float = 20.0
+    hold: float = 20.0
+    arc: float = 60.0
+    line: float = 60.0
+    final_hold: float = 20.0
+
+    @property
+    def duration(self) -> float:
+        return self.filter_only + self.hold + self.arc + self.line + self.final_hold
+
+    def phase_starts(self) -> np.ndarray:
+        """The start times of phases 2-5."""
+        return np.cumsum([self.filter_only, self.hold, self.arc, self.line])
+
+    def __call__(self, t: float) -> ProfileSample:
+        x_c, y_c = self.centre
+        R = self.radius
+        t_arc, t_line, t_final = self.phase_starts()[1:]
+        z = np.zeros(3)
+        if t < t_arc:
+            return _still([-np.pi / 2, 0.0, 0.0], [x_c + R, y_c, 0.0])
+        if t < t_line:
+            w = np.pi / (2.0 * self.arc)  # 2 pi / 240 for the seed's 60 s
+            a = w * (t - t_arc)
+            c, s = np.cos(a), np.sin(a)
+            return (
+                np.array([-np.pi / 2 + a, 0.0, 0.0]),
+                np.array([w, 0.0, 0.0]),
+                z,
+                np.array([x_c + R * c, y_c + R * s, 0.0]),
+                np.array([-R * w * s, R * w * c, 0.0]),
+                np.array([-R * w**2 * c, -R * w**2 * s, 0.0]),
+            )
+        if t < t_final:
+            speed = R / self.line
+            return (
+                z,
+                z,
+                z,
+                np.array([x_c, y_c + R - speed * (t - t_line), 0.0]),
+                np.array([0.0, -speed, 0.0]),
+                z,
+            )
+        return _still(z, [x_c, y_c, 0.0])
+
+
+def reference_signals(profile, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q_DI (8), w^D_D/I (6), its derivative (6)) of ``profile`` at t.
+
+    v^D = R_DI v^I and d/dt v^D = R_DI a^I - omega^D x v^D (from dR_DI/dt = -[omega^D]x R_DI).
+    """
+    angles, rates, accelerations, r_I, v_I, a_I = profile(t)
+    q_DI = euler321_to_quat(*angles)
+    omega, omega_dot = body_rates(angles, rates, accelerations)
+    R_DI = quat_to_rotation(q_DI).T
+    v_D = R_DI @ v_I
+    w = np.concatenate((omega, v_D))
+    w_dot = np.concatenate((omega_dot, R_DI @ a_I - cross3(omega, v_D)))
+    return dq_from_pose(q_DI, r_I=r_I), w, w_dot
+
+
+class PlatformReference(LeafSystem):
+    """A platform profile's desired pose and dual velocity, in closed form.
+
+    .. pydrake_system::
+
+        name: PlatformReference
+        output_ports:
+        - pose
+        - dual_velocity
+        - dual_acceleration
+
+    ``pose`` q_DI (8), ``dual_velocity`` w^D_D/I = [omega^D, v^D] (6) and
+    ``dual_acceleration`` its time derivative (6): the ports of the Chapter 3 references.
+    ``profile`` is copied: changing the caller's afterwards does not change the system.
+    """
+
+    def __init__(self, profile) -> None:
+        super().__init__()
+        self.profile = copy.deepcopy(profile)
+        # The three signals come from one evaluation of the profile per context time.
+        signals = self.DeclareCacheEntry(
+            "signals",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(None),
+                calc=lambda context, value: value.set_value(
+                    reference_signals(self.profile, context.get_time())
+                ),
+            ),
+            prerequisites_of_calc={self.time_ticket()},
+        )
+        for index, name, size in ((0, "pose", 8), (1, "dual_velocity", 6),
+                                  (2, "dual_acceleration", 6)):  # fmt: skip
+            self.DeclareVectorOutputPort(
+                name,
+                size,
+                lambda context, out, i=index: out.SetFromVector(signals.Eval(context)[i]),
+                prerequisites_of_calc={signals.ticket()},
+            )

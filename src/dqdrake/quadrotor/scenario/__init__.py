@@ -1,0 +1,26 @@
+"""The quadrotor manoeuvres of seed 001 (``kind: quadrotor``): :mod:`.schema` (the file),
+:mod:`.build` (station + flight computer per controller, reference, loggers, run monitor),
+:mod:`.metrics`, :mod:`.outputs` (plots and replay)."""
+
+from dqdrake.quadrotor.scenario.build import build_diagram
+from dqdrake.quadrotor.scenario.metrics import metrics
+from dqdrake.quadrotor.scenario.schema import REQUIRED_KEYS, QuadrotorScenario, validate
+from dqdrake.scenario.registry import ScenarioKind
+
+
+# The outputs (plots, replay) import matplotlib and Meshcat helpers: only when they are written.
+def write_outputs(*args, **kwargs):
+    from dqdrake.quadrotor.scenario.outputs import write_outputs as outputs
+
+    return outputs(*args, **kwargs)
+
+
+QUADROTOR = ScenarioKind(
+    name="quadrotor",
+    schema=QuadrotorScenario,
+    required_keys=REQUIRED_KEYS,
+    validate=validate,
+    build_diagram=build_diagram,
+    metrics=metrics,
+    write_outputs=write_outputs,
+)

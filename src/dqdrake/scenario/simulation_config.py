@@ -1,0 +1,63 @@
+"""The ``simulation:`` section every scenario has, and the pydrake ``SimulatorConfig`` it
+stands for."""
+
+import dataclasses as dc
+
+from pydrake.systems.analysis import SimulatorConfig
+
+from dqdrake.config import ConfigError, positive
+
+FIXED_STEP_INTEGRATORS = ("explicit_euler", "runge_kutta2")
+INTEGRATORS = (
+    *FIXED_STEP_INTEGRATORS,
+    "runge_kutta3",
+    "runge_kutta5",
+    "bogacki_shampine3",
+    "radau3",
+    "implicit_euler",
+)
+
+
+@dc.dataclass
+class Simulation:
+    """How long and how to integrate: duration [s], a Drake integrator, its target accuracy
+    (error-controlled integrators), its step bound [s], whether that bound is a fixed step
+    (no error control; always for explicit_euler and runge_kutta2) and the loggers' period
+    [s]."""
+
+    duration: float = 10.0
+    integrator: str = "runge_kutta3"
+    accuracy: float = 1e-8
+    max_step: float = 0.1
+    fixed_step: bool = False
+    log_period: float = 0.02
+
+
+def validate_simulation(sim: Simulation, where: str = "simulation") -> Simulation:
+    positive(sim.duration, f"{where}.duration")
+    positive(sim.accuracy, f"{where}.accuracy")
+    positive(sim.max_step, f"{where}.max_step")
+    positive(sim.log_period, f"{where}.log_period")
+    if sim.integrator not in INTEGRATORS:
+        raise ConfigError(
+            f"{where}.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
+        )
+    return sim
+
+
+def start_time(scenario) -> float:
+    """When a scenario's run starts [s]: its ``start_time`` field if it has one, else 0."""
+    return float(getattr(scenario, "start_time", 0.0))
+
+
+def simulator_config(scenario) -> SimulatorConfig:
+    """The pydrake ``SimulatorConfig`` of a scenario (apply it with ``ApplySimulatorConfig``;
+    it also sets the context's time to the scenario's start time)."""
+    sim = scenario.simulation
+    return SimulatorConfig(
+        integration_scheme=sim.integrator,
+        max_step_size=sim.max_step,
+        accuracy=sim.accuracy,
+        use_error_control=not (sim.fixed_step or sim.integrator in FIXED_STEP_INTEGRATORS),
+        start_time=start_time(scenario),
+    )
