@@ -9,7 +9,8 @@ PoseSensor, and each filter a library LeafSystem started from the bench's initia
     python diagrams/filter_bench.py --duration 30
 
 prints the bench's metrics over that duration (the RMS errors count after the 20 s settle
-time) and writes the graph beside this script (filter_bench.dot, and .svg with Graphviz).
+time) and writes the graph to results/diagrams/ (filter_bench.dot, and .svg with Graphviz;
+``--out DIR`` for another folder).
 """
 
 import argparse
@@ -30,6 +31,7 @@ from dqdrake.systems import add_logs, collect_logs
 
 HERE = Path(__file__).resolve().parent
 SCENARIO = HERE.parent / "scenarios" / "filter_bench_case1_10hz.yaml"
+OUT = Path("results") / "diagrams"  # the default folder of the graph, from the working directory
 LOGGED = ("pose_estimate", "dual_velocity_estimate", "covariance_diagonal")
 LOGGED += ("innovation", "innovation_covariance")
 
@@ -67,7 +69,7 @@ def build(bench):
 def main(argv=None) -> dict[str, float]:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, help="simulated time [s] (default: the file's)")
-    parser.add_argument("--graph-dir", type=Path, default=HERE, help="where to write the graph")
+    parser.add_argument("--out", type=Path, default=OUT, help="where to write the graph")
     args = parser.parse_args(argv)
     bench = load_scenario(SCENARIO)
     duration = args.duration or bench.simulation.duration
@@ -82,7 +84,7 @@ def main(argv=None) -> dict[str, float]:
     print(f"{bench.name}, {times[-1]:g} s:")
     for name, value in metrics.items():
         print(f"  {name:<44} {value:.6g}")
-    write_diagram_graph(diagram, args.graph_dir, "filter_bench")
+    write_diagram_graph(diagram, args.out, "filter_bench")
     return metrics
 
 

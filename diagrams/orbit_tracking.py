@@ -9,8 +9,8 @@ state: the script sets nothing in the context.
 
     python diagrams/orbit_tracking.py --duration 200
 
-prints the scenario's metrics over that duration and writes the graph beside this script
-(orbit_tracking.dot, and .svg when Graphviz is installed).
+prints the scenario's metrics over that duration and writes the graph to results/diagrams/
+(orbit_tracking.dot, and .svg when Graphviz is installed; ``--out DIR`` for another folder).
 """
 
 import argparse
@@ -29,6 +29,7 @@ from dqdrake.systems import add_logs, collect_logs
 
 HERE = Path(__file__).resolve().parent
 SCENARIO = HERE.parent / "scenarios" / "orbit_molniya_ellipse_tracking.yaml"
+OUT = Path("results") / "diagrams"  # the default folder of the graph, from the working directory
 
 
 def build(s):
@@ -60,7 +61,7 @@ def build(s):
 def main(argv=None) -> dict[str, float]:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, help="simulated time [s] (default: the file's)")
-    parser.add_argument("--graph-dir", type=Path, default=HERE, help="where to write the graph")
+    parser.add_argument("--out", type=Path, default=OUT, help="where to write the graph")
     args = parser.parse_args(argv)
     s = load_scenario(SCENARIO)
     duration = args.duration or s.simulation.duration
@@ -79,7 +80,7 @@ def main(argv=None) -> dict[str, float]:
     print(f"{s.name}, {times[-1]:g} s:")
     for name, value in metrics.items():
         print(f"  {name:<36} {value:.6g}")
-    write_diagram_graph(diagram, args.graph_dir, "orbit_tracking")
+    write_diagram_graph(diagram, args.out, "orbit_tracking")
     return metrics
 
 

@@ -5,7 +5,8 @@ PWM (seed §6.4-§6.6), all else as in scenarios/platform_5dof_thrusters_pose_tr
     python diagrams/platform_custom_controller.py --duration 40
 
 prints the tracking errors from the controller's switch-on (20 s) plus 10 s on and writes the
-graph beside this script (platform_custom_controller.dot, and .svg when Graphviz is installed).
+graph to results/diagrams/ (platform_custom_controller.dot, and .svg when Graphviz is
+installed; ``--out DIR`` for another folder).
 """
 
 import argparse
@@ -27,6 +28,7 @@ from dqdrake.systems import add_logs, collect_logs
 
 HERE = Path(__file__).resolve().parent
 SCENARIO = HERE.parent / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml"
+OUT = Path("results") / "diagrams"  # the default folder of the graph, from the working directory
 
 
 class DualQuaternionPd(LeafSystem):
@@ -95,14 +97,14 @@ def tracking_errors(times, logs, after: float) -> dict[str, float | None]:
 def main(argv=None) -> dict[str, float | None]:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, default=None, help="simulated time [s]")
-    parser.add_argument("--graph-dir", type=Path, default=HERE, help="where the graph goes")
+    parser.add_argument("--out", type=Path, default=OUT, help="where to write the graph")
     parser.add_argument("--gains", type=float, nargs=4, default=[80.0, 8.0, 220.0, 15.0],
                         metavar=("K_R", "K_Q", "K_V", "K_OMEGA"))  # fmt: skip
     args = parser.parse_args(argv)
     s = load_scenario(SCENARIO)
     diagram = build(s, args.gains)
-    args.graph_dir.mkdir(parents=True, exist_ok=True)
-    dot = args.graph_dir / "platform_custom_controller.dot"
+    args.out.mkdir(parents=True, exist_ok=True)
+    dot = args.out / "platform_custom_controller.dot"
     dot.write_text(diagram.GetGraphvizString(max_depth=1))
     if shutil.which("dot"):
         subprocess.run(["dot", "-Tsvg", str(dot), "-o", str(dot.with_suffix(".svg"))], check=True)

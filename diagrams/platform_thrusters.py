@@ -11,7 +11,8 @@ nothing in the context.
     python diagrams/platform_thrusters.py --duration 20
 
 prints the scenario's metrics over that duration (the same as ``dqdrake run``'s) and writes
-the graph beside this script (platform_thrusters.dot, and .svg when Graphviz is installed).
+the graph to results/diagrams/ (platform_thrusters.dot, and .svg when Graphviz is installed;
+``--out DIR`` for another folder).
 """
 
 import argparse
@@ -31,6 +32,7 @@ from dqdrake.systems import add_logs, collect_logs
 
 HERE = Path(__file__).resolve().parent
 SCENARIO = HERE.parent / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml"
+OUT = Path("results") / "diagrams"  # the default folder of the graph, from the working directory
 
 
 def build(s):
@@ -66,12 +68,12 @@ def build(s):
 def main(argv=None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, default=None, help="simulated time [s]")
-    parser.add_argument("--graph-dir", type=Path, default=HERE, help="where the graph goes")
+    parser.add_argument("--out", type=Path, default=OUT, help="where to write the graph")
     args = parser.parse_args(argv)
     s = load_scenario(SCENARIO)
     duration = args.duration if args.duration is not None else s.simulation.duration
     diagram = build(s)
-    write_diagram_graph(diagram, args.graph_dir, "platform_thrusters", max_depth=1)
+    write_diagram_graph(diagram, args.out, "platform_thrusters", max_depth=1)
     simulator = Simulator(diagram)
     ApplySimulatorConfig(simulator_config(s), simulator)  # also sets t0 = 17.5 s
     simulator.AdvanceTo(s.start_time + duration)

@@ -5,10 +5,10 @@ The QuadrotorStation (airframe, rotors, motors; it starts itself in its initial 
 the duties the QuadrotorFlightComputer sends (law, yaw prefilter, inverse mixing, thrust
 limits, duty held at 200 Hz), and the flight computer reads the station's body state and rotor
 speeds and a set-point reference. Drake's Simulator runs it; the script prints the scenario's
-metrics and writes the diagram's graph beside itself (quadrotor.dot, quadrotor.svg when
-Graphviz is installed).
+metrics and writes the diagram's graph to results/diagrams/ (quadrotor.dot, quadrotor.svg when
+Graphviz is installed; ``--out DIR`` for another folder).
 
-    python diagrams/quadrotor.py [--duration SECONDS]
+    python diagrams/quadrotor.py [--duration SECONDS] [--out DIR]
 """
 
 import argparse
@@ -36,9 +36,10 @@ from dqdrake.systems import add_logs, collect_logs
 STEP_TIMES = [0.0, 1.0, 8.0]  # [s]: hover at 1 m, then 2 m along x, then 1.5 m along y
 SET_POINTS = [[0.0, 0.0, 1.0], [2.0, 0.0, 1.0], [2.0, 1.5, 1.0]]  # r_ref [m] in I
 TOLERANCE = 0.05  # [m] a step settles within this distance of its set point
+OUT = Path("results") / "diagrams"  # the default folder of the graph, from the working directory
 
 
-def fly(duration: float) -> dict[str, float | None]:
+def fly(duration: float, out: Path = OUT) -> dict[str, float | None]:
     vehicle = QuadrotorParameters()  # 1.2 kg, l = 0.23 m, tau_up = 40 ms, tau_down = 70 ms
     builder = DiagramBuilder()
     # Reference [r_ref, v_ref, a_ref, psi_ref]: the set points held, no velocity, no heading.
@@ -61,7 +62,7 @@ def fly(duration: float) -> dict[str, float | None]:
     add_logs(builder, {name: station.GetOutputPort(name) for name in logged}, 0.01)
     add_logs(builder, {"reference": reference.get_output_port()}, 0.01)
     diagram = builder.Build()
-    write_diagram_graph(diagram, Path(__file__).parent, "quadrotor", max_depth=1)
+    write_diagram_graph(diagram, out, "quadrotor", max_depth=1)
 
     simulator = Simulator(diagram)
     config = SimulatorConfig(integration_scheme="runge_kutta3", accuracy=1e-4, max_step_size=0.01)
@@ -80,4 +81,6 @@ def fly(duration: float) -> dict[str, float | None]:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, default=15.0, help="simulated time [s]")
-    print(json.dumps(fly(parser.parse_args().duration), indent=1))
+    parser.add_argument("--out", type=Path, default=OUT, help="where to write the graph")
+    args = parser.parse_args()
+    print(json.dumps(fly(args.duration, args.out), indent=1))

@@ -1,7 +1,8 @@
 """The scripts in diagrams/: each, shortened, composes public blocks, runs Drake's own Simulator
-and writes its graph; those that mirror a shipped scenario reproduce the metrics of
-``simulate()`` of it over the same duration to 1e-12, and the custom controller tracks the
-§6.7.4 reference. (diagrams/quadrotor.py: tests/quadrotor/test_diagram_script.py.)"""
+and writes its graph into the folder given by ``--out`` (by default results/diagrams/); those
+that mirror a shipped scenario reproduce the metrics of ``simulate()`` of it over the same
+duration to 1e-12, and the custom controller tracks the §6.7.4 reference.
+(diagrams/quadrotor.py: tests/quadrotor/test_diagram_script.py.)"""
 
 import importlib.util
 import math
@@ -37,7 +38,7 @@ def load_script(name: str):
 def test_script_reproduces_the_scenario_metrics(
     script, scenario, duration, min_finite, tmp_path, capsys
 ):
-    metrics = load_script(script).main(["--duration", str(duration), "--graph-dir", str(tmp_path)])
+    metrics = load_script(script).main(["--duration", str(duration), "--out", str(tmp_path)])
     assert (tmp_path / f"{script}.dot").read_text().startswith("digraph")
     assert scenario in capsys.readouterr().out
     expected = simulate(load_scenario(ROOT / "scenarios" / f"{scenario}.yaml"), duration).metrics
@@ -57,7 +58,7 @@ def test_custom_controller_tracks_the_five_phase_reference(tmp_path, capsys):
     # 17.5 s to 34 s: the PD is on from 20 s; from 30 s the errors are the hold phase's, where
     # the floor slope's 1.3 N rests against the PD's position gain (40 N/m: about 3 cm).
     errors = load_script("platform_custom_controller").main(
-        ["--duration", "16.5", "--graph-dir", str(tmp_path)]
+        ["--duration", "16.5", "--out", str(tmp_path)]
     )
     assert "max_position_error_cm" in capsys.readouterr().out
     assert (tmp_path / "platform_custom_controller.dot").read_text().startswith("digraph")

@@ -1,5 +1,6 @@
-"""diagrams/ holds the current graph of every shipped scenario (regenerate with
-``dqdrake diagram --all``)."""
+"""tests/golden/diagrams/ holds the current graph of every shipped scenario (regenerate with
+``dqdrake diagram --all --out tests/golden/diagrams`` from the repository's root; the .svg
+files it also writes when Graphviz is installed are not kept)."""
 
 from pathlib import Path
 
@@ -10,14 +11,16 @@ from dqdrake.scenario import build_diagram, load_scenario
 
 ROOT = Path(__file__).parents[1]
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
+GOLDEN = ROOT / "tests" / "golden" / "diagrams"
+REGENERATE = "dqdrake diagram --all --out tests/golden/diagrams"
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
 def test_diagram_graph_is_current(path):
-    dot = ROOT / "diagrams" / f"{path.stem}.dot"
-    assert dot.exists(), f"missing {dot}: run `dqdrake diagram --all`"
+    dot = GOLDEN / f"{path.stem}.dot"
+    assert dot.exists(), f"missing {dot}: run `{REGENERATE}`"
     expected = canonical_graphviz(build_diagram(load_scenario(path)))
-    assert dot.read_text() == expected, f"{dot} is stale: run `dqdrake diagram --all`"
+    assert dot.read_text() == expected, f"{dot} is stale: run `{REGENERATE}`"
 
 
 def test_readme_picture_is_current():

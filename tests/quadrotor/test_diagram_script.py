@@ -1,5 +1,6 @@
 """diagrams/quadrotor.py, the script a user would write from the public blocks, reproduces the
-metrics of the scenario it mirrors (quadrotor_hover_step), shortened, to 1e-12."""
+metrics of the scenario it mirrors (quadrotor_hover_step), shortened, to 1e-12, and writes its
+graph where it is told."""
 
 import json
 import subprocess
@@ -15,9 +16,9 @@ SCRIPT = ROOT / "diagrams" / "quadrotor.py"
 DURATION = 2.0  # [s]: the first position step under way
 
 
-def test_script_reproduces_the_hover_step_metrics():
+def test_script_reproduces_the_hover_step_metrics(tmp_path):
     run = subprocess.run(
-        [sys.executable, str(SCRIPT), "--duration", str(DURATION)],
+        [sys.executable, str(SCRIPT), "--duration", str(DURATION), "--out", str(tmp_path)],
         capture_output=True,
         text=True,
         check=True,
@@ -31,4 +32,4 @@ def test_script_reproduces_the_hover_step_metrics():
             assert printed[name] is None, name
         else:
             assert printed[name] == pytest.approx(value, rel=1e-12, abs=0.0), name
-    assert (SCRIPT.parent / "quadrotor.dot").read_text().count("station") > 0
+    assert (tmp_path / "quadrotor.dot").read_text().count("station") > 0
