@@ -38,8 +38,9 @@ actuators: !VscmgAllocation
   operational: [1, 1, 1, 0]
 transients: [[0.0, 60.0]]        # the 8.7 deg initial yaw error falls by e in about 20 s
 # The plant continuous under a fixed-step RK3 at 2 ms: the cluster's momentum drifts
-# 1.3e-10 over 200 s, where the 1 ms discrete plant's drifts 1.1e-3 (benchmarks/
-# plant_integration.py); the metrics against a converged run: README, "The plant's step".
+# 1.3e-10 over 200 s, where the 1 ms discrete plant's drifts 1.1e-3
+# (benchmarks/studies/plant_integration.py); the metrics against a converged run: README,
+# "The plant's step".
 plant_integration: continuous
 plant_time_step: 0.002
 simulation:

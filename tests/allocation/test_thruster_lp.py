@@ -154,7 +154,7 @@ def test_stop_policy_instances_match_the_clp_solve():
 
 def test_the_warm_path_is_taken_on_the_recorded_closed_loop_sequence():
     # u and q_SI at the 100 Hz updates of §6.7.4 (20-45 s), recorded by
-    # benchmarks/record_thruster_lp_sequence.py.
+    # record_thruster_lp_sequence.py beside this file.
     recorded = np.load(DATA)
     lp, old = make(), today()
     basis, pivots, differs = None, [], 0

@@ -1,5 +1,5 @@
 """The thruster LP as it was solved before the warm-started dual simplex (every solve by the LP
-solver, from scratch): the reference of the tests and of benchmarks/allocation_step.py."""
+solver, from scratch): the reference of the tests."""
 
 import numpy as np
 from pydrake.solvers import ClpSolver, MathematicalProgram

@@ -99,7 +99,7 @@ def test_a_run_is_reproduced_alone(serial, campaign_file):
 
 def test_local_pool_gives_the_serial_rows(serial, campaign_file, tmp_path):
     """Two worker processes give every run's row as the serial campaign does (the speed-up
-    is measured in benchmarks/montecarlo_pool_speedup.py, not asserted here)."""
+    is measured in benchmarks/speed/montecarlo_pool_speedup.py, not asserted here)."""
     out, _ = serial
     summary = run_campaign(load_campaign(campaign_file), tmp_path, workers=2)
     assert summary["complete"] and summary["executed_on"] == "2 local process(es)"

@@ -115,8 +115,9 @@ def test_spinning_up_a_wheel_gives_the_upper_stage_the_opposite_angular_momentum
 def test_the_shipped_vscmg_plant_step_holds_the_clusters_momentum():
     # The VSCMG experiments' plant as shipped (continuous, fixed-step RK3 at 2 ms, the servo
     # on, gimbals 1-3 turning at 5-7 deg/s, gravity off): the angular momentum about CR moves
-    # by 1.3e-10 of itself over 200 s (benchmarks/plant_integration.py); RK2 at 2 ms moves it
-    # by 9.8e-9 in these 20 s, and Drake's discrete plant at the same step fails the bound.
+    # by 1.3e-10 of itself over 200 s (benchmarks/studies/plant_integration.py); RK2 at 2 ms
+    # moves it by 9.8e-9 in these 20 s, and Drake's discrete plant at the same step fails the
+    # bound.
     from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
     from dqdrake.platform import PlatformInitialState, PlatformPlant

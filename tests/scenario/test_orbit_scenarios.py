@@ -97,8 +97,9 @@ def test_approach_phase_transient(name):
 
 def test_eci_accuracy_choice_shortened():
     # The accuracy choice: the relative pose must change by < 1e-4 m between the chosen accuracy
-    # (1e-8) and a 100x tighter one. benchmarks/eci_accuracy.py runs the full orbit (measured:
-    # 6.9e-6 m, 5.9e-5 deg over 36,930 s); this is its 300 s form, the initial transient.
+    # (1e-8) and a 100x tighter one. benchmarks/studies/eci_accuracy.py runs the full orbit
+    # (measured: 6.9e-6 m, 5.9e-5 deg over 36,930 s); this is its 300 s form, the initial
+    # transient.
     from dqdrake.kinds.closed_loop.accuracy import compare
 
     result = compare(SCENARIOS / "orbit_molniya_ellipse_tracking.yaml", duration=300.0)

@@ -7,7 +7,7 @@ below 0.75, leaving room for the pool's start); "runs at once" (the sum of the r
 times over the campaign's) should be near the number of workers. Neither holds while other
 jobs occupy the cores, which is why this is measured here and not asserted in a test.
 
-Run: python benchmarks/montecarlo_pool_speedup.py [--workers K] [--repeats N] [--runs R]
+Run: python benchmarks/speed/montecarlo_pool_speedup.py [--workers K] [--repeats N] [--runs R]
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from pathlib import Path
 from dqdrake.montecarlo import load_campaign
 from dqdrake.montecarlo.runner import run_campaign
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENARIO = ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml"
 
 CAMPAIGN = f"""

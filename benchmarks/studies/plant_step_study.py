@@ -3,8 +3,9 @@ with the plant discrete or continuous (fixed-step Runge-Kutta at the plant step)
 steps, against a converged reference (the continuous plant at a quarter of the shipped step,
 checked by the half step), with the CPU time of each run.
 
-Run: python benchmarks/plant_step_study.py [--only SUBSTRING] [--duration S] [--out FILE]
-Writes a JSON of {scenario: {setting: {"metrics": ..., "cpu_s": ..., "sim_s": ...}}} and
+Run: python benchmarks/studies/plant_step_study.py [--only SUBSTRING] [--duration S] [--out FILE]
+Writes a JSON (by default results/studies/plant_step_study.json, from the working directory)
+of {scenario: {setting: {"metrics": ..., "cpu_s": ..., "sim_s": ...}}}, resumes from it, and
 prints, per scenario, the largest relative difference of any metric from the reference.
 """
 
@@ -20,7 +21,7 @@ import numpy as np
 
 from dqdrake.scenario import load_scenario, simulate
 
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def with_plant(s, integration: str, h: float, scheme: str = "runge_kutta3"):
@@ -86,10 +87,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="", help="a scenario file name, or a substring")
     parser.add_argument("--duration", type=float, default=None)
-    parser.add_argument("--out", type=Path, default=Path("plant_step_study.json"))
+    parser.add_argument("--out", type=Path, default=Path("results/studies/plant_step_study.json"))
     parser.add_argument("--skip", default="", help="comma-separated settings not to run")
     args = parser.parse_args()
     results = json.loads(args.out.read_text()) if args.out.is_file() else {}
+    args.out.parent.mkdir(parents=True, exist_ok=True)
     pattern = args.only if args.only.endswith(".yaml") else f"platform_*{args.only}*.yaml"
     for path in sorted(SCENARIOS.glob(pattern)):
         s = load_scenario(path)

@@ -3,7 +3,7 @@ momentum about CR over a long run with gravity off (3-DOF, the gimbals servoed a
 rate or free), for the discrete plant at several steps and the continuous plant under
 fixed-step Runge-Kutta schemes, against the continuous plant at accuracy 1e-10.
 
-Run: python benchmarks/plant_integration.py [--duration S]
+Run: python benchmarks/studies/plant_integration.py [--duration S]
 """
 
 from __future__ import annotations

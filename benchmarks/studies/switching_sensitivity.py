@@ -21,10 +21,11 @@ an error-controlled integrator (``--zero-step-integrator``, ``--zero-step-accura
 1e-6, max_step 0.01) for DURATION s (0: the full run; for a shorter one, the 1 ms settings
 are run over the same time to compare with).
 
-Run: python benchmarks/switching_sensitivity.py [--only SUBSTRING] [--runs N] [--out FILE]
+Run: python benchmarks/studies/switching_sensitivity.py [--only SUBSTRING] [--runs N] [--out FILE]
      [--scenarios DIR] [--angle 0|1|2] [--delta DEG] [--seeds-at none|shipped|all]
      [--scan DEG,...] [--zero-step DURATION]
-Writes a JSON of {scenario: {"runs": {setting: {run: {"metrics", "cpu_s", "wall_s", ...}}},
+Writes a JSON (by default results/studies/switching_sensitivity.json, from the working
+directory) of {scenario: {"runs": {setting: {run: {"metrics", "cpu_s", "wall_s", ...}}},
 "statistics", "against_reference", "paired_seeds", "scan", "zero_step"}}, resumes from it
 (runs already in it are not run again) and prints the tables in markdown. Each run is one
 simulation in this process; on a shared machine run it alone, under ``nice -n 10``.
@@ -48,7 +49,7 @@ import dqdrake.kinds.platform.build as platform_build
 from dqdrake.scenario import kind_of, load_scenario, simulate, simulator_config
 from dqdrake.systems.logs import collect_logs
 
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 THRUSTER_SCENARIOS = (
     "platform_3dof_thrusters_attitude_tracking",
     "platform_5dof_thrusters_pose_tracking",
@@ -407,7 +408,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="", help="a substring of the scenario name")
     parser.add_argument("--runs", type=int, default=6, help="perturbations (and seeds) per setting")
-    parser.add_argument("--out", type=Path, default=Path("switching_sensitivity.json"))
+    parser.add_argument(
+        "--out", type=Path, default=Path("results/studies/switching_sensitivity.json")
+    )
     parser.add_argument("--scenarios", type=Path, default=SCENARIOS)
     parser.add_argument(
         "--angle",
@@ -451,6 +454,7 @@ def main() -> None:
         raise SystemExit(f"{args.out} holds runs of {results['_meta']}, not {meta}")
 
     def save() -> None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(results, indent=1))
 
     for scenario_name in THRUSTER_SCENARIOS:

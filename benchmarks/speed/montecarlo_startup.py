@@ -4,7 +4,7 @@ worker that has already run one (the dispersed scenario, its diagram, the simula
 metrics), timed as the wall time of runs shortened to ``--duration`` (default 0.02 s, whose
 simulation costs a few milliseconds).
 
-Run: python benchmarks/montecarlo_startup.py [CAMPAIGN] [--runs N] [--duration S]
+Run: python benchmarks/speed/montecarlo_startup.py [CAMPAIGN] [--runs N] [--duration S]
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CAMPAIGN = ROOT / "campaigns" / "platform_5dof_dispersed.yaml"
 
 

@@ -17,7 +17,7 @@ makes per simulated second.
    cost, the others as events); against
    it, the loop's own time. No component's math is in the floor.
 
-Run: python benchmarks/callback_floor.py [--only SUBSTRING] [--duration S]
+Run: python benchmarks/speed/callback_floor.py [--only SUBSTRING] [--duration S]
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ from dqdrake.platform.initial_state import initial_plant_state
 from dqdrake.scenario import build_diagram, load_scenario
 from dqdrake.scenario.simulation import simulator_config
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 PERIOD = 0.01
 KINDS = ("discrete", "unrestricted", "publish", "output")
 IDLE = ("idle Python", "idle C++")

@@ -1,21 +1,17 @@
 """Median time of one 100 Hz filter step: propagation (one RK4 sub-step), plus a pose update
 when a pose arrives (our target: <= 100 us), for the DQ-MEKF (§4.3-4.4) and the gyro +
 accelerometer DQ-MEKF (§4.5), as plain functions and as the Drake systems' discrete update.
+(The current code only: the gyro + accelerometer filter's agreement with the implementation it
+replaced is a test, tests/estimation/test_dq_mekf_imu.py.)
 
-First, the gyro + accelerometer filter's propagation and pose update against the
-implementation they replaced (tests/estimation/dq_mekf_imu_reference.py), timed call by call
-in turn in this process: the old and new medians and their ratio.
-
-Run: python benchmarks/dq_mekf_step.py [--repeat N]
+Run: python benchmarks/speed/dq_mekf_step.py [--repeat N]
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -30,20 +26,6 @@ from dqdrake.estimation import (
     propagate,
     update_pose,
 )
-
-sys.path.insert(0, str(Path(__file__).parents[1] / "tests" / "estimation"))
-import dq_mekf_imu_reference as reference
-
-
-def interleaved_medians_us(steps: dict, repeat: int) -> dict[str, float]:
-    """The median time of each step, the steps timed one call each in turn."""
-    times = {name: [] for name in steps}
-    for _ in range(repeat):
-        for name, step in steps.items():
-            start = time.perf_counter()
-            step()
-            times[name].append(time.perf_counter() - start)
-    return {name: 1e6 * statistics.median(t) for name, t in times.items()}
 
 
 def median_us(step, repeat: int) -> float:
@@ -110,28 +92,6 @@ def main() -> None:
 
         return step
 
-    # A running state: biases and a full covariance (the values do not change the cost).
-    rng = np.random.default_rng(1)
-    X = rng.normal(scale=1e-2, size=(15, 15))
-    running = DqMekfImuEstimate(
-        q, np.array([0.01, -0.02, 0.01, 1e-3, 2e-3, -1e-3, 0.02, 0.01, 1e-3]), X @ X.T
-    )
-    q_m = q + 1e-4 * rng.normal(size=8)
-    medians = interleaved_medians_us(
-        {
-            "old propagation": lambda: reference.propagate(running, omega_m, n_m, 0.01, Q15, imu),
-            "new propagation": lambda: dq_mekf_imu.propagate(running, omega_m, n_m, 0.01, Q15, imu),
-            "old pose update": lambda: reference.update_pose(running, q_m, R),
-            "new pose update": lambda: dq_mekf_imu.update_pose(running, q_m, R),
-        },
-        args.repeat,
-    )
-    for what in ("propagation", "pose update"):
-        old, new = medians[f"old {what}"], medians[f"new {what}"]
-        print(
-            f"DQ-MEKF gyro+accel {what:>11}: old {old:6.1f} us, new {new:6.1f} us, "
-            f"old/new {old / new:4.2f}"
-        )
     for label, kind in (("DQ-MEKF", "dq"), ("DQ-MEKF gyro+accel", "imu")):
         for with_update in (False, True):
             what = "propagation + pose update" if with_update else "propagation"

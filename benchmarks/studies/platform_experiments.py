@@ -1,7 +1,7 @@
 """The four-experiment table of seed §6.7: each platform scenario's full run, its wall time,
 and its metrics next to the seed's simulation figures (our targets).
 
-Run: python benchmarks/platform_experiments.py [--only SUBSTRING]
+Run: python benchmarks/studies/platform_experiments.py [--only SUBSTRING]
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from pathlib import Path
 
 from dqdrake.scenario import load_scenario, simulate
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 # metric: (the seed's figure, how it is judged) per scenario; "rms" rows within a factor 1.5.
 SECTION_6_7_1 = {  # the seed's simulation

@@ -11,7 +11,7 @@ ratio to the bare plant.
 Runs alternate loop / bare plant; each is built afresh, only AdvanceTo is timed (wall and
 process CPU time; the medians are printed).
 
-Run: python benchmarks/autodiff_float_path.py [--repeat N] [--duration S] [--scenario FILE]
+Run: python benchmarks/speed/autodiff_float_path.py [--repeat N] [--duration S] [--scenario FILE]
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from dqdrake.orbit.chaser_plant import ChaserPlant
 from dqdrake.scenario import build_diagram, load_scenario
 from dqdrake.scenario.simulation import simulator_config
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "rigid_body_sinusoidal_tracking.yaml"
+SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "rigid_body_sinusoidal_tracking.yaml"
 
 
 def _timed_advance(simulator: Simulator, duration: float) -> tuple[float, float]:

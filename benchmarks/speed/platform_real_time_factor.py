@@ -7,7 +7,7 @@ measured against, each under a scenario's own plant step and integration:
   scenario's flight computer reads) fed as in the loop: fixed valve fractions (two valves
   cycling open, one closing inside each step) and gimbal-rate commands.
 
-Run: python benchmarks/platform_real_time_factor.py [--duration S] [--only SUBSTRING]
+Run: python benchmarks/speed/platform_real_time_factor.py [--duration S] [--only SUBSTRING]
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from dqdrake.platform.initial_state import initial_plant_state
 from dqdrake.scenario import load_scenario
 from dqdrake.scenario.simulation import simulator_config
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def _rtf(system, context, scenario, duration: float) -> float:

@@ -1,7 +1,9 @@
 """Record the thruster LP's inputs (u, q_SI) at every 100 Hz update of the §6.7.4 closed loop,
-from the moment the controller is on, into tests/allocation/data/thruster_lp_sequence.npz.
+from the moment the controller is on, into tests/allocation/data/thruster_lp_sequence.npz: the
+recorded sequence of test_thruster_lp.py and test_allocator_systems.py (a script, not a test:
+pytest does not collect it).
 
-Run: python benchmarks/record_thruster_lp_sequence.py [--duration S]
+Run: python tests/allocation/record_thruster_lp_sequence.py [--duration S]
 """
 
 from __future__ import annotations
@@ -14,9 +16,9 @@ import numpy as np
 from dqdrake.allocation import allocator_systems
 from dqdrake.scenario import load_scenario, simulate
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENARIO = ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml"
-OUT = ROOT / "tests" / "allocation" / "data" / "thruster_lp_sequence.npz"
+HERE = Path(__file__).resolve().parent
+SCENARIO = HERE.parents[1] / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml"
+OUT = HERE / "data" / "thruster_lp_sequence.npz"
 
 
 def main() -> None:

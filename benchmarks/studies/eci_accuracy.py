@@ -4,7 +4,7 @@ The chaser is integrated in ECI (|r| up to 4e7 m) while the quantity of interest
 relative pose (~1 m). Our bar: over a full orbit, the relative position error changes by
 less than 1e-4 m between the scenario's accuracy and a 100x tighter one.
 
-Run: python benchmarks/eci_accuracy.py [SCENARIO.yaml] [--duration S]
+Run: python benchmarks/studies/eci_accuracy.py [SCENARIO.yaml] [--duration S]
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from pathlib import Path
 
 from dqdrake.kinds.closed_loop.accuracy import compare
 
-DEFAULT = Path(__file__).resolve().parents[1] / "scenarios" / "orbit_molniya_ellipse_tracking.yaml"
+DEFAULT = Path(__file__).resolve().parents[2] / "scenarios" / "orbit_molniya_ellipse_tracking.yaml"
 
 
 def main() -> None:

@@ -7,10 +7,12 @@ spent in Python (profiled with cProfile: everything outside the C++ of
 real-time factors of the bare plant (the MultibodyPlant alone, integrated as the scenario
 integrates it) and of the station (plant, actuators, sensors) fed fixed commands, and the
 ratios of the loop's and the station's to the bare plant's. Then the median cost of one
-call of each on-board component's core.
+call of each on-board component's core (the warm thruster LP on the §6.7.4 sequence, recorded
+at the start from a run of the closed loop, see lp_sequence.py, or read with ``--lp-sequence
+FILE``: give one saved with the current checkout to time an older one).
 
-Run: python benchmarks/speed_table.py [--duration S] [--only SUBSTRING] [--repeat N]
-[--scenarios DIR]
+Run: python benchmarks/speed/speed_table.py [--duration S] [--only SUBSTRING] [--repeat N]
+[--scenarios DIR] [--lp-sequence FILE]
 """
 
 from __future__ import annotations
@@ -28,11 +30,12 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 from allocation_step import median_us  # noqa: E402
+from lp_sequence import sequence  # noqa: E402
 from platform_real_time_factor import bare_plant_rtf, station_rtf  # noqa: E402
 
 from dqdrake.scenario import load_scenario, simulate  # noqa: E402
 
-SCENARIOS = HERE.parent / "scenarios"
+SCENARIOS = HERE.parents[1] / "scenarios"
 
 
 def python_share(stats: pstats.Stats) -> float:
@@ -61,8 +64,9 @@ def scenario_row(path: Path, duration: float | None) -> tuple:
     return scenario.name, simulated, wall, simulated / wall, share, plant, station
 
 
-def component_medians(repeat: int) -> dict[str, float]:
-    """One call of each on-board component's core at a §6.7.4-like state [us]."""
+def component_medians(repeat: int, lp_sequence: Path | None = None) -> dict[str, float]:
+    """One call of each on-board component's core at a §6.7.4-like state [us] (the warm LP on
+    the §6.7.4 sequence read from ``lp_sequence``, else recorded now)."""
     from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_exp
     from dqdrake.allocation.pwm import duty_cycle, schmitt
     from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
@@ -115,12 +119,11 @@ def component_medians(repeat: int) -> dict[str, float]:
     programs = lp.programs()
     clp_only = ThrusterLp(p.thruster_directions, p.thruster_positions, 1.5 * p.T_max,
                           **({"max_pivots": 0} if hasattr(lp, "max_pivots") else {}))  # fmt: skip
-    recorded = np.load(HERE.parent / "tests/allocation/data/thruster_lp_sequence.npz")
-    sequence = list(zip(recorded["u"], recorded["q_SI"], strict=True))
+    recorded = sequence(lp_sequence)
     warm = {"k": 0, "basis": getattr(lp, "default_basis", None)}
 
     def warm_lp_step():
-        u_k, q_k = sequence[warm["k"] % len(sequence)]
+        u_k, q_k = recorded[warm["k"] % len(recorded)]
         warm["k"] += 1
         if warm["basis"] is None:  # an older checkout, timed for comparison: Clp every time
             lp.solve(u_k, q_k, programs)
@@ -166,6 +169,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2000, help="calls per component median")
     parser.add_argument("--scenarios", type=Path, default=SCENARIOS,
                         help="the scenario folder (an older checkout's, to time it)")  # fmt: skip
+    parser.add_argument("--lp-sequence", type=Path, help="the §6.7.4 LP sequence from a file")
     args = parser.parse_args()
     duration = args.duration or None
     columns = (("sim [s]", 8), ("CPU [s]", 8), ("RTF", 6), ("Python", 7), ("bare RTF", 9),
@@ -178,7 +182,7 @@ def main() -> None:
             row += f" {plant:9.1f} {rtf / plant:6.2f} {station:8.1f} {station / plant:6.2f}"
         print(row, flush=True)
     print("\nmedian cost of one call [us]")
-    for name, us in component_medians(args.repeat).items():
+    for name, us in component_medians(args.repeat, args.lp_sequence).items():
         print(f"  {name:<62} {us:8.1f}")
 
 

@@ -3,20 +3,32 @@ state: propagation alone and propagation + attitude and position update (Eq. 137
 functions and as the Drake systems' discrete update, timed call by call in turn in this process
 (microseconds; the ratio UKF / MEKF is the number to compare across machines).
 
-Run: python benchmarks/filter_step_cost.py [--repeat N]
+Run: python benchmarks/speed/filter_step_cost.py [--repeat N]
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
+import time
 
 import numpy as np
-from dq_mekf_step import interleaved_medians_us  # the sibling benchmark's timer
 
 import dqdrake.estimation.dq_mekf as dq_mekf
 import dqdrake.estimation.dq_ukf as dq_ukf
 from dqdrake.algebra import dq_from_pose, dq_translation_in_parent
 from dqdrake.estimation import DqMekf, DqMekfEstimate, DqUkf
+
+
+def interleaved_medians_us(steps: dict, repeat: int) -> dict[str, float]:
+    """The median time of each step, the steps timed one call each in turn."""
+    times = {name: [] for name in steps}
+    for _ in range(repeat):
+        for name, step in steps.items():
+            start = time.perf_counter()
+            step()
+            times[name].append(time.perf_counter() - start)
+    return {name: 1e6 * statistics.median(t) for name, t in times.items()}
 
 
 def main() -> None:

@@ -2,36 +2,36 @@
 VSCMG <= 100 us).
 
 The LP: today's solve (the dual simplex from the last optimal basis, the LP solver when that
-fails) against the previous one (Clp from scratch every solve, kept in
-tests/allocation/today_thruster_lp.py), interleaved in this process: on the recorded §6.7.4
-sequence (tests/allocation/data/thruster_lp_sequence.npz, 100 Hz, warm from the previous
-update's basis) and on random feasible instances (warm from the previous, unrelated, one).
+fails) against Clp from scratch at every solve (the LP solver alone, on the package's own
+program, ``ThrusterLp.programs``: how every solve was made before the warm start), interleaved
+in this process: on the §6.7.4 sequence (100 Hz, warm from the previous update's basis;
+recorded at the start from a run of the closed loop, see lp_sequence.py, or read with
+``--lp-sequence FILE``) and on random feasible instances (warm from the previous, unrelated,
+one).
 
 Both are timed in alternating blocks of instances (as a loop of solves finds its caches) and
 one call each in turn (each call after the other's, as in a closed loop where other systems
 run between two updates).
 
-Run: python benchmarks/allocation_step.py [--repeat N] [--passes N] [--block N]
+Run: python benchmarks/speed/allocation_step.py [--repeat N] [--passes N] [--block N]
+     [--lp-sequence FILE]
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from lp_sequence import sequence  # the sibling script's recorder
+from pydrake.solvers import ClpSolver
 
 from dqdrake.algebra import quat_exp
 from dqdrake.allocation.thruster_lp import ThrusterLp, allocation_matrix
 from dqdrake.allocation.vscmg import Cluster, VscmgAllocation, allocate
 from dqdrake.platform.parameters import PlatformParameters
-
-TESTS = Path(__file__).resolve().parents[1] / "tests" / "allocation"
-sys.path.insert(0, str(TESTS))
-from today_thruster_lp import TodayThrusterLp  # noqa: E402
 
 
 def median_us(step, repeat: int, *args) -> float:
@@ -43,8 +43,26 @@ def median_us(step, repeat: int, *args) -> float:
     return 1e6 * statistics.median(times)
 
 
-def interleaved(lp: ThrusterLp, today: TodayThrusterLp, instances, passes: int, block: int):
-    """Medians [us] of today's and the previous solve of each instance, in alternating blocks
+def clp_from_scratch(lp: ThrusterLp):
+    """solve(u, q_SI) -> (T, |u - P T|_1): the LP of ``lp`` solved by Clp from scratch, on a
+    workspace of its own (``lp.programs()``). For the feasible instances timed here."""
+    w, (directions, positions), upper = lp.programs(), lp.geometry, lp.T_max_lp
+    solver = ClpSolver()
+
+    def solve(u, q_SI):
+        P = allocation_matrix(directions, positions, q_SI)
+        w.equality.evaluator().UpdateCoefficients(P, u)
+        result = solver.Solve(w.prog)
+        if not result.is_success():
+            raise RuntimeError(f"Clp: {result.get_solution_result()}")
+        T = np.clip(result.GetSolution(w.T), 0.0, upper)
+        return T, float(np.abs(u - P @ T).sum())
+
+    return solve
+
+
+def interleaved(lp: ThrusterLp, clp, instances, passes: int, block: int):
+    """Medians [us] of today's solve and Clp's from scratch of each instance, in alternating blocks
     of ``block`` instances (which goes first alternates too; block = 1: one call each in
     turn, so that each call finds the caches as the other left them), and the pivots each
     solve took (-1: the LP solver)."""
@@ -63,7 +81,7 @@ def interleaved(lp: ThrusterLp, today: TodayThrusterLp, instances, passes: int, 
                         basis = result.basis
                         pivots.append(result.pivots)
                     else:
-                        today.solve(u, q)
+                        clp(u, q)
                         old.append(time.perf_counter() - start)
     new, pivots = 1e6 * np.array(new), np.array(pivots)
     return np.median(new), 1e6 * statistics.median(old), pivots, np.median(new[pivots == 0])
@@ -74,12 +92,13 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2000)
     parser.add_argument("--passes", type=int, default=2)
     parser.add_argument("--block", type=int, default=25)
+    parser.add_argument("--lp-sequence", type=Path, help="the §6.7.4 sequence from a file")
     args = parser.parse_args()
     p = PlatformParameters()
     T_lp = 1.5 * p.T_max
     lp = ThrusterLp(p.thruster_directions, p.thruster_positions, T_lp, policy="least_violation")
-    today = TodayThrusterLp(p.thruster_directions, p.thruster_positions, T_lp, None, lp.policy)
-    recorded = np.load(TESTS / "data" / "thruster_lp_sequence.npz")
+    clp = clp_from_scratch(lp)
+    recorded = sequence(args.lp_sequence)
     rng = np.random.default_rng(0)
     random = []
     for _ in range(1000):
@@ -87,12 +106,12 @@ def main() -> None:
         P = allocation_matrix(p.thruster_directions, p.thruster_positions, q)
         random.append((P @ (rng.uniform(0, 1, 12) * T_lp), q))
     for name, instances in (
-        ("recorded §6.7.4 sequence", list(zip(recorded["u"], recorded["q_SI"], strict=True))),
+        ("recorded §6.7.4 sequence", recorded),
         ("random feasible instances", random),
     ):
         print(f"thruster LP, {name} ({len(instances)} x {args.passes}):")
         for block in (args.block, 1):
-            new, old, pivots, new_0 = interleaved(lp, today, instances, args.passes, block)
+            new, old, pivots, new_0 = interleaved(lp, clp, instances, args.passes, block)
             print(f"  blocks of {block:3d}: warm dual simplex median {new:6.1f} us "
                   f"(0 pivots: {new_0:6.1f}), Clp from scratch {old:6.1f} us, "
                   f"ratio {new / old:.3f}")  # fmt: skip

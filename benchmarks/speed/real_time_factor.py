@@ -1,6 +1,6 @@
 """Real-time factor (simulated seconds per wall-clock second) of every shipped scenario.
 
-Run: python benchmarks/real_time_factor.py [--duration S] [--repeat N] [--only SUBSTRING]
+Run: python benchmarks/speed/real_time_factor.py [--duration S] [--repeat N] [--only SUBSTRING]
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from pathlib import Path
 
 from dqdrake.scenario import load_scenario, simulate
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def main() -> None:
