@@ -322,7 +322,9 @@ def make_parser() -> argparse.ArgumentParser:
     diagram = sub.add_parser("diagram", help="write the Graphviz graph of scenario diagrams")
     diagram.add_argument("scenario", nargs="?", help="scenario YAML file")
     diagram.add_argument("--all", action="store_true", help="every shipped scenario")
-    diagram.add_argument("--out", default="diagrams", help="output directory (default diagrams/)")
+    diagram.add_argument(
+        "--out", default="results/diagrams", help="output directory (default results/diagrams/)"
+    )
     diagram.set_defaults(func=cmd_diagram)
 
     compare = sub.add_parser("compare", help="overlay the logs of several runs (Figures 7-9)")

@@ -1,9 +1,11 @@
-"""Scenarios: the kind registry, loading and field validation, and simulation.
+"""Scenarios: loading and field checks, the kind registry, the shared header and simulation
+settings, and simulation.
 
-The kinds themselves (schemas, diagrams, metrics, outputs) live in :mod:`dqdrake.kinds`.
+The kinds themselves (schemas, diagrams, metrics, outputs) live with their testbeds (e.g.
+:mod:`dqdrake.platform.scenario`), found through the ``dqdrake.kinds`` entry points.
 """
 
-from dqdrake.config import ConfigError
+from dqdrake.scenario.header import ScenarioHeader
 from dqdrake.scenario.loading import load_scenario, parse_scenario
 from dqdrake.scenario.registry import ScenarioKind, kind_of, register_kind
 from dqdrake.scenario.simulate import SimulationResult, simulate
@@ -17,7 +19,7 @@ def build_diagram(scenario):
 
 
 __all__ = [
-    "ConfigError",
+    "ScenarioHeader",
     "ScenarioKind",
     "Simulation",
     "SimulationResult",
