@@ -5,7 +5,7 @@ import dataclasses as dc
 
 from pydrake.systems.analysis import SimulatorConfig
 
-from dqdrake.config import ConfigError, positive
+from dqdrake.config import one_of, positive
 
 FIXED_STEP_INTEGRATORS = ("explicit_euler", "runge_kutta2")
 INTEGRATORS = (
@@ -32,17 +32,11 @@ class Simulation:
     fixed_step: bool = False
     log_period: float = 0.02
 
-
-def validate_simulation(sim: Simulation, where: str = "simulation") -> Simulation:
-    positive(sim.duration, f"{where}.duration")
-    positive(sim.accuracy, f"{where}.accuracy")
-    positive(sim.max_step, f"{where}.max_step")
-    positive(sim.log_period, f"{where}.log_period")
-    if sim.integrator not in INTEGRATORS:
-        raise ConfigError(
-            f"{where}.integrator must be one of {', '.join(INTEGRATORS)}, got {sim.integrator!r}"
-        )
-    return sim
+    def check(self, path: str = "simulation") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid."""
+        for name in ("duration", "accuracy", "max_step", "log_period"):
+            positive(getattr(self, name), f"{path}.{name}")
+        one_of(self.integrator, INTEGRATORS, f"{path}.integrator")
 
 
 def start_time(scenario) -> float:

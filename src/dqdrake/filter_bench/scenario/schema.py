@@ -22,7 +22,7 @@ from dqdrake.config import (
 )
 from dqdrake.control.reference import SinusoidalReference, validate_sinusoidal_reference
 from dqdrake.scenario.header import ScenarioHeader
-from dqdrake.scenario.simulation_config import Simulation, validate_simulation
+from dqdrake.scenario.simulation_config import Simulation
 from dqdrake.sensors.imu_model import ImuModel
 from dqdrake.sensors.pose_sensor import PoseSensorConfig, validate_pose_sensor
 
@@ -197,5 +197,5 @@ def validate_bench(bench: FilterBench) -> FilterBench:
     if bench.convergence is not None:
         positive(bench.convergence.attitude_deg, "convergence.attitude_deg")
         positive(bench.convergence.position_mm, "convergence.position_mm")
-    validate_simulation(bench.simulation)
+    bench.simulation.check("simulation")
     return bench

@@ -26,7 +26,7 @@ from dqdrake.orbit.flight_computer import ControllerConfig, DqMekfEstimator, val
 from dqdrake.orbit.station import RelativeInitialState, validate_initial_state
 from dqdrake.orbit.target_reference import OrbitalReference, validate_orbital_reference
 from dqdrake.scenario.header import ScenarioHeader
-from dqdrake.scenario.simulation_config import Simulation, validate_simulation
+from dqdrake.scenario.simulation_config import Simulation
 from dqdrake.sensors.pose_sensor import PoseSensorConfig, validate_pose_sensor
 
 CONTROLLER_VALIDATORS = {
@@ -138,5 +138,5 @@ def validate(scenario: OrbitScenario) -> OrbitScenario:
             raise ConfigError("control_limit must be six positive bounds [f (3) N, tau (3) N m]")
         scenario.control_limit = limit
     positive(scenario.steady_state_after, "steady_state_after", allow_zero=True)
-    validate_simulation(scenario.simulation)
+    scenario.simulation.check("simulation")
     return scenario

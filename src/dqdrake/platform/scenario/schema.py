@@ -40,7 +40,7 @@ from dqdrake.platform.plant import INTEGRATIONS
 from dqdrake.platform.reference import EulerSinusoidReference, FivePhasePoseReference
 from dqdrake.platform.station import PlatformSensorsConfig
 from dqdrake.scenario.header import ScenarioHeader
-from dqdrake.scenario.simulation_config import Simulation, validate_simulation
+from dqdrake.scenario.simulation_config import Simulation
 
 REQUIRED_KEYS = ("kind", "name", "configuration", "initial_state", "reference", "estimator",
                  "controller", "actuators", "simulation")  # fmt: skip
@@ -167,7 +167,7 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
     positive(s.estimation_settle, "estimation_settle", allow_zero=True)
     positive(s.plant_time_step, "plant_time_step")
     one_of(s.plant_integration, INTEGRATIONS, "plant_integration")
-    validate_simulation(s.simulation)
+    s.simulation.check("simulation")
     if s.plant_integration == "continuous" and not s.simulation.max_step <= s.plant_time_step:
         raise ConfigError(
             f"simulation.max_step must be at most plant_time_step ({s.plant_time_step} s) "

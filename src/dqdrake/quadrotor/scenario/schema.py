@@ -30,7 +30,7 @@ from dqdrake.quadrotor.controller import ControlLaw
 from dqdrake.quadrotor.parameters import QuadrotorParameters
 from dqdrake.quadrotor.station import QuadrotorInitialState, initial_rotor_speed
 from dqdrake.scenario.header import ScenarioHeader
-from dqdrake.scenario.simulation_config import Simulation, validate_simulation
+from dqdrake.scenario.simulation_config import Simulation
 
 
 @dc.dataclass
@@ -185,7 +185,7 @@ def validate(s: QuadrotorScenario) -> QuadrotorScenario:
             raise ConfigError(f"{where}.name {c.name!r} is used twice")
         _validate_controller(c, where)
     positive(s.control_rate_hz, "control_rate_hz", allow_zero=True)
-    validate_simulation(s.simulation)
+    s.simulation.check("simulation")
     return s
 
 

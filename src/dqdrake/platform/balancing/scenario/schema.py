@@ -19,7 +19,7 @@ from dqdrake.platform.plant import INTEGRATIONS
 from dqdrake.platform.scenario.schema import _model_check, _validate_sensors
 from dqdrake.platform.station import PlatformSensorsConfig
 from dqdrake.scenario.header import ScenarioHeader
-from dqdrake.scenario.simulation_config import Simulation, validate_simulation
+from dqdrake.scenario.simulation_config import Simulation
 
 REQUIRED_KEYS = ("kind", "name", "platform", "initial_state", "balancing", "simulation")
 
@@ -57,5 +57,5 @@ def validate_balancing(s: BalancingScenario) -> BalancingScenario:
     positive(s.start_time, "start_time", allow_zero=True)
     positive(s.plant_time_step, "plant_time_step")
     one_of(s.plant_integration, INTEGRATIONS, "plant_integration")
-    validate_simulation(s.simulation)
+    s.simulation.check("simulation")
     return s
