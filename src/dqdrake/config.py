@@ -77,3 +77,14 @@ def identifier(value: str, field: str) -> str:
     if not isinstance(value, str) or not value.isidentifier():
         raise ConfigError(f"{field} must be a non-empty identifier, got {value!r}")
     return value
+
+
+def windows(value, field: str) -> np.ndarray:
+    """A list of [start, end] pairs with end > start, as an (n, 2) array (n may be 0)."""
+    a = np.asarray(value, dtype=float)
+    if a.size == 0:
+        return np.zeros((0, 2))
+    a = a.reshape(-1, 2) if a.ndim == 1 and a.size == 2 else a
+    if a.ndim != 2 or a.shape[1] != 2 or np.any(a[:, 1] <= a[:, 0]):
+        raise ConfigError(f"{field} must be a list of [start, end] pairs with end > start")
+    return a

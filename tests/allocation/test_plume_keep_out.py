@@ -7,7 +7,8 @@ import pytest
 from scipy.optimize import linprog
 
 from dqdrake.algebra import euler321_to_quat, quat_exp
-from dqdrake.platform.allocation.plume import PlumeKeepOut, plume_hits, validate_keep_out
+from dqdrake.config import ConfigError
+from dqdrake.platform.allocation.plume import PlumeKeepOut, plume_hits
 from dqdrake.platform.allocation.thruster_lp import ThrusterLp, allocation_matrix
 from dqdrake.platform.parameters import PlatformParameters
 
@@ -107,5 +108,5 @@ def test_the_lp_with_blocked_thrusters_matches_highs_and_never_fires_them():
 def test_bad_keep_out_fields_are_named(field, value, message):
     keep_out = PlumeKeepOut()
     setattr(keep_out, field, value)
-    with pytest.raises(ValueError, match=message):
-        validate_keep_out(keep_out, "actuators.keep_out")
+    with pytest.raises(ConfigError, match=message):
+        keep_out.check("actuators.keep_out")

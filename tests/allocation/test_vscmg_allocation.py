@@ -9,11 +9,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from dqdrake.config import ConfigError
 from dqdrake.platform.allocation.vscmg import (
     Cluster,
     VscmgAllocation,
     allocate,
-    check_vscmg_allocation,
     deadzone_pulses,
     steering_terms,
     torque_for_two_plus_one,
@@ -135,10 +135,10 @@ def test_two_plus_one_rule_keeps_only_the_vertical_inertial_torque():
 
 
 def test_bad_configuration_is_named():
-    with pytest.raises(ValueError, match=r"actuators\.mode must be one of"):
-        check_vscmg_allocation(VscmgAllocation(mode="magic"))
-    with pytest.raises(ValueError, match=r"actuators\.operational must be four 0/1 flags"):
-        check_vscmg_allocation(VscmgAllocation(operational=np.zeros(4)))
+    with pytest.raises(ConfigError, match=r"actuators\.mode must be one of"):
+        VscmgAllocation(mode="magic").check()
+    with pytest.raises(ConfigError, match=r"actuators\.operational must be four 0/1 flags"):
+        VscmgAllocation(operational=np.zeros(4)).check()
 
 
 @settings(max_examples=60, deadline=None)

@@ -22,7 +22,7 @@ from dqdrake.platform import (
     ValveFault,
     wheel_over_speed,
 )
-from dqdrake.platform.floor import floor_force_I, floor_map, floor_slope
+from dqdrake.platform.floor import floor_force_I, floor_slope
 from dqdrake.scenario import load_scenario, parse_scenario
 from dqdrake.units import RPM
 
@@ -334,10 +334,8 @@ def test_a_bad_height_map_is_refused_naming_the_field(change, message):
         map_x=np.array([0.0, 1.0]), map_y=np.array([0.0, 1.0]), map_z=np.zeros((2, 2))
     )
     floor = dc.replace(floor, **{k: np.asarray(v, float) for k, v in change.items()})
-    with pytest.raises(ValueError, match=message):
-        floor_map(floor)
-    with pytest.raises(ValueError, match=message):
-        make("2+1dof", floor=floor)
+    with pytest.raises(ConfigError, match=message):
+        floor.check()
 
 
 def test_a_scenario_with_a_bad_height_map_is_refused():

@@ -7,6 +7,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink
 
+from dqdrake.config import ConfigError
 from dqdrake.platform import PlatformInitialState, PlatformParameters, PlatformStation
 from dqdrake.platform.multibody import make_platform_plant
 
@@ -97,5 +98,5 @@ def test_the_slides_configuration_is_checked():
         PlatformStation(
             "3dof", beyond, parameters=PlatformParameters(balance_mass=1.0), measurements=()
         )
-    with pytest.raises(ValueError, match="balance_mass must be non-negative"):
-        make_platform_plant(PlatformParameters(balance_mass=-1.0), "3dof", 1e-3)
+    with pytest.raises(ConfigError, match=r"platform\.balance_mass must be non-negative"):
+        PlatformParameters(balance_mass=-1.0).check()

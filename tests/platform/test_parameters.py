@@ -4,7 +4,8 @@ values are named."""
 import numpy as np
 import pytest
 
-from dqdrake.platform.parameters import PlatformParameters, validate_parameters
+from dqdrake.config import ConfigError
+from dqdrake.platform.parameters import PlatformParameters
 
 
 def test_the_upper_stage_totals_are_the_seeds():
@@ -53,8 +54,8 @@ def test_vscmg_axes_are_right_handed_frames_with_the_gimbal_axes_at_the_elevatio
 def test_bad_parameters_are_named(field, value, message):
     p = PlatformParameters()
     setattr(p, field, value)
-    with pytest.raises(ValueError, match=message):
-        validate_parameters(p)
+    with pytest.raises(ConfigError, match=rf"^platform[.:].*{message}"):
+        p.check()
 
 
 def test_parameters_load_from_scenario_yaml_with_overrides():
@@ -63,7 +64,8 @@ def test_parameters_load_from_scenario_yaml_with_overrides():
     from dqdrake.platform.multibody import make_platform_plant
 
     text = "m_s: 130.0\nvscmg_radius: 0.25\nT_max: [3, 1, 3, 5, 1, 4.5, 2, 1, 3, 3, 1, 5]\n"
-    p = validate_parameters(yaml_load_typed(schema=PlatformParameters, data=text))
+    p = yaml_load_typed(schema=PlatformParameters, data=text)
+    p.check()
     assert p.m_s == 130.0 and p.vscmg_radius == 0.25 and p.T_max[3] == 5.0
     assert p.m_t == 410.0  # the rest keep the seed's defaults
     model = make_platform_plant(p, "5dof", time_step=0.0)

@@ -10,6 +10,7 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import Simulator
 
 from dqdrake.algebra import euler321_to_quat
+from dqdrake.config import ConfigError
 from dqdrake.platform import (
     PlatformInitialState,
     PlatformKinematics,
@@ -107,8 +108,8 @@ def test_imu_filters_default_to_the_steady_state_of_the_first_sample():
 )
 def test_a_state_the_configuration_cannot_hold_is_refused(configuration, field, value, message):
     start = PlatformInitialState(**{field: np.array(value)})
-    with pytest.raises(ValueError, match=rf"initial_state\.{field} must be zero .*{message}"):
-        PlatformStation(configuration, start)
+    with pytest.raises(ConfigError, match=rf"initial_state\.{field} must be zero .*{message}"):
+        start.check(configuration)
 
 
 def test_the_two_plus_one_station_takes_the_initial_yaw_and_yaw_rate():

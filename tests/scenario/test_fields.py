@@ -22,7 +22,10 @@ def test_unit_quaternion_is_idempotent(q):
         return
     once = unit_quaternion(q, "q")
     np.testing.assert_array_equal(unit_quaternion(once, "q"), once)
-    assert abs(np.linalg.norm(once) - 1.0) <= 2e-16
+    # q / |q| rounds each component (relative error u = eps / 2), and the norm of the result
+    # rounds again in its squares, sum and square root: |(|once| - 1)| <= about 4 u = 2 eps, a
+    # bound floating point can meet (one ulp of 1.0 from above is eps itself).
+    assert abs(np.linalg.norm(once) - 1.0) <= 2.0 * np.finfo(float).eps
 
 
 def test_unit_quaternion_refuses_a_norm_off_by_more_than_the_tolerance():

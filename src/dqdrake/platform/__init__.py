@@ -15,7 +15,7 @@ from dqdrake.platform.control_law import PlatformControlLaw, PlatformController
 from dqdrake.platform.euler_reference import EulerAttitudeReference, EulerSinusoid
 from dqdrake.platform.flight_computer import PlatformFlightComputer, connect_platform_loop
 from dqdrake.platform.floor import FloorConfig
-from dqdrake.platform.initial_state import PlatformInitialState, check_initial_state
+from dqdrake.platform.initial_state import PlatformInitialState
 from dqdrake.platform.multibody import CONFIGURATIONS, N_VSCMG, PlatformModel, make_platform_plant
 from dqdrake.platform.navigation import (
     DqMekfImuEstimator,
@@ -24,7 +24,7 @@ from dqdrake.platform.navigation import (
     QMekfEstimator,
 )
 from dqdrake.platform.on_board import CONTROL_PERIOD, connect_by_name
-from dqdrake.platform.parameters import PlatformParameters, validate_parameters
+from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.platform.plant import (
     INTEGRATIONS,
     PlatformKinematics,
@@ -95,7 +95,6 @@ __all__ = [
     "WheelSpinUp",
     "add_platform_visualizer",
     "butterworth",
-    "check_initial_state",
     "connect_by_name",
     "connect_platform_loop",
     "connect_unused_commands",
@@ -103,7 +102,6 @@ __all__ = [
     "hall_sensors",
     "make_platform_plant",
     "rate_gyros",
-    "validate_parameters",
     "vicon",
     "vision",
     "wheel_over_speed",

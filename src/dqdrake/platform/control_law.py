@@ -12,6 +12,7 @@ from pydrake.systems.framework import (
 )
 from pydrake.systems.primitives import ZeroOrderHold
 
+from dqdrake.config import positive, vector
 from dqdrake.control import EnvironmentModel, InertiaFreeGains, InertiaFreePoseTracker
 from dqdrake.platform.on_board import CONTROL_PERIOD
 from dqdrake.systems import hold_first_sample
@@ -43,6 +44,15 @@ class PlatformController:
     K_f: float = 1.0
     K_tau: float = 1.0
     f_d_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
+
+    def check(self, path: str = "controller") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        for name in ("K_r", "K_q", "K_v", "K_omega", "K_i", "K_f", "K_tau"):
+            positive(getattr(self, name), f"{path}.{name}")
+        self.v_M_0 = vector(self.v_M_0, 7, f"{path}.v_M_0")
+        self.f_d_0 = vector(self.f_d_0, 6, f"{path}.f_d_0")
+        positive(self.on_after, f"{path}.on_after", allow_zero=True)
+        positive(self.freeze_adaptation_until, f"{path}.freeze_adaptation_until", allow_zero=True)
 
 
 def make_inertia_free_tracker(c: PlatformController) -> InertiaFreePoseTracker:

@@ -13,6 +13,7 @@ from pydrake.systems.framework import (
     LeafSystem,
 )
 
+from dqdrake.config import ConfigError, vector
 from dqdrake.platform.multibody import PlatformModel
 
 
@@ -41,33 +42,41 @@ class FloorConfig:
     def has_map(self) -> bool:
         return any(np.size(a) for a in (self.map_x, self.map_y, self.map_z))
 
+    def check(self, path: str = "floor") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless the slope is two finite numbers
+        or the map a grid of finite heights (not both); arrays become numpy."""
+        self.slope = vector(self.slope, 2, f"{path}.slope")
+        if not self.has_map:
+            return
+        if np.any(self.slope != 0.0):
+            raise ConfigError(
+                f"{path}: give a constant slope or a height map (map_x, map_y, map_z), not both"
+            )
+        xs, ys = (np.array(a, dtype=float).reshape(-1) for a in (self.map_x, self.map_y))
+        for name, grid in (("map_x", xs), ("map_y", ys)):
+            if len(grid) < 2:
+                raise ConfigError(f"{path}.{name} must have at least 2 nodes, got {grid.tolist()}")
+            if not np.all(np.isfinite(grid)) or not np.all(np.diff(grid) > 0.0):
+                raise ConfigError(
+                    f"{path}.{name} must be finite and strictly increasing, got {grid.tolist()}"
+                )
+        z = np.array(self.map_z, dtype=float)
+        if z.shape != (len(ys), len(xs)):
+            raise ConfigError(
+                f"{path}.map_z must have shape (len(map_y), len(map_x)) = "
+                f"{(len(ys), len(xs))}, got {z.shape}"
+            )
+        if not np.all(np.isfinite(z)):
+            raise ConfigError(f"{path}.map_z must be finite")
+        self.map_x, self.map_y, self.map_z = xs, ys, z
+
 
 def floor_map(floor: FloorConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """``floor``'s height map as (map_x, map_y, map_z) float arrays, or None without one;
-    ValueError naming the field if it is not a grid of finite heights."""
+    """``floor``'s height map as (map_x, map_y, map_z) float arrays, or None without one."""
     if not floor.has_map:
         return None
-    if np.any(np.asarray(floor.slope, float) != 0.0):
-        raise ValueError(
-            "floor: give a constant slope or a height map (map_x, map_y, map_z), not both"
-        )
-    xs, ys = (np.array(a, dtype=float).reshape(-1) for a in (floor.map_x, floor.map_y))
-    for name, grid in (("map_x", xs), ("map_y", ys)):
-        if len(grid) < 2:
-            raise ValueError(f"floor.{name} must have at least 2 nodes, got {grid.tolist()}")
-        if not np.all(np.isfinite(grid)) or not np.all(np.diff(grid) > 0.0):
-            raise ValueError(
-                f"floor.{name} must be finite and strictly increasing, got {grid.tolist()}"
-            )
-    z = np.array(floor.map_z, dtype=float)
-    if z.shape != (len(ys), len(xs)):
-        raise ValueError(
-            f"floor.map_z must have shape (len(map_y), len(map_x)) = {(len(ys), len(xs))}, "
-            f"got {z.shape}"
-        )
-    if not np.all(np.isfinite(z)):
-        raise ValueError("floor.map_z must be finite")
-    return xs, ys, z
+    xs, ys = (np.asarray(a, dtype=float).reshape(-1) for a in (floor.map_x, floor.map_y))
+    return xs, ys, np.asarray(floor.map_z, dtype=float)
 
 
 def _height_gradient(grid, x: float, y: float) -> np.ndarray:

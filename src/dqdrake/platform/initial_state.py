@@ -12,6 +12,7 @@ import dataclasses as dc
 import numpy as np
 
 from dqdrake.algebra import euler321_to_quat, quat_to_rotation
+from dqdrake.config import ConfigError
 from dqdrake.platform.multibody import CR_AT_REST, N_VSCMG, PlatformModel
 from dqdrake.units import DEG, RPM
 
@@ -30,6 +31,45 @@ class PlatformInitialState:
     gamma_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(N_VSCMG))
     Omega_rpm: np.ndarray = dc.field(default_factory=lambda: np.zeros(N_VSCMG))
     balance_mass_position_m: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+    def check(self, configuration: str, path: str = "initial_state") -> None:
+        """Shapes (arrays become numpy) and what ``configuration`` can hold; the ConfigError names
+        the field."""
+        for name, size in SIZES.items():
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape != (size,) or not np.all(np.isfinite(value)):
+                raise ConfigError(
+                    f"{path}.{name} must be a list of {size} finite numbers, got {value.tolist()}"
+                )
+            setattr(self, name, value)
+        for name, limit, unit in BOUNDS:
+            value = getattr(self, name)
+            if np.any(np.abs(value) > limit):
+                raise ConfigError(
+                    f"{path}.{name} must be within ±{limit:g} {unit} (an air-bearing testbed), "
+                    f"got {value.tolist()}"
+                )
+        moving = {
+            # The lower stage is fixed: CR cannot move.
+            "3dof": (("v_CR_I_I", slice(0, 3), "the 3-DOF platform's CR is fixed"),),
+            # The floor is a plane at CR's height.
+            "5dof": (("v_CR_I_I", slice(2, 3), "CR moves in the floor plane (z fixed)"),),
+            # The upper stage is welded level to the lower stage, which turns about K_I only.
+            "2+1dof": (
+                ("v_CR_I_I", slice(2, 3), "CR moves in the floor plane (z fixed)"),
+                ("euler_deg", slice(1, 3), "the (2+1)-DOF upper stage is level (no pitch, roll)"),
+                ("omega_deg_s", slice(0, 2), "the (2+1)-DOF platform turns about K_S only"),
+            ),
+        }
+        for name, part, why in moving.get(configuration, ()):
+            value = getattr(self, name)[part]
+            if np.any(value != 0.0):
+                which = (f"entry {part.start}" if part.stop - part.start == 1
+                         else f"entries {part.start}-{part.stop - 1}")  # fmt: skip
+                raise ConfigError(
+                    f"{path}.{name} must be zero in {which} on the {configuration} platform "
+                    f"({why}), got {getattr(self, name).tolist()}"
+                )
 
 
 SIZES = {
@@ -51,52 +91,9 @@ BOUNDS = (
 )
 
 
-def check_initial_state(
-    state: PlatformInitialState, configuration: str, where: str = "initial_state"
-) -> PlatformInitialState:
-    """Shapes (arrays become numpy) and what ``configuration`` can hold; the ValueError names
-    the field."""
-    for name, size in SIZES.items():
-        value = np.asarray(getattr(state, name), dtype=float)
-        if value.shape != (size,) or not np.all(np.isfinite(value)):
-            raise ValueError(
-                f"{where}.{name} must be a list of {size} finite numbers, got {value.tolist()}"
-            )
-        setattr(state, name, value)
-    for name, limit, unit in BOUNDS:
-        value = getattr(state, name)
-        if np.any(np.abs(value) > limit):
-            raise ValueError(
-                f"{where}.{name} must be within ±{limit:g} {unit} (an air-bearing testbed), "
-                f"got {value.tolist()}"
-            )
-    moving = {
-        # The lower stage is fixed: CR cannot move.
-        "3dof": (("v_CR_I_I", slice(0, 3), "the 3-DOF platform's CR is fixed"),),
-        # The floor is a plane at CR's height.
-        "5dof": (("v_CR_I_I", slice(2, 3), "CR moves in the floor plane (z fixed)"),),
-        # The upper stage is welded level to the lower stage, which turns about K_I only.
-        "2+1dof": (
-            ("v_CR_I_I", slice(2, 3), "CR moves in the floor plane (z fixed)"),
-            ("euler_deg", slice(1, 3), "the (2+1)-DOF upper stage is level (no pitch, roll)"),
-            ("omega_deg_s", slice(0, 2), "the (2+1)-DOF platform turns about K_S only"),
-        ),
-    }
-    for name, part, why in moving.get(configuration, ()):
-        value = getattr(state, name)[part]
-        if np.any(value != 0.0):
-            which = (f"entry {part.start}" if part.stop - part.start == 1
-                     else f"entries {part.start}-{part.stop - 1}")  # fmt: skip
-            raise ValueError(
-                f"{where}.{name} must be zero in {which} on the {configuration} platform "
-                f"({why}), got {getattr(state, name).tolist()}"
-            )
-    return state
-
-
 def initial_plant_state(model: PlatformModel, state: PlatformInitialState) -> np.ndarray:
     """x0 = [q; v] of ``model``'s plant for ``state`` (checked with
-    :func:`check_initial_state`): the joints set one by one on a context of the plant."""
+    :meth:`PlatformInitialState.check`): the joints set one by one on a context of the plant."""
     plant = model.plant
     context = plant.CreateDefaultContext()
     euler = state.euler_deg * DEG
@@ -130,7 +127,7 @@ def initial_plant_state(model: PlatformModel, state: PlatformInitialState) -> np
     if np.any(np.abs(state.balance_mass_position_m) > travel):
         raise ValueError(
             f"initial_state.balance_mass_position_m must be within the slides' travel "
-            f"±{travel:g} m, got {state.balance_mass_position_m.tolist()}"
+            f"±{travel:g} m, got {np.asarray(state.balance_mass_position_m).tolist()}"
         )
     for joint, d in zip(model.balance_joints, state.balance_mass_position_m, strict=False):
         q[joint.position_start()] = d

@@ -41,7 +41,6 @@ from pydrake.systems.framework import DiagramBuilder
 from dqdrake.platform.parameters import (
     BALANCE_MASS_RADIUS,
     PlatformParameters,
-    validate_parameters,
 )
 
 CONFIGURATIONS = ("3dof", "5dof", "2+1dof")
@@ -247,7 +246,7 @@ def make_platform_plant(
     """A finalized platform plant: with ``builder``, added to it with a SceneGraph (for
     visualisation); otherwise a standalone plant (for unit tests). ``time_step`` 0 gives the
     continuous plant; ``r_CR_OI_I`` places CR (see :func:`add_platform_bodies`)."""
-    p = validate_parameters(parameters or PlatformParameters())
+    p = parameters or PlatformParameters()
     if not time_step >= 0.0:
         raise ValueError(f"time_step must be non-negative, got {time_step}")
     if builder is not None:

@@ -19,6 +19,7 @@ from pydrake.systems.framework import (
 from pydrake.systems.primitives import Demultiplexer
 
 from dqdrake.algebra import dq_from_pose
+from dqdrake.config import covariance_diagonal, positive, unit_quaternion, vector
 from dqdrake.estimation import DqMekfImu, QMekf
 from dqdrake.estimation import dq_mekf_imu as dq_mekf_imu_core
 from dqdrake.estimation.dq_mekf_imu import ImuModel
@@ -37,6 +38,9 @@ ESTIMATE_OUTPUTS = ("pose_estimate", "dual_velocity_estimate", "covariance_diago
 class ImuDirect:
     """§6.7.1: the IMU's filtered attitude and rate go straight to the controller."""
 
+    def check(self, path: str = "estimator") -> None:
+        """Nothing to check: the IMU's attitude is used as it comes."""
+
 
 @dc.dataclass
 class QMekfEstimator:
@@ -50,6 +54,14 @@ class QMekfEstimator:
     Q: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
     R: np.ndarray = dc.field(default_factory=lambda: np.zeros(4))
     rate_hz: float = 100.0
+
+    def check(self, path: str = "estimator") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        self.q_ST_0 = unit_quaternion(self.q_ST_0, f"{path}.q_ST_0")
+        self.b_omega_deg_s = vector(self.b_omega_deg_s, 3, f"{path}.b_omega_deg_s")
+        for name, size in (("P_0", 6), ("Q", 6), ("R", 4)):
+            setattr(self, name, covariance_diagonal(getattr(self, name), size, f"{path}.{name}"))
+        positive(self.rate_hz, f"{path}.rate_hz")
 
 
 @dc.dataclass
@@ -67,6 +79,15 @@ class DqMekfImuEstimator:
     Q: np.ndarray = dc.field(default_factory=lambda: np.zeros(15))
     R: np.ndarray = dc.field(default_factory=lambda: np.zeros(8))
     rate_hz: float = 100.0
+
+    def check(self, path: str = "estimator") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        self.q_SI_0 = unit_quaternion(self.q_SI_0, f"{path}.q_SI_0")
+        for name in ("r_CR_OI_I_0", "b_omega_deg_s", "b_v", "b_n"):
+            setattr(self, name, vector(getattr(self, name), 3, f"{path}.{name}"))
+        for name, size in (("P_tilde_0", 20), ("Q", 15), ("R", 8)):
+            setattr(self, name, covariance_diagonal(getattr(self, name), size, f"{path}.{name}"))
+        positive(self.rate_hz, f"{path}.rate_hz")
 
 
 class AttitudeMeasurementToPose(LeafSystem):

@@ -34,7 +34,8 @@ import dataclasses as dc
 
 import numpy as np
 
-from dqdrake.algebra import skew
+from dqdrake.algebra import check_mass_properties, skew
+from dqdrake.config import ConfigError
 from dqdrake.units import RPM
 
 # §6.4.2 (Fig. 47) and §6.7.1: thruster i's force direction in S and position r^S_{Ti/CR} [m].
@@ -208,6 +209,65 @@ class PlatformParameters:
         home along I_S, J_S, K_S."""
         return self.r_s_CR_S + self.balance_mass * np.asarray(d, float) / self.m_s
 
+    def check(self, path: str = "platform") -> None:
+        """Check shapes and physics; the error names the field. Arrays become numpy."""
+        for name, shape in _VECTOR_SIZES.items():
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape != shape or not np.all(np.isfinite(value)):
+                raise ConfigError(
+                    f"{path}.{name} must be finite numbers of shape {shape}, got {value.shape}"
+                )
+            setattr(self, name, value)
+        if not self.g >= 0.0:
+            raise ConfigError(f"{path}.g must be non-negative (0: gravity off), got {self.g}")
+        for name in ("m_t", "m_s", "wheel_mass", "gimbal_mass", "thrust_factor"):
+            if not getattr(self, name) > 0.0:
+                raise ConfigError(f"{path}.{name} must be positive, got {getattr(self, name)}")
+        if not abs(self.vscmg_elevation_deg) < 90.0:
+            raise ConfigError(
+                f"{path}.vscmg_elevation_deg must be within (-90, 90) deg (at +-90 every gimbal "
+                f"axis is K_S), got {self.vscmg_elevation_deg}"
+            )
+        if not self.balance_mass >= 0.0:
+            raise ConfigError(
+                f"{path}.balance_mass must be non-negative (0: none), got {self.balance_mass}"
+            )
+        for name in ("balance_travel", "balance_speed_limit"):
+            if not getattr(self, name) > 0.0:
+                raise ConfigError(f"{path}.{name} must be positive, got {getattr(self, name)}")
+        if np.any(self.T_max <= 0.0) or np.any(self.valve_time_constants <= 0.0):
+            raise ConfigError(f"{path}.T_max and {path}.valve_time_constants must be positive")
+        if not np.allclose(np.linalg.norm(self.thruster_directions, axis=1), 1.0):
+            raise ConfigError(f"{path}.thruster_directions must be unit vectors")
+        if not self.m_l > 0.0:
+            raise ConfigError(
+                f"{path}: m_s = {self.m_s} kg leaves no mass for the lower stage (m_t = {self.m_t})"
+            )
+        m_f, _, I_f = self.bus_mass_properties()
+        if not m_f > 0.0:
+            raise ConfigError(
+                f"{path}: the VSCMG units ({4 * (self.wheel_mass + self.gimbal_mass)} kg) and "
+                f"balance masses ({3 * self.balance_mass} kg) outweigh the upper stage "
+                f"(m_s = {self.m_s} kg)"
+            )
+        try:
+            check_mass_properties(m_f, I_f, name=f"{path}: the bus inertia implied by I_f_mci_CR_S")
+            check_mass_properties(
+                self.m_l, np.diag(self.lower_stage_inertia_com), f"{path}.lower_stage_inertia_com"
+            )
+            for i in range(4):
+                check_mass_properties(
+                    self.wheel_mass,
+                    np.diag(self.wheel_inertia(i)),
+                    f"{path}: wheel {i + 1} inertia",
+                )
+                check_mass_properties(
+                    self.gimbal_mass, np.diag(self.gimbal_inertia(i)),
+                    f"{path}: gimbal {i + 1} inertia (I_cg, I_cs, I_ct less the wheel's)",
+                )  # fmt: skip
+        except ValueError as error:
+            raise ConfigError(str(error)) from None
+
 
 def vscmg_axes_at(axes_0, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(A_g, A_s(gamma), A_t(gamma)) of Eqs. (195)-(197)."""
@@ -232,60 +292,3 @@ _VECTOR_SIZES = {
     "valve_time_constants": (12,),
     "balance_mass_positions": (3, 3),
 }
-
-
-def validate_parameters(p: PlatformParameters, where: str = "platform") -> PlatformParameters:
-    """Check shapes and physics; the error names the field. Arrays become numpy."""
-    from dqdrake.algebra import check_mass_properties
-
-    for name, shape in _VECTOR_SIZES.items():
-        value = np.asarray(getattr(p, name), dtype=float)
-        if value.shape != shape or not np.all(np.isfinite(value)):
-            raise ValueError(
-                f"{where}.{name} must be finite numbers of shape {shape}, got {value.shape}"
-            )
-        setattr(p, name, value)
-    if not p.g >= 0.0:
-        raise ValueError(f"{where}.g must be non-negative (0: gravity off), got {p.g}")
-    for name in ("m_t", "m_s", "wheel_mass", "gimbal_mass", "thrust_factor"):
-        if not getattr(p, name) > 0.0:
-            raise ValueError(f"{where}.{name} must be positive, got {getattr(p, name)}")
-    if not abs(p.vscmg_elevation_deg) < 90.0:
-        raise ValueError(
-            f"{where}.vscmg_elevation_deg must be within (-90, 90) deg (at +-90 every gimbal "
-            f"axis is K_S), got {p.vscmg_elevation_deg}"
-        )
-    if not p.balance_mass >= 0.0:
-        raise ValueError(
-            f"{where}.balance_mass must be non-negative (0: none), got {p.balance_mass}"
-        )
-    for name in ("balance_travel", "balance_speed_limit"):
-        if not getattr(p, name) > 0.0:
-            raise ValueError(f"{where}.{name} must be positive, got {getattr(p, name)}")
-    if np.any(p.T_max <= 0.0) or np.any(p.valve_time_constants <= 0.0):
-        raise ValueError(f"{where}.T_max and {where}.valve_time_constants must be positive")
-    if not np.allclose(np.linalg.norm(p.thruster_directions, axis=1), 1.0):
-        raise ValueError(f"{where}.thruster_directions must be unit vectors")
-    if not p.m_l > 0.0:
-        raise ValueError(
-            f"{where}: m_s = {p.m_s} kg leaves no mass for the lower stage (m_t = {p.m_t})"
-        )
-    m_f, _, I_f = p.bus_mass_properties()
-    if not m_f > 0.0:
-        raise ValueError(
-            f"{where}: the VSCMG units ({4 * (p.wheel_mass + p.gimbal_mass)} kg) and balance "
-            f"masses ({3 * p.balance_mass} kg) outweigh the upper stage (m_s = {p.m_s} kg)"
-        )
-    check_mass_properties(m_f, I_f, name=f"{where}: the bus inertia implied by I_f_mci_CR_S")
-    check_mass_properties(
-        p.m_l, np.diag(p.lower_stage_inertia_com), f"{where}.lower_stage_inertia_com"
-    )
-    for i in range(4):
-        check_mass_properties(
-            p.wheel_mass, np.diag(p.wheel_inertia(i)), f"{where}: wheel {i + 1} inertia"
-        )
-        check_mass_properties(
-            p.gimbal_mass, np.diag(p.gimbal_inertia(i)),
-            f"{where}: gimbal {i + 1} inertia (I_cg, I_cs, I_ct less the wheel's)",
-        )  # fmt: skip
-    return p

@@ -3,8 +3,6 @@ the kinematics of its plant state in the seed's variables."""
 
 from __future__ import annotations
 
-import dataclasses as dc
-
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.math import RigidTransform
@@ -36,7 +34,6 @@ from dqdrake.platform.actuators import (
 from dqdrake.platform.floor import FloorConfig, FloorSlope
 from dqdrake.platform.initial_state import (
     PlatformInitialState,
-    check_initial_state,
     initial_plant_state,
     servo_reference,
 )
@@ -228,9 +225,7 @@ class PlatformPlant(Diagram):
             raise ValueError(
                 f"integration must be one of {', '.join(INTEGRATIONS)}, got {integration!r}"
             )
-        initial = check_initial_state(
-            dc.replace(initial_state or PlatformInitialState()), configuration
-        )
+        initial = initial_state or PlatformInitialState()
         builder = DiagramBuilder()
         plant_step = time_step if integration == "discrete" else 0.0
         model = make_platform_plant(

@@ -18,6 +18,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from dqdrake.algebra import cross3, dq_from_pose, euler321_to_quat, quat_to_rotation
+from dqdrake.config import ConfigError, positive, vector
 from dqdrake.platform.euler_reference import EulerSinusoid, body_rates
 from dqdrake.units import DEG
 
@@ -50,6 +51,13 @@ class EulerSinusoidReference:
         x, dx, ddx = sinusoid.angles(t - self.start)
         z = np.zeros(3)
         return hold + x, dx, ddx, np.asarray(self.r_I, float), z, z
+
+    def check(self, path: str = "reference") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        for name in ("amplitude_deg", "period", "hold_deg", "r_I"):
+            setattr(self, name, vector(getattr(self, name), 3, f"{path}.{name}"))
+        if np.any(self.period < 0.0):
+            raise ConfigError(f"{path}.period must be non-negative (0: constant)")
 
 
 @dc.dataclass(frozen=True)
@@ -131,6 +139,14 @@ class FivePhasePoseReference:
                 z,
             )
         return _still(z, [x_c, y_c, 0.0])
+
+    def check(self, path: str = "reference") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        self.centre = vector(self.centre, 2, f"{path}.centre")
+        for name in ("radius", "arc", "line"):
+            positive(getattr(self, name), f"{path}.{name}")
+        for name in ("filter_only", "hold", "final_hold"):
+            positive(getattr(self, name), f"{path}.{name}", allow_zero=True)
 
 
 def reference_signals(profile, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -16,6 +16,7 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, LinearSystem, Multiplexer
 
 from dqdrake.algebra import euler321_to_quat, quat_to_rotation
+from dqdrake.config import ConfigError, positive, vector, windows
 from dqdrake.sensors.pose_sensor import PoseSensor
 from dqdrake.sensors.sampled_sensor import SampledSensor
 from dqdrake.units import DEG, RPM
@@ -36,6 +37,15 @@ class RateGyroConfig:
     )
     filter_cutoff_hz: float = 0.0
 
+    def check(self, path: str = "sensors.rate_gyros") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        positive(self.rate_hz, f"{path}.rate_hz")
+        positive(self.sigma_deg_s, f"{path}.sigma_deg_s", allow_zero=True)
+        for name in ("bias_deg_s", "drift_deg_s2"):
+            setattr(self, name, vector(getattr(self, name), 3, f"{path}.{name}"))
+        if not 0.0 <= self.filter_cutoff_hz < self.rate_hz / 2.0:
+            raise ConfigError(f"{path}.filter_cutoff_hz must be in [0, rate_hz / 2)")
+
 
 @dc.dataclass
 class ViconConfig:
@@ -48,6 +58,16 @@ class ViconConfig:
     sigma_r: float = 1.5e-3
     dropout_windows: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
     dropout_probability: float = 0.0
+
+    def check(self, path: str = "sensors.vicon") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        if not 0.0 < self.rate_hz <= 250.0:
+            raise ConfigError(f"{path}.rate_hz must be in (0, 250]")
+        positive(self.sigma_q, f"{path}.sigma_q", allow_zero=True)
+        positive(self.sigma_r, f"{path}.sigma_r", allow_zero=True)
+        self.dropout_windows = windows(self.dropout_windows, f"{path}.dropout_windows")
+        if not 0.0 <= self.dropout_probability < 1.0:
+            raise ConfigError(f"{path}.dropout_probability must be in [0, 1)")
 
 
 @dc.dataclass
@@ -69,6 +89,21 @@ class VisionConfig:
     rotations_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(0))
     rotation_duration: float = 0.0
 
+    def check(self, path: str = "sensors.vision") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        positive(self.rate_hz, f"{path}.rate_hz")
+        self.target_euler_deg = vector(self.target_euler_deg, 3, f"{path}.target_euler_deg")
+        self.r_OT_OI_I = vector(self.r_OT_OI_I, 3, f"{path}.r_OT_OI_I")
+        self.rotation_times = np.atleast_1d(np.asarray(self.rotation_times, dtype=float))
+        self.rotations_deg = np.asarray(self.rotations_deg, dtype=float).reshape(-1, 3)
+        if len(self.rotation_times) != len(self.rotations_deg):
+            raise ConfigError(
+                f"{path}.rotations_deg needs one row per entry of {path}.rotation_times"
+            )
+        positive(self.rotation_duration, f"{path}.rotation_duration", allow_zero=True)
+        if not 0.0 <= self.latency < 1.0 / self.rate_hz:
+            raise ConfigError(f"{path}.latency must be in [0, 1 / rate_hz)")
+
 
 @dc.dataclass
 class ImuConfig:
@@ -89,6 +124,17 @@ class ImuConfig:
     misalignment_deg: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     filter_cutoff_hz: float = 10.0
     filter_order: int = 4
+
+    def check(self, path: str = "sensors.imu") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        for name in ("rate_hz", "c", "filter_cutoff_hz"):
+            positive(getattr(self, name), f"{path}.{name}")
+        if not 0.0 < self.filter_cutoff_hz < self.rate_hz / 2.0:
+            raise ConfigError(f"{path}.filter_cutoff_hz must be below half the IMU rate")
+        for name in ("gyro_bias_deg_s", "gyro_drift_deg_s2", "accel_bias", "misalignment_deg"):
+            setattr(self, name, vector(getattr(self, name), 3, f"{path}.{name}"))
+        for name in ("gyro_sigma_deg_s", "attitude_sigma", "accel_sigma"):
+            positive(getattr(self, name), f"{path}.{name}", allow_zero=True)
 
 
 class BiasedSensor(SampledSensor):

@@ -14,6 +14,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
 
 from dqdrake.algebra import dq_conj, dq_mul
+from dqdrake.config import positive
 from dqdrake.dynamics import desired_velocity_in_body
 from dqdrake.platform.actuators import ServoGains, ValveFault
 from dqdrake.platform.floor import FloorConfig
@@ -75,6 +76,15 @@ class PlatformSensorsConfig:
     vision: VisionConfig = dc.field(default_factory=VisionConfig)
     encoder_sigma_deg: float = 0.3
     hall_sigma_rpm: float = 5.0
+
+    def check(self, path: str = "sensors") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        self.imu.check(f"{path}.imu")
+        self.rate_gyros.check(f"{path}.rate_gyros")
+        self.vicon.check(f"{path}.vicon")
+        self.vision.check(f"{path}.vision")
+        positive(self.encoder_sigma_deg, f"{path}.encoder_sigma_deg", allow_zero=True)
+        positive(self.hall_sigma_rpm, f"{path}.hall_sigma_rpm", allow_zero=True)
 
 
 def target_profile(config: VisionConfig) -> SteppedAttitude:

@@ -21,6 +21,7 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorStatus
 from pydrake.systems.framework import Diagram, EventStatus
 
+from dqdrake.scenario.limits import check_run_length
 from dqdrake.scenario.registry import kind_of
 from dqdrake.scenario.simulation_config import simulator_config
 from dqdrake.systems.logs import collect_logs, finite_prefix_length, log_final_sample
@@ -101,7 +102,10 @@ def simulate(
     if duration is not None:
         simulation = dc.replace(scenario.simulation, duration=float(duration))
         scenario = dc.replace(scenario, simulation=simulation)
-    kind.validate(scenario)  # a duration that is not positive, finite and finishable included
+        # The scenario was checked at load; the new duration must be positive, finite and
+        # finishable.
+        simulation.check("simulation")
+        check_run_length(scenario)
     t_final = float(scenario.simulation.duration)
     diagram = kind.build_diagram(scenario)
     simulator = Simulator(diagram)

@@ -16,7 +16,6 @@ from dqdrake.platform.allocation.vscmg import (
     Cluster,
     VscmgAllocation,
     allocate,
-    check_vscmg_allocation,
 )
 
 __all__ = [
@@ -35,7 +34,6 @@ __all__ = [
     "VscmgAllocator",
     "allocate",
     "allocation_matrix",
-    "check_vscmg_allocation",
     "lp_stop_reason",
     "make_pwm_step_fractions",
 ]

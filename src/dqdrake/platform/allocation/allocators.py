@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
@@ -16,7 +14,6 @@ from dqdrake.platform.allocation.vscmg import (
     Cluster,
     VscmgAllocation,
     allocate,
-    check_vscmg_allocation,
     deadzone_pulses,
     torque_for_two_plus_one,
 )
@@ -56,7 +53,7 @@ class VscmgAllocator(LeafSystem):
     ) -> None:
         super().__init__()
         self._cluster = cluster
-        self._config = check_vscmg_allocation(copy.deepcopy(config or VscmgAllocation()))
+        self._config = config or VscmgAllocation()
         self._compensation = float(np.radians(self._config.deadzone_compensation_deg_s))
         period = 1.0 / self._config.rate_hz
         self._two_plus_one = two_plus_one

@@ -16,6 +16,7 @@ import dataclasses as dc
 import numpy as np
 
 from dqdrake.algebra import quat_to_rotation
+from dqdrake.config import ConfigError
 
 
 @dc.dataclass
@@ -30,18 +31,20 @@ class PlumeKeepOut:
     range_m: float = 1.5
     enforce: bool = True
 
-
-def validate_keep_out(k: PlumeKeepOut, where: str) -> PlumeKeepOut:
-    """Checks the keep-out's fields; the error names the field."""
-    target = np.asarray(k.target_r_I, dtype=float)
-    if target.shape != (3,) or not np.all(np.isfinite(target)):
-        raise ValueError(f"{where}.target_r_I must be 3 finite numbers [m], got {k.target_r_I}")
-    k.target_r_I = target
-    if not 0.0 < k.half_angle_deg < 90.0:
-        raise ValueError(f"{where}.half_angle_deg must be in (0, 90), got {k.half_angle_deg}")
-    if not (np.isfinite(k.range_m) and k.range_m > 0.0):
-        raise ValueError(f"{where}.range_m must be positive [m], got {k.range_m}")
-    return k
+    def check(self, path: str = "actuators.keep_out") -> None:
+        """Checks the keep-out's fields; the error names the field."""
+        target = np.asarray(self.target_r_I, dtype=float)
+        if target.shape != (3,) or not np.all(np.isfinite(target)):
+            raise ConfigError(
+                f"{path}.target_r_I must be 3 finite numbers [m], got {self.target_r_I}"
+            )
+        self.target_r_I = target
+        if not 0.0 < self.half_angle_deg < 90.0:
+            raise ConfigError(
+                f"{path}.half_angle_deg must be in (0, 90), got {self.half_angle_deg}"
+            )
+        if not (np.isfinite(self.range_m) and self.range_m > 0.0):
+            raise ConfigError(f"{path}.range_m must be positive [m], got {self.range_m}")
 
 
 def plume_hits(

@@ -37,6 +37,7 @@ from scipy.linalg import qr
 from scipy.linalg.lapack import dgesv
 
 from dqdrake.algebra import quat_to_rotation
+from dqdrake.config import ConfigError, one_of, positive, vector
 from dqdrake.platform.allocation.plume import PlumeKeepOut
 
 POLICIES = ("stop", "least_violation")
@@ -77,6 +78,22 @@ class ThrusterAllocation:
     T_on: float = 0.1
     T_off: float = 0.075
     keep_out: PlumeKeepOut | None = None
+
+    def check(self, path: str = "actuators") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        self.weights = vector(self.weights, 12, f"{path}.weights")
+        if np.any(self.weights < 0.0):
+            raise ConfigError(f"{path}.weights must be non-negative")
+        if not self.lp_margin >= 1.0:
+            raise ConfigError(f"{path}.lp_margin must be at least 1, got {self.lp_margin}")
+        one_of(self.policy, POLICIES, f"{path}.policy")
+        one_of(self.solver, SOLVERS, f"{path}.solver")
+        for name in ("rate_hz", "carrier_hz"):
+            positive(getattr(self, name), f"{path}.{name}")
+        if not 0.0 <= self.T_off <= self.T_on:
+            raise ConfigError(f"{path}: need 0 <= T_off <= T_on")
+        if self.keep_out is not None:
+            self.keep_out.check(f"{path}.keep_out")
 
 
 @dc.dataclass(frozen=True)

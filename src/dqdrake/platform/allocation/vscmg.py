@@ -21,6 +21,7 @@ import dataclasses as dc
 import numpy as np
 
 from dqdrake.algebra import cross3, skew
+from dqdrake.config import ConfigError
 from dqdrake.platform.parameters import vscmg_axes_at
 
 MODES = ("vscmg", "rw", "cmg")
@@ -35,7 +36,7 @@ class VscmgAllocation:
     :func:`deadzone_pulses` at that rate, the seed's future-work item 10.2), the wheel spin-up
     before the controller starts (to ``spin_up_rpm`` at ``spin_up_acceleration`` [rad/s^2];
     0 rpm: none, §6.7.2), and the CMG mode's singularity-robust parameters (Eqs. 228-230; not
-    given by the seed: Wie's usual values). Check it with :func:`check_vscmg_allocation`."""
+    given by the seed: Wie's usual values). Check it with :meth:`VscmgAllocation.check`."""
 
     mode: str = "vscmg"
     w1: float = 0.01
@@ -52,35 +53,33 @@ class VscmgAllocation:
     dither_rate: float = np.pi / 2
     dither_phases: np.ndarray = dc.field(default_factory=lambda: np.array([0.0, np.pi / 2, np.pi]))
 
-
-def check_vscmg_allocation(a: VscmgAllocation, where: str = "actuators") -> VscmgAllocation:
-    """The mode, the flags and the non-negative entries (arrays become numpy); the ValueError
-    names the field."""
-    if a.mode not in MODES:
-        raise ValueError(f"{where}.mode must be one of {', '.join(MODES)}, got {a.mode!r}")
-    a.operational = np.asarray(a.operational, dtype=float)
-    if (
-        a.operational.shape != (4,)
-        or not np.all(np.isin(a.operational, (0.0, 1.0)))
-        or not a.operational.any()
-    ):
-        raise ValueError(
-            f"{where}.operational must be four 0/1 flags, at least one 1, got "
-            f"{a.operational.tolist()}"
-        )
-    a.dither_phases = np.asarray(a.dither_phases, dtype=float)
-    if a.dither_phases.shape != (3,):
-        raise ValueError(f"{where}.dither_phases must be 3 phases [rad]")
-    for name in ("w1", "w2", "k2", "spin_up_rpm", "deadzone_compensation_deg_s", "alpha_0",
-                 "mu", "epsilon_0"):  # fmt: skip
-        value = getattr(a, name)
-        if not (np.isfinite(value) and value >= 0.0):
-            raise ValueError(f"{where}.{name} must be non-negative, got {value}")
-    for name in ("rate_hz", "spin_up_acceleration"):
-        value = getattr(a, name)
-        if not (np.isfinite(value) and value > 0.0):
-            raise ValueError(f"{where}.{name} must be positive, got {value}")
-    return a
+    def check(self, path: str = "actuators") -> None:
+        """The mode, the flags and the non-negative entries (arrays become numpy); the ValueError
+        names the field."""
+        if self.mode not in MODES:
+            raise ConfigError(f"{path}.mode must be one of {', '.join(MODES)}, got {self.mode!r}")
+        self.operational = np.asarray(self.operational, dtype=float)
+        if (
+            self.operational.shape != (4,)
+            or not np.all(np.isin(self.operational, (0.0, 1.0)))
+            or not self.operational.any()
+        ):
+            raise ConfigError(
+                f"{path}.operational must be four 0/1 flags, at least one 1, got "
+                f"{self.operational.tolist()}"
+            )
+        self.dither_phases = np.asarray(self.dither_phases, dtype=float)
+        if self.dither_phases.shape != (3,):
+            raise ConfigError(f"{path}.dither_phases must be 3 phases [rad]")
+        for name in ("w1", "w2", "k2", "spin_up_rpm", "deadzone_compensation_deg_s", "alpha_0",
+                     "mu", "epsilon_0"):  # fmt: skip
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0.0):
+                raise ConfigError(f"{path}.{name} must be non-negative, got {value}")
+        for name in ("rate_hz", "spin_up_acceleration"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0.0):
+                raise ConfigError(f"{path}.{name} must be positive, got {value}")
 
 
 @dc.dataclass(frozen=True)

@@ -45,6 +45,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, EventStatus, LeafSystem
 
 from dqdrake.algebra import euler321_to_quat, quat_conj, quat_mul
+from dqdrake.config import ConfigError
 from dqdrake.platform.balancing.cm_offset import (
     OffsetNormalEquations,
     modulating_weights,
@@ -89,29 +90,29 @@ class BalancingProcedure:
     operational: np.ndarray = dc.field(default_factory=lambda: np.ones(4))
     start: float = 0.0
 
-
-def check_procedure(b: BalancingProcedure, where: str = "balancing") -> BalancingProcedure:
-    """Shapes and ranges; the ValueError names the field."""
-    if not (isinstance(b.iterations, int) and b.iterations >= 1):
-        raise ValueError(f"{where}.iterations must be a positive integer, got {b.iterations}")
-    for name in ("tilt_deg", "release_s", "max_deviation_deg", "window_s", "capture_min_s",
-                 "capture_max_s", "bias_s", "capture_tolerance_deg",
-                 "capture_rate_tolerance_deg_s", "hold_bandwidth", "hold_damping",
-                 "hold_integral_pole", "slew_limit_deg", "prior_offset_um"):  # fmt: skip
-        if not getattr(b, name) > 0.0:
-            raise ValueError(f"{where}.{name} must be positive, got {getattr(b, name)}")
-    if not b.tilt_deg < 30.0:
-        raise ValueError(f"{where}.tilt_deg must be below 30 deg, got {b.tilt_deg}")
-    if not b.window_s <= b.release_s:
-        raise ValueError(f"{where}.window_s must be at most release_s")
-    if not b.bias_s <= b.capture_min_s <= b.capture_max_s:
-        raise ValueError(f"{where}: need bias_s <= capture_min_s <= capture_max_s")
-    b.operational = np.asarray(b.operational, float)
-    if b.operational.shape != (4,) or not np.all(np.isin(b.operational, (0.0, 1.0))):
-        raise ValueError(f"{where}.operational must be four 0/1 flags")
-    if not b.start >= 0.0:
-        raise ValueError(f"{where}.start must be non-negative")
-    return b
+    def check(self, path: str = "balancing") -> None:
+        """Shapes and ranges; the ConfigError names the field."""
+        if not (isinstance(self.iterations, int) and self.iterations >= 1):
+            raise ConfigError(
+                f"{path}.iterations must be a positive integer, got {self.iterations}"
+            )
+        for name in ("tilt_deg", "release_s", "max_deviation_deg", "window_s", "capture_min_s",
+                     "capture_max_s", "bias_s", "capture_tolerance_deg",
+                     "capture_rate_tolerance_deg_s", "hold_bandwidth", "hold_damping",
+                     "hold_integral_pole", "slew_limit_deg", "prior_offset_um"):  # fmt: skip
+            if not getattr(self, name) > 0.0:
+                raise ConfigError(f"{path}.{name} must be positive, got {getattr(self, name)}")
+        if not self.tilt_deg < 30.0:
+            raise ConfigError(f"{path}.tilt_deg must be below 30 deg, got {self.tilt_deg}")
+        if not self.window_s <= self.release_s:
+            raise ConfigError(f"{path}.window_s must be at most release_s")
+        if not self.bias_s <= self.capture_min_s <= self.capture_max_s:
+            raise ConfigError(f"{path}: need bias_s <= capture_min_s <= capture_max_s")
+        self.operational = np.asarray(self.operational, float)
+        if self.operational.shape != (4,) or not np.all(np.isin(self.operational, (0.0, 1.0))):
+            raise ConfigError(f"{path}.operational must be four 0/1 flags")
+        if not self.start >= 0.0:
+            raise ConfigError(f"{path}.start must be non-negative")
 
 
 def _angle(q_a: np.ndarray, q_b: np.ndarray) -> float:
@@ -178,7 +179,7 @@ class MassBalancer(LeafSystem):
         parameters: PlatformParameters | None = None,
     ) -> None:
         super().__init__()
-        b = check_procedure(dc.replace(procedure or BalancingProcedure()))
+        b = procedure or BalancingProcedure()
         p = parameters or PlatformParameters()
         if not p.has_balance_masses:
             raise ValueError("balancing needs balance masses (platform.balance_mass > 0)")

@@ -21,7 +21,7 @@ from dqdrake.platform.navigation import QMekfEstimator
 from dqdrake.platform.on_board import CONTROL_PERIOD
 from dqdrake.platform.plant import wheel_over_speed
 from dqdrake.platform.reference import PlatformReference
-from dqdrake.platform.scenario.schema import PlatformScenario, operational_units, validate_platform
+from dqdrake.platform.scenario.schema import PlatformScenario, operational_units
 from dqdrake.platform.station import PlatformStation
 from dqdrake.systems import add_logs, add_run_monitor
 
@@ -78,7 +78,6 @@ def stop_condition(s: PlatformScenario):
 def build_platform_diagram(s: PlatformScenario) -> Diagram:
     """The Diagram of a platform scenario, with ``log_*`` loggers and a run monitor; its
     default context starts the run at the scenario's initial state."""
-    validate_platform(s)
     builder = DiagramBuilder()
     flight = make_flight_computer(s)
     station = builder.AddNamedSystem("station", make_station(s, flight.measurements))

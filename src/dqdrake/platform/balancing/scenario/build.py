@@ -13,7 +13,7 @@ from __future__ import annotations
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from dqdrake.platform.balancing.procedure import PERIOD, MassBalancer
-from dqdrake.platform.balancing.scenario.schema import BalancingScenario, validate_balancing
+from dqdrake.platform.balancing.scenario.schema import BalancingScenario
 from dqdrake.platform.plant import wheel_over_speed
 from dqdrake.platform.station import PlatformStation, connect_unused_commands
 from dqdrake.systems import add_logs, add_run_monitor
@@ -29,7 +29,6 @@ BALANCER_LOGS = ("wheel_acceleration_command", "balance_mass_command", "offset_e
 def build_balancing_diagram(s: BalancingScenario) -> Diagram:
     """The Diagram of a balancing scenario, with ``log_*`` loggers and a run monitor; its
     default context starts at the scenario's initial state."""
-    validate_balancing(s)
     builder = DiagramBuilder()
     station = builder.AddNamedSystem(
         "station",

@@ -12,11 +12,10 @@ import dataclasses as dc
 from typing import Optional
 
 from dqdrake.config import ConfigError, one_of, positive
-from dqdrake.platform.balancing.procedure import BalancingProcedure, check_procedure
-from dqdrake.platform.initial_state import PlatformInitialState, check_initial_state
-from dqdrake.platform.parameters import PlatformParameters, validate_parameters
+from dqdrake.platform.balancing.procedure import BalancingProcedure
+from dqdrake.platform.initial_state import PlatformInitialState
+from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.platform.plant import INTEGRATIONS
-from dqdrake.platform.scenario.schema import _model_check, _validate_sensors
 from dqdrake.platform.station import PlatformSensorsConfig
 from dqdrake.scenario.header import ScenarioHeader
 from dqdrake.scenario.simulation_config import Simulation
@@ -41,19 +40,20 @@ class BalancingScenario(ScenarioHeader):
 
 
 def validate_balancing(s: BalancingScenario) -> BalancingScenario:
-    """Check every field; arrays become numpy; errors name the field."""
+    """Check every section (each model's config checks itself), then what ties them together;
+    arrays become numpy; errors name the field."""
     s.check_header()
     if s.configuration != "3dof":
         raise ConfigError(
             f"configuration must be 3dof (balancing turns the upper stage about CR with the "
             f"lower stage fixed), got {s.configuration!r}"
         )
-    _model_check(validate_parameters, s.platform)
+    s.platform.check("platform")
     if not s.platform.has_balance_masses:
         raise ConfigError("platform.balance_mass must be positive (the slides to balance with)")
-    _model_check(check_initial_state, s.initial_state, s.configuration)
-    _validate_sensors(s.sensors)
-    _model_check(check_procedure, s.balancing)
+    s.initial_state.check(s.configuration, "initial_state")
+    s.sensors.check("sensors")
+    s.balancing.check("balancing")
     positive(s.start_time, "start_time", allow_zero=True)
     positive(s.plant_time_step, "plant_time_step")
     one_of(s.plant_integration, INTEGRATIONS, "plant_integration")
