@@ -14,7 +14,7 @@ import numpy as np
 
 from dqdrake.config import ConfigError
 from dqdrake.scenario import build_diagram, load_scenario, simulate
-from dqdrake.scenario.simulate import INTERRUPTED
+from dqdrake.scenario.run import INTERRUPTED
 
 REPO_SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 

@@ -16,12 +16,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from dqdrake.algebra._scalar import as_array, empty, scalar, sqrt, value, zeros
-from dqdrake.algebra._value import ArrayValue
+from dqdrake.algebra.any_scalar import as_array, empty, scalar, sqrt, value, zeros
+from dqdrake.algebra.array_value import ArrayValue
 from dqdrake.algebra.quaternion import (
     ArrayLike,
     Quaternion,
-    _hamilton,
+    hamilton_product,
     quat_conj,
     quat_cross,
     quat_exp,
@@ -42,9 +42,9 @@ def dq_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Product ab = a_r b_r + eps (a_r b_d + a_d b_r), Eq. (28)."""
     a0, a1, a2, a3, a4, a5, a6, a7 = np.asarray(a).tolist()
     b0, b1, b2, b3, b4, b5, b6, b7 = np.asarray(b).tolist()
-    r = _hamilton(a0, a1, a2, a3, b0, b1, b2, b3)
-    d1 = _hamilton(a0, a1, a2, a3, b4, b5, b6, b7)
-    d2 = _hamilton(a4, a5, a6, a7, b0, b1, b2, b3)
+    r = hamilton_product(a0, a1, a2, a3, b0, b1, b2, b3)
+    d1 = hamilton_product(a0, a1, a2, a3, b4, b5, b6, b7)
+    d2 = hamilton_product(a4, a5, a6, a7, b0, b1, b2, b3)
     return np.array((*r, d1[0] + d2[0], d1[1] + d2[1], d1[2] + d2[2], d1[3] + d2[3]))
 
 

@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from dqdrake.algebra._scalar import as_array, scalar, sqrt, zeros
-from dqdrake.algebra._value import ArrayValue
+from dqdrake.algebra.any_scalar import as_array, scalar, sqrt, zeros
+from dqdrake.algebra.array_value import ArrayValue
 
 if TYPE_CHECKING:
     from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
@@ -42,7 +42,7 @@ def cross3(a: ArrayLike, b: ArrayLike) -> np.ndarray:
     return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
 
 
-def _hamilton(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, float]:
+def hamilton_product(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, float]:
     """Eq. (5) on Python floats (the hot loops unpack arrays with ``tolist``: ~3x faster)."""
     return (
         a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
@@ -54,7 +54,7 @@ def _hamilton(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, floa
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Product ab, Eq. (5)."""
-    return np.array(_hamilton(*np.asarray(a).tolist(), *np.asarray(b).tolist()))
+    return np.array(hamilton_product(*np.asarray(a).tolist(), *np.asarray(b).tolist()))
 
 
 def quat_conj(a: np.ndarray) -> np.ndarray:

@@ -51,7 +51,7 @@ def _panel(ax, t, data, labels, ylabel) -> None:
     ax.legend(loc="upper right", fontsize=8, ncol=len(labels))
 
 
-def _figure(title: str, t, panels, path: Path, guides: dict | None = None) -> Path:
+def panels_figure(title: str, t, panels, path: Path, guides: dict | None = None) -> Path:
     """One panel per (data, labels, ylabel); ``guides`` maps a panel's index to y values
     drawn as dashed lines (limits, deadzones)."""
     fig = Figure(figsize=(8, 2.6 * len(panels)))
@@ -107,7 +107,7 @@ def plot_pose_tracking(result, out_dir: Path) -> list[Path]:
     t, logs, name = result.times, result.logs, result.scenario
     xyz = ["x", "y", "z"]
     return [
-        _figure(
+        panels_figure(
             f"{name}: pose of B relative to D",
             t,
             [
@@ -116,7 +116,7 @@ def plot_pose_tracking(result, out_dir: Path) -> list[Path]:
             ],
             out_dir / "relative_pose.png",
         ),
-        _figure(
+        panels_figure(
             f"{name}: velocity of B relative to D",
             t,
             [
@@ -125,7 +125,7 @@ def plot_pose_tracking(result, out_dir: Path) -> list[Path]:
             ],
             out_dir / "relative_velocity.png",
         ),
-        _figure(
+        panels_figure(
             f"{name}: control dual force",
             t,
             [
@@ -148,7 +148,7 @@ def plot_reference_motion(result, out_dir: Path) -> Path:
     r = np.array([dq_translation_in_parent(q) for q in q_DT])
     w = logs["relative_velocity"]
     xyz = ["x", "y", "z"]
-    return _figure(
+    return panels_figure(
         f"{result.scenario}: desired frame D relative to the target frame T",
         t,
         [

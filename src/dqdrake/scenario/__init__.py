@@ -8,7 +8,7 @@ The kinds themselves (schemas, diagrams, metrics, outputs) live with their testb
 from dqdrake.scenario.header import ScenarioHeader
 from dqdrake.scenario.loading import load_scenario, parse_scenario
 from dqdrake.scenario.registry import ScenarioKind, kind_of, register_kind
-from dqdrake.scenario.simulate import SimulationResult, simulate
+from dqdrake.scenario.run import SimulationResult, simulate
 from dqdrake.scenario.simulation_config import Simulation, simulator_config, start_time
 
 

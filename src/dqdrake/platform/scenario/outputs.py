@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 from scipy.ndimage import maximum_filter1d
 
 from dqdrake.algebra import dq_translation_in_parent, quat_to_euler321, quat_to_rotation
-from dqdrake.analysis.plots import _figure, finite_prefix, plot_estimates, save_figure
+from dqdrake.analysis.plots import finite_prefix, panels_figure, plot_estimates, save_figure
 from dqdrake.analysis.replay import frame_camera, frame_indices, local_meshcat
 from dqdrake.platform.allocation.plume import plume_hits
 from dqdrake.platform.floor import floor_force_I
@@ -74,7 +74,7 @@ def plot_tracking_errors(result, scenario, out_dir: Path) -> Path:
     if scenario.configuration != "3dof":
         panels.append((100.0 * logs["error_position_error"], XYZ[:2], "position error [cm]"))
         panels.append((logs["error_linear_velocity_error"], XYZ[:2], "velocity error [m/s]"))
-    path = _figure(f"{result.scenario}: tracking errors", t, panels, out_dir / "tracking.png")
+    path = panels_figure(f"{result.scenario}: tracking errors", t, panels, out_dir / "tracking.png")
     return path
 
 
@@ -197,7 +197,9 @@ def plot_vscmgs(result, scenario, out_dir: Path) -> list[Path]:
     ]
     deadzone = np.degrees(scenario.platform.gimbal_rate_deadzone)
     title = f"{result.scenario}: VSCMGs (dashed: the gimbal-rate deadzone)"
-    return [_figure(title, t, panels, out_dir / "vscmg.png", guides={3: (-deadzone, deadzone)})]
+    return [
+        panels_figure(title, t, panels, out_dir / "vscmg.png", guides={3: (-deadzone, deadzone)})
+    ]
 
 
 def plot_mass_inertia(result, scenario, out_dir: Path) -> Path:
