@@ -113,7 +113,7 @@ def test_concurrent_run_on_one_folder_is_refused(tmp_path, capsys, no_simulation
     out = tmp_path / "out"
     with OutputFolder(out, RIGID.stem):
         assert _run(RIGID, out) == EXIT_BAD_INPUT
-        assert f"is being written by another run (pid {os.getpid()})" in _error_line(capsys)
+        assert f"is being written by another command (pid {os.getpid()})" in _error_line(capsys)
     # Released: a later run may take it.
     with OutputFolder(out, RIGID.stem) as folder:
         assert folder.staging.is_dir()
@@ -315,3 +315,27 @@ def test_out_that_is_the_current_folder_is_refused(tmp_path, monkeypatch, capsys
 def test_out_at_the_root_is_refused(capsys, no_simulation):
     assert _run(RIGID, Path("/")) == EXIT_BAD_INPUT
     assert "root of the file system" in _error_line(capsys)
+
+
+def test_a_second_campaign_on_one_folder_is_refused(tmp_path, capsys):
+    """Two `dqdrake montecarlo` on one --out: the second is refused while the first runs,
+    naming its pid, and every run is run and recorded once."""
+    out = tmp_path / "campaign"
+    args = ["montecarlo", str(PLATFORM), "--runs", "3", "--duration", "4", "--workers", "1",
+            "--out", str(out)]  # fmt: skip
+    first = subprocess.Popen(
+        [sys.executable, "-m", "dqdrake.cli", *args],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    lock = tmp_path / ".campaign.lock"
+    deadline = time.monotonic() + 60.0
+    while not lock.exists() and first.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert lock.exists(), first.communicate()
+    assert main(args) == EXIT_BAD_INPUT
+    assert f"is being written by another command (pid {first.pid})" in _error_line(capsys)
+    stdout, stderr = first.communicate(timeout=300)
+    assert first.returncode == EXIT_COMPLETED, stderr
+    rows = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
+    assert sorted(row["run"] for row in rows) == [0, 1, 2]
+    assert not lock.exists()

@@ -4,20 +4,21 @@ A run writes into a staging folder beside ``--out`` and, when it is complete, sw
 ``--out`` in one ``renameat2(RENAME_EXCHANGE)`` call: a crash at any instant leaves either the
 earlier run or the new one in ``--out``, never a mix. ``--out`` must be new, empty, or hold an
 earlier run of the same scenario (another scenario's run is replaced only with ``force``);
-a lock file beside it refuses a second run on the same folder while the first is writing.
+a lock file beside it (:class:`~dqdrake.folder_lock.FolderLock`) refuses a second run on the
+same folder while the first is writing.
 """
 
 from __future__ import annotations
 
 import ctypes
 import errno
-import fcntl
 import json
 import os
 import shutil
 from pathlib import Path
 
 from dqdrake.config import ConfigError
+from dqdrake.folder_lock import FolderLock
 
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
@@ -61,12 +62,15 @@ class OutputFolder:
         self.scenario = scenario
         self.force = force
         self.staging = self.path.parent / f".{self.path.name}.staging-{os.getpid()}"
-        self._lock_path = self.path.parent / f".{self.path.name}.lock"
-        self._lock_fd: int | None = None
+        self._lock = FolderLock(self.path, self._where_of(path))
+
+    @staticmethod
+    def _where_of(path) -> str:
+        return f"--out {path}"
 
     @property
     def _where(self) -> str:
-        return f"--out {self.given}"
+        return self._where_of(self.given)
 
     def __enter__(self) -> OutputFolder:
         self.open()
@@ -102,7 +106,7 @@ class OutputFolder:
             ) from None
         if not os.access(self.path.parent, os.W_OK | os.X_OK):
             raise ConfigError(f"{where}: {self.path.parent} is not writable")
-        self._lock()
+        self._lock.acquire()
         try:
             self._check_contents()
             self._remove_stale_staging()
@@ -115,32 +119,6 @@ class OutputFolder:
         except BaseException:
             self.close()
             raise
-
-    def _lock(self) -> None:
-        while True:
-            try:
-                fd = os.open(self._lock_path, os.O_RDWR | os.O_CREAT, 0o644)
-            except OSError as error:
-                raise ConfigError(f"{self._where}: cannot lock: {error.strerror}") from None
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
-                os.close(fd)
-                raise ConfigError(
-                    f"{self._where} is being written by another run (pid {holder}); "
-                    "wait for it or choose another --out"
-                ) from None
-            # The lock file may have been removed by its last holder after we opened it.
-            try:
-                if os.stat(self._lock_path).st_ino == os.fstat(fd).st_ino:
-                    break
-            except FileNotFoundError:
-                pass
-            os.close(fd)
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
-        self._lock_fd = fd
 
     def _check_contents(self) -> None:
         if not self.path.is_dir() or not any(self.path.iterdir()):
@@ -180,7 +158,4 @@ class OutputFolder:
         """Release the lock; remove what is left of the staging folder."""
         if self.staging.exists():
             shutil.rmtree(self.staging, ignore_errors=True)
-        if self._lock_fd is not None:
-            self._lock_path.unlink(missing_ok=True)
-            os.close(self._lock_fd)
-            self._lock_fd = None
+        self._lock.release()

@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dqdrake.folder_lock import FolderLock
 from dqdrake.montecarlo.campaign import Campaign, check_campaign
 from dqdrake.montecarlo.results import RunStore, write_csv, write_percentiles
 from dqdrake.montecarlo.worker import run_one
@@ -101,13 +102,21 @@ def run_campaign(
     scheduler: str | None = None,
     stream=sys.stderr,
 ) -> dict:
-    """Runs the missing runs of ``campaign`` into ``out`` and writes the reports."""
+    """Runs the missing runs of ``campaign`` into ``out`` and writes the reports, holding
+    ``out`` alone (a second campaign on it is refused while this one runs)."""
     if workers is not None and scheduler is not None:
         raise ValueError("give workers or scheduler, not both")
     if workers is not None and workers < 1:
         raise ValueError(f"workers must be a positive integer, got {workers}")
     out = Path(out)
     check_campaign(campaign)  # a bad path or value fails here, before any run
+    # One campaign at a time per folder: a second would run and record the runs the first has
+    # not finished yet.
+    with FolderLock(out, f"--out {out}"):
+        return _run_campaign_locked(campaign, out, workers, scheduler, stream)
+
+
+def _run_campaign_locked(campaign, out: Path, workers, scheduler, stream) -> dict:
     store = RunStore(out, campaign)
     pending = [i for i in range(campaign.runs) if i not in store.rows]
     n_workers = workers or os.cpu_count() or 1
