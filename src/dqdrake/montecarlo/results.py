@@ -2,6 +2,7 @@
 
 Inputs: the output folder and the campaign; rows from :func:`dqdrake.montecarlo.worker.run_one`.
 Outputs, in the folder:
+
 - ``campaign.json``: the campaign's description and fingerprint (a resumed campaign must have
   the same fingerprint: results of different campaigns never mix);
 - ``runs.jsonl``: one JSON line per finished run, appended (flushed and fsynced) as each run

@@ -3,6 +3,7 @@
 Inputs: run rows (``{"metrics": {name: float | None}, ...}``); per-run pose errors e_k (N, n)
 and covariances P_k (N, n, n); per-run NEES series.
 Outputs:
+
 - :func:`percentile_table`: per metric, the 5th/50th/95th percentiles, mean, and counts over
   the runs where it is defined (a null metric, e.g. one not reached by a stopped run, is
   counted, not guessed);
@@ -12,6 +13,7 @@ Outputs:
   values falls in with probability ``confidence``: M * mean ~ chi-square(n M), so the band
   is [chi2.ppf((1 - c)/2, n M), chi2.ppf((1 + c)/2, n M)] / M;
 - :func:`fraction_inside`: the fraction of samples whose average lies in its band.
+
 Parameters: ``percentiles`` (default 5, 50, 95), ``confidence`` (default 0.95).
 """
 

@@ -34,7 +34,7 @@ class EulerSinusoid:
 def body_rates(angles, rates, accelerations) -> tuple[np.ndarray, np.ndarray]:
     """omega^D_D/I and its derivative from 3-2-1 angles [psi, theta, phi] and their rates:
     omega = [phi' - psi' s_theta, theta' c_phi + psi' c_theta s_phi,
-             -theta' s_phi + psi' c_theta c_phi], differentiated term by term."""
+    -theta' s_phi + psi' c_theta c_phi], differentiated term by term."""
     _, theta, phi = angles  # the body rates do not depend on the yaw itself
     dpsi, dtheta, dphi = rates
     ddpsi, ddtheta, ddphi = accelerations

@@ -32,16 +32,16 @@ class ControlLaw:
     """The choices and gains of one controller (SI; gains per axis [x, y, z], per unit
     inertia for the attitude).
 
-    name: a label (a scenario comparing controllers prefixes each one's logs and metrics
-        with it).
-    attitude_error: "eigenaxis" (Eq. 32) or "euler" (Euler-angle differences, §III-B).
-    composition: "tilt_first" or "heading_first" (Eq. 24).
-    thrust_law: "magnitude" (Eq. 25) or "vertical" (Eq. 26).
-    kp_position [1/s^2], kd_position [1/s]: the position loop.
-    kp_attitude [1/s^2], kd_attitude [1/s]: the axis PD (omega'_c = kp a - kd omega).
-    gyroscopic_compensation: cancel omega x (J omega + h_r) (Eqs. 2, 12).
-    yaw_reaction_compensation: the yaw prefilter of
-        :mod:`dqdrake.quadrotor.flight_computer` (equal motor lag on every axis).
+    - name: a label (a scenario comparing controllers prefixes each one's logs and metrics
+      with it).
+    - attitude_error: "eigenaxis" (Eq. 32) or "euler" (Euler-angle differences, §III-B).
+    - composition: "tilt_first" or "heading_first" (Eq. 24).
+    - thrust_law: "magnitude" (Eq. 25) or "vertical" (Eq. 26).
+    - kp_position [1/s^2], kd_position [1/s]: the position loop.
+    - kp_attitude [1/s^2], kd_attitude [1/s]: the axis PD (omega'_c = kp a - kd omega).
+    - gyroscopic_compensation: cancel omega x (J omega + h_r) (Eqs. 2, 12).
+    - yaw_reaction_compensation: the yaw prefilter of
+      :mod:`dqdrake.quadrotor.flight_computer` (equal motor lag on every axis).
     """
 
     name: str = ""

@@ -3,7 +3,7 @@
 The seed's Eq. (5), I_r omega_j' = f_1(u_j - K omega_j) - B omega_j - f_4(omega_j), has a
 sensitivity f_1 that differs when the motor accelerates and when it decelerates (its PWM
 drive brakes less than it drives); linearised, the rotor speed is a first-order system from
-the duty u_j to omega_j with a pole per direction:
+the duty u_j to omega_j with a pole per direction::
 
     omega_j' = (omega_ss(u_j) - omega_j) / tau,   tau = tau_up if omega_ss(u_j) > omega_j
                                                   else tau_down,

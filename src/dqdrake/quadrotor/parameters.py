@@ -32,18 +32,18 @@ SPIN_DIRECTIONS = np.array([-1.0, 1.0, -1.0, 1.0])
 class QuadrotorParameters:
     """The vehicle, SI units.
 
-    mass, inertia: the whole vehicle's (airframe + rotors), inertia about the centre of mass in
-        B axes (three principal moments, I_x, I_y, I_z of §II-A).
-    arm_length: l of Eqs. (15)-(16), centre of mass to each rotor axis.
-    rotor_mass, rotor_inertia: the spinning part of one motor/propeller (I_r of Eq. 7, about its
-        spin axis; the transverse moments are I_r / 2, a thin disk).
-    omega_0: hover rotor speed (the operating point of Eq. 8, where the four thrusts sum to m g).
-    n: thrust slope dT/domega at omega_0 [N s/rad] (Eq. 8: T_j = T_0 + n (omega_j - omega_0)).
-    c: drag constant [m] (delta_j = c T_j, Eq. 16).
-    omega_max: steady rotor speed at full duty (the duty-to-speed map is omega_max u).
-    tau_up, tau_down: first-order time constants of the rotor speed when accelerating and when
-        decelerating (the asymmetric step response of §II-B, f_1 of Eq. 5).
-    g: gravitational acceleration.
+    - mass, inertia: the whole vehicle's (airframe + rotors), inertia about the centre of mass in
+      B axes (three principal moments, I_x, I_y, I_z of §II-A).
+    - arm_length: l of Eqs. (15)-(16), centre of mass to each rotor axis.
+    - rotor_mass, rotor_inertia: the spinning part of one motor/propeller (I_r of Eq. 7, about its
+      spin axis; the transverse moments are I_r / 2, a thin disk).
+    - omega_0: hover rotor speed (the operating point of Eq. 8, where the four thrusts sum to m g).
+    - n: thrust slope dT/domega at omega_0 [N s/rad] (Eq. 8: T_j = T_0 + n (omega_j - omega_0)).
+    - c: drag constant [m] (delta_j = c T_j, Eq. 16).
+    - omega_max: steady rotor speed at full duty (the duty-to-speed map is omega_max u).
+    - tau_up, tau_down: first-order time constants of the rotor speed when accelerating and when
+      decelerating (the asymmetric step response of §II-B, f_1 of Eq. 5).
+    - g: gravitational acceleration.
     """
 
     mass: float = 1.2

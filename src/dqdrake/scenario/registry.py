@@ -29,19 +29,19 @@ from dqdrake.scenario.limits import check_run_length
 class ScenarioKind:
     """One kind of scenario.
 
-    name: the ``kind:`` value (and the name of its entry point).
-    schema: the dataclass the YAML is loaded into.
-    required_keys: the top-level keys a file must give.
-    validate(s) -> s: checks every field (raising ConfigError), converting arrays; the
-        registry adds :func:`~dqdrake.scenario.limits.check_run_length` to it.
-    build_diagram(s) -> Diagram with ``log_<name>`` VectorLogSinks for what is reported, its
-        initial conditions in its default context, and a RunMonitor for its stop conditions.
-    metrics(s, logs, times) -> {name: float | None}; may add derived entries to ``logs``.
-    write_outputs(result, s, out_dir, plots, replay): plots and replay (summary.json, log.npz
-        and the diagram graph are written by the CLI for every kind).
-    report(s, metrics) -> text printed after the metrics table (e.g. a table of the seed's
-        shape), or None.
-    required_keys_of(raw) -> the required keys given the raw mapping (default: required_keys).
+    - name: the ``kind:`` value (and the name of its entry point).
+    - schema: the dataclass the YAML is loaded into.
+    - required_keys: the top-level keys a file must give.
+    - validate(s) -> s: checks every field (raising ConfigError), converting arrays; the
+      registry adds :func:`~dqdrake.scenario.limits.check_run_length` to it.
+    - build_diagram(s) -> Diagram with ``log_<name>`` VectorLogSinks for what is reported, its
+      initial conditions in its default context, and a RunMonitor for its stop conditions.
+    - metrics(s, logs, times) -> {name: float | None}; may add derived entries to ``logs``.
+    - write_outputs(result, s, out_dir, plots, replay): plots and replay (summary.json, log.npz
+      and the diagram graph are written by the CLI for every kind).
+    - report(s, metrics) -> text printed after the metrics table (e.g. a table of the seed's
+      shape), or None.
+    - required_keys_of(raw) -> the required keys given the raw mapping (default: required_keys).
     """
 
     name: str

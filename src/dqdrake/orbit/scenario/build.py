@@ -1,15 +1,15 @@
 """The diagram of a closed-loop scenario: around one reference, per loop (each branch) a
 :class:`~dqdrake.orbit.ChaserStation` and the flight computer of its estimator/controller
-choice, then the loggers and a run monitor.
+choice, then the loggers and a run monitor::
 
-reference ──┬───────────────────────────────────┐
-            ▼ (q_DI, for the pose sensor)       ▼
- ┌─ station ─────────────────────┐     ┌─ flight computer ─────────────────────┐
- │ chaser plant, environment,    │ ──► │ [hold | DQ-MEKF] ► controller         │ ──┐
- │ pose sensor                   │     │ ► known-environment compensation,     │   │
- └───────────────────────────────┘     │   control hold, control limit         │   │
-              ▲                        └───────────────────────────────────────┘   │
-              └─────────────────────────── f_c ◄───────────────────────────────────┘
+    reference ──┬───────────────────────────────────┐
+                ▼ (q_DI, for the pose sensor)       ▼
+     ┌─ station ─────────────────────┐     ┌─ flight computer ─────────────────────┐
+     │ chaser plant, environment,    │ ──► │ [hold | DQ-MEKF] ► controller         │ ──┐
+     │ pose sensor                   │     │ ► known-environment compensation,     │   │
+     └───────────────────────────────┘     │   control hold, control limit         │   │
+                  ▲                        └───────────────────────────────────────┘   │
+                  └─────────────────────────── f_c ◄───────────────────────────────────┘
 
 Without a pose sensor the flight computer reads the station's true pose and dual velocity;
 without an environment (§3.3.1) f_c alone drives the plant.

@@ -1,10 +1,10 @@
 """The diagram of a platform experiment (seed §6.7): the station, the flight computer, the
-reference, the loggers and the run monitor.
+reference, the loggers and the run monitor::
 
-reference ─────────────────────────────┐
-station (plant, actuators, sensors) ──► flight computer (100 Hz: navigation ► law ► actuation)
-   ▲                                                                                │
-   └──────────── valve commands, or gimbal-rate and wheel-acceleration commands ◄───┘
+    reference ─────────────────────────────┐
+    station (plant, actuators, sensors) ──► flight computer (100 Hz: navigation ► law ► actuation)
+       ▲                                                                                │
+       └──────────── valve commands, or gimbal-rate and wheel-acceleration commands ◄───┘
 
 The run stops (two RunMonitors) at a wheel over its speed limit or an infeasible LP under the
 ``stop`` policy (checked every 100 Hz cycle), or at a non-finite logged signal (checked at the
