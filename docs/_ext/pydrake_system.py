@@ -182,7 +182,9 @@ def replace_for_non_html(app, doctree, docname):
 
 GRID_TABLE = re.compile(r"^\s*(\+[-=+]+\+|\|\s.*\|)\s*$")
 INLINE_LITERAL = re.compile(r"``.+?``")
-RELATIVE_REF = re.compile(r":(?P<role>mod|class|func|meth|obj|data|attr|exc):`(?P<target>\.[A-Za-z_][\w.]*)`")
+RELATIVE_REF = re.compile(
+    r":(?P<role>mod|class|func|meth|obj|data|attr|exc):`(?P<target>\.[A-Za-z_][\w.]*)`"
+)
 
 
 def _escape_bars(line: str) -> str:
