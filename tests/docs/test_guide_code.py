@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import dataclasses as dc
 import re
+import sys
 import textwrap
+import types
 from pathlib import Path
 
 import pytest
@@ -104,7 +106,12 @@ PAGES_WITH_CODE = [p for p in pages() if blocks_of(p)]
 
 @pytest.fixture
 def workdir(tmp_path, monkeypatch):
-    """A fresh folder holding links to the repository's scenarios and campaigns."""
+    """A fresh folder holding links to the repository's scenarios and campaigns; the scenario
+    kinds a page registers are forgotten after it."""
+    from dqdrake.scenario import registry
+
+    registry.registered_kinds()  # the entry points' kinds, found before the copy
+    monkeypatch.setattr(registry, "_KINDS", dict(registry._KINDS))
     for name in ("scenarios", "campaigns"):
         (tmp_path / name).symlink_to(ROOT / name, target_is_directory=True)
     monkeypatch.chdir(tmp_path)
@@ -113,15 +120,20 @@ def workdir(tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize("path", PAGES_WITH_CODE, ids=lambda p: p.relative_to(ROOT).as_posix())
-def test_page_code_runs(path, workdir):
-    namespace = {"__name__": "__docs__"}
+def test_page_code_runs(path, workdir, monkeypatch):
+    # The page's namespace is a module, so that what it defines (dataclasses, systems) has a
+    # module to belong to.
+    module = types.ModuleType("dqdrake_docs_page")
+    monkeypatch.setitem(sys.modules, module.__name__, module)
     ran = 0
     for block in blocks_of(path):
         if not block.run:
             continue
-        code = compile(block.source, f"{block.page}:{block.line}", "exec")
+        # dont_inherit: not this file's `from __future__ import annotations` (a schema loaded
+        # with yaml_load_typed needs its real annotations)
+        code = compile(block.source, f"{block.page}:{block.line}", "exec", dont_inherit=True)
         try:
-            exec(code, namespace)
+            exec(code, module.__dict__)
         except Exception as error:
             raise AssertionError(
                 f"the block at {block.page}:{block.line} failed: {type(error).__name__}: {error}"
