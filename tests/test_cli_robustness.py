@@ -3,6 +3,7 @@ run, Ctrl-C and SIGTERM keep the run, exit statuses that tell the outcomes apart
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -268,12 +269,13 @@ def test_campaign_with_failed_runs_exits_non_zero(tmp_path, monkeypatch, status,
     assert main(["montecarlo", campaign, "--out", str(tmp_path)]) == code
 
 
-def test_exit_statuses_are_distinct_and_those_the_readme_documents():
+def test_exit_statuses_are_distinct_and_those_the_docs_document():
     statuses = (EXIT_COMPLETED, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERRUPTED)
     assert statuses == (0, 2, 3, 130)
-    readme = (ROOT / "README.md").read_text()
-    for status in statuses:
-        assert f"\n| {status} | " in readme
+    page = (ROOT / "docs" / "guide" / "command_line.rst").read_text()
+    table = page.split("Exit statuses\n-------------\n", 1)[1]
+    documented = re.findall(r"^   \* - (\d+)$", table, flags=re.M)
+    assert documented == [str(s) for s in statuses]
 
 
 def test_file_system_error_of_any_command_is_one_line(capsys):

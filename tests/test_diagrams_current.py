@@ -24,8 +24,8 @@ def test_diagram_graph_is_current(path):
 
 
 def test_readme_picture_is_current():
-    """docs/station_and_flight_computer.dot: the §6.7.4 diagram one level deep, the README's
-    picture of the station / flight-computer split."""
+    """docs/station_and_flight_computer.dot: the §6.7.4 diagram one level deep, the picture of
+    the station / flight-computer split in the guide (docs/guide/building_diagrams.rst)."""
     dot = ROOT / "docs" / "station_and_flight_computer.dot"
     scenario = load_scenario(ROOT / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml")
     expected = canonical_graphviz(build_diagram(scenario), max_depth=1)
