@@ -16,7 +16,7 @@ Two facts the seed leaves open, chosen here and configurable:
   horizontal and tangential. The default, zero elevation, is a box cluster. The VSCMG
   scenarios use -35.26 deg, Wie's pyramid (skew 54.74 deg) with the gimbal axes lowered: with
   units 1-3 only, the box's gimbal axes 1 and 3 are collinear, so the gimbals can exchange
-  momentum along I_S through unit 2 alone (README: the platform experiments).
+  momentum along I_S through unit 2 alone (docs, results: the ASTROS platform).
   The unit masses are not in the seed either (``wheel_mass``, ``gimbal_mass``); they only move
   mass between the bus and the units, since the upper stage's totals are fixed.
 - The lower stage's CR inertia diag(20, 20, 10) kg m^2 with its centre of mass 1 m below CR

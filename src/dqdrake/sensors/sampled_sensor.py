@@ -1,6 +1,6 @@
 """The base of every sampled sensor: ``[k, z]`` measurements with dropouts and latency.
 
-Timing (README, "Measurement ports"): sample k is taken at t_k = (k - 1) / rate. At a sample
+Timing (docs, guide: "Measurement ports"): sample k is taken at t_k = (k - 1) / rate. At a sample
 instant the output is the new sample, formed from the input at that instant (no lag for a
 consumer stepping at the same instant); between instants it holds the last sample. A dropped
 sample (a dropout window, or at random with a given probability) is not produced: the output
