@@ -1,6 +1,7 @@
 """The dqdrake command in everyday use: output folders never mixed and errors named before the
 run, Ctrl-C and SIGTERM keep the run, exit statuses that tell the outcomes apart."""
 
+import errno
 import json
 import os
 import re
@@ -128,11 +129,12 @@ def test_crash_while_writing_keeps_the_earlier_run(tmp_path, monkeypatch, capsys
 
     def write_then_crash(result, scenario, folder, *args):
         write(result, scenario, folder, *args)
-        raise OSError("disk full")
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))  # as a write on a full disk
 
     monkeypatch.setattr(cli, "write_run_outputs", write_then_crash)
     assert _run(RIGID, out, "--seed", "4") == EXIT_BAD_INPUT
-    assert "disk full" in capsys.readouterr().err
+    # The error names the folder being written.
+    assert _error_line(capsys) == f"dqdrake: error: {out}: No space left on device"
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
 
@@ -336,8 +338,37 @@ def test_a_second_campaign_on_one_folder_is_refused(tmp_path, capsys):
     assert lock.exists(), first.communicate()
     assert main(args) == EXIT_BAD_INPUT
     assert f"is being written by another command (pid {first.pid})" in _error_line(capsys)
-    stdout, stderr = first.communicate(timeout=300)
+    _, stderr = first.communicate(timeout=300)
     assert first.returncode == EXIT_COMPLETED, stderr
     rows = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
     assert sorted(row["run"] for row in rows) == [0, 1, 2]
     assert not lock.exists()
+
+
+def test_a_file_that_is_not_utf8_is_named(tmp_path, capsys, no_simulation):
+    text = RIGID.read_bytes()
+    bad = tmp_path / "latin1.yaml"
+    bad.write_bytes(text[:128] + b"\x80" + text[128:])
+    assert _run(bad, tmp_path / "out") == EXIT_BAD_INPUT
+    assert _error_line(capsys) == (
+        f"dqdrake: error: {bad}: not UTF-8 text (byte 0x80 at position 128); save the file as UTF-8"
+    )
+    campaign = tmp_path / "campaign.yaml"
+    campaign.write_bytes(b"scenario: latin1.yaml\nruns: 2\n# caf\xe9\n")
+    assert main(["montecarlo", str(campaign), "--out", str(tmp_path / "mc")]) == EXIT_BAD_INPUT
+    assert f"{campaign}: not UTF-8 text (byte 0xe9" in _error_line(capsys)
+    campaign.write_text("scenario: latin1.yaml\nruns: 2\n")
+    assert main(["montecarlo", str(campaign), "--out", str(tmp_path / "mc")]) == EXIT_BAD_INPUT
+    assert f"{bad}: not UTF-8 text (byte 0x80" in _error_line(capsys)
+
+
+def test_diagram_and_compare_name_the_folder_on_a_full_disk(tmp_path, monkeypatch, capsys):
+    import dqdrake.analysis.diagram_graph as diagram_graph
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(diagram_graph.Path, "write_text", full)
+    out = tmp_path / "graphs"
+    assert main(["diagram", str(RIGID), "--out", str(out)]) == EXIT_BAD_INPUT
+    assert _error_line(capsys) == f"dqdrake: error: {out}: No space left on device"

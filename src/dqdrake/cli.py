@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses as dc
 import json
 import signal
@@ -165,13 +166,25 @@ def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: b
     return summary
 
 
+@contextlib.contextmanager
+def writing_into(folder: Path):
+    """A file-system error without a path (a full disk: ENOSPC) names ``folder``, the folder
+    being written."""
+    try:
+        yield
+    except OSError as error:
+        if error.filename is None:
+            raise OSError(error.errno, error.strerror or str(error), str(folder)) from None
+        raise
+
+
 def run_and_write(scenario, out: Path, args: argparse.Namespace) -> int:
     """Run ``scenario`` into the folder ``out`` (checked and locked before the run, replaced
     whole after it), print the metrics table, and return the exit status."""
     from dqdrake.output_folder import OutputFolder
     from dqdrake.scenario.registry import kind_of
 
-    with OutputFolder(out, scenario.name, force=args.force) as folder:
+    with OutputFolder(out, scenario.name, force=args.force) as folder, writing_into(out):
         progress = None if args.quiet else ProgressBar()
         with StopOnSignals() as stop:
             result = simulate(scenario, progress=progress, stop_requested=lambda: stop.requested)
@@ -206,8 +219,10 @@ def cmd_diagram(args: argparse.Namespace) -> int:
     out = Path(args.out)
     for path in paths:
         scenario = load_scenario(path)
-        for written in write_diagram_graph(build_diagram(scenario), out, scenario.name):
-            print(written)
+        with writing_into(out):
+            written = write_diagram_graph(build_diagram(scenario), out, scenario.name)
+        for file in written:
+            print(file)
     return 0
 
 
@@ -230,14 +245,17 @@ def cmd_compare(args: argparse.Namespace) -> int:
         except (OSError, ValueError) as error:
             raise ConfigError(f"{run / 'log.npz'} cannot be read: {error}") from None
     closed_loop = ("error_q_BD", "error_r_BD_B", "error_omega_BD_B", "error_v_BD_B", "dual_force")
+    out = Path(args.out)
     if all(k in log for _, log in runs for k in closed_loop):
-        written = plot_comparison(runs, Path(args.out))
+        with writing_into(out):
+            written = plot_comparison(runs, out)
     else:
         if not common_signals(runs):
             raise ConfigError(
                 f"the runs {', '.join(args.runs)} have no logged signal in common to overlay"
             )
-        written = plot_common_signals(runs, Path(args.out))
+        with writing_into(out):
+            written = plot_common_signals(runs, out)
     for path in written:
         print(path)
     return 0
@@ -278,7 +296,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
             if not args.out:
                 out = out / f"run_{args.reproduce}"
             return run_and_write(scenario, out, args)
-        summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler)
+        with writing_into(out):
+            summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler)
     except CampaignError as error:
         raise ConfigError(str(error)) from None
     except KeyboardInterrupt:

@@ -227,11 +227,18 @@ def parse_campaign(raw, source: str, folder: Path) -> Campaign:
             ) from None
         if not (nees.settle >= 0.0 and 0.0 < nees.confidence < 1.0):
             raise CampaignError(f"{source}: need nees.settle >= 0 and 0 < nees.confidence < 1")
+    from dqdrake.config import ConfigError
+    from dqdrake.scenario.yaml_text import read_text
+
+    try:
+        scenario_text = read_text(scenario)
+    except ConfigError as error:
+        raise CampaignError(f"{source}: scenario: {error}") from None
     return Campaign(
         name=str(raw.get("name") or Path(source).stem),
         description=str(raw.get("description", "")),
         scenario_path=str(scenario),
-        scenario_text=scenario.read_text(),
+        scenario_text=scenario_text,
         runs=runs,
         base_seed=base_seed,
         duration=None if duration is None else float(duration),
@@ -322,10 +329,10 @@ def _read_yaml(path: Path):
     """The file's YAML as Drake reads it (YAML 1.2 numbers, ``!Tag`` mappings kept); a
     syntax error or a duplicate key names the file and the line."""
     from dqdrake.config import ConfigError
-    from dqdrake.scenario.yaml_text import load_yaml
+    from dqdrake.scenario.yaml_text import load_yaml, read_text
 
     try:
-        return load_yaml(path.read_text(), str(path))
+        return load_yaml(read_text(path), str(path))
     except ConfigError as error:
         raise CampaignError(str(error)) from None
 

@@ -12,7 +12,7 @@ from pydrake.common.yaml import yaml_load_typed
 
 from dqdrake.config import ConfigError
 from dqdrake.scenario.registry import kind_named, registered_kinds
-from dqdrake.scenario.yaml_text import Tagged, load_yaml
+from dqdrake.scenario.yaml_text import Tagged, load_yaml, read_text
 
 
 def _union_options(annotation) -> tuple[type, ...]:
@@ -154,4 +154,4 @@ def load_scenario(path: str | Path):
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"no scenario file at {path}")
-    return parse_scenario(path.read_text(), source=str(path))
+    return parse_scenario(read_text(path), source=str(path))

@@ -10,6 +10,7 @@ loader here, so they see what Drake sees.
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import yaml
 
@@ -90,6 +91,19 @@ _Yaml12Loader.add_constructor(
 _Yaml12Loader.add_multi_constructor(
     "!", lambda loader, suffix, node: Tagged(suffix, _construct_mapping(loader, node))
 )
+
+
+def read_text(path: Path) -> str:
+    """The text of the file at ``path``; a file that is not UTF-8 text is a ConfigError naming
+    the file and the first bad byte (a read error keeps its path: OSError.filename)."""
+    data = Path(path).read_bytes()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(
+            f"{path}: not UTF-8 text (byte 0x{data[error.start]:02x} at position {error.start}); "
+            "save the file as UTF-8"
+        ) from None
 
 
 def load_yaml(text: str, source: str = "<string>"):
