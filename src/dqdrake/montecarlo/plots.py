@@ -29,8 +29,10 @@ def plot_histograms(rows: list[dict], table: dict, out: Path, title: str) -> lis
             continue
         fig, ax = plt.subplots(figsize=(6, 4))
         bins = max(5, min(30, int(np.sqrt(x.size)) * 2))
-        if np.ptp(x) > 0:
-            ax.hist(x, bins=bins, color="0.6", edgecolor="0.3")
+        edges = np.linspace(x.min(), x.max(), bins + 1)
+        # Runs a few ulps apart have no distinct bin edges between them: one bar.
+        if np.all(np.diff(edges) > 0.0):
+            ax.hist(x, bins=edges, color="0.6", edgecolor="0.3")
         else:
             ax.bar([x[0]], [x.size], width=max(abs(x[0]) * 0.05, 1e-9), color="0.6")
         for p, style in (("p5", ":"), ("p50", "-"), ("p95", ":")):
