@@ -66,6 +66,7 @@ class VscmgAllocator(LeafSystem):
         self._x = self.DeclareDiscreteState(15)
         self._period = period
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareForcedDiscreteUpdateEvent(self._update)  # a test steps it alone
         state = {self.discrete_state_ticket(self._x)}
         for name, part in (
             ("gimbal_rate_command", slice(0, 4)),
@@ -172,6 +173,7 @@ class ThrusterAllocator(LeafSystem):
             self._hits = self.DeclareDiscreteState(12)
             self.DeclareStateOutputPort("plume_hits", self._hits)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareForcedDiscreteUpdateEvent(self._update)  # a test steps it alone
         state = {self.discrete_state_ticket(self._x)}
         self.DeclareVectorOutputPort(
             "thrust_command",

@@ -93,6 +93,7 @@ class PwmSchmitt(LeafSystem):
         x0[-1] = -self._P  # no period has started yet
         self._x = self.DeclareDiscreteState(BasicVector(x0))
         self.DeclarePeriodicUnrestrictedUpdateEvent(self._P, 0.0, self._start_period)
+        self.DeclareForcedUnrestrictedUpdateEvent(self._start_period)  # a test steps it alone
         # One witness per valve: the time left to its closing (the simulator isolates the zero).
         self._witnesses = [
             self.MakeWitnessFunction(

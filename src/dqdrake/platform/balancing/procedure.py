@@ -206,6 +206,7 @@ class MassBalancer(LeafSystem):
         x0[_AT["arrive"]] = b.start
         state = self.DeclareDiscreteState(x0)
         self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, b.start, self._update)
+        self.DeclareForcedUnrestrictedUpdateEvent(self._update)  # a test steps it alone
         for name, part, size in (
             ("wheel_acceleration_command", "Omega_dot_cmd", 4),
             ("balance_mass_command", "d_cmd", 3),
