@@ -24,6 +24,7 @@ version = release
 extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
+    "sphinx.ext.graphviz",
     "sphinx.ext.mathjax",
     "pydrake_system",
 ]
@@ -42,3 +43,6 @@ autosummary_generate = True
 autosummary_ignore_module_all = False
 autodoc_member_order = "bysource"
 add_module_names = False
+
+# Graphs are drawn from their .dot files when the site is built (Graphviz's `dot`), as SVG.
+graphviz_output_format = "svg"

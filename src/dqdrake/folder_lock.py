@@ -34,6 +34,12 @@ class FolderLock:
 
     def acquire(self) -> None:
         """Take the lock, or raise ConfigError naming the pid of the process that holds it."""
+        try:
+            self.lock_path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise ConfigError(
+                f"{self.where}: cannot create {self.lock_path.parent}: {error.strerror}"
+            ) from None
         while True:
             try:
                 fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT, 0o644)
