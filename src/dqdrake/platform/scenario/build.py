@@ -13,15 +13,16 @@ log period, when the loggers read them).
 
 from __future__ import annotations
 
+import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
-from dqdrake.platform.allocation import ThrusterAllocation, lp_stop_reason
+from dqdrake.platform.allocation import ThrusterAllocation, VscmgAllocation, lp_stop_reason
 from dqdrake.platform.flight_computer import PlatformFlightComputer, connect_platform_loop
 from dqdrake.platform.navigation import QMekfEstimator
 from dqdrake.platform.on_board import CONTROL_PERIOD
 from dqdrake.platform.plant import wheel_over_speed
 from dqdrake.platform.reference import PlatformReference
-from dqdrake.platform.scenario.schema import PlatformScenario, operational_units
+from dqdrake.platform.scenario.schema import PlatformScenario
 from dqdrake.platform.station import PlatformStation
 from dqdrake.systems import add_logs, add_run_monitor
 
@@ -32,6 +33,13 @@ FLIGHT_LOGS = ("pose_covariance", "pose_estimate", "dual_velocity_estimate",
                "mass_inertia_estimate", "disturbance_estimate", "force_torque_command",
                "gimbal_rate_command", "wheel_acceleration_command", "allocation_diagnostics",
                "thrust_command", "lp_status", "duty_cycle", "plume_hits")  # fmt: skip
+
+
+def operational_units(s: PlatformScenario) -> np.ndarray:
+    """The VSCMG units that take commands (none on a thruster experiment)."""
+    if isinstance(s.actuators, VscmgAllocation):
+        return np.asarray(s.actuators.operational, dtype=float)
+    return np.zeros(4)
 
 
 def make_station(s: PlatformScenario, measurements=None) -> PlatformStation:

@@ -67,13 +67,6 @@ class PlatformScenario(ScenarioHeader):
     notes: Optional[str] = None  # noqa: UP045
 
 
-def operational_units(s: PlatformScenario) -> np.ndarray:
-    """The VSCMG units that take commands (none on a thruster experiment)."""
-    if isinstance(s.actuators, VscmgAllocation):
-        return np.asarray(s.actuators.operational, dtype=float)
-    return np.zeros(4)
-
-
 def validate_platform(s: PlatformScenario) -> PlatformScenario:
     """Check every section (each model's config checks itself), then what ties sections
     together; arrays become numpy; errors name the field."""
