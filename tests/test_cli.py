@@ -1,4 +1,5 @@
-"""The dqdrake command: list, run (outputs of DESIGN.md's shape), diagram, bad input."""
+"""The dqdrake command: list, run (outputs of the shape the guide's command-line page gives),
+diagram, bad input."""
 
 import json
 from pathlib import Path

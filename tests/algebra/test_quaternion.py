@@ -460,7 +460,7 @@ def test_drake_rotation_matrix_round_trip(q):
 @SETTINGS
 @given(unit_quaternions, vectors(3))
 def test_drake_rotation_matrix_maps_body_to_inertial(q_BI, v_B):
-    # DESIGN: RotationMatrix(Quaternion(q_BI)) maps B coordinates to I coordinates (Eq. 20).
+    # Conventions: RotationMatrix(Quaternion(q_BI)) maps B coordinates to I coordinates (Eq. 20).
     R_IB = RotationMatrix(Quaternion(q_BI).to_drake())
     assert_allclose(R_IB.multiply(v_B), ref_rotate(q_BI, v_B), rtol=0.0, atol=TOL2)
     assert_allclose(R_IB.matrix(), quat_to_rotation(q_BI), rtol=0.0, atol=TOL_UNIT)
@@ -518,7 +518,7 @@ def test_exp_inverts_log_near_minus_one(delta):
 
 
 def test_from_axis_angle_rejects_zero_axis():
-    # BUG (DESIGN quality bar: bad input gets a clear error, nothing silently guessed): a zero
+    # BUG (bad input gets a clear error, nothing silently guessed): a zero
     # axis gives a NaN quaternion with only a RuntimeWarning.
     with pytest.raises(ValueError, match="axis"):
         Quaternion.from_axis_angle([0.0, 0.0, 0.0], 1.0)
