@@ -3,10 +3,12 @@
 Array-level functions (``quat_*``) act on length-4 numpy arrays ``[q0, q1, q2, q3]`` and are the
 ones hot loops call; :class:`Quaternion` is the immutable value type built on them. Those a
 Drake system calls (products, conjugate, dot and cross products, norm, parts, matrices,
-rotation matrix) also take object arrays of Drake's scalars (AutoDiffXd): see :mod:`~dqdrake.algebra.any_scalar`.
+rotation matrix) also take object arrays of Drake's scalars (AutoDiffXd): see
+:mod:`~dqdrake.algebra.any_scalar`.
 
 Convention (the guide's conventions page): ``q_BI`` rotates I onto B; vectors transform as
-v^B = q_BI* v^I q_BI (Eq. 20), so ``quat_to_rotation(q_BI)`` is R_IB (B coordinates to I coordinates).
+v^B = q_BI* v^I q_BI (Eq. 20), so ``quat_to_rotation(q_BI)`` is R_IB (B coordinates to I
+coordinates).
 """
 
 from __future__ import annotations
