@@ -21,7 +21,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from dqdrake.algebra import dq_from_pose, dq_translation_in_body
-from dqdrake.analysis.diagram_graph import write_diagram_graph
+from dqdrake.analysis.diagram_graph import write_graphs
 from dqdrake.control import DualVelocityReference
 from dqdrake.estimation import DqMekf, QvAekf, SqvAekf, initial_covariance
 from dqdrake.filter_bench.scenario.metrics import bench_metrics
@@ -84,7 +84,7 @@ def main(argv=None) -> dict[str, float]:
     print(f"{bench.name}, {times[-1]:g} s:")
     for name, value in metrics.items():
         print(f"  {name:<44} {value:.6g}")
-    write_diagram_graph(diagram, args.out, "filter_bench")
+    write_graphs(diagram, args.out, "filter_bench")
     return metrics
 
 

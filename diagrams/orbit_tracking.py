@@ -21,7 +21,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from dqdrake.analysis import pose_tracking_metrics, tracking_errors
 from dqdrake.analysis.delta_v import DeltaV
-from dqdrake.analysis.diagram_graph import write_diagram_graph
+from dqdrake.analysis.diagram_graph import write_graphs
 from dqdrake.orbit import ChaserStation, TargetReference, TruthFlightComputer, connect_chaser_loop
 from dqdrake.scenario import load_scenario, simulator_config
 from dqdrake.systems import add_logs, collect_logs
@@ -79,7 +79,7 @@ def main(argv=None) -> dict[str, float]:
     print(f"{s.name}, {times[-1]:g} s:")
     for name, value in metrics.items():
         print(f"  {name:<36} {value:.6g}")
-    write_diagram_graph(diagram, args.out, "orbit_tracking")
+    write_graphs(diagram, args.out, "orbit_tracking")
     return metrics
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from dqdrake.analysis.diagram_graph import write_diagram_graph
+from dqdrake.analysis.diagram_graph import write_graphs
 from dqdrake.platform import (
     PlatformFlightComputer,
     PlatformReference,
@@ -76,7 +76,7 @@ def main(argv=None) -> dict:
     s = load_scenario(SCENARIO)
     duration = args.duration if args.duration is not None else s.simulation.duration
     diagram = build(s)
-    write_diagram_graph(diagram, args.out, "platform_thrusters", max_depth=1)
+    write_graphs(diagram, args.out, "platform_thrusters")
     simulator = Simulator(diagram)
     ApplySimulatorConfig(simulator_config(s), simulator)  # also sets t0 = 17.5 s
     simulator.AdvanceTo(s.start_time + duration)

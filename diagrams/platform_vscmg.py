@@ -22,7 +22,7 @@ from pathlib import Path
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from dqdrake.analysis.diagram_graph import write_diagram_graph
+from dqdrake.analysis.diagram_graph import write_graphs
 from dqdrake.platform import (
     PlatformFlightComputer,
     PlatformReference,
@@ -77,7 +77,7 @@ def main(argv=None) -> dict:
     s = load_scenario(SCENARIO)
     duration = args.duration if args.duration is not None else s.simulation.duration
     diagram = build(s)
-    write_diagram_graph(diagram, args.out, "platform_vscmg", max_depth=1)
+    write_graphs(diagram, args.out, "platform_vscmg")
     simulator = Simulator(diagram)
     ApplySimulatorConfig(simulator_config(s), simulator)
     simulator.AdvanceTo(s.start_time + duration)

@@ -22,7 +22,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from dqdrake.analysis.diagram_graph import write_diagram_graph
+from dqdrake.analysis.diagram_graph import write_graphs
 from dqdrake.quadrotor import (
     ControlLaw,
     QuadrotorFlightComputer,
@@ -62,7 +62,7 @@ def fly(duration: float, out: Path = OUT) -> dict[str, float | None]:
     add_logs(builder, {name: station.GetOutputPort(name) for name in logged}, 0.01)
     add_logs(builder, {"reference": reference.get_output_port()}, 0.01)
     diagram = builder.Build()
-    write_diagram_graph(diagram, out, "quadrotor", max_depth=1)
+    write_graphs(diagram, out, "quadrotor")
 
     simulator = Simulator(diagram)
     config = SimulatorConfig(integration_scheme="runge_kutta3", accuracy=1e-4, max_step_size=0.01)

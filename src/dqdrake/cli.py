@@ -153,11 +153,11 @@ def _with_overrides(scenario, args: argparse.Namespace):
 def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: bool = True) -> dict:
     """Every output of a run into the folder ``out``: the diagram graph, summary.json,
     log.npz, the kind's plots and replay, and report.html; returns the summary."""
-    from dqdrake.analysis.diagram_graph import write_diagram_graph
+    from dqdrake.analysis.diagram_graph import write_graphs
     from dqdrake.analysis.report import write_report
     from dqdrake.scenario.registry import kind_of
 
-    write_diagram_graph(result.diagram, out, "diagram")
+    write_graphs(result.diagram, out, "diagram")
     summary = result.summary()
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
@@ -211,7 +211,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_diagram(args: argparse.Namespace) -> int:
-    from dqdrake.analysis.diagram_graph import write_diagram_graph
+    from dqdrake.analysis.diagram_graph import write_graphs
 
     if args.all == bool(args.scenario):
         raise ConfigError("give a scenario file or --all, not both")
@@ -220,7 +220,7 @@ def cmd_diagram(args: argparse.Namespace) -> int:
     for path in paths:
         scenario = load_scenario(path)
         with writing_into(out):
-            written = write_diagram_graph(build_diagram(scenario), out, scenario.name)
+            written = write_graphs(build_diagram(scenario), out, scenario.name)
         for file in written:
             print(file)
     return 0
