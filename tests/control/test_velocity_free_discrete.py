@@ -22,11 +22,7 @@ from dqdrake.control.laws import (
     zoh_velocity_free_filter_matrices,
 )
 from dqdrake.control.reference import SinusoidalReference
-from dqdrake.control.velocity_free import (
-    VelocityFree,
-    VelocityFreePoseTracker,
-    validate_velocity_free,
-)
+from dqdrake.control.velocity_free import VelocityFree, VelocityFreePoseTracker
 from dqdrake.dynamics import pose_derivative, swap6
 from dqdrake.orbit import (
     ChaserStation,
@@ -51,6 +47,8 @@ INITIAL = RelativeInitialState(
 REFERENCE = SinusoidalReference(
     omega_amplitude=np.full(3, 0.1), omega_frequency_hz=np.full(3, 0.05)
 )
+for config in (BODY, INITIAL, REFERENCE):
+    config.check()  # as loading a scenario does: the systems take checked configurations
 K_P = np.diag([0.2, 0.21, 0.18, 0.2, 0.9, 0.9, 0.9, 0.9])
 K_P[1, 2] = K_P[2, 1] = 0.01
 K_D = np.diag([0.4, 0.41, 0.37, 0.42, 1.8, 1.8, 1.8, 1.8])
@@ -285,7 +283,7 @@ def test_the_matrix_law_does_the_power_of_the_lyapunov_derivative():
 
 
 def test_the_proportional_term_vanishes_only_at_the_identity_for_an_accepted_k_p():
-    validate_velocity_free(VelocityFree(kp=K_P.copy(), kd=K_D.copy()))
+    VelocityFree(kp=K_P.copy(), kd=K_D.copy()).check()
 
     def residual(p):
         return matrix_pose_error_feedback(
@@ -312,7 +310,7 @@ def test_a_k_p_with_a_small_scalar_entry_has_another_equilibrium_and_is_refused(
     np.testing.assert_allclose(matrix_pose_error_feedback(K_p, q), 0.0, atol=1e-15)
     assert np.abs(pose_error_feedback(q)).max() > 0.5  # the scalar law pushes there
     with pytest.raises(ConfigError, match=r"controller\.kp\[0\]\[0\] = 0.1 must be at least half"):
-        validate_velocity_free(VelocityFree(kp=K_p))
+        VelocityFree(kp=K_p).check()
 
 
 def _bad(change):
@@ -347,7 +345,7 @@ def test_bad_gains_are_refused_naming_the_field(field, value, message):
     config = VelocityFree(kp=K_P.tolist(), kd=K_D.tolist())
     setattr(config, field, value)
     with pytest.raises(ConfigError, match=message):
-        validate_velocity_free(config)
+        config.check()
 
 
 def test_a_scenario_names_the_branch_of_a_bad_gain_and_needs_a_sensor_for_zoh():

@@ -36,6 +36,8 @@ SINUSOID = SinusoidalReference(
     v_frequency_hz=np.full(3, 0.1),
     v_phase_deg=np.array([30.0, 60.0, 90.0]),
 )
+for config in (BODY, SINUSOID):
+    config.check()  # as loading a scenario does: the systems take checked configurations
 
 
 def _loop(station_kwargs=None, reference=None):
@@ -43,9 +45,10 @@ def _loop(station_kwargs=None, reference=None):
     builder = DiagramBuilder()
     reference = reference or DualVelocityReference.from_config(SINUSOID)
     builder.AddNamedSystem("reference", reference)
+    initial_state = RelativeInitialState(**RELATIVE)
+    initial_state.check()
     station = builder.AddNamedSystem(
-        "station",
-        ChaserStation(BODY, RelativeInitialState(**RELATIVE), reference, **(station_kwargs or {})),
+        "station", ChaserStation(BODY, initial_state, reference, **(station_kwargs or {}))
     )
     zero = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
     builder.Connect(zero.get_output_port(), station.GetInputPort("dual_force"))
@@ -143,14 +146,6 @@ def test_the_station_exports_the_environment_acting_on_the_chaser():
                 reference=DualVelocityReference(SINUSOID.profile(), 1.01 * SINUSOID.initial_pose())
             ),
             "unit dual quaternion",
-        ),
-        (
-            lambda: ChaserStation(
-                BODY,
-                RelativeInitialState(q_BD=[1.0, 1.0, 0.0, 0.0]),
-                DualVelocityReference.from_config(SINUSOID),
-            ),
-            "initial_state.q_BD must be a unit quaternion",
         ),
     ],
 )

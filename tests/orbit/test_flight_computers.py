@@ -29,6 +29,8 @@ INITIAL = RelativeInitialState(
 )
 REFERENCE = SinusoidalReference(omega_amplitude=np.full(3, 0.1), omega_frequency_hz=np.full(3, 0.1))
 SENSOR = PoseSensorConfig(rate_hz=10.0, sigma_q=1e-3, sigma_r=1e-3, position_frame="body")
+for config in (BODY, INITIAL, REFERENCE, SENSOR):
+    config.check()  # as loading a scenario does: the systems take checked configurations
 
 
 def _loop(computer_for, sensor=None):

@@ -57,6 +57,15 @@ class InertiaFree:
     def model(self) -> EnvironmentModel:
         return EnvironmentModel(self.model_gravity, self.model_j2, self.model_gravity_gradient)
 
+    def check(self, path: str = "controller") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; makes the
+        gains matrices and the initial estimates numpy arrays."""
+        for name, size in INERTIA_FREE_GAINS:
+            setattr(self, name, _gain_matrix(getattr(self, name), size, f"{path}.{name}"))
+        self.v_M_0 = vector(self.v_M_0, 7, f"{path}.v_M_0")
+        self.f_d_0 = vector(self.f_d_0, 6, f"{path}.f_d_0")
+        positive(self.freeze_adaptation_until, f"{path}.freeze_adaptation_until", allow_zero=True)
+
 
 INERTIA_FREE_GAINS = (
     ("K_r", 3),
@@ -81,16 +90,6 @@ def _gain_matrix(value, size: int, field: str) -> np.ndarray:
     if not np.allclose(K, K.T) or np.linalg.eigvalsh(K)[0] <= 0.0:
         raise ConfigError(f"{field} must be symmetric positive definite")
     return K
-
-
-def validate_inertia_free(c: InertiaFree, where: str = "controller") -> InertiaFree:
-    """Check every field; returns ``c`` with the gains as matrices."""
-    for name, size in INERTIA_FREE_GAINS:
-        setattr(c, name, _gain_matrix(getattr(c, name), size, f"{where}.{name}"))
-    c.v_M_0 = vector(c.v_M_0, 7, f"{where}.v_M_0")
-    c.f_d_0 = vector(c.f_d_0, 6, f"{where}.f_d_0")
-    positive(c.freeze_adaptation_until, f"{where}.freeze_adaptation_until", allow_zero=True)
-    return c
 
 
 class InertiaFreePoseTracker(LeafSystem):
@@ -194,8 +193,8 @@ class InertiaFreePoseTracker(LeafSystem):
     ) -> "InertiaFreePoseTracker":
         """The tracker of an :class:`InertiaFree` configuration. Adaptive, it starts from
         v_M_0 and f_d_0; nonadaptive (Eq. 166), it is handed the body's true v(M) and the
-        true disturbance ``f_d`` (zero if None)."""
-        validate_inertia_free(config)
+        true disturbance ``f_d`` (zero if None). ``config`` is checked
+        (:meth:`InertiaFree.check`)."""
         if config.adaptive:
             v_M_0, f_d_0 = config.v_M_0, config.f_d_0
         else:

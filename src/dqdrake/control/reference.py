@@ -91,20 +91,17 @@ class SinusoidalReference:
         """q_DI(0) (8, Eq. 44)."""
         return dq_from_pose(self.q_DI_0, r_I=self.r_DI_I_0)
 
-
-def validate_sinusoidal_reference(
-    r: SinusoidalReference, where: str = "reference"
-) -> SinusoidalReference:
-    """Check every field (arrays of 3, frequencies non-negative, q_DI_0 unit); returns ``r``
-    with numpy arrays and q_DI_0 normalised."""
-    r.q_DI_0 = unit_quaternion(r.q_DI_0, f"{where}.q_DI_0")
-    for field in dc.fields(r):
-        if field.name != "q_DI_0":
-            setattr(r, field.name, vector(getattr(r, field.name), 3, f"{where}.{field.name}"))
-    for field in ("omega_frequency_hz", "v_frequency_hz"):
-        if np.any(getattr(r, field) < 0.0):
-            raise ConfigError(f"{where}.{field} must be non-negative")
-    return r
+    def check(self, path: str = "reference") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid (arrays of
+        3, frequencies non-negative, q_DI_0 unit); makes the arrays numpy and q_DI_0 unit."""
+        self.q_DI_0 = unit_quaternion(self.q_DI_0, f"{path}.q_DI_0")
+        for field in dc.fields(self):
+            if field.name != "q_DI_0":
+                value = vector(getattr(self, field.name), 3, f"{path}.{field.name}")
+                setattr(self, field.name, value)
+        for field in ("omega_frequency_hz", "v_frequency_hz"):
+            if np.any(getattr(self, field) < 0.0):
+                raise ConfigError(f"{path}.{field} must be non-negative")
 
 
 @TemplateSystem.define("DualVelocityReference_", T_list=(float, AutoDiffXd))
@@ -161,8 +158,7 @@ def DualVelocityReference_(T):
 
         @classmethod
         def from_config(cls, config: SinusoidalReference):
-            """The sinusoidal reference of a (validated) :class:`SinusoidalReference`."""
-            validate_sinusoidal_reference(config)
+            """The sinusoidal reference of a checked :class:`SinusoidalReference`."""
             return cls(config.profile(), config.initial_pose())
 
     return Impl

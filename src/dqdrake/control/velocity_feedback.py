@@ -32,11 +32,10 @@ class VelocityFeedback:
     kp: float = 0.2
     kd: float = 0.4
 
-
-def validate_velocity_feedback(c: VelocityFeedback, where: str = "controller") -> VelocityFeedback:
-    positive(c.kp, f"{where}.kp")
-    positive(c.kd, f"{where}.kd")
-    return c
+    def check(self, path: str = "controller") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless kp and kd are positive."""
+        positive(self.kp, f"{path}.kp")
+        positive(self.kd, f"{path}.kd")
 
 
 def velocity_feedback_dual_force_any_scalar(
@@ -113,9 +112,8 @@ def VelocityFeedbackPoseTracker_(T):
 
         @classmethod
         def from_config(cls, config: VelocityFeedback, mass: float, inertia: np.ndarray):
-            """The tracker of a :class:`VelocityFeedback` configuration for a body of this
-            mass and inertia (the law's feedforward uses them, Eq. 79)."""
-            validate_velocity_feedback(config)
+            """The tracker of a checked :class:`VelocityFeedback` configuration for a body of
+            this mass and inertia (the law's feedforward uses them, Eq. 79)."""
             return cls(mass, inertia, config.kp, config.kd)
 
         def _calc(self, context, output) -> None:

@@ -23,7 +23,7 @@ Remark 3 with C = K_d (A = -kf I8, B = kf I8), keep Theorem 2's proof when:
   [q_r]^L^T K_pd [q_r]^L > 0; then the real part is q0 (K_v - a I) q_v + a q_v - q_v x K_v q_v,
   whose product with q_v gives q0 = a / (a - q_v^T K_v q_v / |q_v|^2), outside (-1, 1) when
   2 a >= lambda_max(K_v). With a smaller a, e.g. K_v = 3 a I, q_r = [-1/2, sqrt(3)/2 n] is an
-  equilibrium 120 deg away.) :func:`validate_velocity_free` checks all of this; kp = k and
+  equilibrium 120 deg away.) :meth:`VelocityFree.check` checks all of this; kp = k and
   kd = k are K = k I8.
 """
 
@@ -70,6 +70,44 @@ class VelocityFree:
     filter_initial_state: str = "zero"
     filter: str = "continuous"
 
+    def check(self, path: str = "controller") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; makes
+        scalar gains floats and matrix ones 8x8 arrays.
+
+        kp > 0, or K_p: 8x8, symmetric positive definite, blkdiag(a, K_v, K_pd) with
+        2 a >= lambda_max(K_v) (the module docstring); kd > 0, or K_d: 8x8 symmetric positive
+        definite (C of a strictly positive real kf K_d / (s + kf))."""
+        self.kp = self._checked_kp(self.kp, f"{path}.kp")
+        kd = self.kd
+        self.kd = positive(kd, f"{path}.kd") if np.isscalar(kd) else _matrix(kd, f"{path}.kd")
+        positive(self.kf, f"{path}.kf")
+        one_of(self.filter_initial_state, FILTER_INITIAL_STATES, f"{path}.filter_initial_state")
+        one_of(self.filter, FILTERS, f"{path}.filter")
+
+    @staticmethod
+    def _checked_kp(value, field: str) -> float | np.ndarray:
+        if np.isscalar(value):
+            return positive(value, field)
+        K = _matrix(value, field)
+        if np.any(K[:4, 4:] != 0.0):
+            raise ConfigError(
+                f"{field} must not couple the real and dual parts (rows 0-3, columns 4-7 zero): "
+                "Theorem 2 then guarantees q_BD -> +-1"
+            )
+        if np.any(K[0, 1:4] != 0.0):
+            raise ConfigError(
+                f"{field} must not couple the real part's scalar and vector entries ([0][1..3] "
+                "zero): Theorem 2 then guarantees q_BD -> +-1"
+            )
+        a, lambda_max = K[0, 0], float(np.linalg.eigvalsh(K[1:4, 1:4]).max())
+        if not 2.0 * a >= lambda_max:
+            raise ConfigError(
+                f"{field}[0][0] = {a} must be at least half the largest eigenvalue of "
+                f"{field}[1..3][1..3] ({lambda_max:.6g}), else q_BD has other equilibria than "
+                "+-1"
+            )
+        return K
+
 
 def _matrix(value, field: str) -> np.ndarray:
     """An 8x8 finite, symmetric positive definite matrix."""
@@ -97,48 +135,15 @@ def _matrix(value, field: str) -> np.ndarray:
     return K
 
 
-def _validated_kp(value, field: str) -> float | np.ndarray:
-    """kp > 0, or K_p: 8x8, symmetric positive definite, blkdiag(a, K_v, K_pd) with
-    2 a >= lambda_max(K_v) (the module docstring)."""
+def _as_gain(value) -> float | np.ndarray:
+    """A scalar gain as a float, a matrix one as an 8x8 array (:meth:`VelocityFree.check`
+    says which ones Theorem 2 takes)."""
     if np.isscalar(value):
-        return positive(value, field)
-    K = _matrix(value, field)
-    if np.any(K[:4, 4:] != 0.0):
-        raise ConfigError(
-            f"{field} must not couple the real and dual parts (rows 0-3, columns 4-7 zero): "
-            "Theorem 2 then guarantees q_BD -> +-1"
-        )
-    if np.any(K[0, 1:4] != 0.0):
-        raise ConfigError(
-            f"{field} must not couple the real part's scalar and vector entries ([0][1..3] "
-            "zero): Theorem 2 then guarantees q_BD -> +-1"
-        )
-    a, lambda_max = K[0, 0], float(np.linalg.eigvalsh(K[1:4, 1:4]).max())
-    if not 2.0 * a >= lambda_max:
-        raise ConfigError(
-            f"{field}[0][0] = {a} must be at least half the largest eigenvalue of "
-            f"{field}[1..3][1..3] ({lambda_max:.6g}), else q_BD has other equilibria than +-1"
-        )
+        return float(value)
+    K = np.asarray(value, dtype=float)
+    if K.shape != (8, 8):
+        raise ValueError(f"a gain must be a number or an 8x8 matrix, got shape {K.shape}")
     return K
-
-
-def _validated_kd(value, field: str) -> float | np.ndarray:
-    """kd > 0, or K_d: 8x8 symmetric positive definite (C of a strictly positive real
-    kf K_d / (s + kf))."""
-    if np.isscalar(value):
-        return positive(value, field)
-    return _matrix(value, field)
-
-
-def validate_velocity_free(c: VelocityFree, where: str = "controller") -> VelocityFree:
-    """Check every field; returns ``c`` with scalar gains as floats and matrix ones as 8x8
-    arrays."""
-    c.kp = _validated_kp(c.kp, f"{where}.kp")
-    c.kd = _validated_kd(c.kd, f"{where}.kd")
-    positive(c.kf, f"{where}.kf")
-    one_of(c.filter_initial_state, FILTER_INITIAL_STATES, f"{where}.filter_initial_state")
-    one_of(c.filter, FILTERS, f"{where}.filter")
-    return c
 
 
 @TemplateSystem.define("VelocityFreePoseTrackingLaw_", T_list=(float, AutoDiffXd))
@@ -159,7 +164,7 @@ def VelocityFreePoseTrackingLaw_(T):
 
         ``pose_error`` q_BD (8), ``filter_output`` z (8), reference w^D_{D/I} and its
         derivative (6 each); ``dual_force`` f^B = [f, tau] (6). Parameters: mass, inertia,
-        kp > 0 or an 8x8 K_p (checked as :func:`validate_velocity_free` does). Scalar types:
+        kp > 0 or an 8x8 K_p (as :meth:`VelocityFree.check` accepts them). Scalar types:
         float (:func:`velocity_free_dual_force`) and AutoDiffXd
         (:func:`velocity_free_dual_force_any_scalar`).
         """
@@ -170,7 +175,7 @@ def VelocityFreePoseTrackingLaw_(T):
             LeafSystem_[T].__init__(self, converter)
             self._mass, self._inertia = mass, inertia
             self._M = dual_inertia_matrix(mass, inertia)
-            self._kp = _validated_kp(kp, "kp")
+            self._kp = _as_gain(kp)
             self._law = (
                 velocity_free_dual_force if T is float else velocity_free_dual_force_any_scalar
             )
@@ -317,7 +322,7 @@ class VelocityFreePoseTracker(Diagram):
         error = builder.AddNamedSystem("pose_error", PoseError())
         if filter_period is None:
             lti = builder.AddNamedSystem(
-                "filter", LinearSystem(*velocity_free_filter_matrices(kf, _validated_kd(kd, "kd")))
+                "filter", LinearSystem(*velocity_free_filter_matrices(kf, _as_gain(kd)))
             )
             if x_p_0 is not None:
                 lti.configure_default_state(np.asarray(x_p_0, dtype=float))
@@ -326,7 +331,7 @@ class VelocityFreePoseTracker(Diagram):
             sampled_error = builder.AddNamedSystem("sampled_pose_error", PoseError())
             lti = builder.AddNamedSystem(
                 "filter",
-                SampledVelocityFreeFilter(kf, _validated_kd(kd, "kd"), filter_period, x_p_0),
+                SampledVelocityFreeFilter(kf, _as_gain(kd), filter_period, x_p_0),
             )
             builder.Connect(sampled_error.get_output_port(), lti.get_input_port())
         law = builder.AddNamedSystem("law", VelocityFreePoseTrackingLaw(mass, inertia, kp))
@@ -356,8 +361,8 @@ class VelocityFreePoseTracker(Diagram):
     ) -> "VelocityFreePoseTracker":
         """The tracker of a :class:`VelocityFree` configuration for a body of this mass and
         inertia; ``filter_initial_state: pose_error`` needs q_BD(0), ``initial_pose_error``;
-        ``filter: zoh`` needs the sample period of its pose, ``filter_period``."""
-        validate_velocity_free(config)
+        ``filter: zoh`` needs the sample period of its pose, ``filter_period``. ``config``
+        is checked (:meth:`VelocityFree.check`)."""
         x_p_0 = None
         if config.filter_initial_state == "pose_error":
             if initial_pose_error is None:

@@ -48,19 +48,18 @@ class RigidBody:
     mass: float = 1.0
     inertia: np.ndarray = dc.field(default_factory=lambda: np.eye(3))
 
-
-def validate_rigid_body(body: RigidBody, where: str = "body") -> RigidBody:
-    """Check the mass and inertia (positive definite, physical); returns ``body`` with the
-    inertia as a 3x3 array."""
-    positive(body.mass, f"{where}.mass")
-    inertia = np.asarray(body.inertia, dtype=float)
-    if inertia.shape == (3,):
-        inertia = np.diag(inertia)
-    try:
-        body.inertia = check_mass_properties(body.mass, inertia, name=f"{where}.inertia")
-    except ValueError as error:
-        raise ConfigError(str(error)) from None
-    return body
+    def check(self, path: str = "body") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless the mass is positive and the
+        inertia physical (positive definite, the triangle inequality); makes the inertia a
+        3x3 array."""
+        positive(self.mass, f"{path}.mass")
+        inertia = np.asarray(self.inertia, dtype=float)
+        if inertia.shape == (3,):
+            inertia = np.diag(inertia)
+        try:
+            self.inertia = check_mass_properties(self.mass, inertia, name=f"{path}.inertia")
+        except ValueError as error:
+            raise ConfigError(str(error)) from None
 
 
 def _unit_quaternion(x: np.ndarray) -> np.ndarray:
@@ -276,6 +275,5 @@ class ChaserPlant(Diagram):
         q_BI_0: np.ndarray | None = None,
         w_BI_B_0: np.ndarray | None = None,
     ) -> "ChaserPlant":
-        """The plant of a :class:`RigidBody` configuration (validated here)."""
-        validate_rigid_body(body)
+        """The plant of a checked :class:`RigidBody` configuration."""
         return cls(body.mass, body.inertia, name, q_BI_0, w_BI_B_0)

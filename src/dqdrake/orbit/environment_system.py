@@ -28,13 +28,10 @@ class OrbitalEnvironmentConfig:
     f_d: np.ndarray = dc.field(default_factory=lambda: np.zeros(6))
     known: bool = True
 
-
-def validate_environment(
-    e: OrbitalEnvironmentConfig, where: str = "environment"
-) -> OrbitalEnvironmentConfig:
-    """Check the disturbance (6 finite numbers); returns ``e`` with f_d as a numpy array."""
-    e.f_d = vector(e.f_d, 6, f"{where}.f_d")
-    return e
+    def check(self, path: str = "environment") -> None:
+        """Raise ConfigError naming ``<path>.f_d`` unless the disturbance is 6 finite numbers;
+        makes it a numpy array."""
+        self.f_d = vector(self.f_d, 6, f"{path}.f_d")
 
 
 class OrbitalEnvironment(LeafSystem):
@@ -73,9 +70,8 @@ class OrbitalEnvironment(LeafSystem):
     def from_config(
         cls, config: OrbitalEnvironmentConfig, mass: float, inertia: np.ndarray
     ) -> "OrbitalEnvironment":
-        """The environment of an :class:`OrbitalEnvironmentConfig` on a body of this mass and
-        inertia."""
-        validate_environment(config)
+        """The environment of a checked :class:`OrbitalEnvironmentConfig` on a body of this
+        mass and inertia."""
         return cls(
             mass,
             inertia,

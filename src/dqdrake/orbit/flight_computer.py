@@ -39,7 +39,7 @@ from dqdrake.control.inertia_free_tracker import InertiaFree, InertiaFreePoseTra
 from dqdrake.control.velocity_feedback import VelocityFeedback, VelocityFeedbackPoseTracker
 from dqdrake.control.velocity_free import VelocityFree, VelocityFreePoseTracker
 from dqdrake.estimation import DqMekf, initial_covariance
-from dqdrake.orbit.chaser_plant import RigidBody, validate_rigid_body
+from dqdrake.orbit.chaser_plant import RigidBody
 from dqdrake.orbit.environment_system import OrbitalEnvironmentConfig
 from dqdrake.orbit.inertial_from_relative import InertialFromRelative
 from dqdrake.systems import hold_first_sample
@@ -65,22 +65,20 @@ class DqMekfEstimator:
     b_omega_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     b_v_0: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
 
-
-def validate_estimator(e: DqMekfEstimator, where: str = "estimator") -> DqMekfEstimator:
-    """Check every field; returns ``e`` with numpy arrays and q_BD_0 normalised."""
-    positive(e.rate_hz, f"{where}.rate_hz")
-    e.P_tilde_0 = covariance_diagonal(e.P_tilde_0, 16, f"{where}.P_tilde_0")
-    e.Q = covariance_diagonal(e.Q, 12, f"{where}.Q")
-    e.R = covariance_diagonal(e.R, 8, f"{where}.R")
-    e.q_BD_0 = unit_quaternion(e.q_BD_0, f"{where}.q_BD_0")
-    for field in ("r_BD_B_0", "b_omega_0", "b_v_0"):
-        setattr(e, field, vector(getattr(e, field), 3, f"{where}.{field}"))
-    return e
+    def check(self, path: str = "estimator") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; makes the
+        arrays numpy and q_BD_0 unit."""
+        positive(self.rate_hz, f"{path}.rate_hz")
+        self.P_tilde_0 = covariance_diagonal(self.P_tilde_0, 16, f"{path}.P_tilde_0")
+        self.Q = covariance_diagonal(self.Q, 12, f"{path}.Q")
+        self.R = covariance_diagonal(self.R, 8, f"{path}.R")
+        self.q_BD_0 = unit_quaternion(self.q_BD_0, f"{path}.q_BD_0")
+        for field in ("r_BD_B_0", "b_omega_0", "b_v_0"):
+            setattr(self, field, vector(getattr(self, field), 3, f"{path}.{field}"))
 
 
 def relative_pose_filter(e: DqMekfEstimator) -> DqMekf:
-    """The velocity-free DQ-MEKF of q_BD (§4.4, §4.7) of a :class:`DqMekfEstimator`."""
-    validate_estimator(e)
+    """The velocity-free DQ-MEKF of q_BD (§4.4, §4.7) of a checked :class:`DqMekfEstimator`."""
     q_hat_0 = dq_from_pose(e.q_BD_0, r_B=e.r_BD_B_0)
     return DqMekf(
         q_hat_0,
@@ -103,8 +101,7 @@ def pose_tracker(
     """The tracking controller of a configuration for ``body``: Eq. (79), Eq. (82) (its
     filter at q_BD(0) = ``initial_pose_error`` for ``filter_initial_state: pose_error``, and
     sampled every ``filter_period`` for ``filter: zoh``) or Eq. (158)/(166) (the nonadaptive
-    law handed the true f_d of ``environment``)."""
-    validate_rigid_body(body)
+    law handed the true f_d of ``environment``). The configurations are taken as checked."""
     if isinstance(controller, VelocityFeedback):
         return VelocityFeedbackPoseTracker.from_config(controller, body.mass, body.inertia)
     if isinstance(controller, VelocityFree):

@@ -17,13 +17,9 @@ from dqdrake.config import UNIT_TOLERANCE, ConfigError, unit_quaternion, vector
 from dqdrake.control.pose_error import PoseError
 from dqdrake.dynamics import desired_velocity_in_body, error_dual_quaternion
 from dqdrake.dynamics.environment import R_EARTH
-from dqdrake.orbit.chaser_plant import ChaserPlant, RigidBody, validate_rigid_body
-from dqdrake.orbit.environment_system import (
-    OrbitalEnvironment,
-    OrbitalEnvironmentConfig,
-    validate_environment,
-)
-from dqdrake.sensors.pose_sensor import PoseSensor, PoseSensorConfig, validate_pose_sensor
+from dqdrake.orbit.chaser_plant import ChaserPlant, RigidBody
+from dqdrake.orbit.environment_system import OrbitalEnvironment, OrbitalEnvironmentConfig
+from dqdrake.sensors.pose_sensor import PoseSensor, PoseSensorConfig
 
 POSE_SENSOR_STREAM = 0  # every branch of a scenario sees the same measurement noise
 
@@ -42,15 +38,12 @@ class RelativeInitialState:
     omega_BD_B: np.ndarray = dc.field(default_factory=_zeros3)
     v_BD_B: np.ndarray = dc.field(default_factory=_zeros3)
 
-
-def validate_initial_state(
-    s: RelativeInitialState, where: str = "initial_state"
-) -> RelativeInitialState:
-    """Check every field; returns ``s`` with numpy arrays and q_BD normalised."""
-    s.q_BD = unit_quaternion(s.q_BD, f"{where}.q_BD")
-    for field in ("r_BD_B", "omega_BD_B", "v_BD_B"):
-        setattr(s, field, vector(getattr(s, field), 3, f"{where}.{field}"))
-    return s
+    def check(self, path: str = "initial_state") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; makes the
+        arrays numpy and q_BD unit."""
+        self.q_BD = unit_quaternion(self.q_BD, f"{path}.q_BD")
+        for field in ("r_BD_B", "omega_BD_B", "v_BD_B"):
+            setattr(self, field, vector(getattr(self, field), 3, f"{path}.{field}"))
 
 
 def reference_at_start(reference: System) -> tuple[np.ndarray, np.ndarray]:
@@ -118,7 +111,8 @@ class ChaserStation(Diagram):
     the start), turned into q_BI(0) and w^B_B/I(0) (Eqs. 54-55) and held by the plant's
     initialization event. A configuration that contradicts this state is refused: a reference
     pose that is not a unit dual quaternion, or an environment with gravity acting on a chaser
-    that starts inside the Earth (the environment needs an orbital reference).
+    that starts inside the Earth (the environment needs an orbital reference). The
+    configurations are taken as checked (each one's ``check``, which loading a scenario runs).
     """
 
     def __init__(
@@ -132,13 +126,10 @@ class ChaserStation(Diagram):
         name: str = "station",
     ) -> None:
         super().__init__()
-        validate_rigid_body(body)
-        validate_initial_state(initial_state)
         q_DI_0, w_DI_D_0 = reference_at_start(reference)
         _check_unit_pose(q_DI_0, "the reference's pose at the start")
         q_BI_0, w_BI_B_0 = initial_body_state(initial_state, q_DI_0, w_DI_D_0)
         if environment is not None:
-            validate_environment(environment)
             r = float(np.linalg.norm(dq_translation_in_parent(q_BI_0)))
             gravitational = environment.gravity or environment.j2 or environment.gravity_gradient
             if gravitational and r <= R_EARTH:
@@ -167,7 +158,6 @@ class ChaserStation(Diagram):
             builder.Connect(total.get_output_port(), chaser.GetInputPort("dual_force"))
             builder.ExportOutput(env.get_output_port(), "environment_dual_force")
         if pose_sensor is not None:
-            validate_pose_sensor(pose_sensor)
             error = builder.AddNamedSystem("pose_error", PoseError())
             sensor = builder.AddNamedSystem(
                 "pose_sensor", PoseSensor.from_config(pose_sensor, seed, POSE_SENSOR_STREAM)

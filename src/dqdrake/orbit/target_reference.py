@@ -45,6 +45,14 @@ class RelativeMotion(Protocol):
     def motion(self, t: float, n: float) -> Motion: ...
 
 
+def _check_positive_fields(motion, path: str, allow_zero: tuple[str, ...] = ()) -> None:
+    """ConfigError naming ``<path>.<field>`` unless every field of ``motion`` is positive
+    (non-negative for those in ``allow_zero``)."""
+    for field in dc.fields(motion):
+        name = field.name
+        positive(getattr(motion, name), f"{path}.{name}", allow_zero=name in allow_zero)
+
+
 @dc.dataclass
 class Ellipse:
     """§3.3.2: omega^T_D/T = [0, 0, n], v^T_D/T = [-a_e n sin nt, b_e n cos nt, 0] at the
@@ -56,6 +64,10 @@ class Ellipse:
 
     a_e: float = 10.0
     b_e: float = 20.0
+
+    def check(self, path: str = "reference.relative_motion") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless both semi-axes are positive."""
+        _check_positive_fields(self, path)
 
     def motion(self, t: float, n: float) -> Motion:
         c, s = math.cos(n * t), math.sin(n * t)
@@ -85,6 +97,11 @@ class ApproachCircumnavigateDock:
     radius: float = 20.0
     speed: float = 0.025
     dock_end: float = 0.0
+
+    def check(self, path: str = "reference.relative_motion") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is positive
+        (``dock_end`` non-negative)."""
+        _check_positive_fields(self, path, allow_zero=("dock_end",))
 
     def phase_ends(self, n: float) -> tuple[float, float, float]:
         """When the approach, the circle and the docking end [s], at mean motion n."""
@@ -147,6 +164,10 @@ class TriangleWaveIdentification:
     omega_periods: int = 5
     rounds: int = 2
 
+    def check(self, path: str = "reference.relative_motion") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is positive."""
+        _check_positive_fields(self, path)
+
     @property
     def duration(self) -> float:
         return self.v_segment + 3 * self.rounds * self.omega_segment
@@ -182,20 +203,14 @@ class OrbitalReference:
         Ellipse, ApproachCircumnavigateDock, TriangleWaveIdentification
     ] = dc.field(default_factory=Ellipse)
 
-
-def validate_orbital_reference(r: OrbitalReference, where: str = "reference") -> OrbitalReference:
-    """Check every field (a known orbit, q_DT_0 unit, the motion's sizes positive); returns
-    ``r`` with numpy arrays and q_DT_0 normalised."""
-    one_of(r.orbit, ORBITS, f"{where}.orbit")
-    r.q_DT_0 = unit_quaternion(r.q_DT_0, f"{where}.q_DT_0")
-    r.r_DT_T_0 = vector(r.r_DT_T_0, 3, f"{where}.r_DT_T_0")
-    for field in dc.fields(r.relative_motion):
-        positive(
-            getattr(r.relative_motion, field.name),
-            f"{where}.relative_motion.{field.name}",
-            allow_zero=field.name == "dock_end",
-        )
-    return r
+    def check(self, path: str = "reference") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid (a known
+        orbit, q_DT_0 unit, the motion's sizes positive); makes the arrays numpy and q_DT_0
+        unit."""
+        one_of(self.orbit, ORBITS, f"{path}.orbit")
+        self.q_DT_0 = unit_quaternion(self.q_DT_0, f"{path}.q_DT_0")
+        self.r_DT_T_0 = vector(self.r_DT_T_0, 3, f"{path}.r_DT_T_0")
+        self.relative_motion.check(f"{path}.relative_motion")
 
 
 class _Frames(NamedTuple):
@@ -308,10 +323,9 @@ class TargetReference(LeafSystem):
 
     @classmethod
     def from_config(cls, config: OrbitalReference) -> "TargetReference":
-        """The target and desired frames of an :class:`OrbitalReference` (validated here):
-        the target starts at the orbit's Table 2 state, T as the frame of its position and
-        angular momentum (§3.3.2), D at q_DT_0 in T, timed by the orbit's mean motion."""
-        validate_orbital_reference(config)
+        """The target and desired frames of a checked :class:`OrbitalReference`: the target
+        starts at the orbit's Table 2 state, T as the frame of its position and angular
+        momentum (§3.3.2), D at q_DT_0 in T, timed by the orbit's mean motion."""
         elements = ORBITS[config.orbit]
         r, v = elements.to_state()
         return cls(

@@ -36,14 +36,12 @@ class PoseSensorConfig:
     sigma_r: float = 1.58e-3
     position_frame: str = "parent"
 
-
-def validate_pose_sensor(p: PoseSensorConfig, where: str = "pose_sensor") -> PoseSensorConfig:
-    """Check every field of a :class:`PoseSensorConfig`; returns ``p``."""
-    positive(p.rate_hz, f"{where}.rate_hz")
-    positive(p.sigma_q, f"{where}.sigma_q", allow_zero=True)
-    positive(p.sigma_r, f"{where}.sigma_r", allow_zero=True)
-    one_of(p.position_frame, POSITION_FRAMES, f"{where}.position_frame")
-    return p
+    def check(self, path: str = "pose_sensor") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid."""
+        positive(self.rate_hz, f"{path}.rate_hz")
+        positive(self.sigma_q, f"{path}.sigma_q", allow_zero=True)
+        positive(self.sigma_r, f"{path}.sigma_r", allow_zero=True)
+        one_of(self.position_frame, POSITION_FRAMES, f"{path}.position_frame")
 
 
 class PoseSensor(SampledSensor):
@@ -105,8 +103,8 @@ class PoseSensor(SampledSensor):
 
     @classmethod
     def from_config(cls, config: PoseSensorConfig, seed: int, stream: int = 0) -> "PoseSensor":
-        """The sensor of a :class:`PoseSensorConfig`, its noise seeded by (seed, stream)."""
-        validate_pose_sensor(config)
+        """The sensor of a checked :class:`PoseSensorConfig`, its noise seeded by (seed,
+        stream)."""
         return cls(
             config.rate_hz,
             config.sigma_q,

@@ -20,11 +20,11 @@ from dqdrake.config import (
     unit_quaternion,
     vector,
 )
-from dqdrake.control.reference import SinusoidalReference, validate_sinusoidal_reference
+from dqdrake.control.reference import SinusoidalReference
 from dqdrake.scenario.header import ScenarioHeader
 from dqdrake.scenario.simulation_config import Simulation
 from dqdrake.sensors.imu_model import ImuModel
-from dqdrake.sensors.pose_sensor import PoseSensorConfig, validate_pose_sensor
+from dqdrake.sensors.pose_sensor import PoseSensorConfig
 
 
 @dc.dataclass
@@ -172,8 +172,8 @@ def validate_unscented(f: FilterConfig, where: str) -> None:
 def validate_bench(bench: FilterBench) -> FilterBench:
     """Check every field of a filter bench; arrays become numpy, quaternions unit."""
     bench.check_header(start_time_allowed=False)
-    validate_sinusoidal_reference(bench.truth, "truth")
-    validate_pose_sensor(bench.pose_sensor, "pose_sensor")
+    bench.truth.check("truth")
+    bench.pose_sensor.check("pose_sensor")
     if bench.pose_sensor.position_frame != "parent":
         raise ConfigError("pose_sensor.position_frame must be parent in a filter bench")
     if bench.imu is not None:

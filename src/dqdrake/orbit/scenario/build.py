@@ -27,7 +27,7 @@ from dqdrake.orbit.flight_computer import (
     TruthFlightComputer,
     connect_chaser_loop,
 )
-from dqdrake.orbit.scenario.schema import Branch, OrbitScenario, validate
+from dqdrake.orbit.scenario.schema import Branch, OrbitScenario
 from dqdrake.orbit.station import ChaserStation
 from dqdrake.orbit.target_reference import OrbitalReference, TargetReference
 from dqdrake.systems import add_logs, add_run_monitor
@@ -105,8 +105,9 @@ def add_loop(
 
 def build_loop_diagram(s: OrbitScenario) -> Diagram:
     """The Diagram of a closed-loop scenario: one loop, or one per branch, with ``log_*``
-    loggers and a run monitor (a non-finite logged signal ends the run) at the log period."""
-    validate(s)
+    loggers and a run monitor (a non-finite logged signal ends the run) at the log period.
+    ``s`` is a checked scenario (:func:`~dqdrake.orbit.scenario.schema.validate`, which loading
+    runs)."""
     builder = DiagramBuilder()
     reference = builder.AddNamedSystem("reference", make_reference(s.reference))
     signals = reference_signals(reference)

@@ -1,4 +1,4 @@
-"""The schema of a closed-loop scenario (no ``kind:``): a rigid body or an orbiting chaser
+"""The schema of a closed-loop scenario (``kind: orbit``): a rigid body or an orbiting chaser
 tracking a reference (seed Chapters 3-5, §4.7).
 
 A scenario file is one :class:`OrbitScenario`, loaded with ``yaml_load_typed``. Each section is the
@@ -16,24 +16,17 @@ from typing import Optional, Union
 import numpy as np
 
 from dqdrake.config import ConfigError, identifier, positive, vector
-from dqdrake.control.inertia_free_tracker import InertiaFree, validate_inertia_free
-from dqdrake.control.reference import SinusoidalReference, validate_sinusoidal_reference
-from dqdrake.control.velocity_feedback import VelocityFeedback, validate_velocity_feedback
-from dqdrake.control.velocity_free import VelocityFree, validate_velocity_free
-from dqdrake.orbit.chaser_plant import RigidBody, validate_rigid_body
-from dqdrake.orbit.environment_system import OrbitalEnvironmentConfig, validate_environment
-from dqdrake.orbit.flight_computer import ControllerConfig, DqMekfEstimator, validate_estimator
-from dqdrake.orbit.station import RelativeInitialState, validate_initial_state
-from dqdrake.orbit.target_reference import OrbitalReference, validate_orbital_reference
+from dqdrake.control.reference import SinusoidalReference
+from dqdrake.control.velocity_feedback import VelocityFeedback
+from dqdrake.control.velocity_free import VelocityFree
+from dqdrake.orbit.chaser_plant import RigidBody
+from dqdrake.orbit.environment_system import OrbitalEnvironmentConfig
+from dqdrake.orbit.flight_computer import ControllerConfig, DqMekfEstimator
+from dqdrake.orbit.station import RelativeInitialState
+from dqdrake.orbit.target_reference import OrbitalReference
 from dqdrake.scenario.header import ScenarioHeader
 from dqdrake.scenario.simulation_config import Simulation
-from dqdrake.sensors.pose_sensor import PoseSensorConfig, validate_pose_sensor
-
-CONTROLLER_VALIDATORS = {
-    VelocityFeedback: validate_velocity_feedback,
-    VelocityFree: validate_velocity_free,
-    InertiaFree: validate_inertia_free,
-}
+from dqdrake.sensors.pose_sensor import PoseSensorConfig
 
 
 @dc.dataclass
@@ -84,18 +77,15 @@ def required_keys_of(raw: dict) -> tuple[str, ...]:
 
 
 def validate(scenario: OrbitScenario) -> OrbitScenario:
-    """Check every field and return the scenario with arrays as numpy and quaternions unit."""
+    """Check every section (each one's ``check``) and what ties them together; returns the
+    scenario with arrays as numpy and quaternions unit."""
     scenario.check_header(start_time_allowed=False)
-    validate_rigid_body(scenario.body)
-    validate_initial_state(scenario.initial_state)
-    r = scenario.reference
-    if isinstance(r, OrbitalReference):
-        validate_orbital_reference(r)
-    else:
-        validate_sinusoidal_reference(r)
+    scenario.body.check("body")
+    scenario.initial_state.check("initial_state")
+    scenario.reference.check("reference")
     if scenario.environment is not None:
-        validate_environment(scenario.environment)
-        if not isinstance(r, OrbitalReference):
+        scenario.environment.check("environment")
+        if not isinstance(scenario.reference, OrbitalReference):
             raise ConfigError("environment needs an orbital reference (!OrbitalReference)")
 
     names = [b.name for b in scenario.branches]
@@ -104,12 +94,12 @@ def validate(scenario: OrbitScenario) -> OrbitScenario:
         if names.count(branch.name) > 1:
             raise ConfigError(f"branches[{i}].name {branch.name!r} is used twice")
     if scenario.pose_sensor is not None:
-        validate_pose_sensor(scenario.pose_sensor)
+        scenario.pose_sensor.check("pose_sensor")
     for i, loop in enumerate(scenario.loops()):
         where = f"branches[{i}]." if scenario.branches else ""
-        CONTROLLER_VALIDATORS[type(loop.controller)](loop.controller, f"{where}controller")
+        loop.controller.check(f"{where}controller")
         if loop.estimator is not None:
-            validate_estimator(loop.estimator, f"{where}estimator")
+            loop.estimator.check(f"{where}estimator")
             if scenario.pose_sensor is None:
                 raise ConfigError(f"{where}estimator needs a pose_sensor to feed it")
             if not isinstance(loop.controller, VelocityFeedback):
