@@ -5,11 +5,18 @@ import copy
 
 import numpy as np
 import pytest
+from config_checks import assert_check_names_the_field
 from consistency_bar import consistency, passes
 
 from dqdrake.analysis.estimation_metrics import POSE_COVARIANCE_ENTRIES, update_rows
 from dqdrake.config import ConfigError
-from dqdrake.filter_bench.scenario import FilterBench
+from dqdrake.filter_bench.scenario import FilterBench, validate_bench
+from dqdrake.filter_bench.scenario.schema import (
+    Convergence,
+    FilterConfig,
+    InitialEstimate,
+    RigidBodyImuConfig,
+)
 from dqdrake.scenario import build_diagram, load_scenario, parse_scenario, simulate
 
 CASE_1 = {
@@ -90,11 +97,59 @@ def test_bad_bench_fields_are_named(edit, message):
         parse_scenario("\n".join(lines))
 
 
+UKF = {"name": "a", "kind": "dq_ukf", "P_tilde_0": np.ones(16), "Q": np.ones(12), "R": np.ones(7)}
+
+
+@pytest.mark.parametrize(
+    ("config", "section", "message"),
+    [
+        (RigidBodyImuConfig(rate_hz=0.0), "imu", r"rate_hz must be positive"),
+        (RigidBodyImuConfig(accel_sigma=-1.0), "imu", r"accel_sigma must be non-negative"),
+        (RigidBodyImuConfig(r_AB_B=[0.1, 0.0]), "imu", r"r_AB_B must be a list of 3"),
+        (InitialEstimate(q_BI=[1.0, 0.0, 0.0, 0.1]), "initial_estimate", r"q_BI must be a unit"),
+        (InitialEstimate(b_n=np.zeros(2)), "initial_estimate", r"b_n must be a list of 3"),
+        (FilterConfig(**UKF | {"name": "a b"}), "filter", r"name must be a non-empty identifier"),
+        (FilterConfig(**UKF | {"Q": -np.ones(12)}), "filter", r"Q must be non-negative"),
+        (FilterConfig(**UKF, rate_hz=0.0), "filter", r"rate_hz must be positive"),
+        (FilterConfig(**UKF, alpha=0.0), "filter", r"alpha must be positive"),
+        (FilterConfig(**UKF, kappa=-12.0), "filter", r"kappa must be greater than -12"),
+        (Convergence(attitude_deg=0.0), "convergence", r"attitude_deg must be positive"),
+        (Convergence(position_mm=-1.0), "convergence", r"position_mm must be positive"),
+    ],
+)
+def test_a_bad_bench_section_is_named_by_its_dotted_path(config, section, message):
+    assert_check_names_the_field(config, section, message)
+
+
+@pytest.mark.parametrize(
+    ("file", "change", "message"),
+    [
+        ("case2_imu", lambda b: setattr(b.truth, "v_phase_deg", [0.0]), r"truth\.v_phase_deg"),
+        ("case2_imu", lambda b: setattr(b.imu, "c", 0.0), r"imu\.c must be positive"),
+        (
+            "case2_imu",
+            lambda b: setattr(b.initial_estimate, "b_v", [0.0]),
+            r"initial_estimate\.b_v",
+        ),
+        (
+            "case1_10hz_ukf",
+            lambda b: setattr(b.convergence, "position_mm", 0.0),
+            r"convergence\.position_mm must be positive",
+        ),
+    ],
+)
+def test_every_bench_section_is_checked_under_its_name(file, change, message):
+    bench = copy.deepcopy(load_scenario(f"scenarios/filter_bench_{file}.yaml"))
+    change(bench)
+    with pytest.raises(ConfigError, match="^" + message):
+        validate_bench(bench)
+
+
 def test_imu_filter_needs_the_imu():
     bench = copy.deepcopy(load_scenario("scenarios/filter_bench_case2_imu.yaml"))
     bench.imu = None
-    with pytest.raises(ConfigError, match="needs the bench's imu"):
-        build_diagram(bench)
+    with pytest.raises(ConfigError, match=r"^filters\[0\]: a dq_mekf_imu needs the bench's imu"):
+        validate_bench(bench)
 
 
 def test_case_1_at_10_hz_is_consistent(case_1_runs):

@@ -14,7 +14,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from dqdrake.algebra import dq_from_pose, dq_translation_in_body
 from dqdrake.control.reference import DualVelocityReference
 from dqdrake.estimation import DqMekf, DqMekfImu, DqUkf, QvAekf, SqvAekf, initial_covariance
-from dqdrake.filter_bench.scenario.schema import FilterBench, FilterConfig, validate_bench
+from dqdrake.filter_bench.scenario.schema import FilterBench, FilterConfig
 from dqdrake.sensors import RigidBodyImu
 from dqdrake.sensors.pose_sensor import PoseSensor
 from dqdrake.systems import add_logs, add_run_monitor
@@ -76,8 +76,9 @@ def make_imu(bench: FilterBench, seed: int) -> RigidBodyImu:
 
 def build_bench_diagram(bench: FilterBench) -> Diagram:
     """The bench Diagram, with ``log_truth_*`` and ``log_<filter>_*`` loggers and a run
-    monitor (a non-finite logged signal, e.g. a diverged filter, ends the run)."""
-    validate_bench(bench)
+    monitor (a non-finite logged signal, e.g. a diverged filter, ends the run). ``bench`` is
+    checked (:func:`~dqdrake.filter_bench.scenario.schema.validate_bench`, which loading
+    runs)."""
     builder = DiagramBuilder()
     truth = builder.AddNamedSystem("truth", DualVelocityReference.from_config(bench.truth))
     sensor = builder.AddNamedSystem(

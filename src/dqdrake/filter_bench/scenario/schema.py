@@ -47,6 +47,16 @@ class RigidBodyImuConfig:
         """The accelerometer model the IMU and the filters share (§4.5)."""
         return ImuModel(c=self.c, r_AB_B=self.r_AB_B, g_I=self.g_I)
 
+    def check(self, path: str = "imu") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; makes the
+        vectors numpy arrays."""
+        positive(self.rate_hz, f"{path}.rate_hz")
+        positive(self.c, f"{path}.c")
+        positive(self.gyro_sigma_deg_s, f"{path}.gyro_sigma_deg_s", allow_zero=True)
+        positive(self.accel_sigma, f"{path}.accel_sigma", allow_zero=True)
+        for field in ("r_AB_B", "g_I", "gyro_bias_deg_s", "accel_bias"):
+            setattr(self, field, vector(getattr(self, field), 3, f"{path}.{field}"))
+
 
 @dc.dataclass
 class InitialEstimate:
@@ -58,6 +68,13 @@ class InitialEstimate:
     b_omega_deg_s: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     b_v: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     b_n: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+
+    def check(self, path: str = "initial_estimate") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; makes the
+        arrays numpy and q_BI unit."""
+        self.q_BI = unit_quaternion(self.q_BI, f"{path}.q_BI")
+        for field in ("r_BI_I", "b_omega_deg_s", "b_v", "b_n"):
+            setattr(self, field, vector(getattr(self, field), 3, f"{path}.{field}"))
 
 
 @dc.dataclass
@@ -87,6 +104,44 @@ class FilterConfig:
     beta: Optional[float] = None  # noqa: UP045
     kappa: Optional[float] = None  # noqa: UP045
 
+    def check(self, path: str = "filter") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid for the
+        filter's kind (its covariance diagonals of their sizes, the unscented transform's
+        parameters for a dq_ukf only); makes the diagonals numpy arrays."""
+        identifier(self.name, f"{path}.name")
+        one_of(self.kind, FILTER_KINDS, f"{path}.kind")
+        p_field, p_size, q_size, measurements = FILTER_KINDS[self.kind]
+        if self.measurement not in measurements:
+            raise ConfigError(
+                f"{path}.measurement must be one of {', '.join(measurements)} for a "
+                f"{self.kind}, got {self.measurement!r}"
+            )
+        other = "P_0" if p_field == "P_tilde_0" else "P_tilde_0"
+        if np.size(getattr(self, other)):
+            raise ConfigError(f"{path}: a {self.kind} takes {p_field}, not {other}")
+        P = covariance_diagonal(getattr(self, p_field), p_size, f"{path}.{p_field}")
+        setattr(self, p_field, P)
+        self.Q = covariance_diagonal(self.Q, q_size, f"{path}.Q")
+        self.R = covariance_diagonal(self.R, MEASUREMENT_SIZES[self.measurement], f"{path}.R")
+        positive(self.rate_hz, f"{path}.rate_hz")
+        self._check_unscented(path)
+
+    def _check_unscented(self, path: str) -> None:
+        """alpha, beta, kappa: given for a dq_ukf only; alpha > 0, n + kappa > 0 (n = 12)."""
+        given = [p for p in ("alpha", "beta", "kappa") if getattr(self, p) is not None]
+        if self.kind != "dq_ukf":
+            if given:
+                raise ConfigError(
+                    f"{path}: a {self.kind} takes no {', '.join(given)} (dq_ukf only)"
+                )
+            return
+        if self.alpha is not None:
+            positive(self.alpha, f"{path}.alpha")
+        if self.kappa is not None and not self.kappa > -12.0:
+            raise ConfigError(
+                f"{path}.kappa must be greater than -12 (n + kappa > 0), got {self.kappa}"
+            )
+
 
 @dc.dataclass
 class Convergence:
@@ -96,6 +151,11 @@ class Convergence:
 
     attitude_deg: float = 1.0
     position_mm: float = 10.0
+
+    def check(self, path: str = "convergence") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless both thresholds are positive."""
+        positive(self.attitude_deg, f"{path}.attitude_deg")
+        positive(self.position_mm, f"{path}.position_mm")
 
 
 @dc.dataclass
@@ -127,75 +187,29 @@ FILTER_KINDS = {  # kind: (P_tilde_0 or P_0, its size, Q size, measurements)
 MEASUREMENT_SIZES = {"attitude_position": 7, "pose": 8}
 
 
-def validate_imu(imu: RigidBodyImuConfig, where: str = "imu") -> RigidBodyImuConfig:
-    positive(imu.rate_hz, f"{where}.rate_hz")
-    positive(imu.c, f"{where}.c")
-    positive(imu.gyro_sigma_deg_s, f"{where}.gyro_sigma_deg_s", allow_zero=True)
-    positive(imu.accel_sigma, f"{where}.accel_sigma", allow_zero=True)
-    for field in ("r_AB_B", "g_I", "gyro_bias_deg_s", "accel_bias"):
-        setattr(imu, field, vector(getattr(imu, field), 3, f"{where}.{field}"))
-    return imu
-
-
-def validate_filter(f: FilterConfig, where: str) -> FilterConfig:
-    one_of(f.kind, FILTER_KINDS, f"{where}.kind")
-    p_field, p_size, q_size, measurements = FILTER_KINDS[f.kind]
-    if f.measurement not in measurements:
-        raise ConfigError(
-            f"{where}.measurement must be one of {', '.join(measurements)} for a {f.kind}, "
-            f"got {f.measurement!r}"
-        )
-    other = "P_0" if p_field == "P_tilde_0" else "P_tilde_0"
-    if np.size(getattr(f, other)):
-        raise ConfigError(f"{where}: a {f.kind} takes {p_field}, not {other}")
-    setattr(f, p_field, covariance_diagonal(getattr(f, p_field), p_size, f"{where}.{p_field}"))
-    f.Q = covariance_diagonal(f.Q, q_size, f"{where}.Q")
-    f.R = covariance_diagonal(f.R, MEASUREMENT_SIZES[f.measurement], f"{where}.R")
-    positive(f.rate_hz, f"{where}.rate_hz")
-    validate_unscented(f, where)
-    return f
-
-
-def validate_unscented(f: FilterConfig, where: str) -> None:
-    """alpha, beta, kappa: given for a dq_ukf only; alpha > 0, n + kappa > 0 (n = 12)."""
-    given = [p for p in ("alpha", "beta", "kappa") if getattr(f, p) is not None]
-    if f.kind != "dq_ukf":
-        if given:
-            raise ConfigError(f"{where}: a {f.kind} takes no {', '.join(given)} (dq_ukf only)")
-        return
-    if f.alpha is not None:
-        positive(f.alpha, f"{where}.alpha")
-    if f.kappa is not None and not f.kappa > -12.0:
-        raise ConfigError(f"{where}.kappa must be greater than -12 (n + kappa > 0), got {f.kappa}")
-
-
 def validate_bench(bench: FilterBench) -> FilterBench:
-    """Check every field of a filter bench; arrays become numpy, quaternions unit."""
+    """Check every section of a filter bench (each one's ``check``) and what ties them
+    together; arrays become numpy, quaternions unit."""
     bench.check_header(start_time_allowed=False)
     bench.truth.check("truth")
     bench.pose_sensor.check("pose_sensor")
     if bench.pose_sensor.position_frame != "parent":
         raise ConfigError("pose_sensor.position_frame must be parent in a filter bench")
     if bench.imu is not None:
-        validate_imu(bench.imu)
-    e = bench.initial_estimate
-    e.q_BI = unit_quaternion(e.q_BI, "initial_estimate.q_BI")
-    for field in ("r_BI_I", "b_omega_deg_s", "b_v", "b_n"):
-        setattr(e, field, vector(getattr(e, field), 3, f"initial_estimate.{field}"))
+        bench.imu.check("imu")
+    bench.initial_estimate.check("initial_estimate")
     if not bench.filters:
         raise ConfigError("filters must list at least one filter")
     names = [f.name for f in bench.filters]
     for i, f in enumerate(bench.filters):
         where = f"filters[{i}]"
-        identifier(f.name, f"{where}.name")
+        f.check(where)
         if names.count(f.name) > 1:
             raise ConfigError(f"{where}.name {f.name!r} is used by more than one filter")
-        validate_filter(f, where)
         if f.kind == "dq_mekf_imu" and bench.imu is None:
             raise ConfigError(f"{where}: a dq_mekf_imu needs the bench's imu")
     positive(bench.settle_time, "settle_time", allow_zero=True)
     if bench.convergence is not None:
-        positive(bench.convergence.attitude_deg, "convergence.attitude_deg")
-        positive(bench.convergence.position_mm, "convergence.position_mm")
+        bench.convergence.check("convergence")
     bench.simulation.check("simulation")
     return bench
