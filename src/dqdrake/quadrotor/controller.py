@@ -10,7 +10,11 @@ import dataclasses as dc
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from dqdrake.config import ConfigError, one_of, vector
 from dqdrake.quadrotor.control_law import (
+    ATTITUDE_ERRORS,
+    COMPOSITIONS,
+    THRUST_LAWS,
     attitude_error,
     axis_pd,
     desired_attitude,
@@ -54,6 +58,21 @@ class ControlLaw:
     kd_attitude: np.ndarray = dc.field(default_factory=lambda: np.full(3, 12.0))
     gyroscopic_compensation: bool = True
     yaw_reaction_compensation: bool = True
+
+    def check(self, path: str = "controller") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every choice is known and every
+        gain three positive numbers; makes the gains numpy arrays. (The name: the schema's,
+        which knows whether there are several controllers.)"""
+        one_of(self.attitude_error, ATTITUDE_ERRORS, f"{path}.attitude_error")
+        one_of(self.composition, COMPOSITIONS, f"{path}.composition")
+        one_of(self.thrust_law, THRUST_LAWS, f"{path}.thrust_law")
+        for field in ("kp_position", "kd_position", "kp_attitude", "kd_attitude"):
+            gain = vector(getattr(self, field), 3, f"{path}.{field}")
+            if np.any(gain <= 0.0):
+                raise ConfigError(
+                    f"{path}.{field} must be three positive gains, got {gain.tolist()}"
+                )
+            setattr(self, field, gain)
 
 
 class AttitudePositionControl(LeafSystem):

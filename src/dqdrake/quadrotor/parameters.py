@@ -21,6 +21,9 @@ import dataclasses as dc
 
 import numpy as np
 
+from dqdrake.algebra import check_mass_properties
+from dqdrake.config import ConfigError, positive, vector
+
 N_ROTORS = 4
 # Rotor j (1-4) on -I_B, -J_B, +I_B, +J_B (unit vectors; times the arm length l).
 ROTOR_DIRECTIONS = np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
@@ -103,3 +106,41 @@ class QuadrotorParameters:
         for r in self.rotor_positions():
             J_rotors += rotor_central + m_r * (r @ r * np.eye(3) - np.outer(r, r))
         return self.mass - N_ROTORS * m_r, self.J - J_rotors
+
+    def check(self, path: str = "vehicle") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless the vehicle is physical: every
+        number positive, the inertia of the whole vehicle and of the airframe without its
+        rotors physical, hover below full speed, the linearised thrust vanishing at a
+        non-negative speed; makes the inertia a numpy array."""
+        for field in dc.fields(self):
+            if field.name != "inertia":
+                positive(getattr(self, field.name), f"{path}.{field.name}")
+        self.inertia = vector(self.inertia, 3, f"{path}.inertia")
+        try:
+            check_mass_properties(self.mass, self.J, name=f"{path}.inertia")
+        except ValueError as error:
+            raise ConfigError(str(error)) from None
+        if not self.omega_max > self.omega_0:
+            raise ConfigError(
+                f"{path}.omega_max must exceed the hover speed omega_0 = {self.omega_0} rad/s, "
+                f"got {self.omega_max}"
+            )
+        if self.omega_min < 0.0:
+            raise ConfigError(
+                f"{path}.n must be at least T_0 / omega_0 = {self.T_0 / self.omega_0:.4g} N s/rad "
+                f"(the linearised thrust of Eq. 8 must vanish at a non-negative speed), got "
+                f"{self.n}"
+            )
+        m_a, J_a = self.airframe_mass_properties()
+        if m_a <= 0.0:
+            raise ConfigError(
+                f"{path}.rotor_mass: four rotors of {self.rotor_mass} kg leave no mass for the "
+                f"airframe of a {self.mass} kg vehicle"
+            )
+        try:
+            check_mass_properties(m_a, J_a, name=f"{path}.inertia minus the rotors")
+        except ValueError as error:
+            raise ConfigError(
+                f"{error} ({path}.inertia is the whole vehicle's; it must exceed the rotors' "
+                "contribution)"
+            ) from None

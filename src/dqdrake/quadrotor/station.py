@@ -26,6 +26,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer
 
 from dqdrake.algebra import quat_to_rotation
+from dqdrake.config import unit_quaternion, vector
 from dqdrake.quadrotor.parameters import N_ROTORS, QuadrotorParameters
 from dqdrake.quadrotor.plant import AirframeState, BldcMotors, RotorAerodynamics, add_quadrotor
 from dqdrake.systems import set_initial_plant_state
@@ -46,6 +47,17 @@ class QuadrotorInitialState:
     omega_BI_B: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     v_BI_I: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
     rotor_speed: Optional[np.ndarray] = None  # noqa: UP045
+
+    def check(self, path: str = "initial_state") -> None:
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; makes the
+        arrays numpy and q_BI unit. (Whether the rotor speeds suit a vehicle:
+        :func:`initial_rotor_speed`.)"""
+        self.r_BI_I = vector(self.r_BI_I, 3, f"{path}.r_BI_I")
+        self.q_BI = unit_quaternion(self.q_BI, f"{path}.q_BI")
+        self.omega_BI_B = vector(self.omega_BI_B, 3, f"{path}.omega_BI_B")
+        self.v_BI_I = vector(self.v_BI_I, 3, f"{path}.v_BI_I")
+        if self.rotor_speed is not None:
+            self.rotor_speed = vector(self.rotor_speed, 4, f"{path}.rotor_speed")
 
 
 def initial_rotor_speed(
