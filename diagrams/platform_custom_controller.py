@@ -67,7 +67,7 @@ def build(s, gains):
     station = builder.AddNamedSystem("station", station)
     navigation = builder.AddNamedSystem("navigation", navigation)
     controller = builder.AddNamedSystem("controller", DualQuaternionPd(*gains))
-    actuation = ThrusterActuation(s.actuators, s.platform, s.configuration, s.controller.on_after,
+    actuation = ThrusterActuation(s.actuators, s.platform, s.configuration, s.controller_on_after,
                                   s.plant_time_step, s.plant_integration)  # fmt: skip
     actuation = builder.AddNamedSystem("actuation", actuation)
     reference = builder.AddNamedSystem("reference", PlatformReference(s.reference))
@@ -119,7 +119,7 @@ def main(argv=None) -> dict[str, float | None]:
     duration = args.duration if args.duration is not None else s.simulation.duration
     simulator.AdvanceTo(s.start_time + duration)
     times, logs = collect_logs(diagram, simulator.get_context())
-    errors = tracking_errors(times, logs, s.controller.on_after + 10.0)
+    errors = tracking_errors(times, logs, s.controller_on_after + 10.0)
     print(errors)
     return errors
 

@@ -41,7 +41,7 @@ controller:                        # §6.7.3
   K_omega: 15.0
   K_i: 1.0e+5
   v_M_0: [12.2012, -0.0899, -0.0469, 12.9943, -0.4187, 16.2764, 410.0]
-  on_after: 20.0
+controller_on_after: 20.0
 actuators: !ThrusterAllocation     # §6.4-§6.5: w = 1, T_max,LP = 1.5 T_max, T_on/T_off
   weights: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
   lp_margin: 1.5

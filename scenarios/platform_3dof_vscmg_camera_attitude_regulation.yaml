@@ -48,7 +48,7 @@ controller:                        # §6.7.2
   K_omega: 15.0
   K_i: 1.0e+5
   v_M_0: [8.5408, -0.0629, -0.0328, 9.0960, -0.2931, 11.3935, 287.0]
-  on_after: 20.0
+controller_on_after: 20.0
 actuators: !VscmgAllocation
   mode: vscmg
   w1: 0.01

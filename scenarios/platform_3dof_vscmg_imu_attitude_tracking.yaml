@@ -29,7 +29,7 @@ controller:                        # §6.7.1
   K_omega: 15.0
   K_i: 1.0e+4
   v_M_0: [12.0534, 0.5348, 2.1950, 13.0253, 1.5343, 25.5473, 525.6481]
-  on_after: 0.0
+controller_on_after: 0.0
 actuators: !VscmgAllocation
   mode: vscmg
   w1: 0.01

@@ -42,7 +42,7 @@ controller:                        # §6.7.4
   K_omega: 15.0
   K_i: 500.0
   v_M_0: [0, 0, 0, 0, 0, 0, 0]
-  on_after: 20.0
+controller_on_after: 20.0
 actuators: !ThrusterAllocation     # §6.4-§6.5: w = 1, T_max,LP = 1.5 T_max, T_on/T_off
   weights: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
   lp_margin: 1.5

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import dataclasses as dc
 import pstats
 import statistics
 import time
@@ -25,10 +26,10 @@ from dqdrake.algebra import (
 )
 from dqdrake.control import inertia_free
 from dqdrake.dynamics import error_dual_quaternion
-from dqdrake.platform.control_law import make_inertia_free_tracker
-from dqdrake.platform.flight_computer import PlatformController
+from dqdrake.platform.control_law import make_inertia_free_tracker, platform_law
 
-CONTROLLER = PlatformController(K_r=0.74, K_q=0.2, K_v=84.37, K_omega=15.0, K_i=500.0)
+CONTROLLER = dc.replace(platform_law(), K_r=0.74, K_q=0.2, K_v=84.37, K_omega=15.0, K_i=500.0)
+CONTROLLER.check()
 
 
 def inputs(n: int, seed: int = 0) -> list[dict[str, np.ndarray]]:

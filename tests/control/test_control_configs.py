@@ -36,7 +36,11 @@ from dqdrake.control.velocity_free import VelocityFree
             "controller",
             r"K_q must be symmetric positive definite",
         ),
-        (InertiaFree(K_i=np.ones(6)), "controller", r"K_i must be 7 diagonal entries or a 7x7"),
+        (
+            InertiaFree(K_i=np.ones(6)),
+            "controller",
+            r"K_i must be a number times the identity, 7 diagonal entries or a 7x7",
+        ),
         (InertiaFree(v_M_0=np.zeros(6)), "controller", r"v_M_0 must be a list of 7"),
         (InertiaFree(f_d_0=[0.0] * 5), "controller", r"f_d_0 must be a list of 6"),
         (
@@ -57,8 +61,9 @@ def test_a_checked_configuration_is_what_the_systems_take():
     np.testing.assert_array_equal(reference.q_DI_0, [1.0, 0.0, 0.0, 0.0])
     law = InertiaFree(K_r=[1.0, 2.0, 3.0])
     law.check()
-    np.testing.assert_array_equal(law.K_r, np.diag([1.0, 2.0, 3.0]))
-    assert law.K_i.shape == (7, 7)
+    np.testing.assert_array_equal(law.K_r, [1.0, 2.0, 3.0])  # kept as given, for dispersions
+    np.testing.assert_array_equal(law.gains().K_r, np.diag([1.0, 2.0, 3.0]))
+    assert law.gains().K_i.shape == (7, 7)
     gains = VelocityFree(kp=1, kd=np.eye(8).tolist())
     gains.check()
     assert type(gains.kp) is float

@@ -28,8 +28,7 @@ from dqdrake.dynamics import (
     error_dual_quaternion,
     pose_derivative,
 )
-from dqdrake.platform.control_law import make_inertia_free_tracker
-from dqdrake.platform.flight_computer import PlatformController
+from dqdrake.platform.control_law import make_inertia_free_tracker, platform_law
 
 TOL = 1e-12
 N = 2000  # states per test; the gains change every 10
@@ -114,7 +113,8 @@ def test_a_closed_loop_agrees_with_the_product_form():
     # The 5-DOF body (true M, 100 Hz control, RK4 over each cycle with the force held) under the
     # closed forms; at every cycle the product form, given the same state and estimates, gives
     # the same force and rates.
-    c = PlatformController(K_r=0.74, K_q=0.2, K_v=84.37, K_omega=15.0, K_i=500.0)
+    c = dc.replace(platform_law(), K_r=0.74, K_q=0.2, K_v=84.37, K_omega=15.0, K_i=500.0)
+    c.check()
     gains_new = make_inertia_free_tracker(c)._gains
     gains_ref = ref.InertiaFreeGains(*(getattr(gains_new, f.name) for f in dc.fields(gains_new)))
     model = (False, False, False)

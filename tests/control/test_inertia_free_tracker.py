@@ -1,5 +1,7 @@
 """The InertiaFreePoseTracker system against its functional core (Eqs. 158-161)."""
 
+import dataclasses as dc
+
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
@@ -150,12 +152,11 @@ def test_platform_tick_matches_the_product_form_along_a_sequence():
     from inertia_free_states import platform_state
 
     from dqdrake.algebra import dq_translation_in_parent
-    from dqdrake.platform.control_law import make_inertia_free_tracker
-    from dqdrake.platform.flight_computer import PlatformController
+    from dqdrake.platform.control_law import make_inertia_free_tracker, platform_law
 
-    tracker = make_inertia_free_tracker(
-        PlatformController(K_r=0.74, K_q=0.2, K_v=84.37, K_omega=15.0, K_i=500.0, on_after=0.5)
-    )
+    law = dc.replace(platform_law(), K_r=0.74, K_q=0.2, K_v=84.37, K_omega=15.0, K_i=500.0)
+    law.check()
+    tracker = make_inertia_free_tracker(law, on_after=0.5)
     g = tracker._gains
     gains = ref.InertiaFreeGains(g.K_r, g.K_q, g.K_v, g.K_omega, g.K_i, g.K_f, g.K_tau)
     model = ref.EnvironmentModel(False, False, False)

@@ -38,7 +38,9 @@ def test_the_scenarios_carry_the_seeds_numbers():
         180.0,
     )
     c = s.controller
-    assert (c.K_r, c.K_q, c.K_v, c.K_omega, c.K_i, c.on_after) == (0.74, 0.2, 84.37, 15, 500, 20)
+    gains = [getattr(c, k) for k in ("K_r", "K_q", "K_v", "K_omega", "K_i")]
+    assert [float(K) for K in gains] == [0.74, 0.2, 84.37, 15, 500]  # times the identity
+    assert s.controller_on_after == 20
     assert not c.v_M_0.any()
     assert s.sensors.vicon.rate_hz == 10.0 and THREE_DOF.sensors.vicon.rate_hz == 1.0
     assert isinstance(s.estimator, DqMekfImuEstimator)
@@ -316,7 +318,7 @@ def test_an_infeasible_lp_under_the_stop_policy_ends_the_run():
     # update then is infeasible, and the run monitor ends the run at its next 100 Hz check.
     s = copy.deepcopy(FIVE_DOF)
     s.actuators.policy = "stop"
-    s.controller.on_after = 17.6
+    s.controller_on_after = 17.6
     s.platform.T_max = s.platform.T_max * 1e-3
     result = simulate(s, duration=0.5)
     assert result.status == "stopped"

@@ -103,7 +103,7 @@ def logs(configuration="5dof"):
     }
     scenario = SimpleNamespace(
         configuration=configuration,
-        controller=SimpleNamespace(on_after=ON_AFTER),
+        controller_on_after=ON_AFTER,
         transients=[TRANSIENT],
         estimation_settle=30.0,
         platform=SimpleNamespace(T_max=T_max, gimbal_rate_deadzone=0.01),
@@ -201,7 +201,7 @@ def test_three_dof_platform_has_no_position_metrics():
 
 def test_metrics_without_a_kept_sample_are_none():
     scenario, log = logs()
-    scenario.controller.on_after = 100.0  # after the run
+    scenario.controller_on_after = 100.0  # after the run
     m = platform_metrics(scenario, log, TIMES)
     assert m["max_abs_euler_error_deg_after_transient"] is None
     assert m["max_abs_position_error_cm_after_transient"] is None

@@ -64,7 +64,7 @@ INERTIA_FREE = load_scenario(SCENARIOS / "orbit_geo_mass_inertia_identification.
         (
             INERTIA_FREE,
             lambda s: setattr(s.controller, "K_i", np.ones(5)),
-            "controller.K_i must be 7 diagonal entries",
+            "controller.K_i must be a number times the identity, 7 diagonal entries",
         ),
     ],
 )

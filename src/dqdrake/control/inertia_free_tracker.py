@@ -27,7 +27,8 @@ from dqdrake.control.inertia_free import (
 class InertiaFree:
     """Theorem 3, Eq. (158) (``adaptive: true``) or Eq. (166) with the true M and f_d.
 
-    Gains are 3x3 matrices or their diagonals (K_i: 7x7 or 7 entries); v_M_0 = initial
+    Gains are 3x3 matrices, their diagonals or one number times the identity (K_i: 7x7, 7
+    entries or a number); v_M_0 = initial
     [I11, I12, I13, I22, I23, I33, m] estimate, f_d_0 = initial [f_d, tau_d] estimate.
     ``adapt_disturbance: false`` holds f_d_hat at f_d_0 (Proposition 4: f_d known).
     ``model_*``: which gravitational terms the law compensates with M_hat.
@@ -50,18 +51,22 @@ class InertiaFree:
     model_gravity_gradient: bool = True
 
     def gains(self) -> InertiaFreeGains:
+        """The gains as matrices (a number is that number times the identity, a diagonal its
+        diagonal matrix)."""
         return InertiaFreeGains(
-            self.K_r, self.K_q, self.K_v, self.K_omega, self.K_i, self.K_f, self.K_tau
+            *(_gain_matrix(getattr(self, name), size, name) for name, size in INERTIA_FREE_GAINS)
         )
 
     def model(self) -> EnvironmentModel:
         return EnvironmentModel(self.model_gravity, self.model_j2, self.model_gravity_gradient)
 
     def check(self, path: str = "controller") -> None:
-        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; makes the
-        gains matrices and the initial estimates numpy arrays."""
+        """Raise ConfigError naming ``<path>.<field>`` unless every field is valid; the gains
+        and the initial estimates become numpy arrays, each gain in the form it was given (a
+        number, a diagonal or a matrix: a Monte Carlo dispersion of a gain draws that form)."""
         for name, size in INERTIA_FREE_GAINS:
-            setattr(self, name, _gain_matrix(getattr(self, name), size, f"{path}.{name}"))
+            _gain_matrix(getattr(self, name), size, f"{path}.{name}")
+            setattr(self, name, np.asarray(getattr(self, name), dtype=float))
         self.v_M_0 = vector(self.v_M_0, 7, f"{path}.v_M_0")
         self.f_d_0 = vector(self.f_d_0, 6, f"{path}.f_d_0")
         positive(self.freeze_adaptation_until, f"{path}.freeze_adaptation_until", allow_zero=True)
@@ -80,12 +85,14 @@ INERTIA_FREE_GAINS = (
 
 def _gain_matrix(value, size: int, field: str) -> np.ndarray:
     K = np.asarray(value, dtype=float)
+    if K.shape == ():
+        return positive(float(K), field) * np.eye(size)
     if K.shape == (size,):
         K = np.diag(K)
     if K.shape != (size, size):
         raise ConfigError(
-            f"{field} must be {size} diagonal entries or a {size}x{size} matrix, "
-            f"got shape {K.shape}"
+            f"{field} must be a number times the identity, {size} diagonal entries or a "
+            f"{size}x{size} matrix, got shape {K.shape}"
         )
     if not np.allclose(K, K.T) or np.linalg.eigvalsh(K)[0] <= 0.0:
         raise ConfigError(f"{field} must be symmetric positive definite")

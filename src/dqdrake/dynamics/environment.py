@@ -148,10 +148,10 @@ def environment_dual_force(
     r_I, norm = _position(r_I, "r_I")
     if f_d is not None:
         f_d = disturbance(f_d)
-    return _environment_dual_force(M, q_BI, r_I, norm, gravity, j2, gravity_gradient, f_d)
+    return environment_dual_force_of_arrays(M, q_BI, r_I, norm, gravity, j2, gravity_gradient, f_d)
 
 
-def _environment_dual_force(
+def environment_dual_force_of_arrays(
     M: np.ndarray,
     q_BI: np.ndarray,
     r_I: np.ndarray,
@@ -161,6 +161,8 @@ def _environment_dual_force(
     gravity_gradient: bool,
     f_d: np.ndarray | None,
 ) -> np.ndarray:
+    """:func:`environment_dual_force` on inputs already in their arrays (M 8x8, a unit q_BI,
+    r_I and its norm |r_I| > 0, f_d or None), unchecked: the per-step path of a system."""
     R_BI = quat_to_rotation(q_BI).T
     r_B = R_BI @ r_I
     a = np.zeros(3)

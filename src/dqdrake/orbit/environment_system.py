@@ -11,7 +11,7 @@ from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from dqdrake.algebra import dq_translation_in_parent, dual_inertia_matrix
 from dqdrake.config import vector
-from dqdrake.dynamics.environment import _environment_dual_force, disturbance
+from dqdrake.dynamics.environment import disturbance, environment_dual_force_of_arrays
 
 
 @dc.dataclass
@@ -88,7 +88,7 @@ class OrbitalEnvironment(LeafSystem):
         norm = float(np.linalg.norm(r_I))
         s = self._switches
         output.SetFromVector(
-            _environment_dual_force(
+            environment_dual_force_of_arrays(
                 self._M, q, r_I, norm, s["gravity"], s["j2"], s["gravity_gradient"], self._f_d
             )
         )

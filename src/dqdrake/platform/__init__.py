@@ -11,7 +11,7 @@ its scenario kinds (:mod:`~dqdrake.platform.scenario`, ``kind: platform``; ``kin
 from dqdrake.platform.actuation import ThrusterActuation, VscmgActuation
 from dqdrake.platform.actuators import ServoGains, ValveFault
 from dqdrake.platform.control_interface import AllocationCommand, PlanarPoseEstimate, WheelSpinUp
-from dqdrake.platform.control_law import PlatformControlLaw, PlatformController
+from dqdrake.platform.control_law import PlatformControlLaw, platform_law
 from dqdrake.platform.euler_reference import EulerAttitudeReference, EulerSinusoid
 from dqdrake.platform.flight_computer import PlatformFlightComputer, connect_platform_loop
 from dqdrake.platform.floor import FloorConfig
@@ -74,7 +74,6 @@ __all__ = [
     "ImuDirect",
     "PlanarPoseEstimate",
     "PlatformControlLaw",
-    "PlatformController",
     "PlatformFlightComputer",
     "PlatformInitialState",
     "PlatformKinematics",
@@ -101,6 +100,7 @@ __all__ = [
     "gimbal_encoders",
     "hall_sensors",
     "make_platform_plant",
+    "platform_law",
     "rate_gyros",
     "vicon",
     "vision",

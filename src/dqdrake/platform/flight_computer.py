@@ -7,8 +7,9 @@ from pydrake.systems.framework import (
     DiagramBuilder,
 )
 
+from dqdrake.control import InertiaFree
 from dqdrake.platform.actuation import make_actuation
-from dqdrake.platform.control_law import REFERENCE_INPUTS, PlatformControlLaw, PlatformController
+from dqdrake.platform.control_law import REFERENCE_INPUTS, PlatformControlLaw
 from dqdrake.platform.navigation import PlatformNavigation
 from dqdrake.platform.on_board import connect_by_name
 from dqdrake.platform.parameters import PlatformParameters
@@ -48,19 +49,23 @@ class PlatformFlightComputer(Diagram):
     :class:`dqdrake.control.PlatformReference`'s, prefixed ``reference_``; outputs as the
     station's inputs (``commands``), plus what the parts report (the estimator's outputs,
     ``dual_force``, ``mass_inertia_estimate``, ``force_torque_command``, the LP status, ...).
-    Subsystems: ``navigation``, ``control_law``, ``actuation``.
+    Subsystems: ``navigation``, ``control_law``, ``actuation``. ``controller``: a checked
+    :class:`~dqdrake.control.InertiaFree` (e.g. :func:`~dqdrake.platform.control_law.platform_law`);
+    ``on_after`` [s]: when the controller is switched on (no command before, the adaptation
+    frozen).
     """
 
     def __init__(
         self,
         estimator,
-        controller: PlatformController,
+        controller: InertiaFree,
         actuators,
         configuration: str,
         sensors: PlatformSensorsConfig | None = None,
         parameters: PlatformParameters | None = None,
         plant_time_step: float = 1e-3,
         plant_integration: str = "discrete",
+        on_after: float = 0.0,
     ) -> None:
         super().__init__()
         parameters = parameters or PlatformParameters()
@@ -68,10 +73,10 @@ class PlatformFlightComputer(Diagram):
         navigation = builder.AddNamedSystem(
             "navigation", PlatformNavigation(estimator, sensors, parameters)
         )
-        law = builder.AddNamedSystem("control_law", PlatformControlLaw(controller))
+        law = builder.AddNamedSystem("control_law", PlatformControlLaw(controller, on_after))
         actuation = builder.AddNamedSystem(
             "actuation",
-            make_actuation(actuators, parameters, configuration, controller.on_after,
+            make_actuation(actuators, parameters, configuration, on_after,
                            plant_time_step, plant_integration),
         )  # fmt: skip
         for port in ("pose", "dual_velocity"):

@@ -50,7 +50,7 @@ def tracking_errors(logs: dict) -> dict[str, np.ndarray]:
 
 
 def after_transient_mask(scenario, times: np.ndarray) -> np.ndarray:
-    keep = times >= scenario.controller.on_after
+    keep = times >= scenario.controller_on_after
     for start, end in scenario.transients:
         keep &= ~((times >= start) & (times < end))
     return keep

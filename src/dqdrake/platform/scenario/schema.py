@@ -15,8 +15,9 @@ from typing import Optional, Union
 import numpy as np
 
 from dqdrake.config import ConfigError, one_of, positive, vector, windows
+from dqdrake.control import InertiaFree
 from dqdrake.platform.allocation import ThrusterAllocation, VscmgAllocation
-from dqdrake.platform.control_law import PlatformController
+from dqdrake.platform.control_law import platform_law
 from dqdrake.platform.floor import FloorConfig
 from dqdrake.platform.initial_state import PlatformInitialState
 from dqdrake.platform.multibody import CONFIGURATIONS
@@ -47,7 +48,10 @@ class PlatformScenario(ScenarioHeader):
     estimator: Union[ImuDirect, QMekfEstimator, DqMekfImuEstimator] = dc.field(  # noqa: UP007
         default_factory=ImuDirect
     )
-    controller: PlatformController = dc.field(default_factory=PlatformController)
+    controller: InertiaFree = dc.field(default_factory=platform_law)
+    # When the flight computer switches the controller on [s]: no command before (the filter
+    # converges first), the adaptation frozen.
+    controller_on_after: float = 0.0
     actuators: Union[VscmgAllocation, ThrusterAllocation] = dc.field(  # noqa: UP007
         default_factory=VscmgAllocation
     )
@@ -78,6 +82,13 @@ def validate_platform(s: PlatformScenario) -> PlatformScenario:
     s.sensors.check("sensors")
     s.estimator.check("estimator")
     s.controller.check("controller")
+    for name in ("model_gravity", "model_j2", "model_gravity_gradient"):
+        if getattr(s.controller, name):
+            raise ConfigError(
+                f"controller.{name} must be false on the platform (no orbit: the floor's "
+                "gravity acts through its slope, see floor)"
+            )
+    positive(s.controller_on_after, "controller_on_after", allow_zero=True)
     s.actuators.check("actuators")
     if isinstance(s.actuators, VscmgAllocation):
         # Compared in rad/s, as the command shaper compares the pulses it receives.
