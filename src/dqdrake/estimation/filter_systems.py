@@ -7,7 +7,7 @@ velocity or IMU inputs read at t_j. The discrete state after the step is the a p
 for t_j + period, so the outputs at any time t are the estimate for the last step time at or
 before t, never one from the future or a stale one: the seed's real-time arrangement of §4.1.
 
-Measurement ports carry ``[k, z]`` (DESIGN.md, measurement ports); ``z`` is either a pose dual
+Measurement ports carry ``[k, z]`` (the guide's measurement ports); ``z`` is either a pose dual
 quaternion (8; Eq. 130), an attitude quaternion and a position in I (4 + 3; Eq. 137), or an
 attitude quaternion alone (4; the Q-MEKF).
 """

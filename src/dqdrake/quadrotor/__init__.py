@@ -1,5 +1,5 @@
-"""The quadrotor of seed 001: a MultibodyPlant rigid body with four BLDC motor/propeller
-rotors (§II) and the eigenaxis quaternion attitude controller (§III).
+"""The quadrotor of the second seed (the quadrotor paper): a MultibodyPlant rigid body with
+four BLDC motor/propeller rotors (§II) and the eigenaxis quaternion attitude controller (§III).
 
 Functional core: :mod:`~dqdrake.quadrotor.parameters`, :mod:`~dqdrake.quadrotor.mixing`
 (Eq. 16), :mod:`~dqdrake.quadrotor.motor` (Eqs. 5-8), :mod:`~dqdrake.quadrotor.control_law`

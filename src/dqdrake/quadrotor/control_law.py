@@ -2,7 +2,7 @@
 desired attitude and thrust -> error quaternion -> eigenaxis (or Euler-angle) error -> decoupled
 axis PD -> body moments.
 
-Quaternions are q_BI (DESIGN.md: R_IB = R(q_BI) maps B coordinates to I coordinates), I with
+Quaternions are q_BI (the conventions: R_IB = R(q_BI) maps B coordinates to I coordinates), I with
 K_I up (see :mod:`dqdrake.quadrotor.parameters`).
 """
 

@@ -1,5 +1,5 @@
-"""The quadrotor's flight computer (seed 001 §III): the attitude/position law followed by the
-yaw prefilter, the inverse of the mixing matrix (Eq. 16), the rotor thrust limits, the
+"""The quadrotor's flight computer (the second seed, §III): the attitude/position law
+followed by the yaw prefilter, the inverse of the mixing matrix (Eq. 16), the rotor thrust limits, the
 thrust-to-duty map and the hold at the control rate (Drake library systems).
 
 Yaw prefilter. The yaw moment on the airframe is the drag reaction -sum s_j delta_j plus the

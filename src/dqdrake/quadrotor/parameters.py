@@ -1,4 +1,5 @@
-"""Physical parameters of the quadrotor of seed 001 (rigid body + four BLDC motor/propellers).
+"""Physical parameters of the quadrotor of the second seed (rigid body + four BLDC
+motor/propellers).
 
 Frames: I is Drake's world frame with K_I up (gravity [0, 0, -g]), so that the target
 acceleration vector t = [x'', y'', g + z''] of Eq. (21) and the "unit vector pointing up"

@@ -1,4 +1,4 @@
-"""Sampled measurements as ``[k, z]`` (DESIGN.md, measurement ports).
+"""Sampled measurements as ``[k, z]`` (the guide's measurement ports).
 
 A sampled sensor's output at time t is the k-th sample, k = floor(t * rate) + 1 (the first is
 taken at t = 0), formed from its input at t with the noise of sample k. The noise of sample k is

@@ -1,5 +1,5 @@
-"""The quadrotor manoeuvres of seed 001 (``kind: quadrotor``): :mod:`.schema` (the file),
-:mod:`.build` (station + flight computer per controller, reference, loggers, run monitor),
+"""The quadrotor manoeuvres of the second seed (``kind: quadrotor``): :mod:`.schema` (the
+file), :mod:`.build` (station + flight computer per controller, reference, loggers, run monitor),
 :mod:`.metrics`, :mod:`.outputs` (plots and replay)."""
 
 from dqdrake.quadrotor.scenario.build import build_diagram

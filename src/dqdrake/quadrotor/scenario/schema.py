@@ -1,4 +1,4 @@
-"""The ``kind: quadrotor`` scenario file (seed 001): the vehicle, its initial state, a
+"""The ``kind: quadrotor`` scenario file (the second seed): the vehicle, its initial state, a
 reference and the controllers flown on it, and their validation.
 
 The vehicle is a :class:`~dqdrake.quadrotor.QuadrotorParameters`, the initial state a
