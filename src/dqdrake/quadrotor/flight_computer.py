@@ -1,6 +1,6 @@
 """The quadrotor's flight computer (the second seed, §III): the attitude/position law
-followed by the yaw prefilter, the inverse of the mixing matrix (Eq. 16), the rotor thrust limits, the
-thrust-to-duty map and the hold at the control rate (Drake library systems).
+followed by the yaw prefilter, the inverse of the mixing matrix (Eq. 16), the rotor thrust
+limits, the thrust-to-duty map and the hold at the control rate (Drake library systems).
 
 Yaw prefilter. The yaw moment on the airframe is the drag reaction -sum s_j delta_j plus the
 reaction of the rotors' acceleration, -I_r sum s_j omega_j' (the M_z^R = -I_r omega_r' of
