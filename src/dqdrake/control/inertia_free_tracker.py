@@ -158,6 +158,7 @@ class InertiaFreePoseTracker(LeafSystem):
         if self._period > 0.0:
             self.DeclareDiscreteState(x0)
             self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._tick)
+            self.DeclareForcedDiscreteUpdateEvent(self._tick)  # a test steps it alone
             estimates = self.xd_ticket()
         else:
             self.DeclareContinuousState(x0)

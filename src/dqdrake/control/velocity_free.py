@@ -251,6 +251,7 @@ def SampledVelocityFreeFilter_(T):
             self._x = self.DeclareDiscreteState(np.concatenate((self._x_p_0, np.zeros(8))))
             self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._step)
+            self.DeclareForcedDiscreteUpdateEvent(self._step)  # a test steps it alone
             self.DeclareVectorOutputPort(
                 "filter_output",
                 8,

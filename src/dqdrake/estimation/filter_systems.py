@@ -64,6 +64,7 @@ class _PoseFilter(LeafSystem):
         x0 = np.concatenate((core, [0.0], np.zeros(m + m * m)))
         self._x = self.DeclareDiscreteState(BasicVector(x0))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._step)
+        self.DeclareForcedDiscreteUpdateEvent(self._step)  # a test steps it alone
         state = {self.discrete_state_ticket(self._x)}
 
         def output(name: str, size: int, pick) -> None:

@@ -58,6 +58,11 @@ class SampledSensor(LeafSystem):
             )
         self._latency = float(latency)
 
+    @property
+    def latency(self) -> float:
+        """From a sample's instant to its delivery [s] (0: delivered at once)."""
+        return self._latency
+
     def declare_measurement(self, sigma: np.ndarray, z_0: np.ndarray | None = None) -> None:
         """The discrete state [k, z, draws of the sample just taken, draws of the next one]
         (draws: [k, valid, eta]; with latency, also [k, z] pending), the sampling events and
@@ -77,8 +82,10 @@ class SampledSensor(LeafSystem):
             self._pending = self.DeclareDiscreteState(BasicVector(held))
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._store_pending)
             self.DeclarePeriodicDiscreteUpdateEvent(period, self._latency, self._deliver)
+            self.DeclareForcedDiscreteUpdateEvent(self._store_and_deliver)  # a test steps it alone
         else:
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._store)
+            self.DeclareForcedDiscreteUpdateEvent(self._store)  # a test steps it alone
         self._current = self.DeclareCacheEntry(
             "current [k, z]",
             ValueProducer(
@@ -178,6 +185,13 @@ class SampledSensor(LeafSystem):
 
     def _deliver(self, context: Context, state) -> None:
         pending = context.get_discrete_state(self._pending).get_value()
+        state.get_mutable_vector(self._x).get_mutable_value()[: 1 + self._n] = pending
+
+    def _store_and_deliver(self, context: Context, state) -> None:
+        """The two periodic events of a sample, a latency apart, in one step (the forced
+        update): sample k into the pending [k, z], then deliver it."""
+        self._store_pending(context, state)
+        pending = state.get_vector(self._pending).get_value()
         state.get_mutable_vector(self._x).get_mutable_value()[: 1 + self._n] = pending
 
     def declare_output(self, name: str, size: int, transform=None) -> None:
