@@ -11,11 +11,9 @@ from pydrake.systems.primitives import Demultiplexer, Multiplexer
 
 from dqdrake.platform.allocation import (
     N_THRUSTERS,
-    Cluster,
     PwmSchmitt,
     ThrusterAllocation,
     ThrusterAllocator,
-    ThrusterLp,
     VscmgAllocation,
     VscmgAllocator,
     make_pwm_step_fractions,
@@ -50,6 +48,9 @@ class ThrusterActuation(Diagram):
     fraction of each step is commanded; 0: a continuous plant, 0/1 commands). For a discrete
     plant (``plant_integration``) the fractions come from a library system
     (:func:`make_pwm_step_fractions`), so no Python runs per plant step.
+
+    Attributes: ``measurements``, the station's output ports it reads (none); ``commands``, its
+    outputs that are the station's inputs (``valve_command``), each of the same name.
     """
 
     def __init__(
@@ -70,11 +71,8 @@ class ThrusterActuation(Diagram):
         )
         T_max = np.asarray(p.T_max, float)
         keep_out = a.keep_out if a.keep_out is not None and a.keep_out.enforce else None
-        lp = ThrusterLp(p.thruster_directions, p.thruster_positions, a.lp_margin * T_max,
-                        weights=a.weights, policy=a.policy, solver=a.solver)  # fmt: skip
         allocator = builder.AddNamedSystem(
-            "thruster_allocator",
-            ThrusterAllocator(lp, 1.0 / a.rate_hz, configuration, keep_out),
+            "thruster_allocator", ThrusterAllocator.from_config(a, p, configuration)
         )
         pwm = builder.AddNamedSystem(
             "pwm_schmitt",
@@ -135,6 +133,10 @@ class VscmgActuation(Diagram):
     ``dual_force``: f^S_c (6); ``q_SI`` (4) and ``omega_SI_S`` (3): the on-board attitude and
     rate; ``gamma_measurement``, ``Omega_measurement``: the station's encoders and Hall sensors
     [k, z (4)]. The torque is zero before ``on_after`` [s], when the spin-up (if any) ends.
+
+    Attributes: ``measurements``, the station's output ports it reads (``gamma_measurement``,
+    ``Omega_measurement``); ``commands``, its outputs that are the station's inputs
+    (``gimbal_rate_command``, ``wheel_acceleration_command``), each of the same name.
     """
 
     def __init__(
@@ -153,7 +155,7 @@ class VscmgActuation(Diagram):
         )
         allocator = builder.AddNamedSystem(
             "vscmg_allocator",
-            VscmgAllocator(Cluster.from_parameters(p), a, two_plus_one=configuration == "2+1dof"),
+            VscmgAllocator.from_config(a, p, configuration),
         )
         builder.ExportInput(command.GetInputPort("dual_force"), "dual_force")
         builder.ExportInput(command.GetInputPort("q_SI"), "q_SI")

@@ -49,7 +49,9 @@ class PlatformFlightComputer(Diagram):
     :class:`dqdrake.control.PlatformReference`'s, prefixed ``reference_``; outputs as the
     station's inputs (``commands``), plus what the parts report (the estimator's outputs,
     ``dual_force``, ``mass_inertia_estimate``, ``force_torque_command``, the LP status, ...).
-    Subsystems: ``navigation``, ``control_law``, ``actuation``. ``controller``: a checked
+    Subsystems: ``navigation``, ``control_law``, ``actuation``. Attributes: ``measurements``
+    (navigation's and actuation's) and ``commands`` (actuation's), the station's port names
+    it reads and drives (:func:`connect_platform_loop` wires them). ``controller``: a checked
     :class:`~dqdrake.control.InertiaFree` (e.g. :func:`~dqdrake.platform.control_law.platform_law`);
     ``on_after`` [s]: when the controller is switched on (no command before, the adaptation
     frozen).

@@ -172,6 +172,9 @@ class PlatformNavigation(Diagram):
     allocators. With a filter, also its ``pose_estimate``, ``dual_velocity_estimate``,
     ``covariance_diagonal``, ``bias_estimate``, ``innovation`` and, for the DQ-MEKF,
     ``pose_covariance``.
+
+    Attribute ``measurements``: the names of its input ports, which are the station's output
+    ports it reads (a builder connects them by name: :func:`~dqdrake.platform.connect_by_name`).
     """
 
     def __init__(

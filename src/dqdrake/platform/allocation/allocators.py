@@ -8,7 +8,7 @@ from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValuePro
 
 from dqdrake.algebra import dq_translation_in_parent, quat_to_rotation
 from dqdrake.platform.allocation.plume import PlumeKeepOut, plume_hits
-from dqdrake.platform.allocation.thruster_lp import ThrusterLp
+from dqdrake.platform.allocation.thruster_lp import ThrusterAllocation, ThrusterLp
 from dqdrake.platform.allocation.vscmg import (
     MODES,
     Cluster,
@@ -44,6 +44,14 @@ class VscmgAllocator(LeafSystem):
     gimbal-rate commands pass through :func:`deadzone_pulses`, whose owed angles are discrete
     state. (The spin-up fields of ``config`` are :class:`dqdrake.control.WheelSpinUp`'s.)
     """
+
+    @classmethod
+    def from_config(
+        cls, config: VscmgAllocation, parameters, configuration: str = "3dof"
+    ) -> VscmgAllocator:
+        """The steering law of a checked scenario's ``actuators`` section on the cluster of a
+        platform of ``parameters``, in its ``configuration``."""
+        return cls(Cluster.from_parameters(parameters), config, configuration == "2+1dof")
 
     def __init__(
         self,
@@ -138,6 +146,16 @@ class ThrusterAllocator(LeafSystem):
     target at the on-board ``pose`` (8, q_SI with r^I_CR/OI) get an upper bound of zero;
     ``plume_hits`` holds them (12 flags, 1 blocked).
     """
+
+    @classmethod
+    def from_config(
+        cls, config: ThrusterAllocation, parameters, configuration: str = "5dof"
+    ) -> ThrusterAllocator:
+        """The allocator of a checked scenario's ``actuators`` section (its LP, rate and, if
+        enforced, plume keep-out) on a platform of ``parameters``."""
+        k = config.keep_out
+        return cls(ThrusterLp.from_config(config, parameters), 1.0 / config.rate_hz,
+                   configuration, k if k is not None and k.enforce else None)  # fmt: skip
 
     def __init__(
         self,

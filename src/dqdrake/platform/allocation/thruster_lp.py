@@ -143,6 +143,16 @@ class ThrusterLp:
     w (the seed used ones); ``max_pivots``: the dual simplex pivots a solve takes before the
     LP solver takes over. ``default_basis``: the basis a solve without one starts from."""
 
+    @classmethod
+    def from_config(cls, config: "ThrusterAllocation", parameters) -> "ThrusterLp":
+        """The LP of a checked scenario's ``actuators`` section on a platform of
+        ``parameters`` (a :class:`~dqdrake.platform.PlatformParameters`): its thrusters, the
+        bounds ``lp_margin`` T_max, the weights, the policy and the solver."""
+        T_max = np.asarray(parameters.T_max, float)
+        return cls(parameters.thruster_directions, parameters.thruster_positions,
+                   config.lp_margin * T_max, weights=config.weights, policy=config.policy,
+                   solver=config.solver)  # fmt: skip
+
     def __init__(
         self,
         directions: np.ndarray,
