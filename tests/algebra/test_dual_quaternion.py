@@ -323,8 +323,9 @@ def test_lemma_59_dual_vector_in_child(q_XY, r_X, v_Y):
     q_inv = ref_conj(q_XY)
     v_r_X = ref_rotate(q_inv, v_Y[1:4])
     v_d_X = ref_rotate(q_inv, v_Y[5:8])
-    expected = _embed_six(np.concatenate((v_r_X, v_d_X + np.cross(v_r_X, r_X))))
-    assert_allclose(dual_vector_in_child(dq_XY, v_Y), expected, rtol=0.0, atol=TOL3)
+    expected = np.concatenate((v_r_X, v_d_X + np.cross(v_r_X, r_X)))
+    six_Y = np.concatenate((v_Y[1:4], v_Y[5:8]))
+    assert_allclose(dual_vector_in_child(dq_XY, six_Y), expected, rtol=0.0, atol=TOL3)
 
 
 @SETTINGS
@@ -334,14 +335,21 @@ def test_lemma_59_dual_vector_in_parent(q_XY, r_Y, v_X):
     dq_XY = ref_pose_parent(q_XY, r_Y)
     v_r_Y = ref_rotate(q_XY, v_X[1:4])
     v_d_Y = ref_rotate(q_XY, v_X[5:8])
-    expected = _embed_six(np.concatenate((v_r_Y, v_d_Y - np.cross(v_r_Y, r_Y))))
-    assert_allclose(dual_vector_in_parent(dq_XY, v_X), expected, rtol=0.0, atol=TOL3)
+    expected = np.concatenate((v_r_Y, v_d_Y - np.cross(v_r_Y, r_Y)))
+    six_X = np.concatenate((v_X[1:4], v_X[5:8]))
+    assert_allclose(dual_vector_in_parent(dq_XY, six_X), expected, rtol=0.0, atol=TOL3)
+
+
+def test_dual_vectors_are_six_vectors():
+    with pytest.raises(ValueError, match=r"v_Y must be a six-vector \[real \(3\), dual"):
+        dual_vector_in_child(np.array([1.0, 0, 0, 0, 0, 0, 0, 0]), np.zeros(8))
 
 
 @SETTINGS
 @given(unit_dqs, dual_vectors)
 def test_lemma_59_child_and_parent_are_inverse(q_XY, v):
-    assert_allclose(dual_vector_in_parent(q_XY, dual_vector_in_child(q_XY, v)), v, atol=TOL3)
+    six = np.concatenate((v[1:4], v[5:8]))
+    assert_allclose(dual_vector_in_parent(q_XY, dual_vector_in_child(q_XY, six)), six, atol=TOL3)
 
 
 @SETTINGS
@@ -349,7 +357,8 @@ def test_lemma_59_child_and_parent_are_inverse(q_XY, v):
 def test_lemma_60_minus_q_same_pose(q, v):
     assert_allclose(dq_translation_in_parent(-q), dq_translation_in_parent(q), atol=TOL_POSE)
     assert_allclose(dq_translation_in_body(-q), dq_translation_in_body(q), atol=TOL_POSE)
-    assert_allclose(dual_vector_in_child(-q, v), dual_vector_in_child(q, v), atol=TOL3)
+    six = np.concatenate((v[1:4], v[5:8]))
+    assert_allclose(dual_vector_in_child(-q, six), dual_vector_in_child(q, six), atol=TOL3)
     X, X_minus = DualQuaternion(q).to_rigid_transform(), DualQuaternion(-q).to_rigid_transform()
     assert_allclose(X_minus.GetAsMatrix4(), X.GetAsMatrix4(), rtol=0.0, atol=TOL_POSE)
 

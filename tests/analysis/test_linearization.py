@@ -531,7 +531,7 @@ BINARY = {
     "dq_dot": dq_dot,
     "dq_cross": dq_cross,
     "quat_mul": lambda a, b: quat_mul(a[:4], b[:4]),
-    "dual_vector_in_child": lambda a, b: dual_vector_in_child(a, six_to_dq(b[:6])),
+    "dual_vector_in_child": lambda a, b: dual_vector_in_child(a, b[:6]),
 }
 
 

@@ -108,7 +108,7 @@ def test_error_dual_quaternion_is_relative_pose_lemma_62():
 def test_float_lemma_59_matches_the_dual_quaternion_products():
     # six_in_child/six_in_parent evaluate Lemma 59 on floats; the reference is Eqs. (48)-(49)
     # as products. Poses 1e7 m from the origin (ECI scale): agreement to 1e-15 relative.
-    from dqdrake.algebra import dq_to_six, dual_vector_in_child, dual_vector_in_parent, six_to_dq
+    from dqdrake.algebra import dual_vector_in_child, dual_vector_in_parent
     from dqdrake.dynamics import six_in_child, six_in_parent
 
     rng = np.random.default_rng(7)
@@ -118,10 +118,10 @@ def test_float_lemma_59_matches_the_dual_quaternion_products():
         v = rng.normal(size=6) * [1, 1, 1, 1e3, 1e3, 1e3]
         scale = 1e7 * np.abs(v).max()
         np.testing.assert_allclose(
-            six_in_child(q, v), dq_to_six(dual_vector_in_child(q, six_to_dq(v))), atol=1e-15 * scale
+            six_in_child(q, v), dual_vector_in_child(q, v), atol=1e-15 * scale
         )
         np.testing.assert_allclose(
             six_in_parent(q, v),
-            dq_to_six(dual_vector_in_parent(q, six_to_dq(v))),
+            dual_vector_in_parent(q, v),
             atol=1e-15 * scale,
         )

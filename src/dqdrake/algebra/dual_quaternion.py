@@ -200,14 +200,26 @@ def dq_normalize(a: np.ndarray) -> np.ndarray:
     return out
 
 
+def _six(v, name: str):
+    """A dual vector given as its six-vector [real (3), dual (3)] (its vector parts)."""
+    if len(v) != 6:
+        raise ValueError(
+            f"{name} must be a six-vector [real (3), dual (3)], the vector parts of a dual "
+            f"vector quaternion (the conventions' form), got {len(v)} entries"
+        )
+    return six_to_dq(v)
+
+
 def dual_vector_in_child(q_XY: np.ndarray, v_Y: np.ndarray) -> np.ndarray:
-    """v^X = q_XY* v^Y q_XY = v_r^X + eps (v_d^X + v_r^X x r^X_{X/Y}), Eq. (48) (Lemma 59)."""
-    return dq_mul(dq_conj(q_XY), dq_mul(v_Y, q_XY))
+    """v^X = q_XY* v^Y q_XY = v_r^X + eps (v_d^X + v_r^X x r^X_{X/Y}), Eq. (48) (Lemma 59), on
+    six-vectors: v^Y and v^X are [real (3), dual (3)]."""
+    return dq_to_six(dq_mul(dq_conj(q_XY), dq_mul(_six(v_Y, "v_Y"), q_XY)))
 
 
 def dual_vector_in_parent(q_XY: np.ndarray, v_X: np.ndarray) -> np.ndarray:
-    """v^Y = q_XY v^X q_XY* = v_r^Y + eps (v_d^Y - v_r^Y x r^Y_{X/Y}), Eq. (49) (Lemma 59)."""
-    return dq_mul(q_XY, dq_mul(v_X, dq_conj(q_XY)))
+    """v^Y = q_XY v^X q_XY* = v_r^Y + eps (v_d^Y - v_r^Y x r^Y_{X/Y}), Eq. (49) (Lemma 59), on
+    six-vectors: v^X and v^Y are [real (3), dual (3)]."""
+    return dq_to_six(dq_mul(q_XY, dq_mul(_six(v_X, "v_X"), dq_conj(q_XY))))
 
 
 def dq_exp(v: ArrayLike) -> np.ndarray:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six, dual_vector_in_child, six_to_dq
+from dqdrake.algebra import dq_conj, dq_mul, dq_swap, dq_to_six, dual_vector_in_child
 from dqdrake.dynamics import cross6, desired_velocity_in_body, star6, swap6
 
 _ONE = np.array([1.0, 0, 0, 0, 0, 0, 0, 0])
@@ -49,8 +49,8 @@ def tracking_feedforward_any_scalar(
     rounding; off the unit dual quaternions they are different polynomial extensions, so
     their derivatives agree along unit poses (all a plant's normalised pose output can take),
     not in every direction of R^8."""
-    w_DI_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(w_DI_D)))
-    wdot_DI_in_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(wdot_DI_D)))
+    w_DI_B = dual_vector_in_child(q_BD, w_DI_D)
+    wdot_DI_in_B = dual_vector_in_child(q_BD, wdot_DI_D)
     return star6(M, swap6(wdot_DI_in_B)) + cross6(w_DI_B, star6(M, swap6(w_DI_B)))
 
 

@@ -11,7 +11,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from dqdrake.algebra import dq_to_six, dual_inertia_matrix, dual_vector_in_child, six_to_dq
+from dqdrake.algebra import dual_inertia_matrix, dual_vector_in_child
 from dqdrake.config import positive
 from dqdrake.control.laws import (
     pose_error_feedback,
@@ -52,7 +52,7 @@ def velocity_feedback_dual_force_any_scalar(
     on arrays of any scalar type (AutoDiffXd included), with the feedforward of
     :func:`dqdrake.control.laws.tracking_feedforward_any_scalar`."""
     q_BD = error_dual_quaternion(q_BI, q_DI)  # Eq. (54)
-    w_DI_B = dq_to_six(dual_vector_in_child(q_BD, six_to_dq(w_DI_D)))
+    w_DI_B = dual_vector_in_child(q_BD, w_DI_D)
     return (
         -kp * pose_error_feedback(q_BD)
         - kd * swap6(w_BI_B - w_DI_B)  # Eq. (55)
