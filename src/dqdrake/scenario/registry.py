@@ -16,6 +16,7 @@ scenario's initial conditions in its default context and stops itself
 from __future__ import annotations
 
 import dataclasses as dc
+import importlib
 from collections.abc import Callable
 from importlib.metadata import entry_points
 from pathlib import Path
@@ -53,6 +54,17 @@ class ScenarioKind:
     write_outputs: Callable[[Any, Any, Path, bool, bool], None]
     report: Callable[[Any, dict], str | None] | None = None
     required_keys_of: Callable[[dict], tuple[str, ...]] | None = None
+
+
+def imported_when_called(module: str, name: str) -> Callable:
+    """``module.name``, imported when first called: a kind's outputs (plots, replays) import
+    matplotlib and Meshcat helpers, which a run that writes none of them need not load."""
+
+    def call(*args, **kwargs):
+        return getattr(importlib.import_module(module), name)(*args, **kwargs)
+
+    call.__name__ = call.__qualname__ = name
+    return call
 
 
 ENTRY_POINT_GROUP = "dqdrake.kinds"

@@ -5,15 +5,7 @@ law."""
 from dqdrake.orbit.scenario.build import build_loop_diagram
 from dqdrake.orbit.scenario.metrics import closed_loop_metrics
 from dqdrake.orbit.scenario.schema import LOOP_KEYS, OrbitScenario, required_keys_of, validate
-from dqdrake.scenario.registry import ScenarioKind
-
-
-# The outputs (plots, replay) import matplotlib and Meshcat helpers: only when they are written.
-def write_outputs(*args, **kwargs):
-    from dqdrake.orbit.scenario.outputs import write_outputs as outputs
-
-    return outputs(*args, **kwargs)
-
+from dqdrake.scenario.registry import ScenarioKind, imported_when_called
 
 ORBIT = ScenarioKind(
     name="orbit",
@@ -22,7 +14,7 @@ ORBIT = ScenarioKind(
     validate=validate,
     build_diagram=build_loop_diagram,
     metrics=closed_loop_metrics,
-    write_outputs=write_outputs,
+    write_outputs=imported_when_called("dqdrake.orbit.scenario.outputs", "write_outputs"),
     required_keys_of=required_keys_of,
 )
 

@@ -4,15 +4,7 @@ its flight computer, against a reference."""
 from dqdrake.platform.scenario.build import build_platform_diagram
 from dqdrake.platform.scenario.metrics import platform_metrics
 from dqdrake.platform.scenario.schema import REQUIRED_KEYS, PlatformScenario, validate_platform
-from dqdrake.scenario.registry import ScenarioKind
-
-
-# The outputs (plots, replay) import matplotlib and Meshcat helpers: only when they are written.
-def write_platform_outputs(*args, **kwargs):
-    from dqdrake.platform.scenario.outputs import write_platform_outputs as outputs
-
-    return outputs(*args, **kwargs)
-
+from dqdrake.scenario.registry import ScenarioKind, imported_when_called
 
 PLATFORM = ScenarioKind(
     name="platform",
@@ -21,5 +13,7 @@ PLATFORM = ScenarioKind(
     validate=validate_platform,
     build_diagram=build_platform_diagram,
     metrics=platform_metrics,
-    write_outputs=write_platform_outputs,
+    write_outputs=imported_when_called(
+        "dqdrake.platform.scenario.outputs", "write_platform_outputs"
+    ),
 )

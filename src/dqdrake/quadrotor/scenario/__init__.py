@@ -5,15 +5,7 @@ file), :mod:`.build` (station + flight computer per controller, reference, logge
 from dqdrake.quadrotor.scenario.build import build_diagram
 from dqdrake.quadrotor.scenario.metrics import metrics
 from dqdrake.quadrotor.scenario.schema import REQUIRED_KEYS, QuadrotorScenario, validate
-from dqdrake.scenario.registry import ScenarioKind
-
-
-# The outputs (plots, replay) import matplotlib and Meshcat helpers: only when they are written.
-def write_outputs(*args, **kwargs):
-    from dqdrake.quadrotor.scenario.outputs import write_outputs as outputs
-
-    return outputs(*args, **kwargs)
-
+from dqdrake.scenario.registry import ScenarioKind, imported_when_called
 
 QUADROTOR = ScenarioKind(
     name="quadrotor",
@@ -22,5 +14,5 @@ QUADROTOR = ScenarioKind(
     validate=validate,
     build_diagram=build_diagram,
     metrics=metrics,
-    write_outputs=write_outputs,
+    write_outputs=imported_when_called("dqdrake.quadrotor.scenario.outputs", "write_outputs"),
 )

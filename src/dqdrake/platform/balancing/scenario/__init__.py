@@ -8,14 +8,9 @@ from dqdrake.platform.balancing.scenario.schema import (
     BalancingScenario,
     validate_balancing,
 )
-from dqdrake.scenario.registry import ScenarioKind
-
+from dqdrake.scenario.registry import ScenarioKind, imported_when_called
 
 # The plots import matplotlib: only when they are written.
-def write_balancing_outputs(*args, **kwargs):
-    from dqdrake.platform.balancing.scenario.outputs import write_balancing_outputs as outputs
-
-    return outputs(*args, **kwargs)
 
 
 def balancing_report(*args, **kwargs):
@@ -31,7 +26,9 @@ BALANCING = ScenarioKind(
     validate=validate_balancing,
     build_diagram=build_balancing_diagram,
     metrics=balancing_metrics,
-    write_outputs=write_balancing_outputs,
+    write_outputs=imported_when_called(
+        "dqdrake.platform.balancing.scenario.outputs", "write_balancing_outputs"
+    ),
     report=balancing_report,
 )
 
