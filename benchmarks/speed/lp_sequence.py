@@ -22,8 +22,7 @@ DURATION = 27.5  # [s] simulated from the experiment's clock (17.5 s)
 def record(duration: float = DURATION) -> dict[str, np.ndarray]:
     """{"t", "u", "q_SI"}: the time and the LP's inputs at each update of the allocator, from
     the first nonzero command on."""
-    from dqdrake.allocation import allocator_systems
-
+    from dqdrake.platform.allocation import allocators as allocator_systems
     from dqdrake.scenario import load_scenario, simulate
 
     rows = []
