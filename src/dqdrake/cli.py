@@ -135,16 +135,17 @@ def _check_run_flags(args: argparse.Namespace) -> None:
 
 
 def _with_overrides(scenario, args: argparse.Namespace):
-    """``scenario`` with ``--seed`` and ``--duration`` applied and validated again (so a
-    duration that could never finish is refused here, before the run)."""
-    from dqdrake.scenario.registry import kind_of
+    """``scenario`` with ``--seed`` and ``--duration`` applied, the new duration checked (so
+    one that could never finish is refused here, before the run)."""
+    from dqdrake.scenario.limits import check_run_length
 
     if args.seed is not None:
         scenario.seed = args.seed
     if args.duration is not None:
         scenario.simulation = dc.replace(scenario.simulation, duration=args.duration)
         try:
-            kind_of(scenario).validate(scenario)
+            scenario.simulation.check("simulation")
+            check_run_length(scenario)
         except ConfigError as error:
             raise ConfigError(f"--duration {args.duration:g}: {error}") from None
     return scenario
