@@ -61,8 +61,8 @@ transients: [[20.0, 35.0], [42.0, 56.0], [68.0, 82.0], [92.0, 106.0]]
 estimation_settle: 20.0
 # The plant continuous under a fixed-step RK3 at 2 ms: the cluster's momentum drifts
 # 1.3e-10 over 200 s, where the 1 ms discrete plant's drifts 1.1e-3
-# (benchmarks/studies/plant_integration.py); the metrics against a converged run: README,
-# "The plant's step".
+# (benchmarks/studies/plant_integration.py); the metrics against a converged run: the
+# documentation's results, "The plant's step".
 plant_integration: continuous
 plant_time_step: 0.002
 simulation:

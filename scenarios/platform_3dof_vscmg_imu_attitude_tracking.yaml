@@ -39,8 +39,8 @@ actuators: !VscmgAllocation
 transients: [[0.0, 60.0]]        # the 8.7 deg initial yaw error falls by e in about 20 s
 # The plant continuous under a fixed-step RK3 at 2 ms: the cluster's momentum drifts
 # 1.3e-10 over 200 s, where the 1 ms discrete plant's drifts 1.1e-3
-# (benchmarks/studies/plant_integration.py); the metrics against a converged run: README,
-# "The plant's step".
+# (benchmarks/studies/plant_integration.py); the metrics against a converged run: the
+# documentation's results, "The plant's step".
 plant_integration: continuous
 plant_time_step: 0.002
 simulation:

@@ -1,4 +1,4 @@
-# Seed 001 (quadrotor, BLDC actuators, eigenaxis attitude control): hover, then two horizontal
+# The quadrotor paper (BLDC actuators, eigenaxis attitude control): hover, then two horizontal
 # position steps. Position loop -> t = [x'', y'', g + z''] (Eq. 21) -> tilt (22) and heading
 # (23) quaternions composed tilt first (24), thrust |t| m (25), error quaternion (27) and
 # eigenaxis error (32) into equal axis PD controllers. The seed prints no vehicle numbers: the

@@ -1,4 +1,4 @@
-# Seed 001 §III-D: the eigenaxis error (Eq. 32) against Euler-angle errors on the same large
+# The quadrotor paper, §III-D: the eigenaxis error (Eq. 32) against Euler-angle errors on the same large
 # yaw-plus-tilt manoeuvre. A constant target acceleration [5, 3, 0] m/s^2 (a 30.7 deg tilt,
 # Eqs. 21-22) and heading 150 deg (Eq. 23), composed tilt first (24); thrust holds the
 # vertical component (26); no position feedback (the vehicle accelerates away horizontally).

@@ -292,7 +292,20 @@ def resolve_public_name(app, env, node, contnode):
     return None
 
 
+def _summaries_past_abbreviations() -> None:
+    """Autosummary ends a summary at the first full stop followed by a space: "Eq. (5)",
+    "Eqs. (238)", "Fig. 7", "e.g. " would cut it there. Skip those abbreviations."""
+    import re
+
+    from sphinx.ext import autosummary
+
+    autosummary.periods_re = re.compile(
+        r"(?<!\bEq)(?<!\bEqs)(?<!\bFig)(?<!\bFigs)(?<!\be\.g)(?<!\bi\.e)(?<!\bvs)\.(?:\s+)"
+    )
+
+
 def setup(app):
+    _summaries_past_abbreviations()
     app.add_node(pydrake_system_node, html=(visit_html, None))
     app.add_directive("pydrake_system", PydrakeSystem)
     app.connect("doctree-resolved", replace_for_non_html)

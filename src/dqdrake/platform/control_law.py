@@ -70,7 +70,7 @@ class PlatformControlLaw(Diagram):
     ``controller``: a checked :class:`~dqdrake.control.InertiaFree` (default
     :func:`platform_law`); ``on_after`` [s]: the controller's switch-on time (its adaptation
     frozen before). ``pose``, ``dual_velocity``: :class:`PlatformNavigation`'s; the reference: a
-    :class:`dqdrake.control.PlatformReference`'s ports. Outputs: the
+    :class:`dqdrake.platform.PlatformReference`'s ports. Outputs: the
     :class:`dqdrake.control.InertiaFreePoseTracker`'s.
     """
 

@@ -46,7 +46,7 @@ class PlatformFlightComputer(Diagram):
         - <every output of the navigation, the law and the actuation but the commands>
 
     Inputs are named as the station's outputs (``measurements``: their names) and as a
-    :class:`dqdrake.control.PlatformReference`'s, prefixed ``reference_``; outputs as the
+    :class:`dqdrake.platform.PlatformReference`'s, prefixed ``reference_``; outputs as the
     station's inputs (``commands``), plus what the parts report (the estimator's outputs,
     ``dual_force``, ``mass_inertia_estimate``, ``force_torque_command``, the LP status, ...).
     Subsystems: ``navigation``, ``control_law``, ``actuation``. Attributes: ``measurements``

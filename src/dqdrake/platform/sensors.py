@@ -1,6 +1,7 @@
 """The ASTROS platform's sensors (seed §6.2 items 2-8, Table 3): the Crossbow IMU, the
 Humphrey rate gyros, the gimbal encoders and the wheel Hall sensors; VICON and the vision
-system are :class:`dqdrake.sensors.PoseSensor`s (see :func:`vicon` and :func:`vision`).
+system are pose sensors, :class:`dqdrake.sensors.PoseSensor` (see :func:`vicon` and
+:func:`vision`).
 
 Each is a :class:`dqdrake.sensors.sampled_sensor.SampledSensor`: ``[k, z]`` outputs, noise of
 sample k from (seed, stream, k), optional dropouts. Biases drift linearly: b(t_k) = b + d t_k.

@@ -43,8 +43,8 @@ def tilt_quaternion(t: np.ndarray) -> np.ndarray:
     """Q_t of Eqs. (21)-(22): the rotation by alpha = arccos(t.[0 0 1] / |t|) that turns the
     thrust axis K_B from [0, 0, 1] onto t / |t|, about the unit axis [0 0 1] x t / |...|.
 
-    (The OCR prints the axis as t x [0 0 1] without normalisation; with q_BI rotating I onto
-    B, the axis carrying [0, 0, 1] onto t is [0 0 1] x t, normalised: checked by
+    (The paper's copy prints the axis as t x [0 0 1] without normalisation; with q_BI rotating I
+    onto B, the axis carrying [0, 0, 1] onto t is [0 0 1] x t, normalised: checked by
     R(Q_t) [0, 0, 1] = t / |t|.) For t pointing straight down (alpha = pi) the axis is I_I.
     """
     t = np.asarray(t, dtype=float)

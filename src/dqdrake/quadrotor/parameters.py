@@ -11,7 +11,7 @@ delta_2 + delta_3 - delta_4) right-handed about the axes of B: rotor 1 on -I_B, 
 3 on +I_B, 4 on +J_B; rotors 1 and 3 spin clockwise seen from above (about -K_B), 2 and 4
 anticlockwise, so each drag torque's reaction on the airframe gives the signs of M_z.
 
-The seed prints no numbers except g = 9.81 m/s^2 (its figures and table are lost in the OCR);
+The paper gives no legible numbers except g = 9.81 m/s^2 (its figures and table are unreadable);
 the defaults are a plausible 1.2 kg, 0.23 m-arm quadrotor with 10-inch propellers, chosen
 here: hover at omega_0 = 560 rad/s with n = 2 T_0 / omega_0 (the slope of a quadratic thrust
 curve T = k omega^2 through the hover point), c = 0.016 m (a typical drag-to-thrust ratio of

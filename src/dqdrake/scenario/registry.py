@@ -118,6 +118,11 @@ def registered_kinds() -> dict[str, ScenarioKind]:
 def kind_named(name: str) -> ScenarioKind:
     """The registered kind for a ``kind:`` value."""
     kinds = registered_kinds()
+    if not kinds:
+        raise ConfigError(
+            f"no scenario kind is registered (kind {name!r}): dqdrake's kinds are entry points "
+            "of its installed package, so install it (pip install -e . in its folder)"
+        )
     if name not in kinds:
         raise ConfigError(f"kind must be one of {', '.join(sorted(kinds))}, got {name!r}")
     return kinds[name]

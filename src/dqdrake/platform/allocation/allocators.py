@@ -42,7 +42,7 @@ class VscmgAllocator(LeafSystem):
     first two inertial torque coordinates are zeroed). ``diagnostics``: [sigma_c = cond(C),
     cond(D), mode index in ``MODES``]. With ``config.deadzone_compensation_deg_s`` > 0 the
     gimbal-rate commands pass through :func:`deadzone_pulses`, whose owed angles are discrete
-    state. (The spin-up fields of ``config`` are :class:`dqdrake.control.WheelSpinUp`'s.)
+    state. (The spin-up fields of ``config`` are :class:`dqdrake.platform.WheelSpinUp`'s.)
     """
 
     @classmethod
