@@ -15,7 +15,7 @@ import numpy as np
 
 from dqdrake.config import ConfigError
 from dqdrake.scenario import build_diagram, load_scenario, simulate
-from dqdrake.scenario.run import INTERRUPTED
+from dqdrake.scenario.run import INTERRUPTED, with_duration
 
 REPO_SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -137,15 +137,11 @@ def _check_run_flags(args: argparse.Namespace) -> None:
 def _with_overrides(scenario, args: argparse.Namespace):
     """``scenario`` with ``--seed`` and ``--duration`` applied, the new duration checked (so
     one that could never finish is refused here, before the run)."""
-    from dqdrake.scenario.limits import check_run_length
-
     if args.seed is not None:
         scenario.seed = args.seed
     if args.duration is not None:
-        scenario.simulation = dc.replace(scenario.simulation, duration=args.duration)
         try:
-            scenario.simulation.check("simulation")
-            check_run_length(scenario)
+            scenario = with_duration(scenario, args.duration)
         except ConfigError as error:
             raise ConfigError(f"--duration {args.duration:g}: {error}") from None
     return scenario

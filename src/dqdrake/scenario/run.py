@@ -82,6 +82,16 @@ def _monitor(
     return monitor
 
 
+def with_duration(scenario, duration: float):
+    """A copy of a loaded (checked) scenario lasting ``duration`` [s]; only the new duration is
+    checked: positive, finite, and a run that can finish."""
+    simulation = dc.replace(scenario.simulation, duration=float(duration))
+    scenario = dc.replace(scenario, simulation=simulation)
+    simulation.check("simulation")
+    check_run_length(scenario)
+    return scenario
+
+
 def simulate(
     scenario,
     duration: float | None = None,
@@ -100,12 +110,7 @@ def simulate(
     """
     kind = kind_of(scenario)
     if duration is not None:
-        simulation = dc.replace(scenario.simulation, duration=float(duration))
-        scenario = dc.replace(scenario, simulation=simulation)
-        # The scenario was checked at load; the new duration must be positive, finite and
-        # finishable.
-        simulation.check("simulation")
-        check_run_length(scenario)
+        scenario = with_duration(scenario, duration)
     t_final = float(scenario.simulation.duration)
     diagram = kind.build_diagram(scenario)
     simulator = Simulator(diagram)

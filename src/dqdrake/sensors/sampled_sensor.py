@@ -184,15 +184,17 @@ class SampledSensor(LeafSystem):
         state.get_mutable_vector(self._x).get_mutable_value()[1 + self._n :] = draws
 
     def _deliver(self, context: Context, state) -> None:
-        pending = context.get_discrete_state(self._pending).get_value()
+        self._deliver_from(context.get_discrete_state(self._pending).get_value(), state)
+
+    def _deliver_from(self, pending: np.ndarray, state) -> None:
+        """The pending [k, z] as the delivered one."""
         state.get_mutable_vector(self._x).get_mutable_value()[: 1 + self._n] = pending
 
     def _store_and_deliver(self, context: Context, state) -> None:
         """The two periodic events of a sample, a latency apart, in one step (the forced
         update): sample k into the pending [k, z], then deliver it."""
         self._store_pending(context, state)
-        pending = state.get_vector(self._pending).get_value()
-        state.get_mutable_vector(self._x).get_mutable_value()[: 1 + self._n] = pending
+        self._deliver_from(state.get_vector(self._pending).get_value(), state)
 
     def declare_output(self, name: str, size: int, transform=None) -> None:
         """An output [k, transform(z)] (size 1 + ``size``) of the current measurement."""
