@@ -23,6 +23,7 @@ def scenario(name):
 
 
 FIVE_DOF = scenario("platform_5dof_thrusters_pose_tracking")
+FIVE_DOF_UKF = scenario("platform_5dof_thrusters_pose_tracking_ukf")
 THREE_DOF = scenario("platform_3dof_thrusters_attitude_tracking")
 VSCMG = scenario("platform_3dof_vscmg_imu_attitude_tracking")
 CAMERA = scenario("platform_3dof_vscmg_camera_attitude_regulation")
@@ -159,9 +160,11 @@ def assert_figures(result, *tables) -> None:
             assert within(value, seed) if rule == "rms" else value < seed, (key, value, seed)
 
 
-def test_5dof_shortened_run_estimates_as_the_seed_and_holds_the_pose():
+# The DQ-UKF flies §6.7.4 with the DQ-MEKF's tuning and is held to the same figures.
+@pytest.mark.parametrize("base", [FIVE_DOF, FIVE_DOF_UKF], ids=["dq_mekf", "dq_ukf"])
+def test_5dof_shortened_run_estimates_as_the_seed_and_holds_the_pose(base):
     # 17.5 s to 32 s: the filter from its 17.50 s state, the controller on at 20 s.
-    result = simulate(copy.deepcopy(FIVE_DOF), duration=14.5)
+    result = simulate(copy.deepcopy(base), duration=14.5)
     m = result.metrics
     assert_figures(result, FIVE_DOF_ESTIMATION, ATTITUDE_BOUNDS)
     assert m["max_lp_thrust_over_T_max"] <= 1.5 + 1e-9
@@ -223,8 +226,9 @@ def test_camera_shortened_run_spins_up_the_wheels_then_regulates_relative_to_the
 
 
 @pytest.mark.long
-def test_5dof_full_run_meets_the_seeds_figures():
-    result = simulate(copy.deepcopy(FIVE_DOF))
+@pytest.mark.parametrize("base", [FIVE_DOF, FIVE_DOF_UKF], ids=["dq_mekf", "dq_ukf"])
+def test_5dof_full_run_meets_the_seeds_figures(base):
+    result = simulate(copy.deepcopy(base))
     translation = {
         "max_abs_position_error_cm_after_transient": ("max", 4.0),
         "max_abs_linear_velocity_error_m_s_after_transient": ("max", 0.05),

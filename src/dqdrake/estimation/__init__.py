@@ -1,5 +1,5 @@
-"""Pose estimators (seed Chapter 4): the DQ-MEKF family, and the DQ-UKF on its error state,
-as plain functions."""
+"""Pose estimators (seed Chapter 4): the DQ-MEKF family, and the DQ-UKF on its error state
+(with and without the accelerometer), as plain functions and as discrete Drake systems."""
 
 from dqdrake.estimation.covariance import initial_covariance
 from dqdrake.estimation.dq_mekf import (
@@ -21,6 +21,7 @@ from dqdrake.estimation.filter_systems import (
     DqMekf,
     DqMekfImu,
     DqUkf,
+    DqUkfImu,
     QMekf,
     QvAekf,
     SqvAekf,
@@ -33,6 +34,7 @@ __all__ = [
     "DqMekfImu",
     "DqMekfImuEstimate",
     "DqUkf",
+    "DqUkfImu",
     "ImuModel",
     "Innovation",
     "QMekf",

@@ -115,10 +115,10 @@ class DqMekfImuEstimate:
     P: np.ndarray
 
 
-def _gravity_in_body(q0, q1, q2, q3, g1, g2, g3):
+def gravity_in_body(q0, q1, q2, q3, g1, g2, g3):
     """R(q)^T g_I = g - 2 q0 (q_v x g) + 2 q_v x (q_v x g), the transpose of the rotation
     matrix I + 2 q0 [q_v]^x + 2 [q_v]^x^2 of Eq. (20) (the form quat_to_rotation evaluates),
-    on Python floats."""
+    on Python floats (or on equal-length arrays, one entry per sigma point)."""
     t1, t2, t3 = q2 * g3 - q3 * g2, q3 * g1 - q1 * g3, q1 * g2 - q2 * g1
     return (
         g1 + 2.0 * (q2 * t3 - q3 * t2 - q0 * t1),
@@ -153,7 +153,7 @@ def process_jacobians(
     F, G = _jacobians(
         *np.asarray(omega_hat, dtype=float).tolist(),
         *np.asarray(b_v_hat, dtype=float).tolist(),
-        *_gravity_in_body(q0, q1, q2, q3, *imu.g_I.tolist()),
+        *gravity_in_body(q0, q1, q2, q3, *imu.g_I.tolist()),
         *imu.r_AB_B.tolist(),
         float(imu.c),
     )
@@ -196,8 +196,9 @@ def _covariance_step(P: np.ndarray, A: np.ndarray, D: np.ndarray) -> np.ndarray:
     return 0.5 * (U + U.T)
 
 
-def _state_rates(y, k, s, held):
-    """d/dt [q_hat (8), b_v (3)] at y + s k, on Python floats, for held = [u, omega, e, g_I]:
+def state_rates(y, k, s, held):
+    """d/dt [q_hat (8), b_v (3)] at y + s k, on Python floats (or on equal-length arrays: one
+    entry per sigma point), for held = [u, omega, e, g_I]:
     1/2 q_hat w_hat = q_hat [0, u, 0, -b_v/2] (Eqs. 115, 28) with u = omega/2, and Eq. (150)
     -omega x b_v + e - q_hat* g_I q_hat with e = -c n_hat + omega x (omega x r_A)."""
     u1, u2, u3, w1, w2, w3, e1, e2, e3, g1, g2, g3 = held
@@ -207,7 +208,7 @@ def _state_rates(y, k, s, held):
     a4, a5, a6, a7 = a4 + s * k4, a5 + s * k5, a6 + s * k6, a7 + s * k7
     v1, v2, v3 = v1 + s * k8, v2 + s * k9, v3 + s * k10
     p1, p2, p3 = -0.5 * v1, -0.5 * v2, -0.5 * v3
-    g_B1, g_B2, g_B3 = _gravity_in_body(a0, a1, a2, a3, g1, g2, g3)
+    g_B1, g_B2, g_B3 = gravity_in_body(a0, a1, a2, a3, g1, g2, g3)
     return (
         -a1 * u1 - a2 * u2 - a3 * u3,
         a0 * u1 + a2 * u3 - a3 * u2,
@@ -244,7 +245,7 @@ def propagate(
     c = float(imu.c)
     w1, w2, w3 = o1 - b[0], o2 - b[1], o3 - b[2]
     y += b[3:6]
-    g_B = _gravity_in_body(*y[:4], *g_I)
+    g_B = gravity_in_body(*y[:4], *g_I)
     h = dt / substeps
     F, G = _jacobians(w1, w2, w3, *b[3:6], *g_B, r1, r2, r3, c)
     Q_T = np.asarray(Q, dtype=float).T
@@ -260,10 +261,10 @@ def propagate(
     half, sixth = 0.5 * h, h / 6.0
     P = np.asarray(estimate.P, dtype=float)
     for _ in range(substeps):
-        k1 = _state_rates(y, y, 0.0, held)
-        k2 = _state_rates(y, k1, half, held)
-        k3 = _state_rates(y, k2, half, held)
-        k4 = _state_rates(y, k3, h, held)
+        k1 = state_rates(y, y, 0.0, held)
+        k2 = state_rates(y, k1, half, held)
+        k3 = state_rates(y, k2, half, held)
+        k4 = state_rates(y, k3, h, held)
         a0, a1, a2, a3, a4, a5, a6, a7, v1, v2, v3 = [
             x + sixth * (k_1 + k_4 + 2.0 * (k_2 + k_3))
             for x, k_1, k_2, k_3, k_4 in zip(y, k1, k2, k3, k4, strict=True)

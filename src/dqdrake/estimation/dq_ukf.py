@@ -194,12 +194,12 @@ def pose_errors(q_bar: np.ndarray, q: np.ndarray) -> np.ndarray:
     return dq[:, [1, 2, 3, 5, 6, 7]]
 
 
-def sigma_poses(
-    estimate: DqMekfEstimate, ut: UnscentedTransform
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(chi (25, 12), q_i (25, 8), b_i (25, 6)): the sigma points of P and their poses
+def sigma_poses(estimate, ut: UnscentedTransform) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(chi (2n + 1, n), q_i (2n + 1, 8), b_i (2n + 1, n - 6)): the sigma points of the
+    n x n P of an estimate whose error state starts with the pose error vec(dq) and goes on
+    with the biases (a DqMekfEstimate, n = 12, or a DqMekfImuEstimate, n = 15), their poses
     q_hat reset(chi_i[:6]) (Eqs. 133-136) and biases b_hat + chi_i[6:]."""
-    _, _, gamma = ut.weights()
+    _, _, gamma = ut.weights(len(estimate.P))
     chi = sigma_points(estimate.P, gamma)
     q = dq_normalize_rows(dq_left_mul_rows(estimate.q_hat, reset_dual_quaternion_rows(chi[:, :6])))
     return chi, q, estimate.b_hat + chi[:, 6:]
@@ -268,12 +268,13 @@ def _pose_position_measurement(q: np.ndarray) -> np.ndarray:
 
 
 def apply_update(
-    estimate: DqMekfEstimate, z: np.ndarray, h, R: np.ndarray, ut: UnscentedTransform
+    estimate, z: np.ndarray, h, R: np.ndarray, ut: UnscentedTransform
 ) -> tuple[DqMekfEstimate, Innovation]:
     """The unscented measurement update for a measurement z of model h (rows of poses to
     rows of predicted measurements) and noise covariance R, then the DQ-MEKF's reset of q_hat
-    (Eq. 133) and additive update of b_hat."""
-    W_m, W_c, _ = ut.weights()
+    (Eq. 133) and additive update of b_hat; the estimate as in :func:`sigma_poses`, the
+    result of its type."""
+    W_m, W_c, _ = ut.weights(len(estimate.P))
     chi, q, _ = sigma_poses(estimate, ut)
     Z = h(q)
     dz = Z - W_m @ Z
@@ -285,19 +286,20 @@ def apply_update(
     P = estimate.P - K @ S @ K.T
     q_plus = dq_normalize(dq_mul(estimate.q_hat, reset_dual_quaternion(dx[:6])))  # Eq. (133)
     return (
-        DqMekfEstimate(q_plus, estimate.b_hat + dx[6:], 0.5 * (P + P.T)),
+        type(estimate)(q_plus, estimate.b_hat + dx[6:], 0.5 * (P + P.T)),
         Innovation(nu, 0.5 * (S + S.T)),
     )
 
 
 def update_pose(
-    estimate: DqMekfEstimate,
+    estimate,
     q_m: np.ndarray,
     R: np.ndarray,
     ut: UnscentedTransform = UnscentedTransform(),
 ) -> tuple[DqMekfEstimate, Innovation]:
     """Measurement update with a measured pose q_m (8) of covariance R (8x8), Eq. (130); q_m
-    is taken in the sign closest to q_hat."""
+    is taken in the sign closest to q_hat. The estimate as in :func:`sigma_poses` (the
+    DQ-UKF's, or the IMU variant's of :mod:`dqdrake.estimation.dq_ukf_imu`)."""
     return apply_update(estimate, aligned(q_m, estimate.q_hat), _pose_measurement, R, ut)
 
 

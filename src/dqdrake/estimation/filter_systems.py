@@ -1,11 +1,12 @@
 """The Chapter 4 filters as discrete Drake systems at the filter rate (default 100 Hz).
 
 Every filter is the same shell around a core (``dq_mekf``, ``dq_mekf_imu``, ``dq_ukf``,
-``qv_aekf``, ``sqv_aekf``): at each step t_j it first applies a pose measurement if one arrived
-since the last step (sample counter k changed), then propagates over the period with the
-velocity or IMU inputs read at t_j. The discrete state after the step is the a priori estimate
-for t_j + period, so the outputs at any time t are the estimate for the last step time at or
-before t, never one from the future or a stale one: the seed's real-time arrangement of §4.1.
+``dq_ukf_imu``, ``qv_aekf``, ``sqv_aekf``): at each step t_j it first applies a pose measurement
+if one arrived since the last step (sample counter k changed), then propagates over the period
+with the velocity or IMU inputs read at t_j. The discrete state after the step is the a priori
+estimate for t_j + period, so the outputs at any time t are the estimate for the last step time
+at or before t, never one from the future or a stale one: the seed's real-time arrangement of
+§4.1.
 
 Measurement ports carry ``[k, z]`` (the guide's measurement ports); ``z`` is either a pose dual
 quaternion (8; Eq. 130), an attitude quaternion and a position in I (4 + 3; Eq. 137), or an
@@ -20,6 +21,7 @@ from pydrake.systems.framework import BasicVector, Context, LeafSystem
 import dqdrake.estimation.dq_mekf as dq_mekf
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
+import dqdrake.estimation.dq_ukf_imu as dq_ukf_imu
 import dqdrake.estimation.q_mekf as q_mekf
 import dqdrake.estimation.qv_aekf as qv_aekf
 import dqdrake.estimation.sqv_aekf as sqv_aekf
@@ -319,6 +321,63 @@ class DqMekfImu(_PoseFilter):
 
     def _velocity(self, e, inputs):
         return dq_mekf_imu.dual_velocity(e, inputs["gyro_measurement"])
+
+
+class DqUkfImu(DqMekfImu):
+    """The unscented filter with rate-gyro and accelerometer measurements
+    (:mod:`dqdrake.estimation.dq_ukf_imu`): the DQ-MEKF-IMU's state, models, tuning and
+    ports, the mean and covariance carried by the scaled unscented transform.
+
+    .. pydrake_system::
+
+        name: DqUkfImu
+        input_ports:
+        - gyro_measurement
+        - specific_force_measurement
+        - pose_measurement
+        output_ports:
+        - pose_estimate
+        - bias_estimate
+        - covariance_diagonal
+        - innovation
+        - innovation_covariance
+        - dual_velocity_estimate
+        - pose_covariance
+
+    Inputs, outputs and state as :class:`DqMekfImu`; ``alpha``, ``beta``, ``kappa``: the
+    unscented transform's parameters (defaults 1, 2, 0).
+    """
+
+    def __init__(
+        self,
+        q_hat_0,
+        b_hat_0,
+        P_0,
+        Q,
+        R,
+        imu: ImuModel,
+        period: float = 0.01,
+        alpha: float = 1.0,
+        beta: float = 2.0,
+        kappa: float = 0.0,
+    ) -> None:
+        self._ut = dq_ukf.UnscentedTransform(alpha, beta, kappa)
+        super().__init__(q_hat_0, b_hat_0, P_0, Q, R, imu, period)
+
+    def _propagate(self, e, inputs, dt):
+        return dq_ukf_imu.propagate(
+            e,
+            inputs["gyro_measurement"],
+            inputs["specific_force_measurement"],
+            dt,
+            self._Q,
+            self._imu,
+            self._ut,
+        )
+
+    def _update(self, e, q_m, r_m):
+        e, innovation = dq_ukf_imu.update_pose(e, q_m, self._R, self._ut)
+        return e, innovation.nu, innovation.S
 
 
 class QvAekf(_PoseFilter):

@@ -19,6 +19,7 @@ from dqdrake.platform.initial_state import PlatformInitialState
 from dqdrake.platform.multibody import CONFIGURATIONS, N_VSCMG, PlatformModel, make_platform_plant
 from dqdrake.platform.navigation import (
     DqMekfImuEstimator,
+    DqUkfImuEstimator,
     ImuDirect,
     PlatformNavigation,
     QMekfEstimator,
@@ -65,6 +66,7 @@ __all__ = [
     "BiasedSensor",
     "CrossbowImu",
     "DqMekfImuEstimator",
+    "DqUkfImuEstimator",
     "EulerAttitudeReference",
     "EulerSinusoid",
     "EulerSinusoidReference",

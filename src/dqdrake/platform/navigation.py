@@ -1,8 +1,8 @@
-"""The platform's on-board navigation (seed §6.7): the estimator configurations
-(``ImuDirect``, ``QMekfEstimator``, ``DqMekfImuEstimator``) and :class:`PlatformNavigation`,
-the estimator with its 100 Hz holds and the planar view the law reads. The rate gyros'
-Butterworth filter (§6.7.2) is software on this computer, so it is navigation's; the IMU's
-filters are the AHRS unit's own, so they are the station's. (No
+"""The platform's on-board navigation (seed §6.7): the estimator configurations (``ImuDirect``,
+``QMekfEstimator``, ``DqMekfImuEstimator``, ``DqUkfImuEstimator``) and
+:class:`PlatformNavigation`, the estimator with its 100 Hz holds and the planar view the law
+reads. The rate gyros' Butterworth filter (§6.7.2) is software on this computer, so it is
+navigation's; the IMU's filters are the AHRS unit's own, so they are the station's. (No
 ``from __future__ import annotations`` here: ``yaml_load_typed`` reads the real types.)"""
 
 import dataclasses as dc
@@ -19,10 +19,11 @@ from pydrake.systems.framework import (
 from pydrake.systems.primitives import Demultiplexer
 
 from dqdrake.algebra import dq_from_pose
-from dqdrake.config import covariance_diagonal, positive, unit_quaternion, vector
-from dqdrake.estimation import DqMekfImu, QMekf
+from dqdrake.config import ConfigError, covariance_diagonal, positive, unit_quaternion, vector
+from dqdrake.estimation import DqMekfImu, DqUkfImu, QMekf
 from dqdrake.estimation import dq_mekf_imu as dq_mekf_imu_core
 from dqdrake.estimation.dq_mekf_imu import ImuModel
+from dqdrake.estimation.dq_ukf import N_ERROR
 from dqdrake.platform.control_interface import PlanarPoseEstimate
 from dqdrake.platform.on_board import input_names, on_board_hold
 from dqdrake.platform.parameters import PlatformParameters
@@ -90,6 +91,26 @@ class DqMekfImuEstimator:
         positive(self.rate_hz, f"{path}.rate_hz")
 
 
+@dc.dataclass
+class DqUkfImuEstimator(DqMekfImuEstimator):
+    """The unscented filter on the DQ-MEKF-IMU's state (:class:`~dqdrake.estimation.DqUkfImu`):
+    the fields and tuning of :class:`DqMekfImuEstimator` (P_tilde_0, Q and R in the same
+    order), and the unscented transform's alpha, beta and kappa."""
+
+    alpha: float = 1.0
+    beta: float = 2.0
+    kappa: float = 0.0
+
+    def check(self, path: str = "estimator") -> None:
+        """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
+        super().check(path)
+        self.alpha = positive(self.alpha, f"{path}.alpha")
+        if not np.isfinite(self.beta):
+            raise ConfigError(f"{path}.beta must be a finite number, got {self.beta}")
+        if not self.kappa > -N_ERROR:
+            raise ConfigError(f"{path}.kappa must be greater than -{N_ERROR}, got {self.kappa}")
+
+
 class AttitudeMeasurementToPose(LeafSystem):
     """[k, q_SI] and [k, omega] measurements as the controller's pose and dual velocity (the
     translation zero: the 3-DOF stage turns about CR).
@@ -127,13 +148,17 @@ class AttitudeMeasurementToPose(LeafSystem):
 def make_dq_mekf_imu(
     e: DqMekfImuEstimator, sensors: PlatformSensorsConfig, parameters: PlatformParameters
 ) -> DqMekfImu:
-    """§4.5's filter with the seed's IMU sign convention, n = (a + R g)/c: g_I = -[0, 0, g]."""
+    """§4.5's filter (or, for a :class:`DqUkfImuEstimator`, its unscented variant) with the
+    seed's IMU sign convention, n = (a + R g)/c: g_I = -[0, 0, g]."""
     q_hat_0 = dq_from_pose(e.q_SI_0, r_I=e.r_CR_OI_I_0)
     P_0 = dq_mekf_imu_core.initial_covariance(q_hat_0, np.diag(e.P_tilde_0))
     b_0 = np.concatenate((e.b_omega_deg_s * DEG, e.b_v, e.b_n))
     imu = ImuModel(c=sensors.imu.c, r_AB_B=np.array(parameters.r_A_CR_S, float),
                    g_I=[0.0, 0.0, -parameters.g])  # fmt: skip
-    return DqMekfImu(q_hat_0, b_0, P_0, np.diag(e.Q), np.diag(e.R), imu, 1.0 / e.rate_hz)
+    tuning = (q_hat_0, b_0, P_0, np.diag(e.Q), np.diag(e.R), imu, 1.0 / e.rate_hz)
+    if isinstance(e, DqUkfImuEstimator):
+        return DqUkfImu(*tuning, alpha=e.alpha, beta=e.beta, kappa=e.kappa)
+    return DqMekfImu(*tuning)
 
 
 def make_q_mekf(e: QMekfEstimator) -> QMekf:
@@ -159,8 +184,8 @@ class PlatformNavigation(Diagram):
 
     Inputs, by ``estimator``: :class:`ImuDirect` reads ``imu_attitude_measurement`` and
     ``imu_angular_velocity_measurement``; :class:`DqMekfImuEstimator` (the DQ-MEKF of §4.5)
-    reads ``vicon_pose_measurement``, ``gyro_measurement`` and
-    ``imu_specific_force_measurement``; :class:`QMekfEstimator` reads
+    and :class:`DqUkfImuEstimator` (its unscented variant) read ``vicon_pose_measurement``,
+    ``gyro_measurement`` and ``imu_specific_force_measurement``; :class:`QMekfEstimator` reads
     ``vision_attitude_position_measurement`` and ``gyro_measurement`` (and estimates q_ST:
     the pose relative to the target). The gyro samples pass the on-board Butterworth filter
     when ``sensors.rate_gyros.filter_cutoff_hz`` > 0.
@@ -170,8 +195,8 @@ class PlatformNavigation(Diagram):
     with the third coordinates of r^I_CR/OI and v^I_CR/I zeroed (§6.6); ``q_SI`` (4), the
     estimate's attitude, and ``omega_SI_S`` (3), the on-board angular velocity, for the
     allocators. With a filter, also its ``pose_estimate``, ``dual_velocity_estimate``,
-    ``covariance_diagonal``, ``bias_estimate``, ``innovation`` and, for the DQ-MEKF,
-    ``pose_covariance``.
+    ``covariance_diagonal``, ``bias_estimate``, ``innovation`` and, for the DQ-MEKF and the
+    DQ-UKF, ``pose_covariance``.
 
     Attribute ``measurements``: the names of its input ports, which are the station's output
     ports it reads (a builder connects them by name: :func:`~dqdrake.platform.connect_by_name`).

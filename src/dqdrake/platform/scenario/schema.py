@@ -21,7 +21,12 @@ from dqdrake.platform.control_law import platform_law
 from dqdrake.platform.floor import FloorConfig
 from dqdrake.platform.initial_state import PlatformInitialState
 from dqdrake.platform.multibody import CONFIGURATIONS
-from dqdrake.platform.navigation import DqMekfImuEstimator, ImuDirect, QMekfEstimator
+from dqdrake.platform.navigation import (
+    DqMekfImuEstimator,
+    DqUkfImuEstimator,
+    ImuDirect,
+    QMekfEstimator,
+)
 from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.platform.plant import INTEGRATIONS
 from dqdrake.platform.reference import EulerSinusoidReference, FivePhasePoseReference
@@ -45,7 +50,7 @@ class PlatformScenario(ScenarioHeader):
         default_factory=EulerSinusoidReference
     )
     sensors: PlatformSensorsConfig = dc.field(default_factory=PlatformSensorsConfig)
-    estimator: Union[ImuDirect, QMekfEstimator, DqMekfImuEstimator] = dc.field(  # noqa: UP007
+    estimator: Union[ImuDirect, QMekfEstimator, DqMekfImuEstimator, DqUkfImuEstimator] = dc.field(  # noqa: UP007
         default_factory=ImuDirect
     )
     controller: InertiaFree = dc.field(default_factory=platform_law)
