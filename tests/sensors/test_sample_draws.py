@@ -18,7 +18,7 @@ from dqdrake.estimation import ImuModel
 from dqdrake.platform import rate_gyros, vicon
 from dqdrake.platform.sensors import ViconConfig
 from dqdrake.sensors import RigidBodyImu
-from dqdrake.sensors.sampling import sample_count
+from dqdrake.sensors.sampling import sample_count, sample_noise
 
 RECORDED = Path(__file__).parent / "data" / "sensor_outputs_5ddfc47.npz"
 
@@ -150,3 +150,14 @@ def test_a_sample_read_at_its_instant_is_formed_once_for_the_reader_and_the_even
     simulator = Simulator(builder.Build())
     simulator.AdvanceTo(0.5)
     assert formed == list(range(1, 51))
+
+
+@pytest.mark.parametrize(
+    "seed, stream, k",
+    [(0, 0, 0), (1, 15, 1), (7, 13, 123_456), (2**32 - 1, 12, 2**32 - 1), (2**32, 3, 5),
+     (12_345_678_901_234, 15, 7)],
+)  # fmt: skip
+def test_sample_noise_is_the_draw_of_the_generator_seeded_by_seed_stream_k(seed, stream, k):
+    scale = np.array([1.0, 2.0, 0.5, 0.0])
+    expected = np.random.default_rng((seed, stream, k)).normal(size=4) * scale
+    np.testing.assert_array_equal(sample_noise(seed, stream, k, scale), expected)

@@ -37,6 +37,8 @@ if TYPE_CHECKING:
 
 _SMALL_ANGLE = 1e-8
 
+_FLOAT = np.dtype(float)
+
 
 def dq_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Product ab = a_r b_r + eps (a_r b_d + a_d b_r), Eq. (28)."""
@@ -166,6 +168,15 @@ def dq_from_pose(
         raise ValueError("give exactly one of r_I (parent-frame) or r_B (body-frame) position")
     q = as_array(q)
     r = as_array(r_I if r_I is not None else r_B)
+    if q.dtype == _FLOAT and r.dtype == _FLOAT:
+        # Floats: the same products on Python floats (Eq. 5 with r's scalar part 0.0).
+        q0, q1, q2, q3 = q.tolist()
+        r1, r2, r3 = r.tolist()
+        if r_I is not None:
+            d = hamilton_product(0.0, r1, r2, r3, q0, q1, q2, q3)
+        else:
+            d = hamilton_product(q0, q1, q2, q3, 0.0, r1, r2, r3)
+        return np.array((q0, q1, q2, q3, 0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]))
     out = empty(8, q, r)
     out[:4] = q
     if r_I is not None:

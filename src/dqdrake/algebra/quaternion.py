@@ -126,7 +126,7 @@ def quat_cross_matrix(a: np.ndarray) -> np.ndarray:
 
 def quat_to_rotation(q: np.ndarray) -> np.ndarray:
     """Rotation matrix R_IB of the unit quaternion q_BI: v^I = R_IB v^B (Eq. 20)."""
-    q0, q1, q2, q3 = q
+    q0, q1, q2, q3 = np.asarray(q).tolist()  # Python scalars: the same products, faster
     return np.array(
         [
             [1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
@@ -138,22 +138,22 @@ def quat_to_rotation(q: np.ndarray) -> np.ndarray:
 
 def rotation_to_quat(R: np.ndarray) -> np.ndarray:
     """Unit quaternion q_BI (with q0 >= 0) of the rotation matrix R_IB (Shepperd's method)."""
-    R = np.asarray(R, dtype=float)
-    trace = R[0, 0] + R[1, 1] + R[2, 2]
-    candidates = (trace, R[0, 0], R[1, 1], R[2, 2])
-    k = int(np.argmax(candidates))
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, dtype=float).tolist()
+    trace = r00 + r11 + r22
+    candidates = (trace, r00, r11, r22)
+    k = candidates.index(max(candidates))  # the first largest, as np.argmax
     if k == 0:
         s = 2.0 * math.sqrt(1.0 + trace)
-        q = [0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s]
+        q = [0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s]
     elif k == 1:
-        s = 2.0 * math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
-        q = [(R[2, 1] - R[1, 2]) / s, 0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s]
+        s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
+        q = [(r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s]
     elif k == 2:
-        s = 2.0 * math.sqrt(1.0 - R[0, 0] + R[1, 1] - R[2, 2])
-        q = [(R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s]
+        s = 2.0 * math.sqrt(1.0 - r00 + r11 - r22)
+        q = [(r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s]
     else:
-        s = 2.0 * math.sqrt(1.0 - R[0, 0] - R[1, 1] + R[2, 2])
-        q = [(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s]
+        s = 2.0 * math.sqrt(1.0 - r00 - r11 + r22)
+        q = [(r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s]
     q = np.array(q)
     if q[0] < 0.0:
         q = -q

@@ -105,9 +105,12 @@ class FivePhasePoseReference:
     def duration(self) -> float:
         return self.filter_only + self.hold + self.arc + self.line + self.final_hold
 
-    def phase_starts(self) -> np.ndarray:
-        """The start times of phases 2-5."""
-        return np.cumsum([self.filter_only, self.hold, self.arc, self.line])
+    def phase_starts(self) -> tuple[float, float, float, float]:
+        """The start times of phases 2-5 (running sums of the durations)."""
+        t_2 = float(self.filter_only)
+        t_3 = t_2 + self.hold
+        t_4 = t_3 + self.arc
+        return t_2, t_3, t_4, t_4 + self.line
 
     def __call__(self, t: float) -> ProfileSample:
         x_c, y_c = self.centre

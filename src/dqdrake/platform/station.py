@@ -178,10 +178,10 @@ class PlatformStation(Diagram):
         - gimbal_rate_command_applied
         - state
         - query_object
-        - target_pose
-        - target_dual_velocity
-        - relative_pose
-        - relative_dual_velocity
+        - target_pose (with the vision sensor)
+        - target_dual_velocity (with the vision sensor)
+        - relative_pose (with the vision sensor)
+        - relative_dual_velocity (with the vision sensor)
 
     Inputs, what the on-board computer sends: the valve commands (12; the open fraction of
     each plant step; to be connected or fixed), the gimbal-rate commands [rad/s] and the wheel
@@ -194,8 +194,8 @@ class PlatformStation(Diagram):
     filters are the unit's own), the rate gyros' omega_m (3, unfiltered), VICON's and the
     camera's pose (8) and attitude + position (7), the gimbal encoders' gamma (4) and the Hall
     sensors' Omega (4). The camera measures the pose relative to the target T. The others are
-    truth: the plant's outputs (see :class:`PlatformPlant`), the target's pose q_TI and dual
-    velocity, and the platform's relative to it (q_ST, w^S_S/T).
+    truth: the plant's outputs (see :class:`PlatformPlant`) and, with the vision sensor, the
+    target's pose q_TI and dual velocity and the platform's relative to it (q_ST, w^S_S/T).
 
     The station starts at ``initial_state`` at ``start_time`` [s] from its default context:
     the plant and the servo hold it (:class:`PlatformPlant`), and the IMU's filters start in
@@ -277,21 +277,23 @@ class PlatformStation(Diagram):
             builder.Connect(plant.GetOutputPort("omega_SI_S"), gyros.get_input_port())
             builder.ExportOutput(gyros.get_output_port(), "gyro_measurement")
 
-        target = builder.AddNamedSystem("target", PlatformReference(target_profile(sensors.vision)))
-        relative = builder.AddNamedSystem("relative_pose", RelativePose())
-        for port in ("pose", "dual_velocity"):
-            builder.Connect(plant.GetOutputPort(port), relative.GetInputPort(port))
-            builder.Connect(target.GetOutputPort(port), relative.GetInputPort(f"target_{port}"))
-            builder.ExportOutput(target.GetOutputPort(port), f"target_{port}")
-            builder.ExportOutput(relative.GetOutputPort(port), f"relative_{port}")
-        for name, camera, truth in (
-            ("vicon", vicon(seed, sensors.vicon), plant.GetOutputPort("pose")),
-            ("vision", vision(seed, sensors.vision), relative.GetOutputPort("pose")),
-        ):
+        truths = {"vicon": plant.GetOutputPort("pose")}
+        if "vision" in built:  # the target and the truth relative to it
+            target = builder.AddNamedSystem(
+                "target", PlatformReference(target_profile(sensors.vision))
+            )
+            relative = builder.AddNamedSystem("relative_pose", RelativePose())
+            for port in ("pose", "dual_velocity"):
+                builder.Connect(plant.GetOutputPort(port), relative.GetInputPort(port))
+                builder.Connect(target.GetOutputPort(port), relative.GetInputPort(f"target_{port}"))
+                builder.ExportOutput(target.GetOutputPort(port), f"target_{port}")
+                builder.ExportOutput(relative.GetOutputPort(port), f"relative_{port}")
+            truths["vision"] = relative.GetOutputPort("pose")
+        for name, make in (("vicon", vicon), ("vision", vision)):
             if name not in built:
                 continue
-            builder.AddNamedSystem(name, camera)
-            builder.Connect(truth, camera.get_input_port())
+            camera = builder.AddNamedSystem(name, make(seed, getattr(sensors, name)))
+            builder.Connect(truths[name], camera.get_input_port())
             for port in ("pose", "attitude_position"):
                 builder.ExportOutput(camera.GetOutputPort(f"{port}_measurement"),
                                      f"{name}_{port}_measurement")  # fmt: skip
@@ -323,16 +325,14 @@ class PlatformStation(Diagram):
 
 
 def connect_unused_commands(builder: DiagramBuilder, station, driven) -> None:
-    """Zeros (a :class:`ConstantSource` each) into the station's command ports not in ``driven``:
-    the valves of an experiment without thrusters stay closed, the VSCMG servo of one without
-    VSCMGs holds the gimbals and wheels. Balance slides not driven are held where they start
-    (``balance_mass_hold``)."""
-    for name in COMMANDS:
-        if name not in driven:
-            port = station.GetInputPort(name)
-            zeros = ConstantSource(np.zeros(port.size()))
-            builder.AddNamedSystem(f"no_{name}", zeros)
-            builder.Connect(zeros.get_output_port(), port)
+    """Zeros (a :class:`ConstantSource`) into the valve commands when they are not in
+    ``driven``: the valves of an experiment without thrusters stay closed (the valve chain is
+    library systems, which cannot read an unconnected port). The VSCMG commands need nothing:
+    unconnected they read zero, so the servo of an experiment without VSCMGs holds the gimbals
+    and wheels. Balance slides not driven are held where they start (``balance_mass_hold``)."""
+    if "valve_command" not in driven:
+        zeros = builder.AddNamedSystem("no_valve_command", ConstantSource(np.zeros(12)))
+        builder.Connect(zeros.get_output_port(), station.GetInputPort("valve_command"))
     if station.HasInputPort("balance_mass_command") and "balance_mass_command" not in driven:
         hold = builder.AddNamedSystem(
             "balance_mass_hold", ConstantSource(station.balance_mass_position_0)

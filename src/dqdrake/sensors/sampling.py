@@ -23,10 +23,20 @@ def sample_count(t: float, rate_hz: float) -> int:
     return math.floor(t * rate_hz + _EPS) + 1
 
 
+_WORD = 2**32
+
+
 def sample_noise(seed: int, stream: int, k: int, scale: np.ndarray) -> np.ndarray:
-    """Zero-mean Gaussian noise of standard deviation ``scale`` (per entry) for sample k."""
+    """Zero-mean Gaussian noise of standard deviation ``scale`` (per entry) for sample k, from
+    the generator seeded by the entropy (seed, stream, k)."""
     scale = np.asarray(scale, dtype=float)
-    return np.random.default_rng((seed, stream, k)).normal(size=scale.shape) * scale
+    if 0 <= seed < _WORD and 0 <= stream < _WORD and 0 <= k < _WORD:
+        # The same entropy as the tuple's, one 32-bit word per number, without the tuple's
+        # conversion (which enters np.errstate on every draw).
+        entropy = np.array((seed, stream, k), dtype=np.uint32)
+    else:
+        entropy = (seed, stream, k)
+    return np.random.default_rng(entropy).normal(size=scale.shape) * scale
 
 
 def check_rate(rate_hz: float) -> float:

@@ -57,6 +57,9 @@ class PwmSchmitt(LeafSystem):
         - duty_cycle
         - period_state
 
+    With ``step``, no witness functions (the simulator does not ask this system for any);
+    without, an instance of the witness-declaring subclass.
+
     ``thrust_command``: T_i [N] (12), read at the start of each carrier period;
     ``valve_command``: 1 (open) or 0 (closed) per thruster, or with ``step`` the open fraction
     of the coming step; ``duty_cycle``: this period's duty; ``period_state``: the trigger
@@ -64,6 +67,10 @@ class PwmSchmitt(LeafSystem):
     :func:`make_pwm_step_fractions`). Without ``step`` the simulator must have an accuracy set
     (``context.SetAccuracy``) to isolate the edges.
     """
+
+    def __new__(cls, *args, **kwargs):
+        step = kwargs.get("step", args[4] if len(args) > 4 else None)
+        return super().__new__(_PwmSchmittClosingWitnesses if step is None else cls)
 
     def __init__(
         self,
@@ -141,14 +148,6 @@ class PwmSchmitt(LeafSystem):
             prerequisites_of_calc=state,
         )
 
-    def DoGetWitnessFunctions(self, context: Context):
-        """The valves that close inside this period (0 < duty < 1). The set must not depend on
-        the time within the period: a step's start and end must see the same witnesses."""
-        if self._step is not None:
-            return []
-        duty = self._state(context)[N_THRUSTERS : 2 * N_THRUSTERS]
-        return [self._witnesses[i] for i in np.flatnonzero((duty > 0.0) & (duty < 1.0))]
-
     def _state(self, context: Context) -> np.ndarray:
         return context.get_discrete_state(self._x).get_value()
 
@@ -198,6 +197,16 @@ class PwmSchmitt(LeafSystem):
         # A full duty keeps the valve open up to and including the next period's start.
         open_ = ((elapsed < duty * self._P) | (duty >= 1.0)) & (closed < 0.5)
         output.SetFromVector(open_.astype(float))
+
+
+class _PwmSchmittClosingWitnesses(PwmSchmitt):
+    """PwmSchmitt without ``step``: the valves close at witness functions."""
+
+    def DoGetWitnessFunctions(self, context: Context):
+        """The valves that close inside this period (0 < duty < 1). The set must not depend on
+        the time within the period: a step's start and end must see the same witnesses."""
+        duty = self._state(context)[N_THRUSTERS : 2 * N_THRUSTERS]
+        return [self._witnesses[i] for i in np.flatnonzero((duty > 0.0) & (duty < 1.0))]
 
 
 def make_pwm_step_fractions(
