@@ -43,6 +43,9 @@ class ScenarioKind:
     - report(s, metrics) -> text printed after the metrics table (e.g. a table of the seed's
       shape), or None.
     - required_keys_of(raw) -> the required keys given the raw mapping (default: required_keys).
+    - definitions: a :class:`~dqdrake.analysis.definitions.Definitions` of every metric and
+      logged signal, shown beside the values in report.html and written to log_units.json
+      (None: neither is described).
     """
 
     name: str
@@ -54,6 +57,7 @@ class ScenarioKind:
     write_outputs: Callable[[Any, Any, Path, bool, bool], None]
     report: Callable[[Any, dict], str | None] | None = None
     required_keys_of: Callable[[dict], tuple[str, ...]] | None = None
+    definitions: Any = None
 
 
 def imported_when_called(module: str, name: str) -> Callable:

@@ -2,6 +2,7 @@
 its flight computer, against a reference."""
 
 from dqdrake.platform.scenario.build import build_platform_diagram
+from dqdrake.platform.scenario.definitions import DEFINITIONS
 from dqdrake.platform.scenario.metrics import platform_metrics
 from dqdrake.platform.scenario.schema import REQUIRED_KEYS, PlatformScenario, validate_platform
 from dqdrake.scenario.registry import ScenarioKind, imported_when_called
@@ -16,4 +17,5 @@ PLATFORM = ScenarioKind(
     write_outputs=imported_when_called(
         "dqdrake.platform.scenario.outputs", "write_platform_outputs"
     ),
+    definitions=DEFINITIONS,
 )

@@ -3,6 +3,7 @@ file), :mod:`.build` (station + flight computer per controller, reference, logge
 :mod:`.metrics`, :mod:`.outputs` (plots and replay)."""
 
 from dqdrake.quadrotor.scenario.build import build_diagram
+from dqdrake.quadrotor.scenario.definitions import DEFINITIONS
 from dqdrake.quadrotor.scenario.metrics import metrics
 from dqdrake.quadrotor.scenario.schema import REQUIRED_KEYS, QuadrotorScenario, validate
 from dqdrake.scenario.registry import ScenarioKind, imported_when_called
@@ -15,4 +16,5 @@ QUADROTOR = ScenarioKind(
     build_diagram=build_diagram,
     metrics=metrics,
     write_outputs=imported_when_called("dqdrake.quadrotor.scenario.outputs", "write_outputs"),
+    definitions=DEFINITIONS,
 )

@@ -2,6 +2,7 @@
 balance slides driven by the on-board balancing procedure."""
 
 from dqdrake.platform.balancing.scenario.build import build_balancing_diagram
+from dqdrake.platform.balancing.scenario.definitions import DEFINITIONS
 from dqdrake.platform.balancing.scenario.metrics import balancing_metrics
 from dqdrake.platform.balancing.scenario.schema import (
     REQUIRED_KEYS,
@@ -30,6 +31,7 @@ BALANCING = ScenarioKind(
         "dqdrake.platform.balancing.scenario.outputs", "write_balancing_outputs"
     ),
     report=balancing_report,
+    definitions=DEFINITIONS,
 )
 
 __all__ = ["BALANCING", "BalancingScenario", "build_balancing_diagram", "validate_balancing"]
