@@ -136,3 +136,33 @@ def test_stopped_run_still_writes_its_summary(tmp_path):
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["status"] == "stopped" and "t=" in summary["reason"]
     assert summary["sim_time_s"] < 20.0 and summary["metrics"]
+
+
+# One shipped scenario of each kind (a platform scenario with thrusters and a filter, one with
+# branches, two controllers, an IMU filter).
+ONE_PER_KIND = [
+    "platform_5dof_thrusters_pose_tracking",
+    "platform_3dof_balancing",
+    "orbit_velocity_free_vs_dq_mekf",
+    "quadrotor_large_reorientation",
+    "filter_bench_case2_imu",
+]
+
+
+@pytest.mark.parametrize("name", ONE_PER_KIND)
+def test_run_writes_the_unit_and_frame_of_every_logged_array(name, tmp_path):
+    path = ROOT / "scenarios" / f"{name}.yaml"
+    args = ["run", str(path), "--out", str(tmp_path), "--duration", "1"]
+    assert main([*args, "--quiet", "--no-plots", "--no-replay"]) == 0
+    units = json.loads((tmp_path / "log_units.json").read_text())
+    with np.load(tmp_path / "log.npz") as log:
+        assert set(units) == set(log.files)
+    assert units["t"] == {"quantity": "the sample times of every log", "unit": "s",
+                          "frame": "the scenario's clock"}  # fmt: skip
+    for entry in units.values():
+        assert entry is not None and set(entry) == {"quantity", "unit", "frame"}
+        assert all(entry.values())
+    report = (tmp_path / "report.html").read_text()
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["metrics"] and "no definition" not in report
+    assert report.count('<td class="definition">') == len(summary["metrics"])

@@ -149,17 +149,23 @@ def _with_overrides(scenario, args: argparse.Namespace):
 
 def write_run_outputs(result, scenario, out: Path, plots: bool = True, replay: bool = True) -> dict:
     """Every output of a run into the folder ``out``: the diagram graph, summary.json,
-    log.npz, the kind's plots and replay, and report.html; returns the summary."""
+    log.npz, log_units.json (each logged array's quantity, unit and frame, for a kind that
+    defines them), the kind's plots and replay, and report.html; returns the summary."""
     from dqdrake.analysis.diagram_graph import write_graphs
     from dqdrake.analysis.report import write_report
     from dqdrake.scenario.registry import kind_of
 
+    kind = kind_of(scenario)
+    definitions = None if kind.definitions is None else kind.definitions.for_scenario(scenario)
     write_graphs(result.diagram, out, "diagram")
     summary = result.summary()
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     np.savez_compressed(out / "log.npz", t=result.times, **result.logs)
-    kind_of(scenario).write_outputs(result, scenario, out, plots, replay)
-    write_report(out, summary)
+    if definitions is not None:
+        units = definitions.log_units(["t", *result.logs])
+        (out / "log_units.json").write_text(json.dumps(units, indent=2) + "\n")
+    kind.write_outputs(result, scenario, out, plots, replay)
+    write_report(out, summary, definitions)
     return summary
 
 

@@ -11,6 +11,7 @@ from matplotlib.figure import Figure
 
 from dqdrake.analysis.plots import save_figure
 from dqdrake.analysis.report import write_report
+from dqdrake.platform.scenario.definitions import DEFINITIONS
 
 SUMMARY = {
     "scenario": "platform_5dof_thrusters_pose_tracking",
@@ -49,8 +50,19 @@ def outputs(tmp_path):
 
 
 def table(page: str) -> dict[str, str]:
-    rows = re.findall(r"<tr><th>(.*?)</th><td[^>]*>(.*?)</td></tr>", page)
+    """{name: value} of the summary's and the metrics' rows."""
+    rows = re.findall(r"<tr><th>(.*?)</th><td[^>]*>(.*?)</td>", page)
     return {html.unescape(k): html.unescape(v) for k, v in rows}
+
+
+def metric_rows(page: str) -> dict[str, tuple[str, str, str]]:
+    """{metric: (tooltip of its value, unit, definition)} of the metrics table."""
+    rows = re.findall(
+        r'<tr><th>([^<]*)</th><td[^>]*title="([^"]*)">[^<]*</td><td>([^<]*)</td>'
+        r'<td class="definition">([^<]*)</td></tr>',
+        page,
+    )
+    return {html.unescape(k): tuple(html.unescape(x) for x in rest) for k, *rest in rows}
 
 
 def test_report_holds_the_summary_every_plot_the_diagram_and_the_replay(outputs):
@@ -77,6 +89,29 @@ def test_report_holds_the_summary_every_plot_the_diagram_and_the_replay(outputs)
         "diagram.svg": 'The Drake diagram (<a href="diagram.dot">Graphviz source</a>)',
     }
     assert '<a href="replay.html">' in page
+
+
+def test_report_shows_each_metric_with_its_unit_formula_frame_and_window(outputs):
+    metrics = {**SUMMARY["metrics"], "max_abs_yaw_error_deg_after_transient": 0.5, "other": 1.0}
+    page = write_report(outputs, {**SUMMARY, "metrics": metrics}, DEFINITIONS).read_text()
+    rows = metric_rows(page)
+    assert set(rows) == set(metrics)
+    tooltip, unit, text = rows["rms_attitude_estimation_error_deg"]
+    assert unit == "deg"
+    assert text.startswith("sqrt(mean alpha^2), alpha the rotation angle of q_hat_SI* q_SI.")
+    assert "Window: the samples at t >= estimation_settle." in text
+    assert tooltip == f"{text} Unit: deg."
+    tooltip, unit, text = rows["max_abs_yaw_error_deg_after_transient"]
+    assert unit == "deg" and "Frame: S relative to D." in text
+    assert "t >= controller_on_after" in text and "transients" in text
+    assert rows["final_position_error_cm"][1] == "cm"
+    assert "Only with configuration 5dof or 2+1dof" in rows["final_position_error_cm"][2]
+    assert rows["other"] == ("no definition", "", "no definition")
+
+
+def test_report_without_definitions_says_so_for_every_metric(outputs):
+    rows = metric_rows(write_report(outputs, SUMMARY).read_text())
+    assert rows == {k: ("no definition", "", "no definition") for k in SUMMARY["metrics"]}
 
 
 def test_report_without_svg_links_the_dot_graph_and_without_replay_has_no_link(outputs):
