@@ -27,6 +27,7 @@ extensions = [
     "sphinx.ext.graphviz",
     "sphinx.ext.mathjax",
     "pydrake_system",
+    "definition_tables",
 ]
 
 templates_path = ["_templates"]
