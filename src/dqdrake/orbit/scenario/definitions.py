@@ -66,7 +66,7 @@ METRICS = (
     ),
     MetricDefinition(
         "{loop}delta_v_m_s", "the integral of |f| / m over the run (the delta_v log, §3.3.2)",
-        "B", FINAL, "m/s",
+        "-", FINAL, "m/s",
     ),
     MetricDefinition(
         "{loop}steady_state_rms_position_error_m", "sqrt(mean |r^B_B/D|^2) (§4.7)", "B",

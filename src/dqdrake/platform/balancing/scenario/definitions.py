@@ -29,8 +29,8 @@ PLACEHOLDERS = (
 
 METRICS = (
     MetricDefinition(
-        "initial_offset_um", "|r_s_CR_S|, the scenario's initial offset", "S", "the scenario",
-        "um",
+        "initial_offset_um", "|r_s_CR_S|, the offset the scenario's platform starts with",
+        "S", "none: read from the scenario, not the logs", "um",
     ),
     MetricDefinition(
         "iteration_{k}_estimated_offset_{axis}_um", "that component of r_hat^S_s/CR", "S",
