@@ -23,7 +23,9 @@ WHOLE_RUN = "every logged sample of the run"
 FINAL = "the last logged sample"
 SETTLED = "the samples at t >= estimation_settle"
 NOT_3DOF = "configuration 5dof or 2+1dof (the planar position is controlled)"
-WITH_FILTER = "an estimator with a filter (DQ-MEKF with the IMU, Q-MEKF); not ImuDirect"
+WITH_FILTER = (
+    "an estimator with a filter (the DQ-MEKF or the DQ-UKF with the IMU, the Q-MEKF); not ImuDirect"
+)
 THRUSTERS = "thruster actuation (the thruster LP and the PWM)"
 KEEP_OUT = "thruster actuation with a plume keep_out"
 VSCMG = "VSCMG actuation"
