@@ -27,20 +27,12 @@ from pathlib import Path
 import numpy as np
 from lp_sequence import sequence  # the sibling script's recorder
 from pydrake.solvers import ClpSolver
+from timing import median_us  # the sibling script
 
 from dqdrake.algebra import quat_exp
 from dqdrake.platform.allocation.thruster_lp import ThrusterLp, allocation_matrix
 from dqdrake.platform.allocation.vscmg import Cluster, VscmgAllocation, allocate
 from dqdrake.platform.parameters import PlatformParameters
-
-
-def median_us(step, repeat: int, *args) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        step(*args)
-        times.append(time.perf_counter() - start)
-    return 1e6 * statistics.median(times)
 
 
 def clp_from_scratch(lp: ThrusterLp):

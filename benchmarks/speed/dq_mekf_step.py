@@ -10,10 +10,9 @@ Run: python benchmarks/speed/dq_mekf_step.py [--repeat N]
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
 import numpy as np
+from timing import median_us  # the sibling script
 
 from dqdrake.algebra import dq_from_pose
 from dqdrake.estimation import (
@@ -26,15 +25,6 @@ from dqdrake.estimation import (
     propagate,
     update_pose,
 )
-
-
-def median_us(step, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        step()
-        times.append(time.perf_counter() - start)
-    return 1e6 * statistics.median(times)
 
 
 def main() -> None:

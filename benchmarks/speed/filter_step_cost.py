@@ -11,10 +11,9 @@ Run: python benchmarks/speed/filter_step_cost.py [--repeat N]
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
 import numpy as np
+from timing import interleaved_medians_us  # the sibling script
 
 import dqdrake.estimation.dq_mekf as dq_mekf
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
@@ -22,17 +21,6 @@ import dqdrake.estimation.dq_ukf as dq_ukf
 import dqdrake.estimation.dq_ukf_imu as dq_ukf_imu
 from dqdrake.algebra import dq_from_pose, dq_translation_in_parent
 from dqdrake.estimation import DqMekf, DqMekfEstimate, DqMekfImuEstimate, DqUkf, ImuModel
-
-
-def interleaved_medians_us(steps: dict, repeat: int) -> dict[str, float]:
-    """The median time of each step, the steps timed one call each in turn."""
-    times = {name: [] for name in steps}
-    for _ in range(repeat):
-        for name, step in steps.items():
-            start = time.perf_counter()
-            step()
-            times[name].append(time.perf_counter() - start)
-    return {name: 1e6 * statistics.median(t) for name, t in times.items()}
 
 
 def main() -> None:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import argparse
 import inspect
-import time
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -25,24 +25,42 @@ from dqdrake.platform import PlatformStation, make_platform_plant
 from dqdrake.platform.initial_state import initial_plant_state
 from dqdrake.platform.scenario.build import make_flight_computer
 from dqdrake.scenario import load_scenario
+from dqdrake.scenario.registry import kind_of
 from dqdrake.scenario.simulation_config import simulator_config
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import advance_cpu_s
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
-def _rtf(system, context, scenario, duration: float) -> float:
+def _simulator(system, context, scenario) -> Simulator:
     simulator = Simulator(system, context)
     ApplySimulatorConfig(simulator_config(scenario), simulator)
     simulator.Initialize()
-    t0 = simulator.get_context().get_time()
-    start = time.process_time()
-    simulator.AdvanceTo(t0 + duration)
-    return duration / (time.process_time() - start)
+    return simulator
+
+
+def loop_simulator(scenario) -> Simulator:
+    """The scenario's closed loop from its diagram's default context, as ``simulate`` runs it,
+    initialized."""
+    diagram = kind_of(scenario).build_diagram(scenario)
+    return _simulator(diagram, diagram.CreateDefaultContext(), scenario)
+
+
+def loop_rtf(scenario, duration: float = 10.0) -> float:
+    """The closed loop's real-time factor (the build, the start and the metrics not timed)."""
+    return duration / advance_cpu_s(loop_simulator(scenario), duration)
 
 
 def bare_plant_rtf(scenario, duration: float = 10.0) -> float:
+    """The bare plant's real-time factor (:func:`bare_plant_simulator`)."""
+    return duration / advance_cpu_s(bare_plant_simulator(scenario), duration)
+
+
+def bare_plant_simulator(scenario) -> Simulator:
     """The scenario's MultibodyPlant alone at its initial state, integrated as the scenario
-    integrates it, motor torques and forces zero."""
+    integrates it, motor torques and forces zero, initialized."""
     builder = DiagramBuilder()
     integration = getattr(scenario, "plant_integration", "discrete")
     h = scenario.plant_time_step if integration == "discrete" else 0.0
@@ -57,11 +75,17 @@ def bare_plant_rtf(scenario, duration: float = 10.0) -> float:
     )
     plant.get_actuation_input_port().FixValue(plant_context, np.zeros(plant.num_actuators()))
     context.SetTime(scenario.start_time)
-    return _rtf(diagram, context, scenario, duration)
+    return _simulator(diagram, context, scenario)
 
 
 def station_rtf(scenario, duration: float = 10.0) -> float:
-    """The scenario's station fed fixed commands as the on-board computer sends them."""
+    """The station's real-time factor (:func:`station_simulator`)."""
+    return duration / advance_cpu_s(station_simulator(scenario), duration)
+
+
+def station_simulator(scenario) -> Simulator:
+    """The scenario's station fed fixed commands as the on-board computer sends them,
+    initialized."""
     s = scenario
     # (An older checkout, timed for comparison, has no plant_integration: its plant is discrete.)
     integration = {"integration": s.plant_integration} if hasattr(s, "plant_integration") else {}
@@ -77,8 +101,12 @@ def station_rtf(scenario, duration: float = 10.0) -> float:
     station.GetInputPort("valve_command").FixValue(context, valves)
     station.GetInputPort("gimbal_rate_command").FixValue(context, np.radians([10, -10, 10, 0]))
     station.GetInputPort("wheel_acceleration_command").FixValue(context, np.zeros(4))
+    if station.HasInputPort("balance_mass_command"):  # the slides held where they start
+        station.GetInputPort("balance_mass_command").FixValue(
+            context, station.balance_mass_position_0
+        )
     context.SetTime(s.start_time)
-    return _rtf(station, context, scenario, duration)
+    return _simulator(station, context, scenario)
 
 
 def main() -> None:

@@ -1,18 +1,22 @@
 """Speed of every shipped scenario against the limit of its plant, and the per-step cost of
 the platform's on-board components.
 
-For each scenario: simulated time, CPU time, real-time factor, and the share of the time
-spent in Python (profiled with cProfile: everything outside the C++ of
-``Simulator.AdvanceTo`` itself); for platform scenarios, measured in the same process, the
-real-time factors of the bare plant (the MultibodyPlant alone, integrated as the scenario
-integrates it) and of the station (plant, actuators, sensors) fed fixed commands, and the
-ratios of the loop's and the station's to the bare plant's. Then the median cost of one
-call of each on-board component's core (the warm thruster LP on the §6.7.4 sequence, recorded
-at the start from a run of the closed loop, see lp_sequence.py, or read with ``--lp-sequence
-FILE``: give one saved with the current checkout to time an older one).
+For each scenario: simulated time, the CPU time of ``simulate`` (build, run, metrics), the
+loop's real-time factor (``Simulator.AdvanceTo`` alone, median of the rounds) and the share of
+the time spent in Python (profiled with cProfile: everything outside the C++ of
+``Simulator.AdvanceTo`` itself). For platform scenarios, advanced in turn with the loop, a
+chunk of simulated time each, round after round in this process: the bare plant (the
+MultibodyPlant alone, integrated as the scenario integrates it) and the station (plant,
+actuators, sensors) fed fixed commands; their real-time factors and the loop / bare plant and
+station / bare plant ratios are medians over the rounds, each ratio taken within its round
+(this machine's speed drifts by tens of percent within minutes: a ratio is only taken between
+runs a fraction of a second apart). Then the median cost of one call of each on-board
+component's core (the warm thruster LP on the §6.7.4 sequence, recorded at the start from a
+run of the closed loop, see lp_sequence.py, or read with ``--lp-sequence FILE``: give one
+saved with the current checkout to time an older one). The machine's load is printed first.
 
-Run: python benchmarks/speed/speed_table.py [--duration S] [--only SUBSTRING] [--repeat N]
-[--scenarios DIR] [--lp-sequence FILE]
+Run: python benchmarks/speed/speed_table.py [--duration S] [--rounds N] [--only SUBSTRING]
+[--repeat N] [--scenarios DIR] [--lp-sequence FILE]
 """
 
 from __future__ import annotations
@@ -29,9 +33,13 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from allocation_step import median_us  # noqa: E402
 from lp_sequence import sequence  # noqa: E402
-from platform_real_time_factor import bare_plant_rtf, station_rtf  # noqa: E402
+from platform_real_time_factor import (  # noqa: E402
+    bare_plant_simulator,
+    loop_simulator,
+    station_simulator,
+)
+from timing import machine_load, median_us, paired_advance  # noqa: E402
 
 from dqdrake.scenario import load_scenario, simulate  # noqa: E402
 
@@ -47,21 +55,32 @@ def python_share(stats: pstats.Stats) -> float:
     return 1.0 - native / total if total > 0 else float("nan")
 
 
-def scenario_row(path: Path, duration: float | None) -> tuple:
+def scenario_row(path: Path, duration: float | None, rounds: int) -> tuple:
+    """(name, simulated [s], CPU of simulate [s], loop RTF, Python share, bare RTF, loop /
+    bare, station RTF, station / bare); the platform columns None for other kinds."""
     scenario = load_scenario(path)
     start = time.process_time()
     result = simulate(scenario, duration=duration)
-    wall = time.process_time() - start
+    cpu = time.process_time() - start
     simulated = result.sim_time_s - getattr(scenario, "start_time", 0.0)
     profiler = cProfile.Profile()
     profiler.enable()
     simulate(load_scenario(path), duration=duration)
     profiler.disable()
     share = python_share(pstats.Stats(profiler))
-    plant = station = None
-    if getattr(scenario, "kind", None) == "platform":
-        plant, station = bare_plant_rtf(scenario), station_rtf(scenario)
-    return scenario.name, simulated, wall, simulated / wall, share, plant, station
+    simulators = {"bare": bare_plant_simulator(scenario)} if is_platform(scenario) else {}
+    simulators["loop"] = loop_simulator(load_scenario(path))
+    if is_platform(scenario):
+        simulators["station"] = station_simulator(scenario)
+    timed = paired_advance(simulators, simulated / rounds, rounds)
+    row = [scenario.name, simulated, cpu, timed["loop"][0], share]
+    if not is_platform(scenario):
+        return (*row, None, None, None, None)
+    return (*row, timed["bare"][0], timed["loop"][1], *timed["station"])
+
+
+def is_platform(scenario) -> bool:
+    return getattr(scenario, "kind", None) == "platform"
 
 
 def component_medians(repeat: int, lp_sequence: Path | None = None) -> dict[str, float]:
@@ -165,6 +184,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0,
                         help="simulated seconds per scenario (0: the full runs)")  # fmt: skip
+    parser.add_argument("--rounds", type=int, default=20,
+                        help="chunks of the timed run, the systems taking turns")  # fmt: skip
     parser.add_argument("--only", default="", help="only scenarios whose name contains this")
     parser.add_argument("--repeat", type=int, default=2000, help="calls per component median")
     parser.add_argument("--scenarios", type=Path, default=SCENARIOS,
@@ -172,14 +193,17 @@ def main() -> None:
     parser.add_argument("--lp-sequence", type=Path, help="the §6.7.4 LP sequence from a file")
     args = parser.parse_args()
     duration = args.duration or None
+    print(machine_load())
     columns = (("sim [s]", 8), ("CPU [s]", 8), ("RTF", 6), ("Python", 7), ("bare RTF", 9),
                ("ratio", 6), ("station", 8), ("ratio", 6))  # fmt: skip
     print(f"{'scenario':<52}" + "".join(f" {name:>{width}}" for name, width in columns))
     for path in sorted(args.scenarios.glob(f"*{args.only}*.yaml" if args.only else "*.yaml")):
-        name, simulated, cpu, rtf, share, plant, station = scenario_row(path, duration)
+        name, simulated, cpu, rtf, share, plant, ratio, station, station_ratio = scenario_row(
+            path, duration, args.rounds
+        )
         row = f"{name:<52} {simulated:8.1f} {cpu:8.2f} {rtf:6.1f} {100 * share:6.0f}%"
         if plant is not None:
-            row += f" {plant:9.1f} {rtf / plant:6.2f} {station:8.1f} {station / plant:6.2f}"
+            row += f" {plant:9.1f} {ratio:6.3f} {station:8.1f} {station_ratio:6.3f}"
         print(row, flush=True)
     print("\nmedian cost of one call [us]")
     for name, us in component_medians(args.repeat, args.lp_sequence).items():
