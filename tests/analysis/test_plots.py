@@ -19,7 +19,7 @@ from dqdrake.algebra import dq_from_pose, euler321_to_quat
 from dqdrake.analysis.plots import figure_title, finite_prefix, save_figure
 from dqdrake.scenario import load_scenario, parse_scenario, simulate
 from dqdrake.scenario.registry import kind_of
-from dqdrake.systems.logs import LOG_PREFIX
+from dqdrake.systems.logs import logged_names
 
 ROOT = Path(__file__).parents[2]
 N = 21
@@ -285,8 +285,7 @@ def test_outputs_cope_with_one_sample_none_and_a_failed_start(tmp_path, figures,
 
     # The logs a failed start leaves: the loggers' first sample, not finite, and none of the
     # logs the metrics derive (they are not computed); logs without rows; no logs at all.
-    loggers = [s.get_name() for s in one.diagram.GetSystems()]
-    logged = {n[len(LOG_PREFIX) :] for n in loggers if n.startswith(LOG_PREFIX)}
+    logged = set(logged_names(one.diagram))
     nan = {k: np.full_like(v, np.nan) for k, v in one.logs.items() if k in logged}
     variants = {
         "failed_start": {"logs": nan},

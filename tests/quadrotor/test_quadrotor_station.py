@@ -122,5 +122,4 @@ def test_the_run_monitor_reads_every_logged_signal():
     diagram = build_diagram(load_scenario(REORIENTATION))
     monitor = diagram.GetSubsystemByName("run_monitor")
     _, logs = collect_logs(diagram, diagram.CreateDefaultContext())
-    names = {monitor.get_input_port(i).get_name() for i in range(monitor.num_input_ports())}
-    assert names == set(logs)
+    assert monitor.monitored() == list(logs)

@@ -35,8 +35,9 @@ class ScenarioKind:
     - required_keys: the top-level keys a file must give.
     - validate(s) -> s: checks every field (raising ConfigError), converting arrays; the
       registry adds :func:`~dqdrake.scenario.limits.check_run_length` to it.
-    - build_diagram(s) -> Diagram with ``log_<name>`` VectorLogSinks for what is reported, its
-      initial conditions in its default context, and a RunMonitor for its stop conditions.
+    - build_diagram(s) -> Diagram with its logs (:func:`~dqdrake.systems.add_logs`, or
+      VectorLogSinks named ``log_<name>``, one per signal), its initial conditions in its
+      default context, and a RunMonitor for its stop conditions.
     - metrics(s, logs, times) -> {name: float | None}; may add derived entries to ``logs``.
     - write_outputs(result, s, out_dir, plots, replay): plots and replay (summary.json, log.npz
       and the diagram graph are written by the CLI for every kind).

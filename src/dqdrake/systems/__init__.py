@@ -4,15 +4,18 @@ a run from inside the diagram, and loggers."""
 
 from dqdrake.systems.constant_source import ConstantSource
 from dqdrake.systems.initial_conditions import hold_first_sample, set_initial_plant_state
-from dqdrake.systems.logs import add_logs, collect_logs
-from dqdrake.systems.run_monitor import RunMonitor, add_run_monitor
+from dqdrake.systems.logs import LoggedSignals, add_logs, collect_logs, logged_names
+from dqdrake.systems.run_monitor import RunMonitor, add_log_monitor, add_run_monitor
 
 __all__ = [
     "ConstantSource",
+    "LoggedSignals",
     "RunMonitor",
+    "add_log_monitor",
     "add_logs",
     "add_run_monitor",
     "collect_logs",
     "hold_first_sample",
+    "logged_names",
     "set_initial_plant_state",
 ]

@@ -17,7 +17,7 @@ from dqdrake.estimation import DqMekf, DqMekfImu, DqUkf, QvAekf, SqvAekf, initia
 from dqdrake.filter_bench.scenario.schema import FilterBench, FilterConfig
 from dqdrake.sensors import RigidBodyImu
 from dqdrake.sensors.pose_sensor import PoseSensor
-from dqdrake.systems import add_logs, add_run_monitor
+from dqdrake.systems import add_log_monitor, add_logs
 
 FILTER_LOGS = (
     "pose_estimate",
@@ -103,8 +103,8 @@ def build_bench_diagram(bench: FilterBench) -> Diagram:
         signals |= {f"{f.name}_{port}": system.GetOutputPort(port) for port in FILTER_LOGS}
         if f.kind == "dq_ukf":  # its full pose covariance, for the NEES
             signals[f"{f.name}_pose_covariance"] = system.GetOutputPort("pose_covariance")
-    add_logs(builder, signals, bench.simulation.log_period)
-    add_run_monitor(builder, signals, bench.simulation.log_period)
+    logged = add_logs(builder, signals, bench.simulation.log_period)
+    add_log_monitor(builder, logged, bench.simulation.log_period)
     diagram = builder.Build()
     diagram.set_name(bench.name)
     return diagram

@@ -30,7 +30,7 @@ from dqdrake.orbit.flight_computer import (
 from dqdrake.orbit.scenario.schema import Branch, OrbitScenario
 from dqdrake.orbit.station import ChaserStation
 from dqdrake.orbit.target_reference import OrbitalReference, TargetReference
-from dqdrake.systems import add_logs, add_run_monitor
+from dqdrake.systems import add_log_monitor, add_logs
 
 COMPUTER_LOGS = (
     "measured_relative_pose",
@@ -113,8 +113,8 @@ def build_loop_diagram(s: OrbitScenario) -> Diagram:
     signals = reference_signals(reference)
     for loop in s.loops():
         signals |= add_loop(builder, s, loop, reference)
-    add_logs(builder, signals, s.simulation.log_period)
-    add_run_monitor(builder, signals, s.simulation.log_period)
+    logged = add_logs(builder, signals, s.simulation.log_period)
+    add_log_monitor(builder, logged, s.simulation.log_period)
     diagram = builder.Build()
     diagram.set_name(s.name)
     return diagram

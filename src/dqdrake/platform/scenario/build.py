@@ -24,7 +24,7 @@ from dqdrake.platform.plant import wheel_over_speed
 from dqdrake.platform.reference import PlatformReference
 from dqdrake.platform.scenario.schema import PlatformScenario
 from dqdrake.platform.station import PlatformStation
-from dqdrake.systems import add_logs, add_run_monitor
+from dqdrake.systems import add_log_monitor, add_logs, add_run_monitor
 
 TRUTH_LOGS = ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "gamma", "gamma_dot", "Omega",
               "state")  # fmt: skip
@@ -110,7 +110,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
                  if flight.HasOutputPort(name)})  # fmt: skip
     if "valve_command" in flight.commands:
         logs["thrust"] = station.GetOutputPort("thrust")
-    add_logs(builder, logs, s.simulation.log_period)
+    logged = add_logs(builder, logs, s.simulation.log_period)
     # The stop conditions every on-board cycle; the logged signals checked for non-finite
     # values where the loggers read them (at the log period, a multiple of the cycle).
     limits = {"Omega": station.GetOutputPort("Omega")}
@@ -118,7 +118,7 @@ def build_platform_diagram(s: PlatformScenario) -> Diagram:
         if flight.HasOutputPort(name):
             limits[name] = flight.GetOutputPort(name)
     add_run_monitor(builder, limits, CONTROL_PERIOD, stop_condition(s))
-    add_run_monitor(builder, logs, s.simulation.log_period, name="run_monitor_logs")
+    add_log_monitor(builder, logged, s.simulation.log_period, name="run_monitor_logs")
     diagram = builder.Build()
     diagram.set_name(s.name)
     return diagram

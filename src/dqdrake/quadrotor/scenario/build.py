@@ -24,7 +24,7 @@ from dqdrake.quadrotor.scenario.schema import (
     prefix,
 )
 from dqdrake.quadrotor.station import QuadrotorStation
-from dqdrake.systems import add_logs, add_run_monitor
+from dqdrake.systems import add_log_monitor, add_logs
 from dqdrake.units import DEG
 
 # The logged output ports of each flight computer and each station (log names: <prefix><port>).
@@ -80,6 +80,6 @@ def build_diagram(s: QuadrotorScenario) -> Diagram:
             builder.Connect(station.GetOutputPort(name), flight_computer.GetInputPort(name))
         logged |= {p + name: flight_computer.GetOutputPort(name) for name in FLIGHT_COMPUTER_LOGS}
         logged |= {p + name: station.GetOutputPort(name) for name in STATION_LOGS}
-    add_logs(builder, logged, s.simulation.log_period)
-    add_run_monitor(builder, logged, s.simulation.log_period)
+    add_log_monitor(builder, add_logs(builder, logged, s.simulation.log_period),
+                    s.simulation.log_period)  # fmt: skip
     return builder.Build()

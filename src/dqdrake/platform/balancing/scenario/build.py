@@ -16,7 +16,7 @@ from dqdrake.platform.balancing.procedure import PERIOD, MassBalancer
 from dqdrake.platform.balancing.scenario.schema import BalancingScenario
 from dqdrake.platform.plant import wheel_over_speed
 from dqdrake.platform.station import PlatformStation, connect_unused_commands
-from dqdrake.systems import add_logs, add_run_monitor
+from dqdrake.systems import add_log_monitor, add_logs, add_run_monitor
 
 MEASUREMENTS = ("imu_attitude_measurement", "imu_angular_velocity_measurement",
                 "gyro_measurement", "gamma_measurement", "Omega_measurement")  # fmt: skip
@@ -46,14 +46,14 @@ def build_balancing_diagram(s: BalancingScenario) -> Diagram:
     connect_unused_commands(builder, station, COMMANDS)
     logs = {name: station.GetOutputPort(name) for name in TRUTH_LOGS}
     logs.update({name: balancer.GetOutputPort(name) for name in BALANCER_LOGS})
-    add_logs(builder, logs, s.simulation.log_period)
+    logged = add_logs(builder, logs, s.simulation.log_period)
     limit = s.platform.wheel_speed_limit
 
     def stop(values, t: float) -> str | None:
         return wheel_over_speed(values["Omega"], limit, t)
 
     add_run_monitor(builder, {"Omega": station.GetOutputPort("Omega")}, PERIOD, stop)
-    add_run_monitor(builder, logs, s.simulation.log_period, name="run_monitor_logs")
+    add_log_monitor(builder, logged, s.simulation.log_period, name="run_monitor_logs")
     diagram = builder.Build()
     diagram.set_name(s.name)
     return diagram
