@@ -180,10 +180,12 @@ class ThrusterAllocator(LeafSystem):
         )
         self._u = self.DeclareVectorInputPort("force_torque_command", 5)
         self._q = self.DeclareVectorInputPort("q_SI", 4)
-        # [T (12), feasible, violation, infeasible count, time of the first infeasible update]
-        x0 = np.concatenate((np.zeros(12), [1.0, 0.0, 0.0, -1.0]))
-        self._x = self.DeclareDiscreteState(BasicVector(x0))
+        # The thrusts, the LP's warm-start basis, [feasible, violation, infeasible count] and
+        # the time of the first infeasible update (-1: none yet); the outputs are state ports.
+        self._T = self.DeclareDiscreteState(12)
         self._basis = self.DeclareDiscreteState(BasicVector(lp.default_basis))
+        self._status = self.DeclareDiscreteState(BasicVector([1.0, 0.0, 0.0]))
+        self._first = self.DeclareDiscreteState(BasicVector([-1.0]))
         self._keep_out = keep_out
         self._geometry, self._T_max_lp = lp.geometry, lp.T_max_lp
         if keep_out is not None:
@@ -192,32 +194,13 @@ class ThrusterAllocator(LeafSystem):
             self.DeclareStateOutputPort("plume_hits", self._hits)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareForcedDiscreteUpdateEvent(self._update)  # a test steps it alone
-        state = {self.discrete_state_ticket(self._x)}
-        self.DeclareVectorOutputPort(
-            "thrust_command",
-            12,
-            lambda context, out: out.SetFromVector(self._state(context)[:12]),
-            prerequisites_of_calc=state,
-        )
-        self.DeclareVectorOutputPort(
-            "lp_status",
-            3,
-            lambda context, out: out.SetFromVector(self._state(context)[12:15]),
-            prerequisites_of_calc=state,
-        )
-        self.DeclareVectorOutputPort(
-            "first_infeasible_time",
-            1,
-            lambda context, out: out.SetFromVector(self._state(context)[15:]),
-            prerequisites_of_calc=state,
-        )
+        self.DeclareStateOutputPort("thrust_command", self._T)
+        self.DeclareStateOutputPort("lp_status", self._status)
+        self.DeclareStateOutputPort("first_infeasible_time", self._first)
 
     @property
     def policy(self) -> str:
         return self._lp.policy
-
-    def _state(self, context: Context) -> np.ndarray:
-        return context.get_discrete_state(self._x).get_value()
 
     def _update(self, context: Context, state) -> None:
         u = self._u.Eval(context).copy()
@@ -235,19 +218,23 @@ class ThrusterAllocator(LeafSystem):
             T_upper = np.where(hits, 0.0, self._T_max_lp)
             state.get_mutable_vector(self._hits).SetFromVector(hits.astype(float))
         result = self._lp.solve(u, q, self._programs.Eval(context), basis, T_upper)
-        x = self._state(context).copy()
-        x[:12], x[12], x[13] = result.T, float(result.feasible), result.violation
+        status = context.get_discrete_state(self._status).get_value().copy()
+        first = context.get_discrete_state(self._first).get_value().copy()
+        status[0], status[1] = float(result.feasible), result.violation
         if not result.feasible:
-            x[14] += 1.0
-            if x[15] < 0.0:
-                x[15] = context.get_time()
-        state.get_mutable_vector(self._x).SetFromVector(x)
+            status[2] += 1.0
+            if first[0] < 0.0:
+                first[0] = context.get_time()
+        state.get_mutable_vector(self._T).SetFromVector(result.T)
+        state.get_mutable_vector(self._status).SetFromVector(status)
+        state.get_mutable_vector(self._first).SetFromVector(first)
         state.get_mutable_vector(self._basis).SetFromVector(result.basis)
 
     def stop_reason(self, context: Context) -> str | None:
         """Why the run must end (an infeasible LP under the ``stop`` policy), or None."""
-        x = self._state(context)
-        return lp_stop_reason(self._lp.policy, x[12:15], x[15])
+        status = context.get_discrete_state(self._status).get_value()
+        first = context.get_discrete_state(self._first).get_value()[0]
+        return lp_stop_reason(self._lp.policy, status, first)
 
 
 def lp_stop_reason(policy: str, lp_status: np.ndarray, first_infeasible_time: float) -> str | None:
