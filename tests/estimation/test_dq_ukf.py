@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from consistency_bar import consistency, integrated_autocorrelation_time
 from scipy.stats import chi2
+from unscented_weight_mutants import wrong_centre_weight, wrong_pair_weights
 
 import dqdrake.estimation.dq_mekf as dq_mekf
 import dqdrake.estimation.dq_ukf as dq_ukf
@@ -39,24 +40,6 @@ def correlated_covariance(sigma: np.ndarray, rng) -> np.ndarray:
     C = X @ X.T
     d = np.sqrt(np.diag(C))
     return np.outer(sigma, sigma) * (0.5 * C / np.outer(d, d) + 0.5 * np.eye(len(sigma)))
-
-
-TRUE_WEIGHTS = UnscentedTransform.weights
-
-
-def wrong_pair_weights(self, n=dq_ukf.N_ERROR):
-    """Mutant: W_i = 1 / (n + lambda) instead of 1 / (2 (n + lambda))."""
-    W_m, W_c, gamma = TRUE_WEIGHTS(self, n)
-    W_m[1:] *= 2.0
-    W_c[1:] *= 2.0
-    return W_m, W_c, gamma
-
-
-def wrong_centre_weight(self, n=dq_ukf.N_ERROR):
-    """Mutant: W_m0 = W_c0 (the beta term in the mean weight too)."""
-    W_m, W_c, gamma = TRUE_WEIGHTS(self, n)
-    W_m[0] = W_c[0]
-    return W_m, W_c, gamma
 
 
 def no_reaveraging(q, W_m, q_0, ut):

@@ -7,6 +7,7 @@ weights fail these checks; the platform system steps as the core functions do.""
 
 import numpy as np
 import pytest
+from unscented_weight_mutants import wrong_centre_weight, wrong_pair_weights
 
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
@@ -108,23 +109,7 @@ def frozen_velocity_bias(q, b, omega_m, n_m, dt, imu, substeps=1):
     return q_new, b[:, 3:6].copy()
 
 
-def wrong_pair_weights(self, n=dq_ukf_imu.N_ERROR):
-    """Mutant: W_i = 1 / (n + lambda) instead of 1 / (2 (n + lambda))."""
-    W_m, W_c, gamma = TRUE_WEIGHTS(self, n)
-    W_m[1:] *= 2.0
-    W_c[1:] *= 2.0
-    return W_m, W_c, gamma
-
-
-def wrong_centre_weight(self, n=dq_ukf_imu.N_ERROR):
-    """Mutant: W_m0 = W_c0 (the beta term in the mean weight too)."""
-    W_m, W_c, gamma = TRUE_WEIGHTS(self, n)
-    W_m[0] = W_c[0]
-    return W_m, W_c, gamma
-
-
 TRUE_POINTS = dq_ukf_imu.propagate_sigma_points
-TRUE_WEIGHTS = UnscentedTransform.weights
 
 
 @pytest.fixture

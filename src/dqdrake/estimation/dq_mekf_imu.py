@@ -224,6 +224,41 @@ def state_rates(y, k, s, held):
     )
 
 
+def held_inputs(w1, w2, w3, n1, n2, n3, r_A, c: float, g_I) -> tuple:
+    """The ``held`` of :func:`state_rates` over a step, [u = omega/2, omega, e, g_I], from
+    omega_hat = (w1, w2, w3) and n_hat = (n1, n2, n3) (Python floats, or equal-length arrays:
+    one entry per sigma point): d/dt b_v = -d/dt v^B with v = -b_v and the angular acceleration
+    neglected (Eq. 150), -omega x b_v - c n_hat - q* g_I q + omega x (omega x r_A), the last two
+    held over the step, e = -c n_hat + omega x (omega x r_A)."""
+    r1, r2, r3 = r_A
+    s1, s2, s3 = w2 * r3 - w3 * r2, w3 * r1 - w1 * r3, w1 * r2 - w2 * r1
+    e1 = w2 * s3 - w3 * s2 - c * n1
+    e2 = w3 * s1 - w1 * s3 - c * n2
+    e3 = w1 * s2 - w2 * s1 - c * n3
+    return (0.5 * w1, 0.5 * w2, 0.5 * w3, w1, w2, w3, e1, e2, e3, *g_I)
+
+
+def mean_substeps(y: list, held: tuple, h: float, substeps: int, sqrt=math.sqrt) -> list:
+    """[q_hat (8), b_v (3)] (a list of Python floats, or of equal-length arrays with ``sqrt``
+    np.sqrt) after ``substeps`` RK4 steps of h of :func:`state_rates`, the pose renormalised
+    after each (Eq. 125, as dq_normalize)."""
+    half, sixth = 0.5 * h, h / 6.0
+    for _ in range(substeps):
+        k1 = state_rates(y, y, 0.0, held)
+        k2 = state_rates(y, k1, half, held)
+        k3 = state_rates(y, k2, half, held)
+        k4 = state_rates(y, k3, h, held)
+        a0, a1, a2, a3, a4, a5, a6, a7, v1, v2, v3 = [
+            x + sixth * (k_1 + k_4 + 2.0 * (k_2 + k_3))
+            for x, k_1, k_2, k_3, k_4 in zip(y, k1, k2, k3, k4, strict=True)
+        ]
+        n2 = a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3
+        norm, d = sqrt(n2), (a0 * a4 + a1 * a5 + a2 * a6 + a3 * a7) / n2
+        y = [a0 / norm, a1 / norm, a2 / norm, a3 / norm]
+        y += [a4 - a0 * d, a5 - a1 * d, a6 - a2 * d, a7 - a3 * d, v1, v2, v3]
+    return y
+
+
 def propagate(
     estimate: DqMekfImuEstimate,
     omega_m: np.ndarray,
@@ -250,30 +285,10 @@ def propagate(
     F, G = _jacobians(w1, w2, w3, *b[3:6], *g_B, r1, r2, r3, c)
     Q_T = np.asarray(Q, dtype=float).T
     A, D = h * F, dgemm(h, dgemm(1.0, G, Q_T, trans_b=1), G, trans_b=1)  # h G Q G^T
-    # d/dt b_v = -d/dt v^B with v = -b_v and the angular acceleration neglected (Eq. 150):
-    # -omega x b_v - c n_hat - q* g_I q + omega x (omega x r_A), the last two held over dt
-    # with omega_m and n_m.
-    s1, s2, s3 = w2 * r3 - w3 * r2, w3 * r1 - w1 * r3, w1 * r2 - w2 * r1
-    e1 = w2 * s3 - w3 * s2 - c * (m1 - b[6])
-    e2 = w3 * s1 - w1 * s3 - c * (m2 - b[7])
-    e3 = w1 * s2 - w2 * s1 - c * (m3 - b[8])
-    held = (0.5 * w1, 0.5 * w2, 0.5 * w3, w1, w2, w3, e1, e2, e3, *g_I)
-    half, sixth = 0.5 * h, h / 6.0
+    held = held_inputs(w1, w2, w3, m1 - b[6], m2 - b[7], m3 - b[8], (r1, r2, r3), c, g_I)
+    y = mean_substeps(y, held, h, substeps)
     P = np.asarray(estimate.P, dtype=float)
     for _ in range(substeps):
-        k1 = state_rates(y, y, 0.0, held)
-        k2 = state_rates(y, k1, half, held)
-        k3 = state_rates(y, k2, half, held)
-        k4 = state_rates(y, k3, h, held)
-        a0, a1, a2, a3, a4, a5, a6, a7, v1, v2, v3 = [
-            x + sixth * (k_1 + k_4 + 2.0 * (k_2 + k_3))
-            for x, k_1, k_2, k_3, k_4 in zip(y, k1, k2, k3, k4, strict=True)
-        ]
-        # Eq. (125), as dq_normalize.
-        n2 = a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3
-        norm, d = math.sqrt(n2), (a0 * a4 + a1 * a5 + a2 * a6 + a3 * a7) / n2
-        y = [a0 / norm, a1 / norm, a2 / norm, a3 / norm]
-        y += [a4 - a0 * d, a5 - a1 * d, a6 - a2 * d, a7 - a3 * d, v1, v2, v3]
         P = _covariance_step(P, A, D)
     b[3:6] = y[8:]
     return DqMekfImuEstimate(np.array(y[:8]), np.array(b), P)

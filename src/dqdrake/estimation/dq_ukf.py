@@ -56,7 +56,7 @@ from dqdrake.estimation.dq_mekf import (
     process_jacobians,
     reset_dual_quaternion,
 )
-from dqdrake.estimation.kalman import covariance_step
+from dqdrake.estimation.kalman import noise_covariance
 
 N_ERROR = 12  # x12 = [vec(dq) (6), b - b_hat (6)], Eq. (123)
 _SERIES_ANGLE = 1e-2  # below it, the sin/cos ratios of the exponential by their series
@@ -225,12 +225,7 @@ def process_noise(w_hat: np.ndarray, dt: float, Q: np.ndarray, substeps: int = 1
     """Q_d: the covariance the process noise adds over dt, Eq. (92) from P = 0 with the
     DQ-MEKF's RK4 step (``substeps`` of them) at the mean dual velocity w_hat."""
     F, G = process_jacobians(w_hat)
-    GQG = G @ Q @ G.T
-    h = dt / substeps
-    Q_d = np.zeros((N_ERROR, N_ERROR))
-    for _ in range(substeps):
-        Q_d = covariance_step(Q_d, F, GQG, h)
-    return Q_d
+    return noise_covariance(F, G @ Q @ G.T, dt, substeps)
 
 
 def propagate(

@@ -30,9 +30,9 @@ import numpy as np
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
 from dqdrake.estimation.dq_mekf import Innovation
-from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, state_rates
+from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, held_inputs, mean_substeps
 from dqdrake.estimation.dq_ukf import UnscentedTransform
-from dqdrake.estimation.kalman import covariance_step
+from dqdrake.estimation.kalman import noise_covariance
 from dqdrake.sensors.imu_model import ImuModel
 
 N_ERROR = 15  # x15 = [vec(dq) (6), b_omega (3), b_v (3), b_n (3)], Eq. (151)
@@ -50,31 +50,11 @@ def propagate_sigma_points(
     """(q (N, 8), b_v (N, 3)) after dt: the poses q (N, 8) and biases b (N, 9) of N points,
     each moved by the mean dynamics of :func:`dqdrake.estimation.dq_mekf_imu.propagate` with
     its own biases (the same arithmetic, one array entry per point)."""
-    r1, r2, r3 = imu.r_AB_B.tolist()
-    c = float(imu.c)
     w1, w2, w3 = (omega_m - b[:, 0:3]).T
-    m1, m2, m3 = (n_m - b[:, 6:9]).T
-    s1, s2, s3 = w2 * r3 - w3 * r2, w3 * r1 - w1 * r3, w1 * r2 - w2 * r1
-    e1 = w2 * s3 - w3 * s2 - c * m1
-    e2 = w3 * s1 - w1 * s3 - c * m2
-    e3 = w1 * s2 - w2 * s1 - c * m3
-    held = (0.5 * w1, 0.5 * w2, 0.5 * w3, w1, w2, w3, e1, e2, e3, *imu.g_I.tolist())
-    y = [*q.T, *b[:, 3:6].T]
-    h = dt / substeps
-    half, sixth = 0.5 * h, h / 6.0
-    for _ in range(substeps):
-        k1 = state_rates(y, y, 0.0, held)
-        k2 = state_rates(y, k1, half, held)
-        k3 = state_rates(y, k2, half, held)
-        k4 = state_rates(y, k3, h, held)
-        a0, a1, a2, a3, a4, a5, a6, a7, v1, v2, v3 = [
-            x + sixth * (k_1 + k_4 + 2.0 * (k_2 + k_3))
-            for x, k_1, k_2, k_3, k_4 in zip(y, k1, k2, k3, k4, strict=True)
-        ]
-        n2 = a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3  # Eq. (125)
-        norm, d = np.sqrt(n2), (a0 * a4 + a1 * a5 + a2 * a6 + a3 * a7) / n2
-        y = [a0 / norm, a1 / norm, a2 / norm, a3 / norm]
-        y += [a4 - a0 * d, a5 - a1 * d, a6 - a2 * d, a7 - a3 * d, v1, v2, v3]
+    n1, n2, n3 = (n_m - b[:, 6:9]).T
+    held = held_inputs(w1, w2, w3, n1, n2, n3, imu.r_AB_B.tolist(), float(imu.c),
+                       imu.g_I.tolist())  # fmt: skip
+    y = mean_substeps([*q.T, *b[:, 3:6].T], held, dt / substeps, substeps, np.sqrt)
     return np.column_stack(y[:8]), np.column_stack(y[8:])
 
 
@@ -90,12 +70,7 @@ def process_noise(
     (``substeps`` of them), F15 and G15 at the estimate (omega_hat = omega_m - b_omega)."""
     b = estimate.b_hat
     F, G = dq_mekf_imu.process_jacobians(estimate.q_hat, omega_m - b[0:3], b[3:6], imu)
-    GQG = G @ Q @ G.T
-    h = dt / substeps
-    Q_d = np.zeros((N_ERROR, N_ERROR))
-    for _ in range(substeps):
-        Q_d = covariance_step(Q_d, F, GQG, h)
-    return Q_d
+    return noise_covariance(F, G @ Q @ G.T, dt, substeps)
 
 
 def propagate(

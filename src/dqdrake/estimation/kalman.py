@@ -20,6 +20,16 @@ def covariance_step(P: np.ndarray, F: np.ndarray, GQG: np.ndarray, h: float) -> 
     return 0.5 * (P + P.T)
 
 
+def noise_covariance(F: np.ndarray, GQG: np.ndarray, dt: float, substeps: int = 1) -> np.ndarray:
+    """Q_d, the covariance the process noise alone adds over dt: Eq. (92) from P = 0 by
+    ``substeps`` of :func:`covariance_step` (the unscented filters' additive noise)."""
+    h = dt / substeps
+    Q_d = np.zeros_like(F)
+    for _ in range(substeps):
+        Q_d = covariance_step(Q_d, F, GQG, h)
+    return Q_d
+
+
 def kalman_update(
     P: np.ndarray, H: np.ndarray, R: np.ndarray, nu: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
