@@ -48,11 +48,6 @@ def loop_simulator(scenario) -> Simulator:
     return _simulator(diagram, diagram.CreateDefaultContext(), scenario)
 
 
-def loop_rtf(scenario, duration: float = 10.0) -> float:
-    """The closed loop's real-time factor (the build, the start and the metrics not timed)."""
-    return duration / advance_cpu_s(loop_simulator(scenario), duration)
-
-
 def bare_plant_rtf(scenario, duration: float = 10.0) -> float:
     """The bare plant's real-time factor (:func:`bare_plant_simulator`)."""
     return duration / advance_cpu_s(bare_plant_simulator(scenario), duration)

@@ -55,6 +55,10 @@ class SignalDefinition:
 
 TIME = SignalDefinition("t", "the sample times of every log", "s", "the scenario's clock")
 
+# The windows several kinds' metrics are taken over.
+WHOLE_RUN = "every logged sample of the run"
+FINAL = "the last logged sample"
+
 
 @dc.dataclass(frozen=True)
 class Definitions:

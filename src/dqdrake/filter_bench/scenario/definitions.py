@@ -9,6 +9,7 @@ its name.
 from __future__ import annotations
 
 from dqdrake.analysis.definitions import (
+    FINAL,
     Definitions,
     MetricDefinition,
     Placeholder,
@@ -17,7 +18,6 @@ from dqdrake.analysis.definitions import (
 
 SETTLED = "the samples at t >= settle_time"
 UPDATES = "the filter's measurement updates at t >= settle_time (rows of a new innovation)"
-FINAL = "the last logged sample"
 IMU = "a dq_mekf_imu filter"
 POSE_UNIT = "1 [0:4], m [4:8]"
 DUAL_VELOCITY_UNIT = "rad/s [0:3], m/s [3:6]"

@@ -9,14 +9,14 @@ branch name as prefix; a single loop has none.
 from __future__ import annotations
 
 from dqdrake.analysis.definitions import (
+    FINAL,
+    WHOLE_RUN,
     Definitions,
     MetricDefinition,
     Placeholder,
     SignalDefinition,
 )
 
-FINAL = "the last logged sample"
-WHOLE_RUN = "every logged sample of the run"
 STEADY = (
     "steady state: the samples at t >= steady_state_after; the 10 s moving mean is taken over "
     "the whole run, centred, shrinking at its ends"

@@ -9,6 +9,8 @@ reference (``error_*`` logs).
 from __future__ import annotations
 
 from dqdrake.analysis.definitions import (
+    FINAL,
+    WHOLE_RUN,
     Definitions,
     MetricDefinition,
     Placeholder,
@@ -19,8 +21,6 @@ AFTER_TRANSIENT = (
     "after transient: the samples at t >= controller_on_after (the controller's switch-on) "
     "and outside every [start, end) window of the scenario's transients"
 )
-WHOLE_RUN = "every logged sample of the run"
-FINAL = "the last logged sample"
 SETTLED = "the samples at t >= estimation_settle"
 NOT_3DOF = "configuration 5dof or 2+1dof (the planar position is controlled)"
 WITH_FILTER = (

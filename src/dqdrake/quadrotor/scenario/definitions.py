@@ -8,6 +8,8 @@ controller's logs and metrics are prefixed with its name (none for an unnamed co
 from __future__ import annotations
 
 from dqdrake.analysis.definitions import (
+    FINAL,
+    WHOLE_RUN,
     Definitions,
     MetricDefinition,
     Placeholder,
@@ -15,8 +17,6 @@ from dqdrake.analysis.definitions import (
 )
 from dqdrake.quadrotor.scenario.schema import prefix
 
-WHOLE_RUN = "every logged sample of the run"
-FINAL = "the last logged sample"
 FIRST = "the first logged sample"
 ACCELERATION = "an acceleration target (reference: !AccelerationTarget)"
 STEPS = "position steps (reference: !PositionSteps)"

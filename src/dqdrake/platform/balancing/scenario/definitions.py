@@ -9,14 +9,14 @@ r^S_s/CR = r_s_CR_S + m_b d / m_s, d the slides' logged displacements.
 from __future__ import annotations
 
 from dqdrake.analysis.definitions import (
+    FINAL,
+    WHOLE_RUN,
     Definitions,
     MetricDefinition,
     Placeholder,
     SignalDefinition,
 )
 
-WHOLE_RUN = "every logged sample of the run"
-FINAL = "the last logged sample"
 ESTIMATED = "the first sample after iteration k's estimate"
 BEFORE = "the sample before iteration k's estimate"
 RESIDUAL = "the first sample of the next release after iteration k's estimate (else the last)"
