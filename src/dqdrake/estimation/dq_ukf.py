@@ -49,6 +49,7 @@ import math
 import numpy as np
 
 from dqdrake.algebra import dq_conj, dq_left_matrix, dq_mul, dq_normalize
+from dqdrake.config import ConfigError, positive
 from dqdrake.estimation.dq_mekf import (
     DqMekfEstimate,
     Innovation,
@@ -91,6 +92,17 @@ class UnscentedTransform:
         W_m[0] = lam / (n + lam)
         W_c[0] = W_m[0] + 1.0 - self.alpha**2 + self.beta
         return W_m, W_c, math.sqrt(n + lam)
+
+
+def check_transform_parameters(alpha: float | None, kappa: float | None, path: str) -> None:
+    """Raise ConfigError naming ``<path>.alpha`` or ``<path>.kappa`` unless alpha > 0 and
+    n + kappa > 0 (n = 12, as :class:`UnscentedTransform` requires); None: not given."""
+    if alpha is not None:
+        positive(alpha, f"{path}.alpha")
+    if kappa is not None and not N_ERROR + kappa > 0.0:
+        raise ConfigError(
+            f"{path}.kappa must be greater than -{N_ERROR} (n + kappa > 0), got {kappa}"
+        )
 
 
 def sigma_points(P: np.ndarray, gamma: float) -> np.ndarray:

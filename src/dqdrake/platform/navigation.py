@@ -23,7 +23,7 @@ from dqdrake.config import ConfigError, covariance_diagonal, positive, unit_quat
 from dqdrake.estimation import DqMekfImu, DqUkfImu, QMekf
 from dqdrake.estimation import dq_mekf_imu as dq_mekf_imu_core
 from dqdrake.estimation.dq_mekf_imu import ImuModel
-from dqdrake.estimation.dq_ukf import N_ERROR
+from dqdrake.estimation.dq_ukf import check_transform_parameters
 from dqdrake.platform.control_interface import PlanarPoseEstimate
 from dqdrake.platform.on_board import input_names, on_board_hold
 from dqdrake.platform.parameters import PlatformParameters
@@ -104,11 +104,9 @@ class DqUkfImuEstimator(DqMekfImuEstimator):
     def check(self, path: str = "estimator") -> None:
         """Raise ConfigError naming ``<path>.<field>``; arrays become numpy."""
         super().check(path)
-        self.alpha = positive(self.alpha, f"{path}.alpha")
+        check_transform_parameters(self.alpha, self.kappa, path)
         if not np.isfinite(self.beta):
             raise ConfigError(f"{path}.beta must be a finite number, got {self.beta}")
-        if not self.kappa > -N_ERROR:
-            raise ConfigError(f"{path}.kappa must be greater than -{N_ERROR}, got {self.kappa}")
 
 
 class AttitudeMeasurementToPose(LeafSystem):

@@ -21,6 +21,7 @@ from dqdrake.config import (
     vector,
 )
 from dqdrake.control.reference import SinusoidalReference
+from dqdrake.estimation.dq_ukf import check_transform_parameters
 from dqdrake.scenario.header import ScenarioHeader
 from dqdrake.scenario.simulation_config import Simulation
 from dqdrake.sensors.imu_model import ImuModel
@@ -135,12 +136,7 @@ class FilterConfig:
                     f"{path}: a {self.kind} takes no {', '.join(given)} (dq_ukf only)"
                 )
             return
-        if self.alpha is not None:
-            positive(self.alpha, f"{path}.alpha")
-        if self.kappa is not None and not self.kappa > -12.0:
-            raise ConfigError(
-                f"{path}.kappa must be greater than -12 (n + kappa > 0), got {self.kappa}"
-            )
+        check_transform_parameters(self.alpha, self.kappa, path)
 
 
 @dc.dataclass
