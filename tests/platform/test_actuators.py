@@ -155,6 +155,36 @@ def test_valve_lag_and_thrust_and_the_torque_it_produces():
     assert omega[1] > 0.2 * (np.linalg.solve(J, h))[1]
 
 
+def test_the_discrete_valve_lag_takes_a_whole_open_or_closed_step_in_closed_form():
+    # Over a step the valve is open throughout (f = 1), closed throughout (f = 0) or closes
+    # inside it; the first two are x(h) = 1 + (x0 - 1) a and x0 a (a = e^(-h/tau)), with the
+    # mean openings 1 + (x0 - 1) c and x0 c (c = tau (1 - a) / h), to rounding at any
+    # opening (valve_step's general form loses x0's digits below 1 when f = 0); the third is
+    # valve_step's.
+    from dqdrake.platform.actuators import make_valve_lag, valve_step
+
+    tau, h = np.asarray(PlatformParameters().valve_time_constants), 2e-3
+    a, c = np.exp(-h / tau), tau * (1.0 - np.exp(-h / tau)) / h
+    lag = make_valve_lag(tau, h)
+    context = lag.CreateDefaultContext()
+    rng = np.random.default_rng(5)
+    for x0 in (rng.random(12), 1e-9 * rng.random(12), 1.0 - 1e-9 * rng.random(12)):
+        f = rng.choice([0.0, 1.0], 12)
+        f[:3] = rng.random(3)
+        context.SetDiscreteState(x0)
+        lag.get_input_port().FixValue(context, f)
+        x_end = lag.EvalUniquePeriodicDiscreteUpdate(context).get_value()
+        mean = lag.get_output_port().Eval(context)
+        whole, shut = f == 1.0, f == 0.0
+        np.testing.assert_allclose(x_end[whole], 1.0 + (x0[whole] - 1.0) * a[whole], atol=3e-16)
+        np.testing.assert_allclose(mean[whole], 1.0 + (x0[whole] - 1.0) * c[whole], atol=3e-16)
+        np.testing.assert_allclose(x_end[shut], x0[shut] * a[shut], rtol=1e-15, atol=0.0)
+        np.testing.assert_allclose(mean[shut], x0[shut] * c[shut], rtol=1e-15, atol=0.0)
+        np.testing.assert_allclose(
+            np.stack((x_end[:3], mean[:3])), valve_step(x0[:3], f[:3], tau[:3], h), rtol=1e-14
+        )
+
+
 def test_stuck_closed_valve():
     valves = np.ones(12)
     platform, simulator = make(valves=valves, valve_faults=[ValveFault(12, 0.0, 0.5)])

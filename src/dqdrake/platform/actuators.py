@@ -164,19 +164,31 @@ def make_valve_lag(tau: np.ndarray, h: float) -> SymbolicVectorSystem:
     ``u0``: per valve, the fraction of the coming step it is commanded open, opening at the
     step's start (12); ``y0``: each valve's mean opening over the step that starts at the
     current step instant (12), from the opening then (the state) and the command, as a
-    discrete plant reads it at that instant. ``tau``: the time constants [s] (12)."""
+    discrete plant reads it at that instant. ``tau``: the time constants [s] (12).
+
+    A valve open or closed over the whole step (all but one step of each PWM period) takes
+    the step's closed form, :func:`valve_step` at a fraction of 1 or 0 simplified (x(h) =
+    1 + (x0 - 1) e^(-h/tau), or x0 e^(-h/tau)): the same values to rounding, evaluated in a
+    third of the time."""
     tau = np.array(tau, float)
     x = sym.MakeVectorVariable(12, "x")
     fraction = sym.MakeVectorVariable(12, "fraction")
     x_end, mean = np.array(
         [valve_step(*v, h, sym.exp, _symbolic_clip) for v in zip(x, fraction, tau, strict=True)]
     ).T
+
+    def by_case(expressions):
+        return np.array([
+            sym.if_then_else(
+                f >= 1.0,
+                e.Substitute(f, 1.0),
+                sym.if_then_else(f <= 0.0, e.Substitute(f, 0.0), e),
+            )
+            for e, f in zip(_expressions(expressions), fraction, strict=True)
+        ])  # fmt: skip
+
     return SymbolicVectorSystem(
-        state=x,
-        input=fraction,
-        dynamics=_expressions(x_end),
-        output=_expressions(mean),
-        time_period=h,
+        state=x, input=fraction, dynamics=by_case(x_end), output=by_case(mean), time_period=h
     )
 
 
