@@ -21,14 +21,22 @@ from dqdrake.algebra import (
 PLANAR = np.diag([1.0, 1.0, 0.0])
 
 
-def planar_pose_and_velocity(q_SI: np.ndarray, w_S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """§6.6: the pose with the third coordinate of r^I_CR/OI zeroed and the dual velocity with
-    the third coordinate of v^I_CR/I zeroed (v^S = R_S<-I diag(1, 1, 0) R_I<-S v^S)."""
+def planar_pose(q_SI: np.ndarray) -> np.ndarray:
+    """§6.6: the pose with the third coordinate of r^I_CR/OI zeroed."""
     q = q_SI[:4]
-    R_IS = quat_to_rotation(q)
-    r_I = PLANAR @ dq_translation_in_parent(q_SI)
-    v_S = R_IS.T @ (PLANAR @ (R_IS @ w_S[3:]))
-    return dq_from_pose(q, r_I=r_I), np.concatenate((w_S[:3], v_S))
+    return dq_from_pose(q, r_I=PLANAR @ dq_translation_in_parent(q_SI))
+
+
+def planar_dual_velocity(q_SI: np.ndarray, w_S: np.ndarray) -> np.ndarray:
+    """§6.6: the dual velocity with the third coordinate of v^I_CR/I zeroed
+    (v^S = R_S<-I diag(1, 1, 0) R_I<-S v^S)."""
+    R_IS = quat_to_rotation(q_SI[:4])
+    return np.concatenate((w_S[:3], R_IS.T @ (PLANAR @ (R_IS @ w_S[3:]))))
+
+
+def planar_pose_and_velocity(q_SI: np.ndarray, w_S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`planar_pose` and :func:`planar_dual_velocity`."""
+    return planar_pose(q_SI), planar_dual_velocity(q_SI, w_S)
 
 
 def allocation_command(
@@ -68,18 +76,17 @@ class PlanarPoseEstimate(LeafSystem):
         self.DeclareVectorOutputPort(
             "pose",
             8,
-            lambda context, out: out.SetFromVector(self._planar(context)[0]),
+            lambda context, out: out.SetFromVector(planar_pose(self._q.Eval(context))),
             prerequisites_of_calc={self._q.ticket()},
         )
         self.DeclareVectorOutputPort(
             "dual_velocity",
             6,
-            lambda context, out: out.SetFromVector(self._planar(context)[1]),
+            lambda context, out: out.SetFromVector(
+                planar_dual_velocity(self._q.Eval(context), self._w.Eval(context))
+            ),
             prerequisites_of_calc=inputs,
         )
-
-    def _planar(self, context: Context) -> tuple[np.ndarray, np.ndarray]:
-        return planar_pose_and_velocity(self._q.Eval(context), self._w.Eval(context))
 
 
 class AllocationCommand(LeafSystem):
