@@ -17,6 +17,7 @@ from dqdrake.platform import (
     PlatformStation,
     make_platform_plant,
 )
+from dqdrake.platform.plant import KINEMATICS
 from dqdrake.platform.sensors import steady_state
 from dqdrake.platform.station import SENSOR_PORTS
 from dqdrake.sensors.sampling import sample_count
@@ -143,7 +144,9 @@ def test_kinematics_outputs_that_rotate_velocities_into_S_depend_on_the_poses(ou
         poses = [RigidTransform() for _ in range(n_bodies)]
         poses[S] = RigidTransform(RollPitchYaw(0.0, 0.0, yaw), np.zeros(3))
         kinematics.GetInputPort("body_poses").FixValue(context, AbstractValue.Make(poses))
-        return kinematics.GetOutputPort(output).Eval(context).copy()
+        start = list(KINEMATICS).index(output)
+        start = sum(list(KINEMATICS.values())[:start])
+        return kinematics.GetOutputPort("kinematics").Eval(context)[start:].copy()
 
     level, turned = with_yaw(0.0), with_yaw(np.pi / 2)
     np.testing.assert_allclose(level[:3], [0.1, -0.2, 0.3])

@@ -4,11 +4,11 @@ the kinematics of its plant state in the seed's variables."""
 from __future__ import annotations
 
 import numpy as np
-from pydrake.common.value import Value
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem, ValueProducer
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import (
     Adder,
+    Demultiplexer,
     FirstOrderLowPassFilter,
     Gain,
     MatrixGain,
@@ -55,17 +55,14 @@ class PlatformKinematics(LeafSystem):
         - body_poses
         - body_spatial_velocities
         output_ports:
-        - q_SI
-        - omega_SI_S
-        - r_CR_OI_I
-        - v_CR_I_I
-        - pose
-        - dual_velocity
+        - kinematics
 
-    q_SI (4, scalar first: the quaternion of R_I<-S), omega^S_S/I (3), r^I_CR/OI and v^I_CR/I (3
-    each); ``pose`` q_SI as a dual quaternion with r^I_CR/OI (8) and ``dual_velocity``
-    w^S_S/I = [omega^S_S/I, R_S<-I v^I_CR/I] (6), the filters' truth. All six are slices of
-    one cache entry, evaluated once per time and plant state whichever output is asked first.
+    ``kinematics`` is [q_SI, omega_SI_S, r_CR_OI_I, v_CR_I_I, pose, dual_velocity] (26; the
+    sizes in ``KINEMATICS``): q_SI (4, scalar first: the quaternion of R_I<-S), omega^S_S/I
+    (3), r^I_CR/OI and v^I_CR/I (3 each); ``pose`` q_SI as a dual quaternion with r^I_CR/OI
+    (8) and ``dual_velocity`` w^S_S/I = [omega^S_S/I, R_S<-I v^I_CR/I] (6), the filters'
+    truth. One port, evaluated once per plant state: :class:`PlatformPlant` splits it with a
+    Demultiplexer.
     """
 
     def __init__(self, model: PlatformModel) -> None:
@@ -79,22 +76,12 @@ class PlatformKinematics(LeafSystem):
             "body_spatial_velocities", plant.get_body_spatial_velocities_output_port().Allocate()
         )
         # omega^S and w^S are the world-frame velocities rotated into S: poses and velocities.
-        self._all = self.DeclareCacheEntry(
-            "q_SI, omega_SI_S, r_CR_OI_I, v_CR_I_I, pose, dual_velocity",
-            ValueProducer(
-                allocate=lambda: Value[object](np.zeros(_SIZE)),
-                calc=lambda c, v: v.set_value(self._calc_all(c)),
-            ),
-            {self._poses.ticket(), self._velocities.ticket()},
+        self.DeclareVectorOutputPort(
+            "kinematics",
+            sum(KINEMATICS.values()),
+            lambda context, out: out.SetFromVector(self._calc_all(context)),
+            prerequisites_of_calc={self._poses.ticket(), self._velocities.ticket()},
         )
-        for name, size in _SIZES.items():
-            cut = slice(_START[name], _START[name] + size)
-            self.DeclareVectorOutputPort(
-                name,
-                size,
-                lambda context, out, cut=cut: out.SetFromVector(self._all.Eval(context)[cut]),
-                prerequisites_of_calc={self._all.ticket()},
-            )
 
     def _calc_all(self, context: Context) -> np.ndarray:
         poses, V = self._poses.Eval(context), self._velocities.Eval(context)
@@ -107,10 +94,8 @@ class PlatformKinematics(LeafSystem):
         return np.concatenate((q_SI, omega_S, r_I, v_I, pose, omega_S, R_IS.T @ v_I))
 
 
-_SIZES = {"q_SI": 4, "omega_SI_S": 3, "r_CR_OI_I": 3, "v_CR_I_I": 3, "pose": 8,
-          "dual_velocity": 6}  # fmt: skip
-_START = dict(zip(_SIZES, np.cumsum([0, *_SIZES.values()])[:-1].tolist(), strict=True))
-_SIZE = sum(_SIZES.values())
+KINEMATICS = {"q_SI": 4, "omega_SI_S": 3, "r_CR_OI_I": 3, "v_CR_I_I": 3, "pose": 8,
+              "dual_velocity": 6}  # fmt: skip
 
 
 def state_selectors(model: PlatformModel) -> dict[str, MatrixGain]:
@@ -311,12 +296,19 @@ class PlatformPlant(Diagram):
                 slope.get_output_port(), plant.get_applied_generalized_force_input_port()
             )
 
-        kinematics = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
-        builder.Connect(plant.get_body_poses_output_port(), kinematics.GetInputPort("body_poses"))
+        kinematics_all = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
+        builder.Connect(
+            plant.get_body_poses_output_port(), kinematics_all.GetInputPort("body_poses")
+        )
         builder.Connect(
             plant.get_body_spatial_velocities_output_port(),
-            kinematics.GetInputPort("body_spatial_velocities"),
+            kinematics_all.GetInputPort("body_spatial_velocities"),
         )
+        kinematics = builder.AddNamedSystem(
+            "kinematics_split", Demultiplexer(list(KINEMATICS.values()))
+        )
+        builder.Connect(kinematics_all.get_output_port(), kinematics.get_input_port())
+        kinematics_port = dict(zip(KINEMATICS, range(len(KINEMATICS)), strict=True))
         X_SA = RigidTransform(p.r_A_CR_S)
         accelerometer = builder.AddNamedSystem(
             "accelerometer", Accelerometer(model.upper_stage, X_SA, np.zeros(3))
@@ -341,13 +333,13 @@ class PlatformPlant(Diagram):
         if balance_command is not None:
             builder.ExportInput(balance_command, "balance_mass_command")
         for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I"):
-            builder.ExportOutput(kinematics.GetOutputPort(name), name)
+            builder.ExportOutput(kinematics.get_output_port(kinematics_port[name]), name)
         for name, selector in state_selectors(model).items():
             builder.AddNamedSystem(name, selector)
             builder.Connect(plant.get_state_output_port(), selector.get_input_port())
             builder.ExportOutput(selector.get_output_port(), name)
         for name in ("pose", "dual_velocity"):
-            builder.ExportOutput(kinematics.GetOutputPort(name), name)
+            builder.ExportOutput(kinematics.get_output_port(kinematics_port[name]), name)
         builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_acceleration")
         builder.ExportOutput(gyroscope.get_measurement_output_port(), "imu_angular_velocity")
         builder.ExportOutput(thrust.get_output_port(), "thrust")
