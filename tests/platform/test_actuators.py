@@ -199,6 +199,8 @@ def test_constant_floor_slope_pushes_the_platform_downhill():
     v = platform.GetOutputPort("v_CR_I_I").Eval(context)
     assert v[0] == pytest.approx(9.8e-3 / np.hypot(1, 1e-3) * 2.0, rel=1e-3)
     assert abs(v[1]) < 1e-6
+    # A constant slope is a constant force: a library source, no Python system to visit.
+    assert isinstance(platform.GetSubsystemByName("floor_slope"), ConstantVectorSource)
 
 
 def test_the_floor_force_is_gravity_along_the_tangents_on_a_steep_slope():

@@ -167,12 +167,21 @@ class FloorSlope(LeafSystem):
     def slope_at(self, x: float, y: float) -> np.ndarray:
         return _slope_on(self._map, self._slope, x, y)
 
+    @property
+    def constant(self) -> bool:
+        """True for a constant slope: the force does not depend on where the platform is."""
+        return self._map is None
+
+    def generalized_force(self, slope: np.ndarray) -> np.ndarray:
+        """The generalized forces of gravity along a floor of ``slope`` (f_x, f_y)."""
+        tau = np.zeros(self._nv)
+        tau[self._iv : self._iv + 2] = _downhill_force(self._mg, slope)
+        return tau
+
     def _calc(self, context: Context, output: BasicVector) -> None:
         if self._map is None:
             slope = self._slope
         else:
             q = self._x.Eval(context)
             slope = self.slope_at(q[self._iq], q[self._iq + 1])
-        tau = np.zeros(self._nv)
-        tau[self._iv : self._iv + 2] = _downhill_force(self._mg, slope)
-        output.SetFromVector(tau)
+        output.SetFromVector(self.generalized_force(slope))

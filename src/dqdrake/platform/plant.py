@@ -8,6 +8,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import (
     Adder,
+    ConstantVectorSource,
     Demultiplexer,
     FirstOrderLowPassFilter,
     Gain,
@@ -290,8 +291,14 @@ class PlatformPlant(Diagram):
             builder.Connect(servo_system.get_output_port(), plant.get_actuation_input_port())
 
         if model.has_floor:
-            slope = builder.AddNamedSystem("floor_slope", FloorSlope(model, floor))
-            builder.Connect(plant.get_state_output_port(), slope.get_input_port())
+            # A constant slope's force is a constant: Drake's source, not a Python system.
+            floor_slope = FloorSlope(model, floor)
+            if floor_slope.constant:
+                force = floor_slope.generalized_force(floor_slope.slope_at(0.0, 0.0))
+                slope = builder.AddNamedSystem("floor_slope", ConstantVectorSource(force))
+            else:
+                slope = builder.AddNamedSystem("floor_slope", floor_slope)
+                builder.Connect(plant.get_state_output_port(), slope.get_input_port())
             builder.Connect(
                 slope.get_output_port(), plant.get_applied_generalized_force_input_port()
             )
