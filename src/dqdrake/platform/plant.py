@@ -303,19 +303,15 @@ class PlatformPlant(Diagram):
                 slope.get_output_port(), plant.get_applied_generalized_force_input_port()
             )
 
-        kinematics_all = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
-        builder.Connect(
-            plant.get_body_poses_output_port(), kinematics_all.GetInputPort("body_poses")
-        )
+        kinematics = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
+        builder.Connect(plant.get_body_poses_output_port(), kinematics.GetInputPort("body_poses"))
         builder.Connect(
             plant.get_body_spatial_velocities_output_port(),
-            kinematics_all.GetInputPort("body_spatial_velocities"),
+            kinematics.GetInputPort("body_spatial_velocities"),
         )
-        kinematics = builder.AddNamedSystem(
-            "kinematics_split", Demultiplexer(list(KINEMATICS.values()))
-        )
-        builder.Connect(kinematics_all.get_output_port(), kinematics.get_input_port())
-        kinematics_port = dict(zip(KINEMATICS, range(len(KINEMATICS)), strict=True))
+        split = builder.AddNamedSystem("kinematics_split", Demultiplexer(list(KINEMATICS.values())))
+        builder.Connect(kinematics.get_output_port(), split.get_input_port())
+        kinematics_port = {name: split.get_output_port(i) for i, name in enumerate(KINEMATICS)}
         X_SA = RigidTransform(p.r_A_CR_S)
         accelerometer = builder.AddNamedSystem(
             "accelerometer", Accelerometer(model.upper_stage, X_SA, np.zeros(3))
@@ -340,13 +336,13 @@ class PlatformPlant(Diagram):
         if balance_command is not None:
             builder.ExportInput(balance_command, "balance_mass_command")
         for name in ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I"):
-            builder.ExportOutput(kinematics.get_output_port(kinematics_port[name]), name)
+            builder.ExportOutput(kinematics_port[name], name)
         for name, selector in state_selectors(model).items():
             builder.AddNamedSystem(name, selector)
             builder.Connect(plant.get_state_output_port(), selector.get_input_port())
             builder.ExportOutput(selector.get_output_port(), name)
         for name in ("pose", "dual_velocity"):
-            builder.ExportOutput(kinematics.get_output_port(kinematics_port[name]), name)
+            builder.ExportOutput(kinematics_port[name], name)
         builder.ExportOutput(accelerometer.get_measurement_output_port(), "imu_acceleration")
         builder.ExportOutput(gyroscope.get_measurement_output_port(), "imu_angular_velocity")
         builder.ExportOutput(thrust.get_output_port(), "thrust")
