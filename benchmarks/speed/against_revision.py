@@ -1,7 +1,8 @@
 """The platform loops of the working tree against those of an earlier git revision, in one
 process: each scenario's loop as built by the revision, as built now, and its bare plant,
 advanced in turn, a chunk of simulated time each, round after round (see ``timing.py``), with
-the ratio of each loop to the bare plant and of the new ratio to the old.
+the ratio of each loop to the bare plant (medians over the rounds) and the median of the
+per-round ratios of the new loop's speed to the old one's, with their quartiles.
 
 Two runs of ``speed_table.py`` a few minutes apart do not compare: this machine's speed drifts
 by tens of percent between them, and not alike for the plant's C++ and for Python. Here the
@@ -32,7 +33,7 @@ sys.path.insert(0, str(HERE))
 
 from platform_real_time_factor import bare_plant_simulator  # noqa: E402
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator  # noqa: E402
-from timing import machine_load, paired_advance  # noqa: E402
+from timing import machine_load, paired_rounds, quartiles  # noqa: E402
 
 THEN = "dqdrake_then"
 KINDS = {
@@ -95,20 +96,24 @@ def main() -> None:
         register_kinds(THEN)
         print(machine_load(), flush=True)
         print(f"| scenario | bare RTF | {args.revision}: loop RTF, / bare | now: loop RTF, / bare "
-              f"| now / {args.revision} |\n|---|---|---|---|---|")  # fmt: skip
+              f"| now / {args.revision} (quartiles) |\n|---|---|---|---|---|")  # fmt: skip
         for path in sorted((ROOT / "scenarios").glob("platform_*.yaml")):
             if args.only not in path.stem or "balancing" in path.stem:
                 continue  # the balancing kind has no bare-plant reference
             now, scenario = loop_simulator("dqdrake", path)
             then, _ = loop_simulator(THEN, path)
-            timed = paired_advance(
+            rtf = paired_rounds(
                 {"bare": bare_plant_simulator(scenario), "then": then, "now": now},
                 args.chunk,
                 args.rounds,
             )
-            (bare, _), (t, t_ratio), (n, n_ratio) = timed["bare"], timed["then"], timed["now"]
-            print(f"| {path.stem} | {bare:.1f} | {t:.2f}, {t_ratio:.4f} | {n:.2f}, {n_ratio:.4f} "
-                  f"| {n_ratio / t_ratio:.3f} |", flush=True)  # fmt: skip
+            ratio = {k: [a / b for a, b in zip(rtf[k], rtf["bare"], strict=True)] for k in rtf}
+            gain = quartiles([a / b for a, b in zip(rtf["now"], rtf["then"], strict=True)])
+            (_, t, _), (_, n, _) = quartiles(rtf["then"]), quartiles(rtf["now"])
+            print(f"| {path.stem} | {quartiles(rtf['bare'])[1]:.1f} "
+                  f"| {t:.2f}, {quartiles(ratio['then'])[1]:.4f} "
+                  f"| {n:.2f}, {quartiles(ratio['now'])[1]:.4f} "
+                  f"| {gain[1]:.3f} ({gain[0]:.3f} to {gain[2]:.3f}) |", flush=True)  # fmt: skip
         print(machine_load())
 
 

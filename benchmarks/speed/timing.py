@@ -5,11 +5,12 @@
 - ``median_us`` and ``interleaved_medians_us``: the median time of one call [us]; interleaved,
   the calls of several steps take turns, so a drift of the machine's speed reaches all alike.
 - ``advance_cpu_s``: the CPU time of ``Simulator.AdvanceTo`` alone (no build, no metrics).
-- ``paired_advance``: simulators advanced in turn, a chunk of simulated time each, round
-  after round, in this process; each one's real-time factor and the ratios to the first's
-  (the reference) are taken round by round, a fraction of a second apart, and their medians
-  reported (this machine's speed drifts by tens of percent within minutes, so figures taken
-  apart do not make a ratio).
+- ``paired_rounds``: simulators advanced in turn, a chunk of simulated time each, round after
+  round, in this process, and each one's real-time factor per round; ``paired_advance``: their
+  medians and the medians of the per-round ratios to the first's (the reference). Ratios are
+  taken round by round, a fraction of a second apart: this machine's speed drifts by tens of
+  percent within minutes, so figures taken apart do not make a ratio.
+- ``quartiles``: the first quartile, the median and the third quartile of a list.
 """
 
 from __future__ import annotations
@@ -53,14 +54,26 @@ def advance_cpu_s(simulator, duration: float) -> float:
     return time.process_time() - start
 
 
-def paired_advance(simulators: dict, chunk: float, rounds: int) -> dict[str, tuple[float, float]]:
+def paired_rounds(simulators: dict, chunk: float, rounds: int) -> dict[str, list[float]]:
     """Each simulator (initialized) advanced by ``chunk`` simulated seconds in turn, ``rounds``
-    times: {name: (median real-time factor, median per-round ratio of its factor to the first
-    simulator's)}."""
+    times: {name: its real-time factor in each round}."""
     rtf = {name: [] for name in simulators}
     for _ in range(rounds):
         for name, simulator in simulators.items():
             rtf[name].append(chunk / advance_cpu_s(simulator, chunk))
+    return rtf
+
+
+def quartiles(values) -> tuple[float, float, float]:
+    """(first quartile, median, third quartile)."""
+    q1, median, q3 = statistics.quantiles(values, n=4)
+    return q1, median, q3
+
+
+def paired_advance(simulators: dict, chunk: float, rounds: int) -> dict[str, tuple[float, float]]:
+    """:func:`paired_rounds`, summarised: {name: (median real-time factor, median per-round
+    ratio of its factor to the first simulator's)}."""
+    rtf = paired_rounds(simulators, chunk, rounds)
     reference = next(iter(rtf.values()))
     return {
         name: (
