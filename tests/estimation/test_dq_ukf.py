@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from consistency_bar import consistency, integrated_autocorrelation_time
 from scipy.stats import chi2
-from unscented_weight_mutants import wrong_centre_weight, wrong_pair_weights
+from unscented_weight_mutants import apply_weight_mutant
 
 import dqdrake.estimation.dq_mekf as dq_mekf
 import dqdrake.estimation.dq_ukf as dq_ukf
@@ -53,8 +53,7 @@ def mutate(monkeypatch):
         if name == "no re-averaging":
             monkeypatch.setattr(dq_ukf, "mean_pose", no_reaveraging)
         else:
-            mutant = wrong_pair_weights if name == "wrong pair weights" else wrong_centre_weight
-            monkeypatch.setattr(UnscentedTransform, "weights", mutant)
+            apply_weight_mutant(monkeypatch, name)
 
     return apply
 

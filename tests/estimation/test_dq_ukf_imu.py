@@ -7,7 +7,7 @@ weights fail these checks; the platform system steps as the core functions do.""
 
 import numpy as np
 import pytest
-from unscented_weight_mutants import wrong_centre_weight, wrong_pair_weights
+from unscented_weight_mutants import apply_weight_mutant
 
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
@@ -118,8 +118,7 @@ def mutate(monkeypatch):
         if name == "b_v held":
             monkeypatch.setattr(dq_ukf_imu, "propagate_sigma_points", frozen_velocity_bias)
         else:
-            mutant = wrong_pair_weights if name == "wrong pair weights" else wrong_centre_weight
-            monkeypatch.setattr(UnscentedTransform, "weights", mutant)
+            apply_weight_mutant(monkeypatch, name)
 
     return apply
 

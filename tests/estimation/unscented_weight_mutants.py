@@ -20,3 +20,14 @@ def wrong_centre_weight(self, n=dq_ukf.N_ERROR):
     W_m, W_c, gamma = TRUE_WEIGHTS(self, n)
     W_m[0] = W_c[0]
     return W_m, W_c, gamma
+
+
+WEIGHT_MUTANTS = {
+    "wrong pair weights": wrong_pair_weights,
+    "wrong centre weight": wrong_centre_weight,
+}
+
+
+def apply_weight_mutant(monkeypatch, name: str) -> None:
+    """Replace ``UnscentedTransform.weights`` by the mutant called ``name``."""
+    monkeypatch.setattr(UnscentedTransform, "weights", WEIGHT_MUTANTS[name])
