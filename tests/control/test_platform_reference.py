@@ -12,7 +12,11 @@ from dqdrake.algebra import (
     quat_mul,
     quat_to_rotation,
 )
-from dqdrake.platform.control_interface import allocation_command, planar_pose_and_velocity
+from dqdrake.platform.control_interface import (
+    allocation_command,
+    planar_dual_velocity,
+    planar_pose,
+)
 from dqdrake.platform.reference import (
     EulerSinusoidReference,
     FivePhasePoseReference,
@@ -92,7 +96,7 @@ def test_the_controller_sees_a_planar_platform():
     q = euler321_to_quat(*rng.normal(size=3))
     q_SI = dq_from_pose(q, r_I=[1.0, 2.0, -1.006])
     w = rng.normal(size=6)
-    q_p, w_p = planar_pose_and_velocity(q_SI, w)
+    q_p, w_p = planar_pose(q_SI), planar_dual_velocity(q_SI, w)
     np.testing.assert_allclose(q_p[:4], q)
     np.testing.assert_allclose(dq_translation_in_parent(q_p), [1.0, 2.0, 0.0], atol=1e-15)
     R_IS = quat_to_rotation(q)

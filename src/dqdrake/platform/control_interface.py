@@ -34,11 +34,6 @@ def planar_dual_velocity(q_SI: np.ndarray, w_S: np.ndarray) -> np.ndarray:
     return np.concatenate((w_S[:3], R_IS.T @ (PLANAR @ (R_IS @ w_S[3:]))))
 
 
-def planar_pose_and_velocity(q_SI: np.ndarray, w_S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`planar_pose` and :func:`planar_dual_velocity`."""
-    return planar_pose(q_SI), planar_dual_velocity(q_SI, w_S)
-
-
 def allocation_command(
     f_c: np.ndarray, q_SI: np.ndarray, configuration: str, on: bool
 ) -> np.ndarray:

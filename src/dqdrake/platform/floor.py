@@ -167,12 +167,12 @@ class FloorSlope(LeafSystem):
     def slope_at(self, x: float, y: float) -> np.ndarray:
         return _slope_on(self._map, self._slope, x, y)
 
-    @property
-    def constant(self) -> bool:
-        """True for a constant slope: the force does not depend on where the platform is."""
-        return self._map is None
+    def constant_generalized_force(self) -> np.ndarray | None:
+        """The generalized forces of a constant slope (they do not depend on where the platform
+        is), or None for a height map."""
+        return None if self._map is not None else self._generalized_force(self._slope)
 
-    def generalized_force(self, slope: np.ndarray) -> np.ndarray:
+    def _generalized_force(self, slope: np.ndarray) -> np.ndarray:
         """The generalized forces of gravity along a floor of ``slope`` (f_x, f_y)."""
         tau = np.zeros(self._nv)
         tau[self._iv : self._iv + 2] = _downhill_force(self._mg, slope)
@@ -184,4 +184,4 @@ class FloorSlope(LeafSystem):
         else:
             q = self._x.Eval(context)
             slope = self.slope_at(q[self._iq], q[self._iq + 1])
-        output.SetFromVector(self.generalized_force(slope))
+        output.SetFromVector(self._generalized_force(slope))

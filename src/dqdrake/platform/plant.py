@@ -293,8 +293,8 @@ class PlatformPlant(Diagram):
         if model.has_floor:
             # A constant slope's force is a constant: Drake's source, not a Python system.
             floor_slope = FloorSlope(model, floor)
-            if floor_slope.constant:
-                force = floor_slope.generalized_force(floor_slope.slope_at(0.0, 0.0))
+            force = floor_slope.constant_generalized_force()
+            if force is not None:
                 slope = builder.AddNamedSystem("floor_slope", ConstantVectorSource(force))
             else:
                 slope = builder.AddNamedSystem("floor_slope", floor_slope)
