@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import Context, ContinuousStateIndex, LeafSystem
+from pydrake.systems.framework import Context, ContinuousStateIndex
+
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
-class DeltaV(LeafSystem):
+class DeltaV(LeanLeafSystem):
     """Integrates |f_c| / m, with f_c the force part of the control dual force.
 
     .. pydrake_system::

@@ -8,7 +8,7 @@ import dataclasses as dc
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, Context, ValueProducer
 
 from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
 from dqdrake.config import ConfigError, positive, vector
@@ -21,6 +21,7 @@ from dqdrake.control.inertia_free import (
     mass_inertia_rate_from_floats,
     tracking_floats,
 )
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
 @dc.dataclass
@@ -99,7 +100,7 @@ def _gain_matrix(value, size: int, field: str) -> np.ndarray:
     return K
 
 
-class InertiaFreePoseTracker(LeafSystem):
+class InertiaFreePoseTracker(LeanLeafSystem):
     """The control dual force f^B_c of Eq. (158), adapting v(M_hat) and f_d_hat (Eqs. 160-161).
 
     .. pydrake_system::

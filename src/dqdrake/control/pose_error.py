@@ -7,11 +7,12 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from dqdrake.dynamics import error_dual_quaternion
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem_
 
 
 @TemplateSystem.define("PoseError_", T_list=(float, AutoDiffXd))
 def PoseError_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeanLeafSystem_[T]):
         """q_BD = q_DI* q_BI, Eq. (54), on floats and AutoDiffXd.
 
         .. pydrake_system::

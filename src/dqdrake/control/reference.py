@@ -17,6 +17,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from dqdrake.algebra import dq_from_pose
 from dqdrake.config import ConfigError, unit_quaternion, vector
 from dqdrake.dynamics import pose_derivative
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem_
 
 
 class DualVelocityProfile(Protocol):
@@ -106,7 +107,7 @@ class SinusoidalReference:
 
 @TemplateSystem.define("DualVelocityReference_", T_list=(float, AutoDiffXd))
 def DualVelocityReference_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeanLeafSystem_[T]):
         """Integrates dq_DI/dt = 1/2 q_DI w^D_{D/I}(t) (Eq. 51) for a given dual velocity
         profile.
 

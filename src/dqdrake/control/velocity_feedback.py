@@ -23,6 +23,7 @@ from dqdrake.dynamics import (
     relative_dual_velocity,
     swap6,
 )
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem_
 
 
 @dc.dataclass
@@ -62,7 +63,7 @@ def velocity_feedback_dual_force_any_scalar(
 
 @TemplateSystem.define("VelocityFeedbackPoseTracker_", T_list=(float, AutoDiffXd))
 def VelocityFeedbackPoseTracker_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeanLeafSystem_[T]):
         """f^B of Eq. (79) from the measured pose and dual velocity and the reference.
 
         .. pydrake_system::

@@ -45,6 +45,7 @@ from dqdrake.control.laws import (
     zoh_velocity_free_filter_matrices,
 )
 from dqdrake.control.pose_error import PoseError
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem_
 
 FILTER_INITIAL_STATES = ("zero", "pose_error")
 FILTERS = ("continuous", "zoh")
@@ -148,7 +149,7 @@ def _as_gain(value) -> float | np.ndarray:
 
 @TemplateSystem.define("VelocityFreePoseTrackingLaw_", T_list=(float, AutoDiffXd))
 def VelocityFreePoseTrackingLaw_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeanLeafSystem_[T]):
         """f^B of Eq. (82) from the pose error and the filter output z.
 
         .. pydrake_system::
@@ -211,7 +212,7 @@ VelocityFreePoseTrackingLaw.__qualname__ = "VelocityFreePoseTrackingLaw"  # as g
 
 @TemplateSystem.define("SampledVelocityFreeFilter_", T_list=(float, AutoDiffXd))
 def SampledVelocityFreeFilter_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeanLeafSystem_[T]):
         """The filter of Theorem 2 (Remark 3) sampled every ``period`` with its input held:
         the exact zero-order-hold discretisation of :func:`zoh_velocity_free_filter_matrices`.
 

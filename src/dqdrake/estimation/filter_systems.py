@@ -16,7 +16,7 @@ attitude quaternion alone (4; the Q-MEKF).
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import BasicVector, Context
 
 import dqdrake.estimation.dq_mekf as dq_mekf
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
@@ -31,12 +31,13 @@ from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
 from dqdrake.estimation.q_mekf import QMekfEstimate
 from dqdrake.estimation.qv_aekf import QvAekfEstimate
 from dqdrake.estimation.sqv_aekf import PositionEstimate, SqvAekfEstimate
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 MEASUREMENTS = {"pose": 8, "attitude_position": 7, "attitude": 4}
 POSE_MEASUREMENT_SIZE = 1 + MEASUREMENTS["pose"]
 
 
-class _PoseFilter(LeafSystem):
+class _PoseFilter(LeanLeafSystem):
     """The shell: discrete state [core estimate (n_x), last k (1), nu (m), S (m*m)].
 
     Subclasses give the core through ``_unpack``, ``_propagate`` and ``_update``; ``_pack`` and

@@ -36,6 +36,7 @@ from dqdrake.algebra import (
 )
 from dqdrake.config import ConfigError, positive
 from dqdrake.systems import set_initial_plant_state
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem_
 
 SCALARS = (float, AutoDiffXd)  # the scalar types of this module's systems
 
@@ -97,7 +98,7 @@ def dq_to_free_body_state(q_BI: np.ndarray, w_BI_B: np.ndarray) -> np.ndarray:
 
 @TemplateSystem.define("FreeBodyDualQuaternionState_", T_list=SCALARS)
 def FreeBodyDualQuaternionState_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeanLeafSystem_[T]):
         """Pose and dual velocity of a free body from its MultibodyPlant state.
 
         .. pydrake_system::
@@ -142,7 +143,7 @@ FreeBodyDualQuaternionState.__qualname__ = "FreeBodyDualQuaternionState"  # as g
 
 @TemplateSystem.define("BodyDualForceToSpatialForce_", T_list=SCALARS)
 def BodyDualForceToSpatialForce_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeanLeafSystem_[T]):
         """Turns a body-frame dual force into an ExternallyAppliedSpatialForce at the centre
         of mass.
 

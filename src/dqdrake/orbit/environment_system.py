@@ -7,11 +7,12 @@ section); this module is loaded by ``yaml_load_typed``, so its annotations are r
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import BasicVector, Context
 
 from dqdrake.algebra import dq_translation_in_parent, dual_inertia_matrix
 from dqdrake.config import vector
 from dqdrake.dynamics.environment import disturbance, environment_dual_force_of_arrays
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
 @dc.dataclass
@@ -34,7 +35,7 @@ class OrbitalEnvironmentConfig:
         self.f_d = vector(self.f_d, 6, f"{path}.f_d")
 
 
-class OrbitalEnvironment(LeafSystem):
+class OrbitalEnvironment(LeanLeafSystem):
     """f^B_g + f^B_grad_g + f^B_J2 + f^B_d (Eqs. 72-78) on a body at pose q_BI in ECI.
 
     .. pydrake_system::

@@ -5,13 +5,14 @@ for feeding a measured or estimated q_BD (§4.7) to the controllers, which take 
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import BasicVector, Context
 
 from dqdrake.algebra import dq_mul
 from dqdrake.dynamics import desired_velocity_in_body
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
-class InertialFromRelative(LeafSystem):
+class InertialFromRelative(LeanLeafSystem):
     """q_BI = q_DI q_BD and w^B_B/I = w^B_B/D + q_BD* w^D_D/I q_BD (Eqs. 54-55), from a measured
     or estimated relative pose and dual velocity and the reference.
 

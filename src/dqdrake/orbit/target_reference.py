@@ -12,7 +12,7 @@ from typing import NamedTuple, Protocol, Union
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, Context, ValueProducer
 
 from dqdrake.algebra import (
     dq_from_pose,
@@ -34,6 +34,7 @@ from dqdrake.orbit.target_frame import (
     target_dual_velocity,
     target_frame_pose,
 )
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 Motion = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
@@ -226,7 +227,7 @@ class _Frames(NamedTuple):
     omega_v_DT_T: np.ndarray  # [omega^T_D/T, v^T_D/T] of the relative motion
 
 
-class TargetReference(LeafSystem):
+class TargetReference(LeanLeafSystem):
     """Target translation under gravity (+ J2), the target frame T and the desired frame D.
 
     .. pydrake_system::

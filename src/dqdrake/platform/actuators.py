@@ -37,7 +37,6 @@ from pydrake.systems.framework import (
     Context,
     DiagramBuilder,
     InputPort,
-    LeafSystem,
     OutputPort,
 )
 from pydrake.systems.primitives import (
@@ -49,6 +48,7 @@ from pydrake.systems.primitives import (
 )
 
 from dqdrake.platform.multibody import N_VSCMG, PlatformModel
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
 @dc.dataclass(frozen=True)
@@ -92,7 +92,7 @@ def make_valve_faults(faults: list[ValveFault]) -> SymbolicVectorSystem:
     return SymbolicVectorSystem(time=t, input=u, output=_expressions(y))
 
 
-class ValveFaults(LeafSystem):
+class ValveFaults(LeanLeafSystem):
     """Valve commands with stuck valves overridden.
 
     .. pydrake_system::
@@ -192,7 +192,7 @@ def make_valve_lag(tau: np.ndarray, h: float) -> SymbolicVectorSystem:
     )
 
 
-class ValveStepInputs(LeafSystem):
+class ValveStepInputs(LeanLeafSystem):
     """What a step's command adds to the valves' opening: the end opening and the mean
     opening over the step of a valve that starts it closed (:func:`valve_step` from 0).
 
@@ -271,7 +271,7 @@ class ServoGains:
     wheel_bandwidth_hz: float = 5.0
 
 
-class VscmgCommandShaper(LeafSystem):
+class VscmgCommandShaper(LeanLeafSystem):
     """Commanded gimbal rates and wheel accelerations as the hardware delivers them.
 
     .. pydrake_system::

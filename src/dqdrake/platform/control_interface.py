@@ -10,13 +10,14 @@ the third inertial force coordinate zeroed (5-DOF, (2+1)-DOF) or the whole force
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import BasicVector, Context
 
 from dqdrake.algebra import (
     dq_from_pose,
     dq_translation_in_parent,
     quat_to_rotation,
 )
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 PLANAR = np.diag([1.0, 1.0, 0.0])
 
@@ -46,7 +47,7 @@ def allocation_command(
     return np.concatenate((f_I[:2], f_c[3:]))
 
 
-class PlanarPoseEstimate(LeafSystem):
+class PlanarPoseEstimate(LeanLeafSystem):
     """The controller's view of the platform's pose and velocity (§6.6).
 
     .. pydrake_system::
@@ -84,7 +85,7 @@ class PlanarPoseEstimate(LeafSystem):
         )
 
 
-class AllocationCommand(LeafSystem):
+class AllocationCommand(LeanLeafSystem):
     """The law's dual force as the allocators' command (§6.6, Eq. 240).
 
     .. pydrake_system::
@@ -137,7 +138,7 @@ def spin_up_acceleration(Omega: np.ndarray, target: np.ndarray, a_max: float, ta
     return np.clip((target - Omega) / tau, -a_max, a_max)
 
 
-class WheelSpinUp(LeafSystem):
+class WheelSpinUp(LeanLeafSystem):
     """§6.7.2: before ``until`` [s] the gimbals hold still and the wheels spin up to
     ``Omega_target`` (rad/s per unit; 0 for a unit that is off); afterwards the steering
     commands pass through.

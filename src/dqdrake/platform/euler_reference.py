@@ -7,9 +7,10 @@ from __future__ import annotations
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import BasicVector, Context
 
 from dqdrake.algebra import dq_from_pose, euler321_to_quat
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
 @dc.dataclass(frozen=True)
@@ -54,7 +55,7 @@ def body_rates(angles, rates, accelerations) -> tuple[np.ndarray, np.ndarray]:
     return omega, omega_dot
 
 
-class EulerAttitudeReference(LeafSystem):
+class EulerAttitudeReference(LeanLeafSystem):
     """The desired frame D at a fixed position with a 3-2-1 Euler-angle attitude profile.
 
     .. pydrake_system::

@@ -10,11 +10,11 @@ import numpy as np
 from pydrake.systems.framework import (
     BasicVector,
     Context,
-    LeafSystem,
 )
 
 from dqdrake.config import ConfigError, vector
 from dqdrake.platform.multibody import PlatformModel
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
 @dc.dataclass
@@ -123,7 +123,7 @@ def floor_force_I(floor: FloorConfig, m_t: float, g: float, x: float, y: float) 
     return np.array([*_downhill_force(m_t * g, floor_slope(floor, x, y)), 0.0])
 
 
-class FloorSlope(LeafSystem):
+class FloorSlope(LeanLeafSystem):
     """The gravity component along a sloped floor (§6.1.7.1), as generalized forces on the
     floor joint's x and y.
 

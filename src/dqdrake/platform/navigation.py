@@ -13,7 +13,6 @@ from pydrake.systems.framework import (
     Context,
     Diagram,
     DiagramBuilder,
-    LeafSystem,
     OutputPort,
 )
 from pydrake.systems.primitives import Demultiplexer
@@ -29,6 +28,7 @@ from dqdrake.platform.on_board import input_names, on_board_hold
 from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.platform.sensors import butterworth
 from dqdrake.platform.station import PlatformSensorsConfig
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 from dqdrake.units import DEG
 
 ESTIMATE_OUTPUTS = ("pose_estimate", "dual_velocity_estimate", "covariance_diagonal",
@@ -109,7 +109,7 @@ class DqUkfImuEstimator(DqMekfImuEstimator):
             raise ConfigError(f"{path}.beta must be a finite number, got {self.beta}")
 
 
-class AttitudeMeasurementToPose(LeafSystem):
+class AttitudeMeasurementToPose(LeanLeafSystem):
     """[k, q_SI] and [k, omega] measurements as the controller's pose and dual velocity (the
     translation zero: the 3-DOF stage turns about CR).
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
     Adder,
     ConstantVectorSource,
@@ -41,12 +41,13 @@ from dqdrake.platform.initial_state import (
 from dqdrake.platform.multibody import N_VSCMG, PlatformModel, make_platform_plant
 from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.systems import set_initial_plant_state
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 from dqdrake.units import RPM
 
 INTEGRATIONS = ("discrete", "continuous")
 
 
-class PlatformKinematics(LeafSystem):
+class PlatformKinematics(LeanLeafSystem):
     """The upper stage's attitude and the platform's translation in the seed's variables.
 
     .. pydrake_system::

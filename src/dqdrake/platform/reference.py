@@ -15,11 +15,12 @@ import dataclasses as dc
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import ValueProducer
 
 from dqdrake.algebra import cross3, dq_from_pose, euler321_to_quat, quat_to_rotation
 from dqdrake.config import ConfigError, positive, vector
 from dqdrake.platform.euler_reference import EulerSinusoid, body_rates
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 from dqdrake.units import DEG
 
 ProfileSample = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
@@ -167,7 +168,7 @@ def reference_signals(profile, t: float) -> tuple[np.ndarray, np.ndarray, np.nda
     return dq_from_pose(q_DI, r_I=r_I), w, w_dot
 
 
-class PlatformReference(LeafSystem):
+class PlatformReference(LeanLeafSystem):
     """A platform profile's desired pose and dual velocity, in closed form.
 
     .. pydrake_system::

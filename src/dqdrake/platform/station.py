@@ -11,7 +11,7 @@ vision 14, IMU 15), each seeded from the station's ``seed``. (No
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder
 
 from dqdrake.algebra import dq_conj, dq_mul
 from dqdrake.config import positive
@@ -36,6 +36,7 @@ from dqdrake.platform.sensors import (
 )
 from dqdrake.sensors.sampling import sample_count
 from dqdrake.systems import ConstantSource
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 from dqdrake.units import DEG, RPM
 
 COMMANDS = ("valve_command", "gimbal_rate_command", "wheel_acceleration_command")
@@ -98,7 +99,7 @@ def target_profile(config: VisionConfig) -> SteppedAttitude:
     )
 
 
-class RelativePose(LeafSystem):
+class RelativePose(LeanLeafSystem):
     """The platform's pose and dual velocity relative to a moving frame T.
 
     .. pydrake_system::

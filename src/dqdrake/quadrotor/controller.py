@@ -8,7 +8,6 @@ import copy
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
 from dqdrake.config import ConfigError, one_of, vector
 from dqdrake.quadrotor.control_law import (
@@ -27,6 +26,7 @@ from dqdrake.quadrotor.control_law import (
 )
 from dqdrake.quadrotor.parameters import N_ROTORS, QuadrotorParameters
 from dqdrake.quadrotor.plant import BODY_STATE_SIZE, body_state_parts
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 REFERENCE_SIZE = 10  # [r_ref (3), v_ref (3), a_ref (3), psi_ref]
 
@@ -75,7 +75,7 @@ class ControlLaw:
             setattr(self, field, gain)
 
 
-class AttitudePositionControl(LeafSystem):
+class AttitudePositionControl(LeanLeafSystem):
     """Position loop -> t (Eq. 21) -> Q_d (Eqs. 22-24), T_d (Eq. 25 or 26) -> error (Eq. 27,
     32, or Euler angles) -> axis PD -> commanded thrust and moments [T_d, M_x, M_y, M_z].
 

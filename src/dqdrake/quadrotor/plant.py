@@ -23,11 +23,11 @@ from pydrake.multibody.tree import (
     RotationalInertia,
     SpatialInertia,
 )
-from pydrake.systems.framework import LeafSystem
 
 from dqdrake.algebra import quat_to_rotation
 from dqdrake.quadrotor.motor import motor_torque, thrust
 from dqdrake.quadrotor.parameters import N_ROTORS, SPIN_DIRECTIONS, QuadrotorParameters
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 BODY_STATE_SIZE = 13
 
@@ -80,7 +80,7 @@ def add_quadrotor(
     return airframe, tuple(joints)
 
 
-class BldcMotors(LeafSystem):
+class BldcMotors(LeanLeafSystem):
     """The four BLDC motors (§II-B): the torque on each rotor that gives the asymmetric
     first-order speed response from the duty (see :mod:`dqdrake.quadrotor.motor`).
 
@@ -113,7 +113,7 @@ class BldcMotors(LeafSystem):
         output.SetFromVector(motor_torque(self._p, u, omega))
 
 
-class RotorAerodynamics(LeafSystem):
+class RotorAerodynamics(LeanLeafSystem):
     """Thrust and drag torque of the four propellers, linearised around hover (Eq. 8), as
     forces on the rotor bodies: T_j along K_B at the rotor's centre, -delta_j = -c T_j about
     its spin axis s_j K_B.
@@ -167,7 +167,7 @@ class RotorAerodynamics(LeafSystem):
         output.set_value(forces)
 
 
-class AirframeState(LeafSystem):
+class AirframeState(LeanLeafSystem):
     """The airframe's free-body state as the controller's ``body_state``.
 
     .. pydrake_system::

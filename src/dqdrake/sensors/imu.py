@@ -6,14 +6,15 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import Value
-from pydrake.systems.framework import Context, LeafSystem, ValueProducer
+from pydrake.systems.framework import Context, ValueProducer
 
 from dqdrake.algebra import cross3, quat_to_rotation
 from dqdrake.sensors.imu_model import ImuModel
 from dqdrake.sensors.sampling import check_rate, sample_count, sample_noise
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
-class RigidBodyImu(LeafSystem):
+class RigidBodyImu(LeanLeafSystem):
     """Gyro omega_m = omega + b_omega + eta_omega and accelerometer n_m = n + b_n + eta_n
     (Eq. 140) at ``rate_hz``, with constant biases and white noise of the given standard
     deviations per sample.

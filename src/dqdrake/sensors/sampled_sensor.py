@@ -20,15 +20,16 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import Value
-from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, Context, ValueProducer
 
 from dqdrake.sensors.sampling import check_rate, sample_count, sample_noise
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 _INSTANT = 1e-9  # |t rate - round(t rate)| below this: t is a sample instant
 _DROPOUT_STREAM = 7919  # offset of the stream deciding random dropouts
 
 
-class SampledSensor(LeafSystem):
+class SampledSensor(LeanLeafSystem):
     """Subclasses declare their input ports, then call :meth:`declare_measurement` with the
     noise standard deviations (one per measurement entry), and implement
     ``measure_with(context, k, eta) -> z``: sample k from the inputs with the noise eta."""

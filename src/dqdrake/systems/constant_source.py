@@ -8,10 +8,11 @@ system behind it ran 500 times per simulated second on a 2 ms plant, once behind
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
+
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
-class ConstantSource(LeafSystem):
+class ConstantSource(LeanLeafSystem):
     """A constant vector.
 
     .. pydrake_system::

@@ -6,12 +6,14 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 
 import numpy as np
-from pydrake.systems.framework import Context, DiagramBuilder, EventStatus, LeafSystem, OutputPort
+from pydrake.systems.framework import Context, DiagramBuilder, EventStatus, OutputPort
+
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 StopCondition = Callable[[Mapping[str, np.ndarray], float], "str | None"]
 
 
-class RunMonitor(LeafSystem):
+class RunMonitor(LeanLeafSystem):
     """Checks its inputs periodically and asks the Simulator to stop the run.
 
     .. pydrake_system::

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, Context, ValueProducer
 
 from dqdrake.algebra import dq_translation_in_parent, quat_to_rotation
 from dqdrake.platform.allocation.plume import PlumeKeepOut, plume_hits
@@ -18,9 +18,10 @@ from dqdrake.platform.allocation.vscmg import (
     torque_for_two_plus_one,
 )
 from dqdrake.platform.multibody import CONFIGURATIONS
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
-class VscmgAllocator(LeafSystem):
+class VscmgAllocator(LeanLeafSystem):
     """Control torque to gimbal-rate and wheel-acceleration commands (§6.3) at the
     configuration's rate, held between updates.
 
@@ -115,7 +116,7 @@ class VscmgAllocator(LeafSystem):
         )
 
 
-class ThrusterAllocator(LeafSystem):
+class ThrusterAllocator(LeanLeafSystem):
     """Control force and torque to thruster thrusts by the LP of §6.4, every ``period``
     seconds, held between updates.
 

@@ -25,11 +25,12 @@ import pydrake.symbolic as sym
 from pydrake.systems.framework import (
     BasicVector,
     Context,
-    LeafSystem,
     UnrestrictedUpdateEvent,
     WitnessFunctionDirection,
 )
 from pydrake.systems.primitives import SymbolicVectorSystem
+
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 N_THRUSTERS = 12
 
@@ -44,7 +45,7 @@ def duty_cycle(T: np.ndarray, T_max: np.ndarray, on: np.ndarray) -> np.ndarray:
     return np.where(on, np.clip(T / T_max, 0.0, 1.0), 0.0)
 
 
-class PwmSchmitt(LeafSystem):
+class PwmSchmitt(LeanLeafSystem):
     """Thrust commands to valve open/closed commands.
 
     .. pydrake_system::

@@ -42,7 +42,7 @@ annotations`` here: ``yaml_load_typed`` reads the real types.)
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, EventStatus, LeafSystem
+from pydrake.systems.framework import BasicVector, Context, EventStatus
 
 from dqdrake.algebra import euler321_to_quat, quat_conj, quat_mul
 from dqdrake.config import ConfigError
@@ -52,6 +52,7 @@ from dqdrake.platform.balancing.cm_offset import (
     window_terms,
 )
 from dqdrake.platform.parameters import PlatformParameters, vscmg_axes_at
+from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 from dqdrake.units import DEG
 
 CAPTURE, RELEASE, DONE = 0.0, 1.0, 2.0
@@ -141,7 +142,7 @@ for _name, _size in _PARTS.items():
 _SIZE = _next
 
 
-class MassBalancer(LeafSystem):
+class MassBalancer(LeanLeafSystem):
     """The balancing procedure (module docstring) as the on-board computer's one system.
 
     .. pydrake_system::
