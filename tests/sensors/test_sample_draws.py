@@ -17,7 +17,7 @@ from dqdrake.algebra import dq_from_pose
 from dqdrake.estimation import ImuModel
 from dqdrake.platform import rate_gyros, vicon
 from dqdrake.platform.sensors import ViconConfig
-from dqdrake.sensors import RigidBodyImu
+from dqdrake.sensors import RigidBodyImu, sampling
 from dqdrake.sensors.sampling import sample_count, sample_noise
 
 RECORDED = Path(__file__).parent / "data" / "sensor_outputs_5ddfc47.npz"
@@ -25,15 +25,21 @@ RECORDED = Path(__file__).parent / "data" / "sensor_outputs_5ddfc47.npz"
 
 @pytest.fixture
 def draws(monkeypatch):
-    """The seeds (seed, stream, k) of every generator made while it is in use."""
+    """The seeds (seed, stream, k) of every generator made while it is in use: the noise's
+    (``sampling.noise_generator``) and the random dropouts' (``np.random.default_rng``)."""
     seeds = []
-    default_rng = np.random.default_rng
+    default_rng, noise_generator = np.random.default_rng, sampling.noise_generator
 
     def recording(seed=None):
         seeds.append(tuple(seed))
         return default_rng(seed)
 
+    def recording_noise(*seed):
+        seeds.append(seed)
+        return noise_generator(*seed)
+
     monkeypatch.setattr(np.random, "default_rng", recording)
+    monkeypatch.setattr(sampling, "noise_generator", recording_noise)
     return seeds
 
 
@@ -154,10 +160,25 @@ def test_a_sample_read_at_its_instant_is_formed_once_for_the_reader_and_the_even
 
 @pytest.mark.parametrize(
     "seed, stream, k",
-    [(0, 0, 0), (1, 15, 1), (7, 13, 123_456), (2**32 - 1, 12, 2**32 - 1), (2**32, 3, 5),
-     (12_345_678_901_234, 15, 7)],
+    [(0, 0, 0), (1, 15, 1), (1, 15, 127), (1, 15, 128), (7, 13, 123_456),
+     (2**32 - 1, 12, 2**32 - 1), (2**32, 3, 5), (12_345_678_901_234, 15, 7)],
 )  # fmt: skip
 def test_sample_noise_is_the_draw_of_the_generator_seeded_by_seed_stream_k(seed, stream, k):
     scale = np.array([1.0, 2.0, 0.5, 0.0])
     expected = np.random.default_rng((seed, stream, k)).normal(size=4) * scale
     np.testing.assert_array_equal(sample_noise(seed, stream, k, scale), expected)
+
+
+def test_the_noise_generators_are_numpys_default_rng_of_seed_stream_k_bit_for_bit():
+    # The hash of the seeds, computed a block at a time, against numpy's own: 3,000 random
+    # (seed, stream, k), every state word and the draws.
+    rng = np.random.default_rng(2026)
+    for seed, stream, k in rng.integers(0, 2**32, size=(3000, 3)).tolist():
+        if k % 3 == 0:
+            k %= 1000
+        ours, numpys = (
+            sampling.noise_generator(seed, stream, k),
+            np.random.default_rng((seed, stream, k)),
+        )
+        assert ours.bit_generator.state == numpys.bit_generator.state
+        np.testing.assert_array_equal(ours.normal(size=3), numpys.normal(size=3))

@@ -11,9 +11,11 @@ sensor read by a 100 Hz filter) it reads every sample at the instant it is taken
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
+from numpy.random.bit_generator import ISeedSequence
 
 _EPS = 1e-9  # sample instants k / rate computed in floating point
 
@@ -24,19 +26,90 @@ def sample_count(t: float, rate_hz: float) -> int:
 
 
 _WORD = 2**32
+_BLOCK = 128  # samples whose generator seeds are hashed together
+
+
+def noise_generator(seed: int, stream: int, k: int) -> np.random.Generator:
+    """The generator of sample k's noise: numpy's ``default_rng((seed, stream, k))``, the same
+    draws bit for bit. For entropy words below 2**32 its seed (the SeedSequence hash of the
+    three words) comes from :func:`_seed_words`, hashed for a block of samples at a time."""
+    if 0 <= seed < _WORD and 0 <= stream < _WORD and 0 <= k < _WORD:
+        block, i = divmod(k, _BLOCK)
+        return np.random.Generator(np.random.PCG64(_Hashed(_seed_words(seed, stream, block)[i])))
+    return np.random.default_rng((seed, stream, k))
 
 
 def sample_noise(seed: int, stream: int, k: int, scale: np.ndarray) -> np.ndarray:
     """Zero-mean Gaussian noise of standard deviation ``scale`` (per entry) for sample k, from
-    the generator seeded by the entropy (seed, stream, k)."""
+    :func:`noise_generator` (seed, stream, k)."""
     scale = np.asarray(scale, dtype=float)
-    if 0 <= seed < _WORD and 0 <= stream < _WORD and 0 <= k < _WORD:
-        # The same entropy as the tuple's, one 32-bit word per number, without the tuple's
-        # conversion (which enters np.errstate on every draw).
-        entropy = np.array((seed, stream, k), dtype=np.uint32)
-    else:
-        entropy = (seed, stream, k)
-    return np.random.default_rng(entropy).normal(size=scale.shape) * scale
+    return noise_generator(seed, stream, k).normal(size=scale.shape) * scale
+
+
+class _Hashed(ISeedSequence):
+    """A SeedSequence whose state words are already hashed (a PCG64 takes 4 uint64 words)."""
+
+    __slots__ = ("_words",)
+
+    def __init__(self, words: np.ndarray) -> None:
+        self._words = words
+
+    def generate_state(self, n_words: int, dtype=np.uint32) -> np.ndarray:
+        if n_words != 4 or np.dtype(dtype) != np.uint64:
+            raise ValueError("the hashed words seed a PCG64: 4 words of uint64")
+        return self._words
+
+
+# numpy's SeedSequence (pool of 4 uint32 words, numpy/random/bit_generator.pyx): each hash of a
+# word multiplies by the next constant of a fixed sequence, whatever the words are.
+_INIT_A, _MULT_A, _INIT_B, _MULT_B = 0x43B0D7E5, 0x931E8875, 0x8B51F9DD, 0x58F38DED
+_MIX_L, _MIX_R = np.uint32(0xCA01F9DD), np.uint32(0x4973F715)
+_SHIFT = np.uint32(16)
+
+
+def _constants(first: int, multiplier: int, count: int) -> np.ndarray:
+    c = [first]
+    for _ in range(count):
+        c.append(c[-1] * multiplier % _WORD)
+    return np.array(c, dtype=np.uint32)
+
+
+_HASH_A = _constants(_INIT_A, _MULT_A, 16)  # the mixing of the entropy into the pool
+_HASH_B = _constants(_INIT_B, _MULT_B, 8)  # the state words drawn from the pool
+
+
+def _hash(value, j: int):
+    """hashmix: the j-th hash of the pool's mixing."""
+    value = (value ^ _HASH_A[j]) * _HASH_A[j + 1]
+    return value ^ (value >> _SHIFT)
+
+
+def _mix(x, y):
+    result = _MIX_L * x - _MIX_R * y
+    return result ^ (result >> _SHIFT)
+
+
+@functools.lru_cache(maxsize=64)
+def _seed_words(seed: int, stream: int, block: int) -> np.ndarray:
+    """The PCG64 seed words (128, 4 uint64) of SeedSequence([seed, stream, k]) for the samples
+    k of ``block`` (k = 128 block + i, row i): the pool mixes the entropy words in a fixed order
+    (16 hashes, each entry with every other one), then 8 hashes of the pool give the words.
+    Computed for the whole block in uint32 arrays (wrapping on overflow, as the C code does);
+    a cache of this pure function, so each sensor hashes once per 128 samples."""
+    k = np.arange(block * _BLOCK, (block + 1) * _BLOCK, dtype=np.uint64).astype(np.uint32)
+    with np.errstate(over="ignore"):
+        pool = [_hash(np.full_like(k, w), j) for j, w in ((0, seed), (1, stream))]
+        pool += [_hash(k, 2), _hash(np.zeros_like(k), 3)]
+        for source in range(4):
+            for target in range(4):
+                if source != target:
+                    j = 4 + 3 * source + target - (target > source)
+                    pool[target] = _mix(pool[target], _hash(pool[source], j))
+        words = np.empty((_BLOCK, 8), dtype=np.uint32)
+        for i in range(8):
+            value = (pool[i % 4] ^ _HASH_B[i]) * _HASH_B[i + 1]
+            words[:, i] = value ^ (value >> _SHIFT)
+    return words.view(np.uint64)
 
 
 def check_rate(rate_hz: float) -> float:
