@@ -111,9 +111,10 @@ class SampledSensor(LeanLeafSystem):
 
     def valid(self, k: int) -> bool:
         """False when sample k is dropped."""
-        t = self.sample_time(k)
-        if any(start <= t < end for start, end in self._windows):
-            return False
+        if self._windows:
+            t = self.sample_time(k)
+            if any(start <= t < end for start, end in self._windows):
+                return False
         if self._p_drop > 0.0:
             u = np.random.default_rng((self._seed, self._stream + _DROPOUT_STREAM, k)).random()
             return u >= self._p_drop
@@ -128,9 +129,10 @@ class SampledSensor(LeanLeafSystem):
     def _draws_of(self, x: np.ndarray, k: int) -> np.ndarray:
         """Sample k's draws: from the state x (the next sample's or the last one's), else new."""
         w = 2 + self._n
-        for d in (x[-w:], x[-2 * w : -w]):
-            if d[0] == k:
-                return d
+        if x[-w] == k:
+            return x[-w:]
+        if x[-2 * w] == k:
+            return x[-2 * w : -w]
         return self._draw(k)
 
     def _draw_first(self, context: Context, state) -> None:
