@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.framework import DiagramBuilder
 
 from dqdrake.algebra import dq_translation_in_parent, quat_conj, quat_mul
 from dqdrake.control import pose_error_feedback
@@ -30,14 +30,14 @@ from dqdrake.platform import (
     connect_unused_commands,
 )
 from dqdrake.scenario import load_scenario, simulator_config
-from dqdrake.systems import add_logs, collect_logs
+from dqdrake.systems import LeanLeafSystem, add_logs, collect_logs
 
 HERE = Path(__file__).resolve().parent
 SCENARIO = HERE.parent / "scenarios" / "platform_5dof_thrusters_pose_tracking.yaml"
 OUT = Path("results") / "diagrams"  # the default folder of the graph, from the working directory
 
 
-class DualQuaternionPd(LeafSystem):
+class DualQuaternionPd(LeanLeafSystem):
     """f^S_c = -K_p vec(q_SD* (q_SD^s - 1^s)) - K_d (w^S_S/D)^s (Eq. 79 without its
     feedforward), K_p = diag(k_r I, k_q I) and K_d = diag(k_v I, k_omega I) on [f, tau]."""
 

@@ -6,10 +6,11 @@ makes per simulated second.
    Python LeafSystems added, each doing nothing but its callback: a periodic discrete update,
    a periodic unrestricted update or a periodic publish at 100 Hz reading the plant's state,
    or a vector output that a 100 Hz ZeroOrderHold samples. The cost of one callback is the
-   added CPU time over the number of callbacks. And the cost of a system that does nothing at
-   all, per plant step: an empty Python LeafSystem and a C++ Gain nobody reads (what each
-   system of a diagram costs the framework at every step: its events' next time, the time's
-   propagation, and for Python systems the witness-function query).
+   added CPU time over the number of callbacks (the systems are LeanLeafSystems, as the
+   package's). And the cost of a system that does nothing at all, per plant step: an empty
+   pydrake LeafSystem, an empty LeanLeafSystem and a C++ Gain nobody reads (what each system
+   of a diagram costs the framework at every step: its events' next time, the time's
+   propagation, and for a pydrake LeafSystem the witness-function query in Python).
 2. The scenario's closed loop profiled (cProfile): the calls per simulated second of every
    Python function the Simulator calls directly (events and output calculations).
 3. The floor: the bare plant's time plus each callback at the no-op cost (a callback that is
@@ -37,14 +38,16 @@ from dqdrake.platform import make_platform_plant
 from dqdrake.platform.initial_state import initial_plant_state
 from dqdrake.scenario import build_diagram, load_scenario
 from dqdrake.scenario.simulation_config import simulator_config
+from dqdrake.systems import LeanLeafSystem
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 PERIOD = 0.01
 KINDS = ("discrete", "unrestricted", "publish", "output")
-IDLE = ("idle Python", "idle C++")
+IDLE = {"idle pydrake LeafSystem": LeafSystem, "idle LeanLeafSystem": LeanLeafSystem,
+        "idle C++ Gain": lambda: Gain(1.0, 1)}  # fmt: skip
 
 
-class NoOp(LeafSystem):
+class NoOp(LeanLeafSystem):
     """Reads the plant's state in one callback of ``kind`` every PERIOD, and does nothing."""
 
     def __init__(self, kind: str, n: int) -> None:
@@ -80,7 +83,7 @@ def bare_plant_with(s, kind: str | None, n: int, duration: float) -> float:
                                 r_CR_OI_I=s.initial_state.r_CR_OI_I)  # fmt: skip
     plant = model.plant
     for _ in range(n if kind in IDLE else 0):
-        builder.AddSystem(LeafSystem() if kind == "idle Python" else Gain(1.0, 1))
+        builder.AddSystem(IDLE[kind]())
     for _ in range(n if kind in KINDS else 0):
         noop = builder.AddSystem(NoOp(kind, plant.num_multibody_states()))
         builder.Connect(plant.get_state_output_port(), noop.get_input_port())
@@ -161,7 +164,7 @@ def main() -> None:
         for kind in KINDS:
             print(f"  one no-op Python {kind:<12} callback: {1e6 * cost[kind]:6.1f} us")
         for kind, per_step in idle.items():
-            print(f"  one {kind} system that does nothing, per plant step: {1e6 * per_step:.2f} us")
+            print(f"  one {kind} that does nothing, per plant step: {1e6 * per_step:.2f} us")
         print(f"  the loop's Python callbacks per simulated s: {events:.0f} events, "
               f"{outputs:.0f} outputs")  # fmt: skip
         print(f"  floor (bare plant + callbacks at no-op cost): {1e3 * floor:.1f} ms/s "
