@@ -157,7 +157,7 @@ def rotation_to_quat(R: np.ndarray) -> np.ndarray:
     q = np.array(q)
     if q[0] < 0.0:
         q = -q
-    return q / np.linalg.norm(q)
+    return q / math.sqrt(q.dot(q))  # np.linalg.norm(q)'s dot and square root, without its checks
 
 
 def euler321_to_quat(psi: float, theta: float, phi: float) -> np.ndarray:

@@ -11,6 +11,7 @@ what a platform scenario's ``sensors`` section holds: angles in degrees, as in t
 """
 
 import dataclasses as dc
+import math
 
 import numpy as np
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
@@ -240,9 +241,15 @@ class ImuSamples(SampledSensor):
     def __init__(self, config: ImuConfig, g: float, seed: int, stream: int, **sampling) -> None:
         super().__init__(config.rate_hz, seed, stream, **sampling)
         self._c = config.c
-        self._gyro_bias = np.asarray(config.gyro_bias_deg_s, float) * DEG
-        self._gyro_drift = np.asarray(config.gyro_drift_deg_s2, float) * DEG
-        self._accel_bias = np.array(config.accel_bias, float)
+        # Per axis: (gyro bias, its drift) [rad/s, rad/s^2]; the accelerometer biases.
+        self._gyro_terms = list(
+            zip(
+                (np.asarray(config.gyro_bias_deg_s, float) * DEG).tolist(),
+                (np.asarray(config.gyro_drift_deg_s2, float) * DEG).tolist(),
+                strict=True,
+            )
+        )
+        self._accel_terms = np.array(config.accel_bias, float).tolist()
         sigma = np.concatenate(
             (
                 np.broadcast_to(config.gyro_sigma_deg_s * DEG, 3),
@@ -261,13 +268,17 @@ class ImuSamples(SampledSensor):
         self.declare_output("measurement", 10)
 
     def measure_with(self, context: Context, k: int, eta: np.ndarray) -> np.ndarray:
+        # Per component on Python floats, each sum in numpy's order; R^T g and |q_m| as numpy
+        # forms them (a BLAS product and dot).
         q = self._q.Eval(context)
-        omega = self._w.Eval(context) + self._gyro_bias + self._gyro_drift * self.sample_time(k)
+        t, c = self.sample_time(k), self._c
+        w, a, e = self._w.Eval(context).tolist(), self._a.Eval(context).tolist(), eta.tolist()
+        g_S = (quat_to_rotation(q).T @ self._gravity_I).tolist()
         q_m = q + eta[3:7]
-        n = (self._a.Eval(context) + quat_to_rotation(q).T @ self._gravity_I) / self._c
-        return np.concatenate(
-            (omega + eta[:3], q_m / np.linalg.norm(q_m), n + self._accel_bias + eta[7:])
-        )
+        z = [w[i] + self._gyro_terms[i][0] + self._gyro_terms[i][1] * t + e[i] for i in range(3)]
+        z += (q_m / math.sqrt(q_m.dot(q_m))).tolist()
+        z += [(a[i] + g_S[i]) / c + self._accel_terms[i] + e[7 + i] for i in range(3)]
+        return np.array(z)
 
 
 def butterworth_coefficients(order: int, cutoff_hz: float, rate_hz: float):

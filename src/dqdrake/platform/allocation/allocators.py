@@ -219,16 +219,15 @@ class ThrusterAllocator(LeanLeafSystem):
             T_upper = np.where(hits, 0.0, self._T_max_lp)
             state.get_mutable_vector(self._hits).SetFromVector(hits.astype(float))
         result = self._lp.solve(u, q, self._programs.Eval(context), basis, T_upper)
-        status = context.get_discrete_state(self._status).get_value().copy()
-        first = context.get_discrete_state(self._first).get_value().copy()
-        status[0], status[1] = float(result.feasible), result.violation
-        if not result.feasible:
-            status[2] += 1.0
-            if first[0] < 0.0:
-                first[0] = context.get_time()
+        # The update starts from the current state: only the groups that change are written.
+        status = context.get_discrete_state(self._status).get_value()
+        feasible = float(result.feasible)
+        if not result.feasible or status[0] != feasible or status[1] != result.violation:
+            status = np.array([feasible, result.violation, status[2] + (not result.feasible)])
+            state.get_mutable_vector(self._status).SetFromVector(status)
+        if not result.feasible and context.get_discrete_state(self._first).get_value()[0] < 0.0:
+            state.get_mutable_vector(self._first).SetFromVector([context.get_time()])
         state.get_mutable_vector(self._T).SetFromVector(result.T)
-        state.get_mutable_vector(self._status).SetFromVector(status)
-        state.get_mutable_vector(self._first).SetFromVector(first)
         state.get_mutable_vector(self._basis).SetFromVector(result.basis)
 
     def stop_reason(self, context: Context) -> str | None:
