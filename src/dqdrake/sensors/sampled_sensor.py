@@ -66,10 +66,10 @@ class SampledSensor(LeanLeafSystem):
 
     def declare_measurement(self, sigma: np.ndarray, z_0: np.ndarray | None = None) -> None:
         """The discrete state [k, z, draws of the sample just taken, draws of the next one]
-        (draws: [k, valid, eta]; with latency, also [k, z] pending), the sampling events and
-        the current [k, z] (a cache entry: one evaluation per time, input and state, shared by
-        the outputs and the instant's event); ``sigma``: the noise standard deviation of each
-        entry of z; ``z_0``: what the output holds before the first sample."""
+        (draws: [k, valid, eta]; with latency, also [k, z] pending) and the sampling events;
+        ``sigma``: the noise standard deviation of each entry of z; ``z_0``: what the output
+        holds before the first sample. The current [k, z] is evaluated once per time, input
+        and state, shared by the outputs and the instant's event (see :meth:`declare_output`)."""
         self._sigma = np.asarray(sigma, dtype=float)
         self._n = n = len(self._sigma)
         z_0 = np.zeros(n) if z_0 is None else np.asarray(z_0, float)
@@ -87,13 +87,9 @@ class SampledSensor(LeanLeafSystem):
         else:
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._store)
             self.DeclareForcedDiscreteUpdateEvent(self._store)  # a test steps it alone
-        self._current = self.DeclareCacheEntry(
-            "current [k, z]",
-            ValueProducer(
-                allocate=lambda: Value[object](held), calc=lambda c, v: v.set_value(self.current(c))
-            ),
-            {self.time_ticket(), self.all_input_ports_ticket(), self.xd_ticket()},
-        )
+        self._held = held
+        self._current = None  # the current [k, z]: an output port or a cache entry
+        self._entry = None
 
     def measure_with(self, context: Context, k: int, eta: np.ndarray) -> np.ndarray:
         raise NotImplementedError
@@ -171,7 +167,7 @@ class SampledSensor(LeanLeafSystem):
         if not d[1]:
             s = x[: 1 + self._n]
         elif self._sample_here(context) == k:
-            s = self._current.Eval(context)
+            s = self.current(context) if self._current is None else self._current.Eval(context)
         else:
             s = self._sample(context, k, d)
         state.get_mutable_vector(self._x).SetFromVector(np.concatenate((s, d, self._draw(k + 1))))
@@ -200,10 +196,33 @@ class SampledSensor(LeanLeafSystem):
         self._deliver_from(state.get_vector(self._pending).get_value(), state)
 
     def declare_output(self, name: str, size: int, transform=None) -> None:
-        """An output [k, transform(z)] (size 1 + ``size``) of the current measurement."""
+        """An output [k, transform(z)] (size 1 + ``size``) of the current measurement. The first
+        output without a transform is the current [k, z] itself (Drake caches it; the instant's
+        event reads it); any other reads a cache entry of it."""
+        depends = {self.time_ticket(), self.all_input_ports_ticket(), self.xd_ticket()}
+        if transform is None and self._current is None:
+            self._current = self.DeclareVectorOutputPort(
+                name,
+                1 + size,
+                lambda context, out: out.SetFromVector(self.current(context)),
+                depends,
+            )
+            return
+        if self._entry is None:
+            self._entry = self.DeclareCacheEntry(
+                "current [k, z]",
+                ValueProducer(
+                    allocate=lambda: Value[object](self._held),
+                    calc=lambda context, value: value.set_value(self.current(context)),
+                ),
+                depends,
+            )
+            if self._current is None:
+                self._current = self._entry
+        entry = self._entry
 
         def calc(context: Context, out: BasicVector) -> None:
-            s = self._current.Eval(context)
+            s = entry.Eval(context)
             out.SetFromVector(s if transform is None else np.concatenate((s[:1], transform(s[1:]))))
 
-        self.DeclareVectorOutputPort(name, 1 + size, calc, {self._current.ticket()})
+        self.DeclareVectorOutputPort(name, 1 + size, calc, {entry.ticket()})
