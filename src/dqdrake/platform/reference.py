@@ -1,5 +1,5 @@
 """The reference motions of the platform experiments (seed §6.7.1-§6.7.4), with analytic
-rates and accelerations, as one LeafSystem.
+rates and accelerations, as one LeafSystem (split into its signals by a Demultiplexer).
 
 A profile gives, at time t, the desired 3-2-1 angles [psi, theta, phi] of D relative to I with
 their first and second derivatives, and the desired position r^I_OD/OI with its velocity and
@@ -14,8 +14,8 @@ import copy
 import dataclasses as dc
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import ValueProducer
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Demultiplexer
 
 from dqdrake.algebra import cross3, dq_from_pose, euler321_to_quat, quat_to_rotation
 from dqdrake.config import ConfigError, positive, vector
@@ -168,7 +168,35 @@ def reference_signals(profile, t: float) -> tuple[np.ndarray, np.ndarray, np.nda
     return dq_from_pose(q_DI, r_I=r_I), w, w_dot
 
 
-class PlatformReference(LeanLeafSystem):
+SIGNALS = {"pose": 8, "dual_velocity": 6, "dual_acceleration": 6}
+
+
+class ReferenceSignals(LeanLeafSystem):
+    """A platform profile's reference signals at the context's time, in one output.
+
+    .. pydrake_system::
+
+        name: ReferenceSignals
+        output_ports:
+        - signals
+
+    ``signals`` is [q_DI (8), w^D_D/I (6), its derivative (6)] (:func:`reference_signals`; the
+    sizes in ``SIGNALS``): one Python evaluation per time. ``profile`` is copied."""
+
+    def __init__(self, profile) -> None:
+        super().__init__()
+        self.profile = copy.deepcopy(profile)
+        self.DeclareVectorOutputPort(
+            "signals",
+            sum(SIGNALS.values()),
+            lambda context, out: out.SetFromVector(
+                np.concatenate(reference_signals(self.profile, context.get_time()))
+            ),
+            prerequisites_of_calc={self.time_ticket()},
+        )
+
+
+class PlatformReference(Diagram):
     """A platform profile's desired pose and dual velocity, in closed form.
 
     .. pydrake_system::
@@ -180,29 +208,18 @@ class PlatformReference(LeanLeafSystem):
         - dual_acceleration
 
     ``pose`` q_DI (8), ``dual_velocity`` w^D_D/I = [omega^D, v^D] (6) and
-    ``dual_acceleration`` its time derivative (6): the ports of the Chapter 3 references.
+    ``dual_acceleration`` its time derivative (6): the ports of the Chapter 3 references, split
+    by a Demultiplexer from :class:`ReferenceSignals` (the profile evaluated once per time).
     ``profile`` is copied: changing the caller's afterwards does not change the system.
     """
 
     def __init__(self, profile) -> None:
         super().__init__()
-        self.profile = copy.deepcopy(profile)
-        # The three signals come from one evaluation of the profile per context time.
-        signals = self.DeclareCacheEntry(
-            "signals",
-            ValueProducer(
-                allocate=lambda: AbstractValue.Make(None),
-                calc=lambda context, value: value.set_value(
-                    reference_signals(self.profile, context.get_time())
-                ),
-            ),
-            prerequisites_of_calc={self.time_ticket()},
-        )
-        for index, name, size in ((0, "pose", 8), (1, "dual_velocity", 6),
-                                  (2, "dual_acceleration", 6)):  # fmt: skip
-            self.DeclareVectorOutputPort(
-                name,
-                size,
-                lambda context, out, i=index: out.SetFromVector(signals.Eval(context)[i]),
-                prerequisites_of_calc={signals.ticket()},
-            )
+        builder = DiagramBuilder()
+        signals = builder.AddNamedSystem("signals", ReferenceSignals(profile))
+        split = builder.AddNamedSystem("split", Demultiplexer(list(SIGNALS.values())))
+        builder.Connect(signals.get_output_port(), split.get_input_port())
+        for index, name in enumerate(SIGNALS):
+            builder.ExportOutput(split.get_output_port(index), name)
+        builder.BuildInto(self)
+        self.profile = signals.profile
