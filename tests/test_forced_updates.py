@@ -92,5 +92,5 @@ def test_the_main_jobs_seven_stateful_systems_are_all_checked():
     )
     classes = {cls for _, cls, _, moved in rows if moved}
     expected = {"ImuSamples", "BiasedSensor", "PoseSensor", "DqMekfImu",
-                "InertiaFreePoseTracker", "ThrusterAllocator", "PwmSchmitt"}  # fmt: skip
+                "SampledInertiaFreePoseTracker", "ThrusterAllocator", "PwmSchmitt"}  # fmt: skip
     assert classes >= expected, rows

@@ -4,6 +4,8 @@ import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, Integrator
 
 from dqdrake.algebra import DualQuaternion, Quaternion, dual_inertia_from_vector
 from dqdrake.control.inertia_free import (
@@ -12,7 +14,10 @@ from dqdrake.control.inertia_free import (
     adaptation_rates,
     inertia_free_dual_force,
 )
-from dqdrake.control.inertia_free_tracker import InertiaFreePoseTracker
+from dqdrake.control.inertia_free_tracker import (
+    InertiaFreePoseTracker,
+    SampledInertiaFreePoseTracker,
+)
 from dqdrake.dynamics import error_dual_quaternion
 from dqdrake.orbit.elements import MOLNIYA
 
@@ -216,3 +221,43 @@ def test_orbit_tracker_matches_the_product_form():
     derivatives = tracker.EvalTimeDerivatives(context).CopyToVector()
     np.testing.assert_allclose(derivatives[:7], dv, rtol=0, atol=1e-12 * np.abs(dv).max())
     np.testing.assert_allclose(derivatives[7:], df, rtol=0, atol=1e-12 * np.abs(df).max())
+
+
+def _derivative_lookups(cls, **kwargs) -> int:
+    """How often pybind11 looks DoCalcTimeDerivatives up on a tracker of class ``cls`` over 20
+    derivative evaluations of a diagram with continuous state (an Integrator beside it)."""
+
+    class Counting(cls):
+        lookups = 0
+
+        def __getattribute__(self, name):
+            if name == "DoCalcTimeDerivatives":
+                Counting.lookups += 1
+            return super().__getattribute__(name)
+
+    builder = DiagramBuilder()
+    tracker = builder.AddSystem(Counting(GAINS, EnvironmentModel(), V_M_0, F_D_0, **kwargs))
+    integrator = builder.AddSystem(Integrator(1))
+    builder.Connect(builder.AddSystem(ConstantVectorSource([1.0])).get_output_port(),
+                    integrator.get_input_port())  # fmt: skip
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    tracker_context = tracker.GetMyMutableContextFromRoot(context)
+    inputs = (Q_BI, W_BI, Q_DI, W_DI, WDOT_DI)  # in the tracker's port order
+    for index, value in enumerate(inputs):
+        tracker.get_input_port(index).FixValue(tracker_context, value)
+    derivatives = diagram.AllocateTimeDerivatives()
+    for _ in range(20):
+        diagram.CalcTimeDerivatives(context, derivatives)
+    return Counting.lookups
+
+
+def test_a_sampled_tracker_is_not_asked_for_time_derivatives_in_python():
+    assert type(InertiaFreePoseTracker(GAINS, EnvironmentModel(), V_M_0, F_D_0, period=0.01)) is (
+        SampledInertiaFreePoseTracker
+    )
+    assert type(InertiaFreePoseTracker(GAINS, EnvironmentModel(), V_M_0, F_D_0)) is (
+        InertiaFreePoseTracker
+    )
+    assert _derivative_lookups(SampledInertiaFreePoseTracker, period=0.01) <= 1
+    assert _derivative_lookups(InertiaFreePoseTracker) >= 20  # the continuous one is asked

@@ -8,7 +8,7 @@ import dataclasses as dc
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, Context, ValueProducer
+from pydrake.systems.framework import BasicVector, Context, LeafSystem_, ValueProducer
 
 from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
 from dqdrake.config import ConfigError, positive, vector
@@ -131,8 +131,14 @@ class InertiaFreePoseTracker(LeanLeafSystem):
     ZeroOrderHold of the same period): the estimates are discrete state, advanced at each tick
     by ``period`` times the rates of Eqs. (160)-(161). The rates depend on the held inputs only,
     not on the estimates, so this is the exact integral over the cycle, with no continuous
-    state for the simulator to integrate.
+    state for the simulator to integrate. The tracker is then a
+    :class:`SampledInertiaFreePoseTracker`.
     """
+
+    def __new__(cls, *args, **kwargs):
+        period = kwargs.get("period", args[7] if len(args) > 7 else 0.0)
+        sampled = cls is InertiaFreePoseTracker and float(period) > 0.0
+        return super().__new__(SampledInertiaFreePoseTracker if sampled else cls)
 
     def __init__(
         self,
@@ -254,8 +260,6 @@ class InertiaFreePoseTracker(LeanLeafSystem):
         return dv, disturbance_rate_from_floats(self._gains, terms)
 
     def DoCalcTimeDerivatives(self, context: Context, derivatives) -> None:
-        if self._period > 0.0:
-            return  # discrete: Drake still asks a diagram's every system (a continuous plant)
         x_dot = np.zeros(13)
         rates = self._rates(context)
         if rates is not None:
@@ -273,3 +277,14 @@ class InertiaFreePoseTracker(LeanLeafSystem):
         x[:7] += self._period * rates[0]
         if rates[1] is not None:
             x[7:] += self._period * rates[1]
+
+
+class SampledInertiaFreePoseTracker(InertiaFreePoseTracker):
+    """What ``InertiaFreePoseTracker(..., period=P)`` with P > 0 makes: discrete estimates, no
+    time derivatives (the same ports, state and events).
+    Drake asks every system of a diagram with continuous state (a continuous plant) for its
+    derivatives; pydrake's own C++ method under the name tells pybind11 that this class does
+    not override it (as :class:`~dqdrake.systems.LeanLeafSystem` does for the witness query),
+    so those evaluations do not call into Python."""
+
+    DoCalcTimeDerivatives = LeafSystem_[float].DoCalcTimeDerivatives
