@@ -359,6 +359,8 @@ class PlatformPlant(Diagram):
 def wheel_over_speed(Omega: np.ndarray, limit: float, t: float) -> str | None:
     """Why a run must stop at time t (a wheel at or over its speed limit [rad/s], §6.3.2), or
     None."""
+    if max(map(abs, Omega.tolist())) < limit:  # the common case, on Python floats
+        return None
     over = np.flatnonzero(np.abs(Omega) >= limit)
     if over.size:
         i = int(over[0])

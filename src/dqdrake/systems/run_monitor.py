@@ -70,18 +70,19 @@ class RunMonitor(LeanLeafSystem):
             start += size
         return name
 
-    def _check(self, context: Context) -> EventStatus:
+    def _check(self, context: Context) -> EventStatus | None:
+        """ReachedTermination with the reason, or None: the event succeeded."""
         values = {name: port.Eval(context) for name, port in self._ports.items()}
-        if values and not np.isfinite(np.concatenate(list(values.values()))).all():
-            name = next(n for n, value in values.items() if not np.isfinite(value).all())
-            return EventStatus.ReachedTermination(
-                self, f"non-finite {self._non_finite(name, values[name])}"
-            )
+        for name, value in values.items():
+            if not np.isfinite(value).all():
+                return EventStatus.ReachedTermination(
+                    self, f"non-finite {self._non_finite(name, value)}"
+                )
         if self._stop is not None:
             reason = self._stop(values, context.get_time())
             if reason is not None:
                 return EventStatus.ReachedTermination(self, reason)
-        return EventStatus.Succeeded()
+        return None
 
 
 def add_log_monitor(
