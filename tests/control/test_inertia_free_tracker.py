@@ -20,6 +20,7 @@ from dqdrake.control.inertia_free_tracker import (
 )
 from dqdrake.dynamics import error_dual_quaternion
 from dqdrake.orbit.elements import MOLNIYA
+from tests.override_lookups import counting_lookups
 
 I3 = np.eye(3)
 GAINS = InertiaFreeGains(0.1 * I3, 0.25 * I3, 15 * I3, 15 * I3, 100 * np.eye(7), 0.8 * I3, 0.8 * I3)
@@ -227,14 +228,7 @@ def _derivative_lookups(cls, **kwargs) -> int:
     """How often pybind11 looks DoCalcTimeDerivatives up on a tracker of class ``cls`` over 20
     derivative evaluations of a diagram with continuous state (an Integrator beside it)."""
 
-    class Counting(cls):
-        lookups = 0
-
-        def __getattribute__(self, name):
-            if name == "DoCalcTimeDerivatives":
-                Counting.lookups += 1
-            return super().__getattribute__(name)
-
+    Counting = counting_lookups(cls, "DoCalcTimeDerivatives")
     builder = DiagramBuilder()
     tracker = builder.AddSystem(Counting(GAINS, EnvironmentModel(), V_M_0, F_D_0, **kwargs))
     integrator = builder.AddSystem(Integrator(1))

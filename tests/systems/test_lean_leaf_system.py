@@ -19,6 +19,7 @@ from pydrake.systems.framework import (
 )
 
 from dqdrake.systems import LeanLeafSystem, LeanLeafSystem_
+from tests.override_lookups import counting_lookups
 
 SOURCE = Path(__file__).parents[2] / "src" / "dqdrake"
 
@@ -27,14 +28,7 @@ def lookups_per_query(base, queries: int = 20) -> float:
     """How often pybind11 looks DoGetWitnessFunctions up on a system of class ``base`` per
     witness query of its diagram (counted by the system's attribute access)."""
 
-    class Counting(base):
-        lookups = 0
-
-        def __getattribute__(self, name):
-            if name == "DoGetWitnessFunctions":
-                Counting.lookups += 1
-            return super().__getattribute__(name)
-
+    Counting = counting_lookups(base, "DoGetWitnessFunctions")
     builder = DiagramBuilder()
     builder.AddSystem(Counting())
     diagram = builder.Build()
