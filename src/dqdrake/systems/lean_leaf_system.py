@@ -4,9 +4,9 @@ After every unrestricted update (a discrete MultibodyPlant's every step), Drake'
 each leaf system of the diagram for its witness functions. A Python subclass of pydrake's
 ``LeafSystem`` answers through pybind11's override lookup, and because pydrake binds no
 ``DoGetWitnessFunctions`` in Python, pybind11 cannot remember that the class does not override
-it: it looks the name up on the Python object at every query, about 1 us per system per plant
-step (a C++ system's query costs about 0.1 us). In a loop of a dozen Python systems on a 500 Hz
-plant that is 6 ms per simulated second, a tenth of the loop.
+it: it looks the name up on the Python object at every query, about 1.1 us per system per plant
+step (a C++ system's query costs about 0.1 us). For the 14 Python systems of the §6.7.4 loop on
+its 500 Hz plant that was 8 ms per simulated second, 8% of the loop.
 
 :class:`LeanLeafSystem_` binds that name to the C++ ``GetWitnessFunctions``. pybind11 takes a
 C++ function under the overridable name as "not overridden in Python" and remembers it per
