@@ -298,6 +298,7 @@ class VscmgCommandShaper(LeanLeafSystem):
         self._on = np.asarray(operational, dtype=float)
         if self._on.shape != (N_VSCMG,):
             raise ValueError(f"operational must have {N_VSCMG} entries")
+        self._on_list = self._on.tolist()
         self._rate = self.DeclareVectorInputPort("gimbal_rate_command", N_VSCMG)
         self._accel = self.DeclareVectorInputPort("wheel_acceleration_command", N_VSCMG)
         inputs = {self._rate.ticket(), self._accel.ticket()}
@@ -312,10 +313,17 @@ class VscmgCommandShaper(LeanLeafSystem):
         )
 
     def shape(self, gamma_dot: np.ndarray, Omega_dot: np.ndarray) -> np.ndarray:
-        rate = np.where(np.abs(gamma_dot) < self._deadzone, 0.0, gamma_dot)
-        rate = np.clip(rate, -self._rate_limit, self._rate_limit)
-        accel = np.clip(Omega_dot, -self._accel_limit, self._accel_limit)
-        return np.concatenate((rate * self._on, accel * self._on))
+        """[gamma_dot_c, Omega_dot_c] (8): on Python floats, the values numpy's where and clip
+        give (a continuous plant evaluates this at every derivative evaluation)."""
+        dz, L, A = self._deadzone, self._rate_limit, self._accel_limit
+        on = self._on_list
+        rate = [0.0 if abs(g) < dz else g for g in np.asarray(gamma_dot, float).tolist()]
+        rate = [min(max(g, -L), L) * o for g, o in zip(rate, on, strict=True)]
+        accel = [
+            min(max(a, -A), A) * o
+            for a, o in zip(np.asarray(Omega_dot, float).tolist(), on, strict=True)
+        ]
+        return np.array(rate + accel)
 
     def _shaped(self, context: Context) -> np.ndarray:
         rate, accel = (
