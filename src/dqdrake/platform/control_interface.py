@@ -134,8 +134,13 @@ class AllocationCommand(LeanLeafSystem):
 
 def spin_up_acceleration(Omega: np.ndarray, target: np.ndarray, a_max: float, tau: float):
     """Wheel accelerations that bring Omega to ``target`` at up to ``a_max`` [rad/s^2], the
-    last stretch as a first-order approach of time constant ``tau`` (no overshoot)."""
-    return np.clip((target - Omega) / tau, -a_max, a_max)
+    last stretch as a first-order approach of time constant ``tau`` (no overshoot): numpy's
+    clip of (target - Omega) / tau, on Python floats (a continuous plant evaluates it at every
+    derivative evaluation)."""
+    Omega, target = np.asarray(Omega, float).tolist(), np.asarray(target, float).tolist()
+    return np.array(
+        [min(max((w_t - w) / tau, -a_max), a_max) for w, w_t in zip(Omega, target, strict=True)]
+    )
 
 
 class WheelSpinUp(LeanLeafSystem):
