@@ -65,10 +65,12 @@ class _PoseFilter(LeanLeafSystem):
         }
         self._z = self.DeclareVectorInputPort("pose_measurement", 1 + m)
         x0 = np.concatenate((core, [0.0], np.zeros(m + m * m)))
-        self._x = self.DeclareDiscreteState(BasicVector(x0))
+        index = self.DeclareDiscreteState(BasicVector(x0))
+        # The group as an int: pydrake's int overloads of the state accessors are the fast ones.
+        self._x, self._x_ticket = int(index), self.discrete_state_ticket(index)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._step)
         self.DeclareForcedDiscreteUpdateEvent(self._step)  # a test steps it alone
-        state = {self.discrete_state_ticket(self._x)}
+        state = {self._x_ticket}
 
         def output(name: str, size: int, pick) -> None:
             self.DeclareVectorOutputPort(
@@ -115,7 +117,7 @@ class _PoseFilter(LeanLeafSystem):
             lambda context, out: out.SetFromVector(
                 np.ravel(self._unpack(self._state(context)[:n_x]).P[:6, :6])
             ),
-            prerequisites_of_calc={self.discrete_state_ticket(self._x)},
+            prerequisites_of_calc={self._x_ticket},
         )
 
     def _state(self, context: Context) -> np.ndarray:

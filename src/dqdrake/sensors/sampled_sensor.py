@@ -74,13 +74,14 @@ class SampledSensor(LeanLeafSystem):
         self._n = n = len(self._sigma)
         z_0 = np.zeros(n) if z_0 is None else np.asarray(z_0, float)
         held = np.concatenate(([0.0], z_0))
-        self._x = self.DeclareDiscreteState(
-            BasicVector(np.concatenate((held, np.zeros(4 + 2 * n))))
+        # The groups as ints: pydrake's int overloads of the state accessors are the fast ones.
+        self._x = int(
+            self.DeclareDiscreteState(BasicVector(np.concatenate((held, np.zeros(4 + 2 * n)))))
         )
         self.DeclareInitializationDiscreteUpdateEvent(self._draw_first)
         period = 1.0 / self._rate
         if self._latency > 0.0:
-            self._pending = self.DeclareDiscreteState(BasicVector(held))
+            self._pending = int(self.DeclareDiscreteState(BasicVector(held)))
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._store_pending)
             self.DeclarePeriodicDiscreteUpdateEvent(period, self._latency, self._deliver)
             self.DeclareForcedDiscreteUpdateEvent(self._store_and_deliver)  # a test steps it alone
