@@ -4,6 +4,7 @@ as a plain function and as :class:`FloorSlope` for the plant's applied-force por
 ``from __future__ import annotations`` here: ``yaml_load_typed`` reads FloorConfig's real
 types.)"""
 
+import bisect
 import dataclasses as dc
 
 import numpy as np
@@ -71,27 +72,41 @@ class FloorConfig:
         self.map_x, self.map_y, self.map_z = xs, ys, z
 
 
-def floor_map(floor: FloorConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """``floor``'s height map as (map_x, map_y, map_z) float arrays, or None without one."""
+def floor_map(floor: FloorConfig) -> tuple[list, list, list] | None:
+    """``floor``'s height map as (map_x, map_y, map_z) lists of floats (map_z a list of rows),
+    or None without one."""
     if not floor.has_map:
         return None
-    xs, ys = (np.asarray(a, dtype=float).reshape(-1) for a in (floor.map_x, floor.map_y))
-    return xs, ys, np.asarray(floor.map_z, dtype=float)
+    xs, ys = (np.asarray(a, dtype=float).reshape(-1).tolist() for a in (floor.map_x, floor.map_y))
+    return xs, ys, np.asarray(floor.map_z, dtype=float).tolist()
+
+
+def _clip(v: float, low: float, high: float) -> float:
+    """numpy's clip of a float: NaN stays NaN, and -0 clipped at 0 is 0."""
+    v = v if v > low or v != v else low
+    return v if v < high or v != v else high
+
+
+def _cell(nodes: list, v: float) -> int:
+    """The cell of ``v`` among the increasing ``nodes``: numpy's clip(searchsorted(nodes, v) -
+    1, 0, len - 2), NaN sorting last as numpy sorts it."""
+    k = len(nodes) if v != v else bisect.bisect_left(nodes, v)
+    return min(max(k - 1, 0), len(nodes) - 2)
 
 
 def _height_gradient(grid, x: float, y: float) -> np.ndarray:
     """(f_x, f_y): the gradient of the bilinear interpolant of the heights on ``grid`` = (map_x,
-    map_y, map_z) at (x, y), in the cell holding it; outside the grid, at the nearest point of
-    the edge cells."""
+    map_y, map_z) (:func:`floor_map`) at (x, y), in the cell holding it; outside the grid, at
+    the nearest point of the edge cells. On Python floats (a plant evaluates it at every step),
+    the values numpy's searchsorted and clip give."""
     xs, ys, z = grid
-    i = np.clip(np.searchsorted(xs, x) - 1, 0, len(xs) - 2)
-    j = np.clip(np.searchsorted(ys, y) - 1, 0, len(ys) - 2)
+    i, j = _cell(xs, x), _cell(ys, y)
     dx, dy = xs[i + 1] - xs[i], ys[j + 1] - ys[j]
-    a = np.clip((x - xs[i]) / dx, 0.0, 1.0)
-    b = np.clip((y - ys[j]) / dy, 0.0, 1.0)
-    # z = (1-a)(1-b) z00 + a(1-b) z01 + (1-a) b z10 + a b z11: z00 = z[j, i], z01 = z[j, i + 1]
-    # (the next node along x), z10 = z[j + 1, i] (along y), z11 = z[j + 1, i + 1].
-    z00, z01, z10, z11 = z[j, i], z[j, i + 1], z[j + 1, i], z[j + 1, i + 1]
+    a = _clip((x - xs[i]) / dx, 0.0, 1.0)
+    b = _clip((y - ys[j]) / dy, 0.0, 1.0)
+    # z = (1-a)(1-b) z00 + a(1-b) z01 + (1-a) b z10 + a b z11: z00 = z[j][i], z01 = z[j][i + 1]
+    # (the next node along x), z10 = z[j + 1][i] (along y), z11 = z[j + 1][i + 1].
+    z00, z01, z10, z11 = z[j][i], z[j][i + 1], z[j + 1][i], z[j + 1][i + 1]
     return np.array(
         [
             ((1.0 - b) * (z01 - z00) + b * (z11 - z10)) / dx,
@@ -182,6 +197,6 @@ class FloorSlope(LeanLeafSystem):
         if self._map is None:
             slope = self._slope
         else:
-            q = self._x.Eval(context)
-            slope = self.slope_at(q[self._iq], q[self._iq + 1])
+            x, y = self._x.Eval(context)[self._iq : self._iq + 2].tolist()
+            slope = self.slope_at(x, y)
         output.SetFromVector(self._generalized_force(slope))
