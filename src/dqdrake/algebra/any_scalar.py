@@ -59,3 +59,10 @@ def scalar(x):
 def value(x) -> float:
     """The float value of a number or of an AutoDiffXd (for messages and branches)."""
     return float(x) if isinstance(x, (float, int, np.floating, np.integer)) else x.value()
+
+
+def clip_float(v: float, low: float, high: float) -> float:
+    """``np.clip`` of a Python float, without numpy's cost per call. numpy's clip keeps ``v``
+    unless a bound is strictly beyond it, as Python's ``max`` and ``min`` do: NaN stays NaN, and
+    -0 clipped at 0 stays -0."""
+    return min(max(v, low), high)

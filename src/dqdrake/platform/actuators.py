@@ -47,6 +47,7 @@ from pydrake.systems.primitives import (
     SymbolicVectorSystem,
 )
 
+from dqdrake.algebra.any_scalar import clip_float
 from dqdrake.platform.multibody import N_VSCMG, PlatformModel
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
@@ -295,10 +296,10 @@ class VscmgCommandShaper(LeanLeafSystem):
         p = model.parameters
         self._deadzone, self._rate_limit = p.gimbal_rate_deadzone, p.gimbal_rate_limit
         self._accel_limit = p.wheel_acceleration_limit
-        self._on = np.asarray(operational, dtype=float)
-        if self._on.shape != (N_VSCMG,):
+        on = np.asarray(operational, dtype=float)
+        if on.shape != (N_VSCMG,):
             raise ValueError(f"operational must have {N_VSCMG} entries")
-        self._on_list = self._on.tolist()
+        self._on = on.tolist()
         self._rate = self.DeclareVectorInputPort("gimbal_rate_command", N_VSCMG)
         self._accel = self.DeclareVectorInputPort("wheel_acceleration_command", N_VSCMG)
         inputs = {self._rate.ticket(), self._accel.ticket()}
@@ -316,13 +317,10 @@ class VscmgCommandShaper(LeanLeafSystem):
         """[gamma_dot_c, Omega_dot_c] (8): on Python floats, the values numpy's where and clip
         give (a continuous plant evaluates this at every derivative evaluation)."""
         dz, L, A = self._deadzone, self._rate_limit, self._accel_limit
-        on = self._on_list
         rate = [0.0 if abs(g) < dz else g for g in np.asarray(gamma_dot, float).tolist()]
-        rate = [min(max(g, -L), L) * o for g, o in zip(rate, on, strict=True)]
-        accel = [
-            min(max(a, -A), A) * o
-            for a, o in zip(np.asarray(Omega_dot, float).tolist(), on, strict=True)
-        ]
+        rate = [clip_float(g, -L, L) * o for g, o in zip(rate, self._on, strict=True)]
+        accel = np.asarray(Omega_dot, float).tolist()
+        accel = [clip_float(a, -A, A) * o for a, o in zip(accel, self._on, strict=True)]
         return np.array(rate + accel)
 
     def _shaped(self, context: Context) -> np.ndarray:

@@ -17,6 +17,7 @@ from dqdrake.algebra import (
     dq_translation_in_parent,
     quat_to_rotation,
 )
+from dqdrake.algebra.any_scalar import clip_float
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 PLANAR = np.diag([1.0, 1.0, 0.0])
@@ -139,7 +140,7 @@ def spin_up_acceleration(Omega: np.ndarray, target: np.ndarray, a_max: float, ta
     derivative evaluation)."""
     Omega, target = np.asarray(Omega, float).tolist(), np.asarray(target, float).tolist()
     return np.array(
-        [min(max((w_t - w) / tau, -a_max), a_max) for w, w_t in zip(Omega, target, strict=True)]
+        [clip_float((w_t - w) / tau, -a_max, a_max) for w, w_t in zip(Omega, target, strict=True)]
     )
 
 

@@ -13,6 +13,7 @@ from pydrake.systems.framework import (
     Context,
 )
 
+from dqdrake.algebra.any_scalar import clip_float
 from dqdrake.config import ConfigError, vector
 from dqdrake.platform.multibody import PlatformModel
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
@@ -81,12 +82,6 @@ def floor_map(floor: FloorConfig) -> tuple[list, list, list] | None:
     return xs, ys, np.asarray(floor.map_z, dtype=float).tolist()
 
 
-def _clip(v: float, low: float, high: float) -> float:
-    """numpy's clip of a float: NaN stays NaN, and -0 clipped at 0 is 0."""
-    v = v if v > low or v != v else low
-    return v if v < high or v != v else high
-
-
 def _cell(nodes: list, v: float) -> int:
     """The cell of ``v`` among the increasing ``nodes``: numpy's clip(searchsorted(nodes, v) -
     1, 0, len - 2), NaN sorting last as numpy sorts it."""
@@ -102,8 +97,8 @@ def _height_gradient(grid, x: float, y: float) -> np.ndarray:
     xs, ys, z = grid
     i, j = _cell(xs, x), _cell(ys, y)
     dx, dy = xs[i + 1] - xs[i], ys[j + 1] - ys[j]
-    a = _clip((x - xs[i]) / dx, 0.0, 1.0)
-    b = _clip((y - ys[j]) / dy, 0.0, 1.0)
+    a = clip_float((x - xs[i]) / dx, 0.0, 1.0)
+    b = clip_float((y - ys[j]) / dy, 0.0, 1.0)
     # z = (1-a)(1-b) z00 + a(1-b) z01 + (1-a) b z10 + a b z11: z00 = z[j][i], z01 = z[j][i + 1]
     # (the next node along x), z10 = z[j + 1][i] (along y), z11 = z[j + 1][i + 1].
     z00, z01, z10, z11 = z[j][i], z[j][i + 1], z[j + 1][i], z[j + 1][i + 1]
