@@ -9,6 +9,7 @@ import pytest
 from scipy.optimize import linprog
 from today_thruster_lp import TodayThrusterLp
 
+import dqdrake.compiled
 from dqdrake.algebra import quat_exp
 from dqdrake.platform.allocation.thruster_lp import (
     AT_LOWER,
@@ -250,3 +251,45 @@ def test_bad_policy_and_basis_are_named():
         make("ignore")
     with pytest.raises(ValueError, match="basis must be 12 statuses, five of them BASIC"):
         make().solve(np.zeros(5), [1.0, 0, 0, 0], basis=np.zeros(12))
+
+
+def solve_on_both_paths(lp, *args):
+    """(numpy path's result, compiled path's result) of lp.solve(*args)."""
+    results = []
+    for enabled in (False, True):
+        saved, dqdrake.compiled.ENABLED = dqdrake.compiled.ENABLED, enabled
+        try:
+            results.append(lp.solve(*args))
+        finally:
+            dqdrake.compiled.ENABLED = saved
+    return results
+
+
+def assert_same_result(a, b):
+    assert (a.feasible, a.violation, a.pivots) == (b.feasible, b.violation, b.pivots)
+    assert np.array_equal(a.T, b.T) and np.array_equal(a.basis, b.basis)
+    assert np.array_equal(np.signbit(a.T), np.signbit(b.T))  # -0 where the numpy path has it
+
+
+def test_the_kernel_is_the_numpy_path_bit_for_bit():
+    # The recorded §6.7.4 sequence warm-started, random bases (singular ones among them), out
+    # of reach instances, thrusters held off (T_upper 0) and max_pivots reached.
+    lp, capped = make(), ThrusterLp(P0.thruster_directions, P0.thruster_positions, T_LP,
+                                    max_pivots=1)  # fmt: skip
+    recorded = np.load(DATA)
+    basis, pivots = None, set()
+    for u, q in zip(recorded["u"][:400], recorded["q_SI"][:400], strict=True):
+        a, b = solve_on_both_paths(lp, u, q, None, basis)
+        assert_same_result(a, b)
+        basis = a.basis
+        pivots.add(a.pivots)
+    rng = np.random.default_rng(7)
+    for k in range(600):
+        q = random_attitude(rng)
+        u = matrix(q) @ (rng.uniform(0, 1, 12) * T_LP) * (1.0 if k % 3 else 2.5)
+        upper = T_LP * (rng.random(12) > 0.2) if k % 4 == 0 else None
+        for problem in (lp, capped):
+            a, b = solve_on_both_paths(problem, u, q, None, random_basis(rng), upper)
+            assert_same_result(a, b)
+            pivots.add(a.pivots)
+    assert {-1, 0, 1, 2} <= pivots

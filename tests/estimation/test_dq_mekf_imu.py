@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from finite_differences import jacobian
 
+import dqdrake.compiled
 from dqdrake.algebra import (
     cross3,
     dq_conj,
@@ -224,8 +225,9 @@ def test_imu_model_rejects_bad_parameters():
         ImuModel(r_AB_B=np.zeros(2))
 
 
-def side_by_side(start, update_every, steps=2000, seed=4):
-    """Today's implementation (dq_mekf_imu_reference) and the current one on the same
+def side_by_side(start, update_every, steps=2000, seed=4, modules=None):
+    """Today's implementation (dq_mekf_imu_reference) and the current one (or the two
+    ``modules``, named "today" and "now") on the same
     seeded §4.6.2-like inputs: gyro and accelerometer at 100 Hz, a pose every ``update_every``
     steps, from the Table 8 guess or from near the truth (the filter's running regime). Each
     filter keeps its own estimate; returns both estimate histories and the innovations."""
@@ -250,7 +252,7 @@ def side_by_side(start, update_every, steps=2000, seed=4):
         q_hat_0, b_hat_0, imu_filter.initial_covariance(q_hat_0, P20)
     )
     estimates = {"today": start_estimate, "now": start_estimate}
-    modules = {"today": reference, "now": imu_filter}
+    modules = modules or {"today": reference, "now": imu_filter}
     history = {"today": [], "now": []}
     innovations = {"today": [], "now": []}
     for k in range(steps):
@@ -382,3 +384,47 @@ def test_propagate_matches_todays_implementation_at_random_states(substeps):
         np.testing.assert_allclose(b.q_hat, a.q_hat, rtol=0, atol=1e-12)
         np.testing.assert_allclose(b.b_hat, a.b_hat, rtol=0, atol=1e-12)
         np.testing.assert_allclose(b.P, a.P, rtol=0, atol=1e-12 * np.abs(a.P).max())
+
+
+class FloatPath:
+    """dq_mekf_imu's propagate and update_pose with its kernels on or off."""
+
+    def __init__(self, compiled: bool) -> None:
+        self.compiled = compiled
+
+    def _call(self, function, *args):
+        saved, dqdrake.compiled.ENABLED = dqdrake.compiled.ENABLED, self.compiled
+        try:
+            return function(*args)
+        finally:
+            dqdrake.compiled.ENABLED = saved
+
+    def propagate(self, *args):
+        return self._call(imu_filter.propagate, *args)
+
+    def update_pose(self, *args):
+        return self._call(imu_filter.update_pose, *args)
+
+
+@pytest.mark.parametrize("start", ["near_truth", "table_8_guess"])
+def test_the_kernels_are_the_numpy_path_bit_for_bit(start):
+    paths = {"today": FloatPath(compiled=False), "now": FloatPath(compiled=True)}
+    history, innovations = side_by_side(start, 5, steps=600, modules=paths)
+    assert not estimate_differences(history).any()
+    for a, b in zip(innovations["today"], innovations["now"], strict=True):
+        assert np.array_equal(a.nu, b.nu) and np.array_equal(a.S, b.S)
+
+
+@pytest.mark.parametrize("substeps", [1, 3])
+def test_the_propagation_kernel_is_the_numpy_path_bit_for_bit_at_random_states(substeps):
+    rng = np.random.default_rng(9)
+    for _ in range(50):
+        q_hat, b_hat = random_estimate(rng)
+        X = rng.normal(size=(15, 15))
+        e = DqMekfImuEstimate(q_hat, b_hat, X @ X.T)
+        omega_m, n_m = rng.normal(size=3), rng.normal(size=3)
+        Q = np.diag(rng.uniform(0.0, 1e-3, 15))
+        args = (e, omega_m, n_m, 0.05, Q, IMU, substeps)
+        a, b = FloatPath(False).propagate(*args), FloatPath(True).propagate(*args)
+        for name in ("q_hat", "b_hat", "P"):
+            assert np.array_equal(getattr(a, name), getattr(b, name)), name

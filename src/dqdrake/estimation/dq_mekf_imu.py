@@ -25,7 +25,10 @@ import numpy as np
 from scipy.linalg.blas import dgemm
 from scipy.linalg.lapack import dposv
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_conj, dq_left_matrix
+from dqdrake.compiled import inlinable, kernel
+from dqdrake.compiled.lapack import gemm
 from dqdrake.estimation.dq_mekf import Innovation, aligned
 from dqdrake.sensors.imu_model import ImuModel
 
@@ -115,6 +118,7 @@ class DqMekfImuEstimate:
     P: np.ndarray
 
 
+@inlinable
 def gravity_in_body(q0, q1, q2, q3, g1, g2, g3):
     """R(q)^T g_I = g - 2 q0 (q_v x g) + 2 q_v x (q_v x g), the transpose of the rotation
     matrix I + 2 q0 [q_v]^x + 2 [q_v]^x^2 of Eq. (20) (the form quat_to_rotation evaluates),
@@ -127,21 +131,27 @@ def gravity_in_body(q0, q1, q2, q3, g1, g2, g3):
     )
 
 
-def _jacobians(w1, w2, w3, v1, v2, v3, g1, g2, g3, r1, r2, r3, c) -> np.ndarray:
-    """[F, G] (2x15x15) of process_jacobians from omega_hat, b_v_hat, g_B = q_hat* g_I q_hat,
-    r_A and c, on Python floats."""
+@inlinable
+def _jacobians_T(w1, w2, w3, v1, v2, v3, g1, g2, g3, r1, r2, r3, c) -> np.ndarray:
+    """[F^T, G^T] (2x15x15; F and G Fortran-ordered) of process_jacobians from omega_hat,
+    b_v_hat, g_B = q_hat* g_I q_hat, r_A and c, on Python floats."""
     # d(b_v')/d(b_omega) (Eq. 149): the Coriolis term -[b_v]^x and the centripetal lever-arm
     # terms [omega x r]^x + [omega]^x [r]^x, with [omega]^x [r]^x = r omega^T - (omega . r) I.
     s1, s2, s3 = w2 * r3 - w3 * r2, w3 * r1 - w1 * r3, w1 * r2 - w2 * r1
     values = np.array(
         (
-            *(0.5, 1.0, c, w1, w2, w3, v1, v2, v3, 2.0 * g1, 2.0 * g2, 2.0 * g3),
-            *(-(w2 * r2 + w3 * r3), v3 - s3 + r1 * w2, s2 - v2 + r1 * w3),
-            *(s3 - v3 + r2 * w1, -(w1 * r1 + w3 * r3), v1 - s1 + r2 * w3),
-            *(v2 - s2 + r3 * w1, s1 - v1 + r3 * w2, -(w1 * r1 + w2 * r2)),
+            0.5, 1.0, c, w1, w2, w3, v1, v2, v3, 2.0 * g1, 2.0 * g2, 2.0 * g3,
+            -(w2 * r2 + w3 * r3), v3 - s3 + r1 * w2, s2 - v2 + r1 * w3,
+            s3 - v3 + r2 * w1, -(w1 * r1 + w3 * r3), v1 - s1 + r2 * w3,
+            v2 - s2 + r3 * w1, s1 - v1 + r3 * w2, -(w1 * r1 + w2 * r2),
         )
-    )
-    return (values[_FG_INDEX_T] * _FG_SIGN_T).transpose(0, 2, 1)
+    )  # fmt: skip
+    return values[_FG_INDEX_T] * _FG_SIGN_T
+
+
+def _jacobians(*args) -> np.ndarray:
+    """[F, G] (2x15x15) of process_jacobians (the arguments of :func:`_jacobians_T`)."""
+    return _jacobians_T(*args).transpose(0, 2, 1)
 
 
 def process_jacobians(
@@ -196,6 +206,7 @@ def _covariance_step(P: np.ndarray, A: np.ndarray, D: np.ndarray) -> np.ndarray:
     return 0.5 * (U + U.T)
 
 
+@inlinable
 def state_rates(y, k, s, held):
     """d/dt [q_hat (8), b_v (3)] at y + s k, on Python floats (or on equal-length arrays: one
     entry per sigma point), for held = [u, omega, e, g_I]:
@@ -224,6 +235,7 @@ def state_rates(y, k, s, held):
     )
 
 
+@inlinable
 def held_inputs(w1, w2, w3, n1, n2, n3, r_A, c: float, g_I) -> tuple:
     """The ``held`` of :func:`state_rates` over a step, [u = omega/2, omega, e, g_I], from
     omega_hat = (w1, w2, w3) and n_hat = (n1, n2, n3) (Python floats, or equal-length arrays:
@@ -238,6 +250,7 @@ def held_inputs(w1, w2, w3, n1, n2, n3, r_A, c: float, g_I) -> tuple:
     return (0.5 * w1, 0.5 * w2, 0.5 * w3, w1, w2, w3, e1, e2, e3, *g_I)
 
 
+@inlinable
 def mean_substeps(y: list, held: tuple, h: float, substeps: int, sqrt=math.sqrt) -> list:
     """[q_hat (8), b_v (3)] (a list of Python floats, or of equal-length arrays with ``sqrt``
     np.sqrt) after ``substeps`` RK4 steps of h of :func:`state_rates`, the pose renormalised
@@ -249,8 +262,7 @@ def mean_substeps(y: list, held: tuple, h: float, substeps: int, sqrt=math.sqrt)
         k3 = state_rates(y, k2, half, held)
         k4 = state_rates(y, k3, h, held)
         a0, a1, a2, a3, a4, a5, a6, a7, v1, v2, v3 = [
-            x + sixth * (k_1 + k_4 + 2.0 * (k_2 + k_3))
-            for x, k_1, k_2, k_3, k_4 in zip(y, k1, k2, k3, k4, strict=True)
+            y[i] + sixth * (k1[i] + k4[i] + 2.0 * (k2[i] + k3[i])) for i in range(11)
         ]
         n2 = a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3
         norm, d = sqrt(n2), (a0 * a4 + a1 * a5 + a2 * a6 + a3 * a7) / n2
@@ -271,6 +283,19 @@ def propagate(
     """Time update over dt with omega_m and n_m held (§4.5.1): q_hat by Eq. (115) with
     w_hat = [omega_m - b_omega, -b_v], b_v by Eq. (150), b_omega and b_n constant (Eqs. 146,
     143); RK4 sub-steps, the pose renormalised after each (Eq. 125); P by Eq. (92)."""
+    if compiled.ENABLED:
+        q, b, P = _propagate_kernel(
+            *(np.ascontiguousarray(a, dtype=float) for a in (estimate.q_hat, estimate.b_hat)),
+            np.ascontiguousarray(estimate.P, dtype=float),
+            *(np.ascontiguousarray(a, dtype=float) for a in (omega_m, n_m)),
+            float(dt),
+            int(substeps),
+            np.ascontiguousarray(Q, dtype=float),
+            imu.r_AB_B,
+            imu.g_I,
+            float(imu.c),
+        )
+        return DqMekfImuEstimate(q, b, P)
     y = np.asarray(estimate.q_hat, dtype=float).tolist()
     b = np.asarray(estimate.b_hat, dtype=float).tolist()
     o1, o2, o3 = np.asarray(omega_m, dtype=float).tolist()
@@ -292,6 +317,56 @@ def propagate(
         P = _covariance_step(P, A, D)
     b[3:6] = y[8:]
     return DqMekfImuEstimate(np.array(y[:8]), np.array(b), P)
+
+
+@inlinable
+def _fortran(m: int, n: int) -> np.ndarray:
+    """An uninitialised m x n Fortran-ordered array."""
+    return np.empty((n, m)).T
+
+
+@inlinable
+def _covariance_step_compiled(P: np.ndarray, A: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """:func:`_covariance_step` in a kernel (P C-ordered, A and D Fortran-ordered): the same
+    dgemm calls on the same operands; the result C-ordered."""
+    P_T = P.T
+    U1 = gemm(1.0, A, P_T, 1.0, D.T.copy().T, trans_b=True)
+    gemm(1.0, P_T, A, 1.0, U1, trans_b=True)
+    U = U1
+    for w in (0.25, 1.0 / 3.0, 0.5):
+        AU = gemm(w, A, U, 1.0, U1.T.copy().T)
+        U = gemm(w, U, A, 1.0, AU, trans_a=True, trans_b=True)
+    U += P
+    out = np.empty((15, 15))
+    for i in range(15):
+        for j in range(15):
+            out[i, j] = 0.5 * (U[i, j] + U[j, i])
+    return out
+
+
+@kernel
+def _propagate_kernel(q_hat, b_hat, P, omega_m, n_m, dt, substeps, Q, r_A, g_I, c):
+    """:func:`propagate`'s arithmetic on arrays (q_hat, b_hat, P, omega_m, n_m, Q
+    C-ordered): (q_hat, b_hat, P) after dt."""
+    b = b_hat.copy()
+    w1, w2, w3 = omega_m[0] - b[0], omega_m[1] - b[1], omega_m[2] - b[2]
+    y = [q_hat[0], q_hat[1], q_hat[2], q_hat[3], q_hat[4], q_hat[5], q_hat[6], q_hat[7]]
+    y += [b[3], b[4], b[5]]
+    g1, g2, g3 = g_I[0], g_I[1], g_I[2]
+    r1, r2, r3 = r_A[0], r_A[1], r_A[2]
+    g_B1, g_B2, g_B3 = gravity_in_body(y[0], y[1], y[2], y[3], g1, g2, g3)
+    h = dt / substeps
+    FG_T = _jacobians_T(w1, w2, w3, b[3], b[4], b[5], g_B1, g_B2, g_B3, r1, r2, r3, c)
+    A, G = (h * FG_T[0]).T, FG_T[1].T
+    D = gemm(h, gemm(1.0, G, Q.T, 0.0, _fortran(15, 15), trans_b=True), G, 0.0,
+             _fortran(15, 15), trans_b=True)  # fmt: skip
+    n1, n2, n3 = n_m[0] - b[6], n_m[1] - b[7], n_m[2] - b[8]
+    held = held_inputs(w1, w2, w3, n1, n2, n3, (r1, r2, r3), c, (g1, g2, g3))
+    y = mean_substeps(y, held, h, substeps)
+    for _ in range(substeps):
+        P = _covariance_step_compiled(P, A, D)
+    b[3], b[4], b[5] = y[8], y[9], y[10]
+    return np.array((y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7])), b, P
 
 
 def _left_matrix_8x6(q_hat: np.ndarray) -> np.ndarray:

@@ -36,7 +36,10 @@ from pydrake.solvers import ClarabelSolver, ClpSolver, MathematicalProgram
 from scipy.linalg import qr
 from scipy.linalg.lapack import dgesv
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra import quat_to_rotation
+from dqdrake.compiled import inlinable, kernel
+from dqdrake.compiled.lapack import gemm, gemv, gesv
 from dqdrake.config import ConfigError, one_of, positive, vector
 from dqdrake.platform.allocation.plume import PlumeKeepOut
 
@@ -320,16 +323,25 @@ class ThrusterLp:
         thrust, and the violation is then |u|_1."""
         u = np.asarray(u, float)
         basis = self.default_basis if basis is None else np.asarray(basis, float)
-        A = self.bordered(u, q_SI)
-        P = A[:5, :12]
-        simplex = self.dual_simplex(A, basis, T_upper)
-        if simplex is not None:
-            T, optimal, pivots = simplex
-            violation = sum(map(abs, (P @ T - u).tolist()))
-            if violation <= _RESIDUAL_TOL:
-                return LpResult(T, True, violation, optimal, pivots)
         upper = self._T_max if T_upper is None else np.asarray(T_upper, float)
-        return self._solve_by_solver(u, P, programs or self.programs(), basis, upper)
+        if compiled.ENABLED:
+            found, T, optimal, pivots, violation = _simplex_kernel(
+                self._A, self._d, upper, u, np.asarray(q_SI, float), basis, self.max_pivots
+            )
+            if found < 0:
+                raise ValueError(f"basis must be 12 statuses, five of them BASIC, got {basis}")
+            if found and violation <= _RESIDUAL_TOL:
+                return LpResult(T, True, violation, optimal, pivots)
+            A = self.bordered(u, q_SI)
+        else:
+            A = self.bordered(u, q_SI)
+            simplex = self.dual_simplex(A, basis, T_upper)
+            if simplex is not None:
+                T, optimal, pivots = simplex
+                violation = sum(map(abs, (A[:5, :12] @ T - u).tolist()))
+                if violation <= _RESIDUAL_TOL:
+                    return LpResult(T, True, violation, optimal, pivots)
+        return self._solve_by_solver(u, A[:5, :12], programs or self.programs(), basis, upper)
 
     def _solve_by_solver(self, u, P, w: "LpPrograms", basis, upper: np.ndarray) -> LpResult:
         w.equality.evaluator().UpdateCoefficients(P, u)
@@ -350,6 +362,109 @@ class ThrusterLp:
             raise RuntimeError(f"the least-violation LP failed: {result.get_solution_result()}")
         T = np.clip(result.GetSolution(w.Ts), 0.0, upper)
         return LpResult(T, False, float(np.abs(u - P @ T).sum()), basis, -1)
+
+
+@inlinable
+def _max(a: float, b: float) -> float:
+    """Python's max(a, b) (a unless b > a)."""
+    return b if b > a else a
+
+
+@inlinable
+def _min(a: float, b: float) -> float:
+    """Python's min(a, b) (a unless b < a)."""
+    return b if b < a else a
+
+
+@kernel
+def _simplex_kernel(A_0, d, bound, u, q_SI, basis, max_pivots):
+    """:meth:`ThrusterLp.bordered`, :meth:`ThrusterLp.dual_simplex` and the residual
+    |u - P T|_1 of :meth:`ThrusterLp.solve`, compiled: the same arithmetic, BLAS and LAPACK
+    calls on the same operands. (found, T, basis, pivots, violation); found: 1 for a
+    solution, 0 where dual_simplex returns None, -1 for a basis that is not 12 statuses with
+    five BASIC (A_0: the bordered matrix's constant part; d: the directions; bound:
+    T_upper)."""
+    status = basis.copy()
+    T = np.zeros(12)
+    basic = [j for j in range(12) if status[j] == BASIC]
+    for s in status:
+        if s != AT_LOWER and s != AT_UPPER and s != BASIC:
+            return -1, T, status, 0, 0.0
+    if len(basic) != 5:
+        return -1, T, status, 0, 0.0
+    q0, q1, q2, q3 = q_SI[0], q_SI[1], q_SI[2], q_SI[3]
+    s = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    R_IS_12 = np.array(
+        [
+            [1.0 - s * (q2 * q2 + q3 * q3), s * (q1 * q2 - q0 * q3), s * (q1 * q3 + q0 * q2)],
+            [s * (q1 * q2 + q0 * q3), 1.0 - s * (q1 * q1 + q3 * q3), s * (q2 * q3 - q0 * q1)],
+        ]
+    )
+    A = A_0.copy()
+    A[:2, :12] = gemm(1.0, d.T, R_IS_12.T, 0.0, np.empty((2, 12)).T, trans_a=True).T
+    A[:5, 12] = u
+    lu, Z, pivot_rows = np.empty((6, 6)).T, np.empty((14, 6)).T, np.empty(6, np.int32)
+    minus_x_N, x_B = np.zeros(14), np.empty(5)
+    minus_x_N[12] = 1.0
+    for pivots in range(max_pivots + 1):
+        # [[B, 0], [w_B^T, -1]] Z = A: Z = [[B^-1 P, B^-1 u, 0], [-d^T, w_B^T B^-1 u, 1]].
+        for k in range(5):
+            lu[:, k] = A[:, basic[k]]
+        lu[:, 5] = A[:, 13]
+        Z[:, :] = A
+        if gesv(lu, Z, pivot_rows) != 0:
+            return 0, T, status, pivots, 0.0
+        for j in range(12):
+            if status[j] == AT_LOWER:
+                if Z[5, j] > _DUAL_TOL:
+                    status[j] = AT_UPPER
+            elif status[j] == AT_UPPER and Z[5, j] < -_DUAL_TOL:
+                status[j] = AT_LOWER
+            minus_x_N[j] = -bound[j] if status[j] == AT_UPPER else 0.0
+        gemv(1.0, np.asfortranarray(Z[:5]), minus_x_N, 0.0, x_B)  # B^-1 (u - N x_N)
+        lowest, farthest = x_B[0], x_B[0] - bound[basic[0]]
+        for k in range(1, 5):
+            lowest = _min(lowest, x_B[k])
+            farthest = _max(farthest, x_B[k] - bound[basic[k]])
+        if lowest >= -_PRIMAL_TOL and farthest <= _PRIMAL_TOL:
+            U_min = U_max = abs(lu[0, 0])
+            for k in range(1, 6):
+                U_min, U_max = _min(U_min, abs(lu[k, k])), _max(U_max, abs(lu[k, k]))
+            if U_min < _SINGULAR * U_max:
+                return 0, T, status, pivots, 0.0
+            for j in range(12):
+                T[j] = -minus_x_N[j]
+            for k in range(5):
+                T[basic[k]] = _min(_max(x_B[k], 0.0), bound[basic[k]])
+            residual = gemv(1.0, np.ascontiguousarray(A[:5, :12]).T, T, 0.0, np.empty(5), True)
+            violation = 0.0
+            for k in range(5):
+                violation += abs(residual[k] - u[k])
+            return 1, T, status, pivots, violation
+        if pivots == max_pivots:
+            return 0, T, status, pivots, 0.0
+        # The ratio test of dual_simplex.
+        r, worst = 0, _max(-x_B[0], x_B[0] - bound[basic[0]])
+        for k in range(1, 5):
+            infeasibility = _max(-x_B[k], x_B[k] - bound[basic[k]])
+            if infeasibility > worst:
+                r, worst = k, infeasibility
+        below = x_B[r] < 0.0
+        ratio, q, pivot = np.inf, -1, 0.0
+        for j in range(12):
+            a = Z[r, j]
+            g = -a if (status[j] == AT_UPPER) != below else a
+            if status[j] == BASIC or g <= _PIVOT_TOL:
+                continue
+            ratio_j = _max(Z[5, j] if status[j] == AT_UPPER else -Z[5, j], 0.0) / g
+            if ratio_j < ratio - _DUAL_TOL or (ratio_j <= ratio + _DUAL_TOL and g > pivot):
+                ratio, q, pivot = _min(ratio, ratio_j), j, g
+        if q < 0:
+            return 0, T, status, pivots, 0.0
+        status[basic[r]] = AT_LOWER if below else AT_UPPER
+        status[q] = BASIC
+        basic[r] = q
+    return 0, T, status, max_pivots, 0.0
 
 
 @dc.dataclass(frozen=True)
