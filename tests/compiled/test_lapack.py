@@ -2,10 +2,18 @@
 
 import numpy as np
 import pytest
-from scipy.linalg.blas import dgemm, dgemv
-from scipy.linalg.lapack import dgesv
+from scipy.linalg.blas import ddot, dgemm, dgemv
+from scipy.linalg.lapack import dgesv, dposv
 
-from dqdrake.compiled.lapack import gemm, gemv, gesv
+from dqdrake.compiled.lapack import dot, gemm, gemv, gesv, posv
+
+
+def test_dot_is_scipys_ddot():
+    rng = np.random.default_rng(2)
+    for n in (1, 3, 4, 8, 15):
+        for _ in range(50):
+            x, y = rng.normal(size=n), rng.normal(size=n)
+            assert dot(x, y) == ddot(x, y)
 
 
 @pytest.mark.parametrize("trans_a", [False, True])
@@ -56,3 +64,22 @@ def test_gesv_is_scipys_dgesv():
 def test_gesv_reports_a_singular_matrix():
     A = np.asfortranarray([[1.0, 2.0], [2.0, 4.0]])
     assert gesv(A, np.asfortranarray(np.ones((2, 1))), np.zeros(2, np.int32)) == 2
+
+
+def test_posv_is_scipys_dposv():
+    rng = np.random.default_rng(4)
+    for n, nrhs in [(8, 15), (6, 14), (3, 1)]:
+        X = rng.normal(size=(n, n))
+        S = X @ X.T + n * np.eye(n)
+        S[0, -1] += 1e-3  # not symmetric: both read the upper triangle only
+        B = rng.normal(size=(n, nrhs))
+        factor, expected, info = dposv(S, B)
+        A, got = np.asfortranarray(S), np.asfortranarray(B)
+        assert (posv(A, got), info) == (0, 0)
+        assert np.array_equal(got, expected)
+        assert np.array_equal(np.triu(A), np.triu(factor))
+
+
+def test_posv_reports_a_matrix_that_is_not_positive_definite():
+    A = np.asfortranarray(np.diag([1.0, -1.0, 2.0]))
+    assert posv(A, np.asfortranarray(np.ones((3, 1)))) == 2

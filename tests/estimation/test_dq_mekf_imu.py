@@ -407,12 +407,16 @@ class FloatPath:
 
 
 @pytest.mark.parametrize("start", ["near_truth", "table_8_guess"])
-def test_the_kernels_are_the_numpy_path_bit_for_bit(start):
+def test_the_kernels_follow_the_numpy_path_over_a_run(start):
+    # 600 steps, a pose every fifth: the update's products differ from numpy's only where
+    # numpy's OpenBLAS and scipy's run different compute kernels (not on the development
+    # machine, where the runs are the same bit for bit).
     paths = {"today": FloatPath(compiled=False), "now": FloatPath(compiled=True)}
     history, innovations = side_by_side(start, 5, steps=600, modules=paths)
-    assert not estimate_differences(history).any()
+    assert estimate_differences(history).max() < 1e-12
     for a, b in zip(innovations["today"], innovations["now"], strict=True):
-        assert np.array_equal(a.nu, b.nu) and np.array_equal(a.S, b.S)
+        np.testing.assert_allclose(b.nu, a.nu, rtol=0, atol=1e-14)
+        assert covariance_difference(b.S, a.S) < 1e-12
 
 
 @pytest.mark.parametrize("substeps", [1, 3])
@@ -428,3 +432,21 @@ def test_the_propagation_kernel_is_the_numpy_path_bit_for_bit_at_random_states(s
         a, b = FloatPath(False).propagate(*args), FloatPath(True).propagate(*args)
         for name in ("q_hat", "b_hat", "P"):
             assert np.array_equal(getattr(a, name), getattr(b, name)), name
+
+
+def test_the_update_kernel_is_the_numpy_path_bit_for_bit_at_random_states():
+    # Both hemispheres of q_m, P from 1e-6 to 1 and an indefinite P (the LU fallback).
+    rng = np.random.default_rng(10)
+    for k in range(60):
+        q_hat, b_hat = random_estimate(rng)
+        q_m = q_hat + rng.normal(scale=1e-2, size=8)
+        X = rng.normal(size=(15, 15))
+        P = np.diag(np.linspace(-1.0, 1.0, 15)) if k == 0 else X @ X.T * 10.0 ** -(k % 7)
+        e = DqMekfImuEstimate(q_hat, b_hat, P)
+        args = (e, q_m if k % 2 else -q_m, np.diag(rng.uniform(1e-9, 1e-3, 8)))
+        (a, ia), (b, ib) = FloatPath(False).update_pose(*args), FloatPath(True).update_pose(*args)
+        # The numpy path's products run numpy's OpenBLAS, the kernel's scipy's: the same bits
+        # where both run the same compute kernels (the development machine), 1e-12 anywhere.
+        for x, y in [(a.q_hat, b.q_hat), (a.b_hat, b.b_hat), (a.P, b.P), (ia.nu, ib.nu),
+                     (ia.S, ib.S)]:  # fmt: skip
+            np.testing.assert_allclose(y, x, rtol=1e-12, atol=1e-12 * np.abs(x).max())

@@ -9,6 +9,7 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import Simulator
 
+import dqdrake.compiled
 from dqdrake.algebra import euler321_to_quat
 from dqdrake.config import ConfigError
 from dqdrake.platform import (
@@ -197,3 +198,39 @@ def test_a_scenario_station_carries_the_sensors_its_flight_computer_reads():
             assert set(SENSOR_PORTS[sensor]) & set(flight.measurements), sensor
     assert built["platform_5dof_thrusters_pose_tracking"] == {"imu", "rate_gyros", "vicon"}
     assert "gamma_sensor" in built["platform_3dof_vscmg_imu_attitude_tracking"]
+
+
+def test_the_kinematics_kernel_follows_the_numpy_path():
+    # Random poses and velocities of both stages (every branch of Shepperd's method: the
+    # trace and each diagonal entry largest), through the system's port on both paths.
+    model = make_platform_plant(configuration="5dof", time_step=0.0)
+    kinematics = PlatformKinematics(model)
+    context = kinematics.CreateDefaultContext()
+    n_bodies = model.plant.num_bodies()
+    S, L = int(model.upper_stage.index()), int(model.lower_stage.index())
+    rng = np.random.default_rng(11)
+    branches = set()
+    for _ in range(400):
+        poses = [RigidTransform() for _ in range(n_bodies)]
+        poses[S] = RigidTransform(RollPitchYaw(*rng.uniform(-np.pi, np.pi, 3)), rng.normal(size=3))
+        poses[L] = RigidTransform(RollPitchYaw(0.0, 0.0, rng.uniform(-3, 3)), rng.normal(size=3))
+        velocities = [SpatialVelocity(rng.normal(size=3), rng.normal(size=3))
+                      for _ in range(n_bodies)]  # fmt: skip
+        kinematics.GetInputPort("body_poses").FixValue(context, AbstractValue.Make(poses))
+        kinematics.GetInputPort("body_spatial_velocities").FixValue(
+            context, AbstractValue.Make(velocities)
+        )
+        outputs = []
+        for enabled in (False, True):
+            saved, dqdrake.compiled.ENABLED = dqdrake.compiled.ENABLED, enabled
+            try:
+                outputs.append(kinematics.GetOutputPort("kinematics").Eval(context).copy())
+            finally:
+                dqdrake.compiled.ENABLED = saved
+            kinematics.GetInputPort("body_poses").FixValue(context, AbstractValue.Make(poses))
+        # numpy's dot and matrix-vector product against scipy's (the same bits where their
+        # OpenBLAS builds run the same compute kernels, as on the development machine).
+        np.testing.assert_allclose(outputs[1], outputs[0], rtol=1e-15, atol=1e-15)
+        R = poses[S].rotation().matrix()
+        branches.add(int(np.argmax([np.trace(R), *np.diag(R)])))
+    assert branches == {0, 1, 2, 3}

@@ -21,6 +21,7 @@ import numpy as np
 
 from dqdrake.algebra.any_scalar import as_array, scalar, sqrt, zeros
 from dqdrake.algebra.array_value import ArrayValue
+from dqdrake.compiled import inlinable
 
 if TYPE_CHECKING:
     from pydrake.common.eigen_geometry import Quaternion as DrakeQuaternion
@@ -44,6 +45,7 @@ def cross3(a: ArrayLike, b: ArrayLike) -> np.ndarray:
     return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
 
 
+@inlinable
 def hamilton_product(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, float]:
     """Eq. (5) on Python floats (the hot loops unpack arrays with ``tolist``: ~3x faster)."""
     return (
@@ -138,26 +140,35 @@ def quat_to_rotation(q: np.ndarray) -> np.ndarray:
 
 def rotation_to_quat(R: np.ndarray) -> np.ndarray:
     """Unit quaternion q_BI (with q0 >= 0) of the rotation matrix R_IB (Shepperd's method)."""
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, dtype=float).tolist()
-    trace = r00 + r11 + r22
-    candidates = (trace, r00, r11, r22)
-    k = candidates.index(max(candidates))  # the first largest, as np.argmax
-    if k == 0:
-        s = 2.0 * math.sqrt(1.0 + trace)
-        q = [0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s]
-    elif k == 1:
-        s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
-        q = [(r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s]
-    elif k == 2:
-        s = 2.0 * math.sqrt(1.0 - r00 + r11 - r22)
-        q = [(r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s]
-    else:
-        s = 2.0 * math.sqrt(1.0 - r00 - r11 + r22)
-        q = [(r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s]
-    q = np.array(q)
+    q = np.array(shepperd(*np.asarray(R, dtype=float).ravel().tolist()))
     if q[0] < 0.0:
         q = -q
     return q / math.sqrt(q.dot(q))  # np.linalg.norm(q)'s dot and square root, without its checks
+
+
+@inlinable
+def shepperd(r00, r01, r02, r10, r11, r12, r20, r21, r22) -> tuple[float, float, float, float]:
+    """The quaternion of rotation_to_quat before its sign and norm are fixed, from the rows
+    of R_IB (Python floats)."""
+    trace = r00 + r11 + r22
+    k, largest = 0, trace  # the first largest of (trace, r00, r11, r22), as np.argmax
+    if r00 > largest:
+        k, largest = 1, r00
+    if r11 > largest:
+        k, largest = 2, r11
+    if r22 > largest:
+        k = 3
+    if k == 0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        return 0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s
+    if k == 1:
+        s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
+        return (r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s
+    if k == 2:
+        s = 2.0 * math.sqrt(1.0 - r00 + r11 - r22)
+        return (r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s
+    s = 2.0 * math.sqrt(1.0 - r00 - r11 + r22)
+    return (r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s
 
 
 def euler321_to_quat(psi: float, theta: float, phi: float) -> np.ndarray:

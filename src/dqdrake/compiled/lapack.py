@@ -1,6 +1,9 @@
 """BLAS and LAPACK from kernels: scipy's own routines (``scipy.linalg.cython_blas`` and
-``cython_lapack``), the ones ``scipy.linalg.blas.dgemm``, ``dgemv`` and
-``scipy.linalg.lapack.dgesv`` call, so a kernel's products and solves are theirs bit for bit.
+``cython_lapack``), the ones ``scipy.linalg.blas.ddot``, ``dgemm``, ``dgemv`` and
+``scipy.linalg.lapack.dgesv``, ``dposv`` call, so a kernel's products and solves are theirs bit
+for bit. numpy's own products call the same routines of its own OpenBLAS: where that build runs
+the same compute kernels as scipy's, a kernel that makes numpy's calls matches numpy's results
+bit for bit too (the shipped scenarios are checked bit-identical with the kernels on and off).
 
 Each routine is linked by name (the symbol registered with LLVM when this module is imported),
 so the compiled callers can be cached and loaded by another process. Matrices are
@@ -18,9 +21,11 @@ from numba.extending import get_cython_function_address
 from dqdrake.compiled import kernel
 
 for _module, _name in (
+    ("cython_blas", "ddot"),
     ("cython_blas", "dgemm"),
     ("cython_blas", "dgemv"),
     ("cython_lapack", "dgesv"),
+    ("cython_lapack", "dposv"),
 ):
     llvm.add_symbol(
         f"dqdrake_{_name}", get_cython_function_address(f"scipy.linalg.{_module}", _name)
@@ -30,11 +35,20 @@ _f8, _i4, _c1 = (types.CPointer(t) for t in (types.float64, types.int32, types.u
 _dgemm = types.ExternalFunction(
     "dqdrake_dgemm", types.void(_c1, _c1, _i4, _i4, _i4, _f8, _f8, _i4, _f8, _i4, _f8, _f8, _i4)
 )
+_ddot = types.ExternalFunction("dqdrake_ddot", types.float64(_i4, _f8, _i4, _f8, _i4))
 _dgemv = types.ExternalFunction(
     "dqdrake_dgemv", types.void(_c1, _i4, _i4, _f8, _f8, _i4, _f8, _i4, _f8, _f8, _i4)
 )
 _dgesv = types.ExternalFunction("dqdrake_dgesv", types.void(_i4, _i4, _f8, _i4, _i4, _f8, _i4, _i4))
-_N, _T = ord("N"), ord("T")
+_dposv = types.ExternalFunction("dqdrake_dposv", types.void(_c1, _i4, _i4, _f8, _i4, _f8, _i4, _i4))
+_N, _T, _U = ord("N"), ord("T"), ord("U")
+
+
+@kernel
+def dot(x, y) -> float:
+    """x . y (ddot, what numpy's dot of two float vectors calls)."""
+    sizes = np.array([x.shape[0], 1], np.int32)
+    return _ddot(sizes.ctypes, x.ctypes, sizes[1:].ctypes, y.ctypes, sizes[1:].ctypes)
 
 
 @kernel
@@ -72,4 +86,16 @@ def gesv(A, B, pivots) -> int:
     sizes = np.array([A.shape[0], B.shape[1], A.shape[0], B.shape[0], 0], np.int32)
     _dgesv(sizes.ctypes, sizes[1:].ctypes, A.ctypes, sizes[2:].ctypes, pivots.ctypes,
            B.ctypes, sizes[3:].ctypes, sizes[4:].ctypes)  # fmt: skip
+    return sizes[4]
+
+
+@kernel
+def posv(A, B) -> int:
+    """Solve A X = B for symmetric positive definite A by Cholesky (dposv on A's upper
+    triangle), in place: A becomes its factor, B the solution X. The LAPACK info (0: solved;
+    k > 0: A is not positive definite)."""
+    flag = np.array([_U], dtype=np.uint8)
+    sizes = np.array([A.shape[0], B.shape[1], A.shape[0], B.shape[0], 0], np.int32)
+    _dposv(flag.ctypes, sizes.ctypes, sizes[1:].ctypes, A.ctypes, sizes[2:].ctypes, B.ctypes,
+           sizes[3:].ctypes, sizes[4:].ctypes)  # fmt: skip
     return sizes[4]

@@ -28,7 +28,7 @@ from scipy.linalg.lapack import dposv
 import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_conj, dq_left_matrix
 from dqdrake.compiled import inlinable, kernel
-from dqdrake.compiled.lapack import gemm
+from dqdrake.compiled.lapack import dot, gemm, gemv, posv
 from dqdrake.estimation.dq_mekf import Innovation, aligned
 from dqdrake.sensors.imu_model import ImuModel
 
@@ -381,6 +381,7 @@ def pose_measurement_jacobian(q_hat: np.ndarray) -> np.ndarray:
     return H
 
 
+@inlinable
 def _reset(q, dx):
     """q_hat+ = q_hat dq (Eq. 133), renormalised (Eq. 125), with dq the unit dual quaternion
     of vector parts dx (6) by Eq. (135), or (136) when |dx_r| > 1: dq_mekf.apply_update's
@@ -430,6 +431,15 @@ def update_pose(
     K^T = S^-1 H P (Eq. 98; S is symmetric positive definite: Cholesky), and the Joseph form
     (Eq. 101) (I - K H) P (I - K H)^T + K R K^T = M + (K R - M[:, :6] L^T) K^T with
     M = P - K H P."""
+    if compiled.ENABLED:
+        solved, q_plus, b_plus, P_plus, nu, S = _update_kernel(
+            *(np.ascontiguousarray(a, dtype=float) for a in (estimate.q_hat, estimate.b_hat)),
+            np.ascontiguousarray(estimate.P, dtype=float),
+            np.ascontiguousarray(q_m, dtype=float),
+            np.ascontiguousarray(R, dtype=float),
+        )
+        if solved:
+            return DqMekfImuEstimate(q_plus, b_plus, P_plus), Innovation(nu, S)
     q, P = estimate.q_hat, np.asarray(estimate.P, dtype=float)
     # z_hat = q_hat dq with dq = 1.
     nu = aligned(q_m, q) - q
@@ -452,6 +462,36 @@ def update_pose(
         ),
         Innovation(nu, S),
     )
+
+
+@kernel
+def _update_kernel(q, b_hat, P, q_m, R):
+    """:func:`update_pose`'s arithmetic on C-ordered arrays, with numpy's BLAS calls (each
+    product below is the dgemm numpy's matmul makes of its operands' layout): (solved,
+    q_hat+, b_hat+, P+, nu, S); not solved when S is not positive definite (update_pose
+    then solves by LU)."""
+    nu = (-q_m if dot(q_m[:4], q[:4]) < 0.0 else q_m) - q
+    L = q[_L_INDEX] * _L_SIGN
+    HP = gemm(1.0, P[:6].T, L.T, 0.0, _fortran(15, 8)).T  # L @ P[:6]
+    HP_6 = np.ascontiguousarray(HP[:, :6])
+    S = gemm(1.0, L.T, HP_6.T, 0.0, _fortran(8, 8), trans_a=True).T + R  # HP[:, :6] @ L.T + R
+    factor, K_T = S.T.copy().T, HP.T.copy().T
+    if posv(factor, K_T) != 0:
+        return False, q, b_hat, P, nu, S
+    M = P - gemm(1.0, HP.T, K_T, 0.0, _fortran(15, 15)).T  # P - K @ HP
+    KR = gemm(1.0, R.T, K_T, 0.0, _fortran(8, 15)).T  # K @ R
+    M_6 = np.ascontiguousarray(M[:, :6])
+    ML = gemm(1.0, L.T, M_6.T, 0.0, _fortran(8, 15), trans_a=True).T  # M[:, :6] @ L.T
+    D = np.ascontiguousarray(KR - ML)
+    P_plus = M + gemm(1.0, K_T, D.T, 0.0, _fortran(15, 15), trans_a=True).T  # ... @ K_T
+    dx = gemv(1.0, K_T, nu, 0.0, np.empty(15), True)  # K @ nu, Eq. (132)
+    q_plus = _reset([q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]],
+                    [dx[0], dx[1], dx[2], dx[3], dx[4], dx[5]])  # fmt: skip
+    out = np.empty((15, 15))
+    for i in range(15):
+        for j in range(15):
+            out[i, j] = 0.5 * (P_plus[i, j] + P_plus[j, i])
+    return True, q_plus, b_hat + dx[6:], out, nu, S
 
 
 def dual_velocity(estimate: DqMekfImuEstimate, omega_m: np.ndarray) -> np.ndarray:

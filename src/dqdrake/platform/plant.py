@@ -3,6 +3,8 @@ the kinematics of its plant state in the seed's variables."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
@@ -17,7 +19,11 @@ from pydrake.systems.primitives import (
 )
 from pydrake.systems.sensors import Accelerometer, Gyroscope
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_to_rotation, rotation_to_quat
+from dqdrake.algebra.quaternion import hamilton_product, shepperd
+from dqdrake.compiled import kernel
+from dqdrake.compiled.lapack import dot, gemv
 from dqdrake.platform.actuators import (
     ServoGains,
     ValveFault,
@@ -88,12 +94,35 @@ class PlatformKinematics(LeanLeafSystem):
     def _calc_all(self, context: Context) -> np.ndarray:
         poses, V = self._poses.Eval(context), self._velocities.Eval(context)
         R_IS = poses[self._S].rotation().matrix()
-        q_SI = rotation_to_quat(R_IS)
         r_I = poses[self._L].translation()
-        omega_S = R_IS.T @ V[self._S].rotational()
-        v_I = V[self._L].translational()
+        omega_I, v_I = V[self._S].rotational(), V[self._L].translational()
+        if compiled.ENABLED and R_IS.flags.f_contiguous:
+            return _kinematics_kernel(R_IS, r_I, omega_I, v_I)
+        q_SI = rotation_to_quat(R_IS)
+        omega_S = R_IS.T @ omega_I
         pose = dq_from_pose(q_SI, r_I=r_I)
         return np.concatenate((q_SI, omega_S, r_I, v_I, pose, omega_S, R_IS.T @ v_I))
+
+
+@kernel
+def _kinematics_kernel(R_IS, r_I, omega_I, v_I):
+    """PlatformKinematics' output from R_I<-S (Fortran-ordered, as pydrake gives it), r^I,
+    omega^I_S/I and v^I: rotation_to_quat, R_IS^T x (numpy's dgemv) and dq_from_pose's
+    arithmetic, compiled."""
+    q = np.array(shepperd(R_IS[0, 0], R_IS[0, 1], R_IS[0, 2], R_IS[1, 0], R_IS[1, 1],
+                          R_IS[1, 2], R_IS[2, 0], R_IS[2, 1], R_IS[2, 2]))  # fmt: skip
+    if q[0] < 0.0:
+        q = -q
+    q = q / math.sqrt(dot(q, q))
+    out = np.empty(27)
+    out[:4] = q
+    gemv(1.0, R_IS, omega_I, 0.0, out[4:7], True)
+    out[7:10], out[10:13], out[13:17] = r_I, v_I, q
+    d = hamilton_product(0.0, r_I[0], r_I[1], r_I[2], q[0], q[1], q[2], q[3])
+    out[17], out[18], out[19], out[20] = 0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]
+    out[21:24] = out[4:7]
+    gemv(1.0, R_IS, v_I, 0.0, out[24:27], True)
+    return out
 
 
 KINEMATICS = {"q_SI": 4, "omega_SI_S": 3, "r_CR_OI_I": 3, "v_CR_I_I": 3, "pose": 8,
