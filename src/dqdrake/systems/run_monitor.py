@@ -8,9 +8,25 @@ from collections.abc import Callable, Mapping
 import numpy as np
 from pydrake.systems.framework import Context, DiagramBuilder, EventStatus, OutputPort
 
+import dqdrake.compiled as compiled
+from dqdrake.compiled import kernel
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 StopCondition = Callable[[Mapping[str, np.ndarray], float], "str | None"]
+
+
+@kernel
+def _all_finite(x: np.ndarray) -> bool:
+    """np.isfinite(x).all() of a float vector, compiled."""
+    for v in x:
+        if not np.isfinite(v):
+            return False
+    return True
+
+
+def all_finite(x: np.ndarray) -> bool:
+    """Whether every entry of the float vector x is finite (neither inf nor NaN)."""
+    return _all_finite(x) if compiled.ENABLED else bool(np.isfinite(x).all())
 
 
 class RunMonitor(LeanLeafSystem):
@@ -74,7 +90,7 @@ class RunMonitor(LeanLeafSystem):
         """ReachedTermination with the reason, or None: the event succeeded."""
         values = {name: port.Eval(context) for name, port in self._ports.items()}
         for name, value in values.items():
-            if not np.isfinite(value).all():
+            if not all_finite(value):
                 return EventStatus.ReachedTermination(
                     self, f"non-finite {self._non_finite(name, value)}"
                 )
