@@ -8,6 +8,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Sine
 
+import dqdrake.compiled
 from dqdrake.algebra import dq_from_pose, quat_exp, quat_to_rotation
 from dqdrake.platform import (
     CrossbowImu,
@@ -279,3 +280,26 @@ def test_latency_delays_delivery():
 def test_vicon_rate_limit():
     with pytest.raises(ValueError, match="250 Hz"):
         vicon(1, ViconConfig(rate_hz=300.0))
+
+
+def test_the_imu_kernel_follows_the_numpy_path():
+    # Random attitudes, rates, accelerations, biases and drifts over 300 samples each; the
+    # same bits where numpy's OpenBLAS runs scipy's compute kernels (the development machine).
+    rng = np.random.default_rng(13)
+    for _ in range(20):
+        config = ImuConfig(
+            gyro_bias_deg_s=rng.normal(size=3), gyro_drift_deg_s2=rng.normal(size=3) * 1e-3,
+            accel_bias=rng.normal(size=3) * 1e-2, attitude_sigma=1e-3,
+            misalignment_deg=rng.normal(size=3),
+        )  # fmt: skip
+        q = rng.normal(size=4)
+        sensor, context = imu_samples(config, q / np.linalg.norm(q), rng.normal(size=3),
+                                      rng.normal(size=3))  # fmt: skip
+        paths = []
+        for enabled in (False, True):
+            saved, dqdrake.compiled.ENABLED = dqdrake.compiled.ENABLED, enabled
+            try:
+                paths.append(samples(sensor, context, 300))
+            finally:
+                dqdrake.compiled.ENABLED = saved
+        np.testing.assert_allclose(paths[1], paths[0], rtol=1e-15, atol=1e-15)

@@ -129,12 +129,16 @@ def quat_cross_matrix(a: np.ndarray) -> np.ndarray:
 def quat_to_rotation(q: np.ndarray) -> np.ndarray:
     """Rotation matrix R_IB of the unit quaternion q_BI: v^I = R_IB v^B (Eq. 20)."""
     q0, q1, q2, q3 = np.asarray(q).tolist()  # Python scalars: the same products, faster
-    return np.array(
-        [
-            [1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
-            [2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1 * q1 + q3 * q3), 2 * (q2 * q3 - q0 * q1)],
-            [2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2)],
-        ]
+    return np.array(rotation_rows(q0, q1, q2, q3))
+
+
+@inlinable
+def rotation_rows(q0, q1, q2, q3):
+    """The rows of quat_to_rotation's R_IB (Eq. 20) on Python scalars."""
+    return (
+        (1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)),
+        (2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1 * q1 + q3 * q3), 2 * (q2 * q3 - q0 * q1)),
+        (2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2)),
     )
 
 

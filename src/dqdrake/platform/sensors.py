@@ -17,7 +17,11 @@ import numpy as np
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, LinearSystem, Multiplexer
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra import euler321_to_quat, quat_to_rotation
+from dqdrake.algebra.quaternion import rotation_rows
+from dqdrake.compiled import kernel
+from dqdrake.compiled.lapack import dot, gemv
 from dqdrake.config import ConfigError, positive, vector, windows
 from dqdrake.sensors.pose_sensor import PoseSensor
 from dqdrake.sensors.sampled_sensor import SampledSensor
@@ -250,6 +254,11 @@ class ImuSamples(SampledSensor):
             )
         )
         self._accel_terms = np.array(config.accel_bias, float).tolist()
+        self._kernel_terms = (  # the kernel's: the gyro biases, their drifts, the accel biases
+            np.array([bias for bias, _ in self._gyro_terms]),
+            np.array([drift for _, drift in self._gyro_terms]),
+            np.array(self._accel_terms),
+        )
         sigma = np.concatenate(
             (
                 np.broadcast_to(config.gyro_sigma_deg_s * DEG, 3),
@@ -272,6 +281,9 @@ class ImuSamples(SampledSensor):
         # forms them (a BLAS product and dot).
         q = self._q.Eval(context)
         t, c = self.sample_time(k), self._c
+        if compiled.ENABLED:
+            w, a = self._w.Eval(context), self._a.Eval(context)
+            return _imu_sample(q, w, a, eta, t, c, *self._kernel_terms, self._gravity_I)
         w, a, e = self._w.Eval(context).tolist(), self._a.Eval(context).tolist(), eta.tolist()
         g_S = (quat_to_rotation(q).T @ self._gravity_I).tolist()
         q_m = q + eta[3:7]
@@ -279,6 +291,23 @@ class ImuSamples(SampledSensor):
         z += (q_m / math.sqrt(q_m.dot(q_m))).tolist()
         z += [(a[i] + g_S[i]) / c + self._accel_terms[i] + e[7 + i] for i in range(3)]
         return np.array(z)
+
+
+@kernel
+def _imu_sample(q, w, a, eta, t, c, gyro_bias, gyro_drift, accel_bias, gravity_I):
+    """ImuSamples.measure_with's arithmetic, compiled (R^T g and |q_m| by numpy's dgemv and
+    ddot)."""
+    R = np.array(rotation_rows(q[0], q[1], q[2], q[3]))
+    g_S = gemv(1.0, R.T, gravity_I, 0.0, np.empty(3))
+    q_m = q + eta[3:7]
+    norm = math.sqrt(dot(q_m, q_m))
+    z = np.empty(10)
+    for i in range(3):
+        z[i] = w[i] + gyro_bias[i] + gyro_drift[i] * t + eta[i]
+        z[7 + i] = (a[i] + g_S[i]) / c + accel_bias[i] + eta[7 + i]
+    for j in range(4):
+        z[3 + j] = q_m[j] / norm
+    return z
 
 
 def butterworth_coefficients(order: int, cutoff_hz: float, rate_hz: float):
