@@ -4,6 +4,7 @@ first, then the propagation), and each pose measurement used exactly once."""
 import numpy as np
 import pytest
 
+import dqdrake.compiled
 from dqdrake.algebra import (
     dq_exp,
     dq_from_pose,
@@ -261,3 +262,33 @@ def test_q_mekf_system_steps_as_its_core():
     np.testing.assert_allclose(pose, np.concatenate((expected.q_hat, np.zeros(4))), atol=1e-15)
     np.testing.assert_allclose(system.GetOutputPort("bias_estimate").Eval(context), expected.b_hat)
     assert system.GetOutputPort("innovation").size() == 4
+
+
+@pytest.mark.parametrize("P_0", ["positive", "indefinite"])
+def test_the_imu_filters_step_kernel_follows_the_shells_step(P_0, monkeypatch):
+    # Steps with a new pose, the same pose again, none at all (unconnected inputs: zeros), and
+    # an indefinite P (S not positive definite: the kernel hands the step to the shell).
+    imu = ImuModel(c=9.8, r_AB_B=np.array([0.113, -0.016, -0.089]))
+    Q15 = np.diag([7e-7] * 3 + [0.0] * 3 + [2e-6] * 3 + [1.9e-5] * 3 + [1.6e-5] * 3)
+    P15 = 1e-3 * np.eye(15) if P_0 == "positive" else np.diag(np.linspace(-1.0, 1.0, 15))
+    q_m = dq_mul(Q_HAT_0, dq_exp(np.array([0.0, 0.01, 0.0, 0.0, 0.0, 0.02]) * 0.5))
+    states = []
+    for enabled in (False, True):
+        monkeypatch.setattr(dqdrake.compiled, "ENABLED", enabled)
+        system = DqMekfImu(Q_HAT_0, np.full(9, 0.01), P15, Q15, R, imu)
+        context = system.CreateDefaultContext()
+        history = []
+        for k in range(6):
+            if k == 4:
+                context = system.CreateDefaultContext()  # nothing connected
+            elif k < 4:
+                system.GetInputPort("gyro_measurement").FixValue(context, [0.02, -0.01, 0.1 * k])
+                system.GetInputPort("specific_force_measurement").FixValue(context, [0, 0, -1.0])
+                z = np.concatenate(([1.0 + (k >= 2)], q_m))
+                system.GetInputPort("pose_measurement").FixValue(context, z)
+            step(system, context)
+            history.append(context.get_discrete_state_vector().CopyToVector())
+        states.append(np.array(history))
+    scale = np.abs(states[0]).max(axis=0)
+    np.testing.assert_allclose(states[1], states[0], rtol=1e-12, atol=0.0)
+    assert np.all(np.abs(states[1] - states[0]) <= 1e-12 * scale)

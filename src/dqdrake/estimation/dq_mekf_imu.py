@@ -464,6 +464,32 @@ def update_pose(
     )
 
 
+def filter_step(x, z, omega_m, n_m, dt, Q, R, r_A, g_I, c):
+    """The filter shell's step on its state x = [q_hat (8), b_hat (9), P (225), k, nu (8),
+    S (64)] (:class:`dqdrake.estimation.filter_systems.DqMekfImu`), compiled: the pose
+    z = [k, q_m (8)] applied when k is new (k > 0 and not the state's), then the propagation
+    over dt; the new state, or None where S is not positive definite (the shell's numpy path
+    then takes the step)."""
+    x_next, solved = _filter_step_kernel(x, z, omega_m, n_m, dt, Q, R, r_A, g_I, c)
+    return x_next if solved else None
+
+
+@kernel
+def _filter_step_kernel(x, z, omega_m, n_m, dt, Q, R, r_A, g_I, c):
+    out = x.copy()
+    q_hat, b_hat, P = x[0:8].copy(), x[8:17].copy(), x[17:242].copy().reshape(15, 15)
+    if z[0] > 0 and z[0] != x[242]:
+        solved, q_hat, b_hat, P, nu, S = _update_kernel(q_hat, b_hat, P, z[1:9].copy(), R)
+        if not solved:
+            return out, False
+        out[242] = z[0]
+        out[243:251] = nu
+        out[251:315] = S.ravel()
+    q_hat, b_hat, P = _propagate_kernel(q_hat, b_hat, P, omega_m, n_m, dt, 1, Q, r_A, g_I, c)
+    out[0:8], out[8:17], out[17:242] = q_hat, b_hat, P.ravel()
+    return out, True
+
+
 @kernel
 def _update_kernel(q, b_hat, P, q_m, R):
     """:func:`update_pose`'s arithmetic on C-ordered arrays, with numpy's BLAS calls (each

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context
 
+import dqdrake.compiled as compiled
 import dqdrake.estimation.dq_mekf as dq_mekf
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
@@ -34,6 +35,7 @@ from dqdrake.estimation.sqv_aekf import PositionEstimate, SqvAekfEstimate
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 MEASUREMENTS = {"pose": 8, "attitude_position": 7, "attitude": 4}
+_NO_MEASUREMENT = np.zeros(1 + MEASUREMENTS["pose"])  # k = 0: no pose yet
 POSE_MEASUREMENT_SIZE = 1 + MEASUREMENTS["pose"]
 
 
@@ -325,6 +327,26 @@ class DqMekfImu(_PoseFilter):
     def _velocity(self, e, inputs):
         return dq_mekf_imu.dual_velocity(e, inputs["gyro_measurement"])
 
+    def _step(self, context: Context, discrete_state) -> None:
+        """The shell's step in one kernel (:func:`dqdrake.estimation.dq_mekf_imu.filter_step`)
+        on the float path; the shell's own where the kernels are off or S is not positive
+        definite."""
+        if not compiled.ENABLED:
+            super()._step(context, discrete_state)
+            return
+        z = self._z.Eval(context) if self._z.HasValue(context) else _NO_MEASUREMENT
+        inputs = self._read(context)
+        imu = self._imu
+        x = dq_mekf_imu.filter_step(
+            self._state(context), z, inputs["gyro_measurement"],
+            inputs["specific_force_measurement"], self._period, self._Q, self._R, imu.r_AB_B,
+            imu.g_I, float(imu.c),
+        )  # fmt: skip
+        if x is None:
+            super()._step(context, discrete_state)
+            return
+        discrete_state.get_mutable_vector(self._x).SetFromVector(x)
+
 
 class DqUkfImu(DqMekfImu):
     """The unscented filter with rate-gyro and accelerometer measurements
@@ -366,6 +388,8 @@ class DqUkfImu(DqMekfImu):
     ) -> None:
         self._ut = dq_ukf.UnscentedTransform(alpha, beta, kappa)
         super().__init__(q_hat_0, b_hat_0, P_0, Q, R, imu, period)
+
+    _step = _PoseFilter._step  # the shell's step, on the unscented transform's core
 
     def _propagate(self, e, inputs, dt):
         return dq_ukf_imu.propagate(
