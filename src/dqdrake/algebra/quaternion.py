@@ -175,6 +175,7 @@ def shepperd(r00, r01, r02, r10, r11, r12, r20, r21, r22) -> tuple[float, float,
     return (r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s
 
 
+@inlinable
 def euler321_to_quat(psi: float, theta: float, phi: float) -> np.ndarray:
     """q_BI of the 3-2-1 sequence: yaw psi about K, pitch theta about J', roll phi about I''."""
     cz, sz = math.cos(psi / 2), math.sin(psi / 2)

@@ -10,6 +10,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context
 
 from dqdrake.algebra import dq_from_pose, euler321_to_quat
+from dqdrake.compiled import inlinable
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 
@@ -32,6 +33,7 @@ class EulerSinusoid:
         return x, a * w * np.cos(arg), -a * w**2 * np.sin(arg)
 
 
+@inlinable
 def body_rates(angles, rates, accelerations) -> tuple[np.ndarray, np.ndarray]:
     """omega^D_D/I and its derivative from 3-2-1 angles [psi, theta, phi] and their rates:
     omega = [phi' - psi' s_theta, theta' c_phi + psi' c_theta s_phi,

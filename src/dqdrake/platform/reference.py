@@ -17,7 +17,11 @@ import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra import cross3, dq_from_pose, euler321_to_quat, quat_to_rotation
+from dqdrake.algebra.quaternion import hamilton_product, rotation_rows
+from dqdrake.compiled import kernel
+from dqdrake.compiled.lapack import gemv
 from dqdrake.config import ConfigError, positive, vector
 from dqdrake.platform.euler_reference import EulerSinusoid, body_rates
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
@@ -171,6 +175,34 @@ def reference_signals(profile, t: float) -> tuple[np.ndarray, np.ndarray, np.nda
 SIGNALS = {"pose": 8, "dual_velocity": 6, "dual_acceleration": 6}
 
 
+def signal_vector(profile, t: float) -> np.ndarray:
+    """:func:`reference_signals` of ``profile`` at t as one vector (20; the sizes in
+    ``SIGNALS``), compiled on the float path."""
+    if compiled.ENABLED:
+        return _signals_kernel(*(np.asarray(x, dtype=float) for x in profile(t)))
+    return np.concatenate(reference_signals(profile, t))
+
+
+@kernel
+def _signals_kernel(angles, rates, accelerations, r_I, v_I, a_I):
+    """reference_signals' arithmetic after the profile, compiled (R_DI v by numpy's dgemv)."""
+    q_DI = euler321_to_quat(angles[0], angles[1], angles[2])
+    omega, omega_dot = body_rates(angles, rates, accelerations)
+    R_DI = np.array(rotation_rows(q_DI[0], q_DI[1], q_DI[2], q_DI[3])).T
+    out = np.empty(20)
+    d = hamilton_product(0.0, r_I[0], r_I[1], r_I[2], q_DI[0], q_DI[1], q_DI[2], q_DI[3])
+    out[:4] = q_DI
+    out[4], out[5], out[6], out[7] = 0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]
+    out[8:11], out[14:17] = omega, omega_dot
+    v_D = gemv(1.0, R_DI, v_I, 0.0, out[11:14])
+    Ra = gemv(1.0, R_DI, a_I, 0.0, np.empty(3))
+    w0, w1, w2 = omega[0], omega[1], omega[2]
+    out[17] = Ra[0] - (w1 * v_D[2] - w2 * v_D[1])
+    out[18] = Ra[1] - (w2 * v_D[0] - w0 * v_D[2])
+    out[19] = Ra[2] - (w0 * v_D[1] - w1 * v_D[0])
+    return out
+
+
 class ReferenceSignals(LeanLeafSystem):
     """A platform profile's reference signals at the context's time, in one output.
 
@@ -189,9 +221,7 @@ class ReferenceSignals(LeanLeafSystem):
         self.DeclareVectorOutputPort(
             "signals",
             sum(SIGNALS.values()),
-            lambda context, out: out.SetFromVector(
-                np.concatenate(reference_signals(self.profile, context.get_time()))
-            ),
+            lambda context, out: out.SetFromVector(signal_vector(self.profile, context.get_time())),
             prerequisites_of_calc={self.time_ticket()},
         )
 
