@@ -4,6 +4,7 @@ profiles' own poses, the five phases' geometry, and the §6.6 controller interfa
 import numpy as np
 import pytest
 
+import dqdrake.compiled
 from dqdrake.algebra import (
     dq_from_pose,
     dq_translation_in_parent,
@@ -112,3 +113,26 @@ def test_allocation_command_by_configuration():
     np.testing.assert_allclose(allocation_command(f_c, q, "5dof", True), [*f_I[:2], 0.1, 0.2, 0.3])
     np.testing.assert_allclose(allocation_command(f_c, q, "3dof", True), [0, 0, 0.1, 0.2, 0.3])
     np.testing.assert_array_equal(allocation_command(f_c, q, "5dof", False), np.zeros(5))
+
+
+@pytest.mark.parametrize("enabled", [False, True], ids=["numpy", "compiled"])
+def test_the_interface_kernels_follow_the_numpy_path(enabled, monkeypatch):
+    # Both paths against the numpy path's own expressions (the same bits where numpy's
+    # OpenBLAS runs scipy's compute kernels, as on the development machine).
+    monkeypatch.setattr(dqdrake.compiled, "ENABLED", enabled)
+    rng = np.random.default_rng(15)
+    planar = np.diag([1.0, 1.0, 0.0])
+    for _ in range(300):
+        q = euler321_to_quat(*rng.uniform(-3, 3, 3))
+        q_SI, w, f_c = (
+            dq_from_pose(q, r_I=rng.normal(size=3)),
+            rng.normal(size=6),
+            rng.normal(size=6),
+        )
+        R_IS = quat_to_rotation(q)
+        pose = dq_from_pose(q, r_I=planar @ dq_translation_in_parent(q_SI))
+        velocity = np.concatenate((w[:3], R_IS.T @ (planar @ (R_IS @ w[3:]))))
+        command = np.concatenate(((R_IS @ f_c[:3])[:2], f_c[3:]))
+        for got, expected in [(planar_pose(q_SI), pose), (planar_dual_velocity(q_SI, w), velocity),
+                              (allocation_command(f_c, q, "5dof", True), command)]:  # fmt: skip
+            np.testing.assert_allclose(got, expected, rtol=1e-15, atol=1e-15)

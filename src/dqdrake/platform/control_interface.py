@@ -12,12 +12,16 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra import (
     dq_from_pose,
     dq_translation_in_parent,
     quat_to_rotation,
 )
 from dqdrake.algebra.any_scalar import clip_float
+from dqdrake.algebra.quaternion import hamilton_product, rotation_rows
+from dqdrake.compiled import kernel
+from dqdrake.compiled.lapack import gemv
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 PLANAR = np.diag([1.0, 1.0, 0.0])
@@ -25,6 +29,8 @@ PLANAR = np.diag([1.0, 1.0, 0.0])
 
 def planar_pose(q_SI: np.ndarray) -> np.ndarray:
     """§6.6: the pose with the third coordinate of r^I_CR/OI zeroed."""
+    if compiled.ENABLED and q_SI.dtype == float:
+        return _planar_pose(q_SI)
     q = q_SI[:4]
     return dq_from_pose(q, r_I=PLANAR @ dq_translation_in_parent(q_SI))
 
@@ -32,8 +38,33 @@ def planar_pose(q_SI: np.ndarray) -> np.ndarray:
 def planar_dual_velocity(q_SI: np.ndarray, w_S: np.ndarray) -> np.ndarray:
     """§6.6: the dual velocity with the third coordinate of v^I_CR/I zeroed
     (v^S = R_S<-I diag(1, 1, 0) R_I<-S v^S)."""
+    if compiled.ENABLED and q_SI.dtype == float and w_S.dtype == float:
+        return _planar_dual_velocity(q_SI, w_S)
     R_IS = quat_to_rotation(q_SI[:4])
     return np.concatenate((w_S[:3], R_IS.T @ (PLANAR @ (R_IS @ w_S[3:]))))
+
+
+@kernel
+def _planar_pose(q_SI):
+    """planar_pose's arithmetic, compiled (PLANAR r by numpy's dgemv)."""
+    a0, a1, a2, a3, b0, b1, b2, b3 = q_SI
+    d = hamilton_product(b0, b1, b2, b3, a0, -a1, -a2, -a3)  # dq_translation_in_parent
+    r = gemv(1.0, PLANAR.T, np.array((2.0 * d[1], 2.0 * d[2], 2.0 * d[3])), 0.0, np.empty(3),
+             True)  # fmt: skip
+    e = hamilton_product(0.0, r[0], r[1], r[2], a0, a1, a2, a3)
+    return np.array((a0, a1, a2, a3, 0.5 * e[0], 0.5 * e[1], 0.5 * e[2], 0.5 * e[3]))
+
+
+@kernel
+def _planar_dual_velocity(q_SI, w_S):
+    """planar_dual_velocity's arithmetic, compiled (numpy's dgemv for each product)."""
+    R_IS = np.array(rotation_rows(q_SI[0], q_SI[1], q_SI[2], q_SI[3]))
+    v_I = gemv(1.0, R_IS.T, w_S[3:].copy(), 0.0, np.empty(3), True)
+    v_I = gemv(1.0, PLANAR.T, v_I, 0.0, np.empty(3), True)
+    out = np.empty(6)
+    out[:3] = w_S[:3]
+    gemv(1.0, R_IS.T, v_I, 0.0, out[3:])
+    return out
 
 
 def allocation_command(
@@ -44,8 +75,20 @@ def allocation_command(
         return np.zeros(5)
     if configuration == "3dof":
         return np.concatenate((np.zeros(2), f_c[3:]))
+    if compiled.ENABLED and f_c.dtype == float and q_SI.dtype == float:
+        return _allocation_command(f_c, q_SI)
     f_I = quat_to_rotation(q_SI[:4]) @ f_c[:3]
     return np.concatenate((f_I[:2], f_c[3:]))
+
+
+@kernel
+def _allocation_command(f_c, q_SI):
+    """allocation_command's arithmetic when on and not 3-DOF, compiled (numpy's dgemv)."""
+    R_IS = np.array(rotation_rows(q_SI[0], q_SI[1], q_SI[2], q_SI[3]))
+    f_I = gemv(1.0, R_IS.T, f_c[:3].copy(), 0.0, np.empty(3), True)
+    u = np.empty(5)
+    u[:2], u[2:] = f_I[:2], f_c[3:]
+    return u
 
 
 class PlanarPoseEstimate(LeanLeafSystem):
