@@ -370,15 +370,18 @@ def test_the_reset_is_todays_on_both_branches(size):
         )
 
 
-@pytest.mark.parametrize("substeps", [1, 3])
-def test_propagate_matches_todays_implementation_at_random_states(substeps):
-    rng = np.random.default_rng(6)
-    for _ in range(20):
+def random_propagations(rng, n):
+    """n random (estimate, omega_m, n_m, Q): P = X X^T of a normal X, Q diagonal."""
+    for _ in range(n):
         q_hat, b_hat = random_estimate(rng)
         X = rng.normal(size=(15, 15))
         e = DqMekfImuEstimate(q_hat, b_hat, X @ X.T)
-        omega_m, n_m = rng.normal(size=3), rng.normal(size=3)
-        Q = np.diag(rng.uniform(0.0, 1e-3, 15))
+        yield e, rng.normal(size=3), rng.normal(size=3), np.diag(rng.uniform(0.0, 1e-3, 15))
+
+
+@pytest.mark.parametrize("substeps", [1, 3])
+def test_propagate_matches_todays_implementation_at_random_states(substeps):
+    for e, omega_m, n_m, Q in random_propagations(np.random.default_rng(6), 20):
         a = reference.propagate(e, omega_m, n_m, 0.05, Q, IMU, substeps)
         b = imu_filter.propagate(e, omega_m, n_m, 0.05, Q, IMU, substeps)
         np.testing.assert_allclose(b.q_hat, a.q_hat, rtol=0, atol=1e-12)
@@ -421,13 +424,7 @@ def test_the_kernels_follow_the_numpy_path_over_a_run(start):
 
 @pytest.mark.parametrize("substeps", [1, 3])
 def test_the_propagation_kernel_is_the_numpy_path_bit_for_bit_at_random_states(substeps):
-    rng = np.random.default_rng(9)
-    for _ in range(50):
-        q_hat, b_hat = random_estimate(rng)
-        X = rng.normal(size=(15, 15))
-        e = DqMekfImuEstimate(q_hat, b_hat, X @ X.T)
-        omega_m, n_m = rng.normal(size=3), rng.normal(size=3)
-        Q = np.diag(rng.uniform(0.0, 1e-3, 15))
+    for e, omega_m, n_m, Q in random_propagations(np.random.default_rng(9), 50):
         args = (e, omega_m, n_m, 0.05, Q, IMU, substeps)
         a, b = FloatPath(False).propagate(*args), FloatPath(True).propagate(*args)
         for name in ("q_hat", "b_hat", "P"):
