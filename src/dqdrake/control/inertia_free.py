@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from dqdrake.compiled import inlinable
 from dqdrake.dynamics.environment import J2_EARTH, MU_EARTH, R_EARTH
 
 
@@ -72,6 +73,7 @@ class InertiaFreeGains:
         return _block(self.K_f, self.K_tau)
 
 
+@inlinable
 def _gain(k: tuple[float, ...], x0: float, x1: float, x2: float) -> tuple[float, float, float]:
     """K x for the :func:`_entries` k of a 3x3 gain K."""
     if len(k) == 3:
@@ -80,16 +82,19 @@ def _gain(k: tuple[float, ...], x0: float, x1: float, x2: float) -> tuple[float,
     return k0 * x0 + k1 * x1 + k2 * x2, k3 * x0 + k4 * x1 + k5 * x2, k6 * x0 + k7 * x1 + k8 * x2
 
 
+@inlinable
 def _mv(K, x0: float, x1: float, x2: float) -> tuple[float, float, float]:
     """K x for a 3x3 K given row by row (9 floats)."""
     k0, k1, k2, k3, k4, k5, k6, k7, k8 = K
     return k0 * x0 + k1 * x1 + k2 * x2, k3 * x0 + k4 * x1 + k5 * x2, k6 * x0 + k7 * x1 + k8 * x2
 
 
+@inlinable
 def _cross(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
+@inlinable
 def _vec_conj_mul(q0, q1, q2, q3, d0, d1, d2, d3) -> tuple[float, float, float]:
     """vec(q_r* q_d) (Eqs. 5, 6), 1/2 r^B of Eq. (45) for a unit q."""
     return (
@@ -99,6 +104,7 @@ def _vec_conj_mul(q0, q1, q2, q3, d0, d1, d2, d3) -> tuple[float, float, float]:
     )
 
 
+@inlinable
 def _error_rate(q0, q1, q2, q3, a1, a2, a3, wr0, wr1, wr2, wd0, wd1, wd2):
     """vec(d/dt q*(q^s - 1^s)) from Eq. (55) (q' = 1/2 q w, (q*)' = -1/2 w q*) for the dual
     vector w = w_r + eps w_d: [vec(a) x w_r + 1/2 |q_r|^2 w_d, 1/2 vec(q_r w_r)],
@@ -201,12 +207,14 @@ class TrackingFloats(NamedTuple):
     feedforward: tuple
 
 
-def _feedforward(gains: InertiaFreeGains, w_DI, w_BD, wdot_DI, rate) -> tuple:
-    """:attr:`TrackingFloats.feedforward` (the cross product by Eq. 32 via Eq. 39)."""
+@inlinable
+def _feedforward(K_r, K_q, w_DI, w_BD, wdot_DI, rate) -> tuple:
+    """:attr:`TrackingFloats.feedforward` (the cross product by Eq. 32 via Eq. 39), for the
+    :func:`_entries` of K_r and K_q."""
     f0, f1, f2, f3, f4, f5 = w_DI
     g0, g1, g2, g3, g4, g5 = w_BD
-    k0, k1, k2 = _gain(gains._K_r, rate[0], rate[1], rate[2])
-    k3, k4, k5 = _gain(gains._K_q, rate[3], rate[4], rate[5])
+    k0, k1, k2 = _gain(K_r, rate[0], rate[1], rate[2])
+    k3, k4, k5 = _gain(K_q, rate[3], rate[4], rate[5])
     return (
         wdot_DI[3] + ((f4 * g2 - f5 * g1) + (f1 * g5 - f2 * g4)) - k0,
         wdot_DI[4] + ((f5 * g0 - f3 * g2) + (f2 * g3 - f0 * g5)) - k1,
@@ -221,6 +229,23 @@ def _floats(gains, model, q_BD, w_BI, w_DI_D, wdot_DI_D, q_BI, r_I, every_term: 
     """The terms of Eqs. (158)-(160) on floats: ``q_BD`` 8, ``w_BI``, ``w_DI_D``, ``wdot_DI_D``
     6, ``q_BI`` 4 and ``r_I`` 3 floats; with ``every_term`` False, no gravitational term that
     ``model`` leaves out."""
+    w_DI, w_BD, s, wdot_DI, rate, pose_feedback, feedforward = _moved_terms(
+        gains._K_q, gains._K_r, q_BD, w_BI, w_DI_D, wdot_DI_D
+    )
+    a_B = r_B = r = None
+    if every_term or model.gravity or model.j2 or model.gravity_gradient:
+        a_B, r_B, r = _gravity_acceleration(model, q_BI, r_I)
+        if not (every_term or model.gravity or model.j2):
+            a_B = None
+    return TrackingFloats(
+        w_BI, w_DI, w_BD, s, wdot_DI, rate, pose_feedback, a_B, r_B, r, feedforward
+    )
+
+
+@inlinable
+def _moved_terms(K_q, K_r, q_BD, w_BI, w_DI_D, wdot_DI_D):
+    """The terms of :func:`_floats` that no gravitational term enters: (w_DI, w_BD, s,
+    wdot_DI, rate, pose_feedback, feedforward) as in :class:`TrackingFloats`."""
     q0, q1, q2, q3, d0, d1, d2, d3 = q_BD
     # q_BD* v^D q_BD by Lemma 59: v_r' = C v_r, v_d' = C v_d + v_r' x r^B_B/D, C = R_BD^T.
     s00, s11, s22, s33 = q0 * q0, q1 * q1, q2 * q2, q3 * q3
@@ -245,28 +270,14 @@ def _floats(gains, model, q_BD, w_BI, w_DI_D, wdot_DI_D, q_BI, r_I, every_term: 
     w_BD = (w0 - e0, w1 - e1, w2 - e2, w3 - e3, w4 - e4, w5 - e5)  # Eq. (55)
     # vec(q*(q^s - 1^s)) = [vec(q_r* q_d), vec(q_r* (q_r - 1) + q_d* q_d)] = [a, vec(q_r)]
     # (Eqs. 79, 82): q_r* q_r and q_d* q_d are scalars.
-    p0, p1, p2 = _gain(gains._K_q, q1, q2, q3)
-    p3, p4, p5 = _gain(gains._K_r, a1, a2, a3)
-    rate = _error_rate(q0, q1, q2, q3, a1, a2, a3, *w_BD)
-    a_B = r_B = r = None
-    if every_term or model.gravity or model.j2 or model.gravity_gradient:
-        a_B, r_B, r = _gravity_acceleration(model, q_BI, r_I)
-        if not (every_term or model.gravity or model.j2):
-            a_B = None
-    return TrackingFloats(
-        w_BI,
-        w_DI,
-        w_BD,
-        # Eq. (159): s = w_BD + (Kp vec(q*(q^s - 1^s)))^s
-        (w_BD[0] + p0, w_BD[1] + p1, w_BD[2] + p2, w_BD[3] + p3, w_BD[4] + p4, w_BD[5] + p5),
-        wdot_DI,
-        rate,
-        (a1, a2, a3, q1, q2, q3),
-        a_B,
-        r_B,
-        r,
-        _feedforward(gains, w_DI, w_BD, wdot_DI, rate),
-    )
+    p0, p1, p2 = _gain(K_q, q1, q2, q3)
+    p3, p4, p5 = _gain(K_r, a1, a2, a3)
+    rate = _error_rate(q0, q1, q2, q3, a1, a2, a3, w_BD[0], w_BD[1], w_BD[2], w_BD[3],
+                       w_BD[4], w_BD[5])  # fmt: skip
+    # Eq. (159): s = w_BD + (Kp vec(q*(q^s - 1^s)))^s
+    s = (w_BD[0] + p0, w_BD[1] + p1, w_BD[2] + p2, w_BD[3] + p3, w_BD[4] + p4, w_BD[5] + p5)
+    return (w_DI, w_BD, s, wdot_DI, rate, (a1, a2, a3, q1, q2, q3),
+            _feedforward(K_r, K_q, w_DI, w_BD, wdot_DI, rate))  # fmt: skip
 
 
 def tracking_terms(
@@ -298,9 +309,10 @@ def tracking_terms(
 
 def _floats_of(gains: InertiaFreeGains, t: TrackingTerms) -> TrackingFloats:
     v = [x.tolist() for x in t[:9]]
-    return TrackingFloats(*v, t.r, _feedforward(gains, v[1], v[2], v[4], v[5]))
+    return TrackingFloats(*v, t.r, _feedforward(gains._K_r, gains._K_q, v[1], v[2], v[4], v[5]))
 
 
+@inlinable
 def _conj_mul(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, float]:
     """a* b (Eqs. 5, 6)."""
     return (
@@ -309,6 +321,15 @@ def _conj_mul(a0, a1, a2, a3, b0, b1, b2, b3) -> tuple[float, float, float, floa
         a0 * b2 + a1 * b3 - a2 * b0 - a3 * b1,
         a0 * b3 - a1 * b2 + a2 * b1 - a3 * b0,
     )
+
+
+@inlinable
+def _error_pose(b0, b1, b2, b3, c0, c1, c2, c3, p0, p1, p2, p3, e0, e1, e2, e3):
+    """q_BD = q_DI* q_BI (Eq. 54) for q_BI = (b, c) and q_DI = (p, e) (real, dual parts)."""
+    g0, g1, g2, g3 = _conj_mul(p0, p1, p2, p3, c0, c1, c2, c3)
+    h0, h1, h2, h3 = _conj_mul(e0, e1, e2, e3, b0, b1, b2, b3)
+    a0, a1, a2, a3 = _conj_mul(p0, p1, p2, p3, b0, b1, b2, b3)
+    return a0, a1, a2, a3, g0 + h0, g1 + h1, g2 + h2, g3 + h3
 
 
 def tracking_floats(
@@ -330,9 +351,7 @@ def tracking_floats(
         2 * (c2 * b0 - c0 * b2 - (c3 * b1 - c1 * b3)),
         2 * (c3 * b0 - c0 * b3 - (c1 * b2 - c2 * b1)),
     )
-    g0, g1, g2, g3 = _conj_mul(p0, p1, p2, p3, c0, c1, c2, c3)
-    h0, h1, h2, h3 = _conj_mul(e0, e1, e2, e3, b0, b1, b2, b3)
-    q_BD = (*_conj_mul(p0, p1, p2, p3, b0, b1, b2, b3), g0 + h0, g1 + h1, g2 + h2, g3 + h3)
+    q_BD = _error_pose(b0, b1, b2, b3, c0, c1, c2, c3, p0, p1, p2, p3, e0, e1, e2, e3)
     return _floats(
         gains, model, q_BD, np.asarray(w_BI_B, dtype=float).tolist(),
         np.asarray(w_DI_D, dtype=float).tolist(), np.asarray(wdot_DI_D, dtype=float).tolist(),
@@ -343,19 +362,7 @@ def tracking_floats(
 def _dual_force(m: float, M_I, f_d_hat, gains, model, t: TrackingFloats) -> np.ndarray:
     """f^B_c of Eq. (158) for M_hat = diag(1, m I3, 1, I^B) (Eq. 63), ``M_I`` = I^B (9 floats
     row by row): M_hat * a^s = [m a_d, I^B a_r] for a dual vector a."""
-    w0, w1, w2, v0, v1, v2 = t.w_BI_B
-    y0, y1, y2, y3, y4, y5 = t.feedforward
-    s0, s1, s2, s3, s4, s5 = t.s
-    p0, p1, p2, p3, p4, p5 = t.pose_feedback
     f0, f1, f2, f3, f4, f5 = f_d_hat
-    k0, k1, k2 = _gain(gains._K_v, s3, s4, s5)  # Kd s^s
-    k3, k4, k5 = _gain(gains._K_omega, s0, s1, s2)
-    # w^B_B/I x (M_hat * (w^B_B/I)^s) = [omega x m v, v x m v + omega x I^B omega]; v x m v
-    # vanishes but for rounding, which at orbital speeds exceeds 1e-12 of the force: it is
-    # kept, summed in the order of Eq. (32) via Eq. (39) so that it rounds the same.
-    m0, m1, m2 = m * v0, m * v1, m * v2
-    h0, h1, h2 = _mv(M_I, w0, w1, w2)
-    g3, g4, g5 = _mv(M_I, y3, y4, y5)  # M_hat * feedforward
     if model.gravity or model.j2:
         a = t.a_B
         n3, n4, n5 = _mv(M_I, a[3], a[4], a[5])
@@ -368,15 +375,36 @@ def _dual_force(m: float, M_I, f_d_hat, gains, model, t: TrackingFloats) -> np.n
         k = 3.0 * MU_EARTH / t.r**5
         x0, x1, x2 = k * x0, k * x1, k * x2
         f3, f4, f5 = f3 + (x1 * e2 - x2 * e1), f4 + (x2 * e0 - x0 * e2), f5 + (x0 * e1 - x1 * e0)
-    return np.array(
-        (
-            -f0 - p0 - k0 + (w1 * m2 - w2 * m1) + m * y0,
-            -f1 - p1 - k1 + (w2 * m0 - w0 * m2) + m * y1,
-            -f2 - p2 - k2 + (w0 * m1 - w1 * m0) + m * y2,
-            -f3 - p3 - k3 + (v1 * m2 - v2 * m1 + w1 * h2 - w2 * h1) + g3,
-            -f4 - p4 - k4 + (v2 * m0 - v0 * m2 + w2 * h0 - w0 * h2) + g4,
-            -f5 - p5 - k5 + (v0 * m1 - v1 * m0 + w0 * h1 - w1 * h0) + g5,
-        )
+    f = (f0, f1, f2, f3, f4, f5)
+    K_v, K_omega = gains._K_v, gains._K_omega
+    return np.array(_force_terms(m, M_I, f, K_v, K_omega, t.w_BI_B, t.feedforward, t.s,
+                                 t.pose_feedback))  # fmt: skip
+
+
+@inlinable
+def _force_terms(m, M_I, f, K_v, K_omega, w_BI_B, feedforward, s, pose_feedback):
+    """The six entries of :func:`_dual_force` from the disturbance with the gravitational terms
+    added, ``f``."""
+    w0, w1, w2, v0, v1, v2 = w_BI_B
+    y0, y1, y2, y3, y4, y5 = feedforward
+    s0, s1, s2, s3, s4, s5 = s
+    p0, p1, p2, p3, p4, p5 = pose_feedback
+    f0, f1, f2, f3, f4, f5 = f
+    k0, k1, k2 = _gain(K_v, s3, s4, s5)  # Kd s^s
+    k3, k4, k5 = _gain(K_omega, s0, s1, s2)
+    # w^B_B/I x (M_hat * (w^B_B/I)^s) = [omega x m v, v x m v + omega x I^B omega]; v x m v
+    # vanishes but for rounding, which at orbital speeds exceeds 1e-12 of the force: it is
+    # kept, summed in the order of Eq. (32) via Eq. (39) so that it rounds the same.
+    m0, m1, m2 = m * v0, m * v1, m * v2
+    h0, h1, h2 = _mv(M_I, w0, w1, w2)
+    g3, g4, g5 = _mv(M_I, y3, y4, y5)  # M_hat * feedforward
+    return (
+        -f0 - p0 - k0 + (w1 * m2 - w2 * m1) + m * y0,
+        -f1 - p1 - k1 + (w2 * m0 - w0 * m2) + m * y1,
+        -f2 - p2 - k2 + (w0 * m1 - w1 * m0) + m * y2,
+        -f3 - p3 - k3 + (v1 * m2 - v2 * m1 + w1 * h2 - w2 * h1) + g3,
+        -f4 - p4 - k4 + (v2 * m0 - v0 * m2 + w2 * h0 - w0 * h2) + g4,
+        -f5 - p5 - k5 + (v0 * m1 - v1 * m0 + w0 * h1 - w1 * h0) + g5,
     )
 
 
@@ -427,26 +455,14 @@ def mass_inertia_rate_from_floats(
     gains: InertiaFreeGains, model: EnvironmentModel, t: TrackingFloats
 ) -> np.ndarray:
     """d v(M_hat)/dt of Eq. (160) from :class:`TrackingFloats`."""
-    s0, s1, s2, s3, s4, s5 = t.s
-    w0, w1, w2, v0, v1, v2 = t.w_BI_B
+    s0, s1, s2 = t.s[:3]
     y0, y1, y2, y3, y4, y5 = t.feedforward
     # h(s^s, driving), driving = a_B - feedforward: its dual part meets s_r, its real part s_d.
     b0, b1, b2, b3, b4, b5 = -y3, -y4, -y5, -y0, -y1, -y2
     if t.a_B is not None:
         a = t.a_B
         b0, b1, b2, b3, b4, b5 = a[3] + b0, a[4] + b1, a[5] + b2, a[0] + b3, a[1] + b4, a[2] + b5
-    # -h(x^s, (w^B_B/I)^s), x = s x w^B_B/I (Eq. 32 via Eq. 39)
-    e0, e1, e2 = s1 * w2 - s2 * w1, s2 * w0 - s0 * w2, s0 * w1 - s1 * w0
-    x0 = (s4 * w2 - s5 * w1) + (s1 * v2 - s2 * v1)
-    x1 = (s5 * w0 - s3 * w2) + (s2 * v0 - s0 * v2)
-    x2 = (s3 * w1 - s4 * w0) + (s0 * v1 - s1 * v0)
-    h0 = s0 * b0 - e0 * w0
-    h1 = s1 * b0 + s0 * b1 - (e1 * w0 + e0 * w1)
-    h2 = s2 * b0 + s0 * b2 - (e2 * w0 + e0 * w2)
-    h3 = s1 * b1 - e1 * w1
-    h4 = s2 * b1 + s1 * b2 - (e2 * w1 + e1 * w2)
-    h5 = s2 * b2 - e2 * w2
-    h6 = s3 * b3 + s4 * b4 + s5 * b5 - (x0 * v0 + x1 * v1 + x2 * v2)
+    h0, h1, h2, h3, h4, h5, h6 = _adaptation_terms(t.s, t.w_BI_B, (b0, b1, b2, b3, b4, b5))
     if model.gravity_gradient:
         # +h((s x c)^s, (r)^s), c = 3 mu r / |r|^5 + eps 0: (s x c)_r = s_r x c, and (r)^s has
         # no dual part
@@ -459,6 +475,29 @@ def mass_inertia_rate_from_floats(
         return gains.K_i @ np.array((h0, h1, h2, h3, h4, h5, h6))
     k0, k1, k2, k3, k4, k5, k6 = gains._K_i
     return np.array((k0 * h0, k1 * h1, k2 * h2, k3 * h3, k4 * h4, k5 * h5, k6 * h6))
+
+
+@inlinable
+def _adaptation_terms(s, w_BI_B, b):
+    """h(s^s, driving) - h(x^s, (w^B_B/I)^s) of Eq. (160), x = s x w^B_B/I, for the driving
+    term b (its dual part first)."""
+    s0, s1, s2, s3, s4, s5 = s
+    w0, w1, w2, v0, v1, v2 = w_BI_B
+    b0, b1, b2, b3, b4, b5 = b
+    # -h(x^s, (w^B_B/I)^s), x = s x w^B_B/I (Eq. 32 via Eq. 39)
+    e0, e1, e2 = s1 * w2 - s2 * w1, s2 * w0 - s0 * w2, s0 * w1 - s1 * w0
+    x0 = (s4 * w2 - s5 * w1) + (s1 * v2 - s2 * v1)
+    x1 = (s5 * w0 - s3 * w2) + (s2 * v0 - s0 * v2)
+    x2 = (s3 * w1 - s4 * w0) + (s0 * v1 - s1 * v0)
+    return (
+        s0 * b0 - e0 * w0,
+        s1 * b0 + s0 * b1 - (e1 * w0 + e0 * w1),
+        s2 * b0 + s0 * b2 - (e2 * w0 + e0 * w2),
+        s1 * b1 - e1 * w1,
+        s2 * b1 + s1 * b2 - (e2 * w1 + e1 * w2),
+        s2 * b2 - e2 * w2,
+        s3 * b3 + s4 * b4 + s5 * b5 - (x0 * v0 + x1 * v1 + x2 * v2),
+    )
 
 
 def disturbance_rate_from_floats(gains: InertiaFreeGains, t: TrackingFloats) -> np.ndarray:
