@@ -3,16 +3,30 @@
 import dataclasses as dc
 
 import numpy as np
+import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
 
-from dqdrake.algebra import DualQuaternion, Quaternion, dual_inertia_from_vector
+from dqdrake.algebra import (
+    DualQuaternion,
+    Quaternion,
+    dq_from_pose,
+    dual_inertia_from_vector,
+    quat_exp,
+)
 from dqdrake.control.inertia_free import (
     EnvironmentModel,
     InertiaFreeGains,
     adaptation_rates,
+    disturbance_rate_from_floats,
+    dual_force_from_floats,
+    gravity_free_dual_force,
+    gravity_free_rates,
+    gravity_free_terms,
     inertia_free_dual_force,
+    mass_inertia_rate_from_floats,
+    tracking_floats,
 )
 from dqdrake.control.inertia_free_tracker import (
     InertiaFreePoseTracker,
@@ -255,3 +269,35 @@ def test_a_sampled_tracker_is_not_asked_for_time_derivatives_in_python():
     )
     assert _derivative_lookups(SampledInertiaFreePoseTracker, period=0.01) <= 1
     assert _derivative_lookups(InertiaFreePoseTracker) >= 20  # the continuous one is asked
+
+
+@pytest.mark.parametrize("diagonal", [True, False], ids=["diagonal_gains", "full_gains"])
+def test_the_gravity_free_kernels_are_the_float_path_bit_for_bit(diagonal):
+    # Scalar arithmetic only (no BLAS): the same bits on any machine.
+    rng = np.random.default_rng(16)
+    model = EnvironmentModel(False, False, False)
+
+    def gain():
+        if diagonal:
+            return np.diag(rng.uniform(0.5, 2.0, 3))
+        A = rng.normal(size=(3, 3))
+        return A @ A.T + np.eye(3)
+
+    for _ in range(200):
+        g = InertiaFreeGains(gain(), gain(), gain(), gain(), np.diag(rng.uniform(0.1, 1.0, 7)),
+                             gain(), gain())  # fmt: skip
+        q_BI, q_DI = (dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
+                      for _ in range(2))  # fmt: skip
+        w, w_D, wdot_D, v_M, f_d = (rng.normal(size=n) for n in (6, 6, 6, 7, 6))
+        t = tracking_floats(g, model, q_BI, q_DI, w, w_D, wdot_D)
+        terms = gravity_free_terms(q_BI, q_DI, w, w_D, wdot_D, g._K_q, g._K_r)
+        expected = [t.w_BI_B, t.w_DI_B, t.w_BD_B, t.s, t.wdot_DI_B, t.rate, t.pose_feedback,
+                    t.feedforward]  # fmt: skip
+        assert np.array_equal(terms, np.concatenate(expected))
+        assert np.array_equal(
+            gravity_free_dual_force(terms, v_M, f_d, g._K_v, g._K_omega),
+            dual_force_from_floats(v_M, f_d, g, model, t),
+        )
+        dv, df = gravity_free_rates(terms, g._K_i, g._K_f, g._K_tau)
+        assert np.array_equal(dv, mass_inertia_rate_from_floats(g, model, t))
+        assert np.array_equal(df, disturbance_rate_from_floats(g, t))

@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from dqdrake.compiled import inlinable
+from dqdrake.compiled import inlinable, kernel
 from dqdrake.dynamics.environment import J2_EARTH, MU_EARTH, R_EARTH
 
 
@@ -553,3 +553,57 @@ def adaptation_rates(
     :func:`adaptation_rates_from_terms`."""
     terms = tracking_terms(gains, model, q_BD, w_BI_B, w_DI_D, wdot_DI_D, q_BI, r_I)
     return adaptation_rates_from_terms(gains, model, terms)
+
+
+# The platform's cycle compiled (no gravitational term modelled, a diagonal K_i): the terms as
+# one vector [w_BI_B, w_DI_B, w_BD_B, s, wdot_DI_B, rate, pose_feedback, feedforward] (6 each).
+TERMS_SIZE = 48
+
+
+@kernel
+def gravity_free_terms(q_BI, q_DI, w_BI_B, w_DI_D, wdot_DI_D, K_q, K_r):
+    """:func:`tracking_floats` of a model without gravitational terms, as the terms vector."""
+    b0, b1, b2, b3, c0, c1, c2, c3 = q_BI
+    p0, p1, p2, p3, e0, e1, e2, e3 = q_DI
+    q_BD = _error_pose(b0, b1, b2, b3, c0, c1, c2, c3, p0, p1, p2, p3, e0, e1, e2, e3)
+    w = (w_BI_B[0], w_BI_B[1], w_BI_B[2], w_BI_B[3], w_BI_B[4], w_BI_B[5])
+    w_D = (w_DI_D[0], w_DI_D[1], w_DI_D[2], w_DI_D[3], w_DI_D[4], w_DI_D[5])
+    wdot_D = (wdot_DI_D[0], wdot_DI_D[1], wdot_DI_D[2], wdot_DI_D[3], wdot_DI_D[4], wdot_DI_D[5])
+    w_DI, w_BD, s, wdot_DI, rate, pose_feedback, feedforward = _moved_terms(
+        K_q, K_r, q_BD, w, w_D, wdot_D
+    )
+    out = np.empty(TERMS_SIZE)
+    for j, part in enumerate((w, w_DI, w_BD, s, wdot_DI, rate, pose_feedback, feedforward)):
+        for i in range(6):
+            out[6 * j + i] = part[i]
+    return out
+
+
+@inlinable
+def _six(x, start):
+    return x[start], x[start + 1], x[start + 2], x[start + 3], x[start + 4], x[start + 5]
+
+
+@kernel
+def gravity_free_dual_force(terms, v_M_hat, f_d_hat, K_v, K_omega):
+    """:func:`dual_force_from_floats` of :func:`gravity_free_terms`."""
+    I11, I12, I13, I22, I23, I33, m = v_M_hat
+    M_I = (I11, I12, I13, I12, I22, I23, I13, I23, I33)
+    f = _six(f_d_hat, 0)
+    return np.array(_force_terms(m, M_I, f, K_v, K_omega, _six(terms, 0), _six(terms, 42),
+                                 _six(terms, 18), _six(terms, 36)))  # fmt: skip
+
+
+@kernel
+def gravity_free_rates(terms, K_i, K_f, K_tau):
+    """(:func:`mass_inertia_rate_from_floats`, :func:`disturbance_rate_from_floats`) of
+    :func:`gravity_free_terms`, for the diagonal ``K_i`` (7 floats)."""
+    s0, s1, s2, s3, s4, s5 = _six(terms, 18)
+    y0, y1, y2, y3, y4, y5 = _six(terms, 42)
+    h = _adaptation_terms(_six(terms, 18), _six(terms, 0), (-y3, -y4, -y5, -y0, -y1, -y2))
+    dv = np.empty(7)
+    for i in range(7):
+        dv[i] = K_i[i] * h[i]
+    f0, f1, f2 = _gain(K_f, s3, s4, s5)
+    t0, t1, t2 = _gain(K_tau, s0, s1, s2)
+    return dv, np.array((f0, f1, f2, t0, t1, t2))

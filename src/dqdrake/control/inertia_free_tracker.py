@@ -10,6 +10,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem_, ValueProducer
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra import dual_inertia_matrix, vectorize_dual_inertia
 from dqdrake.config import ConfigError, positive, vector
 from dqdrake.control.inertia_free import (
@@ -18,6 +19,9 @@ from dqdrake.control.inertia_free import (
     TrackingFloats,
     disturbance_rate_from_floats,
     dual_force_from_floats,
+    gravity_free_dual_force,
+    gravity_free_rates,
+    gravity_free_terms,
     mass_inertia_rate_from_floats,
     tracking_floats,
 )
@@ -155,6 +159,10 @@ class InertiaFreePoseTracker(LeanLeafSystem):
         self._period = float(period)
         self._adapt_disturbance = adapt_disturbance
         self._gains, self._model = gains, model
+        # Without gravitational terms and with a diagonal K_i, the cycle has compiled kernels.
+        self._gravity_free = not (model.gravity or model.j2 or model.gravity_gradient) and (
+            gains._K_i is not None
+        )
         self._adaptive, self._freeze_until = adaptive, float(freeze_until)
         self._pose = self.DeclareVectorInputPort("pose", 8)
         self._w = self.DeclareVectorInputPort("dual_velocity", 6)
@@ -232,7 +240,14 @@ class InertiaFreePoseTracker(LeanLeafSystem):
             x = context.get_continuous_state_vector().CopyToVector()
         return x[:7], x[7:]
 
-    def _calc_terms(self, context: Context) -> TrackingFloats:
+    def _calc_terms(self, context: Context) -> TrackingFloats | np.ndarray:
+        """The tracking terms: TrackingFloats, or on the compiled path the terms vector of
+        :func:`~dqdrake.control.inertia_free.gravity_free_terms`."""
+        if self._gravity_free and compiled.ENABLED:
+            g = self._gains
+            return gravity_free_terms(self._pose.Eval(context), self._q_DI.Eval(context),
+                                      self._w.Eval(context), self._w_DI.Eval(context),
+                                      self._wdot_DI.Eval(context), g._K_q, g._K_r)  # fmt: skip
         return tracking_floats(
             self._gains,
             self._model,
@@ -245,8 +260,11 @@ class InertiaFreePoseTracker(LeanLeafSystem):
 
     def _calc_force(self, context: Context, output: BasicVector) -> None:
         v_M, f_d = self._estimates(context)
-        terms = self._terms.Eval(context)
-        output.SetFromVector(dual_force_from_floats(v_M, f_d, self._gains, self._model, terms))
+        terms, g = self._terms.Eval(context), self._gains
+        if isinstance(terms, np.ndarray):
+            output.SetFromVector(gravity_free_dual_force(terms, v_M, f_d, g._K_v, g._K_omega))
+            return
+        output.SetFromVector(dual_force_from_floats(v_M, f_d, g, self._model, terms))
 
     def _rates(self, context: Context) -> tuple[np.ndarray, np.ndarray | None] | None:
         """(d v(M_hat)/dt, d f_d_hat/dt or None when f_d_hat is held), or None when nothing
@@ -254,6 +272,10 @@ class InertiaFreePoseTracker(LeanLeafSystem):
         if not self._adaptive or context.get_time() < self._freeze_until:
             return None
         terms = self._terms.Eval(context)
+        if isinstance(terms, np.ndarray):
+            g = self._gains
+            dv, df = gravity_free_rates(terms, g._K_i, g._K_f, g._K_tau)
+            return dv, df if self._adapt_disturbance else None
         dv = mass_inertia_rate_from_floats(self._gains, self._model, terms)
         if not self._adapt_disturbance:
             return dv, None
