@@ -31,6 +31,7 @@ from dqdrake.algebra.quaternion import (
     rotation_to_quat,
     skew,
 )
+from dqdrake.compiled import inlinable
 
 if TYPE_CHECKING:
     from pydrake.math import RigidTransform
@@ -173,9 +174,8 @@ def dq_from_pose(
         q0, q1, q2, q3 = q.tolist()
         r1, r2, r3 = r.tolist()
         if r_I is not None:
-            d = hamilton_product(0.0, r1, r2, r3, q0, q1, q2, q3)
-        else:
-            d = hamilton_product(q0, q1, q2, q3, 0.0, r1, r2, r3)
+            return np.array(dq_from_parent_position(q0, q1, q2, q3, r1, r2, r3))
+        d = hamilton_product(q0, q1, q2, q3, 0.0, r1, r2, r3)
         return np.array((q0, q1, q2, q3, 0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]))
     out = empty(8, q, r)
     out[:4] = q
@@ -184,6 +184,13 @@ def dq_from_pose(
     else:
         out[4:] = 0.5 * quat_mul(q, np.concatenate(([0.0], r)))
     return out
+
+
+@inlinable
+def dq_from_parent_position(q0, q1, q2, q3, r1, r2, r3):
+    """dq_from_pose(q, r_I=r) on Python floats: [q, 1/2 r q] (Eq. 44, r's scalar part 0.0)."""
+    d = hamilton_product(0.0, r1, r2, r3, q0, q1, q2, q3)
+    return q0, q1, q2, q3, 0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]
 
 
 def dq_translation_in_parent(a: np.ndarray) -> np.ndarray:

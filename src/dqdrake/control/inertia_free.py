@@ -272,8 +272,7 @@ def _moved_terms(K_q, K_r, q_BD, w_BI, w_DI_D, wdot_DI_D):
     # (Eqs. 79, 82): q_r* q_r and q_d* q_d are scalars.
     p0, p1, p2 = _gain(K_q, q1, q2, q3)
     p3, p4, p5 = _gain(K_r, a1, a2, a3)
-    rate = _error_rate(q0, q1, q2, q3, a1, a2, a3, w_BD[0], w_BD[1], w_BD[2], w_BD[3],
-                       w_BD[4], w_BD[5])  # fmt: skip
+    rate = _error_rate(q0, q1, q2, q3, a1, a2, a3, *w_BD)
     # Eq. (159): s = w_BD + (Kp vec(q*(q^s - 1^s)))^s
     s = (w_BD[0] + p0, w_BD[1] + p1, w_BD[2] + p2, w_BD[3] + p3, w_BD[4] + p4, w_BD[5] + p5)
     return (w_DI, w_BD, s, wdot_DI, rate, (a1, a2, a3, q1, q2, q3),
@@ -556,8 +555,10 @@ def adaptation_rates(
 
 
 # The platform's cycle compiled (no gravitational term modelled, a diagonal K_i): the terms as
-# one vector [w_BI_B, w_DI_B, w_BD_B, s, wdot_DI_B, rate, pose_feedback, feedforward] (6 each).
+# one vector [w_BI_B, w_DI_B, w_BD_B, s, wdot_DI_B, rate, pose_feedback, feedforward] (6 each),
+# and where the force and the rates read theirs.
 TERMS_SIZE = 48
+_W_BI_B, _S, _POSE_FEEDBACK, _FEEDFORWARD = 0, 18, 36, 42
 
 
 @kernel
@@ -581,6 +582,7 @@ def gravity_free_terms(q_BI, q_DI, w_BI_B, w_DI_D, wdot_DI_D, K_q, K_r):
 
 @inlinable
 def _six(x, start):
+    """x[start : start + 6] as a tuple."""
     return x[start], x[start + 1], x[start + 2], x[start + 3], x[start + 4], x[start + 5]
 
 
@@ -589,18 +591,19 @@ def gravity_free_dual_force(terms, v_M_hat, f_d_hat, K_v, K_omega):
     """:func:`dual_force_from_floats` of :func:`gravity_free_terms`."""
     I11, I12, I13, I22, I23, I33, m = v_M_hat
     M_I = (I11, I12, I13, I12, I22, I23, I13, I23, I33)
-    f = _six(f_d_hat, 0)
-    return np.array(_force_terms(m, M_I, f, K_v, K_omega, _six(terms, 0), _six(terms, 42),
-                                 _six(terms, 18), _six(terms, 36)))  # fmt: skip
+    w, y = _six(terms, _W_BI_B), _six(terms, _FEEDFORWARD)
+    s, p = _six(terms, _S), _six(terms, _POSE_FEEDBACK)
+    return np.array(_force_terms(m, M_I, _six(f_d_hat, 0), K_v, K_omega, w, y, s, p))
 
 
 @kernel
 def gravity_free_rates(terms, K_i, K_f, K_tau):
     """(:func:`mass_inertia_rate_from_floats`, :func:`disturbance_rate_from_floats`) of
     :func:`gravity_free_terms`, for the diagonal ``K_i`` (7 floats)."""
-    s0, s1, s2, s3, s4, s5 = _six(terms, 18)
-    y0, y1, y2, y3, y4, y5 = _six(terms, 42)
-    h = _adaptation_terms(_six(terms, 18), _six(terms, 0), (-y3, -y4, -y5, -y0, -y1, -y2))
+    s = _six(terms, _S)
+    s0, s1, s2, s3, s4, s5 = s
+    y0, y1, y2, y3, y4, y5 = _six(terms, _FEEDFORWARD)
+    h = _adaptation_terms(s, _six(terms, _W_BI_B), (-y3, -y4, -y5, -y0, -y1, -y2))
     dv = np.empty(7)
     for i in range(7):
         dv[i] = K_i[i] * h[i]

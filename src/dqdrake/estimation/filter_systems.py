@@ -35,8 +35,8 @@ from dqdrake.estimation.sqv_aekf import PositionEstimate, SqvAekfEstimate
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 MEASUREMENTS = {"pose": 8, "attitude_position": 7, "attitude": 4}
-_NO_MEASUREMENT = np.zeros(1 + MEASUREMENTS["pose"])  # k = 0: no pose yet
 POSE_MEASUREMENT_SIZE = 1 + MEASUREMENTS["pose"]
+_NO_MEASUREMENT = np.zeros(POSE_MEASUREMENT_SIZE)  # k = 0: no pose yet
 
 
 class _PoseFilter(LeanLeafSystem):

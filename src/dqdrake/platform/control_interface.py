@@ -19,6 +19,7 @@ from dqdrake.algebra import (
     quat_to_rotation,
 )
 from dqdrake.algebra.any_scalar import clip_float
+from dqdrake.algebra.dual_quaternion import dq_from_parent_position
 from dqdrake.algebra.quaternion import hamilton_product, rotation_rows
 from dqdrake.compiled import kernel
 from dqdrake.compiled.lapack import gemv
@@ -51,8 +52,7 @@ def _planar_pose(q_SI):
     d = hamilton_product(b0, b1, b2, b3, a0, -a1, -a2, -a3)  # dq_translation_in_parent
     r = gemv(1.0, PLANAR.T, np.array((2.0 * d[1], 2.0 * d[2], 2.0 * d[3])), 0.0, np.empty(3),
              True)  # fmt: skip
-    e = hamilton_product(0.0, r[0], r[1], r[2], a0, a1, a2, a3)
-    return np.array((a0, a1, a2, a3, 0.5 * e[0], 0.5 * e[1], 0.5 * e[2], 0.5 * e[3]))
+    return np.array(dq_from_parent_position(a0, a1, a2, a3, r[0], r[1], r[2]))
 
 
 @kernel

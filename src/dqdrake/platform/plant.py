@@ -21,7 +21,8 @@ from pydrake.systems.sensors import Accelerometer, Gyroscope
 
 import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_to_rotation, rotation_to_quat
-from dqdrake.algebra.quaternion import hamilton_product, shepperd
+from dqdrake.algebra.dual_quaternion import dq_from_parent_position
+from dqdrake.algebra.quaternion import shepperd
 from dqdrake.compiled import kernel
 from dqdrake.compiled.lapack import dot, gemv
 from dqdrake.platform.actuators import (
@@ -117,9 +118,8 @@ def _kinematics_kernel(R_IS, r_I, omega_I, v_I):
     out = np.empty(27)
     out[:4] = q
     gemv(1.0, R_IS, omega_I, 0.0, out[4:7], True)
-    out[7:10], out[10:13], out[13:17] = r_I, v_I, q
-    d = hamilton_product(0.0, r_I[0], r_I[1], r_I[2], q[0], q[1], q[2], q[3])
-    out[17], out[18], out[19], out[20] = 0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]
+    out[7:10], out[10:13] = r_I, v_I
+    out[13:21] = np.array(dq_from_parent_position(q[0], q[1], q[2], q[3], r_I[0], r_I[1], r_I[2]))
     out[21:24] = out[4:7]
     gemv(1.0, R_IS, v_I, 0.0, out[24:27], True)
     return out

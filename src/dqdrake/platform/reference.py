@@ -19,7 +19,8 @@ from pydrake.systems.primitives import Demultiplexer
 
 import dqdrake.compiled as compiled
 from dqdrake.algebra import cross3, dq_from_pose, euler321_to_quat, quat_to_rotation
-from dqdrake.algebra.quaternion import hamilton_product, rotation_rows
+from dqdrake.algebra.dual_quaternion import dq_from_parent_position
+from dqdrake.algebra.quaternion import rotation_rows
 from dqdrake.compiled import kernel
 from dqdrake.compiled.lapack import gemv
 from dqdrake.config import ConfigError, positive, vector
@@ -186,13 +187,11 @@ def signal_vector(profile, t: float) -> np.ndarray:
 @kernel
 def _signals_kernel(angles, rates, accelerations, r_I, v_I, a_I):
     """reference_signals' arithmetic after the profile, compiled (R_DI v by numpy's dgemv)."""
-    q_DI = euler321_to_quat(angles[0], angles[1], angles[2])
+    q0, q1, q2, q3 = euler321_to_quat(angles[0], angles[1], angles[2])
     omega, omega_dot = body_rates(angles, rates, accelerations)
-    R_DI = np.array(rotation_rows(q_DI[0], q_DI[1], q_DI[2], q_DI[3])).T
+    R_DI = np.array(rotation_rows(q0, q1, q2, q3)).T
     out = np.empty(20)
-    d = hamilton_product(0.0, r_I[0], r_I[1], r_I[2], q_DI[0], q_DI[1], q_DI[2], q_DI[3])
-    out[:4] = q_DI
-    out[4], out[5], out[6], out[7] = 0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]
+    out[:8] = np.array(dq_from_parent_position(q0, q1, q2, q3, r_I[0], r_I[1], r_I[2]))
     out[8:11], out[14:17] = omega, omega_dot
     v_D = gemv(1.0, R_DI, v_I, 0.0, out[11:14])
     Ra = gemv(1.0, R_DI, a_I, 0.0, np.empty(3))

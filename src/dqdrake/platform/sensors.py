@@ -245,19 +245,11 @@ class ImuSamples(SampledSensor):
     def __init__(self, config: ImuConfig, g: float, seed: int, stream: int, **sampling) -> None:
         super().__init__(config.rate_hz, seed, stream, **sampling)
         self._c = config.c
-        # Per axis: (gyro bias, its drift) [rad/s, rad/s^2]; the accelerometer biases.
-        self._gyro_terms = list(
-            zip(
-                (np.asarray(config.gyro_bias_deg_s, float) * DEG).tolist(),
-                (np.asarray(config.gyro_drift_deg_s2, float) * DEG).tolist(),
-                strict=True,
-            )
-        )
-        self._accel_terms = np.array(config.accel_bias, float).tolist()
-        self._kernel_terms = (  # the kernel's: the gyro biases, their drifts, the accel biases
-            np.array([bias for bias, _ in self._gyro_terms]),
-            np.array([drift for _, drift in self._gyro_terms]),
-            np.array(self._accel_terms),
+        # The gyro biases and their drifts [rad/s, rad/s^2], the accelerometer biases.
+        self._terms = (
+            np.asarray(config.gyro_bias_deg_s, float) * DEG,
+            np.asarray(config.gyro_drift_deg_s2, float) * DEG,
+            np.array(config.accel_bias, float),
         )
         sigma = np.concatenate(
             (
@@ -283,13 +275,14 @@ class ImuSamples(SampledSensor):
         t, c = self.sample_time(k), self._c
         if compiled.ENABLED:
             w, a = self._w.Eval(context), self._a.Eval(context)
-            return _imu_sample(q, w, a, eta, t, c, *self._kernel_terms, self._gravity_I)
+            return _imu_sample(q, w, a, eta, t, c, *self._terms, self._gravity_I)
         w, a, e = self._w.Eval(context).tolist(), self._a.Eval(context).tolist(), eta.tolist()
+        bias, drift, accel_bias = (x.tolist() for x in self._terms)
         g_S = (quat_to_rotation(q).T @ self._gravity_I).tolist()
         q_m = q + eta[3:7]
-        z = [w[i] + self._gyro_terms[i][0] + self._gyro_terms[i][1] * t + e[i] for i in range(3)]
+        z = [w[i] + bias[i] + drift[i] * t + e[i] for i in range(3)]
         z += (q_m / math.sqrt(q_m.dot(q_m))).tolist()
-        z += [(a[i] + g_S[i]) / c + self._accel_terms[i] + e[7 + i] for i in range(3)]
+        z += [(a[i] + g_S[i]) / c + accel_bias[i] + e[7 + i] for i in range(3)]
         return np.array(z)
 
 

@@ -81,7 +81,7 @@ class RunMonitor(LeanLeafSystem):
         non-finite part when the input carries several signals, else the input."""
         start = 0
         for part, size in self._parts.get(name, ()):
-            if not np.isfinite(value[start : start + size]).all():
+            if not all_finite(value[start : start + size]):
                 return part
             start += size
         return name

@@ -203,14 +203,7 @@ class ThrusterLp:
         of R_I<-S times the directions (Eqs. 241-242), over the constant P_tau. A basis B of P
         borders to [[B, 0], [w_B^T, -1]], and A solved by it gives B^-1 [P, u] over the
         reduced costs' negatives (see :meth:`dual_simplex`)."""
-        q0, q1, q2, q3 = np.asarray(q_SI, float).tolist()
-        s = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        R_IS_12 = np.array(
-            [
-                [1.0 - s * (q2 * q2 + q3 * q3), s * (q1 * q2 - q0 * q3), s * (q1 * q3 + q0 * q2)],
-                [s * (q1 * q2 + q0 * q3), 1.0 - s * (q1 * q1 + q3 * q3), s * (q2 * q3 - q0 * q1)],
-            ]
-        )
+        R_IS_12 = np.array(_horizontal_rows(*np.asarray(q_SI, float).tolist()))
         A = self._A.copy()
         A[:2, :12] = R_IS_12 @ self._d.T
         A[:5, 12] = u
@@ -365,6 +358,16 @@ class ThrusterLp:
 
 
 @inlinable
+def _horizontal_rows(q0, q1, q2, q3):
+    """The first two rows of R_I<-S of the quaternion q_SI, normalised on the way."""
+    s = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    return (
+        (1.0 - s * (q2 * q2 + q3 * q3), s * (q1 * q2 - q0 * q3), s * (q1 * q3 + q0 * q2)),
+        (s * (q1 * q2 + q0 * q3), 1.0 - s * (q1 * q1 + q3 * q3), s * (q2 * q3 - q0 * q1)),
+    )
+
+
+@inlinable
 def _max(a: float, b: float) -> float:
     """Python's max(a, b) (a unless b > a)."""
     return b if b > a else a
@@ -392,14 +395,7 @@ def _simplex_kernel(A_0, d, bound, u, q_SI, basis, max_pivots):
             return -1, T, status, 0, 0.0
     if len(basic) != 5:
         return -1, T, status, 0, 0.0
-    q0, q1, q2, q3 = q_SI[0], q_SI[1], q_SI[2], q_SI[3]
-    s = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    R_IS_12 = np.array(
-        [
-            [1.0 - s * (q2 * q2 + q3 * q3), s * (q1 * q2 - q0 * q3), s * (q1 * q3 + q0 * q2)],
-            [s * (q1 * q2 + q0 * q3), 1.0 - s * (q1 * q1 + q3 * q3), s * (q2 * q3 - q0 * q1)],
-        ]
-    )
+    R_IS_12 = np.array(_horizontal_rows(q_SI[0], q_SI[1], q_SI[2], q_SI[3]))
     A = A_0.copy()
     A[:2, :12] = gemm(1.0, d.T, R_IS_12.T, 0.0, np.empty((2, 12)).T, trans_a=True).T
     A[:5, 12] = u
