@@ -9,7 +9,6 @@ import pytest
 from scipy.optimize import linprog
 from today_thruster_lp import TodayThrusterLp
 
-import dqdrake.compiled
 from dqdrake.algebra import quat_exp
 from dqdrake.platform.allocation.thruster_lp import (
     AT_LOWER,
@@ -20,6 +19,7 @@ from dqdrake.platform.allocation.thruster_lp import (
     vertex_basis,
 )
 from dqdrake.platform.parameters import PlatformParameters
+from tests.kernel_paths import kernels
 
 P0 = PlatformParameters()
 T_LP = 1.5 * P0.T_max
@@ -257,11 +257,8 @@ def solve_on_both_paths(lp, *args):
     """(numpy path's result, compiled path's result) of lp.solve(*args)."""
     results = []
     for enabled in (False, True):
-        saved, dqdrake.compiled.ENABLED = dqdrake.compiled.ENABLED, enabled
-        try:
+        with kernels(enabled):
             results.append(lp.solve(*args))
-        finally:
-            dqdrake.compiled.ENABLED = saved
     return results
 
 

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from finite_differences import jacobian
 
-import dqdrake.compiled
 from dqdrake.algebra import (
     cross3,
     dq_conj,
@@ -24,6 +23,7 @@ from dqdrake.algebra import (
 )
 from dqdrake.estimation import dq_mekf_imu as imu_filter
 from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, ImuModel
+from tests.kernel_paths import kernels
 
 VECTOR = [1, 2, 3, 5, 6, 7]
 IMU = ImuModel(c=9.8, r_AB_B=np.array([0.113, -0.016, -0.089]), g_I=np.array([0.0, 0.0, 9.81]))
@@ -396,11 +396,8 @@ class FloatPath:
         self.compiled = compiled
 
     def _call(self, function, *args):
-        saved, dqdrake.compiled.ENABLED = dqdrake.compiled.ENABLED, self.compiled
-        try:
+        with kernels(self.compiled):
             return function(*args)
-        finally:
-            dqdrake.compiled.ENABLED = saved
 
     def propagate(self, *args):
         return self._call(imu_filter.propagate, *args)

@@ -9,7 +9,6 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import Simulator
 
-import dqdrake.compiled
 from dqdrake.algebra import euler321_to_quat
 from dqdrake.config import ConfigError
 from dqdrake.platform import (
@@ -23,6 +22,7 @@ from dqdrake.platform.sensors import steady_state
 from dqdrake.platform.station import SENSOR_PORTS
 from dqdrake.sensors.sampling import sample_count
 from dqdrake.units import DEG, RPM
+from tests.kernel_paths import kernels
 
 # §6.7.4 at 17.50 s, with the §6.7.1 gimbal angles and wheel speeds.
 START = PlatformInitialState(
@@ -222,11 +222,8 @@ def test_the_kinematics_kernel_follows_the_numpy_path():
         )
         outputs = []
         for enabled in (False, True):
-            saved, dqdrake.compiled.ENABLED = dqdrake.compiled.ENABLED, enabled
-            try:
+            with kernels(enabled):
                 outputs.append(kinematics.GetOutputPort("kinematics").Eval(context).copy())
-            finally:
-                dqdrake.compiled.ENABLED = saved
             kinematics.GetInputPort("body_poses").FixValue(context, AbstractValue.Make(poses))
         # numpy's dot and matrix-vector product against scipy's (the same bits where their
         # OpenBLAS builds run the same compute kernels, as on the development machine).

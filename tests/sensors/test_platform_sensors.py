@@ -8,7 +8,6 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Sine
 
-import dqdrake.compiled
 from dqdrake.algebra import dq_from_pose, quat_exp, quat_to_rotation
 from dqdrake.platform import (
     CrossbowImu,
@@ -22,6 +21,7 @@ from dqdrake.platform import (
 )
 from dqdrake.platform.sensors import ImuSamples, ViconConfig, VisionConfig
 from dqdrake.units import DEG, RPM
+from tests.kernel_paths import kernels
 
 N = 20000
 
@@ -297,9 +297,6 @@ def test_the_imu_kernel_follows_the_numpy_path():
                                       rng.normal(size=3))  # fmt: skip
         paths = []
         for enabled in (False, True):
-            saved, dqdrake.compiled.ENABLED = dqdrake.compiled.ENABLED, enabled
-            try:
+            with kernels(enabled):
                 paths.append(samples(sensor, context, 300))
-            finally:
-                dqdrake.compiled.ENABLED = saved
         np.testing.assert_allclose(paths[1], paths[0], rtol=1e-15, atol=1e-15)
