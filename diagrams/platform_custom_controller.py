@@ -68,7 +68,7 @@ def build(s, gains):
     navigation = builder.AddNamedSystem("navigation", navigation)
     controller = builder.AddNamedSystem("controller", DualQuaternionPd(*gains))
     actuation = ThrusterActuation(s.actuators, s.platform, s.configuration, s.controller_on_after,
-                                  s.plant_time_step, s.plant_integration)  # fmt: skip
+                                  s.plant_time_step)  # fmt: skip
     actuation = builder.AddNamedSystem("actuation", actuation)
     reference = builder.AddNamedSystem("reference", PlatformReference(s.reference))
     connect_by_name(builder, station, navigation, navigation.measurements)

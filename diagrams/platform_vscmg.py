@@ -44,7 +44,7 @@ def build(s):
     # The flight computer first: the station carries the sensors it reads.
     computer = PlatformFlightComputer(s.estimator, s.controller, s.actuators, s.configuration,
                                       s.sensors, s.platform, s.plant_time_step,
-                                      s.plant_integration, s.controller_on_after)  # fmt: skip
+                                      s.controller_on_after)  # fmt: skip
     station = builder.AddNamedSystem(
         "station",
         PlatformStation(s.configuration, s.initial_state, s.sensors, s.platform,

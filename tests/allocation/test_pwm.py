@@ -8,6 +8,7 @@ from pydrake.systems.primitives import ConstantVectorSource, Integrator
 
 from dqdrake.platform.allocation.pwm import PwmSchmitt, duty_cycle, schmitt
 from dqdrake.platform.parameters import PlatformParameters
+from tests.kernel_paths import kernels
 
 T_MAX = PlatformParameters().T_max
 
@@ -115,14 +116,11 @@ def test_step_mode_needs_a_step_that_divides_the_period():
         PwmSchmitt(T_MAX, step=0.003)
 
 
-def test_the_library_step_fractions_are_the_pwm_systems_on_a_recorded_sequence():
-    # A thrust command per 10 ms crossing the trigger's thresholds and saturating, read at
-    # every 2 ms step: the SymbolicVectorSystem gives PwmSchmitt's fractions exactly, at the
-    # periods' first instants too (where both form the new period from the command).
-    from pydrake.systems.primitives import Multiplexer, TrajectorySource
+def step_fractions(enabled: bool) -> np.ndarray:
+    """PwmSchmitt's open fraction of every 2 ms step over 1 s, a thrust command per 10 ms
+    crossing the trigger's thresholds and saturating, with its kernel ``enabled`` or not."""
+    from pydrake.systems.primitives import TrajectorySource
     from pydrake.trajectories import PiecewisePolynomial
-
-    from dqdrake.platform.allocation.pwm import make_pwm_step_fractions
 
     h, rng = 2e-3, np.random.default_rng(7)
     t = np.arange(101)[:, None] * 0.01
@@ -131,21 +129,23 @@ def test_the_library_step_fractions_are_the_pwm_systems_on_a_recorded_sequence()
     builder = DiagramBuilder()
     source = builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(t[:, 0], rows.T)))
     pwm = builder.AddSystem(PwmSchmitt(T_MAX, step=h))
-    fractions = builder.AddSystem(make_pwm_step_fractions(T_MAX, 0.1, 0.075, 10.0, h))
-    inputs = builder.AddSystem(Multiplexer([12, 25]))
     builder.Connect(source.get_output_port(), pwm.get_input_port())
-    builder.Connect(source.get_output_port(), inputs.get_input_port(0))
-    builder.Connect(pwm.GetOutputPort("period_state"), inputs.get_input_port(1))
-    builder.Connect(inputs.get_output_port(), fractions.get_input_port())
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     simulator = Simulator(diagram, context)
-    python, library = [], []
-    for n in range(round(1.0 / h)):
-        simulator.AdvanceTo(n * h)
-        python.append(pwm.GetOutputPort("valve_command").Eval(pwm.GetMyContextFromRoot(context)))
-        library.append(fractions.get_output_port().Eval(fractions.GetMyContextFromRoot(context)))
-    python, library = np.array(python), np.array(library)
-    assert ((python > 0.0) & (python < 1.0)).sum() > 50  # closing edges inside steps
-    assert (python == 1.0).sum() > 500 and (python == 0.0).sum() > 500
-    np.testing.assert_allclose(library, python, rtol=0.0, atol=1e-12)
+    port, pwm_context = pwm.GetOutputPort("valve_command"), pwm.GetMyContextFromRoot(context)
+    fractions = []
+    with kernels(enabled):
+        for n in range(round(1.0 / h)):
+            simulator.AdvanceTo(n * h)
+            fractions.append(port.Eval(pwm_context).copy())
+    return np.array(fractions)
+
+
+def test_the_step_fractions_kernel_is_the_numpy_path_on_a_recorded_sequence():
+    # At every step, the periods' first instants too (where the output forms the new period
+    # from the command before the PWM's own event has run): the same arithmetic, bit for bit.
+    compiled, numpy = step_fractions(True), step_fractions(False)
+    assert ((numpy > 0.0) & (numpy < 1.0)).sum() > 50  # closing edges inside steps
+    assert (numpy == 1.0).sum() > 500 and (numpy == 0.0).sum() > 500
+    np.testing.assert_array_equal(compiled, numpy)

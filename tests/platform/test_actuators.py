@@ -25,6 +25,7 @@ from dqdrake.platform import (
 from dqdrake.platform.floor import floor_force_I, floor_slope
 from dqdrake.scenario import load_scenario, parse_scenario
 from dqdrake.units import RPM
+from tests.kernel_paths import kernels
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 
@@ -155,34 +156,72 @@ def test_valve_lag_and_thrust_and_the_torque_it_produces():
     assert omega[1] > 0.2 * (np.linalg.solve(J, h))[1]
 
 
-def test_the_discrete_valve_lag_takes_a_whole_open_or_closed_step_in_closed_form():
+def discrete_valve_lag(tau, h):
+    """ValveStepInputs -> make_valve_lag, as a discrete PlatformPlant chains them: the
+    diagram, the command port and the lag."""
+    from dqdrake.platform.actuators import ValveStepInputs, make_valve_lag
+
+    builder = DiagramBuilder()
+    steps = builder.AddSystem(ValveStepInputs(tau, h))
+    lag = builder.AddSystem(make_valve_lag(tau, h))
+    builder.Connect(steps.get_output_port(), lag.get_input_port())
+    builder.ExportInput(steps.get_input_port(), "valve_command")
+    return builder.Build(), lag
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_the_discrete_valve_lag_takes_a_whole_open_or_closed_step_in_closed_form(enabled):
     # Over a step the valve is open throughout (f = 1), closed throughout (f = 0) or closes
     # inside it; the first two are x(h) = 1 + (x0 - 1) a and x0 a (a = e^(-h/tau)), with the
     # mean openings 1 + (x0 - 1) c and x0 c (c = tau (1 - a) / h), to rounding at any
     # opening (valve_step's general form loses x0's digits below 1 when f = 0); the third is
-    # valve_step's.
-    from dqdrake.platform.actuators import make_valve_lag, valve_step
+    # valve_step's. The lag is linear in x0: x0 a is exact where f = 0.
+    from dqdrake.platform.actuators import valve_step
 
     tau, h = np.asarray(PlatformParameters().valve_time_constants), 2e-3
     a, c = np.exp(-h / tau), tau * (1.0 - np.exp(-h / tau)) / h
-    lag = make_valve_lag(tau, h)
-    context = lag.CreateDefaultContext()
+    diagram, lag = discrete_valve_lag(tau, h)
+    context = diagram.CreateDefaultContext()
+    lag_context = lag.GetMyMutableContextFromRoot(context)
     rng = np.random.default_rng(5)
-    for x0 in (rng.random(12), 1e-9 * rng.random(12), 1.0 - 1e-9 * rng.random(12)):
-        f = rng.choice([0.0, 1.0], 12)
-        f[:3] = rng.random(3)
-        context.SetDiscreteState(x0)
-        lag.get_input_port().FixValue(context, f)
-        x_end = lag.EvalUniquePeriodicDiscreteUpdate(context).get_value()
-        mean = lag.get_output_port().Eval(context)
-        whole, shut = f == 1.0, f == 0.0
-        np.testing.assert_allclose(x_end[whole], 1.0 + (x0[whole] - 1.0) * a[whole], atol=3e-16)
-        np.testing.assert_allclose(mean[whole], 1.0 + (x0[whole] - 1.0) * c[whole], atol=3e-16)
-        np.testing.assert_allclose(x_end[shut], x0[shut] * a[shut], rtol=1e-15, atol=0.0)
-        np.testing.assert_allclose(mean[shut], x0[shut] * c[shut], rtol=1e-15, atol=0.0)
-        np.testing.assert_allclose(
-            np.stack((x_end[:3], mean[:3])), valve_step(x0[:3], f[:3], tau[:3], h), rtol=1e-14
-        )
+    with kernels(enabled):
+        for x0 in (rng.random(12), 1e-9 * rng.random(12), 1.0 - 1e-9 * rng.random(12)):
+            f = rng.choice([0.0, 1.0], 12)
+            f[:3] = rng.random(3)
+            lag_context.SetDiscreteState(x0)
+            diagram.get_input_port().FixValue(context, f)
+            x_end = lag.EvalUniquePeriodicDiscreteUpdate(lag_context).get_value()
+            mean = lag.get_output_port().Eval(lag_context)
+            whole, shut = f == 1.0, f == 0.0
+            np.testing.assert_allclose(x_end[whole], 1.0 + (x0[whole] - 1.0) * a[whole], atol=3e-16)
+            np.testing.assert_allclose(mean[whole], 1.0 + (x0[whole] - 1.0) * c[whole], atol=3e-16)
+            np.testing.assert_array_equal(x_end[shut], x0[shut] * a[shut])
+            np.testing.assert_allclose(mean[shut], x0[shut] * c[shut], rtol=1e-15, atol=0.0)
+            np.testing.assert_allclose(
+                np.stack((x_end[:3], mean[:3])), valve_step(x0[:3], f[:3], tau[:3], h), rtol=1e-14
+            )
+
+
+def test_the_valve_step_inputs_kernel_is_valve_step_from_a_closed_valve():
+    # Fractions inside the step, at its ends and beyond them (clipped): the kernel's libm
+    # exponentials against numpy's, to rounding (openings, so absolute).
+    from dqdrake.platform.actuators import ValveStepInputs
+
+    tau, h = np.asarray(PlatformParameters().valve_time_constants), 2e-3
+    system = ValveStepInputs(tau, h)
+    context = system.CreateDefaultContext()
+    rng = np.random.default_rng(11)
+    for f in (rng.random(12), rng.choice([0.0, 1.0], 12), rng.uniform(-0.5, 1.5, 12)):
+        system.get_input_port().FixValue(context, f)
+        with kernels(True):
+            compiled = system.get_output_port().Eval(context).copy()
+        context.SetTime(context.get_time() + 1.0)  # a new evaluation
+        system.get_input_port().FixValue(context, f)
+        with kernels(False):
+            numpy = system.get_output_port().Eval(context).copy()
+        np.testing.assert_allclose(compiled, numpy, rtol=0.0, atol=1e-15)
+        closed = np.clip(f, 0.0, 1.0) == 0.0
+        assert np.all(compiled[:12][closed] == 0.0) and np.all(compiled[12:][closed] == 0.0)
 
 
 def test_stuck_closed_valve():

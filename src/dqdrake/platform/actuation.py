@@ -7,16 +7,14 @@ from pydrake.systems.framework import (
     Diagram,
     DiagramBuilder,
 )
-from pydrake.systems.primitives import Demultiplexer, Multiplexer
+from pydrake.systems.primitives import Demultiplexer
 
 from dqdrake.platform.allocation import (
-    N_THRUSTERS,
     PwmSchmitt,
     ThrusterAllocation,
     ThrusterAllocator,
     VscmgAllocation,
     VscmgAllocator,
-    make_pwm_step_fractions,
 )
 from dqdrake.platform.control_interface import AllocationCommand, WheelSpinUp
 from dqdrake.platform.parameters import PlatformParameters
@@ -44,10 +42,8 @@ class ThrusterActuation(Diagram):
     ``dual_force``: f^S_c = [f, tau] (6); ``q_SI``: the on-board attitude (4); with a plume
     ``keep_out`` also ``pose``, the estimated pose (8, CR's height included), and the output
     ``plume_hits`` (:class:`ThrusterAllocator`). The command is zero before ``on_after`` [s];
-    ``plant_time_step``: the valves' sampling step (the open
-    fraction of each step is commanded; 0: a continuous plant, 0/1 commands). For a discrete
-    plant (``plant_integration``) the fractions come from a library system
-    (:func:`make_pwm_step_fractions`), so no Python runs per plant step.
+    ``plant_time_step``: the valves' sampling step (the open fraction of each step is
+    commanded; 0: a continuous plant, 0/1 commands).
 
     Attributes: ``measurements``, the station's output ports it reads (none); ``commands``, its
     outputs that are the station's inputs (``valve_command``), each of the same name.
@@ -60,7 +56,6 @@ class ThrusterActuation(Diagram):
         configuration: str = "5dof",
         on_after: float = 0.0,
         plant_time_step: float = 1e-3,
-        plant_integration: str = "discrete",
     ) -> None:
         super().__init__()
         a = actuators or ThrusterAllocation()
@@ -88,20 +83,7 @@ class ThrusterActuation(Diagram):
         builder.Connect(command.GetOutputPort("force_torque_command"),
                         allocator.GetInputPort("force_torque_command"))  # fmt: skip
         builder.Connect(allocator.GetOutputPort("thrust_command"), pwm.get_input_port())
-        valve_command = pwm.GetOutputPort("valve_command")
-        if plant_integration == "discrete" and plant_time_step > 0.0:
-            fractions = builder.AddNamedSystem(
-                "pwm_step_fractions",
-                make_pwm_step_fractions(T_max, a.T_on, a.T_off, a.carrier_hz, plant_time_step),
-            )
-            period = builder.AddNamedSystem(
-                "pwm_period", Multiplexer([N_THRUSTERS, 2 * N_THRUSTERS + 1])
-            )
-            builder.Connect(allocator.GetOutputPort("thrust_command"), period.get_input_port(0))
-            builder.Connect(pwm.GetOutputPort("period_state"), period.get_input_port(1))
-            builder.Connect(period.get_output_port(), fractions.get_input_port())
-            valve_command = fractions.get_output_port()
-        builder.ExportOutput(valve_command, "valve_command")
+        builder.ExportOutput(pwm.GetOutputPort("valve_command"), "valve_command")
         builder.ExportOutput(command.GetOutputPort("force_torque_command"), "force_torque_command")
         for port in ("thrust_command", "lp_status", "first_infeasible_time"):
             builder.ExportOutput(allocator.GetOutputPort(port), port)
@@ -194,12 +176,10 @@ def make_actuation(
     configuration: str,
     on_after: float,
     plant_time_step: float,
-    plant_integration: str = "discrete",
 ) -> Diagram:
     """:class:`ThrusterActuation` or :class:`VscmgActuation`, by the type of ``actuators``."""
     if isinstance(actuators, ThrusterAllocation):
-        return ThrusterActuation(actuators, parameters, configuration, on_after, plant_time_step,
-                                 plant_integration)  # fmt: skip
+        return ThrusterActuation(actuators, parameters, configuration, on_after, plant_time_step)
     if isinstance(actuators, VscmgAllocation):
         return VscmgActuation(actuators, parameters, configuration, on_after)
     raise TypeError(f"unknown actuators {type(actuators).__name__}")

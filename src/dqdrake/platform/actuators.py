@@ -3,11 +3,12 @@ servo and the balance-mass drive (seed §6.2 items 1, 9, 10; §6.3.2, §6.3.5).
 
 Thrusters: valve commands -> an optional stuck-valve fault -> a first-order lag per valve
 (§6.2 item 1) -> thrust 1.1 T_max x opening (item 10) -> one spatial force on the upper stage
-(the sum of the twelve thrusts along their S axes at their S positions, applied at CR). On a
-discrete plant the lag is :class:`ValveLag`, exact over each plant step for a command given
-as the fraction of the step the valve is open (opening at the step's start; 0 closed, 1 open),
-and the plant is pushed by each valve's mean opening over the step, so its impulse is exact;
-on a continuous plant the lag is Drake's FirstOrderLowPassFilter of a 0/1 command.
+(the sum of the twelve thrusts along their S axes at their S positions, applied at CR). With a
+plant step the lag is exact over each step for a command given as the fraction of the step the
+valve is open (opening at the step's start; 0 closed, 1 open), and the plant is pushed by each
+valve's mean opening over the step, so its impulse is exact (:class:`ValveStepInputs` and
+:func:`make_valve_lag` or :func:`make_held_valve_lag`); without one the lag is Drake's
+FirstOrderLowPassFilter of a 0/1 command.
 
 VSCMG servo: the commanded gimbal rates and wheel accelerations are shaped (the +-4 deg/s
 gimbal-rate deadzone, the +-25 deg/s and +-74 rad/s^2 limits, zero for a non-operational unit)
@@ -27,6 +28,7 @@ commanded rate); commands below omega_b/(2 pi) are tracked with a small lag.
 """
 
 import dataclasses as dc
+import math
 
 import numpy as np
 import pydrake.symbolic as sym
@@ -47,7 +49,9 @@ from pydrake.systems.primitives import (
     SymbolicVectorSystem,
 )
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra.any_scalar import clip_float
+from dqdrake.compiled import kernel
 from dqdrake.platform.multibody import N_VSCMG, PlatformModel
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
@@ -128,69 +132,29 @@ class ValveFaults(LeanLeafSystem):
         output.SetFromVector(u)
 
 
-def valve_step(x0, fraction, tau, h, exp=np.exp, clip=np.clip) -> tuple:
+def valve_step(x0, fraction, tau, h) -> tuple:
     """(x(h), mean of x over [0, h]) for x' = (u - x) / tau with u = 1 on [0, fraction h) and
     u = 0 after: x = u + (x_a - u) e^(-s / tau) on each piece, whose integral over a piece of
-    length d is u d + (x_a - u) tau (1 - e^(-d / tau)). ``exp`` and ``clip`` default to
-    numpy's; :func:`make_valve_lag` passes symbolic ones."""
-    d_open = clip(fraction, 0.0, 1.0) * h
+    length d is u d + (x_a - u) tau (1 - e^(-d / tau))."""
+    d_open = np.clip(fraction, 0.0, 1.0) * h
     d_closed = h - d_open
-    e_open, e_closed = exp(-d_open / tau), exp(-d_closed / tau)
+    e_open, e_closed = np.exp(-d_open / tau), np.exp(-d_closed / tau)
     x_mid = 1.0 + (x0 - 1.0) * e_open
     area = d_open + (x0 - 1.0) * tau * (1.0 - e_open) + x_mid * tau * (1.0 - e_closed)
     return x_mid * e_closed, area / h
 
 
-def _expressions(a) -> np.ndarray:
-    """Variables and expressions as an array of symbolic Expressions."""
-    return np.array([e if isinstance(e, sym.Expression) else sym.Expression(e) for e in a])
-
-
-def _symbolic_clip(a, low, high):
-    return sym.min(sym.max(a, low), high)
-
-
-def make_valve_lag(tau: np.ndarray, h: float) -> SymbolicVectorSystem:
-    """The valves' first-order lag, exact over each step of ``h`` seconds (§6.2 item 1), for
-    a discrete plant: a discrete SymbolicVectorSystem of :func:`valve_step`.
-
-    .. pydrake_system::
-
-        name: valve_lag
-        input_ports:
-        - u0
-        output_ports:
-        - y0
-
-    ``u0``: per valve, the fraction of the coming step it is commanded open, opening at the
-    step's start (12); ``y0``: each valve's mean opening over the step that starts at the
-    current step instant (12), from the opening then (the state) and the command, as a
-    discrete plant reads it at that instant. ``tau``: the time constants [s] (12).
-
-    A valve open or closed over the whole step (all but one step of each PWM period) takes
-    the step's closed form, :func:`valve_step` at a fraction of 1 or 0 simplified (x(h) =
-    1 + (x0 - 1) e^(-h/tau), or x0 e^(-h/tau)): the same values to rounding, evaluated in a
-    third of the time."""
-    tau = np.array(tau, float)
-    x = sym.MakeVectorVariable(12, "x")
-    fraction = sym.MakeVectorVariable(12, "fraction")
-    x_end, mean = np.array(
-        [valve_step(*v, h, sym.exp, _symbolic_clip) for v in zip(x, fraction, tau, strict=True)]
-    ).T
-
-    def by_case(expressions):
-        return np.array([
-            sym.if_then_else(
-                f >= 1.0,
-                e.Substitute(f, 1.0),
-                sym.if_then_else(f <= 0.0, e.Substitute(f, 0.0), e),
-            )
-            for e, f in zip(_expressions(expressions), fraction, strict=True)
-        ])  # fmt: skip
-
-    return SymbolicVectorSystem(
-        state=x, input=fraction, dynamics=by_case(x_end), output=by_case(mean), time_period=h
-    )
+@kernel
+def _step_inputs(fraction, tau, h, out):
+    """ValveStepInputs' output, :func:`valve_step` from x0 = 0 per valve, compiled."""
+    n = len(tau)
+    for i in range(n):
+        d_open = min(max(fraction[i], 0.0), 1.0) * h
+        e_open, e_closed = math.exp(-d_open / tau[i]), math.exp(-(h - d_open) / tau[i])
+        x_mid = 1.0 - e_open
+        out[i] = x_mid * e_closed
+        area = d_open - tau[i] * (1.0 - e_open) + x_mid * tau[i] * (1.0 - e_closed)
+        out[n + i] = area / h
 
 
 class ValveStepInputs(LeanLeafSystem):
@@ -207,20 +171,52 @@ class ValveStepInputs(LeanLeafSystem):
 
     The lag is linear in the opening, so a step from x0 ends at e^(-h/tau) x0 plus the first
     (12) and has the mean (tau/h)(1 - e^(-h/tau)) x0 plus the second (12)
-    (:func:`make_held_valve_lag`). Computed when the command changes only."""
+    (:func:`make_valve_lag`, :func:`make_held_valve_lag`). Computed when the command changes
+    only."""
 
     def __init__(self, tau: np.ndarray, h: float) -> None:
         super().__init__()
         self._tau, self._h = np.array(tau, float), float(h)
         self._u = self.DeclareVectorInputPort("valve_command", 12)
         self.DeclareVectorOutputPort(
-            "step_inputs",
-            24,
-            lambda context, out: out.SetFromVector(
-                np.concatenate(valve_step(np.zeros(12), self._u.Eval(context), self._tau, self._h))
-            ),
-            prerequisites_of_calc={self._u.ticket()},
+            "step_inputs", 24, self._calc, prerequisites_of_calc={self._u.ticket()}
         )
+
+    def _calc(self, context: Context, out: BasicVector) -> None:
+        if compiled.ENABLED:
+            _step_inputs(self._u.Eval(context), self._tau, self._h, out.get_mutable_value())
+            return
+        out.SetFromVector(
+            np.concatenate(valve_step(np.zeros(12), self._u.Eval(context), self._tau, self._h))
+        )
+
+
+def _expressions(a) -> np.ndarray:
+    """Variables and expressions as an array of symbolic Expressions."""
+    return np.array([e if isinstance(e, sym.Expression) else sym.Expression(e) for e in a])
+
+
+def _lag_matrices(tau: np.ndarray, h: float) -> tuple:
+    """e^(-h/tau) and (tau/h)(1 - e^(-h/tau)): a step's end opening and mean opening per unit
+    of the opening at its start."""
+    a = np.exp(-h / tau)
+    return a, tau / h * (1.0 - a)
+
+
+def make_valve_lag(tau: np.ndarray, h: float) -> LinearSystem:
+    """The valves' first-order lag, exact over each step of ``h`` seconds (§6.2 item 1), for
+    a discrete plant: a discrete LinearSystem of the opening x (12), fed by
+    :class:`ValveStepInputs`,
+
+        x[n + 1] = e^(-h/tau) x[n] + s_end,   y = (tau/h)(1 - e^(-h/tau)) x[n] + s_mean,
+
+    whose output y is each valve's mean opening over the step that starts at the current step
+    instant, from the opening then and that step's command, as a discrete plant reads it at
+    that instant. ``tau``: the time constants [s] (12)."""
+    a, c = _lag_matrices(np.array(tau, float), h)
+    eye, zeros = np.eye(12), np.zeros((12, 12))
+    return LinearSystem(np.diag(a), np.hstack((eye, zeros)), np.diag(c),
+                        np.hstack((zeros, eye)), time_period=h)  # fmt: skip
 
 
 def make_held_valve_lag(tau: np.ndarray, h: float) -> LinearSystem:
@@ -228,11 +224,8 @@ def make_held_valve_lag(tau: np.ndarray, h: float) -> LinearSystem:
     integrator reads the opening anywhere inside the step): a discrete LinearSystem of state
     [x (12), m (12)], the opening at the step instant and the mean opening over the step that
     starts there, both computed at the step instant from the :class:`ValveStepInputs` then;
-    its output is m, one value over the whole step. (Drake's SymbolicVectorSystem cannot be
-    part of a diagram with continuous state, so :func:`make_valve_lag` cannot serve here.)"""
-    tau = np.array(tau, float)
-    a = np.exp(-h / tau)
-    c = tau / h * (1.0 - a)
+    its output is m, one value over the whole step."""
+    a, c = _lag_matrices(np.array(tau, float), h)
     zeros = np.zeros((12, 12))
     A = np.block([[np.diag(a), zeros], [np.diag(c), zeros]])
     C = np.hstack((zeros, np.eye(12)))

@@ -66,7 +66,6 @@ class PlatformFlightComputer(Diagram):
         sensors: PlatformSensorsConfig | None = None,
         parameters: PlatformParameters | None = None,
         plant_time_step: float = 1e-3,
-        plant_integration: str = "discrete",
         on_after: float = 0.0,
     ) -> None:
         super().__init__()
@@ -78,9 +77,8 @@ class PlatformFlightComputer(Diagram):
         law = builder.AddNamedSystem("control_law", PlatformControlLaw(controller, on_after))
         actuation = builder.AddNamedSystem(
             "actuation",
-            make_actuation(actuators, parameters, configuration, on_after,
-                           plant_time_step, plant_integration),
-        )  # fmt: skip
+            make_actuation(actuators, parameters, configuration, on_after, plant_time_step),
+        )
         for port in ("pose", "dual_velocity"):
             builder.Connect(navigation.GetOutputPort(port), law.GetInputPort(port))
         builder.Connect(law.GetOutputPort("dual_force"), actuation.GetInputPort("dual_force"))

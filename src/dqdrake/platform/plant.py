@@ -257,14 +257,12 @@ class PlatformPlant(Diagram):
         if time_step == 0.0:
             valves = builder.AddNamedSystem("valves", FirstOrderLowPassFilter(tau))
             valves_in = valves.get_input_port()
-        elif integration == "continuous":
+        else:
+            lag = make_held_valve_lag if integration == "continuous" else make_valve_lag
             steps = builder.AddNamedSystem("valve_steps", ValveStepInputs(tau, time_step))
-            valves = builder.AddNamedSystem("valves", make_held_valve_lag(tau, time_step))
+            valves = builder.AddNamedSystem("valves", lag(tau, time_step))
             builder.Connect(steps.get_output_port(), valves.get_input_port())
             valves_in = steps.get_input_port()
-        else:
-            valves = builder.AddNamedSystem("valves", make_valve_lag(tau, time_step))
-            valves_in = valves.get_input_port()
         # Stuck valves, if any (a library system needs a discrete plant: see ValveFaults).
         valve_command = valves_in
         if valve_faults:

@@ -1,7 +1,7 @@
 """Actuator allocation (seed §6.3-§6.5): VSCMG steering, the thruster LP, PWM + Schmitt."""
 
 from dqdrake.platform.allocation.allocators import ThrusterAllocator, VscmgAllocator, lp_stop_reason
-from dqdrake.platform.allocation.pwm import N_THRUSTERS, PwmSchmitt, make_pwm_step_fractions
+from dqdrake.platform.allocation.pwm import N_THRUSTERS, PwmSchmitt
 from dqdrake.platform.allocation.thruster_lp import (
     POLICIES,
     SOLVERS,
@@ -35,5 +35,4 @@ __all__ = [
     "allocate",
     "allocation_matrix",
     "lp_stop_reason",
-    "make_pwm_step_fractions",
 ]

@@ -14,22 +14,21 @@ The edges happen at their exact times, in one of two forms:
 - for a consumer sampled every ``step`` seconds (the discrete platform's valves), the command
   is the fraction of [t, t + step) during which the valve is open, opening at t: a period
   starts on a step boundary, so the closing edge inside a step is carried exactly by the
-  fraction, and no witness or step refinement is needed. :func:`make_pwm_step_fractions`
-  computes the same fractions in a Drake library system (no Python per step).
+  fraction, and no witness or step refinement is needed.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import pydrake.symbolic as sym
 from pydrake.systems.framework import (
     BasicVector,
     Context,
     UnrestrictedUpdateEvent,
     WitnessFunctionDirection,
 )
-from pydrake.systems.primitives import SymbolicVectorSystem
 
+import dqdrake.compiled as compiled
+from dqdrake.compiled import kernel
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 N_THRUSTERS = 12
@@ -56,16 +55,14 @@ class PwmSchmitt(LeanLeafSystem):
         output_ports:
         - valve_command
         - duty_cycle
-        - period_state
 
     With ``step``, no witness functions (the simulator does not ask this system for any);
     without, an instance of the witness-declaring subclass.
 
     ``thrust_command``: T_i [N] (12), read at the start of each carrier period;
     ``valve_command``: 1 (open) or 0 (closed) per thruster, or with ``step`` the open fraction
-    of the coming step; ``duty_cycle``: this period's duty; ``period_state``: the trigger
-    states (12), the duties (12) and the period's start time [s] (the input of
-    :func:`make_pwm_step_fractions`). Without ``step`` the simulator must have an accuracy set
+    of the coming step (compiled: evaluated at every plant step); ``duty_cycle``: this
+    period's duty. Without ``step`` the simulator must have an accuracy set
     (``context.SetAccuracy``) to isolate the edges.
     """
 
@@ -142,19 +139,8 @@ class PwmSchmitt(LeanLeafSystem):
             prerequisites_of_calc=state,
         )
 
-        self.DeclareVectorOutputPort(
-            "period_state",
-            2 * N_THRUSTERS + 1,
-            self._calc_period_state,
-            prerequisites_of_calc=state,
-        )
-
     def _state(self, context: Context) -> np.ndarray:
         return context.get_discrete_state(self._x).get_value()
-
-    def _calc_period_state(self, context: Context, output: BasicVector) -> None:
-        x = self._state(context)
-        output.SetFromVector(np.append(x[: 2 * N_THRUSTERS], x[-1]))
 
     def _close_times(self, x: np.ndarray) -> np.ndarray:
         return x[-1] + x[N_THRUSTERS : 2 * N_THRUSTERS] * self._P
@@ -184,6 +170,11 @@ class PwmSchmitt(LeanLeafSystem):
 
     def _calc_fractions(self, context: Context, output: BasicVector) -> None:
         x, t = self._state(context), context.get_time()
+        if compiled.ENABLED:
+            out = output.get_mutable_value()
+            if not _step_fractions(x, t, self._P, self._step, out):
+                _step_fractions(self._new_period(context), t, self._P, self._step, out)
+            return
         periods = t / self._P
         if abs(periods - round(periods)) < 1e-9 * max(1.0, periods) and t > x[-1]:
             x = self._new_period(context)
@@ -200,6 +191,19 @@ class PwmSchmitt(LeanLeafSystem):
         output.SetFromVector(open_.astype(float))
 
 
+@kernel
+def _step_fractions(x, t, P, step, out):
+    """PwmSchmitt's open fractions of the step [t, t + step) from its state x, compiled: False
+    (out untouched) when a period starts at t and x is still the last one's."""
+    periods = t / P
+    if abs(periods - round(periods)) < 1e-9 * max(1.0, periods) and t > x[-1]:
+        return False
+    for i in range(N_THRUSTERS):
+        duty = x[N_THRUSTERS + i]
+        out[i] = 1.0 if duty >= 1.0 else min(max((duty * P - (t - x[-1])) / step, 0.0), 1.0)
+    return True
+
+
 class _PwmSchmittClosingWitnesses(PwmSchmitt):
     """PwmSchmitt without ``step``: the valves close at witness functions."""
 
@@ -208,44 +212,3 @@ class _PwmSchmittClosingWitnesses(PwmSchmitt):
         the time within the period: a step's start and end must see the same witnesses."""
         duty = self._state(context)[N_THRUSTERS : 2 * N_THRUSTERS]
         return [self._witnesses[i] for i in np.flatnonzero((duty > 0.0) & (duty < 1.0))]
-
-
-def make_pwm_step_fractions(
-    T_max: np.ndarray, T_on: float, T_off: float, carrier_hz: float, step: float
-) -> SymbolicVectorSystem:
-    """The open fraction of the coming ``step`` per valve, as :class:`PwmSchmitt` with
-    ``step`` gives it, in a SymbolicVectorSystem of the time (evaluated in C++).
-
-    .. pydrake_system::
-
-        name: pwm_step_fractions
-        input_ports:
-        - u0
-        output_ports:
-        - y0
-
-    ``u0`` is [thrust_command (12), PwmSchmitt's ``period_state`` (25)], ``y0`` the fractions
-    (12). At a period's first instant the PWM's own event has not run yet, so the new
-    period's trigger and duty are formed here from the thrust command, as the PWM forms them
-    (:func:`schmitt`, :func:`duty_cycle`). (Drake's SymbolicVectorSystem cannot be part of a
-    diagram with continuous state: with a continuous plant use PwmSchmitt's own output.)"""
-    T_max = np.asarray(T_max, float)
-    P, h = 1.0 / carrier_hz, float(step)
-    t = sym.Variable("t")
-    T = sym.MakeVectorVariable(N_THRUSTERS, "T")
-    on = sym.MakeVectorVariable(N_THRUSTERS, "on")
-    duty = sym.MakeVectorVariable(N_THRUSTERS, "duty")
-    t_0 = sym.Variable("t_0")
-    periods = t / P
-    on_grid = sym.abs(periods - sym.floor(periods + 0.5)) < 1e-9 * sym.max(1.0, periods)
-    new = sym.logical_and(on_grid, t > t_0)
-    start = sym.if_then_else(new, t, t_0)
-    fractions = []
-    for i in range(N_THRUSTERS):
-        trigger = sym.if_then_else(T[i] > T_on, 1.0, sym.if_then_else(T[i] < T_off, 0.0, on[i]))
-        new_duty = sym.if_then_else(trigger > 0.5, sym.min(sym.max(T[i] / T_max[i], 0.0), 1.0), 0.0)
-        d = sym.if_then_else(new, new_duty, duty[i])
-        left = d * P - (t - start)
-        fractions.append(sym.if_then_else(d >= 1.0, 1.0, sym.min(sym.max(left / h, 0.0), 1.0)))
-    inputs = np.concatenate((T, on, duty, [t_0]))
-    return SymbolicVectorSystem(time=t, input=inputs, output=np.array(fractions))

@@ -65,7 +65,7 @@ def make_flight_computer(s: PlatformScenario) -> PlatformFlightComputer:
     """The scenario's on-board computer."""
     return PlatformFlightComputer(s.estimator, s.controller, s.actuators, s.configuration,
                                   s.sensors, s.platform, s.plant_time_step,
-                                  s.plant_integration, s.controller_on_after)  # fmt: skip
+                                  s.controller_on_after)  # fmt: skip
 
 
 def stop_condition(s: PlatformScenario):
