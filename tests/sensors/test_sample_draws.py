@@ -1,7 +1,7 @@
-"""Each sample's random draws are made once per run, and the outputs are those of commit 5ddfc47
-(which drew them again at each evaluation), to the last bits in which numpy releases differ:
-the bench of tests/sensors/sensor_bench.py, run with the code of 5ddfc47, recorded its outputs
-in tests/sensors/data/."""
+"""Each sample's generator is made once per process, with those of its block of 128 samples, and
+the outputs are those of commit 5ddfc47 (which drew each sample again at each evaluation), to
+the last bits in which numpy releases differ: the bench of tests/sensors/sensor_bench.py, run
+with the code of 5ddfc47, recorded its outputs in tests/sensors/data/."""
 
 from collections import Counter
 from pathlib import Path
@@ -25,22 +25,26 @@ RECORDED = Path(__file__).parent / "data" / "sensor_outputs_5ddfc47.npz"
 
 @pytest.fixture
 def draws(monkeypatch):
-    """The seeds (seed, stream, k) of every generator made while it is in use: the noise's
-    (``sampling.noise_generator``) and the random dropouts' (``np.random.default_rng``)."""
+    """The seeds (seed, stream, k) of every generator made while it is in use (the noise's and
+    the random dropouts', ``sampling.noise_generator``), from empty block caches."""
     seeds = []
-    default_rng, noise_generator = np.random.default_rng, sampling.noise_generator
-
-    def recording(seed=None):
-        seeds.append(tuple(seed))
-        return default_rng(seed)
+    noise_generator = sampling.noise_generator
 
     def recording_noise(*seed):
         seeds.append(seed)
         return noise_generator(*seed)
 
-    monkeypatch.setattr(np.random, "default_rng", recording)
     monkeypatch.setattr(sampling, "noise_generator", recording_noise)
-    return seeds
+    sampling._normal_block.cache_clear()
+    sampling._uniform_block.cache_clear()
+    yield seeds
+    sampling._normal_block.cache_clear()
+    sampling._uniform_block.cache_clear()
+
+
+def blocks(seeds) -> set:
+    """The blocks (seed, stream, k // 128) of generator seeds."""
+    return {(seed, stream, k // 128) for seed, stream, k in seeds}
 
 
 def test_outputs_are_those_of_5ddfc47():
@@ -61,35 +65,33 @@ def test_outputs_are_those_of_5ddfc47():
     assert not differ, differ
 
 
-def test_each_sample_is_drawn_once_and_ahead_of_its_instant(draws):
+def test_each_samples_generator_is_made_once_with_its_blocks(draws):
+    # Every generator once; the noise of exactly the blocks of the samples taken, and a
+    # sensor's dropout stream only with random dropouts. A second run makes none.
     diagram, logs = sensor_bench.build()
     t_0 = 0.1237
-    sensor_bench.run(diagram, logs, t_0)
+    first = sensor_bench.run(diagram, logs, t_0)
     counts = Counter(draws)
-    sampled = {
-        name: diagram.GetSubsystemByName(name)
-        for name in ("gyros", "imu", "vicon", "vision", "body")
-    }
-    seen = {(s._seed, s._stream + d) for s in sampled.values() for d in (0, 7919)}
-    once = {seed: n for seed, n in counts.items() if seed[:2] in seen}
-    assert once and max(once.values()) == 1
-    drawn = set(once)
-    draws.clear()
-    for sensor in sampled.values():
+    assert counts and max(counts.values()) == 1
+    assert all(
+        len({k for s, st, k in draws if (s, st, k // 128) == b}) == 128 for b in blocks(draws)
+    )
+    sampled = [diagram.GetSubsystemByName(n) for n in ("gyros", "imu", "vicon", "vision", "body")]
+    for sensor in sampled:
         rate = sensor._rate
-        first = sample_count(t_0, rate) + 1  # t_0 is no sample instant of these rates
-        last = sample_count(t_0 + sensor_bench.DURATION - 1e-12, rate)
-        taken = range(first, last + 2)  # the run's samples and the one after the end
-        noise = {(sensor._seed, sensor._stream, k) for k in taken if sensor.valid(k)}
-        assert {s for s in drawn if s[:2] == (sensor._seed, sensor._stream)} == noise
-        dropouts = {s for s in drawn if s[:2] == (sensor._seed, sensor._stream + 7919)}
-        # A sample in a dropout window is dropped without a draw.
-        windowed = {k for k in taken for a, b in sensor._windows if a <= sensor.sample_time(k) < b}
-        decided = {(sensor._seed, sensor._stream + 7919, k) for k in set(taken) - windowed}
-        assert dropouts == (decided if sensor._p_drop > 0.0 else set())
+        first_k = sample_count(t_0, rate) + 1  # t_0 is no sample instant of these rates
+        last_k = sample_count(t_0 + sensor_bench.DURATION - 1e-12, rate)
+        taken = {(sensor._seed, sensor._stream, k // 128) for k in range(first_k, last_k + 1)}
+        assert {b for b in blocks(draws) if b[:2] == (sensor._seed, sensor._stream)} == taken
+        dropouts = {b for b in blocks(draws) if b[:2] == (sensor._seed, sensor._stream + 7919)}
+        assert bool(dropouts) == (sensor._p_drop > 0.0)
+    draws.clear()
+    again = sensor_bench.run(diagram, logs, t_0)
+    assert draws == []
+    assert all(np.array_equal(again[name], first[name], equal_nan=True) for name in first)
 
 
-def test_a_context_without_initialization_draws_on_the_spot_with_the_same_values(draws):
+def test_a_context_without_initialization_samples_with_the_same_values(draws):
     sensor = rate_gyros(seed=2, dropout_probability=0.3)
     context = sensor.CreateDefaultContext()
     sensor.get_input_port().FixValue(context, [0.1, 0.2, 0.3])
@@ -101,10 +103,12 @@ def test_a_context_without_initialization_draws_on_the_spot_with_the_same_values
             np.testing.assert_array_equal(z[1:], sensor.measure(context, k))
         else:
             assert z[0] < k
-    assert len(draws) > 39
+    dropped = [k for k in range(1, 40) if not sensor.valid(k)]
+    assert 5 < len(dropped) < 20
+    assert blocks(draws) == {(2, 10, 0), (2, 10 + 7919, 0)}
 
 
-def test_a_run_again_from_a_fresh_default_context_draws_the_same_samples_again(draws):
+def test_a_run_again_from_a_fresh_default_context_gives_the_same_samples():
     sensor = vicon(4, ViconConfig(rate_hz=50.0, dropout_probability=0.2))
     builder = DiagramBuilder()
     builder.AddSystem(sensor)
@@ -119,10 +123,9 @@ def test_a_run_again_from_a_fresh_default_context_draws_the_same_samples_again(d
         return log.FindLog(simulator.get_context()).data()
 
     first = run()
-    first_draws = list(draws)
-    draws.clear()
+    sampling._normal_block.cache_clear()
+    sampling._uniform_block.cache_clear()
     assert np.array_equal(run(), first)
-    assert draws == first_draws
 
 
 def test_the_rigid_body_imu_draws_once_for_both_outputs(draws):
@@ -135,7 +138,7 @@ def test_the_rigid_body_imu_draws_once_for_both_outputs(draws):
     context.SetTime(0.105)
     omega = sensor.GetOutputPort("gyro_measurement").Eval(context)
     n = sensor.GetOutputPort("specific_force_measurement").Eval(context)
-    assert draws == [(1, 1, 11)]
+    assert draws == [(1, 1, k) for k in range(128)]
     eta = np.random.default_rng((1, 1, 11)).normal(size=6) * 1e-3
     np.testing.assert_array_equal(omega, eta[:3])
     n_true = sensor.specific_force(pose, np.zeros(6), np.zeros(6))
@@ -165,8 +168,11 @@ def test_a_sample_read_at_its_instant_is_formed_once_for_the_reader_and_the_even
 )  # fmt: skip
 def test_sample_noise_is_the_draw_of_the_generator_seeded_by_seed_stream_k(seed, stream, k):
     scale = np.array([1.0, 2.0, 0.5, 0.0])
-    expected = np.random.default_rng((seed, stream, k)).normal(size=4) * scale
+    rng = np.random.default_rng((seed, stream, k))
+    expected = rng.normal(size=4) * scale
     np.testing.assert_array_equal(sample_noise(seed, stream, k, scale), expected)
+    uniform = np.random.default_rng((seed, stream, k)).random()
+    assert sampling.sample_uniform(seed, stream, k) == uniform
 
 
 def test_the_noise_generators_are_numpys_default_rng_of_seed_stream_k_bit_for_bit():

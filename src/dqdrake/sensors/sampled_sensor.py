@@ -8,12 +8,10 @@ keeps the last valid [k, z], so the consumer sees no new k. With a latency the s
 t_k is delivered at t_k + latency (latency < 1 / rate).
 
 Noise: sample k's noise eta_k comes from a generator seeded by (seed, stream, k); streams keep
-the sensors of one scenario independent. The same seed gives bit-identical streams. Each
-sample's draws (its random dropout, then eta_k) are made once, ahead of the sample: by an
-initialization event for the first sample of a run, then at each sample's event for the next
-one, and kept in the discrete state beside those of the sample just taken (which the output at
-its instant still needs after the instant's updates). A sample that has no draws in the state
-(a context that skipped initialization) draws them on the spot, with the same values.
+the sensors of one scenario independent. The same seed gives bit-identical streams. The draws
+of 128 consecutive samples are made together, once per process (:mod:`dqdrake.sensors.sampling`
+keeps them, a cache of a pure function), so a sample's noise and its random dropout cost a
+lookup wherever they are needed: the output at the instant, the instant's event, a test.
 """
 
 from __future__ import annotations
@@ -22,7 +20,7 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import BasicVector, Context, ValueProducer
 
-from dqdrake.sensors.sampling import check_rate, sample_count, sample_noise
+from dqdrake.sensors.sampling import check_rate, sample_count, sample_noise, sample_uniform
 from dqdrake.systems.lean_leaf_system import LeanLeafSystem
 
 _INSTANT = 1e-9  # |t rate - round(t rate)| below this: t is a sample instant
@@ -65,20 +63,17 @@ class SampledSensor(LeanLeafSystem):
         return self._latency
 
     def declare_measurement(self, sigma: np.ndarray, z_0: np.ndarray | None = None) -> None:
-        """The discrete state [k, z, draws of the sample just taken, draws of the next one]
-        (draws: [k, valid, eta]; with latency, also [k, z] pending) and the sampling events;
-        ``sigma``: the noise standard deviation of each entry of z; ``z_0``: what the output
-        holds before the first sample. The current [k, z] is evaluated once per time, input
-        and state, shared by the outputs and the instant's event (see :meth:`declare_output`)."""
+        """The discrete state, the last delivered [k, z] (with latency, also the pending
+        [k, z]), and the sampling events; ``sigma``: the noise standard deviation of each entry
+        of z; ``z_0``: what the output holds before the first sample. The current [k, z] is
+        evaluated once per time, input and state, shared by the outputs and the instant's event
+        (see :meth:`declare_output`)."""
         self._sigma = np.asarray(sigma, dtype=float)
         self._n = n = len(self._sigma)
         z_0 = np.zeros(n) if z_0 is None else np.asarray(z_0, float)
         held = np.concatenate(([0.0], z_0))
         # The groups as ints: pydrake's int overloads of the state accessors are the fast ones.
-        self._x = int(
-            self.DeclareDiscreteState(BasicVector(np.concatenate((held, np.zeros(4 + 2 * n)))))
-        )
-        self.DeclareInitializationDiscreteUpdateEvent(self._draw_first)
+        self._x = int(self.DeclareDiscreteState(BasicVector(held)))
         period = 1.0 / self._rate
         if self._latency > 0.0:
             self._pending = int(self.DeclareDiscreteState(BasicVector(held)))
@@ -113,30 +108,8 @@ class SampledSensor(LeanLeafSystem):
             if any(start <= t < end for start, end in self._windows):
                 return False
         if self._p_drop > 0.0:
-            u = np.random.default_rng((self._seed, self._stream + _DROPOUT_STREAM, k)).random()
-            return u >= self._p_drop
+            return sample_uniform(self._seed, self._stream + _DROPOUT_STREAM, k) >= self._p_drop
         return True
-
-    def _draw(self, k: int) -> np.ndarray:
-        """The draws [k, valid, eta_k] of sample k (eta of a dropped sample: zeros, undrawn)."""
-        if not self.valid(k):
-            return np.concatenate(([float(k), 0.0], np.zeros(self._n)))
-        return np.concatenate(([float(k), 1.0], self.noise(k)))
-
-    def _draws_of(self, x: np.ndarray, k: int) -> np.ndarray:
-        """Sample k's draws: from the state x (the next sample's or the last one's), else new."""
-        w = 2 + self._n
-        if x[-w] == k:
-            return x[-w:]
-        if x[-2 * w] == k:
-            return x[-2 * w : -w]
-        return self._draw(k)
-
-    def _draw_first(self, context: Context, state) -> None:
-        """The draws of the first sample at or after the start time."""
-        k = sample_count(context.get_time(), self._rate) + (self._sample_here(context) is None)
-        x = state.get_mutable_vector(self._x).get_mutable_value()
-        x[-2 * (2 + self._n) :] = np.concatenate((np.zeros(2 + self._n), self._draw(k)))
 
     def _sample_here(self, context: Context) -> int | None:
         """k if the context's time is a sample instant, else None."""
@@ -144,51 +117,42 @@ class SampledSensor(LeanLeafSystem):
         x = t * self._rate
         return sample_count(t, self._rate) if abs(x - round(x)) < _INSTANT else None
 
-    def _sample(self, context: Context, k: int, d: np.ndarray) -> np.ndarray:
-        """[k, z] of sample k from the inputs in ``context`` and its draws d."""
-        return np.concatenate(([float(k)], self.measure_with(context, k, d[2:])))
+    def _sample(self, context: Context, k: int) -> np.ndarray:
+        """[k, z] of sample k from the inputs in ``context``."""
+        return np.concatenate(([float(k)], self.measure_with(context, k, self.noise(k))))
 
     def current(self, context: Context) -> np.ndarray:
         """[k, z] as the output delivers it now."""
-        x = context.get_discrete_state(self._x).get_value()
         if self._latency == 0.0:
             k = self._sample_here(context)
-            if k is not None:
-                d = self._draws_of(x, k)
-                if d[1]:
-                    return self._sample(context, k, d)
-        return x[: 1 + self._n].copy()
+            if k is not None and self.valid(k):
+                return self._sample(context, k)
+        return context.get_discrete_state(self._x).get_value().copy()
 
     def _store(self, context: Context, state) -> None:
-        """Sample k (unless dropped; at its instant, the current one a consumer may already
-        have evaluated) into [k, z]; the draws of k and k + 1."""
-        x = context.get_discrete_state(self._x).get_value()
+        """Sample k (unless dropped: the last [k, z] stays) into [k, z]; at its instant, the
+        current one, which a consumer may already have evaluated."""
         k = sample_count(context.get_time(), self._rate)
-        d = self._draws_of(x, k)
-        if not d[1]:
-            s = x[: 1 + self._n]
-        elif self._sample_here(context) == k:
+        if not self.valid(k):
+            return
+        if self._sample_here(context) == k:
             s = self.current(context) if self._current is None else self._current.Eval(context)
         else:
-            s = self._sample(context, k, d)
-        state.get_mutable_vector(self._x).SetFromVector(np.concatenate((s, d, self._draw(k + 1))))
+            s = self._sample(context, k)
+        state.get_mutable_vector(self._x).SetFromVector(s)
 
     def _store_pending(self, context: Context, state) -> None:
-        """Sample k (unless dropped) into the pending [k, z]; the draws of k and k + 1."""
-        x = context.get_discrete_state(self._x).get_value()
+        """Sample k (unless dropped) into the pending [k, z]."""
         k = sample_count(context.get_time(), self._rate)
-        d = self._draws_of(x, k)
-        if d[1]:
-            state.get_mutable_vector(self._pending).SetFromVector(self._sample(context, k, d))
-        draws = np.concatenate((d, self._draw(k + 1)))
-        state.get_mutable_vector(self._x).get_mutable_value()[1 + self._n :] = draws
+        if self.valid(k):
+            state.get_mutable_vector(self._pending).SetFromVector(self._sample(context, k))
 
     def _deliver(self, context: Context, state) -> None:
         self._deliver_from(context.get_discrete_state(self._pending).get_value(), state)
 
     def _deliver_from(self, pending: np.ndarray, state) -> None:
         """The pending [k, z] as the delivered one."""
-        state.get_mutable_vector(self._x).get_mutable_value()[: 1 + self._n] = pending
+        state.get_mutable_vector(self._x).SetFromVector(pending)
 
     def _store_and_deliver(self, context: Context, state) -> None:
         """The two periodic events of a sample, a latency apart, in one step (the forced

@@ -41,9 +41,40 @@ def noise_generator(seed: int, stream: int, k: int) -> np.random.Generator:
 
 def sample_noise(seed: int, stream: int, k: int, scale: np.ndarray) -> np.ndarray:
     """Zero-mean Gaussian noise of standard deviation ``scale`` (per entry) for sample k, from
-    :func:`noise_generator` (seed, stream, k)."""
+    :func:`noise_generator` (seed, stream, k): its ``normal(size=len(scale))`` times scale,
+    drawn with those of the block's other samples (:func:`_normal_block`)."""
     scale = np.asarray(scale, dtype=float)
-    return noise_generator(seed, stream, k).normal(size=scale.shape) * scale
+    if scale.ndim != 1 or k < 0:
+        return noise_generator(seed, stream, k).normal(size=scale.shape) * scale
+    block, i = divmod(k, _BLOCK)
+    return _normal_block(seed, stream, block, len(scale))[i] * scale
+
+
+def sample_uniform(seed: int, stream: int, k: int) -> float:
+    """The uniform draw on [0, 1) of :func:`noise_generator` (seed, stream, k) (``random()``),
+    drawn with those of the block's other samples."""
+    if k < 0:
+        return float(noise_generator(seed, stream, k).random())
+    block, i = divmod(k, _BLOCK)
+    return _uniform_block(seed, stream, block)[i]
+
+
+@functools.lru_cache(maxsize=64)
+def _normal_block(seed: int, stream: int, block: int, n: int) -> np.ndarray:
+    """Row i: ``normal(size=n)`` of the generator of sample 128 block + i (read-only). A cache
+    of this pure function, so each sensor makes its samples' generators 128 at a time."""
+    k_0 = block * _BLOCK
+    rows = np.array([noise_generator(seed, stream, k_0 + i).normal(size=n) for i in range(_BLOCK)])
+    rows.flags.writeable = False
+    return rows
+
+
+@functools.lru_cache(maxsize=64)
+def _uniform_block(seed: int, stream: int, block: int) -> tuple[float, ...]:
+    """Entry i: ``random()`` of the generator of sample 128 block + i (cached as
+    :func:`_normal_block`)."""
+    k_0 = block * _BLOCK
+    return tuple(float(noise_generator(seed, stream, k_0 + i).random()) for i in range(_BLOCK))
 
 
 class _Hashed(ISeedSequence):

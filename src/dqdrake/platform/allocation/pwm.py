@@ -96,7 +96,9 @@ class PwmSchmitt(LeanLeafSystem):
         # [trigger on (12), duty (12), closed this period (12), period start]
         x0 = np.zeros(3 * N_THRUSTERS + 1)
         x0[-1] = -self._P  # no period has started yet
-        self._x = self.DeclareDiscreteState(BasicVector(x0))
+        index = self.DeclareDiscreteState(BasicVector(x0))
+        # The group as an int: pydrake's int overloads of the state accessors are the fast ones.
+        self._x, state = int(index), {self.discrete_state_ticket(index)}
         self.DeclarePeriodicUnrestrictedUpdateEvent(self._P, 0.0, self._start_period)
         self.DeclareForcedUnrestrictedUpdateEvent(self._start_period)  # a test steps it alone
         # One witness per valve: the time left to its closing (the simulator isolates the zero).
@@ -113,7 +115,6 @@ class PwmSchmitt(LeanLeafSystem):
             )
             for i in range(N_THRUSTERS)
         ]
-        state = {self.discrete_state_ticket(self._x)}
         if self._step is None:
             self.DeclareVectorOutputPort(
                 "valve_command",
