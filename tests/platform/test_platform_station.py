@@ -4,9 +4,7 @@ hold it; the kinematics outputs declare what they read."""
 
 import numpy as np
 import pytest
-from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform, RollPitchYaw
-from pydrake.multibody.math import SpatialVelocity
+from pydrake.math import RotationMatrix
 from pydrake.systems.analysis import Simulator
 
 from dqdrake.algebra import euler321_to_quat
@@ -128,23 +126,21 @@ def test_the_two_plus_one_station_takes_the_initial_yaw_and_yaw_rate():
 
 
 @pytest.mark.parametrize("output", ["omega_SI_S", "dual_velocity"])
-def test_kinematics_outputs_that_rotate_velocities_into_S_depend_on_the_poses(output):
-    # omega^S = R_IS^T omega^I: with the velocities unchanged and only the upper stage's pose
+def test_kinematics_outputs_that_rotate_velocities_into_S_depend_on_the_attitude(output):
+    # omega^S = R_IS^T omega^I: with the rates unchanged and only the upper stage's yaw
     # turned, the output must change (a stale cache would return the old value).
     model = make_platform_plant(configuration="5dof", time_step=0.0)
+    plant = model.plant
     kinematics = PlatformKinematics(model)
     context = kinematics.CreateDefaultContext()
-    n_bodies = model.plant.num_bodies()
-    S = int(model.upper_stage.index())
-    velocities = [SpatialVelocity(np.zeros(3), np.zeros(3)) for _ in range(n_bodies)]
-    velocities[S] = SpatialVelocity(np.array([0.1, -0.2, 0.3]), np.array([1.0, 2.0, 3.0]))
-    port = kinematics.GetInputPort("body_spatial_velocities")
-    port.FixValue(context, AbstractValue.Make(velocities))
+    bearing = plant.GetJointByName("air_bearing")
+    nq = plant.num_positions()
 
     def with_yaw(yaw: float) -> np.ndarray:
-        poses = [RigidTransform() for _ in range(n_bodies)]
-        poses[S] = RigidTransform(RollPitchYaw(0.0, 0.0, yaw), np.zeros(3))
-        kinematics.GetInputPort("body_poses").FixValue(context, AbstractValue.Make(poses))
+        x = np.zeros(nq + plant.num_velocities())
+        x[bearing.position_start() + 2] = yaw
+        x[nq + bearing.velocity_start() : nq + bearing.velocity_start() + 3] = [0.1, -0.2, 0.3]
+        kinematics.get_input_port().FixValue(context, x)
         start = list(KINEMATICS).index(output)
         start = sum(list(KINEMATICS.values())[:start])
         return kinematics.GetOutputPort("kinematics").Eval(context)[start:].copy()
@@ -152,6 +148,59 @@ def test_kinematics_outputs_that_rotate_velocities_into_S_depend_on_the_poses(ou
     level, turned = with_yaw(0.0), with_yaw(np.pi / 2)
     np.testing.assert_allclose(level[:3], [0.1, -0.2, 0.3])
     np.testing.assert_allclose(turned[:3], [-0.2, -0.1, 0.3], atol=1e-15)  # R_z(90)^T omega
+
+
+def random_plant_states(model, rng, n):
+    """n random [q; v] of the plant, every angle over a full turn."""
+    plant = model.plant
+    nq = plant.num_positions()
+    for _ in range(n):
+        x = rng.normal(size=nq + plant.num_velocities())
+        x[:nq] += rng.uniform(-np.pi, np.pi, nq)
+        yield x
+
+
+@pytest.mark.parametrize("configuration", ["5dof", "3dof", "2+1dof"])
+def test_the_kinematics_are_the_plants_body_poses_and_velocities_bit_for_bit(configuration):
+    # platform_motion against MultibodyPlant's own composition at random states; the output
+    # against the seed's variables of the plant's R_I<-S, r^I, omega^I and v^I.
+    from dqdrake.algebra import dq_from_pose, rotation_to_quat
+    from dqdrake.platform.plant import platform_motion
+
+    model = make_platform_plant(
+        configuration=configuration, time_step=0.0, r_CR_OI_I=np.array([1.3, 2.1, -1.2])
+    )
+    plant = model.plant
+    plant_context = plant.CreateDefaultContext()
+    kinematics = PlatformKinematics(model)
+    context = kinematics.CreateDefaultContext()
+    for x in random_plant_states(model, np.random.default_rng(3), 200):
+        plant.SetPositionsAndVelocities(plant_context, x)
+        X_IS = plant.EvalBodyPoseInWorld(plant_context, model.upper_stage)
+        r_I = plant.EvalBodyPoseInWorld(plant_context, model.lower_stage).translation()
+        omega_I = plant.EvalBodySpatialVelocityInWorld(plant_context, model.upper_stage)
+        v_I = plant.EvalBodySpatialVelocityInWorld(plant_context, model.lower_stage)
+        R_z, R_rpy, omega, r, v = platform_motion(x.tolist(), *kinematics._joints.tolist(),
+                                                  *kinematics._r_0.tolist())  # fmt: skip
+        R_IS = X_IS.rotation().matrix()
+        np.testing.assert_array_equal(
+            (
+                RotationMatrix(np.reshape(R_z, (3, 3))) @ RotationMatrix(np.reshape(R_rpy, (3, 3)))
+            ).matrix(),
+            R_IS,
+        )
+        np.testing.assert_array_equal(omega, omega_I.rotational())
+        np.testing.assert_array_equal(r, r_I)
+        np.testing.assert_array_equal(v, v_I.translational())
+        kinematics.get_input_port().FixValue(context, x)
+        with kernels(True):
+            out = kinematics.get_output_port().Eval(context).copy()
+        q_SI = rotation_to_quat(R_IS)
+        omega_S = R_IS.T @ omega_I.rotational()
+        expected = np.concatenate((q_SI, omega_S, r_I, v_I.translational(),
+                                   dq_from_pose(q_SI, r_I=r_I), omega_S,
+                                   R_IS.T @ v_I.translational()))  # fmt: skip
+        np.testing.assert_array_equal(out, expected)
 
 
 def test_the_station_builds_the_sensors_of_the_measurements_asked_for_with_their_own_noise():
@@ -201,33 +250,21 @@ def test_a_scenario_station_carries_the_sensors_its_flight_computer_reads():
 
 
 def test_the_kinematics_kernel_follows_the_numpy_path():
-    # Random poses and velocities of both stages (every branch of Shepperd's method: the
-    # trace and each diagonal entry largest), through the system's port on both paths.
+    # Random plant states (every branch of Shepperd's method: the trace and each diagonal
+    # entry largest), through the system's port on both paths.
     model = make_platform_plant(configuration="5dof", time_step=0.0)
     kinematics = PlatformKinematics(model)
     context = kinematics.CreateDefaultContext()
-    n_bodies = model.plant.num_bodies()
-    S, L = int(model.upper_stage.index()), int(model.lower_stage.index())
-    rng = np.random.default_rng(11)
     branches = set()
-    for _ in range(400):
-        poses = [RigidTransform() for _ in range(n_bodies)]
-        poses[S] = RigidTransform(RollPitchYaw(*rng.uniform(-np.pi, np.pi, 3)), rng.normal(size=3))
-        poses[L] = RigidTransform(RollPitchYaw(0.0, 0.0, rng.uniform(-3, 3)), rng.normal(size=3))
-        velocities = [SpatialVelocity(rng.normal(size=3), rng.normal(size=3))
-                      for _ in range(n_bodies)]  # fmt: skip
-        kinematics.GetInputPort("body_poses").FixValue(context, AbstractValue.Make(poses))
-        kinematics.GetInputPort("body_spatial_velocities").FixValue(
-            context, AbstractValue.Make(velocities)
-        )
+    for x in random_plant_states(model, np.random.default_rng(11), 400):
         outputs = []
         for enabled in (False, True):
+            kinematics.get_input_port().FixValue(context, x)
             with kernels(enabled):
                 outputs.append(kinematics.GetOutputPort("kinematics").Eval(context).copy())
-            kinematics.GetInputPort("body_poses").FixValue(context, AbstractValue.Make(poses))
         # numpy's dot and matrix-vector product against scipy's (the same bits where their
         # OpenBLAS builds run the same compute kernels, as on the development machine).
         np.testing.assert_allclose(outputs[1], outputs[0], rtol=1e-15, atol=1e-15)
-        R = poses[S].rotation().matrix()
-        branches.add(int(np.argmax([np.trace(R), *np.diag(R)])))
+        q = outputs[0][:4]
+        branches.add(int(np.argmax([q[0] ** 2, q[1] ** 2, q[2] ** 2, q[3] ** 2])))
     assert branches == {0, 1, 2, 3}

@@ -16,7 +16,8 @@ from __future__ import annotations
 import os
 
 from numba import njit
-from numba.extending import register_jitable
+from numba.core import types
+from numba.extending import intrinsic, register_jitable
 
 ENABLED = os.environ.get("DQDRAKE_COMPILED", "1") != "0"
 
@@ -32,4 +33,16 @@ def inlinable(function):
     return register_jitable(function)
 
 
-__all__ = ["ENABLED", "inlinable", "kernel"]
+@intrinsic
+def fma(typingctx, a, b, c):
+    """a b + c rounded once (LLVM's ``llvm.fma``: the FMA instruction, or libm's fma), inside
+    kernels: the arithmetic of a product Drake's Eigen computes with fused multiply-adds."""
+    signature = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, sig, args):
+        return builder.fma(*args)
+
+    return signature, codegen
+
+
+__all__ = ["ENABLED", "fma", "inlinable", "kernel"]

@@ -23,7 +23,7 @@ import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_from_pose, euler321_to_quat, quat_to_rotation, rotation_to_quat
 from dqdrake.algebra.dual_quaternion import dq_from_parent_position
 from dqdrake.algebra.quaternion import shepperd
-from dqdrake.compiled import kernel
+from dqdrake.compiled import fma, inlinable, kernel
 from dqdrake.compiled.lapack import dot, gemv
 from dqdrake.platform.actuators import (
     ServoGains,
@@ -61,48 +61,102 @@ class PlatformKinematics(LeanLeafSystem):
 
         name: PlatformKinematics
         input_ports:
-        - body_poses
-        - body_spatial_velocities
+        - plant_state
         output_ports:
         - kinematics
 
-    ``kinematics`` is [q_SI, omega_SI_S, r_CR_OI_I, v_CR_I_I, pose, dual_velocity] (26; the
-    sizes in ``KINEMATICS``): q_SI (4, scalar first: the quaternion of R_I<-S), omega^S_S/I
-    (3), r^I_CR/OI and v^I_CR/I (3 each); ``pose`` q_SI as a dual quaternion with r^I_CR/OI
-    (8) and ``dual_velocity`` w^S_S/I = [omega^S_S/I, R_S<-I v^I_CR/I] (6), the filters'
-    truth. One port, evaluated once per plant state: :class:`PlatformPlant` splits it with a
-    Demultiplexer.
+    ``plant_state`` is the plant's [q; v]. ``kinematics`` is [q_SI, omega_SI_S, r_CR_OI_I,
+    v_CR_I_I, pose, dual_velocity] (26; the sizes in ``KINEMATICS``): q_SI (4, scalar first:
+    the quaternion of R_I<-S), omega^S_S/I (3), r^I_CR/OI and v^I_CR/I (3 each); ``pose`` q_SI
+    as a dual quaternion with r^I_CR/OI (8) and ``dual_velocity`` w^S_S/I = [omega^S_S/I,
+    R_S<-I v^I_CR/I] (6), the filters' truth. R_I<-S, r^I, omega^I_S/I and v^I come from the
+    floor joint (planar: x, y, yaw in the floor plane; or welded) and the air bearing (roll,
+    pitch, yaw of S in L and the angular velocity of S in L, in L; or welded) as the
+    MultibodyPlant composes them (:func:`platform_motion`; a test holds them to the plant's
+    body poses and velocities bit for bit). One port, evaluated once per plant state:
+    :class:`PlatformPlant` splits it with a Demultiplexer.
     """
 
     def __init__(self, model: PlatformModel) -> None:
         super().__init__()
         plant = model.plant
-        self._S, self._L = int(model.upper_stage.index()), int(model.lower_stage.index())
-        self._poses = self.DeclareAbstractInputPort(
-            "body_poses", plant.get_body_poses_output_port().Allocate()
+        n = plant.num_positions() + plant.num_velocities()
+        floor = plant.GetJointByName("floor")
+        bearing = plant.GetJointByName("air_bearing")
+        # Positions of the joints' first coordinates in [q; v], -1 for a welded joint.
+        nq = plant.num_positions()
+        self._joints = np.array(
+            [
+                floor.position_start() if floor.num_positions() else -1,
+                nq + floor.velocity_start() if floor.num_velocities() else -1,
+                bearing.position_start() if bearing.num_positions() else -1,
+                nq + bearing.velocity_start() if bearing.num_velocities() else -1,
+            ],
+            dtype=np.int64,
         )
-        self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", plant.get_body_spatial_velocities_output_port().Allocate()
-        )
-        # omega^S and w^S are the world-frame velocities rotated into S: poses and velocities.
+        # The lower stage's origin with the floor joint at zero: r_CR (welded) or the plane's.
+        context = plant.CreateDefaultContext()
+        plant.SetPositionsAndVelocities(context, np.zeros(n))
+        self._r_0 = plant.EvalBodyPoseInWorld(context, model.lower_stage).translation().copy()
+        self._x = self.DeclareVectorInputPort("plant_state", n)
         self.DeclareVectorOutputPort(
             "kinematics",
             sum(KINEMATICS.values()),
             lambda context, out: out.SetFromVector(self._calc_all(context)),
-            prerequisites_of_calc={self._poses.ticket(), self._velocities.ticket()},
+            prerequisites_of_calc={self._x.ticket()},
         )
 
     def _calc_all(self, context: Context) -> np.ndarray:
-        poses, V = self._poses.Eval(context), self._velocities.Eval(context)
-        R_IS = poses[self._S].rotation().matrix()
-        r_I = poses[self._L].translation()
-        omega_I, v_I = V[self._S].rotational(), V[self._L].translational()
-        if compiled.ENABLED and R_IS.flags.f_contiguous:
-            return _kinematics_kernel(R_IS, r_I, omega_I, v_I)
+        x = self._x.Eval(context)
+        if compiled.ENABLED:
+            return _state_kinematics(x, self._joints, self._r_0)
+        R_z, R_rpy, omega_I, r_I, v_I = platform_motion(
+            x.tolist(), *self._joints.tolist(), *self._r_0.tolist()
+        )
+        # numpy's product: the fused multiply-adds of Drake's (numpy's BLAS, as Eigen's).
+        R_IS = np.reshape(R_z, (3, 3)) @ np.reshape(R_rpy, (3, 3))
+        omega_I, r_I, v_I = np.array(omega_I), np.array(r_I), np.array(v_I)
         q_SI = rotation_to_quat(R_IS)
         omega_S = R_IS.T @ omega_I
         pose = dq_from_pose(q_SI, r_I=r_I)
         return np.concatenate((q_SI, omega_S, r_I, v_I, pose, omega_S, R_IS.T @ v_I))
+
+
+@inlinable
+def platform_motion(x, i_q_floor, i_v_floor, i_q_bearing, i_v_bearing, r_0x, r_0y, r_0z):
+    """(R_z, R_rpy, omega^I_S/I, r^I, v^I) of the plant state x = [q; v], the floor joint's
+    coordinates at i_q_floor, i_v_floor (x, y, yaw; their rates) and the air bearing's at
+    i_q_bearing, i_v_bearing (roll, pitch, yaw; omega^L_S/L), -1 for a welded joint, r_0 the
+    lower stage's origin with the floor joint at zero: R_I<-S = R_z R_rpy (each row by row, 9;
+    R_z the lower stage's yaw, R_rpy Drake's RollPitchYaw matrix) and omega = omega_L + R_z
+    omega^L_S/L, with the MultibodyPlant's operations (its product R_z R_rpy is fused
+    multiply-adds: the caller's)."""
+    c, s_, yaw_rate = 1.0, 0.0, 0.0
+    r = (r_0x, r_0y, r_0z)
+    v = (0.0, 0.0, 0.0)
+    if i_q_floor >= 0:
+        c, s_ = math.cos(x[i_q_floor + 2]), math.sin(x[i_q_floor + 2])
+        yaw_rate = x[i_v_floor + 2]
+        r = (r_0x + x[i_q_floor], r_0y + x[i_q_floor + 1], r_0z)
+        v = (x[i_v_floor], x[i_v_floor + 1], 0.0)
+    R_z = (c, -s_, 0.0, s_, c, 0.0, 0.0, 0.0, 1.0)
+    R_rpy = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
+    w = (0.0, 0.0, 0.0)
+    if i_q_bearing >= 0:
+        roll, pitch, yaw = x[i_q_bearing], x[i_q_bearing + 1], x[i_q_bearing + 2]
+        c0, c1, c2 = math.cos(roll), math.cos(pitch), math.cos(yaw)
+        s0, s1, s2 = math.sin(roll), math.sin(pitch), math.sin(yaw)
+        c2_s1, s2_s1 = c2 * s1, s2 * s1
+        R_rpy = (c1 * c2, c2_s1 * s0 - c0 * s2, c2_s1 * c0 + s2 * s0,
+                 c1 * s2, s2_s1 * s0 + c0 * c2, s2_s1 * c0 - c2 * s0,
+                 -s1, c1 * s0, c1 * c0)  # fmt: skip
+        w = (x[i_v_bearing], x[i_v_bearing + 1], x[i_v_bearing + 2])
+    omega = (
+        0.0 + (R_z[0] * w[0] + R_z[1] * w[1] + R_z[2] * w[2]),
+        0.0 + (R_z[3] * w[0] + R_z[4] * w[1] + R_z[5] * w[2]),
+        yaw_rate + (R_z[6] * w[0] + R_z[7] * w[1] + R_z[8] * w[2]),
+    )
+    return R_z, R_rpy, omega, r, v
 
 
 @kernel
@@ -123,6 +177,20 @@ def _kinematics_kernel(R_IS, r_I, omega_I, v_I):
     out[21:24] = out[4:7]
     gemv(1.0, R_IS, v_I, 0.0, out[24:27], True)
     return out
+
+
+@kernel
+def _state_kinematics(x, joints, r_0):
+    """PlatformKinematics' output from the plant state, compiled: :func:`platform_motion`,
+    R_z R_rpy in Eigen's fused multiply-adds, then :func:`_kinematics_kernel`."""
+    R_z, R_rpy, omega, r, v = platform_motion(x, joints[0], joints[1], joints[2], joints[3],
+                                              r_0[0], r_0[1], r_0[2])  # fmt: skip
+    R_IS = np.empty((3, 3)).T  # Fortran-ordered, as the kernel below takes it
+    for i in range(3):
+        for j in range(3):
+            R_IS[i, j] = fma(R_z[3 * i + 2], R_rpy[6 + j],
+                             fma(R_z[3 * i + 1], R_rpy[3 + j], R_z[3 * i] * R_rpy[j]))  # fmt: skip
+    return _kinematics_kernel(R_IS, np.array(r), np.array(omega), np.array(v))
 
 
 KINEMATICS = {"q_SI": 4, "omega_SI_S": 3, "r_CR_OI_I": 3, "v_CR_I_I": 3, "pose": 8,
@@ -332,11 +400,7 @@ class PlatformPlant(Diagram):
             )
 
         kinematics = builder.AddNamedSystem("kinematics", PlatformKinematics(model))
-        builder.Connect(plant.get_body_poses_output_port(), kinematics.GetInputPort("body_poses"))
-        builder.Connect(
-            plant.get_body_spatial_velocities_output_port(),
-            kinematics.GetInputPort("body_spatial_velocities"),
-        )
+        builder.Connect(plant.get_state_output_port(), kinematics.get_input_port())
         split = builder.AddNamedSystem("kinematics_split", Demultiplexer(list(KINEMATICS.values())))
         builder.Connect(kinematics.get_output_port(), split.get_input_port())
         kinematics_port = {name: split.get_output_port(i) for i, name in enumerate(KINEMATICS)}
