@@ -113,8 +113,9 @@ class PlatformKinematics(LeanLeafSystem):
         R_z, R_rpy, omega_I, r_I, v_I = platform_motion(
             x.tolist(), *self._joints.tolist(), *self._r_0.tolist()
         )
-        # numpy's product: the fused multiply-adds of Drake's (numpy's BLAS, as Eigen's).
-        R_IS = np.reshape(R_z, (3, 3)) @ np.reshape(R_rpy, (3, 3))
+        # numpy's product: the fused multiply-adds of Drake's (numpy's BLAS, as Eigen's);
+        # Fortran-ordered as pydrake gives a matrix, so R_IS^T x calls the kernel's BLAS routine.
+        R_IS = np.asfortranarray(np.reshape(R_z, (3, 3)) @ np.reshape(R_rpy, (3, 3)))
         omega_I, r_I, v_I = np.array(omega_I), np.array(r_I), np.array(v_I)
         q_SI = rotation_to_quat(R_IS)
         omega_S = R_IS.T @ omega_I
