@@ -234,3 +234,25 @@ def test_bad_transform_parameters_are_named(field, value, message):
     assert old in text
     with pytest.raises(ConfigError, match=message):
         parse_scenario(text.replace(old, f"{field}: {value}"))
+
+
+@pytest.mark.parametrize("substeps", [1, 3])
+def test_the_sigma_points_kernel_is_the_numpy_path_bit_for_bit(substeps):
+    # Random poses and biases of 31 points, the elementwise arithmetic one point at a time.
+    from dqdrake.algebra import quat_exp
+    from tests.kernel_paths import kernels
+
+    rng = np.random.default_rng(substeps)
+    for _ in range(50):
+        q = np.array([dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
+                      for _ in range(31)])  # fmt: skip
+        b = 0.1 * rng.normal(size=(31, 9))
+        omega_m, n_m = rng.normal(size=3), rng.normal(size=3)
+        paths = []
+        for enabled in (True, False):
+            with kernels(enabled):
+                paths.append(
+                    dq_ukf_imu.propagate_sigma_points(q, b, omega_m, n_m, 0.01, IMU, substeps)
+                )
+        for compiled, numpy in zip(*paths, strict=True):
+            np.testing.assert_array_equal(compiled, numpy)

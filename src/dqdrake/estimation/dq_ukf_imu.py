@@ -27,8 +27,10 @@ from __future__ import annotations
 
 import numpy as np
 
+import dqdrake.compiled as compiled
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
+from dqdrake.compiled import kernel
 from dqdrake.estimation.dq_mekf import Innovation
 from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, held_inputs, mean_substeps
 from dqdrake.estimation.dq_ukf import UnscentedTransform
@@ -49,13 +51,39 @@ def propagate_sigma_points(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(q (N, 8), b_v (N, 3)) after dt: the poses q (N, 8) and biases b (N, 9) of N points,
     each moved by the mean dynamics of :func:`dqdrake.estimation.dq_mekf_imu.propagate` with
-    its own biases (the same arithmetic, one array entry per point)."""
+    its own biases (the same arithmetic, one array entry per point; compiled, one point after
+    the other, on floats)."""
+    if compiled.ENABLED and q.dtype == float and b.dtype == float:
+        return _propagate_sigma_points(
+            np.ascontiguousarray(q), np.ascontiguousarray(b), np.asarray(omega_m, float),
+            np.asarray(n_m, float), float(dt), int(substeps), imu.r_AB_B, float(imu.c), imu.g_I,
+        )  # fmt: skip
     w1, w2, w3 = (omega_m - b[:, 0:3]).T
     n1, n2, n3 = (n_m - b[:, 6:9]).T
     held = held_inputs(w1, w2, w3, n1, n2, n3, imu.r_AB_B.tolist(), float(imu.c),
                        imu.g_I.tolist())  # fmt: skip
     y = mean_substeps([*q.T, *b[:, 3:6].T], held, dt / substeps, substeps, np.sqrt)
     return np.column_stack(y[:8]), np.column_stack(y[8:])
+
+
+@kernel
+def _propagate_sigma_points(q, b, omega_m, n_m, dt, substeps, r_A, c, g_I):
+    """propagate_sigma_points' arithmetic per point (q, b C-ordered): the elementwise
+    operations of the numpy path in the same order, so the same bits."""
+    n = q.shape[0]
+    q_out, b_v = np.empty((n, 8)), np.empty((n, 3))
+    r_t, g_t = (r_A[0], r_A[1], r_A[2]), (g_I[0], g_I[1], g_I[2])
+    for i in range(n):
+        w1, w2, w3 = omega_m[0] - b[i, 0], omega_m[1] - b[i, 1], omega_m[2] - b[i, 2]
+        n1, n2, n3 = n_m[0] - b[i, 6], n_m[1] - b[i, 7], n_m[2] - b[i, 8]
+        held = held_inputs(w1, w2, w3, n1, n2, n3, r_t, c, g_t)
+        y = [q[i, 0], q[i, 1], q[i, 2], q[i, 3], q[i, 4], q[i, 5], q[i, 6], q[i, 7]]
+        y += [b[i, 3], b[i, 4], b[i, 5]]
+        y = mean_substeps(y, held, dt / substeps, substeps)
+        for j in range(8):
+            q_out[i, j] = y[j]
+        b_v[i, 0], b_v[i, 1], b_v[i, 2] = y[8], y[9], y[10]
+    return q_out, b_v
 
 
 def process_noise(
