@@ -426,3 +426,63 @@ def test_short_bench_run_converges_and_is_consistent():
     sigma = np.sqrt(result.logs["dq_ukf_covariance_diagonal"][keep][:, :6])
     inside, bars, n = consistency(x / sigma)
     assert np.all(inside >= bars), (inside, bars, n)
+
+
+@pytest.mark.parametrize("n", [12, 15])
+def test_the_sigma_poses_kernel_is_the_numpy_path_bit_for_bit(n):
+    # Random covariances over six decades (points inside and beyond |dx_r| = 1), every
+    # output with the signs of its zeros; a covariance that is not positive definite takes
+    # the numpy path's error.
+    from dqdrake.algebra import quat_exp
+    from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate
+    from tests.kernel_paths import kernels
+
+    rng = np.random.default_rng(n)
+    ut = UnscentedTransform()
+    make = DqMekfEstimate if n == 12 else DqMekfImuEstimate
+    for _ in range(200):
+        A = rng.normal(size=(n, n))
+        P = A @ A.T * 10 ** rng.uniform(-6, 0) + np.diag(rng.uniform(1e-12, 1e-2, n))
+        q_hat = dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
+        estimate = make(q_hat, rng.normal(size=n - 6), 0.5 * (P + P.T))
+        paths = []
+        for enabled in (True, False):
+            with kernels(enabled):
+                paths.append(dq_ukf.sigma_poses(estimate, ut))
+        for compiled, numpy in zip(*paths, strict=True):
+            np.testing.assert_array_equal(compiled, numpy)
+            np.testing.assert_array_equal(np.signbit(compiled), np.signbit(numpy))
+    indefinite = make(q_hat, np.zeros(n - 6), -np.eye(n))
+    with kernels(True), pytest.raises(FloatingPointError, match="not positive definite"):
+        dq_ukf.sigma_poses(indefinite, ut)
+
+
+def test_the_mean_pose_kernel_is_the_numpy_path_bit_for_bit():
+    # The sigma poses of random estimates, spread, averaged from the first: the mean, the
+    # errors (with their zeros' signs) and the iteration count on both paths.
+    from dqdrake.algebra import quat_exp
+    from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate
+    from tests.kernel_paths import kernels
+
+    rng = np.random.default_rng(5)
+    ut = UnscentedTransform()
+    W_m, _, _ = ut.weights(15)
+    counts = set()
+    for _ in range(200):
+        A = rng.normal(size=(15, 15))
+        P = A @ A.T * 10 ** rng.uniform(-8, -1) + np.diag(rng.uniform(1e-12, 1e-3, 15))
+        q_hat = dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
+        estimate = DqMekfImuEstimate(q_hat, rng.normal(size=9), 0.5 * (P + P.T))
+        _, q, _ = dq_ukf.sigma_poses(estimate, ut)
+        q = q + 1e-4 * rng.normal(size=q.shape)
+        paths = []
+        for enabled in (True, False):
+            with kernels(enabled):
+                paths.append(dq_ukf.mean_pose(q, W_m, q[0], ut))
+        (q_c, e_c, k_c), (q_n, e_n, k_n) = paths
+        np.testing.assert_array_equal(q_c, q_n)
+        np.testing.assert_array_equal(e_c, e_n)
+        np.testing.assert_array_equal(np.signbit(e_c), np.signbit(e_n))
+        assert k_c == k_n
+        counts.add(k_n)
+    assert len(counts) > 1

@@ -1,9 +1,10 @@
 """BLAS and LAPACK from kernels: scipy's own routines (``scipy.linalg.cython_blas`` and
 ``cython_lapack``), the ones ``scipy.linalg.blas.ddot``, ``dgemm``, ``dgemv`` and
-``scipy.linalg.lapack.dgesv``, ``dposv`` call, so a kernel's products and solves are theirs bit
-for bit. numpy's own products call the same routines of its own OpenBLAS: where that build runs
-the same compute kernels as scipy's, a kernel that makes numpy's calls matches numpy's results
-bit for bit too (the shipped scenarios are checked bit-identical with the kernels on and off).
+``scipy.linalg.lapack.dgesv``, ``dposv``, ``dpotrf`` call, so a kernel's products, solves and
+factors are theirs bit for bit. numpy's own products call the same routines of its own
+OpenBLAS: where that build runs the same compute kernels as scipy's, a kernel that makes numpy's
+calls matches numpy's results bit for bit too (the shipped scenarios are checked bit-identical
+with the kernels on and off).
 
 Each routine is linked by name (the symbol registered with LLVM when this module is imported),
 so the compiled callers can be cached and loaded by another process. Matrices are
@@ -26,6 +27,7 @@ for _module, _name in (
     ("cython_blas", "dgemv"),
     ("cython_lapack", "dgesv"),
     ("cython_lapack", "dposv"),
+    ("cython_lapack", "dpotrf"),
 ):
     llvm.add_symbol(
         f"dqdrake_{_name}", get_cython_function_address(f"scipy.linalg.{_module}", _name)
@@ -41,7 +43,8 @@ _dgemv = types.ExternalFunction(
 )
 _dgesv = types.ExternalFunction("dqdrake_dgesv", types.void(_i4, _i4, _f8, _i4, _i4, _f8, _i4, _i4))
 _dposv = types.ExternalFunction("dqdrake_dposv", types.void(_c1, _i4, _i4, _f8, _i4, _f8, _i4, _i4))
-_N, _T, _U = ord("N"), ord("T"), ord("U")
+_dpotrf = types.ExternalFunction("dqdrake_dpotrf", types.void(_c1, _i4, _f8, _i4, _i4))
+_N, _T, _U, _L = ord("N"), ord("T"), ord("U"), ord("L")
 
 
 @kernel
@@ -99,3 +102,14 @@ def posv(A, B) -> int:
     _dposv(flag.ctypes, sizes.ctypes, sizes[1:].ctypes, A.ctypes, sizes[2:].ctypes, B.ctypes,
            sizes[3:].ctypes, sizes[4:].ctypes)  # fmt: skip
     return sizes[4]
+
+
+@kernel
+def potrf_lower(A) -> int:
+    """A's Cholesky factor L (A = L L^T) in place in its lower triangle (dpotrf, what numpy's
+    cholesky calls), the strict upper triangle left as it was. The LAPACK info (0: factored;
+    k > 0: A is not positive definite)."""
+    flag = np.array([_L], dtype=np.uint8)
+    sizes = np.array([A.shape[0], A.shape[0], 0], np.int32)
+    _dpotrf(flag.ctypes, sizes.ctypes, A.ctypes, sizes[1:].ctypes, sizes[2:].ctypes)
+    return sizes[2]

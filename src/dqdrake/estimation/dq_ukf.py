@@ -48,7 +48,11 @@ import math
 
 import numpy as np
 
+import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_conj, dq_left_matrix, dq_mul, dq_normalize
+from dqdrake.algebra.quaternion import hamilton_product
+from dqdrake.compiled import kernel
+from dqdrake.compiled.lapack import dot, gemm, gemv, potrf_lower
 from dqdrake.config import ConfigError, positive
 from dqdrake.estimation.dq_mekf import (
     DqMekfEstimate,
@@ -152,9 +156,10 @@ def dq_left_mul_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def dq_normalize_rows(a: np.ndarray) -> np.ndarray:
-    """Row-wise Eq. (125)."""
+    """Row-wise Eq. (125). (Each row's sums in order, as numpy sums a short row; einsum's
+    order would depend on the rows' alignment in memory.)"""
     q_r = a[:, :4]
-    n2 = np.einsum("ij,ij->i", q_r, q_r)[:, None]
+    n2 = np.sum(q_r * q_r, axis=1)[:, None]
     return np.hstack(
         (q_r / np.sqrt(n2), a[:, 4:] - q_r * (np.sum(q_r * a[:, 4:], 1)[:, None] / n2))
     )
@@ -212,9 +217,70 @@ def sigma_poses(estimate, ut: UnscentedTransform) -> tuple[np.ndarray, np.ndarra
     with the biases (a DqMekfEstimate, n = 12, or a DqMekfImuEstimate, n = 15), their poses
     q_hat reset(chi_i[:6]) (Eqs. 133-136) and biases b_hat + chi_i[6:]."""
     _, _, gamma = ut.weights(len(estimate.P))
+    q_hat, P = estimate.q_hat, estimate.P
+    if compiled.ENABLED and q_hat.dtype == float and P.dtype == float:
+        chi, q, b, info = _sigma_poses(np.ascontiguousarray(q_hat), np.asarray(estimate.b_hat),
+                                       np.ascontiguousarray(P), gamma)  # fmt: skip
+        if info == 0:
+            return chi, q, b
     chi = sigma_points(estimate.P, gamma)
     q = dq_normalize_rows(dq_left_mul_rows(estimate.q_hat, reset_dual_quaternion_rows(chi[:, :6])))
     return chi, q, estimate.b_hat + chi[:, 6:]
+
+
+@kernel
+def _sigma_poses(q_hat, b_hat, P, gamma):
+    """sigma_poses' arithmetic, compiled: numpy's Cholesky (dpotrf), its sums of a row's
+    three or four products from the first, the product with [q_hat]^L^T as numpy's dgemm; and
+    the LAPACK info (> 0: P not positive definite, nothing computed)."""
+    n = P.shape[0]
+    L = np.empty((n, n)).T  # Fortran-ordered, as numpy hands its copy to dpotrf
+    L[:, :] = P
+    info = potrf_lower(L)
+    m = 2 * n + 1
+    chi, q, b = np.zeros((m, n)), np.empty((m, 8)), np.empty((m, n - 6))
+    if info != 0:
+        return chi, q, b, info
+    for i in range(n):
+        for j in range(n):
+            l_ji = L[j, i] if j >= i else 0.0  # numpy's factor has its upper triangle zeroed
+            chi[1 + i, j] = gamma * l_ji
+            chi[n + 1 + i, j] = -gamma * l_ji
+    X = np.empty((m, 8))  # reset_dual_quaternion_rows of chi[:, :6]
+    for i in range(m):
+        r0, r1, r2 = chi[i, 0], chi[i, 1], chi[i, 2]
+        s2 = (r0 * r0 + r1 * r1) + r2 * r2
+        if s2 <= 1.0:
+            scale, q0 = 1.0, math.sqrt(max(1.0 - s2, 0.0))
+        else:
+            scale = 1.0 / math.sqrt(1.0 + s2)
+            q0 = scale
+        r0, r1, r2 = r0 * scale, r1 * scale, r2 * scale
+        d0, d1, d2 = chi[i, 3], chi[i, 4], chi[i, 5]
+        X[i, 0], X[i, 1], X[i, 2], X[i, 3] = q0, r0, r1, r2
+        X[i, 4] = -((r0 * d0 + r1 * d1) + r2 * d2) / q0
+        X[i, 5], X[i, 6], X[i, 7] = d0, d1, d2
+    M = np.zeros((8, 8)).T  # [q_hat]^L (Eq. 38), Fortran-ordered
+    for k in range(2):
+        a0, a1, a2, a3 = q_hat[4 * k], q_hat[4 * k + 1], q_hat[4 * k + 2], q_hat[4 * k + 3]
+        rows = ((a0, -a1, -a2, -a3), (a1, a0, -a3, a2), (a2, a3, a0, -a1), (a3, -a2, a1, a0))
+        for i in range(4):
+            for j in range(4):
+                M[4 * k + i, j] = rows[i][j]
+                if k == 0:
+                    M[4 + i, 4 + j] = rows[i][j]
+    Y = gemm(1.0, M, X.T, 0.0, np.empty((m, 8)).T).T  # X [q_hat]^L^T
+    for i in range(m):  # dq_normalize_rows
+        p0, p1, p2, p3 = Y[i, 0], Y[i, 1], Y[i, 2], Y[i, 3]
+        n2 = ((p0 * p0 + p1 * p1) + p2 * p2) + p3 * p3
+        norm = math.sqrt(n2)
+        d = (((p0 * Y[i, 4] + p1 * Y[i, 5]) + p2 * Y[i, 6]) + p3 * Y[i, 7]) / n2
+        q[i, 0], q[i, 1], q[i, 2], q[i, 3] = p0 / norm, p1 / norm, p2 / norm, p3 / norm
+        q[i, 4], q[i, 5] = Y[i, 4] - p0 * d, Y[i, 5] - p1 * d
+        q[i, 6], q[i, 7] = Y[i, 6] - p2 * d, Y[i, 7] - p3 * d
+        for j in range(n - 6):
+            b[i, j] = b_hat[j] + chi[i, 6 + j]
+    return chi, q, b, info
 
 
 def mean_pose(
@@ -223,6 +289,10 @@ def mean_pose(
     """The weighted mean of the poses q (rows) in the error space, from the guess q_0:
     q_bar <- q_bar reset(sum W_m vec(q_bar* q_i)) until that mean error is below
     ``ut.mean_tolerance``. Returns (q_bar, the errors vec(q_bar* q_i), the iterations)."""
+    if compiled.ENABLED and q.dtype == float and W_m.dtype == float and q_0.dtype == float:
+        return _mean_pose(np.ascontiguousarray(q), np.ascontiguousarray(W_m),
+                          np.array(q_0, dtype=float), ut.mean_iterations,
+                          float(ut.mean_tolerance))  # fmt: skip
     q_bar = q_0
     for k in range(1, ut.mean_iterations + 1):
         e = pose_errors(q_bar, q)
@@ -231,6 +301,79 @@ def mean_pose(
             return q_bar, e, k - 1
         q_bar = dq_normalize(dq_mul(q_bar, reset_dual_quaternion(e_bar)))
     return q_bar, pose_errors(q_bar, q), ut.mean_iterations
+
+
+@kernel
+def _left_matrix_F(a):
+    """[a]^L (Eq. 38) of a dual quaternion, Fortran-ordered (as dgemm takes it)."""
+    M = np.zeros((8, 8)).T
+    for k in range(2):
+        a0, a1, a2, a3 = a[4 * k], a[4 * k + 1], a[4 * k + 2], a[4 * k + 3]
+        rows = ((a0, -a1, -a2, -a3), (a1, a0, -a3, a2), (a2, a3, a0, -a1), (a3, -a2, a1, a0))
+        for i in range(4):
+            for j in range(4):
+                M[4 * k + i, j] = rows[i][j]
+                if k == 0:
+                    M[4 + i, 4 + j] = rows[i][j]
+    return M
+
+
+@kernel
+def _pose_errors(q_bar, q):
+    """pose_errors' arithmetic: q [q_bar*]^L^T as numpy's dgemm, each row in q_bar's
+    hemisphere, its vector parts."""
+    m = q.shape[0]
+    conj = np.empty(8)
+    conj[0], conj[4] = q_bar[0], q_bar[4]
+    for j in (1, 2, 3, 5, 6, 7):
+        conj[j] = -q_bar[j]
+    Y = gemm(1.0, _left_matrix_F(conj), q.T, 0.0, np.empty((m, 8)).T).T
+    e = np.empty((6, m)).T  # Fortran-ordered, as numpy's column selection gives it
+    for i in range(m):
+        sign = -1.0 if Y[i, 0] < 0.0 else 1.0
+        for j, c in enumerate((1, 2, 3, 5, 6, 7)):
+            e[i, j] = -Y[i, c] if sign < 0.0 else Y[i, c]
+    return e
+
+
+@kernel
+def _mean_pose(q, W_m, q_0, iterations, tolerance):
+    """mean_pose's arithmetic, compiled: numpy's dgemv for W_m e (e Fortran-ordered, as
+    numpy's), its ddot in the reset and the normalisation, the products of dq_mul."""
+    q_bar = q_0.copy()
+    for k in range(1, iterations + 1):
+        e = _pose_errors(q_bar, q)
+        e_bar = gemv(1.0, e, W_m, 0.0, np.empty(6), True)
+        largest = 0.0
+        for v in e_bar:
+            if v != v:
+                largest = v
+                break
+            largest = max(largest, abs(v))
+        if largest < tolerance:
+            return q_bar, e, k - 1
+        r, d = e_bar[:3].copy(), e_bar[3:].copy()
+        s2 = dot(r, r)  # reset_dual_quaternion (Eqs. 135, 136)
+        if s2 <= 1.0:
+            q_r = np.array((math.sqrt(1.0 - s2), r[0], r[1], r[2]))
+        else:
+            root = math.sqrt(1.0 + s2)
+            q_r = np.array((1.0 / root, r[0] / root, r[1] / root, r[2] / root))
+        d_0 = -dot(q_r[1:].copy(), d) / q_r[0]
+        b = (q_r[0], q_r[1], q_r[2], q_r[3], d_0, d[0], d[1], d[2])
+        a = q_bar
+        rr = hamilton_product(a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3])
+        d1 = hamilton_product(a[0], a[1], a[2], a[3], b[4], b[5], b[6], b[7])
+        d2 = hamilton_product(a[4], a[5], a[6], a[7], b[0], b[1], b[2], b[3])
+        qr = np.array((rr[0], rr[1], rr[2], rr[3]))
+        qd = np.array((d1[0] + d2[0], d1[1] + d2[1], d1[2] + d2[2], d1[3] + d2[3]))
+        n2 = dot(qr, qr)  # dq_normalize (Eq. 125)
+        norm, t = math.sqrt(n2), dot(qr, qd) / n2
+        q_bar = np.empty(8)
+        for j in range(4):
+            q_bar[j] = qr[j] / norm
+            q_bar[4 + j] = qd[j] - qr[j] * t
+    return q_bar, _pose_errors(q_bar, q), iterations
 
 
 def process_noise(w_hat: np.ndarray, dt: float, Q: np.ndarray, substeps: int = 1) -> np.ndarray:
