@@ -256,3 +256,23 @@ def test_the_sigma_points_kernel_is_the_numpy_path_bit_for_bit(substeps):
                 )
         for compiled, numpy in zip(*paths, strict=True):
             np.testing.assert_array_equal(compiled, numpy)
+
+
+@pytest.mark.parametrize("substeps", [1, 2])
+def test_the_noise_covariance_kernel_is_the_numpy_path_bit_for_bit(substeps):
+    # Random estimates, rates and diagonal Q: each product numpy's dgemm for its layouts.
+    from dqdrake.algebra import quat_exp
+    from tests.kernel_paths import kernels
+
+    rng = np.random.default_rng(10 + substeps)
+    for _ in range(50):
+        q_hat = dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
+        estimate = DqMekfImuEstimate(q_hat, 0.1 * rng.normal(size=9), np.eye(15))
+        Q = np.diag(rng.uniform(1e-9, 1e-3, 15))
+        omega_m = rng.normal(size=3)
+        paths = []
+        for enabled in (True, False):
+            with kernels(enabled):
+                paths.append(dq_ukf_imu.process_noise(estimate, omega_m, 0.01, Q, IMU, substeps))
+        np.testing.assert_array_equal(*paths)
+        np.testing.assert_array_equal(np.signbit(paths[0]), np.signbit(paths[1]))
