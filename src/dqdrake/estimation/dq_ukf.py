@@ -260,16 +260,7 @@ def _sigma_poses(q_hat, b_hat, P, gamma):
         X[i, 0], X[i, 1], X[i, 2], X[i, 3] = q0, r0, r1, r2
         X[i, 4] = -((r0 * d0 + r1 * d1) + r2 * d2) / q0
         X[i, 5], X[i, 6], X[i, 7] = d0, d1, d2
-    M = np.zeros((8, 8)).T  # [q_hat]^L (Eq. 38), Fortran-ordered
-    for k in range(2):
-        a0, a1, a2, a3 = q_hat[4 * k], q_hat[4 * k + 1], q_hat[4 * k + 2], q_hat[4 * k + 3]
-        rows = ((a0, -a1, -a2, -a3), (a1, a0, -a3, a2), (a2, a3, a0, -a1), (a3, -a2, a1, a0))
-        for i in range(4):
-            for j in range(4):
-                M[4 * k + i, j] = rows[i][j]
-                if k == 0:
-                    M[4 + i, 4 + j] = rows[i][j]
-    Y = gemm(1.0, M, X.T, 0.0, np.empty((m, 8)).T).T  # X [q_hat]^L^T
+    Y = gemm(1.0, _left_matrix_F(q_hat), X.T, 0.0, np.empty((m, 8)).T).T  # X [q_hat]^L^T
     for i in range(m):  # dq_normalize_rows
         p0, p1, p2, p3 = Y[i, 0], Y[i, 1], Y[i, 2], Y[i, 3]
         n2 = ((p0 * p0 + p1 * p1) + p2 * p2) + p3 * p3
