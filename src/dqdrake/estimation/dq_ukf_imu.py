@@ -31,7 +31,6 @@ import dqdrake.compiled as compiled
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
 from dqdrake.compiled import kernel
-from dqdrake.compiled.lapack import gemm
 from dqdrake.estimation.dq_mekf import Innovation
 from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, held_inputs, mean_substeps
 from dqdrake.estimation.dq_ukf import UnscentedTransform
@@ -99,35 +98,7 @@ def process_noise(
     (``substeps`` of them), F15 and G15 at the estimate (omega_hat = omega_m - b_omega)."""
     b = estimate.b_hat
     F, G = dq_mekf_imu.process_jacobians(estimate.q_hat, omega_m - b[0:3], b[3:6], imu)
-    if compiled.ENABLED and Q.dtype == float and Q.flags.c_contiguous:
-        return _noise_covariance(F, G, Q, float(dt), int(substeps))
     return noise_covariance(F, G @ Q @ G.T, dt, substeps)
-
-
-@kernel
-def _noise_covariance(F, G, Q, dt, substeps):
-    """noise_covariance(F, G Q G^T, dt, substeps), compiled: each product the dgemm numpy's
-    matmul makes for these layouts (F and G Fortran-ordered, as process_jacobians gives
-    them; Q C-ordered), the elementwise steps in the same order."""
-    GQ = np.empty((15, 15))
-    gemm(1.0, Q.T, G, 0.0, GQ.T, False, True)  # G Q
-    GQG = np.empty((15, 15))
-    gemm(1.0, G, GQ.T, 0.0, GQG.T)  # (G Q) G^T
-    h = dt / substeps
-    P = np.zeros((15, 15))
-    for _ in range(substeps):  # kalman.covariance_step
-        rates = []
-        P_ = P
-        for w in (0.0, 0.5 * h, 0.5 * h, h):
-            if w > 0.0:
-                P_ = P + w * rates[-1]
-            FP = np.empty((15, 15))
-            gemm(1.0, P_.T, F, 0.0, FP.T, False, True)  # F P_
-            rates.append(FP + FP.T + GQG)
-        m1, m2, m3, m4 = rates[0], rates[1], rates[2], rates[3]
-        P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
-        P = 0.5 * (P + P.T)
-    return P
 
 
 def propagate(

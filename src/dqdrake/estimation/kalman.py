@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+import dqdrake.compiled as compiled
+from dqdrake.compiled import kernel
+from dqdrake.compiled.lapack import gemm
+
 
 def covariance_step(P: np.ndarray, F: np.ndarray, GQG: np.ndarray, h: float) -> np.ndarray:
     """One RK4 step of P' = F P + P F^T + G Q G^T (Eq. 92), symmetrised."""
@@ -22,12 +26,46 @@ def covariance_step(P: np.ndarray, F: np.ndarray, GQG: np.ndarray, h: float) -> 
 
 def noise_covariance(F: np.ndarray, GQG: np.ndarray, dt: float, substeps: int = 1) -> np.ndarray:
     """Q_d, the covariance the process noise alone adds over dt: Eq. (92) from P = 0 by
-    ``substeps`` of :func:`covariance_step` (the unscented filters' additive noise)."""
+    ``substeps`` of :func:`covariance_step` (the unscented filters' additive noise); compiled
+    for float F (C- or Fortran-ordered) and a C-ordered GQG."""
+    if (
+        compiled.ENABLED
+        and F.dtype == float
+        and GQG.dtype == float
+        and GQG.flags.c_contiguous
+        and (F.flags.c_contiguous or F.flags.f_contiguous)
+    ):
+        return _noise_covariance(F, GQG, float(dt), int(substeps))
     h = dt / substeps
     Q_d = np.zeros_like(F)
     for _ in range(substeps):
         Q_d = covariance_step(Q_d, F, GQG, h)
     return Q_d
+
+
+@kernel
+def _noise_covariance(F, GQG, dt, substeps):
+    """noise_covariance's arithmetic: each F P the dgemm numpy's matmul makes for F's layout
+    (P C-ordered), the elementwise steps of covariance_step in the same order."""
+    n = F.shape[0]
+    h = dt / substeps
+    P = np.zeros((n, n))
+    for _ in range(substeps):
+        rates = []
+        P_ = P
+        for w in (0.0, 0.5 * h, 0.5 * h, h):
+            if w > 0.0:
+                P_ = P + w * rates[-1]
+            FP = np.empty((n, n))
+            if F.flags.c_contiguous:
+                gemm(1.0, P_.T, F.T, 0.0, FP.T)
+            else:
+                gemm(1.0, P_.T, F, 0.0, FP.T, False, True)
+            rates.append(FP + FP.T + GQG)
+        m1, m2, m3, m4 = rates[0], rates[1], rates[2], rates[3]
+        P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
+        P = 0.5 * (P + P.T)
+    return P
 
 
 def kalman_update(
