@@ -43,12 +43,16 @@ _FLOAT = np.dtype(float)
 
 def dq_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Product ab = a_r b_r + eps (a_r b_d + a_d b_r), Eq. (28)."""
-    a0, a1, a2, a3, a4, a5, a6, a7 = np.asarray(a).tolist()
-    b0, b1, b2, b3, b4, b5, b6, b7 = np.asarray(b).tolist()
+    return np.array(dq_product(*np.asarray(a).tolist(), *np.asarray(b).tolist()))
+
+
+@inlinable
+def dq_product(a0, a1, a2, a3, a4, a5, a6, a7, b0, b1, b2, b3, b4, b5, b6, b7) -> tuple:
+    """:func:`dq_mul` on the components (scalars; a tuple of 8), also inside kernels."""
     r = hamilton_product(a0, a1, a2, a3, b0, b1, b2, b3)
     d1 = hamilton_product(a0, a1, a2, a3, b4, b5, b6, b7)
     d2 = hamilton_product(a4, a5, a6, a7, b0, b1, b2, b3)
-    return np.array((*r, d1[0] + d2[0], d1[1] + d2[1], d1[2] + d2[2], d1[3] + d2[3]))
+    return (r[0], r[1], r[2], r[3], d1[0] + d2[0], d1[1] + d2[1], d1[2] + d2[2], d1[3] + d2[3])
 
 
 def dq_conj(a: np.ndarray) -> np.ndarray:

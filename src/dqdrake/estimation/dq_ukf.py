@@ -50,7 +50,7 @@ import numpy as np
 
 import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_conj, dq_left_matrix, dq_mul, dq_normalize
-from dqdrake.algebra.quaternion import hamilton_product
+from dqdrake.algebra.dual_quaternion import dq_product
 from dqdrake.compiled import kernel
 from dqdrake.compiled.lapack import dot, gemm, gemv, potrf_lower
 from dqdrake.config import ConfigError, positive
@@ -351,13 +351,10 @@ def _mean_pose(q, W_m, q_0, iterations, tolerance):
             root = math.sqrt(1.0 + s2)
             q_r = np.array((1.0 / root, r[0] / root, r[1] / root, r[2] / root))
         d_0 = -dot(q_r[1:].copy(), d) / q_r[0]
-        b = (q_r[0], q_r[1], q_r[2], q_r[3], d_0, d[0], d[1], d[2])
         a = q_bar
-        rr = hamilton_product(a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3])
-        d1 = hamilton_product(a[0], a[1], a[2], a[3], b[4], b[5], b[6], b[7])
-        d2 = hamilton_product(a[4], a[5], a[6], a[7], b[0], b[1], b[2], b[3])
-        qr = np.array((rr[0], rr[1], rr[2], rr[3]))
-        qd = np.array((d1[0] + d2[0], d1[1] + d2[1], d1[2] + d2[2], d1[3] + d2[3]))
+        p = dq_product(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7],
+                       q_r[0], q_r[1], q_r[2], q_r[3], d_0, d[0], d[1], d[2])  # fmt: skip
+        qr, qd = np.array((p[0], p[1], p[2], p[3])), np.array((p[4], p[5], p[6], p[7]))
         n2 = dot(qr, qr)  # dq_normalize (Eq. 125)
         norm, t = math.sqrt(n2), dot(qr, qd) / n2
         q_bar = np.empty(8)
