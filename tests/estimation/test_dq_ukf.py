@@ -428,12 +428,23 @@ def test_short_bench_run_converges_and_is_consistent():
     assert np.all(inside >= bars), (inside, bars, n)
 
 
+def random_estimate(rng, make, n, decades, diagonal):
+    """An estimate (``make``: a DqMekfEstimate or a DqMekfImuEstimate) at a random pose, with
+    random biases and a random n x n covariance of a scale 10^u, u uniform over ``decades``,
+    plus a random diagonal up to ``diagonal``."""
+    from dqdrake.algebra import quat_exp
+
+    A = rng.normal(size=(n, n))
+    P = A @ A.T * 10 ** rng.uniform(*decades) + np.diag(rng.uniform(1e-12, diagonal, n))
+    q_hat = dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
+    return make(q_hat, rng.normal(size=n - 6), 0.5 * (P + P.T))
+
+
 @pytest.mark.parametrize("n", [12, 15])
 def test_the_sigma_poses_kernel_is_the_numpy_path_bit_for_bit(n):
     # Random covariances over six decades (points inside and beyond |dx_r| = 1), every
     # output with the signs of its zeros; a covariance that is not positive definite takes
     # the numpy path's error.
-    from dqdrake.algebra import quat_exp
     from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate
     from tests.kernel_paths import kernels
 
@@ -441,10 +452,7 @@ def test_the_sigma_poses_kernel_is_the_numpy_path_bit_for_bit(n):
     ut = UnscentedTransform()
     make = DqMekfEstimate if n == 12 else DqMekfImuEstimate
     for _ in range(200):
-        A = rng.normal(size=(n, n))
-        P = A @ A.T * 10 ** rng.uniform(-6, 0) + np.diag(rng.uniform(1e-12, 1e-2, n))
-        q_hat = dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
-        estimate = make(q_hat, rng.normal(size=n - 6), 0.5 * (P + P.T))
+        estimate = random_estimate(rng, make, n, (-6, 0), 1e-2)
         paths = []
         for enabled in (True, False):
             with kernels(enabled):
@@ -452,7 +460,7 @@ def test_the_sigma_poses_kernel_is_the_numpy_path_bit_for_bit(n):
         for compiled, numpy in zip(*paths, strict=True):
             np.testing.assert_array_equal(compiled, numpy)
             np.testing.assert_array_equal(np.signbit(compiled), np.signbit(numpy))
-    indefinite = make(q_hat, np.zeros(n - 6), -np.eye(n))
+    indefinite = make(estimate.q_hat, np.zeros(n - 6), -np.eye(n))
     with kernels(True), pytest.raises(FloatingPointError, match="not positive definite"):
         dq_ukf.sigma_poses(indefinite, ut)
 
@@ -460,7 +468,6 @@ def test_the_sigma_poses_kernel_is_the_numpy_path_bit_for_bit(n):
 def test_the_mean_pose_kernel_is_the_numpy_path_bit_for_bit():
     # The sigma poses of random estimates, spread, averaged from the first: the mean, the
     # errors (with their zeros' signs) and the iteration count on both paths.
-    from dqdrake.algebra import quat_exp
     from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate
     from tests.kernel_paths import kernels
 
@@ -469,10 +476,7 @@ def test_the_mean_pose_kernel_is_the_numpy_path_bit_for_bit():
     W_m, _, _ = ut.weights(15)
     counts = set()
     for _ in range(200):
-        A = rng.normal(size=(15, 15))
-        P = A @ A.T * 10 ** rng.uniform(-8, -1) + np.diag(rng.uniform(1e-12, 1e-3, 15))
-        q_hat = dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
-        estimate = DqMekfImuEstimate(q_hat, rng.normal(size=9), 0.5 * (P + P.T))
+        estimate = random_estimate(rng, DqMekfImuEstimate, 15, (-8, -1), 1e-3)
         _, q, _ = dq_ukf.sigma_poses(estimate, ut)
         q = q + 1e-4 * rng.normal(size=q.shape)
         paths = []

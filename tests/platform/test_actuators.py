@@ -158,7 +158,7 @@ def test_valve_lag_and_thrust_and_the_torque_it_produces():
 
 def discrete_valve_lag(tau, h):
     """ValveStepInputs -> make_valve_lag, as a discrete PlatformPlant chains them: the
-    diagram, the command port and the lag."""
+    diagram (its input the valve command) and the lag."""
     from dqdrake.platform.actuators import ValveStepInputs, make_valve_lag
 
     builder = DiagramBuilder()

@@ -3,8 +3,7 @@
 ``scipy.linalg.lapack.dgesv``, ``dposv``, ``dpotrf`` call, so a kernel's products, solves and
 factors are theirs bit for bit. numpy's own products call the same routines of its own
 OpenBLAS: where that build runs the same compute kernels as scipy's, a kernel that makes numpy's
-calls matches numpy's results bit for bit too (the shipped scenarios are checked bit-identical
-with the kernels on and off).
+calls matches numpy's results bit for bit too (each kernel's test holds it to its numpy path).
 
 Each routine is linked by name (the symbol registered with LLVM when this module is imported),
 so the compiled callers can be cached and loaded by another process. Matrices are
