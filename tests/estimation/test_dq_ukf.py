@@ -490,3 +490,31 @@ def test_the_mean_pose_kernel_is_the_numpy_path_bit_for_bit():
         assert k_c == k_n
         counts.add(k_n)
     assert len(counts) > 1
+
+
+@pytest.mark.parametrize("n", [12, 15])
+def test_the_update_kernel_is_the_numpy_path_bit_for_bit(n):
+    # Random estimates over seven decades of P, measurements in both hemispheres of q_hat and
+    # random R: the updated estimate and the innovation (with their zeros' signs) on both
+    # paths; a P that is not positive definite takes the numpy path's error.
+    from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate
+    from tests.kernel_paths import kernels
+
+    rng = np.random.default_rng(20 + n)
+    make = DqMekfEstimate if n == 12 else DqMekfImuEstimate
+    for k in range(100):
+        ut = TRANSFORMS[k % 2]
+        estimate = random_estimate(rng, make, n, (-8, -1), 1e-4)
+        q_m = dq_normalize(estimate.q_hat + rng.normal(scale=1e-2, size=8))
+        R = np.diag(rng.uniform(1e-9, 1e-4, 8))
+        paths = []
+        for enabled in (True, False):
+            with kernels(enabled):
+                e, innovation = dq_ukf.update_pose(estimate, q_m if k % 2 else -q_m, R, ut)
+                paths.append((e.q_hat, e.b_hat, e.P, innovation.nu, innovation.S))
+        for compiled, numpy in zip(*paths, strict=True):
+            np.testing.assert_array_equal(compiled, numpy)
+            np.testing.assert_array_equal(np.signbit(compiled), np.signbit(numpy))
+    indefinite = make(estimate.q_hat, np.zeros(n - 6), -np.eye(n))
+    with kernels(True), pytest.raises(FloatingPointError, match="not positive definite"):
+        dq_ukf.update_pose(indefinite, q_m, R)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from unscented_weight_mutants import apply_weight_mutant
 
+import dqdrake.compiled
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
 import dqdrake.estimation.dq_ukf_imu as dq_ukf_imu
@@ -115,7 +116,8 @@ TRUE_POINTS = dq_ukf_imu.propagate_sigma_points
 @pytest.fixture
 def mutate(monkeypatch):
     def apply(name):
-        if name == "b_v held":
+        if name == "b_v held":  # on the numpy path (the time update's kernel is its bits)
+            monkeypatch.setattr(dqdrake.compiled, "ENABLED", False)
             monkeypatch.setattr(dq_ukf_imu, "propagate_sigma_points", frozen_velocity_bias)
         else:
             apply_weight_mutant(monkeypatch, name)
@@ -276,3 +278,68 @@ def test_the_noise_covariance_kernel_is_the_numpy_path_bit_for_bit(substeps):
                 paths.append(dq_ukf_imu.process_noise(estimate, omega_m, 0.01, Q, IMU, substeps))
         np.testing.assert_array_equal(*paths)
         np.testing.assert_array_equal(np.signbit(paths[0]), np.signbit(paths[1]))
+
+
+def random_estimate(rng) -> DqMekfImuEstimate:
+    """A random pose and biases, a random P over seven decades plus a small diagonal."""
+    from dqdrake.algebra import quat_exp
+
+    A = rng.normal(size=(15, 15))
+    P = A @ A.T * 10 ** rng.uniform(-8, -1) + np.diag(rng.uniform(1e-12, 1e-4, 15))
+    q_hat = dq_from_pose(quat_exp(rng.normal(size=3)), r_I=rng.normal(size=3))
+    return DqMekfImuEstimate(q_hat, 0.1 * rng.normal(size=9), 0.5 * (P + P.T))
+
+
+@pytest.mark.parametrize("substeps", [1, 2])
+def test_the_time_update_kernel_is_the_numpy_path_bit_for_bit(substeps):
+    # Random estimates, rates, Q and steps up to 1 s (where the mean iterates), both
+    # transforms: q_bar, b_bar and P- with their zeros' signs; a P that is not positive
+    # definite takes the numpy path's error.
+    from tests.kernel_paths import kernels
+
+    rng = np.random.default_rng(30 + substeps)
+    for k in range(60):
+        estimate = random_estimate(rng)
+        Q = np.diag(rng.uniform(1e-9, 1e-3, 15))
+        args = (rng.normal(size=3), rng.normal(size=3), (0.01, 0.1, 1.0)[k % 3], Q, IMU)
+        paths = []
+        for enabled in (True, False):
+            with kernels(enabled):
+                e = dq_ukf_imu.propagate(estimate, *args, TRANSFORMS[k % 2], substeps)
+                paths.append((e.q_hat, e.b_hat, e.P))
+        for compiled, numpy in zip(*paths, strict=True):
+            np.testing.assert_array_equal(compiled, numpy)
+            np.testing.assert_array_equal(np.signbit(compiled), np.signbit(numpy))
+    indefinite = DqMekfImuEstimate(estimate.q_hat, np.zeros(9), -np.eye(15))
+    with kernels(True), pytest.raises(FloatingPointError, match="not positive definite"):
+        dq_ukf_imu.propagate(indefinite, *args)
+
+
+def test_the_systems_step_kernel_is_the_shells_step_bit_for_bit():
+    # 40 steps of the system from a random estimate, a new pose (in either hemisphere) at
+    # every fourth, with the kernels on and off: the state after each step.
+    from tests.kernel_paths import kernels
+
+    rng = np.random.default_rng(40)
+    e = random_estimate(rng)
+    Q = np.diag(rng.uniform(1e-9, 1e-5, 15))
+    R = np.diag(rng.uniform(1e-9, 1e-6, 8))
+    poses = [dq_normalize(e.q_hat + 1e-3 * rng.normal(size=8)) * (-1) ** k for k in range(10)]
+    system = DqUkfImu(e.q_hat, e.b_hat, e.P, Q, R, IMU, alpha=0.5, kappa=1.0)
+    states = {}
+    for enabled in (True, False):
+        context = system.CreateDefaultContext()
+        system.GetInputPort("gyro_measurement").FixValue(context, OMEGA_M)
+        system.GetInputPort("specific_force_measurement").FixValue(context, N_M)
+        states[enabled] = []
+        with kernels(enabled):
+            for k in range(40):
+                z = np.concatenate(([1.0 + k // 4], poses[k // 4]))
+                system.GetInputPort("pose_measurement").FixValue(context, z)
+                state = context.get_discrete_state().Clone()
+                system.CalcForcedDiscreteVariableUpdate(context, state)
+                context.SetDiscreteState(state)
+                states[enabled].append(context.get_discrete_state(0).get_value().copy())
+    for compiled, numpy in zip(states[True], states[False], strict=True):
+        np.testing.assert_array_equal(compiled, numpy)
+        np.testing.assert_array_equal(np.signbit(compiled), np.signbit(numpy))

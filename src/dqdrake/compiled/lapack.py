@@ -8,7 +8,9 @@ calls matches numpy's results bit for bit too (each kernel's test holds it to it
 Each routine is linked by name (the symbol registered with LLVM when this module is imported),
 so the compiled callers can be cached and loaded by another process. Matrices are
 Fortran-ordered (a C array's ``.T``), as the routines take them. Each is a kernel itself
-(callable from Python too).
+(callable from Python too); :func:`matmul_T` makes numpy's own dgemm call for a product of
+C- or Fortran-ordered operands, whose edge blocks (a size not a multiple of the compute
+kernel's) sum as numpy's only with the operands in numpy's roles.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import numpy as np
 from numba import types
 from numba.extending import get_cython_function_address
 
-from dqdrake.compiled import kernel
+from dqdrake.compiled import inlinable, kernel
 
 for _module, _name in (
     ("cython_blas", "ddot"),
@@ -46,6 +48,12 @@ _dpotrf = types.ExternalFunction("dqdrake_dpotrf", types.void(_c1, _i4, _f8, _i4
 _N, _T, _U, _L = ord("N"), ord("T"), ord("U"), ord("L")
 
 
+@inlinable
+def fortran(m: int, n: int) -> np.ndarray:
+    """An uninitialised m x n Fortran-ordered array (for a routine's operand or result)."""
+    return np.empty((n, m)).T
+
+
 @kernel
 def dot(x, y) -> float:
     """x . y (ddot, what numpy's dot of two float vectors calls)."""
@@ -65,6 +73,22 @@ def gemm(alpha, A, B, beta, C, trans_a=False, trans_b=False):
            scalars.ctypes, A.ctypes, sizes[3:].ctypes, B.ctypes, sizes[4:].ctypes,
            scalars[1:].ctypes, C.ctypes, sizes[5:].ctypes)  # fmt: skip
     return C
+
+
+@inlinable
+def matmul_T(A, B):
+    """(A @ B)^T, Fortran-ordered, by the dgemm call numpy's matmul makes for A @ B (its
+    result C-ordered, so the call computes the transpose, B's operand first), for C- or
+    Fortran-ordered A and B."""
+    m, p = A.shape[0], B.shape[1]
+    out = fortran(p, m)
+    if A.flags.c_contiguous and B.flags.c_contiguous:
+        return gemm(1.0, B.T, A.T, 0.0, out)
+    if A.flags.c_contiguous:
+        return gemm(1.0, B, A.T, 0.0, out, True, False)
+    if B.flags.c_contiguous:
+        return gemm(1.0, B.T, A, 0.0, out, False, True)
+    return gemm(1.0, B, A, 0.0, out, True, True)
 
 
 @kernel

@@ -28,7 +28,7 @@ from scipy.linalg.lapack import dposv
 import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_conj, dq_left_matrix
 from dqdrake.compiled import inlinable, kernel
-from dqdrake.compiled.lapack import dot, gemm, gemv, posv
+from dqdrake.compiled.lapack import dot, fortran, gemm, gemv, posv
 from dqdrake.estimation.dq_mekf import Innovation, aligned
 from dqdrake.sensors.imu_model import ImuModel
 
@@ -320,12 +320,6 @@ def propagate(
 
 
 @inlinable
-def _fortran(m: int, n: int) -> np.ndarray:
-    """An uninitialised m x n Fortran-ordered array."""
-    return np.empty((n, m)).T
-
-
-@inlinable
 def _covariance_step_compiled(P: np.ndarray, A: np.ndarray, D: np.ndarray) -> np.ndarray:
     """:func:`_covariance_step` in a kernel (P C-ordered, A and D Fortran-ordered): the same
     dgemm calls on the same operands; the result C-ordered."""
@@ -358,8 +352,8 @@ def _propagate_kernel(q_hat, b_hat, P, omega_m, n_m, dt, substeps, Q, r_A, g_I, 
     h = dt / substeps
     FG_T = _jacobians_T(w1, w2, w3, b[3], b[4], b[5], g_B1, g_B2, g_B3, r1, r2, r3, c)
     A, G = (h * FG_T[0]).T, FG_T[1].T
-    D = gemm(h, gemm(1.0, G, Q.T, 0.0, _fortran(15, 15), trans_b=True), G, 0.0,
-             _fortran(15, 15), trans_b=True)  # fmt: skip
+    D = gemm(h, gemm(1.0, G, Q.T, 0.0, fortran(15, 15), trans_b=True), G, 0.0,
+             fortran(15, 15), trans_b=True)  # fmt: skip
     n1, n2, n3 = n_m[0] - b[6], n_m[1] - b[7], n_m[2] - b[8]
     held = held_inputs(w1, w2, w3, n1, n2, n3, (r1, r2, r3), c, (g1, g2, g3))
     y = mean_substeps(y, held, h, substeps)
@@ -498,18 +492,18 @@ def _update_kernel(q, b_hat, P, q_m, R):
     then solves by LU)."""
     nu = (-q_m if dot(q_m[:4], q[:4]) < 0.0 else q_m) - q
     L = q[_L_INDEX] * _L_SIGN
-    HP = gemm(1.0, P[:6].T, L.T, 0.0, _fortran(15, 8)).T  # L @ P[:6]
+    HP = gemm(1.0, P[:6].T, L.T, 0.0, fortran(15, 8)).T  # L @ P[:6]
     HP_6 = np.ascontiguousarray(HP[:, :6])
-    S = gemm(1.0, L.T, HP_6.T, 0.0, _fortran(8, 8), trans_a=True).T + R  # HP[:, :6] @ L.T + R
+    S = gemm(1.0, L.T, HP_6.T, 0.0, fortran(8, 8), trans_a=True).T + R  # HP[:, :6] @ L.T + R
     factor, K_T = S.T.copy().T, HP.T.copy().T
     if posv(factor, K_T) != 0:
         return False, q, b_hat, P, nu, S
-    M = P - gemm(1.0, HP.T, K_T, 0.0, _fortran(15, 15)).T  # P - K @ HP
-    KR = gemm(1.0, R.T, K_T, 0.0, _fortran(8, 15)).T  # K @ R
+    M = P - gemm(1.0, HP.T, K_T, 0.0, fortran(15, 15)).T  # P - K @ HP
+    KR = gemm(1.0, R.T, K_T, 0.0, fortran(8, 15)).T  # K @ R
     M_6 = np.ascontiguousarray(M[:, :6])
-    ML = gemm(1.0, L.T, M_6.T, 0.0, _fortran(8, 15), trans_a=True).T  # M[:, :6] @ L.T
+    ML = gemm(1.0, L.T, M_6.T, 0.0, fortran(8, 15), trans_a=True).T  # M[:, :6] @ L.T
     D = np.ascontiguousarray(KR - ML)
-    P_plus = M + gemm(1.0, K_T, D.T, 0.0, _fortran(15, 15), trans_a=True).T  # ... @ K_T
+    P_plus = M + gemm(1.0, K_T, D.T, 0.0, fortran(15, 15), trans_a=True).T  # ... @ K_T
     dx = gemv(1.0, K_T, nu, 0.0, np.empty(15), True)  # K @ nu, Eq. (132)
     q_plus = _reset([q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]],
                     [dx[0], dx[1], dx[2], dx[3], dx[4], dx[5]])  # fmt: skip

@@ -51,8 +51,8 @@ import numpy as np
 import dqdrake.compiled as compiled
 from dqdrake.algebra import dq_conj, dq_left_matrix, dq_mul, dq_normalize
 from dqdrake.algebra.dual_quaternion import dq_product
-from dqdrake.compiled import kernel
-from dqdrake.compiled.lapack import dot, gemm, gemv, potrf_lower
+from dqdrake.compiled import inlinable, kernel
+from dqdrake.compiled.lapack import dot, fortran, gemm, gemv, gesv, matmul_T, potrf_lower
 from dqdrake.config import ConfigError, positive
 from dqdrake.estimation.dq_mekf import (
     DqMekfEstimate,
@@ -327,6 +327,31 @@ def _pose_errors(q_bar, q):
     return e
 
 
+@inlinable
+def _times_reset(a, v):
+    """dq_normalize(dq_mul(a, reset_dual_quaternion(v))) of a pose a (8) and vector parts v
+    (6), in a kernel: the reset (Eqs. 135, 136) and the normalisation (Eq. 125) with numpy's
+    ddot, the products of dq_mul."""
+    r, d = v[:3].copy(), v[3:].copy()
+    s2 = dot(r, r)
+    if s2 <= 1.0:
+        q_r = np.array((math.sqrt(1.0 - s2), r[0], r[1], r[2]))
+    else:
+        root = math.sqrt(1.0 + s2)
+        q_r = np.array((1.0 / root, r[0] / root, r[1] / root, r[2] / root))
+    d_0 = -dot(q_r[1:].copy(), d) / q_r[0]
+    p = dq_product(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7],
+                   q_r[0], q_r[1], q_r[2], q_r[3], d_0, d[0], d[1], d[2])  # fmt: skip
+    qr, qd = np.array((p[0], p[1], p[2], p[3])), np.array((p[4], p[5], p[6], p[7]))
+    n2 = dot(qr, qr)
+    norm, t = math.sqrt(n2), dot(qr, qd) / n2
+    out = np.empty(8)
+    for j in range(4):
+        out[j] = qr[j] / norm
+        out[4 + j] = qd[j] - qr[j] * t
+    return out
+
+
 @kernel
 def _mean_pose(q, W_m, q_0, iterations, tolerance):
     """mean_pose's arithmetic, compiled: numpy's dgemv for W_m e (e Fortran-ordered, as
@@ -343,24 +368,7 @@ def _mean_pose(q, W_m, q_0, iterations, tolerance):
             largest = max(largest, abs(v))
         if largest < tolerance:
             return q_bar, e, k - 1
-        r, d = e_bar[:3].copy(), e_bar[3:].copy()
-        s2 = dot(r, r)  # reset_dual_quaternion (Eqs. 135, 136)
-        if s2 <= 1.0:
-            q_r = np.array((math.sqrt(1.0 - s2), r[0], r[1], r[2]))
-        else:
-            root = math.sqrt(1.0 + s2)
-            q_r = np.array((1.0 / root, r[0] / root, r[1] / root, r[2] / root))
-        d_0 = -dot(q_r[1:].copy(), d) / q_r[0]
-        a = q_bar
-        p = dq_product(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7],
-                       q_r[0], q_r[1], q_r[2], q_r[3], d_0, d[0], d[1], d[2])  # fmt: skip
-        qr, qd = np.array((p[0], p[1], p[2], p[3])), np.array((p[4], p[5], p[6], p[7]))
-        n2 = dot(qr, qr)  # dq_normalize (Eq. 125)
-        norm, t = math.sqrt(n2), dot(qr, qd) / n2
-        q_bar = np.empty(8)
-        for j in range(4):
-            q_bar[j] = qr[j] / norm
-            q_bar[4 + j] = qd[j] - qr[j] * t
+        q_bar = _times_reset(q_bar, e_bar)
     return q_bar, _pose_errors(q_bar, q), iterations
 
 
@@ -438,7 +446,64 @@ def update_pose(
     """Measurement update with a measured pose q_m (8) of covariance R (8x8), Eq. (130); q_m
     is taken in the sign closest to q_hat. The estimate as in :func:`sigma_poses` (the
     DQ-UKF's, or the IMU variant's of :mod:`dqdrake.estimation.dq_ukf_imu`)."""
-    return apply_update(estimate, aligned(q_m, estimate.q_hat), _pose_measurement, R, ut)
+    q_hat, b_hat, P = estimate.q_hat, estimate.b_hat, estimate.P
+    if compiled.ENABLED and all(a.dtype == float for a in (q_hat, b_hat, P)):
+        W_m, W_c, gamma = ut.weights(len(P))
+        solved, q_plus, b_plus, P_plus, nu, S = _update_pose_kernel(
+            *(np.ascontiguousarray(a) for a in (q_hat, b_hat, P)),
+            np.ascontiguousarray(q_m, dtype=float), np.ascontiguousarray(R, dtype=float),
+            W_m, W_c, gamma,
+        )  # fmt: skip
+        if solved:
+            return type(estimate)(q_plus, b_plus, P_plus), Innovation(nu, S)
+    return apply_update(estimate, aligned(q_m, q_hat), _pose_measurement, R, ut)
+
+
+@inlinable
+def _weighted_rows(d, W):
+    """d with row i times W[i] (the transpose of numpy's d.T * W)."""
+    out = np.empty(d.shape)
+    for i in range(d.shape[0]):
+        for j in range(d.shape[1]):
+            out[i, j] = d[i, j] * W[i]
+    return out
+
+
+@kernel
+def _update_pose_kernel(q_hat, b_hat, P, q_m, R, W_m, W_c, gamma):
+    """update_pose's arithmetic (C-ordered arrays), with the BLAS and LAPACK calls numpy's
+    products and solve make (:func:`~dqdrake.compiled.lapack.matmul_T`, dgemv, dgesv):
+    (solved, q_hat+, b_hat+, P+, nu, S); not solved, nothing computed, when P is not
+    positive definite or S is singular (update_pose's numpy path then raises)."""
+    n = P.shape[0]
+    z = -q_m if dot(q_m[:4], q_hat[:4]) < 0.0 else q_m.copy()  # aligned
+    chi, q, _, info = _sigma_poses(q_hat, b_hat, P, gamma)
+    if info != 0:
+        return False, q_hat, b_hat, P, z, R
+    z_bar = gemv(1.0, q.T, W_m, 0.0, np.empty(8), False)  # W_m @ Z, Z = q (Eq. 130)
+    dz = q - z_bar
+    S = matmul_T(_weighted_rows(dz, W_c).T, dz).T
+    S += R
+    chi_bar = gemv(1.0, chi.T, W_m, 0.0, np.empty(n), False)
+    X = matmul_T(_weighted_rows(chi - chi_bar, W_c).T, dz)  # P_xz^T, Fortran-ordered
+    factor = fortran(8, 8)
+    factor[:, :] = S
+    if gesv(factor, X, np.empty(8, np.int32)) != 0:  # X = S^-1 P_xz^T = K^T
+        return False, q_hat, b_hat, P, z, R
+    K = fortran(n, 8)  # the layout of numpy's K, the transpose of its solve's result
+    K[:, :] = X.T
+    nu = z - z_bar
+    dx = gemv(1.0, K, nu, 0.0, np.empty(n), False)
+    KSK = matmul_T(matmul_T(K, S).T, K.T).T
+    P_minus = P - KSK
+    P_plus, S_sym = np.empty((n, n)), np.empty((8, 8))
+    for i in range(n):
+        for j in range(n):
+            P_plus[i, j] = 0.5 * (P_minus[i, j] + P_minus[j, i])
+    for i in range(8):
+        for j in range(8):
+            S_sym[i, j] = 0.5 * (S[i, j] + S[j, i])
+    return True, _times_reset(q_hat, dx[:6].copy()), b_hat + dx[6:], P_plus, nu, S_sym
 
 
 def update_pose_position(

@@ -31,10 +31,23 @@ import dqdrake.compiled as compiled
 import dqdrake.estimation.dq_mekf_imu as dq_mekf_imu
 import dqdrake.estimation.dq_ukf as dq_ukf
 from dqdrake.compiled import kernel
+from dqdrake.compiled.lapack import gemv, matmul_T
 from dqdrake.estimation.dq_mekf import Innovation
-from dqdrake.estimation.dq_mekf_imu import DqMekfImuEstimate, held_inputs, mean_substeps
-from dqdrake.estimation.dq_ukf import UnscentedTransform
-from dqdrake.estimation.kalman import noise_covariance
+from dqdrake.estimation.dq_mekf_imu import (
+    DqMekfImuEstimate,
+    _jacobians_T,
+    gravity_in_body,
+    held_inputs,
+    mean_substeps,
+)
+from dqdrake.estimation.dq_ukf import (
+    UnscentedTransform,
+    _mean_pose,
+    _sigma_poses,
+    _update_pose_kernel,
+    _weighted_rows,
+)
+from dqdrake.estimation.kalman import _noise_covariance, noise_covariance
 from dqdrake.sensors.imu_model import ImuModel
 
 N_ERROR = 15  # x15 = [vec(dq) (6), b_omega (3), b_v (3), b_n (3)], Eq. (151)
@@ -113,7 +126,17 @@ def propagate(
 ) -> DqMekfImuEstimate:
     """Time update over dt with omega_m and n_m held (the inputs and result of
     :func:`dqdrake.estimation.dq_mekf_imu.propagate`, plus the transform's parameters)."""
-    W_m, W_c, _ = ut.weights(N_ERROR)
+    W_m, W_c, gamma = ut.weights(N_ERROR)
+    q_hat, b_hat, P = estimate.q_hat, estimate.b_hat, estimate.P
+    if compiled.ENABLED and all(a.dtype == float for a in (q_hat, b_hat, P)):
+        q_bar, b_bar, P_minus, info = _propagate_kernel(
+            *(np.ascontiguousarray(a) for a in (q_hat, b_hat, P)),
+            np.asarray(omega_m, float), np.asarray(n_m, float), float(dt), int(substeps),
+            np.ascontiguousarray(Q, dtype=float), *_imu_arrays(imu), W_m, W_c, gamma,
+            ut.mean_iterations, float(ut.mean_tolerance),
+        )  # fmt: skip
+        if info == 0:
+            return DqMekfImuEstimate(q_bar, b_bar, P_minus)
     _, q, b = dq_ukf.sigma_poses(estimate, ut)
     q, b[:, 3:6] = propagate_sigma_points(q, b, omega_m, n_m, dt, imu, substeps)
     q_bar, e, _ = dq_ukf.mean_pose(q, W_m, q[0], ut)
@@ -122,6 +145,50 @@ def propagate(
     dx = x - W_m @ x
     P = (dx.T * W_c) @ dx + process_noise(estimate, omega_m, dt, Q, imu, substeps)
     return DqMekfImuEstimate(q_bar, b_bar, 0.5 * (P + P.T))
+
+
+def _imu_arrays(imu: ImuModel) -> tuple:
+    """(r_AB_B, g_I, c) as the kernels take them."""
+    return np.asarray(imu.r_AB_B, float), np.asarray(imu.g_I, float), float(imu.c)
+
+
+@kernel
+def _propagate_kernel(q_hat, b_hat, P, omega_m, n_m, dt, substeps, Q, r_A, g_I, c, W_m, W_c,
+                      gamma, iterations, tolerance):  # fmt: skip
+    """propagate's arithmetic (C-ordered arrays), the sub-steps' kernels and numpy's BLAS
+    calls for the sums (dgemv for W_m @ b and W_m @ x,
+    :func:`~dqdrake.compiled.lapack.matmul_T` for each product): (q_bar, b_bar, P-) and the
+    LAPACK info of P's factor (> 0: P not positive definite, nothing computed; propagate's
+    numpy path then raises)."""
+    _, q, b, info = _sigma_poses(q_hat, b_hat, P, gamma)
+    if info != 0:
+        return q_hat, b_hat, P, info
+    q, b_v = _propagate_sigma_points(q, b, omega_m, n_m, dt, substeps, r_A, c, g_I)
+    b[:, 3:6] = b_v
+    q_bar, e, _ = _mean_pose(q, W_m, q[0].copy(), iterations, tolerance)
+    m = q.shape[0]
+    b_bar = gemv(1.0, b.T, W_m, 0.0, np.empty(9), False)
+    x = np.empty((m, N_ERROR))
+    for i in range(m):
+        for j in range(6):
+            x[i, j] = e[i, j]
+        for j in range(9):
+            x[i, 6 + j] = b[i, j] - b_bar[j]
+    dx = x - gemv(1.0, x.T, W_m, 0.0, np.empty(N_ERROR), False)
+    spread = matmul_T(_weighted_rows(dx, W_c).T, dx).T
+    # Q_d (process_noise): F, G at the prior estimate, G Q G^T, Eq. (92) from zero.
+    w1, w2, w3 = omega_m[0] - b_hat[0], omega_m[1] - b_hat[1], omega_m[2] - b_hat[2]
+    g_B = gravity_in_body(q_hat[0], q_hat[1], q_hat[2], q_hat[3], g_I[0], g_I[1], g_I[2])
+    FG_T = _jacobians_T(w1, w2, w3, b_hat[3], b_hat[4], b_hat[5], g_B[0], g_B[1], g_B[2],
+                        r_A[0], r_A[1], r_A[2], c)  # fmt: skip
+    F, G = FG_T[0].T, FG_T[1].T
+    GQG = matmul_T(matmul_T(G, Q).T, G.T).T
+    P_minus = spread + _noise_covariance(F, GQG, dt, substeps)
+    out = np.empty((N_ERROR, N_ERROR))
+    for i in range(N_ERROR):
+        for j in range(N_ERROR):
+            out[i, j] = 0.5 * (P_minus[i, j] + P_minus[j, i])
+    return q_bar, b_bar, out, 0
 
 
 def update_pose(
@@ -133,3 +200,39 @@ def update_pose(
     """Measurement update with a measured pose q_m (8, taken in q_hat's hemisphere) of
     covariance R (8x8), Eq. (130): the DQ-UKF's unscented update on the 15-state."""
     return dq_ukf.update_pose(estimate, q_m, R, ut)
+
+
+def filter_step(x, z, omega_m, n_m, dt, Q, R, imu: ImuModel, ut: UnscentedTransform, weights):
+    """The filter shell's step on its state x = [q_hat (8), b_hat (9), P (225), k, nu (8),
+    S (64)] (:class:`dqdrake.estimation.filter_systems.DqUkfImu`), compiled: the pose
+    z = [k, q_m (8)] applied when k is new (k > 0 and not the state's) by
+    :func:`update_pose`, then :func:`propagate` over dt; ``weights``: ``ut.weights(15)``.
+    The new state, or None where P or S cannot be factored (the shell's numpy path then
+    takes the step, and raises)."""
+    W_m, W_c, gamma = weights
+    x_next, solved = _filter_step_kernel(x, z, omega_m, n_m, float(dt), Q, R, *_imu_arrays(imu),
+                                         W_m, W_c, gamma, ut.mean_iterations,
+                                         float(ut.mean_tolerance))  # fmt: skip
+    return x_next if solved else None
+
+
+@kernel
+def _filter_step_kernel(x, z, omega_m, n_m, dt, Q, R, r_A, g_I, c, W_m, W_c, gamma, iterations,
+                        tolerance):  # fmt: skip
+    out = x.copy()
+    q_hat, b_hat, P = x[0:8].copy(), x[8:17].copy(), x[17:242].copy().reshape(15, 15)
+    if z[0] > 0 and z[0] != x[242]:
+        solved, q_hat, b_hat, P, nu, S = _update_pose_kernel(q_hat, b_hat, P, z[1:9].copy(), R,
+                                                             W_m, W_c, gamma)  # fmt: skip
+        if not solved:
+            return out, False
+        out[242] = z[0]
+        out[243:251] = nu
+        out[251:315] = S.ravel()
+    q_hat, b_hat, P, info = _propagate_kernel(
+        q_hat, b_hat, P, omega_m, n_m, dt, 1, Q, r_A, g_I, c, W_m, W_c, gamma, iterations, tolerance
+    )
+    if info != 0:
+        return out, False
+    out[0:8], out[8:17], out[17:242] = q_hat, b_hat, P.ravel()
+    return out, True

@@ -301,7 +301,8 @@ class DqMekfImu(_PoseFilter):
     velocity_from = ("gyro_measurement",)
 
     def __init__(self, q_hat_0, b_hat_0, P_0, Q, R, imu: ImuModel, period: float = 0.01) -> None:
-        self._Q, self._R, self._imu = np.asarray(Q, float), np.asarray(R, float), imu
+        self._Q, self._R = (np.ascontiguousarray(a, dtype=float) for a in (Q, R))
+        self._imu = imu
         estimate = DqMekfImuEstimate(np.asarray(q_hat_0, float), np.asarray(b_hat_0, float), P_0)
         inputs = [("gyro_measurement", 3), ("specific_force_measurement", 3)]
         super().__init__(estimate, "pose", period, inputs)
@@ -387,9 +388,27 @@ class DqUkfImu(DqMekfImu):
         kappa: float = 0.0,
     ) -> None:
         self._ut = dq_ukf.UnscentedTransform(alpha, beta, kappa)
+        self._weights = self._ut.weights(dq_ukf_imu.N_ERROR)
         super().__init__(q_hat_0, b_hat_0, P_0, Q, R, imu, period)
 
-    _step = _PoseFilter._step  # the shell's step, on the unscented transform's core
+    def _step(self, context: Context, discrete_state) -> None:
+        """The shell's step in one kernel (:func:`dqdrake.estimation.dq_ukf_imu.filter_step`)
+        on the float path; the shell's own where the kernels are off or P or S cannot be
+        factored."""
+        if not compiled.ENABLED:
+            _PoseFilter._step(self, context, discrete_state)
+            return
+        z = self._z.Eval(context) if self._z.HasValue(context) else _NO_MEASUREMENT
+        inputs = self._read(context)
+        x = dq_ukf_imu.filter_step(
+            self._state(context), z, inputs["gyro_measurement"],
+            inputs["specific_force_measurement"], self._period, self._Q, self._R, self._imu,
+            self._ut, self._weights,
+        )  # fmt: skip
+        if x is None:
+            _PoseFilter._step(self, context, discrete_state)
+            return
+        discrete_state.get_mutable_vector(self._x).SetFromVector(x)
 
     def _propagate(self, e, inputs, dt):
         return dq_ukf_imu.propagate(
