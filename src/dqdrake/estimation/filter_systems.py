@@ -83,17 +83,22 @@ class _PoseFilter(LeanLeafSystem):
             )
 
         n_x = self._n_x
-        output("pose_estimate", 8, lambda x: self._pose(self._unpack(x[:n_x])))
-        output(
-            "bias_estimate",
-            len(self._bias(estimate_0)),
-            lambda x: self._bias(self._unpack(x[:n_x])),
-        )
-        output(
-            "covariance_diagonal",
-            len(self._covariance_diagonal(estimate_0)),
-            lambda x: self._covariance_diagonal(self._unpack(x[:n_x])),
-        )
+        self._layout = self._default_layout(estimate_0)
+        if self._layout is None:
+            pose, bias, diagonal = (
+                lambda x, f=f: f(self._unpack(x[:n_x]))
+                for f in (self._pose, self._bias, self._covariance_diagonal)
+            )
+        else:  # slices of [q_hat (8), b_hat, P (n x n)]: the same values, no estimate built
+            p0, n = self._layout
+            pose, bias, diagonal = (
+                (lambda x: x[0:8]),
+                (lambda x: x[8:p0]),
+                (lambda x: x[p0 : n_x : n + 1]),
+            )
+        output("pose_estimate", 8, pose)
+        output("bias_estimate", len(self._bias(estimate_0)), bias)
+        output("covariance_diagonal", len(self._covariance_diagonal(estimate_0)), diagonal)
         output("innovation", m, lambda x: x[n_x + 1 : n_x + 1 + m])
         output("innovation_covariance", m * m, lambda x: x[n_x + 1 + m :])
         velocity_ports = {name: self._inputs[name] for name in self.velocity_from}
@@ -113,14 +118,26 @@ class _PoseFilter(LeanLeafSystem):
         filters whose error state starts with it, Eqs. 123 and 151), row-major (36), for NEES
         with its off-diagonal terms."""
         n_x = self._n_x
+        if self._layout is None:
+            block = lambda x: self._unpack(x[:n_x]).P[:6, :6]  # noqa: E731
+        else:
+            p0, n = self._layout
+            block = lambda x: x[p0:n_x].reshape(n, n)[:6, :6]  # noqa: E731
         self.DeclareVectorOutputPort(
             "pose_covariance",
             36,
-            lambda context, out: out.SetFromVector(
-                np.ravel(self._unpack(self._state(context)[:n_x]).P[:6, :6])
-            ),
+            lambda context, out: out.SetFromVector(np.ravel(block(self._state(context)))),
             prerequisites_of_calc={self._x_ticket},
         )
+
+    def _default_layout(self, estimate_0) -> tuple[int, int] | None:
+        """(where P starts, n) when the core is the default [q_hat (8), b_hat, P (n x n)] and
+        the outputs are the defaults (their values are then slices of the state); None
+        otherwise."""
+        names = ("_pack", "_pose", "_bias", "_covariance_diagonal")
+        if any(getattr(type(self), f) is not getattr(_PoseFilter, f) for f in names):
+            return None
+        return 8 + len(estimate_0.b_hat), len(estimate_0.P)
 
     def _state(self, context: Context) -> np.ndarray:
         return context.get_discrete_state(self._x).get_value()
