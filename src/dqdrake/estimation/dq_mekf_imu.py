@@ -132,7 +132,7 @@ def gravity_in_body(q0, q1, q2, q3, g1, g2, g3):
 
 
 @inlinable
-def _jacobians_T(w1, w2, w3, v1, v2, v3, g1, g2, g3, r1, r2, r3, c) -> np.ndarray:
+def process_jacobians_T(w1, w2, w3, v1, v2, v3, g1, g2, g3, r1, r2, r3, c) -> np.ndarray:
     """[F^T, G^T] (2x15x15; F and G Fortran-ordered) of process_jacobians from omega_hat,
     b_v_hat, g_B = q_hat* g_I q_hat, r_A and c, on Python floats."""
     # d(b_v')/d(b_omega) (Eq. 149): the Coriolis term -[b_v]^x and the centripetal lever-arm
@@ -150,8 +150,8 @@ def _jacobians_T(w1, w2, w3, v1, v2, v3, g1, g2, g3, r1, r2, r3, c) -> np.ndarra
 
 
 def _jacobians(*args) -> np.ndarray:
-    """[F, G] (2x15x15) of process_jacobians (the arguments of :func:`_jacobians_T`)."""
-    return _jacobians_T(*args).transpose(0, 2, 1)
+    """[F, G] (2x15x15) of process_jacobians (the arguments of :func:`process_jacobians_T`)."""
+    return process_jacobians_T(*args).transpose(0, 2, 1)
 
 
 def process_jacobians(
@@ -350,7 +350,7 @@ def _propagate_kernel(q_hat, b_hat, P, omega_m, n_m, dt, substeps, Q, r_A, g_I, 
     r1, r2, r3 = r_A[0], r_A[1], r_A[2]
     g_B1, g_B2, g_B3 = gravity_in_body(y[0], y[1], y[2], y[3], g1, g2, g3)
     h = dt / substeps
-    FG_T = _jacobians_T(w1, w2, w3, b[3], b[4], b[5], g_B1, g_B2, g_B3, r1, r2, r3, c)
+    FG_T = process_jacobians_T(w1, w2, w3, b[3], b[4], b[5], g_B1, g_B2, g_B3, r1, r2, r3, c)
     A, G = (h * FG_T[0]).T, FG_T[1].T
     D = gemm(h, gemm(1.0, G, Q.T, 0.0, fortran(15, 15), trans_b=True), G, 0.0,
              fortran(15, 15), trans_b=True)  # fmt: skip

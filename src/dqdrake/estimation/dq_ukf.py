@@ -219,8 +219,9 @@ def sigma_poses(estimate, ut: UnscentedTransform) -> tuple[np.ndarray, np.ndarra
     _, _, gamma = ut.weights(len(estimate.P))
     q_hat, P = estimate.q_hat, estimate.P
     if compiled.ENABLED and q_hat.dtype == float and P.dtype == float:
-        chi, q, b, info = _sigma_poses(np.ascontiguousarray(q_hat), np.asarray(estimate.b_hat),
-                                       np.ascontiguousarray(P), gamma)  # fmt: skip
+        chi, q, b, info = sigma_poses_kernel(
+            np.ascontiguousarray(q_hat), np.asarray(estimate.b_hat), np.ascontiguousarray(P), gamma
+        )
         if info == 0:
             return chi, q, b
     chi = sigma_points(estimate.P, gamma)
@@ -229,7 +230,7 @@ def sigma_poses(estimate, ut: UnscentedTransform) -> tuple[np.ndarray, np.ndarra
 
 
 @kernel
-def _sigma_poses(q_hat, b_hat, P, gamma):
+def sigma_poses_kernel(q_hat, b_hat, P, gamma):
     """sigma_poses' arithmetic, compiled: numpy's Cholesky (dpotrf), its sums of a row's
     three or four products from the first, the product with [q_hat]^L^T as numpy's dgemm; and
     the LAPACK info (> 0: P not positive definite, nothing computed)."""
@@ -281,9 +282,9 @@ def mean_pose(
     q_bar <- q_bar reset(sum W_m vec(q_bar* q_i)) until that mean error is below
     ``ut.mean_tolerance``. Returns (q_bar, the errors vec(q_bar* q_i), the iterations)."""
     if compiled.ENABLED and q.dtype == float and W_m.dtype == float and q_0.dtype == float:
-        return _mean_pose(np.ascontiguousarray(q), np.ascontiguousarray(W_m),
-                          np.array(q_0, dtype=float), ut.mean_iterations,
-                          float(ut.mean_tolerance))  # fmt: skip
+        return mean_pose_kernel(np.ascontiguousarray(q), np.ascontiguousarray(W_m),
+                                np.array(q_0, dtype=float), ut.mean_iterations,
+                                float(ut.mean_tolerance))  # fmt: skip
     q_bar = q_0
     for k in range(1, ut.mean_iterations + 1):
         e = pose_errors(q_bar, q)
@@ -353,7 +354,7 @@ def _times_reset(a, v):
 
 
 @kernel
-def _mean_pose(q, W_m, q_0, iterations, tolerance):
+def mean_pose_kernel(q, W_m, q_0, iterations, tolerance):
     """mean_pose's arithmetic, compiled: numpy's dgemv for W_m e (e Fortran-ordered, as
     numpy's), its ddot in the reset and the normalisation, the products of dq_mul."""
     q_bar = q_0.copy()
@@ -449,7 +450,7 @@ def update_pose(
     q_hat, b_hat, P = estimate.q_hat, estimate.b_hat, estimate.P
     if compiled.ENABLED and all(a.dtype == float for a in (q_hat, b_hat, P)):
         W_m, W_c, gamma = ut.weights(len(P))
-        solved, q_plus, b_plus, P_plus, nu, S = _update_pose_kernel(
+        solved, q_plus, b_plus, P_plus, nu, S = update_pose_kernel(
             *(np.ascontiguousarray(a) for a in (q_hat, b_hat, P)),
             np.ascontiguousarray(q_m, dtype=float), np.ascontiguousarray(R, dtype=float),
             W_m, W_c, gamma,
@@ -460,7 +461,7 @@ def update_pose(
 
 
 @inlinable
-def _weighted_rows(d, W):
+def weighted_rows(d, W):
     """d with row i times W[i] (the transpose of numpy's d.T * W)."""
     out = np.empty(d.shape)
     for i in range(d.shape[0]):
@@ -470,22 +471,22 @@ def _weighted_rows(d, W):
 
 
 @kernel
-def _update_pose_kernel(q_hat, b_hat, P, q_m, R, W_m, W_c, gamma):
+def update_pose_kernel(q_hat, b_hat, P, q_m, R, W_m, W_c, gamma):
     """update_pose's arithmetic (C-ordered arrays), with the BLAS and LAPACK calls numpy's
     products and solve make (:func:`~dqdrake.compiled.lapack.matmul_T`, dgemv, dgesv):
     (solved, q_hat+, b_hat+, P+, nu, S); not solved, nothing computed, when P is not
     positive definite or S is singular (update_pose's numpy path then raises)."""
     n = P.shape[0]
     z = -q_m if dot(q_m[:4], q_hat[:4]) < 0.0 else q_m.copy()  # aligned
-    chi, q, _, info = _sigma_poses(q_hat, b_hat, P, gamma)
+    chi, q, _, info = sigma_poses_kernel(q_hat, b_hat, P, gamma)
     if info != 0:
         return False, q_hat, b_hat, P, z, R
     z_bar = gemv(1.0, q.T, W_m, 0.0, np.empty(8), False)  # W_m @ Z, Z = q (Eq. 130)
     dz = q - z_bar
-    S = matmul_T(_weighted_rows(dz, W_c).T, dz).T
+    S = matmul_T(weighted_rows(dz, W_c).T, dz).T
     S += R
     chi_bar = gemv(1.0, chi.T, W_m, 0.0, np.empty(n), False)
-    X = matmul_T(_weighted_rows(chi - chi_bar, W_c).T, dz)  # P_xz^T, Fortran-ordered
+    X = matmul_T(weighted_rows(chi - chi_bar, W_c).T, dz)  # P_xz^T, Fortran-ordered
     factor = fortran(8, 8)
     factor[:, :] = S
     if gesv(factor, X, np.empty(8, np.int32)) != 0:  # X = S^-1 P_xz^T = K^T

@@ -35,19 +35,19 @@ from dqdrake.compiled.lapack import gemv, matmul_T
 from dqdrake.estimation.dq_mekf import Innovation
 from dqdrake.estimation.dq_mekf_imu import (
     DqMekfImuEstimate,
-    _jacobians_T,
     gravity_in_body,
     held_inputs,
     mean_substeps,
+    process_jacobians_T,
 )
 from dqdrake.estimation.dq_ukf import (
     UnscentedTransform,
-    _mean_pose,
-    _sigma_poses,
-    _update_pose_kernel,
-    _weighted_rows,
+    mean_pose_kernel,
+    sigma_poses_kernel,
+    update_pose_kernel,
+    weighted_rows,
 )
-from dqdrake.estimation.kalman import _noise_covariance, noise_covariance
+from dqdrake.estimation.kalman import noise_covariance, noise_covariance_kernel
 from dqdrake.sensors.imu_model import ImuModel
 
 N_ERROR = 15  # x15 = [vec(dq) (6), b_omega (3), b_v (3), b_n (3)], Eq. (151)
@@ -160,12 +160,12 @@ def _propagate_kernel(q_hat, b_hat, P, omega_m, n_m, dt, substeps, Q, r_A, g_I, 
     :func:`~dqdrake.compiled.lapack.matmul_T` for each product): (q_bar, b_bar, P-) and the
     LAPACK info of P's factor (> 0: P not positive definite, nothing computed; propagate's
     numpy path then raises)."""
-    _, q, b, info = _sigma_poses(q_hat, b_hat, P, gamma)
+    _, q, b, info = sigma_poses_kernel(q_hat, b_hat, P, gamma)
     if info != 0:
         return q_hat, b_hat, P, info
     q, b_v = _propagate_sigma_points(q, b, omega_m, n_m, dt, substeps, r_A, c, g_I)
     b[:, 3:6] = b_v
-    q_bar, e, _ = _mean_pose(q, W_m, q[0].copy(), iterations, tolerance)
+    q_bar, e, _ = mean_pose_kernel(q, W_m, q[0].copy(), iterations, tolerance)
     m = q.shape[0]
     b_bar = gemv(1.0, b.T, W_m, 0.0, np.empty(9), False)
     x = np.empty((m, N_ERROR))
@@ -175,15 +175,15 @@ def _propagate_kernel(q_hat, b_hat, P, omega_m, n_m, dt, substeps, Q, r_A, g_I, 
         for j in range(9):
             x[i, 6 + j] = b[i, j] - b_bar[j]
     dx = x - gemv(1.0, x.T, W_m, 0.0, np.empty(N_ERROR), False)
-    spread = matmul_T(_weighted_rows(dx, W_c).T, dx).T
+    spread = matmul_T(weighted_rows(dx, W_c).T, dx).T
     # Q_d (process_noise): F, G at the prior estimate, G Q G^T, Eq. (92) from zero.
     w1, w2, w3 = omega_m[0] - b_hat[0], omega_m[1] - b_hat[1], omega_m[2] - b_hat[2]
     g_B = gravity_in_body(q_hat[0], q_hat[1], q_hat[2], q_hat[3], g_I[0], g_I[1], g_I[2])
-    FG_T = _jacobians_T(w1, w2, w3, b_hat[3], b_hat[4], b_hat[5], g_B[0], g_B[1], g_B[2],
-                        r_A[0], r_A[1], r_A[2], c)  # fmt: skip
+    FG_T = process_jacobians_T(w1, w2, w3, b_hat[3], b_hat[4], b_hat[5], g_B[0], g_B[1], g_B[2],
+                               r_A[0], r_A[1], r_A[2], c)  # fmt: skip
     F, G = FG_T[0].T, FG_T[1].T
     GQG = matmul_T(matmul_T(G, Q).T, G.T).T
-    P_minus = spread + _noise_covariance(F, GQG, dt, substeps)
+    P_minus = spread + noise_covariance_kernel(F, GQG, dt, substeps)
     out = np.empty((N_ERROR, N_ERROR))
     for i in range(N_ERROR):
         for j in range(N_ERROR):
@@ -222,8 +222,8 @@ def _filter_step_kernel(x, z, omega_m, n_m, dt, Q, R, r_A, g_I, c, W_m, W_c, gam
     out = x.copy()
     q_hat, b_hat, P = x[0:8].copy(), x[8:17].copy(), x[17:242].copy().reshape(15, 15)
     if z[0] > 0 and z[0] != x[242]:
-        solved, q_hat, b_hat, P, nu, S = _update_pose_kernel(q_hat, b_hat, P, z[1:9].copy(), R,
-                                                             W_m, W_c, gamma)  # fmt: skip
+        solved, q_hat, b_hat, P, nu, S = update_pose_kernel(q_hat, b_hat, P, z[1:9].copy(), R,
+                                                            W_m, W_c, gamma)  # fmt: skip
         if not solved:
             return out, False
         out[242] = z[0]

@@ -35,7 +35,7 @@ def noise_covariance(F: np.ndarray, GQG: np.ndarray, dt: float, substeps: int = 
         and GQG.flags.c_contiguous
         and (F.flags.c_contiguous or F.flags.f_contiguous)
     ):
-        return _noise_covariance(F, GQG, float(dt), int(substeps))
+        return noise_covariance_kernel(F, GQG, float(dt), int(substeps))
     h = dt / substeps
     Q_d = np.zeros_like(F)
     for _ in range(substeps):
@@ -44,7 +44,7 @@ def noise_covariance(F: np.ndarray, GQG: np.ndarray, dt: float, substeps: int = 
 
 
 @kernel
-def _noise_covariance(F, GQG, dt, substeps):
+def noise_covariance_kernel(F, GQG, dt, substeps):
     """noise_covariance's arithmetic: each F P the dgemm numpy's matmul makes for F's layout
     (P C-ordered), the elementwise steps of covariance_step in the same order."""
     n = F.shape[0]
