@@ -522,3 +522,32 @@ def test_pwm_through_the_discrete_valves_delivers_the_commanded_impulse():
     t, thrust = data.sample_times(), data.data()
     late = (t >= 1.0 - 1e-9) & (t < 2.0 - 1e-9)  # ten whole periods, the lag settled
     np.testing.assert_allclose(thrust[[1, 4]][:, late].mean(axis=1), 1.1 * T[[1, 4]], rtol=1e-6)
+
+
+def test_the_shaper_kernel_is_shape_bit_for_bit():
+    # Random commands around the deadzone and the limits, their exact values, signed zeros and
+    # NaN, every operational mask: the kernel's output and shape()'s, with the zeros' signs.
+    from dqdrake.platform.actuators import VscmgCommandShaper
+    from dqdrake.platform.multibody import make_platform_plant
+
+    rng = np.random.default_rng(3)
+    model = make_platform_plant(PlatformParameters(), "3dof", 0.0)
+    special = [0.0, -0.0, np.nan]
+    for mask in itertools.product((True, False), repeat=4):
+        shaper = VscmgCommandShaper(model, mask)
+        context = shaper.CreateDefaultContext()
+        p = model.parameters
+        rates = [p.gimbal_rate_deadzone, -p.gimbal_rate_deadzone, p.gimbal_rate_limit, *special]
+        accels = [p.wheel_acceleration_limit, -p.wheel_acceleration_limit, *special]
+        for _ in range(20):
+            rate = rng.choice([*rates, *rng.normal(scale=2 * p.gimbal_rate_limit, size=3)], 4)
+            accel = rng.choice(
+                [*accels, *rng.normal(scale=2 * p.wheel_acceleration_limit, size=3)], 4
+            )
+            shaper.GetInputPort("gimbal_rate_command").FixValue(context, rate)
+            shaper.GetInputPort("wheel_acceleration_command").FixValue(context, accel)
+            with kernels(True):
+                compiled = shaper.GetOutputPort("shaped_command").Eval(context).copy()
+            expected = shaper.shape(rate, accel)
+            np.testing.assert_array_equal(compiled, expected)
+            np.testing.assert_array_equal(np.signbit(compiled), np.signbit(expected))

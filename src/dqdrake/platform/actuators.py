@@ -292,7 +292,7 @@ class VscmgCommandShaper(LeanLeafSystem):
         on = np.asarray(operational, dtype=float)
         if on.shape != (N_VSCMG,):
             raise ValueError(f"operational must have {N_VSCMG} entries")
-        self._on = on.tolist()
+        self._on, self._on_array = on.tolist(), on
         self._rate = self.DeclareVectorInputPort("gimbal_rate_command", N_VSCMG)
         self._accel = self.DeclareVectorInputPort("wheel_acceleration_command", N_VSCMG)
         inputs = {self._rate.ticket(), self._accel.ticket()}
@@ -321,10 +321,31 @@ class VscmgCommandShaper(LeanLeafSystem):
             port.Eval(context) if port.HasValue(context) else np.zeros(N_VSCMG)
             for port in (self._rate, self._accel)
         )
+        if compiled.ENABLED:
+            out = np.empty(2 * N_VSCMG)
+            _shape_commands(np.asarray(rate, float), np.asarray(accel, float), self._deadzone,
+                            self._rate_limit, self._accel_limit, self._on_array, out)  # fmt: skip
+            return out
         return self.shape(rate, accel)
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         output.SetFromVector(self._shaped(context))
+
+
+@kernel
+def _shape_commands(gamma_dot, Omega_dot, dz, L, A, on, out):
+    """VscmgCommandShaper.shape's arithmetic into out (8), compiled: the deadzone, then
+    clip_float as Python's max and min take their arguments (the first kept unless the other
+    is strictly beyond it: NaN stays NaN), times the unit's flag."""
+    for i in range(len(on)):
+        g = gamma_dot[i]
+        if abs(g) < dz:
+            g = 0.0
+        g = -L if -L > g else g
+        out[i] = (L if L < g else g) * on[i]
+        a = Omega_dot[i]
+        a = -A if -A > a else a
+        out[len(on) + i] = (A if A < a else a) * on[i]
 
 
 def make_vscmg_servo(model: PlatformModel, gains: ServoGains | None = None) -> LinearSystem:
