@@ -30,6 +30,7 @@ from dqdrake.algebra import dq_conj, dq_left_matrix
 from dqdrake.compiled import inlinable, kernel
 from dqdrake.compiled.lapack import dot, fortran, gemm, gemv, posv
 from dqdrake.estimation.dq_mekf import Innovation, aligned
+from dqdrake.estimation.kalman import symmetrized
 from dqdrake.sensors.imu_model import ImuModel
 
 _SCALAR_20 = [0, 4, 8, 12, 16]
@@ -331,11 +332,7 @@ def _covariance_step_compiled(P: np.ndarray, A: np.ndarray, D: np.ndarray) -> np
         AU = gemm(w, A, U, 1.0, U1.T.copy().T)
         U = gemm(w, U, A, 1.0, AU, trans_a=True, trans_b=True)
     U += P
-    out = np.empty((15, 15))
-    for i in range(15):
-        for j in range(15):
-            out[i, j] = 0.5 * (U[i, j] + U[j, i])
-    return out
+    return symmetrized(U)
 
 
 @kernel
@@ -507,11 +504,7 @@ def _update_kernel(q, b_hat, P, q_m, R):
     dx = gemv(1.0, K_T, nu, 0.0, np.empty(15), True)  # K @ nu, Eq. (132)
     q_plus = _reset([q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]],
                     [dx[0], dx[1], dx[2], dx[3], dx[4], dx[5]])  # fmt: skip
-    out = np.empty((15, 15))
-    for i in range(15):
-        for j in range(15):
-            out[i, j] = 0.5 * (P_plus[i, j] + P_plus[j, i])
-    return True, q_plus, b_hat + dx[6:], out, nu, S
+    return True, q_plus, b_hat + dx[6:], symmetrized(P_plus), nu, S
 
 
 def dual_velocity(estimate: DqMekfImuEstimate, omega_m: np.ndarray) -> np.ndarray:

@@ -61,7 +61,7 @@ from dqdrake.estimation.dq_mekf import (
     process_jacobians,
     reset_dual_quaternion,
 )
-from dqdrake.estimation.kalman import noise_covariance
+from dqdrake.estimation.kalman import noise_covariance, symmetrized
 
 N_ERROR = 12  # x12 = [vec(dq) (6), b - b_hat (6)], Eq. (123)
 _SERIES_ANGLE = 1e-2  # below it, the sin/cos ratios of the exponential by their series
@@ -496,15 +496,8 @@ def update_pose_kernel(q_hat, b_hat, P, q_m, R, W_m, W_c, gamma):
     nu = z - z_bar
     dx = gemv(1.0, K, nu, 0.0, np.empty(n), False)
     KSK = matmul_T(matmul_T(K, S).T, K.T).T
-    P_minus = P - KSK
-    P_plus, S_sym = np.empty((n, n)), np.empty((8, 8))
-    for i in range(n):
-        for j in range(n):
-            P_plus[i, j] = 0.5 * (P_minus[i, j] + P_minus[j, i])
-    for i in range(8):
-        for j in range(8):
-            S_sym[i, j] = 0.5 * (S[i, j] + S[j, i])
-    return True, _times_reset(q_hat, dx[:6].copy()), b_hat + dx[6:], P_plus, nu, S_sym
+    q_plus = _times_reset(q_hat, dx[:6].copy())
+    return True, q_plus, b_hat + dx[6:], symmetrized(P - KSK), nu, symmetrized(S)
 
 
 def update_pose_position(

@@ -47,7 +47,7 @@ from dqdrake.estimation.dq_ukf import (
     update_pose_kernel,
     weighted_rows,
 )
-from dqdrake.estimation.kalman import noise_covariance, noise_covariance_kernel
+from dqdrake.estimation.kalman import noise_covariance, noise_covariance_kernel, symmetrized
 from dqdrake.sensors.imu_model import ImuModel
 
 N_ERROR = 15  # x15 = [vec(dq) (6), b_omega (3), b_v (3), b_n (3)], Eq. (151)
@@ -183,12 +183,7 @@ def _propagate_kernel(q_hat, b_hat, P, omega_m, n_m, dt, substeps, Q, r_A, g_I, 
                                r_A[0], r_A[1], r_A[2], c)  # fmt: skip
     F, G = FG_T[0].T, FG_T[1].T
     GQG = matmul_T(matmul_T(G, Q).T, G.T).T
-    P_minus = spread + noise_covariance_kernel(F, GQG, dt, substeps)
-    out = np.empty((N_ERROR, N_ERROR))
-    for i in range(N_ERROR):
-        for j in range(N_ERROR):
-            out[i, j] = 0.5 * (P_minus[i, j] + P_minus[j, i])
-    return q_bar, b_bar, out, 0
+    return q_bar, b_bar, symmetrized(spread + noise_covariance_kernel(F, GQG, dt, substeps)), 0
 
 
 def update_pose(

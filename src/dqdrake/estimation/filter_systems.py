@@ -346,24 +346,23 @@ class DqMekfImu(_PoseFilter):
         return dq_mekf_imu.dual_velocity(e, inputs["gyro_measurement"])
 
     def _step(self, context: Context, discrete_state) -> None:
-        """The shell's step in one kernel (:func:`dqdrake.estimation.dq_mekf_imu.filter_step`)
-        on the float path; the shell's own where the kernels are off or S is not positive
-        definite."""
-        if not compiled.ENABLED:
-            super()._step(context, discrete_state)
-            return
-        z = self._z.Eval(context) if self._z.HasValue(context) else _NO_MEASUREMENT
-        inputs = self._read(context)
+        """The shell's step in one kernel (:meth:`_kernel_step`) on the float path; the shell's
+        own where the kernels are off or a covariance cannot be factored."""
+        if compiled.ENABLED:
+            z = self._z.Eval(context) if self._z.HasValue(context) else _NO_MEASUREMENT
+            inputs = self._read(context)
+            x = self._kernel_step(self._state(context), z, inputs["gyro_measurement"],
+                                  inputs["specific_force_measurement"])  # fmt: skip
+            if x is not None:
+                discrete_state.get_mutable_vector(self._x).SetFromVector(x)
+                return
+        super()._step(context, discrete_state)
+
+    def _kernel_step(self, x, z, omega_m, n_m):
+        """:func:`dqdrake.estimation.dq_mekf_imu.filter_step` on the state x."""
         imu = self._imu
-        x = dq_mekf_imu.filter_step(
-            self._state(context), z, inputs["gyro_measurement"],
-            inputs["specific_force_measurement"], self._period, self._Q, self._R, imu.r_AB_B,
-            imu.g_I, float(imu.c),
-        )  # fmt: skip
-        if x is None:
-            super()._step(context, discrete_state)
-            return
-        discrete_state.get_mutable_vector(self._x).SetFromVector(x)
+        return dq_mekf_imu.filter_step(x, z, omega_m, n_m, self._period, self._Q, self._R,
+                                       imu.r_AB_B, imu.g_I, float(imu.c))  # fmt: skip
 
 
 class DqUkfImu(DqMekfImu):
@@ -408,24 +407,10 @@ class DqUkfImu(DqMekfImu):
         self._weights = self._ut.weights(dq_ukf_imu.N_ERROR)
         super().__init__(q_hat_0, b_hat_0, P_0, Q, R, imu, period)
 
-    def _step(self, context: Context, discrete_state) -> None:
-        """The shell's step in one kernel (:func:`dqdrake.estimation.dq_ukf_imu.filter_step`)
-        on the float path; the shell's own where the kernels are off or P or S cannot be
-        factored."""
-        if not compiled.ENABLED:
-            _PoseFilter._step(self, context, discrete_state)
-            return
-        z = self._z.Eval(context) if self._z.HasValue(context) else _NO_MEASUREMENT
-        inputs = self._read(context)
-        x = dq_ukf_imu.filter_step(
-            self._state(context), z, inputs["gyro_measurement"],
-            inputs["specific_force_measurement"], self._period, self._Q, self._R, self._imu,
-            self._ut, self._weights,
-        )  # fmt: skip
-        if x is None:
-            _PoseFilter._step(self, context, discrete_state)
-            return
-        discrete_state.get_mutable_vector(self._x).SetFromVector(x)
+    def _kernel_step(self, x, z, omega_m, n_m):
+        """:func:`dqdrake.estimation.dq_ukf_imu.filter_step` on the state x."""
+        return dq_ukf_imu.filter_step(x, z, omega_m, n_m, self._period, self._Q, self._R,
+                                      self._imu, self._ut, self._weights)  # fmt: skip
 
     def _propagate(self, e, inputs, dt):
         return dq_ukf_imu.propagate(

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 import dqdrake.compiled as compiled
-from dqdrake.compiled import kernel
-from dqdrake.compiled.lapack import gemm
+from dqdrake.compiled import inlinable, kernel
+from dqdrake.compiled.lapack import matmul_T
 
 
 def covariance_step(P: np.ndarray, F: np.ndarray, GQG: np.ndarray, h: float) -> np.ndarray:
@@ -46,7 +46,7 @@ def noise_covariance(F: np.ndarray, GQG: np.ndarray, dt: float, substeps: int = 
 @kernel
 def noise_covariance_kernel(F, GQG, dt, substeps):
     """noise_covariance's arithmetic: each F P the dgemm numpy's matmul makes for F's layout
-    (P C-ordered), the elementwise steps of covariance_step in the same order."""
+    (``matmul_T``; P C-ordered), the elementwise steps of covariance_step in the same order."""
     n = F.shape[0]
     h = dt / substeps
     P = np.zeros((n, n))
@@ -56,16 +56,24 @@ def noise_covariance_kernel(F, GQG, dt, substeps):
         for w in (0.0, 0.5 * h, 0.5 * h, h):
             if w > 0.0:
                 P_ = P + w * rates[-1]
-            FP = np.empty((n, n))
-            if F.flags.c_contiguous:
-                gemm(1.0, P_.T, F.T, 0.0, FP.T)
-            else:
-                gemm(1.0, P_.T, F, 0.0, FP.T, False, True)
+            FP = matmul_T(F, P_).T
             rates.append(FP + FP.T + GQG)
         m1, m2, m3, m4 = rates[0], rates[1], rates[2], rates[3]
         P = P + h / 6.0 * (m1 + 2 * m2 + 2 * m3 + m4)
         P = 0.5 * (P + P.T)
     return P
+
+
+@inlinable
+def symmetrized(M: np.ndarray) -> np.ndarray:
+    """0.5 (M + M^T), C-ordered, in a kernel (M of either layout): the symmetric part every
+    filter's covariance ends a step with, numpy's elementwise arithmetic."""
+    n = M.shape[0]
+    out = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = 0.5 * (M[i, j] + M[j, i])
+    return out
 
 
 def kalman_update(
