@@ -16,7 +16,7 @@ from dqdrake.platform import (
     make_platform_plant,
 )
 from dqdrake.platform.plant import KINEMATICS
-from dqdrake.platform.sensors import steady_state
+from dqdrake.platform.sensors import CrossbowImu, steady_state
 from dqdrake.platform.station import SENSOR_PORTS
 from dqdrake.sensors.sampling import sample_count
 from dqdrake.units import DEG, RPM
@@ -95,6 +95,24 @@ def test_imu_filters_default_to_the_steady_state_of_the_first_sample():
     assert w[0] == q[0] == k_0
     np.testing.assert_allclose(w[1:], z[:3], rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(q[1:], z[3:7], rtol=1e-12, atol=1e-15)
+
+
+def test_the_imu_builds_only_the_outputs_asked_for():
+    # The specific force alone: no filters run, and the same samples come out.
+    full = PlatformStation("5dof", START, start_time=T0)
+    lean = PlatformStation(
+        "5dof", START, start_time=T0, measurements=("imu_specific_force_measurement",)
+    )
+    names = {s.get_name() for s in lean.GetSubsystemByName("imu").GetSystems()}
+    assert names == {"samples", "split", "specific_force_measurement_mux"}
+    assert not any(
+        lean.HasOutputPort(f"imu_{p}_measurement") for p in ("angular_velocity", "attitude")
+    )
+    port = "imu_specific_force_measurement"
+    out = [s.GetOutputPort(port).Eval(initialised(s).get_context()) for s in (full, lean)]
+    np.testing.assert_array_equal(out[0], out[1])
+    with pytest.raises(ValueError, match="unknown IMU outputs"):
+        CrossbowImu(outputs=("magnetometer_measurement",))
 
 
 @pytest.mark.parametrize(

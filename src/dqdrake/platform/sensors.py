@@ -340,6 +340,13 @@ def steady_state(system: LinearSystem, u: np.ndarray) -> np.ndarray:
     return np.linalg.solve(np.eye(A.shape[0]) - A, B @ u)
 
 
+IMU_OUTPUTS = (
+    "angular_velocity_measurement",
+    "attitude_measurement",
+    "specific_force_measurement",
+)
+
+
 class CrossbowImu(Diagram):
     """The IMU: raw samples, then Butterworth low-pass filters on the angular velocity and the
     attitude (§6.2 item 2; the AHRS filters on board the unit); the specific force unfiltered.
@@ -357,33 +364,44 @@ class CrossbowImu(Diagram):
         - specific_force_measurement
 
     Outputs [k, omega_f (3)], [k, q_f (4)] (filtered component-wise; renormalise before use)
-    and [k, n_m (3)]. ``g`` [m/s^2]: gravity's magnitude. The filters start from zero, or, after
-    :meth:`start_filters_at`, in the steady state of a raw sample (their default state).
+    and [k, n_m (3)]; ``outputs`` names those to build (None: all three), so a consumer of the
+    specific force alone runs no filters. ``g`` [m/s^2]: gravity's magnitude. The filters start
+    from zero, or, after :meth:`start_filters_at`, in the steady state of a raw sample (their
+    default state).
     """
 
     def __init__(
-        self, config: ImuConfig | None = None, g: float = 9.8, seed: int = 1, stream: int = 15
+        self,
+        config: ImuConfig | None = None,
+        g: float = 9.8,
+        seed: int = 1,
+        stream: int = 15,
+        outputs=None,
     ) -> None:
         super().__init__()
         c = config or ImuConfig()
+        outputs = IMU_OUTPUTS if outputs is None else tuple(outputs)
+        unknown = sorted(set(outputs) - set(IMU_OUTPUTS))
+        if unknown:
+            raise ValueError(f"unknown IMU outputs {unknown}; the IMU has {IMU_OUTPUTS}")
         builder = DiagramBuilder()
         raw = builder.AddNamedSystem("samples", ImuSamples(c, g, seed, stream))
         split = builder.AddNamedSystem("split", Demultiplexer([1, 3, 4, 3]))
         builder.Connect(raw.get_output_port(), split.get_input_port())
-        rate = builder.AddNamedSystem(
-            "rate_filter", butterworth(c.filter_order, c.filter_cutoff_hz, c.rate_hz, 3)
-        )
-        attitude = builder.AddNamedSystem(
-            "attitude_filter", butterworth(c.filter_order, c.filter_cutoff_hz, c.rate_hz, 4)
-        )
-        self._raw, self._filters = raw, (rate, attitude)
-        builder.Connect(split.get_output_port(1), rate.get_input_port())
-        builder.Connect(split.get_output_port(2), attitude.get_input_port())
-        for name, source, size in (
-            ("angular_velocity_measurement", rate.get_output_port(), 3),
-            ("attitude_measurement", attitude.get_output_port(), 4),
-            ("specific_force_measurement", split.get_output_port(3), 3),
-        ):
+        self._raw, self._filters = raw, {}
+        sources = {"specific_force_measurement": (split.get_output_port(3), 3)}
+        for name, part, size in (("angular_velocity", 1, 3), ("attitude", 2, 4)):
+            if f"{name}_measurement" not in outputs:
+                continue
+            lti = builder.AddNamedSystem(
+                "rate_filter" if name == "angular_velocity" else "attitude_filter",
+                butterworth(c.filter_order, c.filter_cutoff_hz, c.rate_hz, size),
+            )
+            builder.Connect(split.get_output_port(part), lti.get_input_port())
+            self._filters[name] = lti
+            sources[f"{name}_measurement"] = (lti.get_output_port(), size)
+        for name in (n for n in IMU_OUTPUTS if n in outputs):
+            source, size = sources[name]
             mux = builder.AddNamedSystem(f"{name}_mux", Multiplexer([1, size]))
             builder.Connect(split.get_output_port(0), mux.get_input_port(0))
             builder.Connect(source, mux.get_input_port(1))
@@ -401,5 +419,7 @@ class CrossbowImu(Diagram):
         """Make the steady state of the raw sample ``z`` (10) both filters' default state: a
         run then starts as if that sample had been read for a long time."""
         omega, q, _ = np.split(np.asarray(z, float), [3, 7])
-        for system, part in zip(self._filters, (omega, q), strict=True):
-            system.configure_default_state(steady_state(system, part))
+        for name, part in (("angular_velocity", omega), ("attitude", q)):
+            if name in self._filters:
+                system = self._filters[name]
+                system.configure_default_state(steady_state(system, part))

@@ -23,6 +23,7 @@ from dqdrake.platform.parameters import PlatformParameters
 from dqdrake.platform.plant import PlatformPlant
 from dqdrake.platform.reference import PlatformReference, SteppedAttitude
 from dqdrake.platform.sensors import (
+    IMU_OUTPUTS,
     CrossbowImu,
     ImuConfig,
     RateGyroConfig,
@@ -207,7 +208,7 @@ class PlatformStation(Diagram):
     with :func:`connect_unused_commands`) and their truth ``balance_mass_position`` (3).
     ``measurements``: the measurement ports to give (None: every sensor's); a sensor none of
     whose ports is asked for is not built, so it costs nothing (its noise stream is its own:
-    the others' noise does not change).
+    the others' noise does not change); nor is an IMU filter whose output is not asked for.
     """
 
     def __init__(
@@ -264,14 +265,19 @@ class PlatformStation(Diagram):
 
         imu = None
         if "imu" in built:
-            imu = builder.AddNamedSystem("imu", CrossbowImu(sensors.imu, parameters.g, seed=seed))
+            outputs = [
+                port
+                for port in IMU_OUTPUTS
+                if measurements is None or f"imu_{port}" in measurements
+            ]
+            imu = builder.AddNamedSystem(
+                "imu", CrossbowImu(sensors.imu, parameters.g, seed=seed, outputs=outputs)
+            )
             for port, source in (("q_SI", "q_SI"), ("omega_SI_S", "omega_SI_S"),
                                  ("acceleration_A_S", "imu_acceleration")):  # fmt: skip
                 builder.Connect(plant.GetOutputPort(source), imu.GetInputPort(port))
-            for port in ("angular_velocity", "attitude", "specific_force"):
-                builder.ExportOutput(
-                    imu.GetOutputPort(f"{port}_measurement"), f"imu_{port}_measurement"
-                )
+            for port in outputs:
+                builder.ExportOutput(imu.GetOutputPort(port), f"imu_{port}")
 
         if "rate_gyros" in built:
             gyros = builder.AddNamedSystem("rate_gyros", rate_gyros(seed, sensors.rate_gyros))
