@@ -390,12 +390,12 @@ class CrossbowImu(Diagram):
         builder.Connect(raw.get_output_port(), split.get_input_port())
         self._raw, self._filters = raw, {}
         sources = {"specific_force_measurement": (split.get_output_port(3), 3)}
-        for name, part, size in (("angular_velocity", 1, 3), ("attitude", 2, 4)):
+        for name, filter_name, part, size in (("angular_velocity", "rate_filter", 1, 3),
+                                              ("attitude", "attitude_filter", 2, 4)):  # fmt: skip
             if f"{name}_measurement" not in outputs:
                 continue
             lti = builder.AddNamedSystem(
-                "rate_filter" if name == "angular_velocity" else "attitude_filter",
-                butterworth(c.filter_order, c.filter_cutoff_hz, c.rate_hz, size),
+                filter_name, butterworth(c.filter_order, c.filter_cutoff_hz, c.rate_hz, size)
             )
             builder.Connect(split.get_output_port(part), lti.get_input_port())
             self._filters[name] = lti

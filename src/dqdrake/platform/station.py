@@ -46,8 +46,7 @@ TRUTH = ("q_SI", "omega_SI_S", "r_CR_OI_I", "v_CR_I_I", "psi_L", "gamma", "gamma
          "gimbal_rate_command_applied", "state", "query_object")  # fmt: skip
 # Each sensor of the station and the measurement ports it gives.
 SENSOR_PORTS = {
-    "imu": ("imu_angular_velocity_measurement", "imu_attitude_measurement",
-            "imu_specific_force_measurement"),
+    "imu": tuple(f"imu_{port}" for port in IMU_OUTPUTS),
     "rate_gyros": ("gyro_measurement",),
     "vicon": ("vicon_pose_measurement", "vicon_attitude_position_measurement"),
     "vision": ("vision_pose_measurement", "vision_attitude_position_measurement"),
